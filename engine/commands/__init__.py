@@ -1,0 +1,1 @@
+"""Sub-commands of ``reconfig``; each module defines ``register(subparsers)``."""

@@ -1,0 +1,257 @@
+"""The things the method makes, as dataclasses with a versioned JSON form.
+
+Conventions used everywhere in the engine:
+- lengths in metres, areas in square metres; garments are y-up, and the 3D vertical
+  (+y) maps to the 2D vertical (+v), the fabric's grainline;
+- garment "A" and garment "B" are the two inputs; segment ids are indices into
+  ``Design.segments_a`` / ``Design.segments_b``;
+- 2D polygons are (n, 2) float arrays, counter-clockwise, not closed (last != first).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+
+FORMAT_VERSION = 1
+
+# Match statuses, as the designer sets them.
+PROPOSED, ACCEPTED, REJECTED, LOCKED = "proposed", "accepted", "rejected", "locked"
+STATUSES = (PROPOSED, ACCEPTED, REJECTED, LOCKED)
+
+# Boundary tag of a garment's own edge (hem, waist, neckline...), as opposed to a seam
+# shared with a neighbour patch (tag = that patch's id).
+FREE_EDGE = -1
+
+
+@dataclass
+class Garment:
+    """A garment surface in metres.
+
+    vertices: (n, 3) float64; faces: (m, 3) int64, consistently oriented.
+    ``units`` and ``scale`` say how the source file was read (metres = file * scale).
+    """
+
+    name: str
+    vertices: np.ndarray
+    faces: np.ndarray
+    source: str = ""
+    units: str = "m"
+    scale: float = 1.0
+
+    @property
+    def n_faces(self) -> int:
+        return int(len(self.faces))
+
+    def face_areas(self) -> np.ndarray:
+        """(m,) float: area of each face."""
+        v = self.vertices[self.faces]
+        return 0.5 * np.linalg.norm(np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]), axis=1)
+
+    def area(self) -> float:
+        return float(self.face_areas().sum())
+
+
+@dataclass
+class Seam:
+    """The boundary shared by two neighbour patches (or a patch's run of garment edge).
+
+    vertices: (k,) int64 garment vertex ids along the seam, in order; length in metres.
+    ``patch_b == FREE_EDGE`` for a run of the garment's own boundary.
+    """
+
+    patch_a: int
+    patch_b: int
+    vertices: np.ndarray
+    length: float
+
+
+@dataclass
+class PatchLayout:
+    """A garment cut into patches.
+
+    face_patch: (m,) int64, the patch of each face, in [0, n_patches).
+    seams: every pair of neighbour patches with their shared boundary (one Seam per
+    connected run; two patches can share more than one run).
+    stats: stretch statistics and timings, for reports.
+    """
+
+    face_patch: np.ndarray
+    n_patches: int
+    seams: List[Seam] = field(default_factory=list)
+    stats: Dict[str, Any] = field(default_factory=dict)
+
+    def neighbours(self) -> Dict[int, set]:
+        out: Dict[int, set] = {p: set() for p in range(self.n_patches)}
+        for s in self.seams:
+            if s.patch_b >= 0:
+                out[s.patch_a].add(s.patch_b)
+                out[s.patch_b].add(s.patch_a)
+        return out
+
+
+@dataclass
+class Flattening:
+    """A set of garment faces flattened to the plane.
+
+    faces: (k,) int64 garment face ids; vertex_ids: (q,) int64 garment vertex id of each
+    local vertex; local_faces: (k, 3) int64 into the local vertices; uv: (q, 2) float64
+    metres, v = garment vertical (grainline).
+    stretch: (k, 2) float64 per-face stretch along u and v (2D length / 3D length - 1).
+    boundary: (b,) int64 local vertex ids of the outer boundary loop, counter-clockwise.
+    boundary_tags: (b,) int64, for the boundary edge from boundary[i] to boundary[i+1]:
+    the neighbour patch across it, or FREE_EDGE for the garment's own edge.
+    corners: (c,) int64 positions in ``boundary`` where the tag changes (seam end
+    points); the coarse polygon is ``uv[boundary[corners]]``.
+    """
+
+    faces: np.ndarray
+    vertex_ids: np.ndarray
+    local_faces: np.ndarray
+    uv: np.ndarray
+    stretch: np.ndarray
+    boundary: np.ndarray
+    boundary_tags: np.ndarray
+    corners: np.ndarray
+    area_2d: float
+    area_3d: float
+    distortion: float  # area-weighted mean |log(A_2D / A_3D)| over faces
+    compression: float  # worst (most negative) per-face stretch
+    overlapping: bool = False
+
+    @property
+    def polygon(self) -> np.ndarray:
+        """(b, 2) the flattened boundary, counter-clockwise."""
+        return self.uv[self.boundary]
+
+    @property
+    def coarse_polygon(self) -> np.ndarray:
+        """(c, 2) the boundary reduced to seam end points."""
+        return self.uv[self.boundary[self.corners]] if len(self.corners) >= 3 else self.polygon
+
+
+@dataclass
+class Segment:
+    """A connected group of patches of one garment, flattened."""
+
+    id: int
+    garment: str  # "A" or "B"
+    patches: Tuple[int, ...]
+    flattening: Flattening
+    hand_made: bool = False
+
+    @property
+    def area(self) -> float:
+        return self.flattening.area_3d
+
+
+@dataclass
+class Match:
+    """A proposed or decided pairing of segment ``a`` of garment A with ``b`` of B."""
+
+    a: int
+    b: int
+    distance: float
+    status: str = PROPOSED
+
+
+@dataclass
+class Placement:
+    """Rigid placement of a panel on a segment's flattening: x' = R(angle) (M x) + t.
+
+    M mirrors x (x -> -x) when ``mirror`` is true (the panel is cut face down).
+    """
+
+    mirror: bool = False
+    angle: float = 0.0
+    translation: Tuple[float, float] = (0.0, 0.0)
+
+    def matrix(self) -> np.ndarray:
+        """(3, 3) homogeneous transform."""
+        c, s = np.cos(self.angle), np.sin(self.angle)
+        m = -1.0 if self.mirror else 1.0
+        return np.array([[c * m, -s, self.translation[0]], [s * m, c, self.translation[1]], [0, 0, 1.0]])
+
+    def apply(self, pts: np.ndarray) -> np.ndarray:
+        """(n, 2) -> (n, 2) panel coordinates to segment-flattening coordinates."""
+        pts = np.asarray(pts, dtype=float)
+        h = self.matrix()
+        return pts @ h[:2, :2].T + h[:2, 2]
+
+
+@dataclass
+class Panel:
+    """One shared fabric panel, sewn into region ``seg_a`` of A and ``seg_b`` of B.
+
+    corners: (k, 2) float64, k in {4, 5}, counter-clockwise, metres, v = grainline.
+    """
+
+    id: int
+    label: str
+    corners: np.ndarray
+    seg_a: int
+    seg_b: int
+    placement_a: Placement
+    placement_b: Placement
+    energy: float = 0.0
+    terms: Dict[str, float] = field(default_factory=dict)
+    gap_a: float = 0.0  # area of segment A left uncovered by the placed panel, m^2
+    gap_b: float = 0.0
+    excess_a: float = 0.0  # area of the placed panel outside segment A, m^2
+    excess_b: float = 0.0
+    locked: bool = False
+    edited: bool = False  # corners moved by hand: placed, never refitted
+
+
+@dataclass
+class Settings:
+    """Every setting of the method, with the paper's defaults where it gives them."""
+
+    patches_a: int = 30
+    patches_b: int = 30
+    max_stretch: float = 0.05  # per-face stretch limit of a patch, both signs
+    stretch_share: float = 0.95  # share of faces that must lie within the limit
+    symmetric: bool = False
+    segment_min: int = 1
+    segment_max: int = 6
+    candidate_cap: int = 300
+    max_distortion: float = 0.08  # area-weighted mean |log(A2D/A3D)| of a kept segment
+    max_compression: float = -0.12  # worst per-face stretch of a kept segment
+    lam: float = 0.2  # weight of the coarse (corner) turning distance
+    beta: float = 1.0  # weight of the scale penalty
+    allow_mirror: bool = True  # the fabric has no face side: panels may be cut face down
+    time_limit: float = 60.0  # integer program, seconds
+    w_gap: float = 10.0  # weight of the gap term in panel fitting (per unit area ratio)
+    min_edge: float = 0.03  # shortest panel edge, metres
+    seam_allowance: float = 0.01  # metres, for exports
+
+
+@dataclass
+class IPResult:
+    status: str  # "optimal", "feasible", "infeasible", "cancelled", "timeout"
+    objective: Optional[float] = None
+    bound: Optional[float] = None
+    gap: Optional[float] = None
+    time_s: float = 0.0
+
+
+@dataclass
+class Design:
+    """Everything a design session holds: inputs, layouts, candidates, matches, panels."""
+
+    garment_a: Garment
+    garment_b: Garment
+    settings: Settings = field(default_factory=Settings)
+    layout_a: Optional[PatchLayout] = None
+    layout_b: Optional[PatchLayout] = None
+    segments_a: List[Segment] = field(default_factory=list)
+    segments_b: List[Segment] = field(default_factory=list)
+    matches: List[Match] = field(default_factory=list)
+    panels: List[Panel] = field(default_factory=list)
+    ip: Optional[IPResult] = None
+    metrics: Dict[str, Any] = field(default_factory=dict)
+    timings_s: Dict[str, float] = field(default_factory=dict)
+    assembly: Dict[str, Any] = field(default_factory=dict)
+    version: int = FORMAT_VERSION

@@ -1,0 +1,57 @@
+"""Progress reporting and cancellation for long engine calls.
+
+Every long call takes ``progress`` (a callable ``(fraction, message)``, fraction in [0, 1]
+or ``None`` when unknown) and ``cancel`` (a :class:`CancelToken`, or anything with an
+``is_set()`` method such as ``threading.Event``). Steps call :func:`check` between units of
+work; it raises :class:`engine.errors.Cancelled`, which the caller catches.
+"""
+
+from __future__ import annotations
+
+import threading
+from typing import Callable, Optional, Protocol
+
+from .errors import Cancelled
+
+ProgressFn = Callable[[Optional[float], str], None]
+
+
+class CancelFlag(Protocol):
+    def is_set(self) -> bool: ...
+
+
+class CancelToken:
+    """A thread-safe cancel flag shared between the GUI thread and a worker."""
+
+    def __init__(self) -> None:
+        self._event = threading.Event()
+
+    def set(self) -> None:
+        self._event.set()
+
+    cancel = set
+
+    def is_set(self) -> bool:
+        return self._event.is_set()
+
+
+def no_progress(fraction: Optional[float], message: str) -> None:
+    """The default progress callback: says nothing."""
+
+
+def check(cancel: Optional[CancelFlag]) -> None:
+    """Raise Cancelled if the user asked to stop."""
+    if cancel is not None and cancel.is_set():
+        raise Cancelled("cancelled by the user")
+
+
+class SubProgress:
+    """Maps a sub-step's [0, 1] onto [start, stop] of the parent's progress."""
+
+    def __init__(self, parent: Optional[ProgressFn], start: float, stop: float, prefix: str = ""):
+        self.parent = parent or no_progress
+        self.start, self.stop, self.prefix = start, stop, prefix
+
+    def __call__(self, fraction: Optional[float], message: str) -> None:
+        f = None if fraction is None else self.start + (self.stop - self.start) * min(max(fraction, 0.0), 1.0)
+        self.parent(f, f"{self.prefix}{message}")

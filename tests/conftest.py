@@ -1,0 +1,26 @@
+"""Shared fixtures. Real garments live in ../shared/garments beside the checkout; tests that
+need them skip with a reason when the folder is absent."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SHARED = Path(os.environ.get("RECONFIG_SHARED", ROOT.parent / "shared"))
+GARMENTS = SHARED / "garments"
+SAMPLES = ROOT / "resources" / "samples"
+
+
+@pytest.fixture
+def shared_garments() -> Path:
+    if not GARMENTS.is_dir():
+        pytest.skip(f"real garment meshes not found at {GARMENTS} (../shared is absent)")
+    return GARMENTS
+
+
+@pytest.fixture
+def samples_dir() -> Path:
+    return SAMPLES
