@@ -206,6 +206,51 @@ class Panel:
 
 
 @dataclass
+class SeamStretch:
+    """A stretch of one panel's boundary: arc length in metres from the panel's corner 0,
+    going counter-clockwise in panel coordinates; ``end < start`` wraps past corner 0."""
+
+    panel: int
+    start: float
+    end: float
+
+
+@dataclass
+class SewnSeam:
+    """In one garment, a stretch of one panel sewn to a stretch of another panel."""
+
+    garment: str  # "A" or "B"
+    label: str  # printed on both pieces, e.g. "A3"
+    first: SeamStretch
+    second: SeamStretch
+    length_first: float  # metres, along the panel boundary
+    length_second: float
+    length_3d: float  # the seam's length on the garment
+    mismatch: float  # |length_first - length_second| / max(...): what the tailor must ease
+
+
+@dataclass
+class Notch:
+    """A passmark on a panel's sewing line at a seam end, for one garment."""
+
+    garment: str
+    panel: int
+    position: float  # arc length along the panel boundary, as in SeamStretch
+    label: str
+
+
+@dataclass
+class AssemblyPlan:
+    """How the shared panels make one garment: their regions, seams and notches."""
+
+    garment: str
+    regions: Dict[int, int] = field(default_factory=dict)  # panel id -> segment id
+    seams: List[SewnSeam] = field(default_factory=list)
+    notches: List[Notch] = field(default_factory=list)
+    worst_mismatch: float = 0.0
+
+
+@dataclass
 class Settings:
     """Every setting of the method, with the paper's defaults where it gives them."""
 
@@ -253,5 +298,5 @@ class Design:
     ip: Optional[IPResult] = None
     metrics: Dict[str, Any] = field(default_factory=dict)
     timings_s: Dict[str, float] = field(default_factory=dict)
-    assembly: Dict[str, Any] = field(default_factory=dict)
+    assembly: Dict[str, AssemblyPlan] = field(default_factory=dict)  # "A" / "B"
     version: int = FORMAT_VERSION
