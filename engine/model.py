@@ -293,8 +293,12 @@ class Design:
     layout_b: Optional[PatchLayout] = None
     segments_a: List[Segment] = field(default_factory=list)
     segments_b: List[Segment] = field(default_factory=list)
-    matches: List[Match] = field(default_factory=list)
+    matches: List[Match] = field(default_factory=list)  # the current solution
+    decisions: List[Match] = field(default_factory=list)  # the designer's accepted/rejected/locked pairs
     panels: List[Panel] = field(default_factory=list)
+    distance: Optional[np.ndarray] = None  # (len(segments_a), len(segments_b)) segment distances D
+    mirrored: Optional[np.ndarray] = None  # same shape, bool: the pair's distance was taken mirrored
+    stale: List[str] = field(default_factory=list)  # steps whose results predate a settings change
     ip: Optional[IPResult] = None
     metrics: Dict[str, Any] = field(default_factory=dict)
     timings_s: Dict[str, float] = field(default_factory=dict)

@@ -1,0 +1,62 @@
+"""Length units of a garment file, given by the user or guessed from its size.
+
+No common mesh format records its units. A garment worn by a person has a largest
+bounding-box extent between 0.2 m (a glove, a collar) and 2.5 m (a long dress, a T-pose
+shirt with sleeves out); of the units that put the file in that range we take the most
+common one in garment files, in the order of :data:`GUESS_ORDER`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import List
+
+from ..errors import GarmentError
+
+UNIT_SCALES = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254}
+UNIT_CHOICES = ("auto",) + tuple(UNIT_SCALES)
+GUESS_ORDER = ("m", "cm", "mm", "in")
+PLAUSIBLE_EXTENT = (0.2, 2.5)  # metres, largest bounding-box extent of a garment
+
+
+@dataclass
+class UnitChoice:
+    """How file coordinates become metres: metres = file * scale.
+
+    guessed: the units came from the size, not from the user; plausible: the size in
+    metres lies in PLAUSIBLE_EXTENT; alternatives: other units that would also do.
+    """
+
+    units: str
+    scale: float
+    guessed: bool
+    plausible: bool
+    extent_m: float
+    alternatives: List[str] = field(default_factory=list)
+
+
+def choose_units(largest_extent: float, units: str = "auto", source: str = "the garment") -> UnitChoice:
+    """Pick the units of a file whose largest bounding-box extent is ``largest_extent``.
+
+    Raises GarmentError for an unknown unit name, and for ``auto`` when no unit gives a
+    plausible garment size (explicit units are always obeyed; ``plausible`` tells).
+    """
+    name = (units or "auto").strip().lower()
+    if name not in UNIT_CHOICES:
+        raise GarmentError(
+            f"{source}: unknown units '{units}'. Use one of {', '.join(UNIT_CHOICES)}."
+        )
+    lo, hi = PLAUSIBLE_EXTENT
+    fits = [u for u in GUESS_ORDER if lo <= largest_extent * UNIT_SCALES[u] <= hi]
+    if name != "auto":
+        size = largest_extent * UNIT_SCALES[name]
+        return UnitChoice(name, UNIT_SCALES[name], False, lo <= size <= hi, size, [u for u in fits if u != name])
+    if not fits:
+        sizes = ", ".join(f"{largest_extent * UNIT_SCALES[u]:.3g} m in {u}" for u in GUESS_ORDER)
+        raise GarmentError(
+            f"{source}: its size ({largest_extent:.4g} file units across) is not that of a garment "
+            f"in any unit ({sizes}; a garment is {lo} to {hi} m across). "
+            "Give the units explicitly (--units m|cm|mm|in) or scale the mesh."
+        )
+    best = fits[0]
+    return UnitChoice(best, UNIT_SCALES[best], True, True, largest_extent * UNIT_SCALES[best], fits[1:])

@@ -1,0 +1,290 @@
+"""The method's steps over a :class:`~engine.model.Design`, as the application and the
+command line run them.
+
+Every step returns a NEW design and never mutates its input (lists are copied, arrays
+shared read-only), so a cancelled or failed step leaves the caller's design as it was,
+and the application's undo is a matter of keeping the previous object.
+
+Steps: :func:`decompose` (patch layouts and candidate segments of both garments),
+:func:`find_matches` (distance matrix and integer program, honouring the designer's
+decisions), :func:`fit_panels` (shared panels, assembly plans, measures).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from .errors import DecisionError, SettingsError
+from .model import (
+    ACCEPTED,
+    LOCKED,
+    PROPOSED,
+    REJECTED,
+    STATUSES,
+    Design,
+    Garment,
+    Match,
+    Panel,
+    Segment,
+    Settings,
+)
+from .progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
+
+# Later steps made stale by an earlier one, in order.
+STEPS = ("decompose", "match", "fit")
+
+
+def new_design(garment_a: Garment, garment_b: Garment, settings: Optional[Settings] = None) -> Design:
+    """A design holding only the two input garments."""
+    return Design(garment_a=garment_a, garment_b=garment_b, settings=settings or Settings())
+
+
+def _copy(design: Design, **changes) -> Design:
+    """A shallow copy with ``changes``; list fields are copied so edits never alias."""
+    out = dataclasses.replace(design, **changes)
+    for name in ("segments_a", "segments_b", "matches", "decisions", "panels", "stale"):
+        if name not in changes:
+            setattr(out, name, list(getattr(out, name)))
+    out.metrics = dict(out.metrics)
+    out.timings_s = dict(out.timings_s)
+    out.assembly = dict(out.assembly)
+    return out
+
+
+def with_settings(design: Design, settings: Settings) -> Design:
+    """Change the settings and mark the steps they affect as stale (results are kept)."""
+    old = design.settings
+    changed = {f.name for f in dataclasses.fields(Settings) if getattr(old, f.name) != getattr(settings, f.name)}
+    layout_keys = {"patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric",
+                   "segment_min", "segment_max", "candidate_cap", "max_distortion", "max_compression"}
+    match_keys = {"lam", "beta", "allow_mirror", "time_limit"}
+    fit_keys = {"w_gap", "min_edge"}
+    first = None
+    if changed & layout_keys and design.layout_a is not None:
+        first = "decompose"
+    elif changed & match_keys and design.matches:
+        first = "match"
+    elif changed & fit_keys and design.panels:
+        first = "fit"
+    stale = list(design.stale)
+    if first is not None:
+        for step in STEPS[STEPS.index(first):]:
+            if step not in stale:
+                stale.append(step)
+    return _copy(design, settings=settings, stale=stale)
+
+
+# ---------------------------------------------------------------- step 1: decompose
+def decompose(design: Design, progress: Optional[ProgressFn] = None, cancel: Optional[CancelFlag] = None) -> Design:
+    """Patch layouts and candidate segments of both garments.
+
+    Clears matches, decisions that no longer name valid segments, and panels.
+    """
+    from .layout import compute_layout
+    from .segments import enumerate_segments
+
+    progress = progress or no_progress
+    s = design.settings
+    timings = {}
+    t0 = time.perf_counter()
+    layout_a = compute_layout(design.garment_a, s.patches_a, s, SubProgress(progress, 0.0, 0.3, "A layout: "), cancel)
+    check(cancel)
+    layout_b = compute_layout(design.garment_b, s.patches_b, s, SubProgress(progress, 0.3, 0.6, "B layout: "), cancel)
+    timings["layout"] = time.perf_counter() - t0
+    check(cancel)
+    t0 = time.perf_counter()
+    seg_a = enumerate_segments(design.garment_a, layout_a, s, garment_label="A",
+                               progress=SubProgress(progress, 0.6, 0.8, "A segments: "), cancel=cancel)
+    seg_b = enumerate_segments(design.garment_b, layout_b, s, garment_label="B",
+                               progress=SubProgress(progress, 0.8, 1.0, "B segments: "), cancel=cancel)
+    timings["segments"] = time.perf_counter() - t0
+    layout_a.stats["segments"] = dict(seg_a.stats)
+    layout_b.stats["segments"] = dict(seg_b.stats)
+    progress(1.0, f"{layout_a.n_patches} + {layout_b.n_patches} patches, "
+                  f"{len(seg_a.segments)} + {len(seg_b.segments)} candidate segments")
+    out = _copy(design, layout_a=layout_a, layout_b=layout_b, segments_a=list(seg_a.segments),
+                segments_b=list(seg_b.segments), matches=[], decisions=[], panels=[], distance=None,
+                mirrored=None, ip=None, metrics={}, assembly={}, stale=[])
+    out.timings_s = {k: v for k, v in design.timings_s.items() if k not in ("layout", "segments")}
+    out.timings_s.update(timings)
+    return out
+
+
+# ---------------------------------------------------------------- designer decisions
+def decision_map(design: Design) -> Dict[Tuple[int, int], str]:
+    """The designer's decisions as ``{(a, b): status}``."""
+    return {(m.a, m.b): m.status for m in design.decisions if m.status != PROPOSED}
+
+
+def set_decision(design: Design, a: int, b: int, status: str) -> Design:
+    """Record the designer's decision on pair (a, b); PROPOSED clears it.
+
+    The current solution's matches show the status too. Contradictions are refused by
+    :func:`find_matches` before solving, with a message naming the pairs.
+    """
+    if status not in STATUSES:
+        raise DecisionError(f"unknown status {status!r}; use one of {', '.join(STATUSES)}")
+    if not (0 <= a < len(design.segments_a) and 0 <= b < len(design.segments_b)):
+        raise DecisionError(f"pair (A{a}, B{b}) names no candidate segments of this design")
+    decisions = [m for m in design.decisions if (m.a, m.b) != (a, b)]
+    dist = float(design.distance[a, b]) if design.distance is not None else float("nan")
+    if status != PROPOSED:
+        decisions.append(Match(a, b, dist, status))
+    matches = []
+    for m in design.matches:
+        if (m.a, m.b) == (a, b):
+            m = dataclasses.replace(m, status=status)
+        matches.append(m)
+    panels = list(design.panels)
+    if status != LOCKED:
+        panels = [dataclasses.replace(p, locked=False) if (p.seg_a, p.seg_b) == (a, b) and p.locked else p
+                  for p in panels]
+    else:
+        panels = [dataclasses.replace(p, locked=True) if (p.seg_a, p.seg_b) == (a, b) else p for p in panels]
+    return _copy(design, decisions=decisions, matches=matches, panels=panels)
+
+
+# ---------------------------------------------------------------- step 2: match
+def find_matches(design: Design, progress: Optional[ProgressFn] = None, cancel: Optional[CancelFlag] = None) -> Design:
+    """Distance matrix and the matching integer program, honouring ``design.decisions``.
+
+    The previous solution is the solver's hint. Panels of pairs that survive the
+    re-solve are kept (their fit is still valid); the others are dropped.
+    """
+    from .distance import distance_matrix_with_mirror
+    from .matching import check_decisions, solve_matching
+
+    if design.layout_a is None or not design.segments_a or not design.segments_b:
+        raise SettingsError("decompose both garments before finding matches")
+    progress = progress or no_progress
+    s = design.settings
+    decisions = decision_map(design)
+    check_decisions(design.segments_a, design.segments_b, decisions)
+    timings = dict(design.timings_s)
+    D, mirrored = design.distance, design.mirrored
+    if D is None or "match" in design.stale or D.shape != (len(design.segments_a), len(design.segments_b)):
+        t0 = time.perf_counter()
+        D, mirrored = distance_matrix_with_mirror(
+            design.segments_a, design.segments_b, lam=s.lam, beta=s.beta, allow_mirror=s.allow_mirror,
+            progress=SubProgress(progress, 0.0, 0.2, "distance: "), cancel=cancel)
+        timings["distance"] = time.perf_counter() - t0
+    check(cancel)
+    t0 = time.perf_counter()
+    result = solve_matching(
+        design.segments_a, design.segments_b, design.layout_a.n_patches, design.layout_b.n_patches, D,
+        decisions=decisions, time_limit=s.time_limit, hint=design.matches or None,
+        progress=SubProgress(progress, 0.2, 1.0, "matching: "), cancel=cancel)
+    timings["ip"] = time.perf_counter() - t0
+    kept = {(m.a, m.b) for m in result.matches}
+    panels = [p for p in design.panels if (p.seg_a, p.seg_b) in kept]
+    stale = [st for st in design.stale if st not in ("decompose", "match")]
+    if len(panels) != len(result.matches) and "fit" not in stale and design.panels:
+        stale.append("fit")
+    return _copy(design, distance=D, mirrored=mirrored, matches=list(result.matches), ip=result.ip,
+                 panels=panels, timings_s=timings, stale=stale,
+                 metrics={}, assembly={})
+
+
+# ---------------------------------------------------------------- step 3: fit
+def _pairs(design: Design) -> List[Tuple[Segment, Segment]]:
+    return [(design.segments_a[m.a], design.segments_b[m.b]) for m in design.matches]
+
+
+def fit_panels(design: Design, progress: Optional[ProgressFn] = None, cancel: Optional[CancelFlag] = None,
+               processes: int = 2) -> Design:
+    """Fit one shared panel per matched pair, then the assembly plans and the measures.
+
+    Locked panels keep their shape; panels edited by hand are only re-placed.
+    """
+    from .panels import fit_panels as fit_all
+
+    if not design.matches:
+        raise SettingsError("find matches before fitting panels")
+    progress = progress or no_progress
+    by_pair = {(p.seg_a, p.seg_b): p for p in design.panels}
+    keep: Dict[int, Panel] = {}
+    for i, m in enumerate(design.matches):
+        p = by_pair.get((m.a, m.b))
+        if p is not None and (p.locked or p.edited or m.status == LOCKED):
+            keep[i] = p
+    t0 = time.perf_counter()
+    panels = fit_all(_pairs(design), design.settings, locked=keep, processes=processes,
+                     progress=SubProgress(progress, 0.0, 0.8, "panels: "), cancel=cancel)
+    timings = dict(design.timings_s)
+    timings["fit"] = time.perf_counter() - t0
+    out = _copy(design, panels=list(panels), timings_s=timings, stale=[st for st in design.stale if st != "fit"])
+    return evaluate(out, progress=SubProgress(progress, 0.8, 1.0, "measures: "), cancel=cancel)
+
+
+def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Optional[CancelFlag] = None) -> Design:
+    """Assembly plans and the paper's measures for the design's current panels."""
+    from .assembly import assembly_plan
+    from .metrics import compute_metrics
+
+    progress = progress or no_progress
+    t0 = time.perf_counter()
+    recon = {side: reconstruct(design, side) for side in ("A", "B")}
+    check(cancel)
+    out = _copy(design)
+    out.assembly = {side: assembly_plan(out, side) for side in ("A", "B")}
+    out.metrics = compute_metrics(out, recon)
+    out.timings_s["reconstruct"] = time.perf_counter() - t0
+    progress(1.0, f"{len(out.panels)} panels, R_A {out.metrics.get('R_A', float('nan')):.3f}")
+    return out
+
+
+def reconstruct(design: Design, side: str):
+    """The garment ``side`` rebuilt from the panels: a ReconstructedGarment (vertices,
+    faces, face_panel)."""
+    from .reconstruct import reconstruct_garment
+
+    garment = design.garment_a if side == "A" else design.garment_b
+    segments = design.segments_a if side == "A" else design.segments_b
+    return reconstruct_garment(garment, segments, design.panels, side)
+
+
+def set_panel_corners(design: Design, panel_id: int, corners: np.ndarray) -> Design:
+    """The designer moved a panel's corners: keep them, re-place the panel on both regions,
+    and update the measures."""
+    from .panels import fit_panel
+
+    corners = np.asarray(corners, dtype=float)
+    panels = []
+    for p in design.panels:
+        if p.id == panel_id:
+            placed = fit_panel(design.segments_a[p.seg_a], design.segments_b[p.seg_b], design.settings,
+                               panel_id=p.id, label=p.label, fixed_corners=corners)
+            p = dataclasses.replace(placed, edited=True, locked=p.locked)
+        panels.append(p)
+    return evaluate(_copy(design, panels=panels))
+
+
+def refit_panel(design: Design, panel_id: int) -> Design:
+    """Return a hand-edited panel to the optimiser."""
+    from .panels import fit_panel
+
+    panels = []
+    for p in design.panels:
+        if p.id == panel_id:
+            fitted = fit_panel(design.segments_a[p.seg_a], design.segments_b[p.seg_b], design.settings,
+                               panel_id=p.id, label=p.label)
+            p = dataclasses.replace(fitted, edited=False, locked=False)
+        panels.append(p)
+    return evaluate(_copy(design, panels=panels))
+
+
+def run_all(garment_a: Garment, garment_b: Garment, settings: Optional[Settings] = None,
+            progress: Optional[ProgressFn] = None, cancel: Optional[CancelFlag] = None) -> Design:
+    """The whole method, start to end."""
+    progress = progress or no_progress
+    t0 = time.perf_counter()
+    d = new_design(garment_a, garment_b, settings)
+    d = decompose(d, SubProgress(progress, 0.0, 0.45, "decompose: "), cancel)
+    d = find_matches(d, SubProgress(progress, 0.45, 0.7, "match: "), cancel)
+    d = fit_panels(d, SubProgress(progress, 0.7, 1.0, "fit: "), cancel)
+    d.timings_s["total"] = time.perf_counter() - t0
+    return d
