@@ -47,6 +47,14 @@ class ProfileTube:
         rho = np.sqrt(((p[:, 0] - cx) / a) ** 2 + ((p[:, 2] - cz) / b) ** 2 + below**2 + above**2)
         return (rho - 1.0) * np.sqrt(a * b)
 
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(3,), (3,) corners of a box holding the solid."""
+        y = np.linspace(self._lo, self._hi, 200)
+        cx, cz, a, b = self._interp(y).T
+        lo = np.array([(cx - a).min(), self._lo - self.cap_low, (cz - b).min()])
+        hi = np.array([(cx + a).max(), self._hi + self.cap_high, (cz + b).max()])
+        return lo, hi
+
 
 @dataclass
 class SegmentTube:
@@ -83,6 +91,22 @@ class SegmentTube:
         rho = np.sqrt((q @ self._e1 / a) ** 2 + (q @ self._e2 / b) ** 2 + overshoot**2)
         return (rho - 1.0) * np.sqrt(a * b)
 
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(3,), (3,) corners of a box holding the solid."""
+        r = max(self.a0, self.b0, self.a1, self.b1)
+        ends = np.stack([self._p0 - r * self._d, self._p0 + (self._len + r) * self._d])
+        return ends.min(axis=0) - r, ends.max(axis=0) + r
+
+
+def union_bounds(parts: Sequence, margin: float) -> tuple[np.ndarray, np.ndarray]:
+    """Box (3,), (3,) holding every part (and their mirror images in x), grown by margin."""
+    boxes = [p.bounds() for p in parts]
+    lo = np.min([b[0] for b in boxes], axis=0)
+    hi = np.max([b[1] for b in boxes], axis=0)
+    w = max(abs(lo[0]), abs(hi[0]))
+    lo[0], hi[0] = -w, w
+    return lo - margin, hi + margin
+
 
 def smooth_union(fields: Sequence[Field], blend: float) -> Field:
     """The union of solids with fillets of about ``blend`` metres where they meet
@@ -97,9 +121,3 @@ def smooth_union(fields: Sequence[Field], blend: float) -> Field:
         return d
 
     return field
-
-
-def mirrored_x(f: Field) -> Field:
-    """The mirror image of a solid across the body's plane of symmetry x = 0."""
-    flip = np.array([-1.0, 1.0, 1.0])
-    return lambda p: f(p * flip)

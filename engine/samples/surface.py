@@ -68,10 +68,11 @@ def garment_surface(
     lo: Sequence[float],
     hi: Sequence[float],
     cuts: Sequence[Cut],
-    edge: float,
+    target_faces: int = 5000,
     spacing: float = 0.007,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Surface of ``field`` inside the box lo..hi, openings removed, remeshed.
+    """Surface of ``field`` inside the box lo..hi, openings removed, remeshed to about
+    ``target_faces`` triangles.
 
     Returns vertices (n, 3) float64 metres and faces (m, 3) int64, outward oriented.
     """
@@ -79,6 +80,10 @@ def garment_surface(
     v, f = march(values, origin, spacing)
     v, f = clip(v, f, cuts)
     v, f = largest_piece(v, f)
+    tri = v[f]
+    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1).sum()
+    # An equilateral triangle of edge L has area L^2 sqrt(3) / 4.
+    edge = float(np.sqrt(area / (target_faces * np.sqrt(3) / 4)))
     v, f = remesh(v, f, edge)
     v, f = largest_piece(v, f)
     # Round so that the file written with '%.6f' reads back as the very same mesh.

@@ -1,0 +1,98 @@
+"""Loading a garment for the method: read, weld, check, optionally repair, in metres."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+from ..errors import GarmentError
+from ..model import Garment
+from ..progress import SubProgress, check, no_progress
+from .orient import orient_faces
+from .read import read_mesh
+from .repair import repair_mesh
+from .validate import MeshReport, check_raw, check_surface
+
+
+def load_garment(
+    path: str | Path,
+    units: str = "auto",
+    repair: bool = False,
+    target_edge: Optional[float] = None,
+    name: Optional[str] = None,
+    progress=None,
+    cancel=None,
+    target_faces: Optional[int] = None,
+) -> Garment:
+    """Read a garment file into a :class:`Garment` in metres, y-up, consistently oriented.
+
+    ``repair`` runs :func:`repair_mesh` (and remeshes when ``target_edge`` in metres or
+    ``target_faces`` is given). Raises GarmentError naming the file, the problem and what
+    to do when the file cannot be used.
+    """
+    garment, _ = load_garment_with_report(path, units, repair, target_edge, name, progress, cancel, target_faces)
+    return garment
+
+
+def load_garment_with_report(
+    path: str | Path,
+    units: str = "auto",
+    repair: bool = False,
+    target_edge: Optional[float] = None,
+    name: Optional[str] = None,
+    progress=None,
+    cancel=None,
+    target_faces: Optional[int] = None,
+) -> tuple[Garment, MeshReport]:
+    """As :func:`load_garment`, also returning the report (warnings) of what was loaded."""
+    progress = progress or no_progress
+    progress(0.0, f"reading {Path(path).name}")
+    raw = read_mesh(path)
+    check(cancel)
+    progress(0.3, "welding and checking")
+    checked = check_raw(raw, units)
+    report = checked.report
+    check(cancel)
+    remesh = target_edge is not None or target_faces is not None
+    if remesh and not repair:
+        raise GarmentError(
+            f"{raw.path}: a target edge length or face count only applies when repairing; "
+            "load it with repair to remesh it."
+        )
+    # Problems repair cannot touch: stop before spending time on it.
+    closed = not report.boundary_loops and not report.non_manifold_edges
+    fatal = bool(report.non_finite_vertices) or report.faces == 0 or report.units == "?" or closed
+    if repair and not fatal:
+        SubProgress(progress, 0.4, 0.9)(0.0, "repairing" + (" and remeshing" if remesh else ""))
+        try:
+            v, f = repair_mesh(checked.vertices, checked.faces, target_edge=target_edge, target_faces=target_faces)
+        except GarmentError as exc:
+            raise GarmentError(f"{raw.path}: {exc}") from None
+        check(cancel)
+        progress(0.9, "checking the repaired mesh")
+        repaired = MeshReport(path=raw.path, file_format=raw.file_format, file_vertices=report.file_vertices,
+                              file_faces=report.file_faces, units=report.units, scale=report.scale,
+                              units_guessed=report.units_guessed, file_pieces=report.file_pieces, repaired=True,
+                              weld_tolerance=report.weld_tolerance)
+        repaired.warnings = [w for w in report.warnings if "units" in w]
+        check_surface(repaired, v, f)
+        o = orient_faces(v, f)
+        repaired.flipped_faces, repaired.orientable = o.flipped, o.orientable
+        if not o.orientable:
+            repaired.problems.append("cannot be oriented consistently (it is a Moebius-like surface); "
+                                     "fix it in a mesh editor.")
+        report, vertices, faces = repaired, v, o.faces
+    else:
+        vertices, faces = checked.vertices, checked.faces
+    if not report.usable:
+        raise GarmentError(report.error_message())
+    progress(1.0, "loaded")
+    garment = Garment(
+        name=name or Path(raw.path).stem,
+        vertices=vertices,
+        faces=faces,
+        source=str(raw.path),
+        units=report.units,
+        scale=report.scale,
+    )
+    return garment, report

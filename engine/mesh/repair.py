@@ -1,0 +1,96 @@
+"""Mesh repair with pymeshlab: duplicates, non-manifold spots, stray pieces, and an
+optional isotropic remesh to a target edge length or face count."""
+
+from __future__ import annotations
+
+from typing import Optional, Tuple
+
+import numpy as np
+
+from ..errors import GarmentError
+from . import topology
+
+# Pieces smaller than this share of the faces are scan or export debris, not garment.
+STRAY_PIECE_SHARE = 0.01
+REMESH_ITERATIONS = 10
+
+
+def edge_for_face_count(area: float, target_faces: int) -> float:
+    """Edge length (metres) of equilateral triangles tiling ``area`` m^2 in ``target_faces``."""
+    return float(np.sqrt(4.0 * area / (np.sqrt(3.0) * max(int(target_faces), 1))))
+
+
+def repair_mesh(
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    target_edge: Optional[float] = None,
+    target_faces: Optional[int] = None,
+) -> Tuple[np.ndarray, np.ndarray]:
+    """Repair a mesh and optionally remesh it; returns (V (n, 3) float64, F (m, 3) int64).
+
+    vertices: (n, 3) float, metres; faces: (m, 3) int. Removes duplicate vertices and
+    faces, null faces, unreferenced vertices and stray pieces (< 1% of the faces), repairs
+    non-manifold edges (by removing faces) and vertices (by splitting them), then, when
+    ``target_edge`` (metres) or ``target_faces`` is given, remeshes isotropically.
+    Raises GarmentError when the result is not one manifold piece with faces.
+    """
+    import pymeshlab  # heavy: only when repairing
+
+    v = np.asarray(vertices, dtype=np.float64)
+    f = np.asarray(faces, dtype=np.int32).reshape(-1, 3)
+    if len(f) == 0:
+        raise GarmentError("repair: the mesh has no faces; there is nothing to repair.")
+    if target_edge is not None and not (np.isfinite(target_edge) and target_edge > 0):
+        raise GarmentError(f"repair: target edge length {target_edge!r} must be a positive length in metres.")
+    if target_faces is not None and int(target_faces) < 4:
+        raise GarmentError(f"repair: target face count {target_faces!r} must be at least 4.")
+    ms = pymeshlab.MeshSet()
+    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=v, face_matrix=f))
+    ms.meshing_remove_duplicate_vertices()
+    ms.meshing_remove_duplicate_faces()
+    ms.meshing_remove_null_faces()
+    ms.meshing_remove_unreferenced_vertices()
+    # Non-manifold edges first: splitting vertices cannot fix an edge with three faces.
+    ms.meshing_repair_non_manifold_edges(method="Remove Faces")
+    ms.meshing_repair_non_manifold_vertices(vertdispratio=0)
+    ms.meshing_remove_unreferenced_vertices()
+    n_faces = ms.current_mesh().face_number()
+    if n_faces == 0:
+        raise GarmentError("repair: no faces are left after removing the broken ones.")
+    ms.meshing_remove_connected_component_by_face_number(mincomponentsize=max(1, int(STRAY_PIECE_SHARE * n_faces)))
+    if target_edge is None and target_faces is not None:
+        m = ms.current_mesh()
+        pv, pf = m.vertex_matrix(), m.face_matrix()
+        p = pv[pf]
+        area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1).sum()
+        target_edge = edge_for_face_count(area, target_faces)
+    if target_edge is not None:
+        ms.meshing_isotropic_explicit_remeshing(
+            iterations=REMESH_ITERATIONS,
+            targetlen=pymeshlab.PureValue(float(target_edge)),
+            # Keep the surface where it was: the garment's shape is the input.
+            checksurfdist=True,
+            maxsurfdist=pymeshlab.PureValue(float(target_edge) * 0.5),
+        )
+        ms.meshing_remove_unreferenced_vertices()
+    m = ms.current_mesh()
+    out_v = np.asarray(m.vertex_matrix(), dtype=np.float64)
+    out_f = np.asarray(m.face_matrix(), dtype=np.int64)
+    _verify(out_v, out_f)
+    return out_v, out_f
+
+
+def _verify(v: np.ndarray, f: np.ndarray) -> None:
+    if len(f) == 0:
+        raise GarmentError("repair: no faces are left; the mesh is too broken to repair automatically.")
+    t = topology.analyse(f, len(v))
+    if t.n_components != 1:
+        raise GarmentError(
+            f"repair: the result has {t.n_components} separate pieces; the method needs one connected "
+            "garment. Join the pieces in a mesh editor, or open one piece on its own."
+        )
+    if t.non_manifold_edges or t.non_manifold_vertices:
+        raise GarmentError(
+            f"repair: {t.non_manifold_edges} non-manifold edges and {t.non_manifold_vertices} non-manifold "
+            "vertices remain; fix them in a mesh editor."
+        )

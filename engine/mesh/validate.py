@@ -1,0 +1,267 @@
+"""Checking a garment mesh: what the file holds, what is wrong with it, and whether the
+method can use it. :func:`inspect_mesh` never raises for a readable file; it lists
+blocking ``problems`` and non-blocking ``warnings`` in a :class:`MeshReport`."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import List, Optional
+
+import numpy as np
+
+from ..errors import GarmentError
+from . import topology
+from .orient import orient_faces
+from .quality import NEEDLE_ANGLE_DEG, triangle_quality
+from .read import RawMesh, clean_faces, read_mesh, weld_vertices
+from .units import UNIT_SCALES, choose_units
+
+NEEDLE_WARN_SHARE = 0.05
+FEW_FACES = 500
+MANY_FACES = 300_000
+
+
+@dataclass
+class MeshReport:
+    """What :func:`inspect_mesh` found. Lengths in metres, areas in m^2 (after units).
+
+    file_vertices / file_faces: as read (OBJ readers split vertices by normal and UV);
+    vertices / faces: after welding and removing degenerate and duplicate faces.
+    file_pieces: pieces in the file's own vertex numbering (None for STL, glTF), which
+    can exceed ``components`` when pieces touch along their edges.
+    bbox_min / bbox_max: (3,) metres.
+    """
+
+    path: str
+    file_format: str = ""
+    file_vertices: int = 0
+    file_faces: int = 0
+    vertices: int = 0
+    faces: int = 0
+    weld_tolerance: float = 0.0  # file units
+    components: int = 0
+    file_pieces: Optional[int] = None
+    non_manifold_edges: int = 0
+    non_manifold_vertices: int = 0
+    boundary_loops: int = 0
+    boundary_lengths: List[float] = field(default_factory=list)
+    degenerate_faces: int = 0
+    duplicate_faces: int = 0
+    unreferenced_vertices: int = 0
+    non_finite_vertices: int = 0
+    orientable: bool = True
+    flipped_faces: int = 0
+    needle_triangles: int = 0
+    needle_share: float = 0.0
+    min_angle_deg: float = 0.0
+    surface_area: float = 0.0
+    bbox_min: List[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    bbox_max: List[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    units: str = "?"
+    scale: float = 1.0
+    units_guessed: bool = False
+    repaired: bool = False
+    problems: List[str] = field(default_factory=list)
+    warnings: List[str] = field(default_factory=list)
+
+    @property
+    def usable(self) -> bool:
+        return not self.problems
+
+    @property
+    def extent(self) -> List[float]:
+        return [float(b - a) for a, b in zip(self.bbox_min, self.bbox_max)]
+
+    def error_message(self) -> str:
+        """All problems as one message naming the file, for GarmentError."""
+        return f"{self.path}: " + " ".join(self.problems)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["usable"] = self.usable
+        d["extent"] = self.extent
+        return d
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=2)
+
+    def to_text(self) -> str:
+        ext = " x ".join(f"{e:.3f}" for e in self.extent)
+        how = "guessed" if self.units_guessed else "given"
+        lines = [
+            f"Garment mesh: {self.path}",
+            f"  format            {self.file_format.upper()}",
+            f"  units             {self.units} ({how}; metres = file x {self.scale:g})",
+            f"  vertices          {self.vertices} after welding ({self.file_vertices} as read)",
+            f"  faces             {self.faces} ({self.file_faces} as read)",
+            f"  pieces            {self.components}"
+            + (f" ({self.file_pieces} in the file's own numbering)" if self.file_pieces not in (None, self.components) else ""),
+            f"  non-manifold      {self.non_manifold_edges} edges, {self.non_manifold_vertices} vertices",
+            f"  boundary loops    {self.boundary_loops}"
+            + (" (lengths " + ", ".join(f"{x:.3f}" for x in self.boundary_lengths) + " m)" if self.boundary_lengths else ""),
+            f"  removed           {self.degenerate_faces} degenerate faces, {self.duplicate_faces} duplicate faces, "
+            f"{self.unreferenced_vertices} unused vertices",
+            f"  orientation       {'consistent' if self.orientable else 'NOT orientable'}"
+            + (f" ({self.flipped_faces} faces flipped)" if self.flipped_faces else ""),
+            f"  needle triangles  {self.needle_triangles} ({100 * self.needle_share:.1f}% below {NEEDLE_ANGLE_DEG:g} deg);"
+            f" smallest angle {self.min_angle_deg:.2f} deg",
+            f"  surface area      {self.surface_area:.4f} m^2",
+            f"  bounding box      {ext} m",
+        ]
+        if self.repaired:
+            lines.append("  repaired          yes")
+        lines.append(f"  usable            {'yes' if self.usable else 'NO'}")
+        lines += [f"  problem: {p}" for p in self.problems]
+        lines += [f"  warning: {w}" for w in self.warnings]
+        return "\n".join(lines)
+
+
+@dataclass
+class CheckedMesh:
+    """A report and the mesh it describes: vertices (n, 3) float64 metres, faces (m, 3)
+    int64 consistently oriented (when orientable)."""
+
+    report: MeshReport
+    vertices: np.ndarray
+    faces: np.ndarray
+
+
+def inspect_mesh(path: str | Path, units: str = "auto") -> MeshReport:
+    """Read and check a garment file. Raises GarmentError only when the file cannot be read
+    (missing, empty, damaged) or ``units`` is not a unit name."""
+    return check_raw(read_mesh(path), units).report
+
+
+def check_raw(raw: RawMesh, units: str = "auto") -> CheckedMesh:
+    """Weld, clean, convert to metres and check a mesh as read."""
+    r = MeshReport(path=raw.path, file_format=raw.file_format,
+                   file_vertices=len(raw.vertices), file_faces=len(raw.faces))
+    v, f = raw.vertices, raw.faces
+    bad = ~np.isfinite(v).all(axis=1)
+    if bad.any():
+        r.non_finite_vertices = int(bad.sum())
+        r.problems.append(
+            f"has {r.non_finite_vertices} vertices with NaN or infinite coordinates; "
+            "the export is broken. Export the garment again, or delete those vertices in a mesh editor."
+        )
+        return CheckedMesh(r, v, f)
+    if len(f) == 0:
+        r.vertices = len(v)
+        r.problems.append(
+            f"has {len(v)} vertices but no faces: it is a point cloud, and the method needs a triangle "
+            "surface. Reconstruct a surface from the points (e.g. in MeshLab) and export it as a mesh."
+        )
+        return CheckedMesh(r, v, f)
+    if raw.index_faces is not None and raw.n_index_vertices:
+        r.file_pieces = topology.face_components(raw.index_faces, raw.n_index_vertices)[0]
+    w = weld_vertices(v, f)
+    c = clean_faces(w.vertices, w.faces)
+    r.weld_tolerance = w.tolerance
+    r.degenerate_faces, r.duplicate_faces = c.n_degenerate, c.n_duplicate
+    r.unreferenced_vertices = c.n_unreferenced
+    if len(c.faces) == 0:
+        r.problems.append(
+            f"has {len(f)} faces but all of them are degenerate (zero area). Export the garment again."
+        )
+        return CheckedMesh(r, c.vertices, c.faces)
+    extent = c.vertices.max(axis=0) - c.vertices.min(axis=0)
+    try:
+        choice = choose_units(float(extent.max()), units, raw.path)
+    except GarmentError as exc:
+        if (units or "auto").strip().lower() != "auto":
+            raise  # an unknown unit name is the caller's mistake, not the file's
+        r.problems.append(str(exc).split(": ", 1)[1])
+        choice = None
+    if choice is not None:
+        r.units, r.scale, r.units_guessed = choice.units, choice.scale, choice.guessed
+        # Inches fit nearly every cm file; warning about them would always fire, so only
+        # metric look-alikes (cm vs mm around 2 m) are worth the user's attention.
+        metric = [u for u in choice.alternatives if u != "in"]
+        if choice.guessed and metric:
+            alt = ", ".join(f"{u} ({float(extent.max()) * UNIT_SCALES[u]:.2f} m)" for u in metric)
+            r.warnings.append(
+                f"units guessed as {choice.units} ({choice.extent_m:.2f} m across); {alt} would also give a "
+                "garment-sized result. Give the units explicitly if the guess is wrong."
+            )
+        if not choice.plausible:
+            r.warnings.append(
+                f"in {choice.units} the garment is {choice.extent_m:.3g} m across, not a garment's size; "
+                "check the units."
+            )
+    vm = c.vertices * r.scale
+    check_surface(r, vm, c.faces)
+    if r.degenerate_faces or r.duplicate_faces:
+        r.warnings.append(
+            f"removed {r.degenerate_faces} degenerate and {r.duplicate_faces} duplicate faces."
+        )
+    out = orient_faces(vm, c.faces) if not r.non_manifold_edges else None
+    faces = out.faces if out is not None else c.faces
+    if out is not None:
+        r.flipped_faces, r.orientable = out.flipped, out.orientable
+        if not out.orientable:
+            r.problems.append(
+                "cannot be oriented consistently (it is a Moebius-like surface). "
+                "The method needs a two-sided garment surface; fix it in a mesh editor."
+            )
+    return CheckedMesh(r, vm, faces)
+
+
+def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> None:
+    """Fill the topology, size and quality fields of ``r`` and add their problems and
+    warnings. vertices: (n, 3) float metres; faces: (m, 3) int64."""
+    r.vertices, r.faces = len(vertices), len(faces)
+    t = topology.analyse(faces, len(vertices))
+    r.components = t.n_components
+    r.non_manifold_edges, r.non_manifold_vertices = t.non_manifold_edges, t.non_manifold_vertices
+    r.boundary_loops = len(t.boundary_loops)
+    r.boundary_lengths = sorted((topology.loop_length(vertices, lp) for lp in t.boundary_loops), reverse=True)
+    q = triangle_quality(vertices, faces)
+    r.needle_triangles, r.needle_share, r.min_angle_deg = q.needles, q.needle_share, q.min_angle_deg
+    p = vertices[faces]
+    r.surface_area = float(0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1).sum())
+    r.bbox_min = [float(x) for x in vertices.min(axis=0)]
+    r.bbox_max = [float(x) for x in vertices.max(axis=0)]
+
+    if t.n_components > 1:
+        sizes = np.bincount(t.component_faces)
+        r.problems.append(
+            f"has {t.n_components} separate pieces (faces per piece: {', '.join(map(str, sorted(sizes, reverse=True)[:8]))}"
+            f"{', ...' if t.n_components > 8 else ''}); the method needs one connected garment. "
+            "Join them into one surface in a mesh editor, or open one piece on its own"
+            + (" (tiny stray pieces are removed by loading with repair)." if sizes.min() < 0.01 * len(faces) else ".")
+        )
+    elif r.file_pieces is not None and r.file_pieces > 1:
+        if r.repaired:
+            r.warnings.append(
+                f"the file had {r.file_pieces} separate pieces that touch along their edges (as if already cut "
+                "into panels); they were joined along the edges they share."
+            )
+        else:
+            r.problems.append(
+                f"has {r.file_pieces} separate pieces in the file that only touch along their edges (as if "
+                "already cut into panels); the method needs one connected garment. Load it with repair to join "
+                "them along the edges they share, join them in a mesh editor, or open one piece."
+            )
+    if t.non_manifold_edges or t.non_manifold_vertices:
+        r.problems.append(
+            f"is not manifold ({t.non_manifold_edges} edges shared by more than two faces, "
+            f"{t.non_manifold_vertices} vertices where separate sheets touch). "
+            + ("Repair could not fix it; fix it in a mesh editor." if r.repaired else
+               "Load it with repair to fix this, or fix it in a mesh editor (MeshLab: Select Non Manifold Edges/Vertices).")
+        )
+    if not t.boundary_loops and not t.non_manifold_edges:
+        r.problems.append(
+            "is a closed surface with no opening; a garment has openings (waist, hem, neckline, cuffs). "
+            "Open the garment's openings in a mesh editor, or use the garment rather than the body it covers."
+        )
+    if q.needle_share > NEEDLE_WARN_SHARE:
+        r.warnings.append(
+            f"{100 * q.needle_share:.0f}% of the triangles are needles (an angle under {NEEDLE_ANGLE_DEG:g} deg); "
+            "flattening will be less accurate. Load it with repair and a target edge length to remesh it."
+        )
+    if len(faces) < FEW_FACES:
+        r.warnings.append(f"only {len(faces)} faces: too coarse for fine patches; remesh it with a target edge length.")
+    elif len(faces) > MANY_FACES:
+        r.warnings.append(f"{len(faces)} faces: the method will be slow; remesh it to fewer faces (target faces).")

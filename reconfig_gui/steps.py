@@ -1,0 +1,65 @@
+"""The method's steps, which settings each depends on, and what "done"/"stale" mean.
+
+A result is stale when a setting its step reads has changed since it was computed;
+every later step is then stale too, since it was built on that result.
+"""
+
+from __future__ import annotations
+
+from typing import Dict, Optional, Set
+
+from engine.model import Design, Settings
+
+DECOMPOSE, MATCH, FIT = "decompose", "match", "fit"
+ORDER = (DECOMPOSE, MATCH, FIT)
+TITLES = {DECOMPOSE: "Decompose", MATCH: "Find matches", FIT: "Fit panels"}
+ENGINE_FUNCTION = {DECOMPOSE: "decompose", MATCH: "find_matches", FIT: "fit_panels"}
+
+FIELDS: Dict[str, tuple] = {
+    DECOMPOSE: ("patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric",
+                "segment_min", "segment_max", "candidate_cap", "max_distortion", "max_compression"),
+    MATCH: ("lam", "beta", "allow_mirror", "time_limit"),
+    FIT: ("w_gap", "min_edge"),
+}
+
+
+def step_of_field(name: str) -> Optional[str]:
+    for step, fields in FIELDS.items():
+        if name in fields:
+            return step
+    return None  # e.g. seam_allowance: read by the exports only
+
+
+def done(design: Optional[Design], step: str) -> bool:
+    if design is None:
+        return False
+    if step == DECOMPOSE:
+        return design.layout_a is not None and design.layout_b is not None
+    if step == MATCH:
+        return design.ip is not None or bool(design.matches)
+    if step == FIT:
+        return bool(design.panels)
+    raise ValueError(step)
+
+
+def can_run(design: Optional[Design], step: str) -> bool:
+    """The step's inputs exist (it may still be re-run when already done)."""
+    if design is None:
+        return False
+    i = ORDER.index(step)
+    return i == 0 or done(design, ORDER[i - 1])
+
+
+def stale_steps(design: Optional[Design], computed: Dict[str, Settings]) -> Set[str]:
+    """Steps whose result was computed with settings that have since changed."""
+    out: Set[str] = set()
+    if design is None:
+        return out
+    for i, step in enumerate(ORDER):
+        used = computed.get(step)
+        if not done(design, step) or used is None:
+            continue
+        if any(getattr(used, f) != getattr(design.settings, f) for f in FIELDS[step]):
+            out.update(s for s in ORDER[i:] if done(design, s))
+            break
+    return out

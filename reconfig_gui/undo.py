@@ -1,0 +1,43 @@
+"""Undo commands. Every designer action is one state swap on the Document."""
+
+from __future__ import annotations
+
+from typing import Optional
+
+from PySide6.QtGui import QUndoCommand
+
+from .document import Document, DocState
+
+# Ids for QUndoCommand.mergeWith: consecutive edits of one setting become one step.
+MERGE_SETTING = 1
+
+
+class StateCommand(QUndoCommand):
+    """Replace the document state with ``new``; undo puts the previous one back."""
+
+    def __init__(self, document: Document, new: DocState, text: str, merge_key: Optional[str] = None):
+        super().__init__(text)
+        self._doc = document
+        self._old = document.state
+        self._new = new
+        self._merge_key = merge_key
+
+    def id(self) -> int:
+        return MERGE_SETTING if self._merge_key else -1
+
+    def mergeWith(self, other: QUndoCommand) -> bool:
+        if not isinstance(other, StateCommand) or other._merge_key != self._merge_key:
+            return False
+        self._new = other._new
+        self.setText(other.text())
+        return True
+
+    def redo(self) -> None:
+        self._doc.set_state(self._new)
+
+    def undo(self) -> None:
+        self._doc.set_state(self._old)
+
+
+def push(document: Document, new: DocState, text: str, merge_key: Optional[str] = None) -> None:
+    document.undo_stack.push(StateCommand(document, new, text, merge_key))
