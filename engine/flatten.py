@@ -211,9 +211,10 @@ def _arap(uv: np.ndarray, local_faces: np.ndarray, qinv: np.ndarray, area3: np.n
     lap = (gw @ grad).tocsc()
     free = np.arange(1, q)
     try:
-        solve = scipy.sparse.linalg.factorized(lap[free][:, free].tocsc())
+        lu = scipy.sparse.linalg.splu(lap[free][:, free].tocsc())
     except RuntimeError:  # singular system: degenerate triangles; keep the start map
         return uv
+    pin = np.asarray(lap[free][:, :1].todense()).reshape(-1, 1)
     uv = uv.copy()
     for _ in range(int(iterations)):
         jac = (grad @ uv).reshape(-1, 2, 2).transpose(0, 2, 1)  # (k, 2 rows uv, 2 cols frame)
@@ -221,8 +222,8 @@ def _arap(uv: np.ndarray, local_faces: np.ndarray, qinv: np.ndarray, area3: np.n
         c, s = np.cos(theta), np.sin(theta)
         rot = np.stack([np.stack([c, -s], 1), np.stack([s, c], 1)], 1)  # (k, 2, 2)
         target = rot.transpose(0, 2, 1).reshape(-1, 2)  # stacked like grad @ uv
-        rhs = gw @ target - lap[:, :1] @ uv[:1]
-        new = np.column_stack([solve(np.ascontiguousarray(rhs[free, 0])), solve(np.ascontiguousarray(rhs[free, 1]))])
+        rhs = (gw @ target)[free] - pin * uv[:1]
+        new = lu.solve(np.ascontiguousarray(rhs))
         if not np.all(np.isfinite(new)):
             break
         uv[free] = new

@@ -1,32 +1,19 @@
 """The open design, as the application holds it.
 
-A :class:`DocState` is immutable: the engine returns a new Design at every step and the
-designer's actions build new ones, so undo is "put the previous state back". The
-:class:`Document` is the only Qt-side owner of the current state and tells the views
+Designs are treated as immutable: the engine returns a new Design at every step and
+the designer's actions build new ones, so undo is "put the previous design back". The
+:class:`Document` is the only Qt-side owner of the current design and tells the views
 when it changes.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Dict, Optional
+from typing import Optional
 
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
-from engine.model import Design, Settings
-
-from . import steps
-
-
-@dataclass(frozen=True)
-class DocState:
-    design: Optional[Design] = None
-    # The settings each step's current result was computed with (for staleness).
-    computed: Dict[str, Settings] = field(default_factory=dict)
-
-    def stale(self) -> set:
-        return steps.stale_steps(self.design, self.computed)
+from engine.model import Design
 
 
 class Document(QObject):
@@ -35,27 +22,23 @@ class Document(QObject):
 
     def __init__(self, parent: Optional[QObject] = None):
         super().__init__(parent)
-        self._state = DocState()
+        self._design: Optional[Design] = None
         self.undo_stack = QUndoStack(self)
         self._path = ""
 
     @property
-    def state(self) -> DocState:
-        return self._state
-
-    @property
     def design(self) -> Optional[Design]:
-        return self._state.design
+        return self._design
 
-    def set_state(self, state: DocState) -> None:
-        """Replace the state (called by undo commands, never directly by views)."""
-        self._state = state
+    def set_design(self, design: Optional[Design]) -> None:
+        """Replace the design (called by undo commands, never directly by views)."""
+        self._design = design
         self.changed.emit()
 
-    def reset(self, state: DocState, path: str = "") -> None:
-        """A new document (new garments or an opened file): no undo history, clean."""
+    def reset(self, design: Optional[Design], path: str = "") -> None:
+        """A new document (an opened file): no undo history, nothing unsaved."""
         self.undo_stack.clear()
-        self._state = state
+        self._design = design
         self.set_path(path)
         self.undo_stack.setClean()
         self.changed.emit()

@@ -1,14 +1,14 @@
-"""The method's steps, which settings each depends on, and what "done"/"stale" mean.
+"""The method's steps, which settings each one reads, and when a step can run.
 
-A result is stale when a setting its step reads has changed since it was computed;
-every later step is then stale too, since it was built on that result.
+Staleness itself is the engine's: ``pipeline.with_settings`` records in
+``Design.stale`` which results predate a settings change.
 """
 
 from __future__ import annotations
 
-from typing import Dict, Optional, Set
+from typing import Dict, Optional
 
-from engine.model import Design, Settings
+from engine.model import Design
 
 DECOMPOSE, MATCH, FIT = "decompose", "match", "fit"
 ORDER = (DECOMPOSE, MATCH, FIT)
@@ -50,16 +50,5 @@ def can_run(design: Optional[Design], step: str) -> bool:
     return i == 0 or done(design, ORDER[i - 1])
 
 
-def stale_steps(design: Optional[Design], computed: Dict[str, Settings]) -> Set[str]:
-    """Steps whose result was computed with settings that have since changed."""
-    out: Set[str] = set()
-    if design is None:
-        return out
-    for i, step in enumerate(ORDER):
-        used = computed.get(step)
-        if not done(design, step) or used is None:
-            continue
-        if any(getattr(used, f) != getattr(design.settings, f) for f in FIELDS[step]):
-            out.update(s for s in ORDER[i:] if done(design, s))
-            break
-    return out
+def stale(design: Optional[Design]) -> set:
+    return set(getattr(design, "stale", []) or []) if design is not None else set()

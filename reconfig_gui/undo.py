@@ -1,4 +1,4 @@
-"""Undo commands. Every designer action is one state swap on the Document."""
+"""Undo commands. Every designer action is one design swap on the Document."""
 
 from __future__ import annotations
 
@@ -6,19 +6,21 @@ from typing import Optional
 
 from PySide6.QtGui import QUndoCommand
 
-from .document import Document, DocState
+from engine.model import Design
 
-# Ids for QUndoCommand.mergeWith: consecutive edits of one setting become one step.
+from .document import Document
+
+# QUndoCommand.id for mergeable commands: consecutive edits of one setting are one step.
 MERGE_SETTING = 1
 
 
-class StateCommand(QUndoCommand):
-    """Replace the document state with ``new``; undo puts the previous one back."""
+class DesignCommand(QUndoCommand):
+    """Replace the document's design with ``new``; undo puts the previous one back."""
 
-    def __init__(self, document: Document, new: DocState, text: str, merge_key: Optional[str] = None):
+    def __init__(self, document: Document, new: Optional[Design], text: str, merge_key: Optional[str] = None):
         super().__init__(text)
         self._doc = document
-        self._old = document.state
+        self._old = document.design
         self._new = new
         self._merge_key = merge_key
 
@@ -26,18 +28,18 @@ class StateCommand(QUndoCommand):
         return MERGE_SETTING if self._merge_key else -1
 
     def mergeWith(self, other: QUndoCommand) -> bool:
-        if not isinstance(other, StateCommand) or other._merge_key != self._merge_key:
+        if not isinstance(other, DesignCommand) or other._merge_key != self._merge_key:
             return False
         self._new = other._new
         self.setText(other.text())
         return True
 
     def redo(self) -> None:
-        self._doc.set_state(self._new)
+        self._doc.set_design(self._new)
 
     def undo(self) -> None:
-        self._doc.set_state(self._old)
+        self._doc.set_design(self._old)
 
 
-def push(document: Document, new: DocState, text: str, merge_key: Optional[str] = None) -> None:
-    document.undo_stack.push(StateCommand(document, new, text, merge_key))
+def push(document: Document, new: Optional[Design], text: str, merge_key: Optional[str] = None) -> None:
+    document.undo_stack.push(DesignCommand(document, new, text, merge_key))

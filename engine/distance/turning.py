@@ -21,7 +21,7 @@ Two versions:
   (cell averages) at N uniform arc lengths; with phi(s) = theta(s) - tau s (periodic),
   h(t) = var(phiA) + var(phiB) - 2 cov(phiA(. + t), phiB), and the circular
   cross-correlation for all N shifts comes from one FFT product. The best grid shift is
-  then refined exactly at the nearby events of the polygons' sharpest corners.
+  then refined exactly at the nearby events (small polygons).
 """
 
 from __future__ import annotations
@@ -75,9 +75,21 @@ def mirror_polygon(poly: np.ndarray) -> np.ndarray:
     return p[::-1].copy()
 
 
+def signed_area(poly: np.ndarray) -> float:
+    """Shoelace area of (n, 2), positive when counter-clockwise."""
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
 def turning_function(poly: np.ndarray) -> TurningFunction:
-    """Turning function of a closed polygon (n, 2), n >= 3 distinct vertices."""
+    """Turning function of a closed polygon (n, 2), n >= 3 distinct vertices.
+
+    A clockwise polygon is reversed first, so every simple polygon turns by +2 pi (the
+    FFT version relies on equal total turning).
+    """
     p = clean_polygon(poly)
+    if len(p) >= 3 and signed_area(p) < 0:
+        p = p[::-1]
     if len(p) < 3:
         raise ValueError(f"a turning function needs a polygon of at least 3 distinct vertices, got {len(p)}")
     edges = np.roll(p, -1, axis=0) - p
@@ -238,62 +250,69 @@ def _exact_at(fa: List[TurningFunction], fb: List[TurningFunction], ia: np.ndarr
 
 
 def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.ndarray], samples: int = 256,
-                            mirror: bool = False, refine: bool = True, corners: int = 6,
-                            window: float = 1.0, progress=None, cancel=None) -> np.ndarray:
+                            mirror: bool = False, refine_max_vertices: int = 16, basins: int = 3,
+                            window: float = 3.0, progress=None, cancel=None) -> np.ndarray:
     """(na, nb) turning distances between every polygon of ``polys_a`` and of ``polys_b``.
 
     mirror: compare each A polygon mirrored (x -> -x, order reversed) instead.
-    samples: N, the number of uniform arc-length cells; refine: re-evaluate exactly at the
-    critical shifts of the ``corners`` sharpest vertices of each polygon lying within
-    ``window`` cells of the best grid shift, and keep the best exact value found (the
-    exact value at a shift is always an achievable objective, so refinement only lowers
-    the estimate towards the exact optimum). Assumes both polygons turn by the same total
-    (2 pi for simple counter-clockwise boundaries), which makes phi periodic.
+    samples: N, the number of uniform arc-length cells of the FFT search.
+    Refinement (pairs whose polygons both have <= ``refine_max_vertices`` vertices, e.g.
+    the coarse seam-corner polygons): the ``basins`` best local minima of the grid
+    objective are re-evaluated exactly at the grid shift and at every critical shift
+    within ``window`` cells of it; the result is the best exact value, an achievable
+    objective that equals the exact optimum whenever the optimum's basin is among those
+    kept (agreement with :func:`turning_distance_exact` is tested to 1e-3). Larger pairs
+    keep the grid estimate, whose error is one cell's worth of shift (bench numbers).
+    Assumes both polygons turn by the same total (2 pi for simple counter-clockwise
+    boundaries), which makes phi periodic.
     """
     from ..progress import check
 
-    if len(polys_a) == 0 or len(polys_b) == 0:
-        return np.zeros((len(polys_a), len(polys_b)))
-    SA = sample_turning(polys_a, samples, corners, mirror=mirror)
-    SB = sample_turning(polys_b, samples, corners)
-    N = SA.samples
     na, nb = len(polys_a), len(polys_b)
-    hgrid = np.empty((na, nb))
-    shift = np.empty((na, nb))
+    if na == 0 or nb == 0:
+        return np.zeros((na, nb))
+    K = max(1, int(refine_max_vertices))
+    SA = sample_turning(polys_a, samples, K, mirror=mirror)
+    SB = sample_turning(polys_b, samples, K)
+    N = SA.samples
+    small_a = np.array([tf.n <= K for tf in SA.functions])
+    small_b = np.array([tf.n <= K for tf in SB.functions])
+    h = np.empty((na, nb))
     cB = np.conj(SB.spectra)
-    rows = max(1, 2_000_000 // (nb * N))
+    R = max(1, min(int(basins), N))
+    rows = max(1, 1_000_000 // (nb * N))
     for lo in range(0, na, rows):
         check(cancel)
-        prod = SA.spectra[lo:lo + rows, None, :] * cB[None, :, :]
+        hi = min(na, lo + rows)
+        prod = SA.spectra[lo:hi, None, :] * cB[None, :, :]
         corr = np.fft.irfft(prod, n=N, axis=2) / N  # (r, nb, N): (1/N) sum_k a[k+d] b[k]
-        best = corr.argmax(axis=2)
-        cmax = np.take_along_axis(corr, best[..., None], axis=2)[..., 0]
-        hgrid[lo:lo + rows] = SA.var[lo:lo + rows, None] + SB.var[None, :] - 2.0 * (
-            cmax - SA.mean[lo:lo + rows, None] * SB.mean[None, :])
-        shift[lo:lo + rows] = best / N
-        if progress is not None:
-            progress(min(1.0, (lo + rows) / na) * (0.6 if refine else 1.0), "turning distances")
-    h = np.maximum(hgrid, 0.0)
-    if refine:
-        check(cancel)
-        # Candidate events (a_i - b_j) mod 1 among the sharpest corners, near the grid optimum.
-        ev = (SA.corners[:, None, :, None] - SB.corners[None, :, None, :]) % 1.0  # (na, nb, K, K)
-        ev = ev.reshape(na, nb, -1)
-        d = (ev - shift[..., None] + 0.5) % 1.0 - 0.5
-        near = np.abs(d) <= window / N
-        # Deduplicate repeats (polygons with fewer than K corners) per pair.
-        ia, ib, kk = np.nonzero(near)
-        tq = ev[ia, ib, kk]
-        if len(tq):
-            key = np.round(tq * 1e12).astype(np.int64)
-            _, uniq = np.unique(np.stack([ia, ib, key]), axis=1, return_index=True)
-            ia, ib, tq = ia[uniq], ib[uniq], tq[uniq]
+        hg = (SA.var[lo:hi, None, None] + SB.var[None, :, None]
+              - 2.0 * (corr - SA.mean[lo:hi, None, None] * SB.mean[None, :, None]))
+        h[lo:hi] = np.maximum(hg.min(axis=2), 0.0)
+        ra, rb = np.nonzero(small_a[lo:hi, None] & small_b[None, :])
+        if len(ra):
+            g = hg[ra, rb]  # (p, N)
+            # Local minima of the circular grid objective; the R lowest are the basins.
+            is_min = (g <= np.roll(g, 1, axis=1)) & (g <= np.roll(g, -1, axis=1))
+            score = np.where(is_min, g, np.inf)
+            top = np.argsort(score, axis=1)[:, :R]
+            valid = np.isfinite(np.take_along_axis(score, top, axis=1))
+            t0 = top / N  # (p, R)
+            ia_g = np.repeat(ra + lo, R)[valid.ravel()]
+            ib_g = np.repeat(rb, R)[valid.ravel()]
+            tg = t0.ravel()[valid.ravel()]
+            ev = ((SA.corners[ra + lo][:, :, None] - SB.corners[rb][:, None, :]) % 1.0).reshape(len(ra), -1)
+            d = (ev[:, None, :] - t0[:, :, None] + 0.5) % 1.0 - 0.5  # (p, R, K*K)
+            near = (np.abs(d) <= window / N) & valid[:, :, None]
+            near = near.any(axis=1)  # (p, K*K)
+            pi, kk = np.nonzero(near)
+            ia = np.concatenate([ia_g, ra[pi] + lo])
+            ib = np.concatenate([ib_g, rb[pi]])
+            tq = np.concatenate([tg, ev[pi, kk]])
             hq = _exact_at(SA.functions, SB.functions, ia, ib, tq)
             hbest = np.full((na, nb), np.inf)
             np.minimum.at(hbest, (ia, ib), hq)
-            h = np.where(np.isfinite(hbest), np.minimum(hbest, h), h)
-        # The grid value is only an estimate; where no exact event beat it, evaluate the
-        # grid shift itself exactly so the result is always an achievable objective.
+            h[ra + lo, rb] = hbest[ra + lo, rb]
         if progress is not None:
-            progress(1.0, "turning distances refined")
+            progress(hi / na, "turning distances")
     return np.sqrt(h)

@@ -75,6 +75,10 @@ def load_garment_with_report(
                               units_guessed=report.units_guessed, file_pieces=report.file_pieces, repaired=True,
                               weld_tolerance=report.weld_tolerance)
         repaired.warnings = [w for w in report.warnings if "units" in w]
+        repaired.warnings.append(
+            f"repair{' and remeshing' if remesh else ''} changed {report.vertices} vertices / {report.faces} faces "
+            f"to {len(v)} / {len(f)}."
+        )
         check_surface(repaired, v, f)
         o = orient_faces(v, f)
         repaired.flipped_faces, repaired.orientable = o.flipped, o.orientable

@@ -3,10 +3,11 @@ directions, and each piece's normals point away from its centre (out of the body
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse
+import scipy.sparse.csgraph
 
 from .topology import edge_table
 
@@ -43,42 +44,31 @@ def orient_faces(vertices: np.ndarray, faces: np.ndarray) -> Orientation:
     fa, fb = face_of[a], face_of[b]
     # Same sign means the two faces run the edge the same way: one must flip.
     must_differ = sign[a] == sign[b]
-    nbr: list[list[tuple[int, bool]]] = [[] for _ in range(m)]
-    for x, y, d in zip(fa.tolist(), fb.tolist(), must_differ.tolist()):
-        nbr[x].append((y, d))
-        nbr[y].append((x, d))
-    flip = np.full(m, -1, dtype=np.int8)
-    piece = np.full(m, -1, dtype=np.int64)
-    orientable = True
-    n_piece = 0
-    for seed in range(m):
-        if flip[seed] >= 0:
-            continue
-        flip[seed] = 0
-        piece[seed] = n_piece
-        queue = deque([seed])
-        while queue:
-            x = queue.popleft()
-            for y, d in nbr[x]:
-                want = flip[x] ^ int(d)
-                if flip[y] < 0:
-                    flip[y] = want
-                    piece[y] = n_piece
-                    queue.append(y)
-                elif flip[y] != want:
-                    orientable = False
-        n_piece += 1
-    flip = flip.astype(bool)
+    # Double cover: node f = face f as it is, node m + f = face f flipped. A shared edge
+    # links the states that agree there. A piece is orientable exactly when no face is
+    # linked to its own flipped state; then its states split into two components, one
+    # per orientation, and we keep, for every face, its state in the same one.
+    x = np.where(must_differ, m + fb, fb)
+    rows = np.r_[fa, m + fa]
+    cols = np.r_[x, np.where(must_differ, fb, m + fb)]
+    graph = scipy.sparse.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(2 * m, 2 * m))
+    _, lab = scipy.sparse.csgraph.connected_components(graph, directed=False)
+    as_is, flipped = lab[:m], lab[m:]
+    orientable = bool((as_is != flipped).all())
+    flip = as_is > flipped
+    _, piece = np.unique(np.minimum(as_is, flipped), return_inverse=True)
+    n_piece = int(piece.max() + 1)
     # Outward: normals point away from the piece's centre on (area-weighted) average.
     p = np.asarray(vertices, dtype=np.float64)[f]
     normals = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
     normals[flip] *= -1
     centres = p.mean(axis=1)
     area = 0.5 * np.linalg.norm(normals, axis=1)
-    for k in range(n_piece):
-        sel = piece == k
-        c = np.average(centres[sel], axis=0, weights=area[sel] + 1e-300)
-        if np.einsum("ij,ij->", centres[sel] - c, normals[sel]) < 0:
-            flip[sel] = ~flip[sel]
+    weight = np.bincount(piece, weights=area, minlength=n_piece) + 1e-300
+    c = np.stack([np.bincount(piece, weights=area * centres[:, k], minlength=n_piece) for k in range(3)], axis=1)
+    c /= weight[:, None]
+    outward = np.bincount(piece, weights=np.einsum("ij,ij->i", centres - c[piece], normals), minlength=n_piece)
+    turn = outward < 0
+    flip ^= turn[piece]
     f[flip] = f[flip][:, ::-1]
     return Orientation(f, int(flip.sum()), orientable)

@@ -102,11 +102,18 @@ def read_mesh(path: str | Path) -> RawMesh:
             f"{p}: contains no vertices. The file may be damaged or in another format; export it again."
         )
     raw = RawMesh(str(p), vertices, faces, suffix[1:])
-    if suffix == ".obj":
-        raw.index_faces, raw.n_index_vertices = _obj_index_faces(p)
-    elif suffix in (".ply", ".off"):
+    if suffix in (".ply", ".off"):
         # trimesh keeps these formats' vertex lists as they are when not processing.
         raw.index_faces, raw.n_index_vertices = faces, len(vertices)
+    elif suffix == ".obj" and len(faces):
+        # The reader only ever splits OBJ vertices, so when its mesh is one piece the
+        # file's is too, and the slow second pass over the file is not needed.
+        from .topology import face_components
+
+        if face_components(faces, len(vertices))[0] == 1:
+            raw.index_faces, raw.n_index_vertices = faces, len(vertices)
+        else:
+            raw.index_faces, raw.n_index_vertices = _obj_index_faces(p)
     return raw
 
 
@@ -117,13 +124,12 @@ def _obj_index_faces(path: Path) -> tuple[Optional[np.ndarray], int]:
     try:
         with open(path, "r", errors="replace") as fh:
             for line in fh:
-                if line.startswith("v "):
+                head = line[:2]
+                if head == "v ":
                     n_v += 1
-                elif line.startswith("f "):
-                    ids = []
-                    for token in line.split()[1:]:
-                        k = int(token.split("/")[0])
-                        ids.append(k - 1 if k > 0 else n_v + k)  # negative = relative
+                elif head == "f ":
+                    ids = [int(token.partition("/")[0]) for token in line.split()[1:]]
+                    ids = [k - 1 if k > 0 else n_v + k for k in ids]  # negative = relative
                     tris.extend((ids[0], ids[i], ids[i + 1]) for i in range(1, len(ids) - 1))
     except (OSError, ValueError):
         return None, 0  # trimesh read it; a quirk here only loses the piece count

@@ -47,7 +47,10 @@ def edge_table(faces: np.ndarray) -> EdgeTable:
     f = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
     half = np.stack([f, np.roll(f, -1, axis=1)], axis=2).reshape(-1, 2)
     und = np.sort(half, axis=1)
-    edges, inverse, counts = np.unique(und, axis=0, return_inverse=True, return_counts=True)
+    # One int64 key per edge: 1-D unique is many times faster than unique over rows.
+    base = np.int64(und.max() + 1) if len(und) else np.int64(1)
+    keys, inverse, counts = np.unique(und[:, 0] * base + und[:, 1], return_inverse=True, return_counts=True)
+    edges = np.stack([keys // base, keys % base], axis=1)
     return EdgeTable(edges.reshape(-1, 2), counts, inverse.reshape(-1, 3))
 
 
@@ -96,8 +99,8 @@ def count_non_manifold_vertices(faces: np.ndarray, n_vertices: int, table: EdgeT
     links = np.vstack([links_a, links_b])
     graph = scipy.sparse.coo_matrix((np.ones(len(links)), (links[:, 0], links[:, 1])), shape=(n, n))
     _, labels = scipy.sparse.csgraph.connected_components(graph, directed=False)
-    groups = np.unique(np.stack([corner_vertex, labels], axis=1), axis=0)
-    per_vertex = np.bincount(groups[:, 0], minlength=n_vertices)
+    groups = np.unique(corner_vertex * np.int64(n) + labels)
+    per_vertex = np.bincount(groups // n, minlength=n_vertices)
     return int((per_vertex > 1).sum())
 
 

@@ -143,7 +143,7 @@ def check_raw(raw: RawMesh, units: str = "auto") -> CheckedMesh:
     if bad.any():
         r.non_finite_vertices = int(bad.sum())
         r.problems.append(
-            f"has {r.non_finite_vertices} vertices with NaN or infinite coordinates; "
+            f"has {r.non_finite_vertices} vertex(es) with NaN or infinite coordinates; "
             "the export is broken. Export the garment again, or delete those vertices in a mesh editor."
         )
         return CheckedMesh(r, v, f)

@@ -58,7 +58,7 @@ class Target:
 
     def gap_ratio(self, poly: np.ndarray) -> float:
         try:
-            inter = Polygon(poly).intersection(self.geom).area
+            inter = shapely.area(shapely.intersection(shapely.polygons(poly), self.geom))
         except shapely.errors.GEOSException:
             inter = 0.0
         return float((self.area - inter) / self.area)

@@ -19,40 +19,50 @@ SHORT_EDGE_WEIGHT = 10.0
 
 def signed_area(poly: np.ndarray) -> float:
     x, y = poly[:, 0], poly[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    xn, yn = np.concatenate((x[1:], x[:1])), np.concatenate((y[1:], y[:1]))
+    return 0.5 * float(x @ yn - xn @ y)
 
 
 def edge_lengths(poly: np.ndarray) -> np.ndarray:
     """(k, 2) -> (k,) length of the edge from corner i to corner i+1."""
-    e = np.roll(poly, -1, axis=0) - poly
+    e = np.concatenate((poly[1:], poly[:1])) - poly
     return np.hypot(e[:, 0], e[:, 1])
 
 
-def _cross(o, a, b):
-    return (a[..., 0] - o[..., 0]) * (b[..., 1] - o[..., 1]) - (a[..., 1] - o[..., 1]) * (b[..., 0] - o[..., 0])
+def _orient(ax, ay, bx, by, cx, cy) -> float:
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+
+
+def _segments_touch(a, b, c, d) -> bool:
+    d1 = _orient(*a, *b, *c)
+    d2 = _orient(*a, *b, *d)
+    d3 = _orient(*c, *d, *a)
+    d4 = _orient(*c, *d, *b)
+    if d1 * d2 > 0 or d3 * d4 > 0:
+        return False
+    # all-collinear case: the products vanish, so also require overlapping boxes
+    return (min(a[0], b[0]) <= max(c[0], d[0]) and min(c[0], d[0]) <= max(a[0], b[0])
+            and min(a[1], b[1]) <= max(c[1], d[1]) and min(c[1], d[1]) <= max(a[1], b[1]))
 
 
 def is_simple(poly: np.ndarray) -> bool:
-    """True if no two non-adjacent edges of the closed polygon touch or cross."""
-    p = np.asarray(poly, dtype=float)
-    k = len(p)
+    """True if no two non-adjacent edges of the closed polygon touch or cross.
+
+    Plain Python on purpose: panels have 4 or 5 corners, where numpy's call overhead
+    dominates; O(k^2) is fine for any hand-drawn outline too.
+    """
+    pts = [(float(x), float(y)) for x, y in np.asarray(poly, dtype=float)]
+    k = len(pts)
     if k < 3:
         return False
-    i, j = np.triu_indices(k, 2)
-    keep = ~((i == 0) & (j == k - 1))  # edge k-1 is adjacent to edge 0
-    i, j = i[keep], j[keep]
-    a, b = p[i], p[(i + 1) % k]
-    c, d = p[j], p[(j + 1) % k]
-    d1, d2 = _cross(a, b, c), _cross(a, b, d)
-    d3, d4 = _cross(c, d, a), _cross(c, d, b)
-    crossing = (d1 * d2 <= 0) & (d3 * d4 <= 0)
-    # collinear non-overlapping edges give all-zero products: check bounding boxes
-    def overlap(u, v, w, z, ax):
-        return (np.minimum(u[:, ax], v[:, ax]) <= np.maximum(w[:, ax], z[:, ax])) & (
-            np.minimum(w[:, ax], z[:, ax]) <= np.maximum(u[:, ax], v[:, ax])
-        )
-    crossing &= overlap(a, b, c, d, 0) & overlap(a, b, c, d, 1)
-    return not bool(crossing.any())
+    for i in range(k):
+        a, b = pts[i], pts[(i + 1) % k]
+        for j in range(i + 2, k):
+            if i == 0 and j == k - 1:
+                continue  # edge k-1 is adjacent to edge 0
+            if _segments_touch(a, b, pts[j], pts[(j + 1) % k]):
+                return False
+    return True
 
 
 def ensure_ccw(poly: np.ndarray) -> np.ndarray:

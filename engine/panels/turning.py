@@ -14,10 +14,11 @@ the start shift (N discrete shifts of the target) and the rotation (closed form)
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
-N_CELLS = 256
+N_CELLS = 128
 TWO_PI = 2.0 * np.pi
 
 
@@ -26,20 +27,33 @@ def turning_cells(poly: np.ndarray, n: int = N_CELLS) -> np.ndarray:
 
     The function starts at the direction of the edge leaving vertex 0 and gains the
     signed exterior angle at each vertex, so a simple CCW polygon ends 2 pi higher.
+    (Written with few numpy calls: it runs once per energy evaluation.)
     """
     p = np.asarray(poly, dtype=float)
-    e = np.roll(p, -1, axis=0) - p
+    e = np.empty_like(p)
+    e[:-1] = p[1:] - p[:-1]
+    e[-1] = p[0] - p[-1]
     lengths = np.hypot(e[:, 0], e[:, 1])
-    keep = lengths > 1e-12 * max(lengths.max(), 1e-300)
-    e, lengths = e[keep], lengths[keep]
+    if lengths.min() <= 1e-12 * lengths.max():
+        keep = lengths > 1e-12 * lengths.max()
+        e, lengths = e[keep], lengths[keep]
     ang = np.arctan2(e[:, 1], e[:, 0])
-    turns = np.diff(ang)
-    turns = (turns + np.pi) % TWO_PI - np.pi
-    theta = ang[0] + np.concatenate(([0.0], np.cumsum(turns)))
-    s = np.concatenate(([0.0], np.cumsum(lengths))) / lengths.sum()
-    integral = np.concatenate(([0.0], np.cumsum(theta * np.diff(s))))
-    grid = np.linspace(0.0, 1.0, n + 1)
-    return np.diff(np.interp(grid, s, integral)) * n
+    theta = np.empty_like(ang)
+    theta[0] = ang[0]
+    theta[1:] = ang[0] + np.cumsum((np.diff(ang) + np.pi) % TWO_PI - np.pi)
+    k = len(lengths)
+    s = np.zeros(k + 1)
+    integral = np.zeros(k + 1)
+    total = lengths.sum()
+    np.cumsum(lengths / total, out=s[1:])
+    np.cumsum(theta * lengths / total, out=integral[1:])
+    vals = np.interp(_grid(n), s, integral)
+    return (vals[1:] - vals[:-1]) * n
+
+
+@lru_cache(maxsize=8)
+def _grid(n: int) -> np.ndarray:
+    return np.linspace(0.0, 1.0, n + 1)
 
 
 @dataclass
@@ -67,8 +81,8 @@ class TurningTarget:
 
     def distance_cells(self, f: np.ndarray) -> float:
         n = f.shape[0]
-        cross = self.shifted @ f / n
-        d2 = np.mean(f * f) + self.mean_sq - 2.0 * cross - (np.mean(f) - self.mean) ** 2
+        fm = f.sum() / n
+        d2 = (f @ f) / n + self.mean_sq - (2.0 / n) * (self.shifted @ f) - (fm - self.mean) ** 2
         return float(np.sqrt(max(d2.min(), 0.0)))
 
 

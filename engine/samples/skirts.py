@@ -31,4 +31,4 @@ def skirt(body: BodyMeasurements, kind: str, length: float, flare: float) -> Gar
     lo, hi = union_bounds([tube], 0.01)
     lo[1], hi[1] = hem_y - 0.02, b.waist_y + 0.02
     cuts = [Cut((0.0, b.waist_y, 0.0), (0.0, 1.0, 0.0)), Cut((0.0, hem_y, 0.0), (0.0, -1.0, 0.0))]
-    return GarmentSpec(tube, lo, hi, cuts, loops=2)
+    return GarmentSpec(tube, lo, hi, cuts)

@@ -15,14 +15,13 @@ from .implicit import Field
 
 @dataclass
 class GarmentSpec:
-    """An implicit solid (field), the box to sample it in (lo, hi: (3,) metres), the cuts
-    that open it, and how many boundary loops the result must have."""
+    """An implicit solid (field), the box to sample it in (lo, hi: (3,) metres), and the
+    cuts that open it."""
 
     field: Field
     lo: np.ndarray
     hi: np.ndarray
     cuts: List[Cut] = field(default_factory=list)
-    loops: int = 0
 
 
 def check_range(kind: str, name: str, value: float, low: float, high: float) -> float:

@@ -57,7 +57,7 @@ def remesh(vertices: np.ndarray, faces: np.ndarray, edge: float, iterations: int
         iterations=iterations,
         targetlen=pymeshlab.PureValue(edge),
         featuredeg=60.0,  # the surface is smooth: only the cut openings are real features
-        maxsurfdist=pymeshlab.PureValue(0.1 * edge),
+        checksurfdist=False,  # reprojection keeps it on the surface; the check costs 5x the time
     )
     m = ms.current_mesh()
     return np.asarray(m.vertex_matrix(), float), np.asarray(m.face_matrix(), np.int64)
