@@ -270,6 +270,8 @@ class Settings:
     time_limit: float = 60.0  # integer program, seconds
     w_gap: float = 10.0  # weight of the gap term in panel fitting (per unit area ratio)
     min_edge: float = 0.03  # shortest panel edge, metres
+    fit_iterations: int = 300  # Nelder-Mead iterations per panel fitting run
+    fit_restarts: int = 2  # jittered restarts per corner count (4 and 5)
     seam_allowance: float = 0.01  # metres, for exports
 
 

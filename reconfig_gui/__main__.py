@@ -4,4 +4,7 @@ import sys
 
 from .app import main
 
-sys.exit(main())
+# The guard matters: engine steps may use multiprocessing, whose spawned children
+# import the main module again (as __mp_main__) and must not open a second window.
+if __name__ == "__main__":
+    sys.exit(main())

@@ -18,6 +18,9 @@ from superqt.utils import create_worker
 from engine.errors import Cancelled, ReconfigError
 from engine.progress import CancelToken
 
+# At most one progress report per this many seconds reaches the GUI thread.
+PROGRESS_INTERVAL_S = 0.05
+
 TaskFn = Callable[[Callable, CancelToken], Any]  # fn(progress, cancel) -> result
 
 
@@ -58,11 +61,19 @@ class TaskRunner(QObject):
         self._token = token = CancelToken()
         self._t0 = time.perf_counter()
 
+        last = [0.0]
+
         def report(fraction, message=""):
-            # Called on the worker thread: only emit, never touch widgets.
+            # Called on the worker thread: only emit, never touch widgets. Throttled, so
+            # a step reporting in a tight loop cannot flood the GUI thread's event queue.
+            now = time.perf_counter()
+            if now - last[0] < PROGRESS_INTERVAL_S and not (fraction is not None and fraction >= 1.0):
+                return
+            last[0] = now
             self.progress.emit(-1.0 if fraction is None else float(fraction), str(message))
 
-        self._worker = create_worker(fn, report, token, _start_thread=False)
+        # _ignore_errors: we handle errored ourselves (else superqt re-raises in the GUI thread).
+        self._worker = create_worker(fn, report, token, _start_thread=False, _ignore_errors=True)
         self._worker.returned.connect(self._returned)
         self._worker.errored.connect(self._errored)
         self._worker.finished.connect(self._finished)

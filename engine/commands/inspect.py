@@ -18,7 +18,8 @@ def register(subparsers) -> None:
     p.add_argument("--units", default="auto", choices=UNIT_CHOICES,
                    help="length units of the file (default: guess from the size)")
     p.add_argument("--repair", action="store_true",
-                   help="also report on the mesh as repaired (duplicates, non-manifold spots, stray pieces)")
+                   help="when the mesh is unusable, repair it (duplicates, non-manifold spots, stray pieces, "
+                   "touching pieces) and report on the result")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     p.set_defaults(func=run)
 

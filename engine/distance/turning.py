@@ -171,19 +171,16 @@ class SampledTurning:
     samples: int
 
 
-def sample_turning(polys: Sequence[np.ndarray], samples: int = 256, corners: int = 6,
-                   mirror: bool = False) -> SampledTurning:
-    """Samples every polygon's periodic turning function (see module doc)."""
+def sample_turning(funcs: Sequence[TurningFunction], samples: int = 256, corners: int = 6) -> SampledTurning:
+    """Samples turning functions, periodic part phi = theta - tau s (see module doc)."""
+    polys = funcs
     N = int(samples)
     grid = np.arange(N + 1) / N
     cells = np.empty((len(polys), N))
     var = np.empty(len(polys))
     mean = np.empty(len(polys))
     corner_s = np.empty((len(polys), corners))
-    funcs = []
-    for k, poly in enumerate(polys):
-        tf = turning_function(mirror_polygon(poly) if mirror else poly)
-        funcs.append(tf)
+    for k, tf in enumerate(funcs):
         b, v, tau = tf.breaks, tf.values, tf.total
         w = np.diff(b)
         # Antiderivative of phi = theta - tau s at the breakpoints, then at the grid.
@@ -201,52 +198,55 @@ def sample_turning(polys: Sequence[np.ndarray], samples: int = 256, corners: int
         picks = b[:-1][order]
         corner_s[k] = np.resize(picks, corners)
     spectra = np.fft.rfft(cells, axis=1)
-    return SampledTurning(spectra, var, mean, corner_s, funcs, N)
+    return SampledTurning(spectra, var, mean, corner_s, list(funcs), N)
 
 
-def _exact_at(fa: List[TurningFunction], fb: List[TurningFunction], ia: np.ndarray, ib: np.ndarray,
-              t: np.ndarray) -> np.ndarray:
-    """Exact h at shifts t (q,) for pairs (fa[ia], fb[ib]), all in a few numpy calls.
+class ExactTable:
+    """Exact h(t) for many (A, B, t) at once, in a few numpy calls.
 
     Every A's extended antiderivatives are laid end to end on one axis (polygon k on
-    [3k, 3k + 2]) so a single np.interp serves all pairs.
+    [3k, 3k + 2]) so a single np.interp serves all pairs; B's breakpoints are padded with
+    zero-width pieces to a common length.
     """
-    knots, F, G, offs = [], [], [], []
-    base = 0.0
-    for k, tf in enumerate(fa):
-        kn, f, g = _extended(tf)
-        knots.append(kn + 3.0 * k)
-        F.append(f + base)
-        G.append(g)  # G differences are only taken within one polygon, offsets not needed
-        base = F[-1][-1]
-    gk = np.concatenate(knots)
-    gF = np.concatenate(F)
-    # G must be monotone-free for interp (any values are fine), but knots must increase.
-    gG = np.concatenate(G)
-    mB = max(len(tf.breaks) for tf in fb)
-    bb = np.empty((len(fb), mB))
-    bv = np.zeros((len(fb), mB - 1))
-    sb1 = np.empty(len(fb))
-    sb2 = np.empty(len(fb))
-    for k, tf in enumerate(fb):
-        n = len(tf.breaks)
-        bb[k, :n] = tf.breaks
-        bb[k, n:] = 1.0  # zero-width padding pieces contribute nothing
-        bv[k, :n - 1] = tf.values
-        w = np.diff(tf.breaks)
-        sb1[k] = tf.values @ w
-        sb2[k] = (tf.values ** 2) @ w
-    out = np.empty(len(t))
-    chunk = max(1, 4_000_000 // mB)
-    for lo in range(0, len(t), chunk):
-        sl = slice(lo, lo + chunk)
-        off = 3.0 * ia[sl] + t[sl]
-        sa1 = np.interp(off + 1.0, gk, gF) - np.interp(off, gk, gF)
-        sa2 = np.interp(off + 1.0, gk, gG) - np.interp(off, gk, gG)
-        Fb = np.interp(bb[ib[sl]] + off[:, None], gk, gF)
-        cross = np.einsum("qm,qm->q", np.diff(Fb, axis=1), bv[ib[sl]])
-        out[sl] = sa2 - 2.0 * cross + sb2[ib[sl]] - (sa1 - sb1[ib[sl]]) ** 2
-    return np.maximum(out, 0.0)
+
+    def __init__(self, fa: List[TurningFunction], fb: List[TurningFunction]):
+        knots, F, G = [], [], []
+        base = 0.0
+        for k, tf in enumerate(fa):
+            kn, f, g = _extended(tf)
+            knots.append(kn + 3.0 * k)
+            F.append(f + base)  # offsets keep F increasing; only in-polygon differences are used
+            G.append(g)
+            base = F[-1][-1]
+        self.knots, self.F, self.G = np.concatenate(knots), np.concatenate(F), np.concatenate(G)
+        mB = max(len(tf.breaks) for tf in fb)
+        self.bb = np.ones((len(fb), mB))
+        self.bv = np.zeros((len(fb), mB - 1))
+        self.sb1 = np.empty(len(fb))
+        self.sb2 = np.empty(len(fb))
+        for k, tf in enumerate(fb):
+            n = len(tf.breaks)
+            self.bb[k, :n] = tf.breaks
+            self.bv[k, :n - 1] = tf.values
+            w = np.diff(tf.breaks)
+            self.sb1[k] = tf.values @ w
+            self.sb2[k] = (tf.values ** 2) @ w
+
+    def __call__(self, ia: np.ndarray, ib: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """(q,) exact h for pairs (ia, ib) (q,) at shifts t (q,) in [0, 1)."""
+        out = np.empty(len(t))
+        mB = self.bb.shape[1]
+        chunk = max(1, 2_000_000 // mB)
+        kn, F, G = self.knots, self.F, self.G
+        for lo in range(0, len(t), chunk):
+            sl = slice(lo, lo + chunk)
+            off = 3.0 * ia[sl] + t[sl]
+            sa1 = np.interp(off + 1.0, kn, F) - np.interp(off, kn, F)
+            sa2 = np.interp(off + 1.0, kn, G) - np.interp(off, kn, G)
+            Fb = np.interp(self.bb[ib[sl]] + off[:, None], kn, F)
+            cross = np.einsum("qm,qm->q", Fb[:, 1:] - Fb[:, :-1], self.bv[ib[sl]])
+            out[sl] = sa2 - 2.0 * cross + self.sb2[ib[sl]] - (sa1 - self.sb1[ib[sl]]) ** 2
+        return np.maximum(out, 0.0)
 
 
 def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.ndarray], samples: int = 256,
@@ -262,7 +262,7 @@ def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.
     within ``window`` cells of it; the result is the best exact value, an achievable
     objective that equals the exact optimum whenever the optimum's basin is among those
     kept (agreement with :func:`turning_distance_exact` is tested to 1e-3). Larger pairs
-    keep the grid estimate, whose error is one cell's worth of shift (bench numbers).
+    keep the grid estimate, whose error is about one cell's worth of shift (bench).
     Assumes both polygons turn by the same total (2 pi for simple counter-clockwise
     boundaries), which makes phi periodic.
     """
@@ -271,12 +271,16 @@ def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.
     na, nb = len(polys_a), len(polys_b)
     if na == 0 or nb == 0:
         return np.zeros((na, nb))
-    K = max(1, int(refine_max_vertices))
-    SA = sample_turning(polys_a, samples, K, mirror=mirror)
-    SB = sample_turning(polys_b, samples, K)
+    fa = [turning_function(mirror_polygon(p) if mirror else p) for p in polys_a]
+    fb = [turning_function(p) for p in polys_b]
+    small_a = np.array([tf.n <= refine_max_vertices for tf in fa])
+    small_b = np.array([tf.n <= refine_max_vertices for tf in fb])
+    # Pad corner lists only to the largest polygon that is refined.
+    K = max([tf.n for tf, s in zip(fa, small_a) if s] + [tf.n for tf, s in zip(fb, small_b) if s] + [1])
+    SA = sample_turning(fa, samples, K)
+    SB = sample_turning(fb, samples, K)
     N = SA.samples
-    small_a = np.array([tf.n <= K for tf in SA.functions])
-    small_b = np.array([tf.n <= K for tf in SB.functions])
+    exact = ExactTable(fa, fb) if small_a.any() and small_b.any() else None
     h = np.empty((na, nb))
     cB = np.conj(SB.spectra)
     R = max(1, min(int(basins), N))
@@ -285,34 +289,28 @@ def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.
         check(cancel)
         hi = min(na, lo + rows)
         prod = SA.spectra[lo:hi, None, :] * cB[None, :, :]
-        corr = np.fft.irfft(prod, n=N, axis=2) / N  # (r, nb, N): (1/N) sum_k a[k+d] b[k]
+        corr = np.fft.irfft(prod, n=N, axis=2)  # (r, nb, N): sum_k a[k+d] b[k] / N
         hg = (SA.var[lo:hi, None, None] + SB.var[None, :, None]
               - 2.0 * (corr - SA.mean[lo:hi, None, None] * SB.mean[None, :, None]))
         h[lo:hi] = np.maximum(hg.min(axis=2), 0.0)
         ra, rb = np.nonzero(small_a[lo:hi, None] & small_b[None, :])
-        if len(ra):
+        if exact is not None and len(ra):
             g = hg[ra, rb]  # (p, N)
             # Local minima of the circular grid objective; the R lowest are the basins.
             is_min = (g <= np.roll(g, 1, axis=1)) & (g <= np.roll(g, -1, axis=1))
             score = np.where(is_min, g, np.inf)
-            top = np.argsort(score, axis=1)[:, :R]
+            top = np.argpartition(score, R - 1, axis=1)[:, :R] if R < N else np.argsort(score, axis=1)
             valid = np.isfinite(np.take_along_axis(score, top, axis=1))
             t0 = top / N  # (p, R)
-            ia_g = np.repeat(ra + lo, R)[valid.ravel()]
-            ib_g = np.repeat(rb, R)[valid.ravel()]
-            tg = t0.ravel()[valid.ravel()]
             ev = ((SA.corners[ra + lo][:, :, None] - SB.corners[rb][:, None, :]) % 1.0).reshape(len(ra), -1)
             d = (ev[:, None, :] - t0[:, :, None] + 0.5) % 1.0 - 0.5  # (p, R, K*K)
-            near = (np.abs(d) <= window / N) & valid[:, :, None]
-            near = near.any(axis=1)  # (p, K*K)
-            pi, kk = np.nonzero(near)
-            ia = np.concatenate([ia_g, ra[pi] + lo])
-            ib = np.concatenate([ib_g, rb[pi]])
-            tq = np.concatenate([tg, ev[pi, kk]])
-            hq = _exact_at(SA.functions, SB.functions, ia, ib, tq)
-            hbest = np.full((na, nb), np.inf)
-            np.minimum.at(hbest, (ia, ib), hq)
-            h[ra + lo, rb] = hbest[ra + lo, rb]
+            near = ((np.abs(d) <= window / N) & valid[:, :, None]).any(axis=1)
+            cand = np.concatenate([t0, ev], axis=1)  # (p, R + K*K)
+            use = np.concatenate([valid, near], axis=1)
+            pi, ci = np.nonzero(use)
+            hq = np.full(use.shape, np.inf)
+            hq[pi, ci] = exact(ra[pi] + lo, rb[pi], cand[pi, ci])
+            h[ra + lo, rb] = hq.min(axis=1)
         if progress is not None:
             progress(hi / na, "turning distances")
     return np.sqrt(h)

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Optional
 
 from ..errors import GarmentError
 from ..model import Garment
-from ..progress import SubProgress, check, no_progress
+from ..progress import check, no_progress
 from .orient import orient_faces
 from .read import read_mesh
 from .repair import repair_mesh
@@ -63,18 +64,16 @@ def load_garment_with_report(
     closed = not report.boundary_loops and not report.non_manifold_edges
     fatal = bool(report.non_finite_vertices) or report.faces == 0 or report.units == "?" or closed
     if repair and not fatal:
-        SubProgress(progress, 0.4, 0.9)(0.0, "repairing" + (" and remeshing" if remesh else ""))
+        progress(0.4, "repairing" + (" and remeshing" if remesh else ""))
         try:
             v, f = repair_mesh(checked.vertices, checked.faces, target_edge=target_edge, target_faces=target_faces)
         except GarmentError as exc:
             raise GarmentError(f"{raw.path}: {exc}") from None
         check(cancel)
         progress(0.9, "checking the repaired mesh")
-        repaired = MeshReport(path=raw.path, file_format=raw.file_format, file_vertices=report.file_vertices,
-                              file_faces=report.file_faces, units=report.units, scale=report.scale,
-                              units_guessed=report.units_guessed, file_pieces=report.file_pieces, repaired=True,
-                              weld_tolerance=report.weld_tolerance)
-        repaired.warnings = [w for w in report.warnings if "units" in w]
+        # What was read stays (counts, units, removed faces); the surface is checked anew.
+        repaired = replace(report, repaired=True, problems=[], flipped_faces=0, orientable=True,
+                           warnings=[w for w in report.warnings if "units" in w or w.startswith("removed")])
         repaired.warnings.append(
             f"repair{' and remeshing' if remesh else ''} changed {report.vertices} vertices / {report.faces} faces "
             f"to {len(v)} / {len(f)}."

@@ -28,6 +28,10 @@ SUPPORTED_SUFFIXES = (".obj", ".ply", ".off", ".stl", ".gltf", ".glb")
 # Relative to the bounding-box diagonal: far below any real edge, far above float noise
 # of coordinates written with 6+ significant digits.
 WELD_TOLERANCE = 1e-7
+# Binary PLY, STL and glTF store float32: a vertex moved by a node transform lands a few
+# float32 steps (relative to the coordinate's size) from its twin, which can exceed the
+# tolerance above when the garment sits far from the origin.
+FLOAT32_STEPS = 8
 
 
 @dataclass
@@ -101,6 +105,11 @@ def read_mesh(path: str | Path) -> RawMesh:
         raise GarmentError(
             f"{p}: contains no vertices. The file may be damaged or in another format; export it again."
         )
+    if len(faces) and (faces.min() < 0 or faces.max() >= len(vertices)):
+        raise GarmentError(
+            f"{p}: its faces refer to vertices that are not in the file (indices up to {int(faces.max())}, "
+            f"{len(vertices)} vertices). The file is damaged; export it again."
+        )
     raw = RawMesh(str(p), vertices, faces, suffix[1:])
     if suffix in (".ply", ".off"):
         # trimesh keeps these formats' vertex lists as they are when not processing.
@@ -165,7 +174,8 @@ def _geometry_of(loaded) -> tuple[np.ndarray, np.ndarray]:
 
 
 def weld_vertices(vertices: np.ndarray, faces: np.ndarray, rel_tol: float = WELD_TOLERANCE) -> WeldResult:
-    """Merge vertices closer than ``rel_tol`` times the bounding-box diagonal.
+    """Merge vertices closer than ``rel_tol`` times the bounding-box diagonal (or than a
+    few float32 steps of the largest coordinate, when that is more).
 
     vertices: (n, 3) float; faces: (m, 3) int. Closeness is transitive (chains of close
     vertices become one), which is what a file split by normals or UVs needs.
@@ -175,7 +185,8 @@ def weld_vertices(vertices: np.ndarray, faces: np.ndarray, rel_tol: float = WELD
     if len(v) == 0:
         return WeldResult(v.copy(), f.copy(), np.zeros(0, dtype=np.int64), 0.0)
     diag = float(np.linalg.norm(v.max(axis=0) - v.min(axis=0)))
-    tol = rel_tol * diag
+    float32_step = float(np.finfo(np.float32).eps) * float(np.abs(v).max())
+    tol = max(rel_tol * diag, FLOAT32_STEPS * float32_step) if rel_tol > 0 else 0.0
     # Exact duplicates first: cheap and usually almost all of the work.
     uniq, inverse = np.unique(v, axis=0, return_inverse=True)
     inverse = inverse.reshape(-1)

@@ -30,7 +30,8 @@ def repair_mesh(
 
     vertices: (n, 3) float, metres; faces: (m, 3) int. Removes duplicate vertices and
     faces, null faces, unreferenced vertices and stray pieces (< 1% of the faces), repairs
-    non-manifold edges (by removing faces) and vertices (by splitting them), then, when
+    non-manifold edges (splitting them, or removing their faces when splitting leaves
+    several pieces) and non-manifold vertices (splitting them), then, when
     ``target_edge`` (metres) or ``target_faces`` is given, remeshes isotropically.
     Raises GarmentError when the result is not one manifold piece with faces.
     """
@@ -44,20 +45,15 @@ def repair_mesh(
         raise GarmentError(f"repair: target edge length {target_edge!r} must be a positive length in metres.")
     if target_faces is not None and int(target_faces) < 4:
         raise GarmentError(f"repair: target face count {target_faces!r} must be at least 4.")
-    ms = pymeshlab.MeshSet()
-    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=v, face_matrix=f))
-    ms.meshing_remove_duplicate_vertices()
-    ms.meshing_remove_duplicate_faces()
-    ms.meshing_remove_null_faces()
-    ms.meshing_remove_unreferenced_vertices()
-    # Non-manifold edges first: splitting vertices cannot fix an edge with three faces.
-    ms.meshing_repair_non_manifold_edges(method="Remove Faces")
-    ms.meshing_repair_non_manifold_vertices(vertdispratio=0)
-    ms.meshing_remove_unreferenced_vertices()
-    n_faces = ms.current_mesh().face_number()
-    if n_faces == 0:
-        raise GarmentError("repair: no faces are left after removing the broken ones.")
-    ms.meshing_remove_connected_component_by_face_number(mincomponentsize=max(1, int(STRAY_PIECE_SHARE * n_faces)))
+    # Splitting the vertices of a non-manifold edge frees a fin as its own stray piece,
+    # which is then dropped, leaving the sheet whole; when that leaves several real pieces
+    # (two sheets crossing), removing faces on the edge instead keeps one piece.
+    ms = None
+    for method in ("Split Vertices", "Remove Faces"):
+        ms = _cleaned(pymeshlab, v, f, method)
+        m = ms.current_mesh()
+        if topology.face_components(m.face_matrix(), m.vertex_number())[0] == 1:
+            break
     if target_edge is None and target_faces is not None:
         m = ms.current_mesh()
         pv, pf = m.vertex_matrix(), m.face_matrix()
@@ -78,6 +74,29 @@ def repair_mesh(
     out_f = np.asarray(m.face_matrix(), dtype=np.int64)
     _verify(out_v, out_f)
     return out_v, out_f
+
+
+def _cleaned(pymeshlab, v: np.ndarray, f: np.ndarray, non_manifold_edge_method: str):
+    """A MeshSet holding the mesh with duplicates, null faces, non-manifold spots and
+    stray pieces removed."""
+    ms = pymeshlab.MeshSet()
+    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=v, face_matrix=f))
+    ms.meshing_remove_duplicate_vertices()
+    ms.meshing_remove_duplicate_faces()
+    ms.meshing_remove_null_faces()
+    ms.meshing_remove_unreferenced_vertices()
+    # Edges first: splitting vertices at a pinch cannot fix an edge with three faces.
+    ms.meshing_repair_non_manifold_edges(method=non_manifold_edge_method)
+    ms.meshing_repair_non_manifold_vertices(vertdispratio=0)
+    ms.meshing_remove_unreferenced_vertices()
+    n_faces = ms.current_mesh().face_number()
+    if n_faces == 0:
+        raise GarmentError("repair: no faces are left after removing the broken ones.")
+    # pymeshlab drops pieces with fewer faces than this.
+    ms.meshing_remove_connected_component_by_face_number(
+        mincomponentsize=max(2, int(np.ceil(STRAY_PIECE_SHARE * n_faces))), removeunref=True
+    )
+    return ms
 
 
 def _verify(v: np.ndarray, f: np.ndarray) -> None:

@@ -166,30 +166,7 @@ def check_raw(raw: RawMesh, units: str = "auto") -> CheckedMesh:
             f"has {len(f)} faces but all of them are degenerate (zero area). Export the garment again."
         )
         return CheckedMesh(r, c.vertices, c.faces)
-    extent = c.vertices.max(axis=0) - c.vertices.min(axis=0)
-    try:
-        choice = choose_units(float(extent.max()), units, raw.path)
-    except GarmentError as exc:
-        if (units or "auto").strip().lower() != "auto":
-            raise  # an unknown unit name is the caller's mistake, not the file's
-        r.problems.append(str(exc).split(": ", 1)[1])
-        choice = None
-    if choice is not None:
-        r.units, r.scale, r.units_guessed = choice.units, choice.scale, choice.guessed
-        # Inches fit nearly every cm file; warning about them would always fire, so only
-        # metric look-alikes (cm vs mm around 2 m) are worth the user's attention.
-        metric = [u for u in choice.alternatives if u != "in"]
-        if choice.guessed and metric:
-            alt = ", ".join(f"{u} ({float(extent.max()) * UNIT_SCALES[u]:.2f} m)" for u in metric)
-            r.warnings.append(
-                f"units guessed as {choice.units} ({choice.extent_m:.2f} m across); {alt} would also give a "
-                "garment-sized result. Give the units explicitly if the guess is wrong."
-            )
-        if not choice.plausible:
-            r.warnings.append(
-                f"in {choice.units} the garment is {choice.extent_m:.3g} m across, not a garment's size; "
-                "check the units."
-            )
+    _apply_units(r, float((c.vertices.max(axis=0) - c.vertices.min(axis=0)).max()), units)
     vm = c.vertices * r.scale
     check_surface(r, vm, c.faces)
     if r.degenerate_faces or r.duplicate_faces:
@@ -206,6 +183,33 @@ def check_raw(raw: RawMesh, units: str = "auto") -> CheckedMesh:
                 "The method needs a two-sided garment surface; fix it in a mesh editor."
             )
     return CheckedMesh(r, vm, faces)
+
+
+def _apply_units(r: MeshReport, largest_extent: float, units: str) -> None:
+    """Set the units of ``r`` from the file's largest extent; an implausible size is a
+    problem when guessing and a warning when the user gave the units."""
+    try:
+        choice = choose_units(largest_extent, units, r.path)
+    except GarmentError as exc:
+        if (units or "auto").strip().lower() != "auto":
+            raise  # an unknown unit name is the caller's mistake, not the file's
+        r.problems.append(str(exc)[len(r.path) + 2:])
+        return
+    r.units, r.scale, r.units_guessed = choice.units, choice.scale, choice.guessed
+    # Inches fit nearly every cm file; warning about them would always fire, so only
+    # metric look-alikes (cm vs mm around 2 m) are worth the user's attention.
+    metric = [u for u in choice.alternatives if u != "in"]
+    if choice.guessed and metric:
+        alt = ", ".join(f"{u} ({largest_extent * UNIT_SCALES[u]:.2f} m)" for u in metric)
+        r.warnings.append(
+            f"units guessed as {choice.units} ({choice.extent_m:.2f} m across); {alt} would also give a "
+            "garment-sized result. Give the units explicitly if the guess is wrong."
+        )
+    if not choice.plausible:
+        r.warnings.append(
+            f"in {choice.units} the garment is {choice.extent_m:.3g} m across, not a garment's size; "
+            "check the units."
+        )
 
 
 def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> None:
@@ -228,8 +232,8 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
         sizes = np.bincount(t.component_faces)
         r.problems.append(
             f"has {t.n_components} separate pieces (faces per piece: {', '.join(map(str, sorted(sizes, reverse=True)[:8]))}"
-            f"{', ...' if t.n_components > 8 else ''}); the method needs one connected garment. "
-            "Join them into one surface in a mesh editor, or open one piece on its own"
+            f"{', ...' if t.n_components > 8 else ''}); the method needs one connected garment; "
+            "join them into one surface in a mesh editor, or open one piece on its own"
             + (" (tiny stray pieces are removed by loading with repair)." if sizes.min() < 0.01 * len(faces) else ".")
         )
     elif r.file_pieces is not None and r.file_pieces > 1:
@@ -241,8 +245,8 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
         else:
             r.problems.append(
                 f"has {r.file_pieces} separate pieces in the file that only touch along their edges (as if "
-                "already cut into panels); the method needs one connected garment. Load it with repair to join "
-                "them along the edges they share, join them in a mesh editor, or open one piece."
+                "already cut into panels); the method needs one connected garment; join them (load it with "
+                "repair to join them along the edges they share, or in a mesh editor) or open one piece."
             )
     if t.non_manifold_edges or t.non_manifold_vertices:
         r.problems.append(

@@ -58,8 +58,8 @@ def align_polygons(
     windows: Optional[Sequence[float]] = (0.0, np.pi),
     half_width: float = np.radians(15.0),
     initial: Sequence[Placement] = (),
-    n_refine: int = 3,
-    maxiter: int = 200,
+    n_refine: int = 2,
+    maxiter: int = 150,
 ) -> Alignment:
     """Best rigid placement of ``moving`` (k, 2) onto ``target`` (n, 2).
 

@@ -24,7 +24,7 @@ from shapely.geometry import Polygon
 
 from ..model import Settings
 from .shape import signed_area, validity_penalty
-from .turning import TurningTarget, turning_cells
+from .turning import TurningTarget, step_function, turning_cells
 
 
 @dataclass
@@ -52,7 +52,9 @@ class Target:
     def distance(self, poly: np.ndarray, settings: Settings, cells=None) -> float:
         """D(poly, this segment); ``cells`` = turning_cells(poly) when already known."""
         f = turning_cells(poly) if cells is None else cells
-        turn = (1 - settings.lam) * self.fine_turn.distance_cells(f) + settings.lam * self.coarse_turn.distance_cells(f)
+        step = step_function(poly)
+        turn = ((1 - settings.lam) * self.fine_turn.distance_cells(f, step)
+                + settings.lam * self.coarse_turn.distance_cells(f, step))
         area = abs(signed_area(poly))
         return turn + settings.beta * abs(np.log(max(area, 1e-12) / self.area))
 

@@ -8,7 +8,12 @@ Turning functions are sampled as *cell averages* over N equal arc-length cells r
 than point samples: point samples of a step function make the energy piecewise constant in
 the corner positions, which stalls Nelder-Mead; cell averages move continuously.
 The distance is Arkin et al.'s L2 distance with arc length normalised to 1, minimised over
-the start shift (N discrete shifts of the target) and the rotation (closed form).
+the start shift and the rotation (closed form). The shift is found in two stages: the N
+grid shifts on cell averages pick the best few basins, then the exact objective is
+evaluated at the critical shifts (a panel vertex meeting a target vertex) near them. For
+a fixed shift the objective is concave between critical shifts (Arkin et al.), so the
+exact minimum of a basin sits on one of them: grid quantisation (error ~ sqrt(1/N)
+radians, far too coarse for fitting) disappears.
 """
 
 from __future__ import annotations
@@ -19,6 +24,7 @@ from functools import lru_cache
 import numpy as np
 
 N_CELLS = 128
+SMALL_TARGET = 16  # targets with at most this many vertices are always solved exactly
 TWO_PI = 2.0 * np.pi
 
 
@@ -56,34 +62,114 @@ def _grid(n: int) -> np.ndarray:
     return np.linspace(0.0, 1.0, n + 1)
 
 
+def step_function(poly: np.ndarray):
+    """(k, 2) CCW polygon -> (breaks (k+1,) in [0, 1], values (k,) edge directions),
+    the exact turning function, consistent with turning_cells."""
+    p = np.asarray(poly, dtype=float)
+    e = np.empty_like(p)
+    e[:-1] = p[1:] - p[:-1]
+    e[-1] = p[0] - p[-1]
+    lengths = np.hypot(e[:, 0], e[:, 1])
+    if lengths.min() <= 1e-12 * lengths.max():
+        keep = lengths > 1e-12 * lengths.max()
+        e, lengths = e[keep], lengths[keep]
+    ang = np.arctan2(e[:, 1], e[:, 0])
+    theta = np.empty_like(ang)
+    theta[0] = ang[0]
+    theta[1:] = ang[0] + np.cumsum((np.diff(ang) + np.pi) % TWO_PI - np.pi)
+    breaks = np.zeros(len(lengths) + 1)
+    np.cumsum(lengths / lengths.sum(), out=breaks[1:])
+    breaks[-1] = 1.0
+    return breaks, theta
+
+
 @dataclass
 class TurningTarget:
-    """Every cyclic shift of a target's turning function.
+    """A target's turning function, ready for many distance queries.
 
-    shifted: (n, n), row k = the target started k cells later (with the 2 pi step for
-    the part that wrapped); mean: (n,) and mean_sq: (n,) per shift.
+    shifted: (n, n), row k = the target's cell averages started k cells later (with the
+    2 pi step for the part that wrapped); mean, mean_sq: (n,) per shift.
+    breaks: (v+1,) and values (v,): its exact step function; knots (2v+1,), F, G
+    (2v+1,): antiderivatives of theta and theta^2 over two turns, for exact shifts.
     """
 
     shifted: np.ndarray
     mean: np.ndarray
     mean_sq: np.ndarray
+    breaks: np.ndarray
+    knots: np.ndarray
+    F: np.ndarray
+    G: np.ndarray
+    ext: np.ndarray  # (3v,) vertex arc lengths over three turns, sorted, for look-ups
 
     @classmethod
     def of(cls, poly: np.ndarray, n: int = N_CELLS) -> "TurningTarget":
         g = turning_cells(poly, n)
         idx = np.arange(n)[:, None] + np.arange(n)[None, :]
         shifted = g[idx % n] + TWO_PI * (idx >= n)
-        return cls(shifted, shifted.mean(axis=1), (shifted**2).mean(axis=1))
+        breaks, values = step_function(poly)
+        total = TWO_PI  # a simple CCW polygon
+        knots = np.concatenate([breaks[:-1], breaks + 1.0])
+        vals = np.concatenate([values, values + total])
+        w = np.diff(knots)
+        F = np.concatenate([[0.0], np.cumsum(vals * w)])
+        G = np.concatenate([[0.0], np.cumsum(vals * vals * w)])
+        b = breaks[:-1]
+        ext = np.concatenate([b - 1.0, b, b + 1.0])
+        return cls(shifted, shifted.mean(axis=1), (shifted**2).mean(axis=1), breaks, knots, F, G, ext)
 
     def distance(self, poly: np.ndarray) -> float:
         """Turning distance from a (k, 2) CCW polygon to this target, in radians."""
-        return self.distance_cells(turning_cells(poly, self.shifted.shape[0]))
+        return self.distance_cells(turning_cells(poly, self.shifted.shape[0]), step_function(poly))
 
-    def distance_cells(self, f: np.ndarray) -> float:
+    def exact_objective(self, breaks: np.ndarray, values: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """h(t) = min over rotation of int (theta_target(s + t) - theta(s))^2 ds, exactly,
+        for shifts t (q,) in [0, 1), against a polygon's step function (breaks, values).
+
+        Over one turn theta(s + 1) = theta(s) + 2 pi, so the target's integrals over
+        [t, 1 + t] need F at t only: int theta = F(1) + 2 pi t and
+        int theta^2 = G(1) + 4 pi F(t) + 4 pi^2 t.
+        """
+        kn, F, G = self.knots, self.F, self.G
+        v = len(self.breaks) - 1
+        Ft = np.interp(t, kn, F)
+        sa1 = F[v] + TWO_PI * t
+        sa2 = G[v] + 2.0 * TWO_PI * Ft + TWO_PI**2 * t
+        wb = np.diff(breaks)
+        sb1, sb2 = values @ wb, (values * values) @ wb
+        Fb = np.interp(breaks[None, :] + t[:, None], kn, F)
+        cross = np.diff(Fb, axis=1) @ values
+        return sa2 - 2.0 * cross + sb2 - (sa1 - sb1) ** 2
+
+    def distance_cells(self, f: np.ndarray, step=None, basins: int = 3, window: float = 1.5) -> float:
+        """Distance from cell averages ``f`` (n,); with the polygon's exact ``step``
+        function, refined exactly at the critical shifts within ``window`` cells of the
+        ``basins`` best grid shifts."""
+        if step is not None and len(self.breaks) <= SMALL_TARGET + 1:
+            # few vertices (a corner polygon): every critical shift, no grid needed
+            breaks, values = step
+            t = ((self.breaks[:-1][:, None] - breaks[:-1][None, :]) % 1.0).ravel()
+            return float(np.sqrt(max(self.exact_objective(breaks, values, t).min(), 0.0)))
         n = f.shape[0]
         fm = f.sum() / n
         d2 = (f @ f) / n + self.mean_sq - (2.0 / n) * (self.shifted @ f) - (fm - self.mean) ** 2
-        return float(np.sqrt(max(d2.min(), 0.0)))
+        if step is None:
+            return float(np.sqrt(max(d2.min(), 0.0)))
+        breaks, values = step
+        is_min = (d2 <= np.roll(d2, 1)) & (d2 <= np.roll(d2, -1))
+        cand = np.flatnonzero(is_min)
+        centres = cand[np.argsort(d2[cand])[:basins]] / n
+        # target vertices landing near each polygon vertex under each basin's shift
+        x = ((breaks[:-1][None, :] + centres[:, None]) % 1.0).ravel()
+        src = np.tile(breaks[:-1], len(centres))
+        w = window / n
+        lo = np.searchsorted(self.ext, x - w)
+        hi = np.searchsorted(self.ext, x + w)
+        counts = hi - lo
+        idx = np.repeat(lo - np.cumsum(counts) + counts, counts) + np.arange(counts.sum())
+        t = (self.ext[idx] - np.repeat(src, counts)) % 1.0
+        h = self.exact_objective(breaks, values, np.concatenate([t, centres]))
+        return float(np.sqrt(max(h.min(), 0.0)))
 
 
 def turning_distance(p: np.ndarray, q: np.ndarray, n: int = N_CELLS) -> float:

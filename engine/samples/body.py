@@ -115,8 +115,3 @@ class BodyMeasurements:
     @property
     def ankle_girth(self) -> float:
         return 0.24 * self.hip
-
-    @property
-    def leg_spacing(self) -> float:
-        """Half the distance between the two hip joints."""
-        return 0.095 * self.hip

@@ -35,7 +35,25 @@ class Cut:
         return np.minimum(side, self.radius - np.linalg.norm(q, axis=1))
 
 
-def clip(vertices: np.ndarray, faces: np.ndarray, cuts: Sequence[Cut]) -> tuple[np.ndarray, np.ndarray]:
+@dataclass(frozen=True)
+class EllipsoidCut:
+    """Remove the surface inside the ellipsoid of this centre and semi-axes (x, y, z).
+
+    Its intersection with a smooth surface is a smooth loop, which makes a rounded
+    opening (an armhole) where a plane would leave a flat one.
+    """
+
+    centre: tuple[float, float, float]
+    axes: tuple[float, float, float]
+
+    def removal(self, p: np.ndarray) -> np.ndarray:
+        """(n, 3) -> (n,) positive inside, about metres near the ellipsoid."""
+        axes = np.asarray(self.axes, float)
+        rho = np.linalg.norm((p - np.asarray(self.centre, float)) / axes, axis=1)
+        return (1.0 - rho) * float(axes.min())
+
+
+def clip(vertices: np.ndarray, faces: np.ndarray, cuts: Sequence[Cut | EllipsoidCut]) -> tuple[np.ndarray, np.ndarray]:
     """The surface with every cut's region removed, orientation kept.
 
     vertices: (n, 3); faces: (m, 3). Returns new (n', 3), (m', 3).

@@ -11,7 +11,7 @@ from typing import Sequence
 import numpy as np
 
 from .body import BodyMeasurements, ellipse_axes
-from .clip import Cut
+from .clip import EllipsoidCut
 from .implicit import ProfileTube, SegmentTube
 
 
@@ -57,7 +57,7 @@ def upper_body_sections(body: BodyMeasurements, ease: float) -> list[Section]:
         Section(b.bust_y, bust, 1.3, 0.012),
         Section(b.armpit_y, 0.97 * bust, 1.4, 0.0),
         # Over the shoulder blades the body is wide and flat; the cap above closes it.
-        Section(b.shoulder_y - 0.035, 0.93 * bust, 2.0, -0.01),
+        Section(b.shoulder_y - 0.045, 0.93 * bust, 2.0, -0.01),
     ]
 
 
@@ -71,18 +71,20 @@ def lower_torso_sections(body: BodyMeasurements, waist_ease: float, hip_ease: fl
     ]
 
 
-def neck(body: BodyMeasurements, ease: float, drop: float, scoop: float) -> tuple[SegmentTube, Cut]:
-    """The neck tube rising from the shoulders and the neckline that opens it.
+def neckline(body: BodyMeasurements, ease: float, scoop: float) -> list[EllipsoidCut]:
+    """Cuts that open the neckline in the rounded top of the torso.
 
-    drop: how far below the neck base the neckline sits at the back; scoop: how much lower
-    it sits at the front than at the back (metres over the depth of the neck).
+    An ellipsoid around the neck base takes the top of the shoulder line off, so the
+    neckline follows the shoulder slope; ``scoop`` > 0 also scoops the front down by that
+    many metres. ease: neckline girth beyond the neck's, metres.
     """
     b = body
-    r = (b.neck_girth + ease) / (2 * math.pi)
-    tube = SegmentTube((0.0, b.shoulder_y - 0.08, -0.015), (0.0, b.neck_y + 0.06, -0.015), r * 1.1, r, r * 1.1, r, up=(1, 0, 0))
-    slope = scoop / (2 * r)
-    cut = Cut((0.0, b.neck_y - drop - 0.5 * scoop, 0.0), (0.0, 1.0, slope))
-    return tube, cut
+    rn = (b.neck_girth + ease) / (2 * math.pi)
+    top = b.shoulder_y + 0.015
+    cuts = [EllipsoidCut((0.0, top, -0.015), (rn, 0.06, 0.85 * rn))]
+    if scoop > 0:
+        cuts.append(EllipsoidCut((0.0, top, 0.1), (0.95 * rn, scoop + 0.02, 0.1)))
+    return cuts
 
 
 def arm(body: BodyMeasurements, side: int, droop_deg: float, reach: float, root: tuple[float, float], end: tuple[float, float]) -> tuple[SegmentTube, np.ndarray, np.ndarray]:
@@ -101,34 +103,31 @@ def arm(body: BodyMeasurements, side: int, droop_deg: float, reach: float, root:
 
 
 def legs(body: BodyMeasurements, hem_y: float, ease: float, flare: float) -> list[ProfileTube]:
-    """Two leg tubes from the hip joints to below the hem; ``flare`` widens the leg
-    opening by that fraction of its fitted girth."""
+    """Two leg tubes from inside the pelvis to below the hem, just apart at the crotch and
+    parting slowly towards the feet; ``flare`` widens the leg opening by that fraction."""
     b = body
-    top = b.hip_y
-    knee_g = max(b.knee_girth + 0.8 * ease, 0.0)
+    top = b.crotch_y + 0.06
+    thigh = b.thigh_girth + ease
+    knee_g = b.knee_girth + 0.8 * ease
     ankle_g = b.ankle_girth + ease + 0.12  # trousers fall straight past the ankle
-    secs = [
-        (top, b.thigh_girth + ease),
-        (b.crotch_y - 0.03, b.thigh_girth + ease),
-        (b.knee_y, knee_g),
-        (b.ankle_y, ankle_g),
-    ]
-    ys = [y for y, _ in secs]
-    gs = [g for _, g in secs]
-    hem_g = float(np.interp(hem_y, ys[::-1], gs[::-1])) * (1.0 + flare)
+    secs = [(top, thigh + 0.03), (b.crotch_y - 0.03, thigh), (b.knee_y, knee_g), (b.ankle_y, ankle_g)]
+    ys = [y for y, _ in secs][::-1]
+    gs = [g for _, g in secs][::-1]
+    hem_g = float(np.interp(hem_y, ys, gs)) * (1.0 + flare)
     kept = [(y, g) for y, g in secs if y > hem_y + 0.04]
-    if flare > 0:
-        # Flare grows from the knee (or from the top of a short leg) down to the hem.
-        start = max(b.knee_y, hem_y + 0.08) if hem_y < b.knee_y else kept[-1][0]
-        kept = [(y, g) for y, g in kept if y >= start]
-        if kept[-1][0] > start + 1e-9:
-            kept.append((start, float(np.interp(start, ys[::-1], gs[::-1]))))
+    if flare > 0 and hem_y < b.knee_y - 0.08:
+        # Flare grows from the knee down to the hem.
+        kept = [(y, g) for y, g in kept if y >= b.knee_y]
     kept += [(hem_y, hem_g), (hem_y - 0.05, hem_g * 1.02)]
+    # Width/depth of the leg: deeper than wide at the top, where it fills the seat.
+    ratio_at = lambda y: float(np.interp(y, [b.knee_y, b.crotch_y - 0.03, top], [1.05, 0.85, 0.8]))
+    thigh_half_width = ellipse_axes(thigh, ratio_at(b.crotch_y))[0]
     out = []
     for side in (1, -1):
-        sections = [
-            Section(y, g, 1.08, 0.0 if y < top else -0.01, side * (b.leg_spacing + 0.02 * (top - y)))
-            for y, g in kept
-        ]
-        out.append(profile_tube(sections, cap_high=0.12))
+        sections = []
+        for y, g in kept:
+            cx = side * (thigh_half_width + 0.012 + 0.03 * (b.crotch_y - y))
+            cz = -0.012 * float(np.clip((y - b.knee_y) / (top - b.knee_y), 0, 1))
+            sections.append(Section(y, g, ratio_at(y), cz, cx))
+        out.append(profile_tube(sections, cap_high=0.1))
     return out

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import List
+from typing import List, Union
 
 import numpy as np
 
 from ..errors import SettingsError
-from .clip import Cut
+from .clip import Cut, EllipsoidCut
 from .implicit import Field
 
 
@@ -21,7 +21,7 @@ class GarmentSpec:
     field: Field
     lo: np.ndarray
     hi: np.ndarray
-    cuts: List[Cut] = field(default_factory=list)
+    cuts: List[Union[Cut, EllipsoidCut]] = field(default_factory=list)
 
 
 def check_range(kind: str, name: str, value: float, low: float, high: float) -> float:

@@ -1,0 +1,87 @@
+"""Seam-aware segment distance D of paper Section 4.2.1.
+
+D(a, b) = (1 - lam) d(fine_a, fine_b) + lam d(coarse_a, coarse_b) + beta |log area_a - log area_b|
+
+with d the turning-function distance, fine = the flattened boundary (all vertices),
+coarse = the seam end points only, area = the flattening's 2D area. When the fabric has
+no face side a panel may be cut face down, so each pair is also compared with A's
+polygons mirrored (both levels together, so one pair is either mirrored or not) and the
+smaller shape distance kept.
+"""
+
+from __future__ import annotations
+
+from typing import Optional, Sequence, Tuple
+
+import numpy as np
+
+from ..model import Segment
+from ..progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
+from .turning import turning_distance_matrix
+
+# The coarse polygons have a handful of corners: a coarser FFT grid is enough since their
+# shifts are refined exactly (see turning_distance_matrix).
+COARSE_SAMPLES = 128
+FINE_SAMPLES = 256
+
+
+def scale_distance(areas_a: np.ndarray, areas_b: np.ndarray) -> np.ndarray:
+    """(na,), (nb,) positive areas -> (na, nb) |log area_a - log area_b|."""
+    la = np.log(np.asarray(areas_a, dtype=float))
+    lb = np.log(np.asarray(areas_b, dtype=float))
+    return np.abs(la[:, None] - lb[None, :])
+
+
+def _polygons(segments: Sequence[Segment]):
+    fine = [np.asarray(s.flattening.polygon, dtype=float) for s in segments]
+    coarse = [np.asarray(s.flattening.coarse_polygon, dtype=float) for s in segments]
+    areas = np.array([s.flattening.area_2d for s in segments], dtype=float)
+    bad = [s.id for s, a in zip(segments, areas) if not (a > 0)]
+    if bad:
+        raise ValueError(f"segments {bad} of garment {segments[0].garment} have no positive flattened area")
+    return fine, coarse, areas
+
+
+def shape_distance(fine_a, coarse_a, fine_b, coarse_b, lam: float, mirror: bool,
+                   progress: Optional[ProgressFn] = None, cancel: Optional[CancelFlag] = None) -> np.ndarray:
+    """(na, nb) D_shape = (1 - lam) fine + lam coarse, A mirrored when ``mirror``."""
+    progress = progress or no_progress
+    d_fine = turning_distance_matrix(fine_a, fine_b, samples=FINE_SAMPLES, mirror=mirror,
+                                     progress=SubProgress(progress, 0.0, 0.7, "fine: "), cancel=cancel)
+    check(cancel)
+    d_coarse = turning_distance_matrix(coarse_a, coarse_b, samples=COARSE_SAMPLES, mirror=mirror,
+                                       progress=SubProgress(progress, 0.7, 1.0, "coarse: "), cancel=cancel)
+    return (1.0 - lam) * d_fine + lam * d_coarse
+
+
+def distance_matrix_with_mirror(segments_a: Sequence[Segment], segments_b: Sequence[Segment], lam: float = 0.2,
+                                beta: float = 1.0, allow_mirror: bool = True,
+                                progress: Optional[ProgressFn] = None,
+                                cancel: Optional[CancelFlag] = None) -> Tuple[np.ndarray, np.ndarray]:
+    """(D (na, nb) float, mirrored (na, nb) bool): segment distances and which pairs were
+    taken with A's panel mirrored (always False when ``allow_mirror`` is false)."""
+    progress = progress or no_progress
+    na, nb = len(segments_a), len(segments_b)
+    if na == 0 or nb == 0:
+        return np.zeros((na, nb)), np.zeros((na, nb), dtype=bool)
+    fa, ca, area_a = _polygons(segments_a)
+    fb, cb, area_b = _polygons(segments_b)
+    split = 0.5 if allow_mirror else 1.0
+    shape = shape_distance(fa, ca, fb, cb, lam, False, SubProgress(progress, 0.0, split, "direct "), cancel)
+    mirrored = np.zeros((na, nb), dtype=bool)
+    if allow_mirror:
+        check(cancel)
+        shape_m = shape_distance(fa, ca, fb, cb, lam, True, SubProgress(progress, split, 1.0, "mirrored "), cancel)
+        # Ties go to the direct placement: no reason to cut a panel face down.
+        mirrored = shape_m < shape - 1e-12
+        shape = np.where(mirrored, shape_m, shape)
+    D = shape + beta * scale_distance(area_a, area_b)
+    progress(1.0, f"{na} x {nb} segment distances")
+    return D, mirrored
+
+
+def distance_matrix(segments_a: Sequence[Segment], segments_b: Sequence[Segment], lam: float = 0.2,
+                    beta: float = 1.0, allow_mirror: bool = True, progress: Optional[ProgressFn] = None,
+                    cancel: Optional[CancelFlag] = None) -> np.ndarray:
+    """(na, nb) segment distances D (see module doc)."""
+    return distance_matrix_with_mirror(segments_a, segments_b, lam, beta, allow_mirror, progress, cancel)[0]

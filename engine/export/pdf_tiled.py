@@ -1,0 +1,191 @@
+"""The print-at-home template: the layout cut into overlapping pages of a chosen paper.
+
+Page 1 is the cover (a map of the pages, what to print, the legend); then one page per
+printed tile, each with its scale check, name ("row r, column c", "page N of M"), glue
+strips, trim lines and numbered alignment triangles. Empty tiles are neither printed nor
+numbered. The printer correction factors scale everything drawn, test squares included:
+a printer that prints 10 cm as 10.2 cm across is fixed by scale_x = 100 / 102.
+"""
+
+from __future__ import annotations
+
+from typing import List, Tuple
+
+import numpy as np
+from reportlab.lib.units import mm as MM_PT
+from reportlab.pdfgen.canvas import Canvas
+from shapely.geometry import box
+from shapely.ops import unary_union
+
+from ..model import Design
+from .furniture import SQUARE_BOX, alignment_triangle, free_spot, glue_strip, scale_check, trim_line
+from .layout import Layout, shelf_layout
+from .options import ExportOptions, ExportResult
+from .pdf_draw import PageMap, clip_rect, draw_items, visible
+from .pieces import PieceDrawing, piece_drawings, seam_allowance_mm
+from .scene import Fill, Item, Line, Text
+from .tiling import TileGrid, joins_of, tile_grid
+
+
+def printable_mm(options: ExportOptions) -> Tuple[float, float]:
+    """The part of the page one tile shows, in layout mm (divided by the corrections so
+    that, once scaled, it fills the paper inside the margins)."""
+    w, h = options.paper_size_mm()
+    return (w - 2 * options.margin_mm) / options.scale_x, (h - 2 * options.margin_mm) / options.scale_y
+
+
+def plan_pages(drawings: List[PieceDrawing], options: ExportOptions) -> Tuple[Layout, TileGrid]:
+    """The layout and page grid with the fewest printed pages: rows as wide as 1..6 page
+    columns are tried, fewest pages first, then least paper area."""
+    pw, ph = printable_mm(options)
+    ov = options.overlap_mm
+    best = None
+    widest = max(d.size[0] for d in drawings)
+    for ncols in range(1, 7):
+        row_w = ncols * (pw - ov) + ov - 2.0
+        if ncols > 1 and row_w < widest and best is not None:
+            continue
+        lay = shelf_layout(drawings, row_w)
+        grid = tile_grid(lay.width, lay.height, pw, ph, ov, lay.ink(4.0))
+        key = (len(grid.printed), grid.rows * grid.cols, ncols)
+        if best is None or key < best[0]:
+            best = (key, lay, grid)
+    return best[1], best[2]
+
+
+def _page_items(grid: TileGrid, t, items: List[Item], total: int) -> Tuple[List[Item], List[Item]]:
+    """(items under the pieces, items over them) for printed tile ``t``."""
+    under: List[Item] = []
+    over: List[Item] = []
+    keep_out = []
+    for j, side in joins_of(grid, t):
+        lo, hi = (t.y0, t.y1) if j.kind == "v" else (t.x0, t.x1)
+        if side in ("right", "bottom"):
+            under += glue_strip(j.kind, j.at, lo, hi, grid.overlap, j.second.number)
+        else:
+            over += trim_line(j.kind, j.at, lo, hi, j.first.number)
+        over += alignment_triangle(j.kind, j.at, j.mid, j.number)
+        if j.kind == "v":
+            keep_out.append(box(j.at - 1, lo, j.at + grid.overlap + 1, hi))
+        else:
+            keep_out.append(box(lo, j.at - grid.overlap - 1, hi, j.at + 1))
+    text = [f"row {t.row + 1}, column {t.col + 1}", f"page {t.number} of {total}"]
+    region = box(t.x0 + 1, t.y0 + 1, t.x1 - 1, t.y1 - 1)
+    spot = free_spot(region, visible(items, t.x0, t.y0, t.x1, t.y1), keep_out, SQUARE_BOX)
+    over += scale_check(spot[0], spot[1], text)
+    return under, over
+
+
+def _legend(x: float, y: float, design: Design) -> List[Item]:
+    """Legend of line kinds and garment colours, lower-left at (x, y) in cover mm."""
+    a = design.garment_a.name or "garment A"
+    b = design.garment_b.name or "garment B"
+    rows = [
+        ("cut", "cut line (seam allowance included)"),
+        ("sew", "sewing line"),
+        ("notch_A", f"A notch: garment A ({a})"),
+        ("notch_B", f"B notch: garment B ({b})"),
+        ("grain", "grainline: parallel to the selvage"),
+    ]
+    items: List[Item] = []
+    for i, (role, text) in enumerate(rows):
+        yy = y + (len(rows) - 1 - i) * 6.0
+        items.append(Line(np.array([[x, yy + 1.2], [x + 14, yy + 1.2]]), role))
+        items.append(Text((x + 17, yy), text, 3.5, "text" if "notch" not in role else f"text_{role[-1]}", "start"))
+    return items
+
+
+def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid: TileGrid, drawings) -> None:
+    W, H = options.paper_size_mm()
+    m = options.margin_mm
+    items: List[Item] = []
+    total = len(grid.printed)
+    title = options.title or f"{design.garment_a.name or 'A'} / {design.garment_b.name or 'B'}"
+    items.append(Text((m, H - m - 8), f"Reconfigurable garment pattern: {title}", 7.0, "text", "start", bold=True))
+    lines = [
+        f"{len(drawings)} pieces, {total} pattern pages on {options.paper.upper()}"
+        f"{' landscape' if options.landscape else ''} (this cover + pages 1-{total}: PDF pages 2-{total + 1}).",
+        "Print every page at 100% / actual size, no fit to page. Check the 10 cm square on each page.",
+        "Skipped pages (grey on the map) are empty and are not printed.",
+        "Trim each page along its dashed line, lay it over the grey glue strip of its neighbour,",
+        "match the numbered triangles, and tape or glue.",
+    ]
+    y = H - m - 16
+    for t in lines:
+        items.append(Text((m, y), t, 3.6, "text", "start"))
+        y -= 5.2
+    # the map: layout and page grid scaled into the free part of the cover
+    map_top = y - 4
+    map_h = map_top - (m + 60)
+    map_w = W - 2 * m
+    gx0, gy0 = grid.tiles[0].x0, grid.tiles[-1].y0
+    gw = grid.tiles[-1].x1 - gx0
+    gh = grid.tiles[0].y1 - gy0
+    k = min(map_w / gw, map_h / gh)
+    ox, oy = m + (map_w - gw * k) / 2, map_top - gh * k
+
+    def to_map(p):
+        p = np.asarray(p, float)
+        return np.column_stack([(p[:, 0] - gx0) * k + ox, (p[:, 1] - gy0) * k + oy])
+
+    for t in grid.tiles:
+        r = to_map([[t.x0, t.y0], [t.x1, t.y0], [t.x1, t.y1], [t.x0, t.y1]])
+        if not t.printed:
+            items.append(Fill(r, "glue"))
+    for p in lay.pieces:
+        items.append(Line(to_map(p.cut_polygon()), "cut", closed=True))
+        cx, cy = to_map(p.cut_polygon()).mean(axis=0)
+        items.append(Text((float(cx), float(cy) - 2), p.drawing.label, 6.0, "text", "middle", bold=True))
+    for t in grid.tiles:
+        r = to_map([[t.x0, t.y0], [t.x1, t.y0], [t.x1, t.y1], [t.x0, t.y1]])
+        items.append(Line(r, "grid", closed=True))
+        label = f"p{t.number}" if t.printed else "skip"
+        items.append(Text((float(r[3, 0] + 2), float(r[3, 1] - 5)), label, 4.0,
+                          "flag" if t.printed else "mark", "start", bold=t.printed))
+    items += _legend(m, m + 26, design)
+    sa = seam_allowance_mm(design, options)
+    items.append(Text((m, m + 18), f"Seam allowance {sa / 10:g} cm is included in every piece. "
+                      "Notch labels name the seam: A = garment A, B = garment B.", 3.5, "text", "start"))
+    items.append(Text((m, m + 12), "Edge letters (a), (b)... run counter-clockwise from corner 0; "
+                      "the assembly sheet says which edges to sew.", 3.5, "text", "start"))
+    fx, fy = options.scale_x, options.scale_y
+    if (fx, fy) != (1.0, 1.0):
+        items.append(Text((m, m + 6), f"Printer correction applied: x {fx:g}, y {fy:g}.", 3.5, "text", "start"))
+    draw_items(c, items, PageMap(offset=(0, 0)))
+
+
+def render_tiled(c: Canvas, design: Design, options: ExportOptions, drawings, lay: Layout, grid: TileGrid) -> int:
+    W, H = options.paper_size_mm()
+    c.setPageSize((W * MM_PT, H * MM_PT))
+    _cover(c, design, options, lay, grid, drawings)
+    c.showPage()
+    items = lay.items()
+    total = len(grid.printed)
+    for t in grid.printed:
+        c.setPageSize((W * MM_PT, H * MM_PT))
+        pm = PageMap(origin=(t.x0, t.y0), offset=(options.margin_mm, options.margin_mm),
+                     sx=options.scale_x, sy=options.scale_y)
+        under, over = _page_items(grid, t, items, total)
+        c.saveState()
+        clip_rect(c, pm, t.x0, t.y0, t.x1, t.y1)
+        draw_items(c, under, pm)
+        draw_items(c, visible(items, t.x0, t.y0, t.x1, t.y1), pm)
+        draw_items(c, over, pm)
+        c.restoreState()
+        c.showPage()
+    return 1 + total
+
+
+def export_pdf_tiled(design: Design, path: str, options: ExportOptions) -> ExportResult:
+    drawings = piece_drawings(design, options)
+    lay, grid = plan_pages(drawings, options)
+    c = Canvas(str(path), pageCompression=0)
+    c.setTitle(options.title or "reconfig pattern")
+    pages = render_tiled(c, design, options, drawings, lay, grid)
+    c.save()
+    return ExportResult(
+        "pdf-tiled", [str(path)], pages=pages, page_size_mm=options.paper_size_mm(),
+        details={"rows": grid.rows, "cols": grid.cols, "printed": len(grid.printed),
+                 "skipped": grid.rows * grid.cols - len(grid.printed),
+                 "tiles": [(t.row, t.col, t.number) for t in grid.tiles]},
+    )

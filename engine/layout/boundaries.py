@@ -1,0 +1,114 @@
+"""Straightening patch boundaries: faces on a boundary move to a neighbour patch when that
+shortens the seams, seams running along the cross field counting as shorter.
+
+This is iterated conditional modes on the labelling with a cut cost per mesh edge of
+length x (1 + ALIGN_WEIGHT x misalignment), misalignment = (1 - cos 4(edge angle - field
+angle)) / 2 (0 along either field direction, 1 at 45 degrees). It removes the saw teeth
+a graph-distance partition leaves and turns seams towards principal curvature lines. A
+move that would leave a patch in pieces is repaired afterwards by :func:`repair_pieces`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse
+import scipy.sparse.csgraph
+
+from ..progress import check
+from .crossfield import CrossField, edge_angles
+from .dual_graph import DualGraph
+from .frames import FaceFrames
+
+ALIGN_WEIGHT = 1.0
+SWEEPS = 8
+
+
+def cut_costs(graph: DualGraph, frames: FaceFrames, field: CrossField) -> np.ndarray:
+    """(e,) cost of cutting along each mesh edge (0 on the garment boundary: it is cut anyway)."""
+    ie = graph.interior
+    f, g = graph.edge_faces[ie].T
+    af, ag = edge_angles(graph, frames)
+    mis = 0.25 * ((1 - np.cos(4 * (af - field.theta[f]))) + (1 - np.cos(4 * (ag - field.theta[g]))))
+    out = np.zeros(len(graph.edge_len))
+    out[ie] = graph.edge_len[ie] * (1.0 + ALIGN_WEIGHT * mis)
+    return out
+
+
+def smooth_boundaries(graph: DualGraph, labels: np.ndarray, costs: np.ndarray, sweeps: int = SWEEPS, cancel=None) -> np.ndarray:
+    """(m,) labels after moving boundary faces to lower the total cut cost."""
+    lab = labels.copy()
+    fe = graph.face_edges
+    ef = graph.edge_faces
+    m = graph.n_faces
+    other = np.where(ef[fe, 0] == np.arange(m)[:, None], ef[fe, 1], ef[fe, 0])  # (m, 3)
+    c = costs[fe]  # (m, 3)
+    sizes = np.bincount(lab)
+    for _ in range(sweeps):
+        check(cancel)
+        nb = np.where(other >= 0, lab[np.maximum(other, 0)], lab[:, None])
+        cand = np.flatnonzero(np.any(nb != lab[:, None], axis=1))
+        moved = 0
+        for fi in cand:
+            o = other[fi]
+            own = lab[fi]
+            best, best_cost = own, None
+            nbl = [lab[x] if x >= 0 else -1 for x in o]
+            for lbl in sorted(set(l for l in nbl if l >= 0)):
+                cost = sum(c[fi, k] for k in range(3) if o[k] >= 0 and nbl[k] != lbl)
+                if best_cost is None or cost < best_cost - 1e-15 or (lbl == own and cost <= best_cost + 1e-15):
+                    best, best_cost = lbl, cost
+            if best != own and sizes[own] > 1:
+                lab[fi] = best
+                sizes[own] -= 1
+                sizes[best] += 1
+                moved += 1
+        if moved == 0:
+            break
+    return lab
+
+
+def repair_pieces(graph: DualGraph, labels: np.ndarray) -> np.ndarray:
+    """(m,) labels where every patch is one edge-connected piece: the smaller pieces of a
+    patch join the neighbour patch they share the longest boundary with."""
+    lab = labels.copy()
+    ie = graph.interior
+    a, b = graph.edge_faces[ie].T
+    m = graph.n_faces
+    for _ in range(20):
+        same = lab[a] == lab[b]
+        adj = scipy.sparse.coo_matrix((np.ones(int(same.sum())), (a[same], b[same])), shape=(m, m))
+        _n, comp = scipy.sparse.csgraph.connected_components(adj, directed=False)
+        area = np.bincount(comp, weights=graph.areas)
+        comp_label = np.zeros(_n, dtype=np.int64)
+        comp_label[comp] = lab
+        # the main piece of each label is its largest (ties: lowest component id)
+        order = np.lexsort((np.arange(_n), -area, comp_label))
+        main = np.zeros(_n, dtype=bool)
+        first = np.ones(_n, dtype=bool)
+        first[1:] = comp_label[order][1:] != comp_label[order][:-1]
+        main[order[first]] = True
+        stray = ~main
+        if not stray.any():
+            return lab
+        # longest boundary from each stray piece to another label
+        cross = ~same & stray[comp[a]]
+        cross_b = ~same & stray[comp[b]]
+        src = np.concatenate([comp[a][cross], comp[b][cross_b]])
+        dst = np.concatenate([lab[b][cross], lab[a][cross_b]])
+        w = np.concatenate([graph.edge_len[ie][cross], graph.edge_len[ie][cross_b]])
+        if len(src) == 0:
+            return lab
+        key = src * (lab.max() + 2) + dst
+        uk, inv = np.unique(key, return_inverse=True)
+        tot = np.bincount(inv, weights=w)
+        ks, kd = uk // (lab.max() + 2), uk % (lab.max() + 2)
+        order = np.lexsort((kd, -tot, ks))
+        firstk = np.ones(len(order), dtype=bool)
+        firstk[1:] = ks[order][1:] != ks[order][:-1]
+        target = np.full(_n, -1, dtype=np.int64)
+        target[ks[order][firstk]] = kd[order][firstk]
+        move = stray[comp] & (target[comp] >= 0)
+        if not move.any():
+            return lab
+        lab = np.where(move, target[comp], lab)
+    return lab

@@ -1,0 +1,184 @@
+"""Step 1 of the method: cut a garment into the requested number of patches.
+
+Pipeline (after the SIGGRAPH 2022 pattern-making method, with a target count instead of
+seam tracing): principal curvature -> smooth 4-RoSy cross field -> field-aware geodesic
+Lloyd partition to the requested count -> boundaries straightened -> disks enforced ->
+patches failing the stretch test split and neighbours passing together merged back ->
+corner limit enforced -> seams and statistics.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, Dict, Optional
+
+import numpy as np
+
+from ..errors import SettingsError
+from ..model import Garment, PatchLayout, Settings
+from ..progress import SubProgress, check, no_progress
+from .boundaries import cut_costs, repair_pieces, smooth_boundaries
+from .crossfield import solve_cross_field
+from .curvature import face_curvature
+from .dual_graph import DualGraph, build_dual_graph
+from .frames import face_frames
+from .metric import face_density, metric_graph, step_costs, vertex_neighbour_pairs
+from .partition import compact_labels, lloyd_partition
+from .patch_stretch import StretchCache
+from .patch_topology import corner_angles, corners_per_patch, patch_boundaries, patch_topology
+from .refine import RefineContext, enforce_corners, enforce_disks, refine_stretch
+from .seams import seams_from_labels
+from .symmetry import mirror_map, symmetric_labels
+
+MIN_FACES_PER_PATCH = 20
+COUNT_TOLERANCE = 0.15  # the patch count may end within 15% of the request
+STATS_LIMITS = (0.025, 0.05)
+
+
+def _check_request(garment: Garment, n_patches: int) -> None:
+    if int(n_patches) != n_patches or n_patches < 1:
+        raise SettingsError(f"patch count {n_patches!r}: ask for a whole number of patches, at least 1 (20 to 60 is usual).")
+    if garment.n_faces < MIN_FACES_PER_PATCH * n_patches:
+        most = garment.n_faces // MIN_FACES_PER_PATCH
+        raise SettingsError(
+            f"garment '{garment.name}' has {garment.n_faces} faces, too few for {n_patches} patches "
+            f"(each patch needs at least {MIN_FACES_PER_PATCH} faces). Ask for at most {most} patches, "
+            "or use a finer mesh of the garment."
+        )
+
+
+def compute_layout(
+    garment: Garment,
+    n_patches: int,
+    settings: Optional[Settings] = None,
+    progress=None,
+    cancel=None,
+) -> PatchLayout:
+    """Cut ``garment`` into about ``n_patches`` disk patches that flatten with little
+    stretch. Raises SettingsError when the garment is too small for the count."""
+    settings = settings or Settings()
+    progress = progress or no_progress
+    _check_request(garment, n_patches)
+    t0 = time.perf_counter()
+    graph = build_dual_graph(garment.vertices, garment.faces)
+    stretch = StretchCache(garment)
+    if settings.symmetric:
+        mirror = mirror_map(graph)  # raises SettingsError when not symmetric
+        half = graph.centroids[:, 0] >= 0
+        # the seam x = 0 is a seam of the layout: lay out one half for half the count
+        labels = _layout_labels(garment, graph, stretch, max(1, n_patches // 2), settings, SubProgress(progress, 0.0, 0.8), cancel, restrict=half)
+        labels = symmetric_labels(labels, mirror, half, graph)
+        ctx = _context(graph, garment, stretch, settings, None)
+        labels = enforce_disks(ctx, labels, cancel)
+    else:
+        labels = _layout_labels(garment, graph, stretch, n_patches, settings, SubProgress(progress, 0.0, 0.8), cancel)
+    check(cancel)
+    n = int(labels.max()) + 1
+    progress(0.85, "seams")
+    layout = PatchLayout(face_patch=labels.astype(np.int64), n_patches=n, seams=seams_from_labels(garment, labels, graph))
+    t_layout = time.perf_counter() - t0
+    progress(0.9, "stretch statistics")
+    layout.stats = layout_stats(garment, layout, graph=graph, cancel=cancel)
+    layout.stats["requested"] = int(n_patches)
+    layout.stats["time_s"] = round(t_layout, 3)
+    progress(1.0, f"{n} patches")
+    return layout
+
+
+def _context(graph: DualGraph, garment: Garment, stretch: StretchCache, settings: Settings, metric) -> RefineContext:
+    free = np.zeros(graph.n_faces, dtype=bool)
+    free[graph.edge_faces[graph.edge_faces[:, 1] < 0, 0]] = True
+    return RefineContext(
+        graph=graph,
+        metric=metric,
+        free_faces=free,
+        stretch=stretch,
+        limit=float(settings.max_stretch),
+        share=float(settings.stretch_share),
+        angles=corner_angles(graph),
+        min_faces=MIN_FACES_PER_PATCH // 2,
+    )
+
+
+def _layout_labels(
+    garment: Garment,
+    graph: DualGraph,
+    stretch: StretchCache,
+    n_patches: int,
+    settings: Settings,
+    progress,
+    cancel,
+    restrict: Optional[np.ndarray] = None,
+) -> np.ndarray:
+    """(m,) labels; with ``restrict`` (m,) bool only those faces are laid out (others -1)."""
+    if restrict is not None:
+        sub_faces = np.flatnonzero(restrict)
+        used, inv = np.unique(graph.faces[sub_faces].ravel(), return_inverse=True)
+        sub = Garment(garment.name, graph.vertices[used], inv.reshape(-1, 3).astype(np.int64))
+        sub_graph = build_dual_graph(sub.vertices, sub.faces)
+        inner = _layout_labels(sub, sub_graph, StretchCache(sub), n_patches, settings, progress, cancel)
+        out = np.full(graph.n_faces, -1, dtype=np.int64)
+        out[sub_faces] = inner
+        return out
+    progress(0.0, "principal curvature")
+    frames = face_frames(graph)
+    curv = face_curvature(graph, frames)
+    check(cancel)
+    progress(0.1, "cross field")
+    field = solve_cross_field(graph, frames, curv)
+    check(cancel)
+    pairs = vertex_neighbour_pairs(graph)
+    metric = metric_graph(graph, pairs, step_costs(graph, field, face_density(graph, curv, n_patches), pairs))
+    ctx = _context(graph, garment, stretch, settings, metric)
+    progress(0.2, f"growing {n_patches} patches")
+    labels = lloyd_partition(metric, n_patches, ctx.free_faces, cancel=cancel)
+    cuts = cut_costs(graph, frames, field)
+    labels = compact_labels(repair_pieces(graph, smooth_boundaries(graph, repair_pieces(graph, labels), cuts, cancel=cancel)))
+    progress(0.35, "disk patches")
+    labels = enforce_disks(ctx, labels, cancel)
+    max_count = max(n_patches, int(np.floor(n_patches * (1 + COUNT_TOLERANCE))))
+    progress(0.45, "stretch test")
+    labels = refine_stretch(ctx, labels, n_patches, max_count, progress=lambda f, msg: progress(None, msg), cancel=cancel)
+    progress(0.8, "straightening seams")
+    labels = compact_labels(repair_pieces(graph, smooth_boundaries(graph, labels, cuts, cancel=cancel)))
+    labels = enforce_disks(ctx, labels, cancel)
+    progress(0.9, "corners")
+    labels = enforce_corners(ctx, labels, max_count, cancel)
+    # straightening and corner fixes moved seams: test the stretch once more
+    labels = refine_stretch(ctx, compact_labels(labels), n_patches, max_count, cancel=cancel)
+    labels = enforce_corners(ctx, labels, max_count, cancel)
+    return compact_labels(labels)
+
+
+def layout_stats(garment: Garment, layout: PatchLayout, graph: DualGraph | None = None, cancel=None) -> Dict[str, Any]:
+    """Patch count, share of faces within +-2.5% and +-5% stretch, worst stretch, corners
+    per patch (max, mean), boundary loops per patch (max), disks, per engine.flatten's
+    default flattening. Faces of a patch that is not a disk count as failing."""
+    if graph is None:
+        graph = build_dual_graph(garment.vertices, garment.faces)
+    labels = np.asarray(layout.face_patch, dtype=np.int64)
+    n = int(labels.max()) + 1 if len(labels) else 0
+    cache = StretchCache(garment, iterations=30)
+    worst = np.full(len(labels), np.inf)
+    smin, smax = np.inf, -np.inf
+    for p in range(n):
+        check(cancel)
+        ids = np.flatnonzero(labels == p)
+        res = cache.measure(ids)
+        if res.worst is not None:
+            worst[res.faces] = res.worst
+    top = patch_topology(graph, labels, n)
+    corners = corners_per_patch(patch_boundaries(graph, labels), n)
+    finite = worst[np.isfinite(worst)]
+    out: Dict[str, Any] = {"n_patches": n, "n_faces": int(len(labels))}
+    for lim in STATS_LIMITS:
+        out[f"within_{lim * 100:g}pct"] = float(np.mean(worst <= lim)) if len(labels) else 0.0
+    out["worst_stretch"] = float(finite.max()) if len(finite) else None  # JSON has no NaN
+    out["failed_faces"] = int(np.count_nonzero(~np.isfinite(worst)))
+    out["corners_max"] = int(corners.max()) if n else 0
+    out["corners_mean"] = float(corners.mean()) if n else 0.0
+    out["loops_max"] = int(np.max(top.loops)) if n else 0
+    out["all_disks"] = bool(top.is_disk.all())
+    out["non_disks"] = int(np.count_nonzero(~top.is_disk))
+    out["corners"] = corners.tolist()
+    return out

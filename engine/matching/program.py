@@ -1,0 +1,281 @@
+"""The matching integer program of paper Section 4.2.2, built and solved with CP-SAT.
+
+The paper's program has binaries x_i^A, x_j^B, m_ij with an exact cover of each garment's
+patches by the selected segments (eq. 4), sum_j m_ij = x_i^A and sum_i m_ij = x_j^B
+(eq. 5), minimising sum D_ij m_ij (eq. 6). Substituting x by eq. 5 gives the same
+optimum with the pair variables only: one column per allowed pair (i, j), and one
+exact-cover row per patch of either garment (the pair covers the patches of its A
+segment and of its B segment). That is the production formulation ("pairs"); the
+paper's is kept (``formulation="paper"``) to cross-check it.
+
+Exact reduction (on by default): the LP relaxation (HiGHS) gives a lower bound LB and
+reduced costs rc >= 0 with cost(x) = LB + sum rc_q x_q for every cover x. With any
+feasible incumbent of cost UB, a column with rc_q > UB - LB cannot be in a solution
+better than UB, so it is dropped; the optimum of what is left is the global optimum.
+The incumbent comes from the program restricted to the columns of smallest reduced
+cost (and the designer's previous solution, when still allowed).
+
+Decisions: accepted and locked pairs are fixed; their patches leave the cover rows and
+every column touching them (or re-using their segments) is dropped; rejected pairs are
+dropped. Everything else is exact.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+from ortools.sat.python import cp_model
+from scipy import sparse
+from scipy.optimize import linprog
+
+from ..errors import InfeasibleError
+from ..model import ACCEPTED, LOCKED, PROPOSED, REJECTED, IPResult, Match, Segment
+from ..progress import CancelFlag, ProgressFn, no_progress
+from .decisions import DecisionsLike, check_decisions, fixed_pairs, normalise_decisions
+from .result import MatchingResult
+
+# CP-SAT needs integer costs: D is scaled and rounded (1e-6 resolution).
+COST_SCALE = 1_000_000
+POLL_S = 0.05  # how often the watchdog looks at the cancel flag
+
+
+@dataclass
+class Program:
+    """The pair-column program left after the designer's decisions.
+
+    pair_a, pair_b: (q,) segment index of each column; cost: (q,) D of each column;
+    rows: (r, q) sparse 0/1 exact-cover matrix, rows = free patches of A then of B;
+    free_a, free_b: the patch ids of the rows; fixed: the decided pairs (always kept).
+    """
+
+    pair_a: np.ndarray
+    pair_b: np.ndarray
+    cost: np.ndarray
+    rows: sparse.csr_matrix
+    free_a: np.ndarray
+    free_b: np.ndarray
+    fixed: List[Tuple[int, int]]
+    fixed_cost: float
+    uncovered_a: List[int]
+    uncovered_b: List[int]
+
+    @property
+    def n_columns(self) -> int:
+        return int(len(self.cost))
+
+
+def incidence(segments: Sequence[Segment], n_patches: int) -> sparse.csr_matrix:
+    """(n_segments, n_patches) 0/1: segment s contains patch p."""
+    r, c = [], []
+    for k, s in enumerate(segments):
+        for p in set(int(x) for x in s.patches):
+            if not 0 <= p < n_patches:
+                raise ValueError(f"segment {s.id} of garment {s.garment} names patch {p}, "
+                                 f"outside 0..{n_patches - 1}")
+            r.append(k)
+            c.append(p)
+    return sparse.csr_matrix((np.ones(len(r)), (r, c)), shape=(len(segments), n_patches))
+
+
+def build_program(segments_a: Sequence[Segment], segments_b: Sequence[Segment], n_patches_a: int,
+                  n_patches_b: int, D: np.ndarray, decisions: Optional[Dict[Tuple[int, int], str]] = None) -> Program:
+    """The pair-column program (see module doc); D: (na, nb), non-finite = not allowed."""
+    decisions = decisions or {}
+    D = np.asarray(D, dtype=float)
+    na, nb = len(segments_a), len(segments_b)
+    if D.shape != (na, nb):
+        raise ValueError(f"distance matrix is {D.shape}, expected ({na}, {nb})")
+    IA, IB = incidence(segments_a, n_patches_a), incidence(segments_b, n_patches_b)
+    fixed = fixed_pairs(decisions)
+    taken_a = np.zeros(n_patches_a, bool)
+    taken_b = np.zeros(n_patches_b, bool)
+    for a, b in fixed:
+        taken_a[list(segments_a[a].patches)] = True
+        taken_b[list(segments_b[b].patches)] = True
+    # A segment is still in play if it avoids every patch the fixed pairs took.
+    ok_a = np.asarray(IA[:, taken_a].sum(axis=1)).ravel() == 0
+    ok_b = np.asarray(IB[:, taken_b].sum(axis=1)).ravel() == 0
+    allowed = ok_a[:, None] & ok_b[None, :] & np.isfinite(D)
+    for (a, b), s in decisions.items():
+        if s == REJECTED:
+            allowed[a, b] = False
+    pa, pb = np.nonzero(allowed)
+    free_a = np.nonzero(~taken_a)[0]
+    free_b = np.nonzero(~taken_b)[0]
+    # Column q covers the free patches of segment pa[q] (rows 0..) and of pb[q] (rows after).
+    ca = IA[:, free_a][pa]
+    cb = IB[:, free_b][pb]
+    rows = sparse.hstack([ca, cb], format="csr").T.tocsr()
+    cover = np.asarray(rows.sum(axis=1)).ravel()
+    uncovered_a = [int(p) for p, c in zip(free_a, cover[:len(free_a)]) if c == 0]
+    uncovered_b = [int(p) for p, c in zip(free_b, cover[len(free_a):]) if c == 0]
+    fixed_cost = float(sum(D[a, b] for a, b in fixed))
+    return Program(pa.astype(np.int64), pb.astype(np.int64), D[pa, pb], rows, free_a, free_b, fixed, fixed_cost,
+                   uncovered_a, uncovered_b)
+
+
+# ---------------------------------------------------------------- LP relaxation
+@dataclass
+class Relaxation:
+    status: str  # "optimal" or "infeasible"
+    bound: float  # LP optimum (without the fixed pairs' cost)
+    reduced: np.ndarray  # (q,) reduced costs, >= 0 up to tolerance
+    x: np.ndarray  # (q,) LP solution
+
+
+def relax(prog: Program) -> Relaxation:
+    """LP relaxation of the cover program with HiGHS; x <= 1 is implied by the cover rows."""
+    q = prog.n_columns
+    if prog.rows.shape[0] == 0:
+        return Relaxation("optimal", 0.0, prog.cost.copy(), np.zeros(q))
+    res = linprog(prog.cost, A_eq=prog.rows, b_eq=np.ones(prog.rows.shape[0]), bounds=(0, None), method="highs")
+    if res.status != 0:
+        return Relaxation("infeasible", np.inf, np.zeros(q), np.zeros(q))
+    y = res.eqlin.marginals
+    rc = prog.cost - prog.rows.T @ y
+    return Relaxation("optimal", float(res.fun), rc, res.x)
+
+
+# ---------------------------------------------------------------- CP-SAT
+class _Watch(cp_model.CpSolverSolutionCallback):
+    """Records each better solution, reports it, and stops the search on cancel."""
+
+    def __init__(self, report: "Reporter", cancel, trust_bound: bool):
+        super().__init__()
+        self.report, self.cancel, self.trust_bound = report, cancel, trust_bound
+
+    def on_solution_callback(self) -> None:
+        self.report.solution(self.ObjectiveValue() / COST_SCALE,
+                             self.BestObjectiveBound() / COST_SCALE if self.trust_bound else -np.inf)
+        if self.cancel is not None and self.cancel.is_set():
+            self.StopSearch()
+
+
+class Reporter:
+    """History and progress messages for one solve_matching call.
+
+    offset: cost of the fixed pairs (outside the model); floor: a valid global lower
+    bound (the LP's), combined with the solver's bound when that bound is global.
+    """
+
+    def __init__(self, t0: float, offset: float, progress: ProgressFn, time_limit: float):
+        self.t0, self.offset, self.progress, self.time_limit = t0, offset, progress, time_limit
+        self.floor = -np.inf
+        self.history: List[Tuple[float, float, float]] = []
+
+    def solution(self, objective: float, bound: float) -> None:
+        obj = objective + self.offset
+        bound = min(max(bound + self.offset, self.floor), obj)
+        t = time.perf_counter() - self.t0
+        if self.history and obj >= self.history[-1][1] - 1e-12:
+            return
+        self.history.append((t, obj, bound))
+        gap = _gap(obj, bound)
+        self.progress(min(1.0, t / self.time_limit) if self.time_limit > 0 else None,
+                      f"objective {obj:.4f}, bound {bound:.4f}, gap {100 * gap:.2f}%")
+
+
+def _gap(obj: float, bound: float) -> float:
+    return max(0.0, obj - bound) / max(abs(obj), 1e-9)
+
+
+@dataclass
+class _Solve:
+    status: str  # optimal / feasible / infeasible / unknown
+    chosen: Optional[np.ndarray]  # column indices (into the columns passed)
+    objective: Optional[float]  # cost of chosen columns (unscaled, without offset)
+    bound: float  # lower bound (unscaled, without offset)
+
+
+def solve_cover(cost: np.ndarray, rows: sparse.csr_matrix, time_limit: float, workers: int = 2,
+                hint: Optional[np.ndarray] = None, report: Optional[Reporter] = None, trust_bound: bool = True,
+                cancel: Optional[CancelFlag] = None) -> _Solve:
+    """min cost . x s.t. rows x = 1, x binary, with CP-SAT.
+
+    cost: (q,); rows: (r, q); hint: (q,) bool, a previous solution (may be partial or
+    infeasible). report: where each better solution goes; trust_bound: the solver's bound
+    is a global one (false when the columns are a heuristic restriction).
+    """
+    q = len(cost)
+    model = cp_model.CpModel()
+    x = [model.NewBoolVar(f"m{k}") for k in range(q)]
+    rows = rows.tocsr()
+    for r in range(rows.shape[0]):
+        cols = rows.indices[rows.indptr[r]:rows.indptr[r + 1]]
+        if len(cols) == 0:
+            return _Solve("infeasible", None, None, np.inf)
+        model.AddExactlyOne([x[c] for c in cols])
+    icost = np.rint(np.asarray(cost) * COST_SCALE).astype(np.int64)
+    model.Minimize(cp_model.LinearExpr.WeightedSum(x, icost.tolist()))
+    if hint is not None:
+        for k in np.nonzero(hint)[0]:
+            model.AddHint(x[k], 1)
+    solver = cp_model.CpSolver()
+    solver.parameters.max_time_in_seconds = max(0.01, float(time_limit))
+    solver.parameters.num_workers = max(1, int(workers))
+    stop = threading.Event()
+    watchdog = None
+    if cancel is not None:
+        # A long search can go without new solutions: poll the flag from a thread too.
+        def poll():
+            while not stop.wait(POLL_S):
+                if cancel.is_set():
+                    solver.StopSearch()
+                    return
+        watchdog = threading.Thread(target=poll, daemon=True)
+        watchdog.start()
+    try:
+        if report is not None or cancel is not None:
+            code = solver.Solve(model, _Watch(report or Reporter(0.0, 0.0, no_progress, 0.0), cancel, trust_bound))
+        else:
+            code = solver.Solve(model)
+    finally:
+        stop.set()
+        if watchdog is not None:
+            watchdog.join()
+    if code in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+        vals = np.array([solver.BooleanValue(v) for v in x], dtype=bool)
+        chosen = np.nonzero(vals)[0]
+        status = "optimal" if code == cp_model.OPTIMAL else "feasible"
+        return _Solve(status, chosen, float(np.asarray(cost)[chosen].sum()),
+                      solver.BestObjectiveBound() / COST_SCALE)
+    if code == cp_model.INFEASIBLE:
+        return _Solve("infeasible", None, None, np.inf)
+    if code == cp_model.MODEL_INVALID:
+        raise RuntimeError(f"CP-SAT rejected the matching model: {solver.ResponseStats()}")
+    return _Solve("unknown", None, None, -np.inf)
+
+
+def solve_paper_formulation(segments_a, segments_b, n_patches_a, n_patches_b, D, time_limit=60.0,
+                            workers=2) -> Tuple[str, Optional[float], List[Tuple[int, int]]]:
+    """The paper's x/m program as written (eqs. 4-6), no decisions, no reduction.
+
+    Returns (status, objective, pairs); for cross-checking the production formulation.
+    """
+    D = np.asarray(D, dtype=float)
+    na, nb = D.shape
+    model = cp_model.CpModel()
+    xa = [model.NewBoolVar(f"xa{i}") for i in range(na)]
+    xb = [model.NewBoolVar(f"xb{j}") for j in range(nb)]
+    m = [[model.NewBoolVar(f"m{i}_{j}") for j in range(nb)] for i in range(na)]
+    for side, segs, x, n in (("A", segments_a, xa, n_patches_a), ("B", segments_b, xb, n_patches_b)):
+        for k in range(n):
+            model.Add(sum(x[i] for i, s in enumerate(segs) if k in s.patches) == 1)
+    for i in range(na):
+        model.Add(sum(m[i]) == xa[i])
+    for j in range(nb):
+        model.Add(sum(m[i][j] for i in range(na)) == xb[j])
+    icost = np.rint(D * COST_SCALE).astype(np.int64)
+    model.Minimize(sum(int(icost[i, j]) * m[i][j] for i in range(na) for j in range(nb)))
+    solver = cp_model.CpSolver()
+    solver.parameters.max_time_in_seconds = time_limit
+    solver.parameters.num_workers = workers
+    code = solver.Solve(model)
+    if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+        return ("infeasible" if code == cp_model.INFEASIBLE else "unknown"), None, []
+    pairs = [(i, j) for i in range(na) for j in range(nb) if solver.BooleanValue(m[i][j])]
+    return ("optimal" if code == cp_model.OPTIMAL else "feasible"), float(sum(D[i, j] for i, j in pairs)), pairs

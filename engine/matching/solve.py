@@ -1,0 +1,199 @@
+"""solve_matching: the matching program under a time limit, with progress, cancel, hints.
+
+Phases (see program.py for why each is exact):
+1. build the pair-column program after the designer's decisions;
+2. LP relaxation -> lower bound and reduced costs (an integral LP optimum is proven
+   optimal at once);
+3. incumbent: the previous solution if still a complete cover, else CP-SAT on the
+   columns of smallest reduced cost (grown until feasible);
+4. reduced-cost fixing against the incumbent, then CP-SAT on what is left, hinted with
+   the incumbent; its optimum is the global optimum.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Iterable, List, Optional, Sequence
+
+import numpy as np
+
+from ..errors import InfeasibleError
+from ..model import PROPOSED, IPResult, Match, Segment
+from ..progress import CancelFlag, ProgressFn, no_progress
+from .decisions import DecisionsLike, check_decisions, normalise_decisions
+from .infeasible import explain_infeasible
+from .program import Program, Reporter, build_program, relax, solve_cover
+from .result import MatchingResult
+
+FIRST_RESTRICTION = 2000  # columns in the first incumbent search
+RC_TOL = 1e-5  # slack on reduced-cost fixing for LP tolerances and cost rounding
+
+
+def _hint_columns(prog: Program, hint: Optional[Iterable]) -> np.ndarray:
+    """(q,) bool: the previous solution's pairs that are still columns."""
+    mask = np.zeros(prog.n_columns, dtype=bool)
+    if not hint:
+        return mask
+    pairs = set()
+    for h in hint:
+        a, b = (h.a, h.b) if isinstance(h, Match) else (h[0], h[1])
+        pairs.add((int(a), int(b)))
+    if not pairs:
+        return mask
+    key = {(int(a), int(b)): k for k, (a, b) in enumerate(zip(prog.pair_a, prog.pair_b))}
+    for p in pairs:
+        if p in key:
+            mask[key[p]] = True
+    return mask
+
+
+def _is_cover(prog: Program, chosen: np.ndarray) -> bool:
+    if prog.rows.shape[0] == 0:
+        return len(chosen) == 0
+    if len(chosen) == 0:
+        return False
+    cover = np.asarray(prog.rows[:, chosen].sum(axis=1)).ravel()
+    return bool(np.all(cover == 1))
+
+
+def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment], n_patches_a: int, n_patches_b: int,
+                   D: np.ndarray, decisions: DecisionsLike = None, time_limit: float = 60.0,
+                   hint: Optional[Iterable] = None, progress: Optional[ProgressFn] = None,
+                   cancel: Optional[CancelFlag] = None, workers: int = 2, reduce: bool = True,
+                   on_infeasible: str = "raise") -> MatchingResult:
+    """Best matching of segments_a to segments_b (paper eqs. 4-6) honouring decisions.
+
+    D: (na, nb) segment distances (inf = never pair); decisions: {(a, b): status} or
+    Matches; hint: the previous matches (Match or (a, b)), used where still allowed;
+    time_limit: seconds for the whole call; reduce: LP reduced-cost fixing (exact).
+    Infeasible programs raise InfeasibleError with the diagnosis, or with
+    ``on_infeasible="return"`` give status "infeasible" and the diagnosis in ``message``.
+    """
+    t0 = time.perf_counter()
+    progress = progress or no_progress
+    dec = normalise_decisions(decisions)
+    check_decisions(segments_a, segments_b, dec)
+    D = np.asarray(D, dtype=float)
+    prog = build_program(segments_a, segments_b, n_patches_a, n_patches_b, D, dec)
+    report = Reporter(t0, prog.fixed_cost, progress, time_limit)
+    stats = {"columns": prog.n_columns, "rows": int(prog.rows.shape[0])}
+
+    def remaining() -> float:
+        return time_limit - (time.perf_counter() - t0)
+
+    def finish(status: str, chosen: Optional[np.ndarray], bound: Optional[float], message: str = "") -> MatchingResult:
+        matches = [Match(a, b, float(D[a, b]), dec[(a, b)]) for a, b in prog.fixed]
+        objective = None
+        if chosen is not None:
+            matches += [Match(int(prog.pair_a[k]), int(prog.pair_b[k]), float(prog.cost[k]), PROPOSED) for k in chosen]
+            objective = float(sum(m.distance for m in matches))
+            if bound is not None:
+                bound = min(bound, objective)
+        matches.sort(key=lambda m: (m.a, m.b))
+        gap = None if objective is None or bound is None else max(0.0, objective - bound) / max(abs(objective), 1e-9)
+        ip = IPResult(status=status, objective=objective, bound=bound, gap=gap, time_s=time.perf_counter() - t0)
+        if status == "infeasible" and on_infeasible == "raise":
+            raise InfeasibleError(message)
+        done = {"optimal": "optimal", "feasible": "time limit reached", "cancelled": "cancelled"}.get(status, status)
+        progress(1.0, f"{done}: {len(matches)} pairs" + (f", objective {objective:.4f}" if objective is not None else ""))
+        return MatchingResult(matches=matches, ip=ip, history=list(report.history), message=message, stats=stats)
+
+    def infeasible() -> MatchingResult:
+        return finish("infeasible", None, None,
+                      explain_infeasible(segments_a, segments_b, n_patches_a, n_patches_b, D, dec, prog))
+
+    def stopped(chosen, bound) -> MatchingResult:
+        cancelled = cancel is not None and cancel.is_set()
+        if chosen is None:
+            return finish("cancelled" if cancelled else "timeout", None, None)
+        return finish("cancelled" if cancelled else "feasible", chosen, bound)
+
+    if prog.rows.shape[0] == 0:  # the decided pairs cover both garments
+        report.solution(0.0, 0.0)
+        return finish("optimal", np.zeros(0, dtype=np.int64), prog.fixed_cost)
+    if prog.uncovered_a or prog.uncovered_b:
+        return infeasible()
+    hinted = _hint_columns(prog, hint)
+    if cancel is not None and cancel.is_set():
+        return stopped(None, None)
+
+    if not reduce:
+        progress(None, f"solving {prog.n_columns} pair columns")
+        res = solve_cover(prog.cost, prog.rows, remaining(), workers, hinted, report, True, cancel)
+        if res.status == "infeasible":
+            return infeasible()
+        bound = res.bound + prog.fixed_cost if np.isfinite(res.bound) else None
+        if res.status == "optimal":
+            return finish("optimal", res.chosen, res.objective + prog.fixed_cost)
+        return stopped(res.chosen, bound)
+
+    progress(None, f"LP relaxation of {prog.n_columns} pair columns")
+    t_lp = time.perf_counter()
+    lp = relax(prog)
+    stats["lp_s"] = time.perf_counter() - t_lp
+    if lp.status == "infeasible":
+        return infeasible()
+    stats["lp_bound"] = lp.bound + prog.fixed_cost
+    report.floor = lp.bound + prog.fixed_cost
+    if np.all(np.minimum(np.abs(lp.x), np.abs(lp.x - 1.0)) < 1e-7):
+        chosen = np.nonzero(lp.x > 0.5)[0]
+        if _is_cover(prog, chosen):  # an integral LP optimum is the IP optimum
+            report.solution(float(prog.cost[chosen].sum()), lp.bound)
+            stats["kept_columns"] = int(len(chosen))
+            return finish("optimal", chosen, lp.bound + prog.fixed_cost)
+
+    # Incumbent.
+    best: Optional[np.ndarray] = None
+    if hinted.any() and _is_cover(prog, np.nonzero(hinted)[0]):
+        best = np.nonzero(hinted)[0]
+        report.solution(float(prog.cost[best].sum()), -np.inf)
+    order = np.argsort(lp.reduced, kind="stable")
+    size = min(prog.n_columns, max(FIRST_RESTRICTION, 20 * prog.rows.shape[0]))
+    # Every column with reduced cost below this was in a restricted program solved to optimality.
+    restricted_optimal_within = -np.inf
+    while best is None or size < prog.n_columns:
+        if cancel is not None and cancel.is_set():
+            return stopped(best, report.floor)
+        if remaining() <= 0:
+            return stopped(best, report.floor)
+        sub = np.union1d(order[:size], np.nonzero((lp.x > 1e-9) | hinted)[0])
+        sub_hint = hinted[sub] if best is None else np.isin(sub, best)
+        res = solve_cover(prog.cost[sub], prog.rows[:, sub], max(0.05, 0.5 * remaining()), workers, sub_hint,
+                          report, False, cancel)
+        if res.chosen is not None:
+            cand = sub[res.chosen]
+            if best is None or prog.cost[cand].sum() < prog.cost[best].sum():
+                best = cand
+            if res.status == "optimal":
+                restricted_optimal_within = float(lp.reduced[order[size]]) if size < prog.n_columns else np.inf
+            break
+        if res.status == "infeasible":
+            if size >= prog.n_columns:
+                return infeasible()
+            size = min(prog.n_columns, size * 4)
+            continue
+        return stopped(best, report.floor)  # time out or cancel in the restricted search
+    stats["incumbent_s"] = time.perf_counter() - t0
+
+    ub = float(prog.cost[best].sum())
+    threshold = ub - lp.bound + RC_TOL * (1 + prog.rows.shape[0])
+    keep = np.nonzero(lp.reduced <= threshold)[0]
+    stats["kept_columns"] = int(len(keep))
+    if threshold < restricted_optimal_within:
+        # Every column that could improve on the incumbent was in the restricted program,
+        # which was solved to optimality: the incumbent is optimal.
+        return finish("optimal", best, ub + prog.fixed_cost)
+    if cancel is not None and cancel.is_set():
+        return stopped(best, report.floor)
+    progress(None, f"{len(keep)} of {prog.n_columns} columns can still improve; proving optimality")
+    res = solve_cover(prog.cost[keep], prog.rows[:, keep], max(0.05, remaining()), workers, np.isin(keep, best),
+                      report, True, cancel)
+    if res.chosen is not None and res.objective < ub:
+        best, ub = keep[res.chosen], res.objective
+    if res.status == "optimal":
+        return finish("optimal", best, ub + prog.fixed_cost)
+    # The reduced program's bound is global for solutions better than the incumbent.
+    bound = max(report.floor, min(res.bound, ub) + prog.fixed_cost) if np.isfinite(res.bound) else report.floor
+    if res.status == "infeasible":  # cannot happen with the incumbent kept, but be safe
+        return finish("optimal", best, ub + prog.fixed_cost)
+    return stopped(best, bound)

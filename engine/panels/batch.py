@@ -1,0 +1,105 @@
+"""Fit the panels of every matched pair, in parallel when there are several.
+
+Pairs are independent, so they go to a ProcessPoolExecutor (the 'spawn' start method:
+forking a process that runs Qt or other threads is unsafe, and spawn works from any
+thread). If a pool cannot be started or breaks, the remaining pairs are fitted serially.
+Restart seeds come from the pair (fit.pair_seed), so serial and parallel runs agree.
+Labels are "1", "2", ... in order of decreasing panel area (ties: by panel id), so the
+largest piece is always "1" on the cutting table.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing as mp
+from concurrent.futures.process import BrokenProcessPool
+from typing import Dict, List, Optional, Tuple
+
+import numpy as np
+
+from ..errors import Cancelled
+from ..model import Panel, Segment, Settings
+from ..progress import check
+from .fit import fit_panel
+from .shape import signed_area
+
+
+def _fit_job(args) -> Panel:
+    seg_a, seg_b, settings, panel_id, fixed = args
+    return fit_panel(seg_a, seg_b, settings, panel_id=panel_id, fixed_corners=fixed)
+
+
+def _job(i: int, pair, settings: Settings, locked: Dict[int, Panel]):
+    fixed = locked[i].corners if i in locked else None
+    return (pair[0], pair[1], settings, i, fixed)
+
+
+def _keep_flags(panel: Panel, old: Optional[Panel]) -> Panel:
+    if old is not None:  # a kept panel stays locked, and edited only if it was drawn by hand
+        panel.locked, panel.edited = True, old.edited
+    return panel
+
+
+def assign_labels(panels: List[Panel]) -> None:
+    """Label panels "1", "2", ... by decreasing area (in place)."""
+    order = sorted(panels, key=lambda p: (-abs(signed_area(np.asarray(p.corners))), p.id))
+    for n, p in enumerate(order, start=1):
+        p.label = str(n)
+
+
+def fit_panels(pairs: List[Tuple[Segment, Segment]], settings: Settings,
+               locked: Optional[Dict[int, Panel]] = None, processes: int = 2,
+               progress=None, cancel=None) -> List[Panel]:
+    """One panel per (segment of A, segment of B) pair; panel id = index in ``pairs``.
+
+    locked: panel id -> a panel the designer locked or drew; its corners are kept and
+    only placed again on its two segments.
+    """
+    locked = dict(locked or {})
+    jobs = [_job(i, pair, settings, locked) for i, pair in enumerate(pairs)]
+    results: Dict[int, Panel] = {}
+    total = max(len(jobs), 1)
+
+    def report(msg):
+        if progress is not None:
+            progress(len(results) / total, msg)
+
+    report("fitting panels")
+    check(cancel)
+    if processes > 1 and len(jobs) > 1:
+        try:
+            _fit_parallel(jobs, processes, results, report, cancel)
+        except (BrokenProcessPool, OSError, RuntimeError, ImportError):
+            pass  # fall back to serial for whatever is left
+    for job in jobs:
+        i = job[3]
+        if i in results:
+            continue
+        check(cancel)
+        results[i] = _fit_job(job)
+        report(f"panel {len(results)} of {len(jobs)} fitted")
+    panels = [_keep_flags(results[i], locked.get(i)) for i in range(len(jobs))]
+    assign_labels(panels)
+    report("panels fitted")
+    return panels
+
+
+def _fit_parallel(jobs, processes, results, report, cancel) -> None:
+    ctx = mp.get_context("spawn")
+    pool = cf.ProcessPoolExecutor(max_workers=min(processes, len(jobs)), mp_context=ctx)
+    try:
+        futures = {pool.submit(_fit_job, job): job[3] for job in jobs}
+        pending = set(futures)
+        while pending:
+            done, pending = cf.wait(pending, timeout=0.2, return_when=cf.FIRST_COMPLETED)
+            for f in done:
+                results[futures[f]] = f.result()
+                report(f"panel {len(results)} of {len(jobs)} fitted")
+            if cancel is not None and cancel.is_set():
+                for f in pending:
+                    f.cancel()
+                raise Cancelled("cancelled by the user")
+    finally:
+        # waits for at most the pairs already running (a few seconds), so no orphan
+        # worker outlives the call
+        pool.shutdown(wait=True, cancel_futures=True)

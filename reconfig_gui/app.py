@@ -1,0 +1,56 @@
+"""``reconfig-gui [A.obj B.obj] [--units U]``: the application's entry point."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import List, Optional
+
+from PySide6.QtWidgets import QApplication
+
+ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_PAIR = (ROOT / "resources" / "samples" / "skirt.obj", ROOT / "resources" / "samples" / "crop_top.obj")
+ORGANIZATION, APPLICATION = "reconfig", "reconfig"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from .garment_io import UNITS
+
+    p = argparse.ArgumentParser(prog="reconfig-gui", description="Design reconfigurable garments.")
+    p.add_argument("garment_a", nargs="?", help="mesh of garment A (default: the bundled skirt)")
+    p.add_argument("garment_b", nargs="?", help="mesh of garment B (default: the bundled crop top)")
+    p.add_argument("--units", choices=UNITS, default="auto", help="units of the mesh files (default: guess)")
+    p.add_argument("--design", help="open a saved design instead of two meshes")
+    return p
+
+
+def initial_paths(args) -> dict:
+    """The garments to open at start: the given ones, else the bundled pair if present."""
+    if args.garment_a or args.garment_b:
+        return {s: p for s, p in (("A", args.garment_a), ("B", args.garment_b)) if p}
+    return {s: str(p) for s, p in zip("AB", DEFAULT_PAIR) if p.is_file()}
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    args = build_parser().parse_args(argv)
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    app.setOrganizationName(ORGANIZATION)
+    app.setApplicationName(APPLICATION)
+    app.setApplicationDisplayName("reconfig")
+    from .main_window import MainWindow
+
+    window = MainWindow(units=args.units)
+    window.show()
+    if args.design:
+        window.open_session(args.design)
+    else:
+        window.offer_recovery()
+        paths = initial_paths(args)
+        if paths:
+            window.open_garments(paths, args.units)
+    return app.exec()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

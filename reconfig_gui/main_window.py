@@ -1,0 +1,627 @@
+"""The main window: two garment viewports side by side, the steps, and the review docks.
+
+The window owns the Document (the current design and its undo stack) and a TaskRunner
+(one engine step at a time in a worker thread). Views never change the design
+themselves: they emit what the designer asked for; the window turns it into a new
+design, pushes it on the undo stack, and every view redraws from ``document.changed``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import traceback
+from pathlib import Path
+from typing import Dict, List, Optional
+
+from PySide6.QtCore import QSettings, Qt, QTimer
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+from PySide6.QtWidgets import (QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QProgressBar,
+                               QPushButton, QSplitter, QUndoView, QWidget)
+
+from engine.errors import ReconfigError
+from engine.model import Design, Garment, Settings
+
+from . import engine_api, scene, session, steps, undo
+from .document import Document
+from .error_dialog import show_error
+from .garment_io import load_garment
+from .log_dock import LogView
+from .match_table import MatchTable
+from .metrics_panel import MetricsPanel
+from .open_dialog import ask_garment_file
+from .panel_canvas import PanelCanvas
+from .recent import add_recent, recent_files
+from .settings_dock import SettingsPanel
+from .viewport import GarmentView
+from .workers import TaskRunner
+
+SIDES = ("A", "B")
+# The mode each step's result is best looked at in.
+MODE_AFTER = {steps.DECOMPOSE: scene.PATCHES, steps.MATCH: scene.SEGMENTS, steps.FIT: scene.SEGMENTS}
+
+
+class MainWindow(QMainWindow):
+    def __init__(self, qsettings: Optional[QSettings] = None, recovery_dir: Optional[Path] = None,
+                 autosave_ms: int = session.AUTOSAVE_MS, units: str = "auto"):
+        super().__init__()
+        self.setObjectName("MainWindow")
+        self.qsettings = qsettings if qsettings is not None else QSettings()
+        self.units = units
+        self.document = Document(self)
+        self.runner = TaskRunner(self)
+        self.garments: Dict[str, Optional[Garment]] = {"A": None, "B": None}
+        self.settings = Settings()  # used until both garments are open; then design.settings
+        self.mode = scene.INPUT
+        self.rows: List[scene.Row] = []
+        self._shown: Dict[str, tuple] = {}  # side -> (mesh identity, mode) last drawn
+        self._selected_row = -1
+        self._closing = False
+        self.ask_before_close = True
+
+        self._build_views()
+        self._build_docks()
+        self._build_status_bar()
+        self._build_actions()
+        self._build_menus_and_toolbars()
+        self.autosaver = session.Autosaver(lambda: self.document.design, self.document.is_dirty,
+                                           recovery_dir, autosave_ms, self)
+        self.autosaver.saved.connect(lambda p: self.statusBar().showMessage(f"Autosaved to {p}", 3000))
+        self.autosaver.failed.connect(self.log.log)
+
+        self.document.changed.connect(self._refresh)
+        self.document.undo_stack.cleanChanged.connect(self._update_title)
+        self.document.undo_stack.indexChanged.connect(self._update_actions)
+        self.runner.started.connect(self._task_started)
+        self.runner.progress.connect(self._task_progress)
+        self.runner.finished.connect(self._task_finished)
+        self.runner.failed.connect(self._task_failed)
+        self.runner.cancelled.connect(self._task_cancelled)
+        self.runner.succeeded.connect(lambda t, _: self.log.log(f"{t}: done in {self.runner.elapsed():.2f} s"))
+
+        self.resize(1600, 1000)
+        geometry = self.qsettings.value("window/geometry")
+        if geometry is not None:
+            self.restoreGeometry(geometry)
+        state = self.qsettings.value("window/state")
+        if state is not None:
+            self.restoreState(state)
+        self._refresh()
+
+    # ------------------------------------------------------------------ building
+    def _build_views(self) -> None:
+        self.views: Dict[str, GarmentView] = {}
+        splitter = QSplitter(Qt.Orientation.Horizontal)
+        for side in SIDES:
+            view = GarmentView(f"Garment {side}: none (File > Open garment {side})")
+            view.setObjectName(f"view{side}")
+            view.face_picked.connect(lambda face, key, s=side: self._on_face_picked(s, face, key))
+            splitter.addWidget(view)
+            self.views[side] = view
+        self.setCentralWidget(splitter)
+
+    def _dock(self, title: str, name: str, widget: QWidget, area) -> QDockWidget:
+        dock = QDockWidget(title, self)
+        dock.setObjectName(name)  # saveState needs names
+        dock.setWidget(widget)
+        self.addDockWidget(area, dock)
+        return dock
+
+    def _build_docks(self) -> None:
+        L, R, B = (Qt.DockWidgetArea.LeftDockWidgetArea, Qt.DockWidgetArea.RightDockWidgetArea,
+                   Qt.DockWidgetArea.BottomDockWidgetArea)
+        self.settings_panel = SettingsPanel()
+        self.settings_panel.setting_changed.connect(self._on_setting_changed)
+        self.settings_dock = self._dock("Settings", "settingsDock", self.settings_panel, L)
+        self.match_table = MatchTable()
+        self.match_table.row_selected.connect(self._on_row_selected)
+        self.match_table.decision_requested.connect(self._on_decision)
+        self.matches_dock = self._dock("Matches", "matchesDock", self.match_table, R)
+        self.metrics_panel = MetricsPanel()
+        self.metrics_dock = self._dock("Metrics", "metricsDock", self.metrics_panel, R)
+        self.undo_view = QUndoView(self.document.undo_stack)
+        self.undo_view.setEmptyLabel("(opened)")
+        self.history_dock = self._dock("History", "historyDock", self.undo_view, R)
+        self.tabifyDockWidget(self.metrics_dock, self.history_dock)
+        self.metrics_dock.raise_()
+        self.panel_canvas = PanelCanvas()
+        self.panel_canvas.corners_edited.connect(self._on_corners_edited)
+        self.panels_dock = self._dock("Panels", "panelsDock", self.panel_canvas, B)
+        self.log = LogView()
+        self.log_dock = self._dock("Log", "logDock", self.log, B)
+        self.tabifyDockWidget(self.panels_dock, self.log_dock)
+        self.panels_dock.raise_()
+        self.resizeDocks([self.panels_dock], [300], Qt.Orientation.Vertical)
+        self.resizeDocks([self.settings_dock, self.matches_dock], [300, 460], Qt.Orientation.Horizontal)
+
+    def _build_status_bar(self) -> None:
+        bar = self.statusBar()
+        self.stale_label = QLabel()
+        self.stale_label.setObjectName("staleLabel")
+        self.stale_label.setStyleSheet("background: #ffd98a; color: #5a3a00; padding: 1px 6px;")
+        self.stale_label.hide()
+        self.task_label = QLabel()
+        self.progress_bar = QProgressBar()
+        self.progress_bar.setMaximumWidth(260)
+        self.progress_bar.setRange(0, 1000)
+        self.cancel_button = QPushButton("Cancel")
+        self.cancel_button.setObjectName("cancelButton")
+        self.cancel_button.clicked.connect(self.cancel_task)
+        for w in (self.stale_label, self.task_label, self.progress_bar, self.cancel_button):
+            bar.addPermanentWidget(w)
+        for w in (self.task_label, self.progress_bar, self.cancel_button):
+            w.hide()
+
+    def _action(self, text: str, slot, shortcut=None, tip: str = "", name: str = "") -> QAction:
+        act = QAction(text, self)
+        act.setObjectName(name or text)
+        if shortcut:
+            act.setShortcut(QKeySequence(shortcut))
+        act.setStatusTip(tip)
+        act.setToolTip(tip or text)
+        act.triggered.connect(slot)
+        return act
+
+    def _build_actions(self) -> None:
+        self.act_open = {s: self._action(f"Open garment {s}…", lambda _=False, s=s: self.ask_open_garment(s),
+                                         "Ctrl+O" if s == "A" else "Ctrl+Shift+O",
+                                         f"Open the mesh of garment {s}", f"open{s}") for s in SIDES}
+        self.act_open_session = self._action("Open design…", self.ask_open_session, None,
+                                             "Open a saved design (session)", "openSession")
+        self.act_save = self._action("Save design", self.save_session, QKeySequence.StandardKey.Save,
+                                     "Save the design", "save")
+        self.act_save_as = self._action("Save design as…", self.save_session_as, QKeySequence.StandardKey.SaveAs,
+                                        "Save the design to a new file", "saveAs")
+        self.act_export = self._action("Export templates…", self.ask_export, "Ctrl+E",
+                                       "Export the panels as cutting templates", "export")
+        self.act_quit = self._action("Quit", self.close, QKeySequence.StandardKey.Quit, "", "quit")
+        self.act_step = {
+            steps.DECOMPOSE: self._action("Decompose", lambda: self.run_step(steps.DECOMPOSE), "F5",
+                                          "Cut both garments into patches and list candidate segments", "decompose"),
+            steps.MATCH: self._action("Find matches", lambda: self.run_step(steps.MATCH), "F6",
+                                      "Find the regions both garments can share (integer program)", "match"),
+            steps.FIT: self._action("Fit panels", lambda: self.run_step(steps.FIT), "F7",
+                                    "Fit one shared panel per matched pair", "fit"),
+        }
+        self.act_cancel = self._action("Cancel", self.cancel_task, "Esc", "Stop the running step", "cancel")
+        self.act_undo = self._action("Undo", self.document.undo_stack.undo, QKeySequence.StandardKey.Undo, "", "undo")
+        self.act_redo = self._action("Redo", self.document.undo_stack.redo, "Ctrl+Shift+Z", "", "redo")
+        self.act_reset_camera = self._action("Reset cameras", self.reset_cameras, "Home", "", "resetCamera")
+        self.mode_group = QActionGroup(self)
+        self.act_mode = {}
+        for i, mode in enumerate(scene.MODES):
+            act = self._action(scene.MODE_TITLES[mode], lambda _=False, m=mode: self.set_mode(m),
+                               f"Ctrl+{i + 1}", f"Show {scene.MODE_TITLES[mode].lower()} in both views", f"mode_{mode}")
+            act.setCheckable(True)
+            self.mode_group.addAction(act)
+            self.act_mode[mode] = act
+        self.act_mode[scene.INPUT].setChecked(True)
+
+    def _build_menus_and_toolbars(self) -> None:
+        m = self.menuBar().addMenu("&File")
+        m.addAction(self.act_open["A"])
+        m.addAction(self.act_open["B"])
+        self.recent_menu = {s: m.addMenu(f"Recent as garment {s}") for s in SIDES}
+        for s in SIDES:
+            self.recent_menu[s].aboutToShow.connect(lambda s=s: self._fill_recent(s))
+        m.addSeparator()
+        for act in (self.act_open_session, self.act_save, self.act_save_as):
+            m.addAction(act)
+        m.addSeparator()
+        m.addAction(self.act_export)
+        m.addSeparator()
+        m.addAction(self.act_quit)
+        m = self.menuBar().addMenu("&Edit")
+        m.addAction(self.act_undo)
+        m.addAction(self.act_redo)
+        m = self.menuBar().addMenu("&Run")
+        for act in self.act_step.values():
+            m.addAction(act)
+        m.addSeparator()
+        m.addAction(self.act_cancel)
+        m = self.menuBar().addMenu("&View")
+        for act in self.act_mode.values():
+            m.addAction(act)
+        m.addSeparator()
+        m.addAction(self.act_reset_camera)
+        m.addSeparator()
+        for dock in (self.settings_dock, self.matches_dock, self.metrics_dock, self.history_dock,
+                     self.panels_dock, self.log_dock):
+            m.addAction(dock.toggleViewAction())
+
+        tb = self.addToolBar("Steps")
+        tb.setObjectName("stepsToolbar")
+        tb.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
+        tb.addAction(self.act_open["A"])
+        tb.addAction(self.act_open["B"])
+        tb.addSeparator()
+        for act in self.act_step.values():
+            tb.addAction(act)
+        tb.addSeparator()
+        tb.addAction(self.act_export)
+        tb.addSeparator()
+        tb.addAction(self.act_undo)
+        tb.addAction(self.act_redo)
+        tb = self.addToolBar("View")
+        tb.setObjectName("viewToolbar")
+        tb.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
+        for act in self.act_mode.values():
+            tb.addAction(act)
+        self.steps_toolbar = self.findChild(type(tb), "stepsToolbar")
+
+    # ------------------------------------------------------------------ garments
+    def ask_open_garment(self, side: str) -> None:
+        folder = str(Path(recent_files(self.qsettings)[0]).parent) if recent_files(self.qsettings) else ""
+        chosen = ask_garment_file(self, side, folder, self.units)
+        if chosen:
+            self.open_garments({side: chosen[0]}, chosen[1])
+
+    def _fill_recent(self, side: str) -> None:
+        menu = self.recent_menu[side]
+        menu.clear()
+        files = recent_files(self.qsettings)
+        if not files:
+            menu.addAction("(none)").setEnabled(False)
+        for path in files:
+            menu.addAction(Path(path).name, lambda p=path, s=side: self.open_garments({s: p}, self.units)).setToolTip(path)
+
+    def open_garments(self, paths: Dict[str, str], units: Optional[str] = None) -> bool:
+        """Read the garment files ({"A": path, ...}) in a worker; show them when read.
+        Returns False when another step is running."""
+        if self.runner.busy():
+            self.statusBar().showMessage(f"Wait for '{self.runner.title()}' to finish or cancel it.", 5000)
+            return False
+        units = units or self.units
+        paths = {s: str(p) for s, p in paths.items()}
+
+        def job(progress, cancel):
+            out = {}
+            for i, (side, path) in enumerate(paths.items()):
+                progress(i / len(paths), f"reading {Path(path).name}")
+                try:
+                    out[side] = load_garment(path, units)
+                except ReconfigError as exc:
+                    # The engine's message names the problem; make sure it names the file too.
+                    text = str(exc)
+                    name = Path(path).name
+                    raise type(exc)(text if name in text else f"{name}: {text}") from exc
+            return out
+
+        names = " and ".join(Path(p).name for p in paths.values())
+        self.runner.run(f"Open {names}", job, self._garments_loaded)
+        return True
+
+    def _garments_loaded(self, loaded: Dict[str, Garment]) -> None:
+        for side, g in loaded.items():
+            self.garments[side] = g
+            add_recent(self.qsettings, g.source or g.name)
+            self.log.log(f"garment {side}: {g.name}, {len(g.vertices)} vertices, {g.n_faces} faces, "
+                         f"read in {g.units} (area {g.area():.3f} m²)")
+        if self.garments["A"] is not None and self.garments["B"] is not None:
+            settings = self.document.design.settings if self.document.design else self.settings
+            design = engine_api.new_design(self.garments["A"], self.garments["B"], settings)
+            if self.document.design is None:
+                self.document.reset(design)
+                self.document.undo_stack.resetClean()  # new garments: unsaved work
+            else:
+                undo.push(self.document, design, "Open " + ", ".join(f"{s}: {g.name}" for s, g in loaded.items()))
+        else:
+            self._refresh()
+
+    # ------------------------------------------------------------------ steps
+    def step_enabled(self, step: str) -> bool:
+        return (not self.runner.busy() and engine_api.has(steps.ENGINE_FUNCTION[step])
+                and steps.can_run(self.document.design, step))
+
+    def run_step(self, step: str) -> None:
+        if not self.step_enabled(step):
+            return
+        fn = engine_api.pipeline(steps.ENGINE_FUNCTION[step])
+        design = self.document.design
+        title = steps.TITLES[step]
+
+        def done(new: Design) -> None:
+            undo.push(self.document, new, title)
+            if MODE_AFTER.get(step) in scene.available_modes(new):
+                self.set_mode(MODE_AFTER[step])
+
+        self.runner.run(title, lambda progress, cancel: fn(design, progress=progress, cancel=cancel), done)
+
+    def run_task(self, title: str, fn, on_result=None) -> None:
+        """Run any ``fn(progress, cancel)`` with the step UI (progress, cancel, errors)."""
+        self.runner.run(title, fn, on_result)
+
+    def cancel_task(self) -> None:
+        if self.runner.busy():
+            self.task_label.setText(f"{self.runner.title()}: cancelling…")
+            self.runner.cancel()
+
+    def _task_started(self, title: str) -> None:
+        self.log.log(f"{title}…")
+        self.task_label.setText(title)
+        self.progress_bar.setRange(0, 0)  # busy until the first report
+        for w in (self.task_label, self.progress_bar, self.cancel_button):
+            w.show()
+        self._update_actions()
+
+    def _task_progress(self, fraction: float, message: str) -> None:
+        if fraction < 0:
+            self.progress_bar.setRange(0, 0)
+        else:
+            self.progress_bar.setRange(0, 1000)
+            self.progress_bar.setValue(int(round(1000 * min(max(fraction, 0.0), 1.0))))
+        if message:
+            self.task_label.setText(f"{self.runner.title()}: {message}")
+
+    def _task_finished(self, title: str) -> None:
+        for w in (self.task_label, self.progress_bar, self.cancel_button):
+            w.hide()
+        self._update_actions()
+
+    def _task_failed(self, title: str, message: str, details: str) -> None:
+        self.log.log(f"{title} failed: {message}")
+        show_error(self, f"{title} failed", message, details)
+
+    def _task_cancelled(self, title: str) -> None:
+        self.log.log(f"{title}: cancelled; the design is as it was")
+        self.statusBar().showMessage(f"{title} cancelled.", 5000)
+
+    # ------------------------------------------------------------------ designer actions
+    def _on_setting_changed(self, name: str, value) -> None:
+        design = self.document.design
+        if design is None:
+            self.settings = dataclasses.replace(self.settings, **{name: value})
+            return
+        new_settings = dataclasses.replace(design.settings, **{name: value})
+        with_settings = engine_api.pipeline("with_settings")
+        new = (with_settings(design, new_settings) if with_settings is not None
+               else dataclasses.replace(design, settings=new_settings))
+        label = name.replace("_", " ")
+        undo.push(self.document, new, f"Set {label} = {value}", merge_key=name)
+
+    def _on_decision(self, row_ids: List[int], status: str) -> None:
+        design = self.document.design
+        if design is None or self.runner.busy():
+            return
+        new = design
+        try:
+            for i in row_ids:
+                r = self.rows[i]
+                new = scene.with_decision(new, r.a, r.b, status)
+        except ReconfigError as exc:
+            show_error(self, "Cannot record the decision", str(exc), traceback.format_exc())
+            return
+        verb = {"accepted": "Accept", "rejected": "Reject", "locked": "Lock", "proposed": "Clear"}[status]
+        pairs = ", ".join(f"A{self.rows[i].a}–B{self.rows[i].b}" for i in row_ids)
+        undo.push(self.document, new, f"{verb} {pairs}")
+        self.log.log(f"{verb} {pairs}")
+
+    def _on_corners_edited(self, panel_id: int, corners) -> None:
+        design = self.document.design
+        fn = engine_api.pipeline("set_panel_corners")
+        if design is None or fn is None or self.runner.busy():
+            self._refresh()  # put the drawn corners back where the design has them
+            return
+        label = next((p.label for p in design.panels if p.id == panel_id), str(panel_id))
+        self.runner.run(f"Edit panel {label}", lambda progress, cancel: fn(design, panel_id, corners),
+                        lambda new: undo.push(self.document, new, f"Move corners of panel {label}"))
+
+    def _on_face_picked(self, side: str, face: int, key: int) -> None:
+        if key >= 0:
+            self.match_table.select_row(key)
+        else:
+            self.match_table.select_row(-1)
+            self._on_row_selected(-1)
+
+    def _on_row_selected(self, row: int) -> None:
+        self._selected_row = row
+        for view in self.views.values():
+            view.highlight(None if row < 0 else [row])
+        self.panel_canvas.highlight_row(self.document.design, self.rows, row)
+
+    def set_mode(self, mode: str) -> None:
+        if mode not in scene.available_modes(self.document.design):
+            mode = scene.INPUT
+        self.mode = mode
+        self.act_mode[mode].setChecked(True)
+        self._draw_views()
+
+    def reset_cameras(self) -> None:
+        for view in self.views.values():
+            view.reset_camera()
+            view.plotter.render()
+
+    # ------------------------------------------------------------------ sessions
+    def ask_open_session(self) -> None:
+        if not self.confirm_discard():
+            return
+        path, _ = QFileDialog.getOpenFileName(self, "Open design", "", session.FILE_FILTER)
+        if path:
+            self.open_session(path)
+
+    def open_session(self, path: str) -> bool:
+        try:
+            design = session.open_session(path)
+        except ReconfigError as exc:
+            show_error(self, "Cannot open the design", str(exc), traceback.format_exc())
+            return False
+        self.garments = {"A": design.garment_a, "B": design.garment_b}
+        self.document.reset(design, path)
+        self.log.log(f"opened {path}")
+        return True
+
+    def save_session(self) -> bool:
+        if not self.document.path():
+            return self.save_session_as()
+        return self.save_session_to(self.document.path())
+
+    def save_session_as(self) -> bool:
+        if self.document.design is None:
+            return False
+        path, _ = QFileDialog.getSaveFileName(self, "Save design", "design.json", session.FILE_FILTER)
+        return bool(path) and self.save_session_to(path)
+
+    def save_session_to(self, path: str) -> bool:
+        try:
+            session.save_session(self.document.design, path)
+        except (OSError, ValueError, ReconfigError) as exc:
+            show_error(self, "Cannot save the design", f"{path}: {exc}", traceback.format_exc())
+            return False
+        self.document.set_path(path)
+        self.document.mark_clean()
+        self.autosaver.discard()
+        self.log.log(f"saved {path}")
+        return True
+
+    def offer_recovery(self) -> None:
+        """At start-up: a recovery file means the last session did not end cleanly."""
+        if not self.autosaver.has_recovery():
+            return
+        answer = QMessageBox.question(
+            self, "Recover unsaved work?",
+            f"The last session ended with unsaved work, autosaved to\n{self.autosaver.path}.\nOpen it?",
+            QMessageBox.StandardButton.Open | QMessageBox.StandardButton.Discard)
+        if answer == QMessageBox.StandardButton.Open:
+            try:
+                design = self.autosaver.load_recovery()
+            except ReconfigError as exc:
+                show_error(self, "Cannot recover", str(exc))
+                return
+            self.garments = {"A": design.garment_a, "B": design.garment_b}
+            self.document.reset(design)
+            self.document.undo_stack.resetClean()
+        else:
+            self.autosaver.discard()
+
+    def confirm_discard(self) -> bool:
+        """True when there is no unsaved work or the designer saved or discarded it."""
+        if not self.document.is_dirty() or self.document.design is None or not self.ask_before_close:
+            return True
+        answer = QMessageBox.question(
+            self, "Unsaved design", "The design has unsaved changes. Save them?",
+            QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Discard | QMessageBox.StandardButton.Cancel)
+        if answer == QMessageBox.StandardButton.Save:
+            return self.save_session()
+        return answer == QMessageBox.StandardButton.Discard
+
+    # ------------------------------------------------------------------ export
+    def ask_export(self) -> None:
+        fn = engine_api.exporter()
+        design = self.document.design
+        if fn is None or design is None or not design.panels:
+            return
+        folder = QFileDialog.getExistingDirectory(self, "Export templates to")
+        if folder:
+            self.runner.run("Export", lambda progress, cancel: fn(design, folder),
+                            lambda result: self.log.log(f"exported to {folder}: {result}"))
+
+    # ------------------------------------------------------------------ drawing
+    def _refresh(self) -> None:
+        design = self.document.design
+        if design is not None:
+            self.garments = {"A": design.garment_a, "B": design.garment_b}
+        self.rows = scene.rows(design)
+        stale = steps.stale(design)
+        self.settings_panel.show_settings(design.settings if design else self.settings)
+        self.settings_panel.show_stale(stale)
+        self.match_table.set_design(design, self.rows, stale=bool(stale & {steps.DECOMPOSE, steps.MATCH}))
+        self.panel_canvas.show_design(design, self.rows, editable=engine_api.has("set_panel_corners"))
+        self.metrics_panel.show_design(design)
+        if stale:
+            names = ", ".join(steps.TITLES[s] for s in steps.ORDER if s in stale)
+            self.stale_label.setText(f"Out of date (settings changed): {names}")
+            self.stale_label.show()
+        else:
+            self.stale_label.hide()
+        if self.mode not in scene.available_modes(design):
+            self.mode = scene.INPUT
+            self.act_mode[scene.INPUT].setChecked(True)
+        self._draw_views()
+        self._update_actions()
+        self._update_title()
+
+    def _draw_views(self) -> None:
+        design = self.document.design
+        for side, view in self.views.items():
+            g = self.garments[side]
+            if g is None:
+                if view.has_mesh():
+                    view.clear()
+                view.set_title(f"Garment {side}: none (File > Open garment {side})")
+                continue
+            mode = self.mode
+            try:
+                if design is None:
+                    verts, faces, rgb, keys = scene.input_mesh(g)
+                else:
+                    verts, faces, rgb, keys = scene.mesh_for(design, side, mode, self.rows)
+            except Exception as exc:  # a failed reconstruction must not blank the window
+                self.log.log(f"garment {side}: cannot show {scene.MODE_TITLES[mode].lower()} ({exc})")
+                mode = scene.INPUT
+                verts, faces, rgb, keys = scene.input_mesh(g)
+            identity = (id(g), mode == scene.RECONSTRUCTION)
+            new_geometry = self._shown.get(side, (None,))[0] != identity
+            if new_geometry or not view.has_mesh():
+                view.show_mesh(verts, faces, rgb, keys, reset_camera=self._shown.get(side, (None,))[0] is None
+                               or self._shown[side][0][0] != id(g))
+            else:
+                view.set_colors(rgb, keys)
+            self._shown[side] = (identity, mode)
+            if self._selected_row >= 0 and self._selected_row < len(self.rows):
+                view.highlight([self._selected_row])
+            view.set_title(f"{side}: {g.name} — {scene.MODE_TITLES[mode]} ({g.n_faces} faces)")
+
+    def _update_actions(self) -> None:
+        busy = self.runner.busy()
+        design = self.document.design
+        for act in self.act_open.values():
+            act.setEnabled(not busy)
+        self.act_open_session.setEnabled(not busy)
+        for step, act in self.act_step.items():
+            act.setEnabled(self.step_enabled(step))
+            missing = not engine_api.has(steps.ENGINE_FUNCTION[step])
+            stale = step in steps.stale(design)
+            act.setText(steps.TITLES[step] + (" (out of date)" if stale else ""))
+            act.setToolTip("The engine has no " + steps.ENGINE_FUNCTION[step] + " yet" if missing
+                           else act.statusTip())
+        self.act_export.setEnabled(not busy and design is not None and bool(design.panels)
+                                   and engine_api.exporter() is not None)
+        self.act_cancel.setEnabled(busy)
+        self.act_save.setEnabled(design is not None and not busy)
+        self.act_save_as.setEnabled(design is not None and not busy)
+        self.act_undo.setEnabled(not busy and self.document.undo_stack.canUndo())
+        self.act_redo.setEnabled(not busy and self.document.undo_stack.canRedo())
+        available = scene.available_modes(design)
+        for mode, act in self.act_mode.items():
+            act.setEnabled(mode in available)
+        # While a step runs, its input must not change under it.
+        self.settings_panel.setEnabled(not busy)
+        self.match_table.setEnabled(not busy)
+        self.panel_canvas.setInteractive(not busy)
+        self.undo_view.setEnabled(not busy)
+        if self.steps_toolbar is not None:
+            for step, act in self.act_step.items():
+                button = self.steps_toolbar.widgetForAction(act)
+                if button is not None:
+                    button.setStyleSheet("background: #ffd98a;" if step in steps.stale(design) else "")
+
+    def _update_title(self, *_) -> None:
+        name = Path(self.document.path()).name if self.document.path() else "untitled"
+        dirty = "*" if self.document.is_dirty() and self.document.design is not None else ""
+        self.setWindowTitle(f"{name}{dirty} — reconfig")
+
+    # ------------------------------------------------------------------ closing
+    def closeEvent(self, event) -> None:
+        if not self._closing and not self.confirm_discard():
+            event.ignore()
+            return
+        self._closing = True
+        self.runner.shutdown()
+        self.autosaver.stop()
+        self.autosaver.discard()  # a clean exit: nothing to recover next time
+        self.qsettings.setValue("window/geometry", self.saveGeometry())
+        self.qsettings.setValue("window/state", self.saveState())
+        self.qsettings.sync()
+        # Two QtInteractors destroyed without close() can crash at exit.
+        for view in self.views.values():
+            view.close_view()
+        super().closeEvent(event)

@@ -1,0 +1,177 @@
+"""The matches for review: a table model over scene.rows and a view with the
+Accept / Reject / Lock / Clear actions (buttons, context menu, keys A R L, Delete)."""
+
+from __future__ import annotations
+
+from typing import List, Optional
+
+from PySide6.QtCore import QAbstractTableModel, QItemSelectionModel, QModelIndex, Qt, Signal
+from PySide6.QtGui import QAction, QBrush, QColor, QKeySequence
+from PySide6.QtWidgets import (QAbstractItemView, QHBoxLayout, QHeaderView, QLabel, QMenu, QPushButton,
+                               QTableView, QVBoxLayout, QWidget)
+
+from engine.model import ACCEPTED, LOCKED, PROPOSED, REJECTED, Design
+
+from . import colors, scene
+
+COLUMNS = ("A seg", "B seg", "A patches", "B patches", "D", "Area A (m²)", "Area B (m²)", "Status")
+ACTIONS = ((ACCEPTED, "Accept", "A"), (REJECTED, "Reject", "R"), (LOCKED, "Lock", "L"), (PROPOSED, "Clear", "Delete"))
+
+
+class MatchTableModel(QAbstractTableModel):
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self._design: Optional[Design] = None
+        self._rows: List[scene.Row] = []
+        self.stale = False
+
+    def set_design(self, design: Optional[Design], table: List[scene.Row], stale: bool = False) -> None:
+        self.beginResetModel()
+        self._design, self._rows, self.stale = design, list(table), stale
+        self.endResetModel()
+
+    def row(self, i: int) -> scene.Row:
+        return self._rows[i]
+
+    def rowCount(self, parent=QModelIndex()) -> int:
+        return 0 if parent.isValid() else len(self._rows)
+
+    def columnCount(self, parent=QModelIndex()) -> int:
+        return 0 if parent.isValid() else len(COLUMNS)
+
+    def headerData(self, section, orientation, role=Qt.ItemDataRole.DisplayRole):
+        if role == Qt.ItemDataRole.DisplayRole and orientation == Qt.Orientation.Horizontal:
+            return COLUMNS[section]
+        if role == Qt.ItemDataRole.DisplayRole and orientation == Qt.Orientation.Vertical:
+            return str(section + 1)
+        return None
+
+    def _segment(self, side: str, seg_id: int):
+        segs = scene.segments(self._design, side)
+        return segs[seg_id] if 0 <= seg_id < len(segs) else None
+
+    def data(self, index: QModelIndex, role=Qt.ItemDataRole.DisplayRole):
+        if not index.isValid():
+            return None
+        r, c = self._rows[index.row()], index.column()
+        if role == Qt.ItemDataRole.DisplayRole:
+            sa, sb = self._segment("A", r.a), self._segment("B", r.b)
+            values = (r.a, r.b,
+                      len(sa.patches) if sa else "?", len(sb.patches) if sb else "?",
+                      f"{r.distance:.3f}",
+                      f"{sa.area:.4f}" if sa else "?", f"{sb.area:.4f}" if sb else "?",
+                      r.status + ("" if r.in_solution else " (not in solution)"))
+            return str(values[c])
+        if role == Qt.ItemDataRole.DecorationRole and c == 0:
+            return QColor(colors.hex_color(colors.categorical(index.row())))
+        if role == Qt.ItemDataRole.BackgroundRole:
+            return QBrush(QColor(colors.STATUS.get(r.status, "#ffffff")))
+        if role == Qt.ItemDataRole.ForegroundRole and self.stale:
+            return QBrush(QColor("#8a8a8a"))  # out of date: still readable, visibly older
+        if role == Qt.ItemDataRole.TextAlignmentRole and c < 7:
+            return int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+        return None
+
+
+class MatchTable(QWidget):
+    """Signals: row_selected(row or -1); decision_requested(rows, status)."""
+
+    row_selected = Signal(int)
+    decision_requested = Signal(list, str)
+
+    def __init__(self, parent: Optional[QWidget] = None):
+        super().__init__(parent)
+        self.model = MatchTableModel(self)
+        self.view = QTableView()
+        self.view.setObjectName("matchTable")
+        self.view.setModel(self.model)
+        self.view.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
+        self.view.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
+        self.view.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+        self.view.horizontalHeader().setStretchLastSection(True)
+        self.view.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
+        self.view.customContextMenuRequested.connect(self._context_menu)
+        self.view.selectionModel().selectionChanged.connect(self._selection_changed)
+        self.header = QLabel("No matches yet: run Find matches.")
+        self.header.setWordWrap(True)
+
+        self.actions = {}
+        buttons = QHBoxLayout()
+        for status, text, key in ACTIONS:
+            act = QAction(text, self)
+            act.setShortcut(QKeySequence(key))
+            # Keys act only while the table has focus, so "A" typed elsewhere stays a letter.
+            act.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+            act.triggered.connect(lambda _=False, s=status: self.request(s))
+            self.addAction(act)
+            self.actions[status] = act
+            button = QPushButton(f"{text} ({key})")
+            button.setObjectName(f"button_{status}")
+            button.clicked.connect(act.trigger)
+            buttons.addWidget(button)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(2, 2, 2, 2)
+        layout.addWidget(self.header)
+        layout.addWidget(self.view, 1)
+        layout.addLayout(buttons)
+        self._update_enabled()
+
+    def set_design(self, design: Optional[Design], table: List[scene.Row], stale: bool = False) -> None:
+        keep = self.selected_rows()
+        self.view.selectionModel().blockSignals(True)
+        self.model.set_design(design, table, stale)
+        for r in keep:
+            if r < len(table):
+                self._select(r, QItemSelectionModel.SelectionFlag.Select)
+        self.view.selectionModel().blockSignals(False)
+        if not table:
+            self.header.setText("No matches yet: run Find matches.")
+        else:
+            n_acc = sum(r.status in (ACCEPTED, LOCKED) for r in table)
+            text = f"{len(table)} matches, {n_acc} accepted or locked."
+            if stale:
+                text += "  Out of date: settings changed since they were found; run Find matches again."
+            self.header.setText(text)
+            self.header.setStyleSheet("color: #a05a00;" if stale else "")
+        self._update_enabled()
+
+    def _select(self, row: int, flag) -> None:
+        index = self.model.index(row, 0)
+        self.view.selectionModel().select(index, flag | QItemSelectionModel.SelectionFlag.Rows)
+
+    def select_row(self, row: int) -> None:
+        """Select one row (or none with -1) and scroll to it; emits row_selected."""
+        if row < 0 or row >= self.model.rowCount():
+            self.view.clearSelection()
+            return
+        self._select(row, QItemSelectionModel.SelectionFlag.ClearAndSelect)
+        self.view.setCurrentIndex(self.model.index(row, 0))
+        self.view.scrollTo(self.model.index(row, 0))
+
+    def selected_rows(self) -> List[int]:
+        return sorted({i.row() for i in self.view.selectionModel().selectedRows()})
+
+    def request(self, status: str) -> None:
+        rows = self.selected_rows()
+        if rows:
+            self.decision_requested.emit(rows, status)
+
+    def _selection_changed(self, *_):
+        rows = self.selected_rows()
+        self._update_enabled()
+        self.row_selected.emit(rows[0] if len(rows) == 1 else (-1 if not rows else rows[0]))
+
+    def _update_enabled(self) -> None:
+        on = bool(self.selected_rows())
+        for act in self.actions.values():
+            act.setEnabled(on)
+        for button in self.findChildren(QPushButton):
+            button.setEnabled(on)
+
+    def _context_menu(self, pos) -> None:
+        if not self.selected_rows():
+            return
+        menu = QMenu(self)
+        for act in self.actions.values():
+            menu.addAction(act)
+        menu.popup(self.view.viewport().mapToGlobal(pos))

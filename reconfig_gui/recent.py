@@ -1,0 +1,26 @@
+"""Recent files, kept in QSettings (the same store as the window layout)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import List
+
+from PySide6.QtCore import QSettings
+
+MAX_RECENT = 8
+
+
+def recent_files(settings: QSettings, key: str = "recent/garments") -> List[str]:
+    value = settings.value(key, [])
+    if isinstance(value, str):  # QSettings returns a lone string for a one-item list
+        value = [value]
+    return [p for p in (value or []) if Path(p).is_file()]
+
+
+def add_recent(settings: QSettings, path: str, key: str = "recent/garments") -> List[str]:
+    path = str(Path(path).resolve())
+    items = [p for p in recent_files(settings, key) if p != path]
+    items.insert(0, path)
+    items = items[:MAX_RECENT]
+    settings.setValue(key, items)
+    return items

@@ -1,0 +1,157 @@
+"""What the views show, computed from a Design with plain numpy (no Qt, no VTK),
+so it can be tested on its own.
+
+"Rows" are the matches the designer reviews: the current solution plus any decided
+pair that is not in it (a rejected pair, for instance). A row's index is its colour
+everywhere: in both viewports, the table and the panel canvas.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import List, Optional, Tuple
+
+import numpy as np
+
+from engine.model import PROPOSED, REJECTED, Design, Match
+
+from . import colors, engine_api
+
+INPUT, PATCHES, SEGMENTS, RECONSTRUCTION = "input", "patches", "segments", "reconstruction"
+MODES = (INPUT, PATCHES, SEGMENTS, RECONSTRUCTION)
+MODE_TITLES = {INPUT: "Input garment", PATCHES: "Patches", SEGMENTS: "Matched segments",
+               RECONSTRUCTION: "Reconstruction"}
+
+
+@dataclass(frozen=True)
+class Row:
+    a: int
+    b: int
+    distance: float
+    status: str
+    in_solution: bool
+
+
+def rows(design: Optional[Design]) -> List[Row]:
+    if design is None:
+        return []
+    decided = {(d.a, d.b): d.status for d in design.decisions}
+    out, seen = [], set()
+    for m in design.matches:
+        key = (m.a, m.b)
+        if key in seen:
+            continue
+        seen.add(key)
+        out.append(Row(m.a, m.b, float(m.distance), decided.get(key, m.status), True))
+    for d in design.decisions:
+        key = (d.a, d.b)
+        if key not in seen and d.status != PROPOSED:
+            seen.add(key)
+            out.append(Row(d.a, d.b, float(d.distance), d.status, False))
+    return out
+
+
+def garment(design: Design, side: str):
+    return design.garment_a if side == "A" else design.garment_b
+
+
+def segments(design: Design, side: str):
+    return design.segments_a if side == "A" else design.segments_b
+
+
+def layout(design: Design, side: str):
+    return design.layout_a if side == "A" else design.layout_b
+
+
+def segment_faces(design: Design, side: str, seg_id: int) -> np.ndarray:
+    segs = segments(design, side)
+    if not (0 <= seg_id < len(segs)):
+        return np.zeros(0, dtype=np.int64)
+    return np.asarray(segs[seg_id].flattening.faces, dtype=np.int64)
+
+
+def face_rows(design: Design, side: str, table: List[Row]) -> np.ndarray:
+    """(m,) int64: the row (match) each garment face belongs to, -1 for none.
+    Rejected pairs claim no faces: they are not part of any garment."""
+    keys = np.full(garment(design, side).n_faces, -1, dtype=np.int64)
+    for i, row in enumerate(table):
+        if row.status == REJECTED or not row.in_solution and row.status == PROPOSED:
+            continue
+        faces = segment_faces(design, side, row.a if side == "A" else row.b)
+        faces = faces[(faces >= 0) & (faces < len(keys))]
+        keys[faces] = i
+    return keys
+
+
+def panel_rows(design: Design, table: List[Row]) -> np.ndarray:
+    """(n_panels,) the row of each panel (its two segments), -1 when none."""
+    index = {(r.a, r.b): i for i, r in enumerate(table)}
+    return np.array([index.get((p.seg_a, p.seg_b), -1) for p in design.panels], dtype=np.int64)
+
+
+def mesh_for(design: Design, side: str, mode: str, table: List[Row]) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(vertices, faces, face_rgb uint8, face_keys) for one viewport in one mode.
+
+    face_keys is the row index of each face whatever the mode, so a click selects a
+    match even while patches are shown.
+    """
+    g = garment(design, side)
+    if mode == RECONSTRUCTION:
+        fn = engine_api.pipeline("reconstruct")
+        if fn is None or not design.panels:
+            raise LookupError("no reconstruction: fit the panels first")
+        rec = fn(design, side)
+        if hasattr(rec, "face_panel"):
+            vertices, faces, face_panel = rec.vertices, rec.faces, rec.face_panel
+        else:
+            vertices, faces, face_panel = rec
+        by_panel = panel_rows(design, table)
+        face_panel = np.asarray(face_panel, dtype=np.int64)
+        valid = (face_panel >= 0) & (face_panel < len(by_panel))
+        keys = np.full(len(face_panel), -1, dtype=np.int64)
+        keys[valid] = by_panel[face_panel[valid]]
+        return np.asarray(vertices), np.asarray(faces), colors.categorical_array(keys), keys
+    keys = face_rows(design, side, table)
+    if mode == PATCHES and layout(design, side) is not None:
+        rgb = colors.categorical_array(layout(design, side).face_patch)
+    elif mode == SEGMENTS:
+        rgb = colors.categorical_array(keys)
+    else:
+        rgb = input_mesh(g)[2]
+    return g.vertices, g.faces, rgb, keys
+
+
+def input_mesh(g) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A garment on its own (no design yet): plain fabric colour, no keys."""
+    rgb = np.empty((g.n_faces, 3), dtype=np.uint8)
+    rgb[:] = (np.array(colors.FABRIC) * 255).astype(np.uint8)
+    return g.vertices, g.faces, rgb, np.full(g.n_faces, -1, dtype=np.int64)
+
+
+def available_modes(design: Optional[Design]) -> List[str]:
+    if design is None:
+        return [INPUT]
+    out = [INPUT]
+    if design.layout_a is not None and design.layout_b is not None:
+        out.append(PATCHES)
+    if design.matches or design.decisions:
+        out.append(SEGMENTS)
+    if design.panels and engine_api.has("reconstruct"):
+        out.append(RECONSTRUCTION)
+    return out
+
+
+def with_decision(design: Design, a: int, b: int, status: str) -> Design:
+    """The design with the decision on (a, b) recorded; the engine's own function when
+    it has one (it may validate), else the same thing on the dataclass."""
+    fn = engine_api.pipeline("set_decision")
+    if fn is not None:
+        return fn(design, a, b, status)
+    import dataclasses
+
+    distance = next((m.distance for m in list(design.matches) + list(design.decisions)
+                     if (m.a, m.b) == (a, b)), 0.0)
+    decisions = [d for d in design.decisions if (d.a, d.b) != (a, b)]
+    if status != PROPOSED:
+        decisions.append(Match(a, b, distance, status))
+    return dataclasses.replace(design, decisions=decisions)

@@ -1,0 +1,72 @@
+"""Step 1: the window opens two garments side by side, really draws them, and closes
+cleanly; loading errors reach the designer as a message naming the file."""
+
+import pytest
+
+pytest.importorskip("pyvistaqt")
+
+from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
+
+from reconfig_gui import app as app_module  # noqa: E402
+from reconfig_gui.testing import make_window_factory, non_background_share, write_test_garments  # noqa: E402
+
+pytestmark = pytest.mark.gui
+
+
+@pytest.fixture
+def garments(tmp_path):
+    return write_test_garments(tmp_path / "garments")
+
+
+@pytest.fixture
+def make_window(qtbot, tmp_path):
+    factory, cleanup = make_window_factory(qtbot, tmp_path)
+    yield factory
+    cleanup()
+
+
+def test_both_viewports_show_a_garment(make_window, garments):
+    w = make_window(garments)
+    for side in "AB":
+        view = w.views[side]
+        img = view.screenshot()
+        assert img.shape[0] > 100 and img.shape[1] > 100
+        share = non_background_share(img)
+        assert share > 0.05, f"viewport {side} looks blank ({share:.1%} non-background pixels)"
+        assert w.garments[side].name in view.title()
+    assert w.document.design is not None
+    assert w.act_step["decompose"].isEnabled()
+    assert not w.act_step["fit"].isEnabled()
+    assert not w.act_export.isEnabled()
+
+
+def test_close_closes_both_interactors(make_window, garments):
+    w = make_window(garments)
+    w.ask_before_close = False
+    assert w.close()
+    assert w.views["A"]._closed and w.views["B"]._closed
+
+
+def test_bad_file_shows_message_naming_it(make_window, tmp_path, qtbot):
+    bad = tmp_path / "broken.obj"
+    bad.write_text("this is not a mesh\n")
+    w = make_window()
+    w.open_garments({"A": str(bad)})
+    qtbot.waitUntil(lambda: not w.runner.busy(), timeout=30000)
+    qtbot.waitUntil(lambda: any(isinstance(b, QMessageBox) and b.isVisible()
+                                for b in QApplication.topLevelWidgets()), timeout=5000)
+    box = next(b for b in QApplication.topLevelWidgets() if isinstance(b, QMessageBox) and b.isVisible())
+    assert "broken.obj" in box.text()
+    assert "Traceback" not in box.text()  # the traceback is only behind "Show Details..."
+    box.close()
+    assert w.act_open["A"].isEnabled()  # the window stays usable
+    assert not w.views["A"].has_mesh()
+
+
+def test_command_line_defaults(tmp_path):
+    args = app_module.build_parser().parse_args(["a.obj", "b.obj", "--units", "cm"])
+    assert app_module.initial_paths(args) == {"A": "a.obj", "B": "b.obj"}
+    assert args.units == "cm"
+    none = app_module.build_parser().parse_args([])
+    paths = app_module.initial_paths(none)
+    assert set(paths) <= {"A", "B"}  # the bundled pair, when it exists

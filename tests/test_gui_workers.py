@@ -1,0 +1,97 @@
+"""Step 2: engine work runs in a worker; the window stays responsive, shows progress,
+cancels back to where it was, and reports errors as a plain message."""
+
+import time
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pyvistaqt")
+
+from PySide6.QtCore import QTimer  # noqa: E402
+from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
+
+from engine.errors import SettingsError  # noqa: E402
+from engine.progress import check  # noqa: E402
+from reconfig_gui import engine_api  # noqa: E402
+from reconfig_gui.testing import make_window_factory, write_test_garments  # noqa: E402
+
+pytestmark = pytest.mark.gui
+
+
+@pytest.fixture
+def make_window(qtbot, tmp_path):
+    factory, cleanup = make_window_factory(qtbot, tmp_path)
+    yield factory
+    cleanup()
+
+
+def busy_job(seconds):
+    def job(progress, cancel):
+        t0 = time.perf_counter()
+        x = 0
+        while (t := time.perf_counter() - t0) < seconds:
+            check(cancel)
+            x += sum(range(3000))  # CPU work, holding the GIL in short slices
+            time.sleep(0.002)
+            progress(t / seconds, f"step {x % 97}")
+        return x
+    return job
+
+
+def test_gui_thread_keeps_ticking_while_a_worker_runs(make_window, qtbot):
+    w = make_window()
+    ticks = []
+    timer = QTimer()
+    timer.setInterval(20)
+    timer.timeout.connect(lambda: ticks.append(time.perf_counter()))
+    timer.start()
+    seen = []
+    w.runner.progress.connect(lambda f, m: seen.append(f))
+    with qtbot.waitSignal(w.runner.succeeded, timeout=15000):
+        w.run_task("Busy job", busy_job(2.0))
+        assert w.cancel_button.isVisible() and w.progress_bar.isVisible()
+        assert not w.act_open["A"].isEnabled()  # nothing may change under a running step
+    timer.stop()
+    gaps = np.diff(ticks)
+    assert len(ticks) > 40
+    assert gaps.max() < 0.1, f"GUI thread stalled for {gaps.max() * 1000:.0f} ms"
+    assert seen and max(seen) > 0.5
+    qtbot.waitUntil(lambda: not w.cancel_button.isVisible())
+    assert w.act_open["A"].isEnabled()
+
+
+def test_cancel_returns_to_previous_state(make_window, qtbot, tmp_path):
+    w = make_window(write_test_garments(tmp_path / "g"))
+    before, index = w.document.design, w.document.undo_stack.index()
+    with qtbot.waitSignal(w.runner.cancelled, timeout=20000):
+        if engine_api.has("decompose"):
+            w.run_step("decompose")  # the real step, cancelled at its next check
+        else:
+            w.run_task("Busy job", busy_job(30.0))
+        qtbot.waitUntil(lambda: w.cancel_button.isVisible())
+        qtbot.mouseClick(w.cancel_button, __import__("PySide6.QtCore").QtCore.Qt.MouseButton.LeftButton)
+    qtbot.waitUntil(lambda: not w.runner.busy())
+    assert w.document.design is before
+    assert w.document.undo_stack.index() == index
+    assert not w.progress_bar.isVisible() and not w.cancel_button.isVisible()
+    assert w.act_step["decompose"].isEnabled() == engine_api.has("decompose")
+    assert "cancelled" in w.log.toPlainText()
+
+
+def test_worker_error_is_a_plain_message(make_window, qtbot):
+    w = make_window()
+
+    def failing(progress, cancel):
+        raise SettingsError("30 patches is more than this garment can take; use at most 12.")
+
+    with qtbot.waitSignal(w.runner.failed, timeout=10000):
+        w.run_task("Decompose", failing)
+    boxes = [b for b in QApplication.topLevelWidgets() if isinstance(b, QMessageBox) and b.isVisible()]
+    assert boxes, "no error message shown"
+    box = boxes[-1]
+    assert box.text() == "30 patches is more than this garment can take; use at most 12."
+    assert "Traceback" in box.detailedText()
+    assert not box.isModal()
+    box.close()
+    assert w.act_open["A"].isEnabled()

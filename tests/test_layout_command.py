@@ -1,0 +1,43 @@
+"""``reconfig layout``: prints the statistics, writes JSON and PNG, refuses bad requests."""
+
+import json
+
+import numpy as np
+
+from engine.cli import main
+
+
+def write_cylinder_obj(path, n_around=32, n_up=12, radius=0.15, height=0.45):
+    t = np.arange(n_around) * 2 * np.pi / n_around
+    lines = [f"v {radius * np.cos(a):.6f} {h:.6f} {radius * np.sin(a):.6f}" for h in np.linspace(0, height, n_up + 1) for a in t]
+    for j in range(n_up):
+        for i in range(n_around):
+            a, b = j * n_around + i + 1, j * n_around + (i + 1) % n_around + 1
+            lines += [f"f {a} {a + n_around} {b}", f"f {b} {a + n_around} {b + n_around}"]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_layout_command_writes_json_and_png(tmp_path, capsys):
+    mesh = tmp_path / "tube.obj"
+    write_cylinder_obj(mesh)
+    out, png = tmp_path / "layout.json", tmp_path / "layout.png"
+    rc = main(["layout", str(mesh), "--patches", "8", "--units", "m", "-o", str(out), "--png", str(png)])
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert "patches (asked 8)" in text and "within +-5%" in text and "time:" in text
+    data = json.loads(out.read_text())
+    lay = data["layout"]
+    assert lay["n_patches"] == data["layout"]["stats"]["n_patches"]
+    assert lay["face_patch"]["shape"] == [2 * 32 * 12]
+    from PIL import Image
+
+    img = np.asarray(Image.open(png).convert("RGB"))
+    assert img.shape[0] > 100 and len(np.unique(img.reshape(-1, 3), axis=0)) > 8  # not blank
+
+
+def test_layout_command_too_many_patches_exits_2(tmp_path, capsys):
+    mesh = tmp_path / "tube.obj"
+    write_cylinder_obj(mesh, 12, 4)
+    rc = main(["layout", str(mesh), "--patches", "40", "--units", "m"])
+    assert rc == 2
+    assert "too few for 40 patches" in capsys.readouterr().err

@@ -1,0 +1,71 @@
+"""``reconfig inspect``: exit 0 for a usable garment, 2 with the message otherwise."""
+
+import json
+
+import numpy as np
+import trimesh
+
+from engine.cli import main
+from test_mesh_formats_units import tube
+
+
+def _tube_file(tmp_path, scale=1.0, name="tube.obj"):
+    v, f = tube()
+    p = tmp_path / name
+    trimesh.Trimesh(v * scale, f, process=False).export(p)
+    return p
+
+
+def test_inspect_usable_garment(tmp_path, capsys):
+    p = _tube_file(tmp_path)
+    assert main(["inspect", str(p)]) == 0
+    out = capsys.readouterr().out
+    assert "usable            yes" in out and "boundary loops    2" in out
+
+
+def test_inspect_json(tmp_path, capsys):
+    p = _tube_file(tmp_path, scale=100.0)
+    assert main(["inspect", str(p), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["usable"] is True and d["units"] == "cm" and d["boundary_loops"] == 2
+    assert abs(max(d["extent"]) - 0.6) < 1e-6
+
+
+def test_inspect_unusable_garment_exits_2_with_message(tmp_path, capsys):
+    s = trimesh.creation.icosphere(subdivisions=1, radius=0.3)
+    p = tmp_path / "ball.obj"
+    s.export(p)
+    assert main(["inspect", str(p)]) == 2
+    captured = capsys.readouterr()
+    assert "ball.obj" in captured.err and "closed surface" in captured.err
+    assert "Traceback" not in captured.err
+
+
+def test_inspect_missing_and_garbage_files_exit_2(tmp_path, capsys):
+    assert main(["inspect", str(tmp_path / "none.obj")]) == 2
+    assert "no such file" in capsys.readouterr().err
+    p = tmp_path / "junk.ply"
+    p.write_bytes(np.random.default_rng(3).integers(0, 256, 500, dtype=np.uint8).tobytes())
+    assert main(["inspect", str(p)]) == 2
+    err = capsys.readouterr().err
+    assert "junk.ply" in err and "Traceback" not in err
+
+
+def test_inspect_units_option(tmp_path, capsys):
+    p = _tube_file(tmp_path, scale=1000.0, name="tube_mm.obj")
+    assert main(["inspect", str(p), "--units", "mm", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["units"] == "mm" and d["units_guessed"] is False
+    assert main(["inspect", str(p), "--units", "m"]) == 0  # obeyed, with a warning
+    assert "check the units" in capsys.readouterr().out
+
+
+def test_inspect_repair_option(tmp_path, capsys):
+    v, f = tube()
+    a, b = f[10][0], f[10][1]
+    p = tmp_path / "fin.obj"
+    trimesh.Trimesh(np.vstack([v, [[0.5, 0.3, 0.0]]]), np.vstack([f, [[a, b, len(v)]]]), process=False).export(p)
+    assert main(["inspect", str(p)]) == 2
+    assert "not manifold" in capsys.readouterr().err
+    assert main(["inspect", str(p), "--repair"]) == 0
+    assert "repaired          yes" in capsys.readouterr().out

@@ -1,0 +1,130 @@
+"""Hand-built garments and flattenings for the panel, reconstruction, metrics and
+assembly tests (planar sheets, whose flattening is the identity, and cylinder strips,
+whose flattening is the unrolled strip), plus checks that the builders are right."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from engine.model import FREE_EDGE, Flattening, Garment, Segment
+
+
+def grid(nx: int, ny: int, w: float, h: float):
+    """(n, 2) vertices of a w x h grid with nx x ny cells, (m, 3) CCW faces."""
+    xs, ys = np.linspace(0, w, nx + 1), np.linspace(0, h, ny + 1)
+    uv = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
+    idx = lambda i, j: j * (nx + 1) + i
+    faces = []
+    for j in range(ny):
+        for i in range(nx):
+            a, b, c, d = idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1)
+            faces += [[a, b, c], [a, c, d]]
+    return uv, np.array(faces, dtype=np.int64)
+
+
+def flat_sheet(w=0.4, h=0.6, nx=8, ny=12, name="sheet"):
+    """A flat garment in the z = 0 plane (y up), and its per-vertex uv = (x, y)."""
+    uv, faces = grid(nx, ny, w, h)
+    return Garment(name, np.c_[uv, np.zeros(len(uv))], faces), uv
+
+
+def cylinder_strip(radius=0.2, angle=1.5, h=0.5, nx=24, ny=10, name="strip"):
+    """A strip of a vertical cylinder; uv = (radius * theta, y) is its exact isometric
+    flattening."""
+    uv, faces = grid(nx, ny, radius * angle, h)
+    theta = uv[:, 0] / radius
+    v = np.c_[radius * np.sin(theta), uv[:, 1], radius * np.cos(theta)]
+    return Garment(name, v, faces), uv
+
+
+def _tri_areas(p, f):
+    e1, e2 = p[f[:, 1]] - p[f[:, 0]], p[f[:, 2]] - p[f[:, 0]]
+    if p.shape[1] == 2:
+        return 0.5 * np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+    return 0.5 * np.linalg.norm(np.cross(e1, e2), axis=1)
+
+
+def make_flattening(garment: Garment, face_ids, face_patch, uv_all) -> Flattening:
+    """Flattening of garment faces ``face_ids`` with vertex uv taken from ``uv_all``
+    (q_all, 2); boundary tags from ``face_patch`` (m,) across each boundary edge."""
+    face_ids = np.asarray(face_ids, dtype=np.int64)
+    gf = garment.faces[face_ids]
+    vids, local = np.unique(gf, return_inverse=True)
+    local = local.reshape(-1, 3)
+    half = {}
+    for f in gf:
+        for k in range(3):
+            half[(int(f[k]), int(f[(k + 1) % 3]))] = True
+    owner = {}
+    for fi, f in enumerate(garment.faces):
+        for k in range(3):
+            owner[(int(f[k]), int(f[(k + 1) % 3]))] = fi
+    nxt = {a: b for (a, b) in half if (b, a) not in half}
+    start = min(nxt)
+    loop = [start]
+    while nxt[loop[-1]] != start:
+        loop.append(nxt[loop[-1]])
+    tags = []
+    for i, a in enumerate(loop):
+        b = loop[(i + 1) % len(loop)]
+        other = owner.get((b, a))
+        tags.append(FREE_EDGE if other is None else int(face_patch[other]))
+    tags = np.array(tags, dtype=np.int64)
+    corners = np.flatnonzero(tags != np.roll(tags, 1)).astype(np.int64)
+    pos = {int(v): i for i, v in enumerate(vids)}
+    boundary = np.array([pos[a] for a in loop], dtype=np.int64)
+    uv = np.asarray(uv_all, float)[vids]
+    a2 = float(_tri_areas(uv, local).sum())
+    a3 = float(_tri_areas(garment.vertices, gf).sum())
+    return Flattening(face_ids, vids.astype(np.int64), local.astype(np.int64), uv, np.zeros((len(gf), 2)),
+                      boundary, tags, corners, a2, a3, 0.0, 0.0)
+
+
+def make_segment(garment, face_ids, face_patch, uv_all, seg_id, side, patches) -> Segment:
+    return Segment(seg_id, side, tuple(patches), make_flattening(garment, face_ids, face_patch, uv_all))
+
+
+def polygon_segment(poly, seg_id=0, side="A") -> Segment:
+    """A segment whose flattening is a fan-triangulated convex polygon, 3D = 2D."""
+    poly = np.asarray(poly, float)
+    n = len(poly)
+    faces = np.array([[0, i, i + 1] for i in range(1, n - 1)], dtype=np.int64)
+    g = Garment("poly", np.c_[poly, np.zeros(n)], faces)
+    return make_segment(g, np.arange(len(faces)), np.zeros(len(faces), np.int64), poly, seg_id, side, (0,))
+
+
+def split_sheet(w=0.4, h=0.6, nx=8, ny=12):
+    """A flat sheet cut at x = w/2 into patch 0 (left) and patch 1 (right), each its own
+    segment: (garment, uv, face_patch, [segment 0, segment 1])."""
+    g, uv = flat_sheet(w, h, nx, ny)
+    cent = uv[g.faces].mean(axis=1)
+    face_patch = (cent[:, 0] > w / 2).astype(np.int64)
+    segs = [make_segment(g, np.flatnonzero(face_patch == p), face_patch, uv, p, "A", (p,)) for p in (0, 1)]
+    return g, uv, face_patch, segs
+
+
+def test_flat_sheet_flattening_is_ccw_and_free():
+    g, uv = flat_sheet()
+    fl = make_flattening(g, np.arange(g.n_faces), np.zeros(g.n_faces, np.int64), uv)
+    poly = fl.polygon
+    area = 0.5 * np.sum(poly[:, 0] * np.roll(poly[:, 1], -1) - np.roll(poly[:, 0], -1) * poly[:, 1])
+    assert np.isclose(area, 0.24) and np.isclose(fl.area_3d, 0.24)
+    assert np.all(fl.boundary_tags == FREE_EDGE) and len(fl.corners) == 0
+
+
+def test_split_sheet_tags_point_across_the_cut():
+    g, uv, face_patch, (left, right) = split_sheet()
+    assert np.isclose(left.area, 0.12) and np.isclose(right.area, 0.12)
+    cut = left.flattening.boundary_tags == 1
+    assert cut.sum() == 12  # the cut runs along 12 grid edges
+    assert set(right.flattening.boundary_tags) == {FREE_EDGE, 0}
+    assert len(left.flattening.corners) == 2
+
+
+def test_cylinder_strip_flattening_is_isometric():
+    g, uv = cylinder_strip()
+    fl = make_flattening(g, np.arange(g.n_faces), np.zeros(g.n_faces, np.int64), uv)
+    e2 = np.linalg.norm(uv[g.faces[:, 1]] - uv[g.faces[:, 0]], axis=1)
+    e3 = np.linalg.norm(g.vertices[g.faces[:, 1]] - g.vertices[g.faces[:, 0]], axis=1)
+    assert np.allclose(e2, e3, rtol=2e-3)  # chord vs arc over 1/24 of 1.5 rad
+    assert abs(fl.area_2d - fl.area_3d) / fl.area_3d < 1e-3

@@ -1,0 +1,61 @@
+import numpy as np
+import pytest
+
+from engine.panels.shape import canonical_order, ensure_ccw, is_simple, problems, signed_area, validity_penalty
+from engine.panels.turning import TurningTarget, turning_cells, turning_distance
+
+SQUARE = np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]])
+BOWTIE = np.array([[0, 0], [1, 1], [1, 0], [0, 1.0]])
+
+
+def test_simplicity():
+    assert is_simple(SQUARE)
+    assert not is_simple(BOWTIE)
+    assert not is_simple(np.array([[0, 0], [2, 0], [1, 0], [1, 1.0]]))  # folds back on itself
+    assert is_simple(np.array([[0, 0], [2, 0], [2, 2], [1, 0.5], [0, 2.0]]))  # concave is fine
+
+
+def test_penalties():
+    assert validity_penalty(SQUARE, 0.03) == 0.0
+    assert validity_penalty(SQUARE[::-1], 0.03) >= 1e3  # clockwise
+    assert validity_penalty(BOWTIE, 0.03) >= 1e3
+    short = np.array([[0, 0], [1, 0], [1, 1], [0.99, 1], [0, 1.0]])
+    assert 0 < validity_penalty(short, 0.03) < 1e3
+    assert any("shorter" in p for p in problems(short, 0.03))
+    assert problems(SQUARE, 0.03) == []
+
+
+def test_orientation_helpers():
+    assert signed_area(SQUARE) == pytest.approx(1.0)
+    assert signed_area(ensure_ccw(SQUARE[::-1])) == pytest.approx(1.0)
+    rolled = canonical_order(np.roll(SQUARE, 2, axis=0))
+    assert np.allclose(rolled[0], [0, 0])
+
+
+def test_turning_distance_invariances():
+    rect = np.array([[0, 0], [0.4, 0], [0.4, 0.6], [0, 0.6]])
+    c, s = np.cos(0.7), np.sin(0.7)
+    moved = rect @ np.array([[c, -s], [s, c]]).T * 3.0 + [5, -2]
+    assert turning_distance(np.roll(moved, 1, axis=0), rect) < 1e-6  # exact shift refinement
+    assert turning_distance(rect, rect) < 1e-9
+    tri = np.array([[0, 0], [1, 0], [0.5, 1.0]])
+    assert turning_distance(tri, rect) > 0.3
+
+
+def test_turning_cells_total_turn():
+    f = turning_cells(np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]]), 64)
+    assert f[-1] - f[0] == pytest.approx(1.5 * np.pi)  # four sides, last one at 3/2 pi
+    t = TurningTarget.of(SQUARE, 64)
+    assert t.shifted.shape == (64, 64)
+
+
+def test_fast_turning_distance_matches_the_exact_one():
+    from engine.distance.turning import turning_distance_exact
+
+    rng = np.random.default_rng(1)
+    th = np.linspace(0, 2 * np.pi, 200, endpoint=False)
+    for trial in range(4):
+        r = 0.3 * (1 + 0.3 * np.sin(3 * th + trial))
+        seg = np.c_[r * np.cos(th), 1.5 * r * np.sin(th)]
+        panel = np.array([[0, 0], [0.5, 0.02], [0.55, 0.7], [0.2, 0.9], [-0.1, 0.5]]) + rng.normal(0, 0.05, (5, 2))
+        assert turning_distance(panel, seg) == pytest.approx(turning_distance_exact(panel, seg), abs=1e-9)
