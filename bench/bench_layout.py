@@ -30,17 +30,17 @@ SAMPLES = ROOT / "resources" / "samples"
 UNITS = {"skirt_fixed.obj": "cm", "leggins.ply": "m", "shirt_tpose.obj": "m", "shirt_robert.obj": "m", "pants_02703.obj": "m"}
 
 
-def row(name: str, faces: int, req: int, stats: dict, seconds: float) -> str:
+def row(name: str, faces: int, req: int, stats: dict, seconds: float, cpu: float) -> str:
     return (
         f"{name:<24} {faces:>6} {req:>4} {stats['n_patches']:>4} {100 * stats['within_2.5pct']:>7.1f} "
         f"{100 * stats['within_5pct']:>7.1f} {100 * stats['worst_stretch']:>7.1f} {stats['corners_max']:>4} "
-        f"{stats['corners_mean']:>5.1f} {'yes' if stats['all_disks'] else 'NO':>5} {seconds:>7.2f}"
+        f"{stats['corners_mean']:>5.1f} {'yes' if stats['all_disks'] else 'NO':>5} {seconds:>7.2f} {cpu:>6.2f}"
     )
 
 
 HEADER = (
     f"{'garment':<24} {'faces':>6} {'req':>4} {'got':>4} {'<=2.5%':>7} {'<=5%':>7} {'worst%':>7} "
-    f"{'cmax':>4} {'cmean':>5} {'disks':>5} {'time_s':>7}"
+    f"{'cmax':>4} {'cmean':>5} {'disks':>5} {'time_s':>7} {'cpu_s':>6}"
 )
 
 
@@ -79,28 +79,29 @@ def main() -> int:
     args = ap.parse_args()
     inputs = [(GARMENTS / n, u) for n, u in UNITS.items()]
     inputs += [(p, "auto") for p in sorted(SAMPLES.glob("*.obj"))]
+    print("time_s: wall clock (layout + final statistics); cpu_s: this process's CPU time")
     print(HEADER)
     for path, units in inputs:
         if args.only and args.only not in path.name or not path.exists():
             continue
         g = load_garment(path, units=units)
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         lay = compute_layout(g, args.patches, Settings())
-        dt = time.perf_counter() - t
-        print(row(path.stem, g.n_faces, args.patches, lay.stats, dt), flush=True)
+        dt, dc = time.perf_counter() - t, time.process_time() - c
+        print(row(path.stem, g.n_faces, args.patches, lay.stats, dt, dc), flush=True)
         if args.png_dir:
             render_layout(g.vertices, g.faces, lay.face_patch, Path(args.png_dir) / f"{path.stem}.png")
     if (GARMENTS / "reference-layouts").is_dir() and (not args.only or "wetsuit" in args.only):
         print("\nwetsuit: published SIGGRAPH 2022 layout vs ours, same stretch code")
         print(HEADER)
         rg, rl = wetsuit_reference()
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         rs = layout_stats(rg, rl)
-        print(row("published (50)", rg.n_faces, 50, rs, time.perf_counter() - t))
+        print(row("published (50)", rg.n_faces, 50, rs, time.perf_counter() - t, time.process_time() - c))
         g = load_garment(GARMENTS / "reference-layouts" / "wetsuit.obj", units="m")
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         lay = compute_layout(g, 50, Settings())
-        print(row("ours (50)", g.n_faces, 50, lay.stats, time.perf_counter() - t))
+        print(row("ours (50)", g.n_faces, 50, lay.stats, time.perf_counter() - t, time.process_time() - c))
         if args.png_dir:
             render_layout(g.vertices, g.faces, lay.face_patch, Path(args.png_dir) / "wetsuit_ours.png")
             render_layout(rg.vertices, rg.faces, rl.face_patch, Path(args.png_dir) / "wetsuit_published.png")

@@ -58,6 +58,29 @@ def layout_for(garment: Garment, k: int, settings: Settings) -> tuple[PatchLayou
         return kmeans_layout(garment, k), "k-means"
 
 
+def check_flattenings(g: Garment, layout: PatchLayout, segments) -> None:
+    """Warm-started candidates against a cold LSCM + 30 ARAP flattening, and the time of
+    flatten_faces on the largest kept segment."""
+    from engine.flatten import flatten_faces, garment_edges
+
+    edges = garment_edges(g)
+    multi = [s for s in segments if len(s.patches) > 1]
+    sample = multi[:: max(1, len(multi) // 15)][:15]
+    diffs = []
+    for seg in sample:
+        cold = flatten_faces(g, seg.flattening.faces, layout.face_patch, edges=edges)
+        diffs.append(abs(cold.distortion - seg.flattening.distortion))
+    big = max(segments, key=lambda s: len(s.flattening.faces))
+    times = []
+    for _ in range(3):
+        t = time.perf_counter()
+        fl = flatten_faces(g, big.flattening.faces, layout.face_patch, edges=edges)
+        times.append(time.perf_counter() - t)
+    print(f"    warm vs cold distortion on {len(sample)} kept groups: max diff {max(diffs, default=0):.4f}; "
+          f"largest kept segment {len(big.flattening.faces)} faces, {len(big.patches)} patches: "
+          f"flatten_faces {min(times):.3f} s, distortion {fl.distortion:.4f}, compression {fl.compression:.3f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("names", nargs="*", default=DEFAULT)
@@ -80,6 +103,7 @@ def main() -> None:
               f"{s['max_size']:4d} {s['workers']:3d} {s['time_s']:7.2f}")
         for note in s["notes"]:
             print("    note:", note)
+        check_flattenings(g, layout, res.segments)
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ sewn, < 0 it is compressed. With J the 2x2 Jacobian from the face's 3D tangent f
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import Optional, Sequence, Tuple
 
 import igl
 import numpy as np
@@ -186,47 +186,53 @@ def _initial_map(v3: np.ndarray, local_faces: np.ndarray, loop: np.ndarray) -> n
     return np.asarray(uv, dtype=float)
 
 
-def _gradient_operator(local_faces: np.ndarray, qinv: np.ndarray, q: int) -> scipy.sparse.csr_matrix:
-    """(2k, q) sparse: rows 2f, 2f+1 give the gradient of a vertex function on face f in
-    the face's tangent frame, so that row-pairs of ``G @ uv`` are the Jacobian rows."""
-    k = len(local_faces)
-    diff = np.array([[-1.0, 1.0, 0.0], [-1.0, 0.0, 1.0]])
-    # J = D Qinv with D columns = edges; J row r = D row r @ Qinv, i.e. vals @ diff.T @ Qinv.
-    coef = np.einsum("ec,kea->kac", diff, qinv)  # (k, 2, 3): grad component a from corner c
-    rows = (2 * np.arange(k)[:, None, None] + np.arange(2)[None, :, None]).repeat(3, axis=2)
-    cols = np.broadcast_to(local_faces[:, None, :], (k, 2, 3))
-    return scipy.sparse.csr_matrix((coef.reshape(-1), (rows.reshape(-1), cols.reshape(-1))), shape=(2 * k, q))
-
-
 def _arap(uv: np.ndarray, local_faces: np.ndarray, qinv: np.ndarray, area3: np.ndarray, iterations: int) -> np.ndarray:
     """Local/global ARAP (Liu et al. 2008) from ``uv``: per-face closest rotations, then one
-    prefactored area-weighted Poisson solve per iteration. One vertex is pinned, which only
-    removes the translation null space and so does not bias the result."""
+    prefactored area-weighted Poisson solve per iteration. Vertex 0 is pinned, which only
+    removes the translation null space and so does not bias the result. Gathers and
+    scatters are plain numpy: the systems are small and sparse-matrix overhead dominates."""
     import scipy.sparse.linalg
 
-    q = len(uv)
-    grad = _gradient_operator(local_faces, qinv, q)
-    w = np.repeat(area3, 2)
-    gw = grad.T.multiply(w).tocsr()
-    lap = (gw @ grad).tocsc()
-    free = np.arange(1, q)
+    q, k = len(uv), len(local_faces)
+    diff = np.array([[-1.0, 1.0, 0.0], [-1.0, 0.0, 1.0]])
+    # coef[f, a, c]: weight of corner c's value in the frame-axis-a gradient on face f.
+    coef = np.einsum("ec,kea->kac", diff, qinv)
+    wcoef = coef * area3[:, None, None]
+    # Laplacian sum_f A_f grad_f^T grad_f, with vertex 0 (pinned) left out.
+    vals = np.einsum("kac,kad->kcd", wcoef, coef).reshape(-1)
+    ri = np.repeat(local_faces, 3, axis=1).reshape(-1)
+    ci = np.tile(local_faces, (1, 3)).reshape(-1)
+    keep = (ri > 0) & (ci > 0)
+    lap = scipy.sparse.csc_matrix((vals[keep], (ri[keep] - 1, ci[keep] - 1)), shape=(q - 1, q - 1))
     try:
-        lu = scipy.sparse.linalg.splu(lap[free][:, free].tocsc())
+        lu = scipy.sparse.linalg.splu(lap, permc_spec="MMD_AT_PLUS_A")
     except RuntimeError:  # singular system: degenerate triangles; keep the start map
         return uv
-    pin = np.asarray(lap[free][:, :1].todense()).reshape(-1, 1)
+    pinned = ci == 0
+    pin_rows, pin_vals = ri[pinned & (ri > 0)] - 1, vals[pinned & (ri > 0)]
+    flat_faces = local_faces.reshape(-1)
     uv = uv.copy()
+    wt = wcoef.transpose(0, 2, 1).copy()  # (k, 3, 2)
     for _ in range(int(iterations)):
-        jac = (grad @ uv).reshape(-1, 2, 2).transpose(0, 2, 1)  # (k, 2 rows uv, 2 cols frame)
-        theta = np.arctan2(jac[:, 1, 0] - jac[:, 0, 1], jac[:, 0, 0] + jac[:, 1, 1])
+        jac = coef @ uv[local_faces]  # (k, a frame axis, d uv component)
+        theta = np.arctan2(jac[:, 0, 1] - jac[:, 1, 0], jac[:, 0, 0] + jac[:, 1, 1])
         c, s = np.cos(theta), np.sin(theta)
-        rot = np.stack([np.stack([c, -s], 1), np.stack([s, c], 1)], 1)  # (k, 2, 2)
-        target = rot.transpose(0, 2, 1).reshape(-1, 2)  # stacked like grad @ uv
-        rhs = (gw @ target)[free] - pin * uv[:1]
-        new = lu.solve(np.ascontiguousarray(rhs))
+        # closest rotation R (uv from frame); target gradient of uv component d along frame
+        # axis a is R[d, a], stored [a, d] like jac
+        target = np.empty((k, 2, 2))
+        target[:, 0, 0], target[:, 0, 1] = c, s
+        target[:, 1, 0], target[:, 1, 1] = -s, c
+        contrib = (wt @ target).reshape(-1, 2)  # per face corner
+        rhs = np.empty((q, 2))
+        rhs[:, 0] = np.bincount(flat_faces, contrib[:, 0], minlength=q)
+        rhs[:, 1] = np.bincount(flat_faces, contrib[:, 1], minlength=q)
+        rhs = rhs[1:]
+        rhs[:, 0] -= np.bincount(pin_rows, pin_vals * uv[0, 0], minlength=q - 1)
+        rhs[:, 1] -= np.bincount(pin_rows, pin_vals * uv[0, 1], minlength=q - 1)
+        new = lu.solve(rhs)
         if not np.all(np.isfinite(new)):
             break
-        uv[free] = new
+        uv[1:] = new
     return uv
 
 
@@ -368,3 +374,39 @@ def flatten_faces(
         compression=float(stretch.min()),
         overlapping=flipped or not _is_simple(poly),
     )
+
+
+def union_warm_start(vertex_ids: np.ndarray, parts: Sequence[Tuple[np.ndarray, np.ndarray]]) -> Optional[np.ndarray]:
+    """A start map (q, 2) for the local vertices ``vertex_ids`` (q,) sorted, from flattenings
+    of parts covering them: ``parts`` are (vertex_ids (p,), uv (p, 2)) pairs; the first is
+    kept as it is and each next one is moved rigidly (Procrustes, no scale: every
+    flattening keeps its area) onto the vertices it shares with those placed before.
+    None when a part shares fewer than 2 vertices with the ones before it."""
+    q = len(vertex_ids)
+    uv = np.zeros((q, 2))
+    placed = np.zeros(q, dtype=bool)
+    for i, (ids, puv) in enumerate(parts):
+        pos = np.searchsorted(vertex_ids, ids)
+        pos = np.clip(pos, 0, q - 1)
+        ok = vertex_ids[pos] == ids
+        pos, puv = pos[ok], np.asarray(puv, dtype=float)[ok]
+        if i == 0:
+            uv[pos] = puv
+            placed[pos] = True
+            continue
+        shared = placed[pos]
+        if shared.sum() < 2:
+            return None
+        src, dst = puv[shared], uv[pos[shared]]
+        sc, dc = src.mean(axis=0), dst.mean(axis=0)
+        h = (src - sc).T @ (dst - dc)
+        u, _, vt = np.linalg.svd(h)
+        r = (u @ vt).T
+        if np.linalg.det(r) < 0:  # both maps keep orientation: never mirror a part
+            u[:, -1] *= -1
+            r = (u @ vt).T
+        moved = (puv - sc) @ r.T + dc
+        new = ~shared
+        uv[pos[new]] = moved[new]
+        placed[pos[new]] = True
+    return uv if placed.all() else None

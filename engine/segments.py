@@ -1,21 +1,29 @@
 """Candidate segments (Section 4.1): connected groups of patches, flattened and scored.
 
 Every single patch is a candidate and is always kept (so that some choice of candidates
-partitions the garment). Connected groups of ``segment_min..segment_max`` patches are
-grown level by level (size s + 1 from the groups of size s), flattened, and kept when they
-are disks, do not overlap in 2D, and stay within ``max_distortion`` and
-``max_compression``; the least distorted are kept up to ``candidate_cap`` in all.
+partitions the garment), and so is every group the designer picked by hand. Connected
+groups of ``segment_min..segment_max`` patches are kept when they are disks, do not
+overlap in 2D, and stay within ``max_distortion`` and ``max_compression``; the least
+distorted are kept up to ``candidate_cap`` in all (the paper's and the authors' rule).
 
-Pruning: a group that is not a disk is not flattened, but is still grown (filling a hole
-or cutting a tube open again can give a disk). A group whose distortion or compression is
-beyond WEAK_FACTOR times the limits is not grown: adding patches to a surface seldom makes
-it more developable, and such groups are far from any kept one.
+Search: flattening every connected group of up to 6 of 30 patches (10^4 groups) is far
+too slow, so groups are grown best first. A group waits in a queue with the distortion
+of the parent it was grown from (a parent plus one neighbour patch); the least distorted
+are flattened first, warm-started from the parent's and the new patch's flattenings. The
+search stops when 1.5x the free slots have passed the limits, or after
+FLATTEN_BUDGET_PER_CAP flattenings per slot. A group that is not a disk is still grown
+(filling a hole or cutting a ring open can give a disk); a group beyond WEAK_FACTOR times
+a limit is not (adding patches seldom makes a surface more developable). When there are
+more than GROUP_BUDGET connected groups of up to ``segment_max`` patches, the largest
+size is lowered and the stats say so.
 """
 
 from __future__ import annotations
 
+import heapq
 import multiprocessing
 import os
+import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
@@ -24,17 +32,25 @@ from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .errors import Cancelled, SettingsError
-from .flatten import GarmentEdges, NotADiskError, flatten_faces, garment_edges
+from .flatten import GarmentEdges, NotADiskError, flatten_faces, garment_edges, union_warm_start
 from .model import Flattening, Garment, PatchLayout, Segment, Settings
 from .patch_graph import Group, count_groups, group_faces, is_connected, patch_adjacency, patch_faces
 from .progress import check
 
 GROUP_BUDGET = 20000  # connected groups counted before the largest size is lowered
 WEAK_FACTOR = 2.0  # groups beyond this multiple of the limits are not grown further
-ITERATIONS = 30  # ARAP iterations per candidate
-PARALLEL_MIN_GROUPS = 48  # below this much work a process pool costs more than it saves
+ITERATIONS = 30  # ARAP iterations from LSCM (single patches, hand-made groups)
+WARM_ITERATIONS = 10  # ARAP iterations from the parent group + added patch start map
+FLATTEN_BUDGET_PER_CAP = 4  # flatten at most this many groups per candidate slot
+NON_DISK_COST = 0.2  # budget share of a group found not to be a disk (no flattening)
+STOP_MARGIN = 1.5  # stop growing once this many times the free slots pass the limits
+POOL_MIN_SECONDS = 6.0  # estimated serial work below which a process pool costs more than it saves
 WORKERS = 2
+WATCHDOG_S = 90.0  # a pool with no chunk done for this long is given up for serial work
 CHUNK = 8
+# Groups flattened per round, the same with or without a pool so results do not depend on
+# it: big enough to keep two workers busy, small enough to follow the best-first order.
+BATCH = 64
 
 
 @dataclass
@@ -43,10 +59,12 @@ class SegmentSet:
 
     segments: ids 0..n-1 in list order: single patches (by patch id), then hand-made
     groups (as given), then the other kept groups, least distorted first.
-    stats: enumerated (groups generated), disk (of those, flattened as disks), kept,
-    dropped_distortion, dropped_compression, dropped_overlap, dropped_cap, max_size (the
-    largest group size used), counted (connected groups up to that size, before pruning),
-    time_s, workers, and notes (strings for the user).
+    stats: enumerated (groups examined: flattened, or found not to be disks), disk (of
+    those, flattened as disks), kept, dropped_not_disk, dropped_distortion,
+    dropped_compression, dropped_overlap, dropped_cap (passed the limits but over the
+    cap), unexplored (groups still queued when the search stopped), max_size (the largest
+    group size used), counted (connected groups up to that size: what exhaustive
+    enumeration would examine), time_s, workers (1 or 2 processes), notes (for the user).
     """
 
     segments: List[Segment] = field(default_factory=list)
@@ -69,18 +87,27 @@ def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray,
     )
 
 
-def _flatten_group(group: Group) -> Tuple[Group, Optional[Flattening], str]:
+def _flatten_group(task) -> Tuple[Group, Optional[Flattening], str]:
+    """task: (group, parts) where parts are (vertex_ids, uv) flattenings covering the
+    group (its parent and the added patch) for a warm start, or None for a cold start."""
+    group, parts = task
     s = _STATE
     faces = group_faces(s["per_patch"], group)
     try:
-        fl = flatten_faces(s["garment"], faces, s["face_patch"], iterations=s["iterations"], edges=s["edges"])
+        warm, iterations = None, s["iterations"]
+        if parts:
+            ids = np.unique(s["garment"].faces[faces].reshape(-1))
+            warm = union_warm_start(ids, parts)
+            if warm is not None:
+                iterations = WARM_ITERATIONS
+        fl = flatten_faces(s["garment"], faces, s["face_patch"], iterations=iterations, warm_start=warm, edges=s["edges"])
     except NotADiskError as exc:
         return group, None, str(exc)
     return group, fl, ""
 
 
-def _flatten_chunk(groups: Sequence[Group]) -> List[Tuple[Group, Optional[Flattening], str]]:
-    return [_flatten_group(g) for g in groups]
+def _flatten_chunk(tasks) -> List[Tuple[Group, Optional[Flattening], str]]:
+    return [_flatten_group(t) for t in tasks]
 
 
 class _Flattener:
@@ -96,20 +123,25 @@ class _Flattener:
         )
         self.local_ready = False
         self.pool: Optional[ProcessPoolExecutor] = None
+        self.parallel = parallel and (os.cpu_count() or 1) > 1
         self.workers = 1
-        if parallel and (os.cpu_count() or 1) > 1:
-            try:
-                # forkserver: safe when called from a GUI worker thread (no fork of threads).
-                method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
-                self.pool = ProcessPoolExecutor(
-                    max_workers=WORKERS,
-                    mp_context=multiprocessing.get_context(method),
-                    initializer=_init_state,
-                    initargs=self.args,
-                )
-                self.workers = WORKERS
-            except Exception:
-                self.pool = None
+
+    def _start_pool(self) -> None:
+        self.parallel = False  # one attempt only
+        try:
+            methods = multiprocessing.get_all_start_methods()
+            if "fork" in methods and threading.current_thread() is threading.main_thread() and threading.active_count() == 1:
+                ctx = multiprocessing.get_context("fork")  # one thread: forking is safe and instant
+            elif "forkserver" in methods:
+                # Called from a worker thread (the GUI): never fork a threaded process.
+                ctx = multiprocessing.get_context("forkserver")
+                ctx.set_forkserver_preload(["engine.segments"])
+            else:
+                ctx = multiprocessing.get_context("spawn")
+            self.pool = ProcessPoolExecutor(max_workers=WORKERS, mp_context=ctx, initializer=_init_state, initargs=self.args)
+            self.workers = WORKERS
+        except Exception:
+            self.pool = None
 
     def _local(self, groups, cancel, done):
         if not self.local_ready:
@@ -123,14 +155,21 @@ class _Flattener:
         return out
 
     def run(self, groups: List[Group], cancel, done) -> List[Tuple[Group, Optional[Flattening], str]]:
+        if self.pool is None and self.parallel and len(groups) >= 2 * CHUNK:
+            self._start_pool()
         if self.pool is None or len(groups) < 2 * CHUNK:
             return self._local(groups, cancel, done)
         chunks = [groups[i : i + CHUNK] for i in range(0, len(groups), CHUNK)]
         try:
             pending = {self.pool.submit(_flatten_chunk, c): len(c) for c in chunks}
             out = []
+            last = time.perf_counter()
             while pending:
                 finished, _ = wait(list(pending), timeout=0.2, return_when=FIRST_COMPLETED)
+                if finished:
+                    last = time.perf_counter()
+                elif time.perf_counter() - last > WATCHDOG_S:
+                    raise TimeoutError("the process pool stopped answering")
                 if cancel is not None and cancel.is_set():
                     for f in pending:
                         f.cancel()
@@ -215,44 +254,100 @@ def enumerate_segments(
     max_size, counted, notes = _choose_max_size(adjacency, settings, cancel)
     min_size = max(2, int(settings.segment_min))
 
+    room = max(0, int(settings.candidate_cap) - n - len(hand))
+    budget = n + len(hand) + FLATTEN_BUDGET_PER_CAP * max(room, 1)
+    expected = min(counted, budget)
     done_count = [0]
 
     def done(k: int) -> None:
         done_count[0] += k
-        report(min(0.99, done_count[0] / max(counted, 1)), f"flattened {done_count[0]} patch groups")
+        report(min(0.99, done_count[0] / max(expected, 1)), f"flattened {done_count[0]} of at most {expected} patch groups")
 
-    flattener = _Flattener(garment, face_patch, ITERATIONS, parallel and counted >= PARALLEL_MIN_GROUPS)
+    flattener = _Flattener(garment, face_patch, ITERATIONS, False)
     results: Dict[Group, Optional[Flattening]] = {}
     reasons: Dict[Group, str] = {}
-    try:
-        level: List[Group] = [(p,) for p in range(n)]
-        size = 1
-        while level:
-            check(cancel)
-            report(min(0.99, done_count[0] / max(counted, 1)), f"flattening {len(level)} groups of {size} patches")
-            for g, fl, why in flattener.run(level, cancel, done):
-                results[g] = fl
-                if fl is None:
-                    reasons[g] = why
-            if size >= max_size:
-                break
-            grown = set()
-            for g in level:
-                fl = results[g]
-                if fl is not None and _is_weak(fl, settings):
-                    continue
-                members = set(g)
-                for p in g:
-                    for q in adjacency[p] - members:
-                        grown.add(tuple(sorted(members | {q})))
-            level = sorted(grown)
-            size += 1
-        extra = [g for g in hand if g not in results]
-        for g, fl, why in flattener.run(extra, cancel, lambda k: None):
+
+    def flatten(tasks) -> List[Tuple[Group, Optional[Flattening], str]]:
+        out = sorted(flattener.run(tasks, cancel, done), key=lambda r: r[0])
+        for g, fl, why in out:
             results[g] = fl
-            reasons[g] = why
+            if fl is None:
+                reasons[g] = why
+        return out
+
+    # Best first: a group waits with the distortion of the parent that found it (a
+    # non-disk parent passes on its own priority); the least distorted are flattened
+    # first, so the enumeration can stop once the cap is filled with room to spare.
+    heap: List[Tuple[float, Group, Optional[Group]]] = []
+    queued = set()
+    accepted = 0
+    exhausted = False
+
+    def grow(g: Group, priority: float) -> None:
+        if len(g) >= max_size:
+            return
+        members = set(g)
+        for p in sorted({q for m in g for q in adjacency[m]} - members):
+            child = tuple(sorted(members | {p}))
+            if child not in queued:
+                queued.add(child)
+                heapq.heappush(heap, (priority, child, g))
+
+    def passes(fl: Optional[Flattening]) -> bool:
+        return (
+            fl is not None
+            and not fl.overlapping
+            and fl.distortion <= settings.max_distortion
+            and fl.compression >= settings.max_compression
+        )
+
+    try:
+        report(0.0, f"flattening {n} patches")
+        priority_of: Dict[Group, float] = {}
+        t_single = time.perf_counter()
+        singles_out = flatten([((p,), None) for p in range(n)])
+        # Estimate the rest from the patches' time: a group of s patches costs ~s patches
+        # (warm-started groups run a third of the iterations; count them as half).
+        per_patch_s = (time.perf_counter() - t_single) / max(n, 1)
+        mean_size = 0.5 * (2 + max_size)
+        estimate = 0.5 * per_patch_s * mean_size * max(expected - n, 0)
+        flattener.parallel = parallel and estimate >= POOL_MIN_SECONDS and (os.cpu_count() or 1) > 1
+        for g, fl, _ in singles_out:
+            priority_of[g] = fl.distortion if fl is not None else 0.0
+            if fl is None or not _is_weak(fl, settings):
+                grow(g, priority_of[g])
+        while heap:
+            check(cancel)
+            flattened = sum(1 for fl in results.values() if fl is not None)
+            # Non-disks cost a topology check only, so they count against the budget
+            # lightly; rings of patches around a leg otherwise stop the search early.
+            spent = flattened + NON_DISK_COST * (len(results) - flattened)
+            if accepted >= STOP_MARGIN * room or spent >= budget:
+                exhausted = True
+                break
+            batch = []
+            while heap and len(batch) < min(BATCH, max(1, int(budget - spent))):
+                _, child, parent = heapq.heappop(heap)
+                added = (set(child) - set(parent)).pop()
+                parts = None
+                if results.get(parent) is not None and results.get((added,)) is not None:
+                    pf, af = results[parent], results[(added,)]
+                    parts = [(pf.vertex_ids, pf.uv), (af.vertex_ids, af.uv)]
+                batch.append((child, parts, priority_of[parent]))
+            for (g, fl, _), (_, _, inherited) in zip(flatten([(c, p) for c, p, _ in batch]), sorted(batch, key=lambda t: t[0])):
+                priority_of[g] = fl.distortion if fl is not None else inherited
+                if len(g) >= min_size and passes(fl):
+                    accepted += 1
+                if fl is None or not _is_weak(fl, settings):
+                    grow(g, priority_of[g])
+        extra = [(g, None) for g in hand if g not in results]
+        flatten(extra)
     finally:
         flattener.close()
+    if exhausted and heap:
+        notes.append(
+            f"stopped after {len(results)} of {counted} connected groups: the least distorted fill the cap of {settings.candidate_cap}"
+        )
 
     stats: Dict[str, Any] = dict(
         enumerated=len(results),
@@ -300,6 +395,7 @@ def enumerate_segments(
             pool.append((fl.distortion, g, fl))
     pool.sort(key=lambda item: (item[0], len(item[1]), item[1]))
     room = max(0, int(settings.candidate_cap) - len(singles) - len(handed))
+    stats["unexplored"] = len(heap)
     stats["dropped_cap"] = max(0, len(pool) - room)
     chosen = [(g, fl) for _, g, fl in pool[:room]]
 

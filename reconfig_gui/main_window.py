@@ -16,7 +16,7 @@ from typing import Dict, List, Optional
 from PySide6.QtCore import QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 from PySide6.QtWidgets import (QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QProgressBar,
-                               QPushButton, QSplitter, QUndoView, QWidget)
+                               QPushButton, QSplitter, QTabWidget, QUndoView, QWidget)
 
 from engine.errors import ReconfigError
 from engine.model import Design, Garment, Settings
@@ -58,6 +58,9 @@ class MainWindow(QMainWindow):
         self._closing = False
         self.ask_before_close = True
 
+        # Size first: docks tabified in a window that is resized afterwards leave stray
+        # tab bars behind (seen with Qt 6.12).
+        self.resize(1600, 1000)
         self._build_views()
         self._build_docks()
         self._build_status_bar()
@@ -78,7 +81,6 @@ class MainWindow(QMainWindow):
         self.runner.cancelled.connect(self._task_cancelled)
         self.runner.succeeded.connect(lambda t, _: self.log.log(f"{t}: done in {self.runner.elapsed():.2f} s"))
 
-        self.resize(1600, 1000)
         geometry = self.qsettings.value("window/geometry")
         if geometry is not None:
             self.restoreGeometry(geometry)
@@ -116,22 +118,30 @@ class MainWindow(QMainWindow):
         self.match_table.row_selected.connect(self._on_row_selected)
         self.match_table.decision_requested.connect(self._on_decision)
         self.matches_dock = self._dock("Matches", "matchesDock", self.match_table, R)
+        # Metrics/history and panels/log share a dock each through a QTabWidget: tabified
+        # QDockWidgets left stray, visible tab bars behind with Qt 6.12.
         self.metrics_panel = MetricsPanel()
-        self.metrics_dock = self._dock("Metrics", "metricsDock", self.metrics_panel, R)
         self.undo_view = QUndoView(self.document.undo_stack)
         self.undo_view.setEmptyLabel("(opened)")
-        self.history_dock = self._dock("History", "historyDock", self.undo_view, R)
-        self.tabifyDockWidget(self.metrics_dock, self.history_dock)
-        self.metrics_dock.raise_()
+        self.review_tabs = QTabWidget()
+        self.review_tabs.setDocumentMode(True)
+        self.review_tabs.addTab(self.metrics_panel, "Metrics")
+        self.review_tabs.addTab(self.undo_view, "History")
+        self.metrics_dock = self._dock("Metrics and history", "metricsDock", self.review_tabs, R)
         self.panel_canvas = PanelCanvas()
         self.panel_canvas.corners_edited.connect(self._on_corners_edited)
-        self.panels_dock = self._dock("Panels", "panelsDock", self.panel_canvas, B)
         self.log = LogView()
-        self.log_dock = self._dock("Log", "logDock", self.log, B)
-        self.tabifyDockWidget(self.panels_dock, self.log_dock)
-        self.panels_dock.raise_()
-        self.resizeDocks([self.panels_dock], [300], Qt.Orientation.Vertical)
-        self.resizeDocks([self.settings_dock, self.matches_dock], [300, 460], Qt.Orientation.Horizontal)
+        self.bottom_tabs = QTabWidget()
+        self.bottom_tabs.setDocumentMode(True)
+        self.bottom_tabs.addTab(self.panel_canvas, "Panels")
+        self.bottom_tabs.addTab(self.log, "Log")
+        self.panels_dock = self._dock("Panels and log", "panelsDock", self.bottom_tabs, B)
+
+    def show_tab(self, widget: QWidget) -> None:
+        """Bring the review tab holding ``widget`` (panel canvas, log, metrics, history) forward."""
+        for tabs in (self.review_tabs, self.bottom_tabs):
+            if tabs.indexOf(widget) >= 0:
+                tabs.setCurrentWidget(widget)
 
     def _build_status_bar(self) -> None:
         bar = self.statusBar()
@@ -140,6 +150,9 @@ class MainWindow(QMainWindow):
         self.stale_label.setStyleSheet("background: #ffd98a; color: #5a3a00; padding: 1px 6px;")
         self.stale_label.hide()
         self.task_label = QLabel()
+        # Fixed width: a message of a new length would otherwise re-lay out the window
+        # at every progress report, and with OpenGL viewports each relayout is costly.
+        self.task_label.setFixedWidth(380)
         self.progress_bar = QProgressBar()
         self.progress_bar.setMaximumWidth(260)
         self.progress_bar.setRange(0, 1000)
@@ -224,8 +237,7 @@ class MainWindow(QMainWindow):
         m.addSeparator()
         m.addAction(self.act_reset_camera)
         m.addSeparator()
-        for dock in (self.settings_dock, self.matches_dock, self.metrics_dock, self.history_dock,
-                     self.panels_dock, self.log_dock):
+        for dock in (self.settings_dock, self.matches_dock, self.metrics_dock, self.panels_dock):
             m.addAction(dock.toggleViewAction())
 
         tb = self.addToolBar("Steps")
@@ -323,6 +335,8 @@ class MainWindow(QMainWindow):
             undo.push(self.document, new, title)
             if MODE_AFTER.get(step) in scene.available_modes(new):
                 self.set_mode(MODE_AFTER[step])
+            if step == steps.FIT:
+                self.show_tab(self.panel_canvas)
 
         self.runner.run(title, lambda progress, cancel: fn(design, progress=progress, cancel=cancel), done)
 
@@ -338,19 +352,22 @@ class MainWindow(QMainWindow):
     def _task_started(self, title: str) -> None:
         self.log.log(f"{title}…")
         self.task_label.setText(title)
-        self.progress_bar.setRange(0, 0)  # busy until the first report
+        # Determinate from the start: the busy animation repaints the window non-stop,
+        # and with OpenGL viewports every repaint composes the whole window.
+        self.progress_bar.setRange(0, 1000)
+        self.progress_bar.setValue(0)
         for w in (self.task_label, self.progress_bar, self.cancel_button):
             w.show()
         self._update_actions()
 
     def _task_progress(self, fraction: float, message: str) -> None:
-        if fraction < 0:
-            self.progress_bar.setRange(0, 0)
-        else:
-            self.progress_bar.setRange(0, 1000)
+        if fraction >= 0:  # unknown (-1): keep the bar where it is, the message says more
             self.progress_bar.setValue(int(round(1000 * min(max(fraction, 0.0), 1.0))))
         if message:
-            self.task_label.setText(f"{self.runner.title()}: {message}")
+            text = f"{self.runner.title()}: {message}"
+            self.task_label.setToolTip(text)
+            self.task_label.setText(self.task_label.fontMetrics().elidedText(
+                text, Qt.TextElideMode.ElideRight, self.task_label.width()))
 
     def _task_finished(self, title: str) -> None:
         for w in (self.task_label, self.progress_bar, self.cancel_button):

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import List, Optional
 
-from PySide6.QtCore import QAbstractTableModel, QItemSelectionModel, QModelIndex, Qt, Signal
+from PySide6.QtCore import QAbstractTableModel, QEvent, QItemSelectionModel, QModelIndex, Qt, Signal
 from PySide6.QtGui import QAction, QBrush, QColor, QKeySequence
 from PySide6.QtWidgets import (QAbstractItemView, QHBoxLayout, QHeaderView, QLabel, QMenu, QPushButton,
                                QTableView, QVBoxLayout, QWidget)
@@ -92,6 +92,9 @@ class MatchTable(QWidget):
         self.view.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
         self.view.customContextMenuRequested.connect(self._context_menu)
         self.view.selectionModel().selectionChanged.connect(self._selection_changed)
+        # The keys are also read straight from the view: window shortcuts need an active
+        # window, which a window manager-less display (or a test) does not always give.
+        self.view.installEventFilter(self)
         self.header = QLabel("No matches yet: run Find matches.")
         self.header.setWordWrap(True)
 
@@ -115,6 +118,17 @@ class MatchTable(QWidget):
         layout.addWidget(self.view, 1)
         layout.addLayout(buttons)
         self._update_enabled()
+
+    KEYS = {Qt.Key.Key_A: ACCEPTED, Qt.Key.Key_R: REJECTED, Qt.Key.Key_L: LOCKED,
+            Qt.Key.Key_Delete: PROPOSED, Qt.Key.Key_Backspace: PROPOSED}
+
+    def eventFilter(self, obj, event):
+        if obj is self.view and event.type() == QEvent.Type.KeyPress and not event.modifiers():
+            status = self.KEYS.get(Qt.Key(event.key()))
+            if status is not None:
+                self.request(status)
+                return True
+        return super().eventFilter(obj, event)
 
     def set_design(self, design: Optional[Design], table: List[scene.Row], stale: bool = False) -> None:
         keep = self.selected_rows()

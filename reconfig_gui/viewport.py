@@ -105,9 +105,11 @@ class GarmentView(QWidget):
         self.plotter.render()
 
     def reset_camera(self) -> None:
+        """Front view, y up, the whole garment in frame (rendered by the caller)."""
         # Garments are y-up: look at the front, head up.
-        self.plotter.view_xy()
-        self.plotter.reset_camera()
+        # render=False: each render costs a frame; the caller renders once at the end.
+        self.plotter.renderer.view_xy(render=False)
+        self.plotter.renderer.reset_camera(render=False)
 
     def _draw(self) -> None:
         rgb = self._base_rgb.copy()
@@ -120,7 +122,7 @@ class GarmentView(QWidget):
         # name= replaces the previous actor; keeping the camera where the designer put it.
         self.plotter.add_mesh(self._mesh, scalars="rgb", rgb=True, name="garment",
                               show_edges=False, smooth_shading=False, reset_camera=False,
-                              pickable=True)
+                              pickable=True, render=False)
 
     # -- picking -------------------------------------------------------------------
     def _event_xy(self):

@@ -19,7 +19,7 @@ from engine.errors import Cancelled, ReconfigError
 from engine.progress import CancelToken
 
 # At most one progress report per this many seconds reaches the GUI thread.
-PROGRESS_INTERVAL_S = 0.05
+PROGRESS_INTERVAL_S = 0.25
 
 TaskFn = Callable[[Callable, CancelToken], Any]  # fn(progress, cancel) -> result
 

@@ -26,9 +26,11 @@ def write_pair(out: Path) -> list[Path]:
 
 
 def write_types(out: Path) -> list[Path]:
-    """One garment per type with its default style, as out/<type>.obj."""
+    """One garment per type with its default style, as out/<type>.obj; the crop top is
+    the pair's (same style), written by ``write_pair``."""
     out.mkdir(parents=True, exist_ok=True)
-    return [write_obj(make_garment(kind), out / f"{kind}.obj") for kind in garment_types()]
+    kinds = [k for k in garment_types() if k != "crop_top"]
+    return [write_obj(make_garment(kind), out / f"{kind}.obj") for kind in kinds]
 
 
 def tune_skirt_length(tol: float = 0.005) -> float:

@@ -1,6 +1,6 @@
 """Render garments front and side to PNG files so a person can look at them.
 
-Usage: xvfb-run -a .venv/bin/python scripts/render_samples.py [TYPE ...] [--out /tmp]
+Usage: xvfb-run -a .venv/bin/python scripts/render_samples.py [TYPE|skirt ...] [--out /tmp]
 Writes <out>/samples_<type>.png (front and side view side by side). Needs pyvista,
 which the engine itself never imports.
 """
@@ -15,11 +15,12 @@ import numpy as np
 import pyvista as pv
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from engine.samples import garment_types, make_garment  # noqa: E402
+from engine.samples import PAIR_STYLE, garment_types, make_garment  # noqa: E402
 
 
 def render(kind: str, out: Path) -> Path:
-    g = make_garment(kind)
+    # "skirt" is the bundled pair's skirt, a flared mini skirt.
+    g = make_garment("straight_skirt", **PAIR_STYLE["straight_skirt"]) if kind == "skirt" else make_garment(kind)
     faces = np.column_stack([np.full(len(g.faces), 3), g.faces]).ravel()
     mesh = pv.PolyData(g.vertices, faces)
     p = pv.Plotter(off_screen=True, shape=(1, 3), window_size=(1500, 700))
@@ -44,7 +45,7 @@ def main() -> None:
     ap.add_argument("types", nargs="*")
     ap.add_argument("--out", default="/tmp")
     args = ap.parse_args()
-    for kind in args.types or garment_types():
+    for kind in args.types or garment_types() + ["skirt"]:
         print(render(kind, Path(args.out)))
 
 

@@ -105,7 +105,7 @@ def make_small_design(keep=(4, 6)) -> Design:
     return d
 
 
-def reconstruction(garment: str, n_sub: int = 6):
+def reconstruction(garment: str, n_sub: int = 4):
     """(vertices (n, 3) m, faces (m, 3), face_panel (m,)): the panels of ``garment`` laid in
     its plane and wrapped onto a cylinder (front = +z). Fan triangles per panel."""
     verts: List[np.ndarray] = []
@@ -124,7 +124,23 @@ def reconstruction(garment: str, n_sub: int = 6):
             th = 2 * np.pi * (pt[0] - CIRCUMFERENCE_CM / 4) / CIRCUMFERENCE_CM
             verts.append(np.array([r * np.sin(th), pt[1], r * np.cos(th)]) * CM)
         m = len(ring)
+        flat = [centre] + ring
+        verts = verts[:base]
+        # each fan triangle split into n_sub^2 small ones, so the wrap looks smooth
         for i in range(m):
-            faces.append((base, base + 1 + i, base + 1 + (i + 1) % m))
-            fpanel.append(pid)
+            a, b, c = flat[0], flat[1 + i], flat[1 + (i + 1) % m]
+            idx = {}
+            for u in range(n_sub + 1):
+                for w in range(n_sub + 1 - u):
+                    pt = a + (b - a) * u / n_sub + (c - a) * w / n_sub
+                    th = 2 * np.pi * (pt[0] - CIRCUMFERENCE_CM / 4) / CIRCUMFERENCE_CM
+                    idx[u, w] = len(verts)
+                    verts.append(np.array([r * np.sin(th), pt[1], r * np.cos(th)]) * CM)
+            for u in range(n_sub):
+                for w in range(n_sub - u):
+                    faces.append((idx[u, w], idx[u + 1, w], idx[u, w + 1]))
+                    fpanel.append(pid)
+                    if w + 1 <= n_sub - u - 1:
+                        faces.append((idx[u + 1, w], idx[u + 1, w + 1], idx[u, w + 1]))
+                        fpanel.append(pid)
     return np.array(verts), np.array(faces), np.array(fpanel)

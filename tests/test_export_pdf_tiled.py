@@ -14,8 +14,6 @@ from reportlab.pdfgen.canvas import Canvas
 from engine.errors import SettingsError
 from engine.export import ExportOptions, export_design
 from engine.export.pdf_draw import PageMap, draw_items
-from engine.export.pdf_tiled import plan_pages
-from engine.export.pieces import piece_drawings
 from export_fixtures import make_design, make_small_design
 from export_pdfcheck import page_size_mm, page_texts, rasterise, read, squares, triangles
 
@@ -84,7 +82,7 @@ def test_page_count_matches_the_grid_and_labels_pair_up(tiled):
 def test_alignment_triangles_are_1cm_by_half_cm_and_pair_up(tiled):
     path, result = tiled
     options = ExportOptions(paper="a4")
-    _, grid = plan_pages(piece_drawings(make_design(), options), options)
+    grid = result.details["grid"]
     m = options.margin_mm
     marks = {}  # (layout x, y) of each triangle -> pages it is on
     numbers = {}  # number printed beside a triangle -> its layout positions
@@ -121,7 +119,7 @@ def test_empty_pages_are_skipped_and_not_numbered(tmp_path):
     assert numbers == list(range(1, len(numbers) + 1))
     # judged on the whole drawing rasterised: skipped pages have no ink of their own,
     # printed ones have
-    lay, grid = plan_pages(piece_drawings(design, options), options)
+    lay, grid = d["layout"], d["grid"]
     dpi = 30
     px = dpi / 25.4
     gx0, gy0, gw, gh = _single_sheet(tmp_path / "whole.pdf", lay, grid)
@@ -147,8 +145,8 @@ def _single_sheet(path, lay, grid):
 
 def test_pieces_are_whole_when_the_pages_are_put_together(tmp_path, tiled):
     path, result = tiled
-    design, options = make_design(), ExportOptions(paper="a4")
-    lay, grid = plan_pages(piece_drawings(design, options), options)
+    options = ExportOptions(paper="a4")
+    lay, grid = result.details["layout"], result.details["grid"]
     dpi = 40
     px = dpi / 25.4
     sheet_pdf = tmp_path / "sheet.pdf"

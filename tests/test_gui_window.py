@@ -25,7 +25,7 @@ def make_window(qtbot, tmp_path):
     cleanup()
 
 
-def test_both_viewports_show_a_garment(make_window, garments):
+def test_window_shows_both_garments_reports_bad_files_and_closes_cleanly(make_window, garments, tmp_path, qtbot):
     w = make_window(garments)
     for side in "AB":
         view = w.views[side]
@@ -39,28 +39,22 @@ def test_both_viewports_show_a_garment(make_window, garments):
     assert not w.act_step["fit"].isEnabled()
     assert not w.act_export.isEnabled()
 
+    # A damaged file: a message naming it, no traceback in sight, garment A unchanged.
+    before = w.garments["A"]
+    bad = tmp_path / "broken.obj"
+    bad.write_text("this is not a mesh\n")
+    with qtbot.waitSignal(w.runner.failed, timeout=30000):
+        w.open_garments({"A": str(bad)})
+    box = next(b for b in QApplication.topLevelWidgets() if isinstance(b, QMessageBox) and b.isVisible())
+    assert "broken.obj" in box.text()
+    assert "Traceback" not in box.text()  # only behind "Show Details..."
+    box.close()
+    assert w.act_open["A"].isEnabled()  # the window stays usable
+    assert w.garments["A"] is before and non_background_share(w.views["A"].screenshot()) > 0.05
 
-def test_close_closes_both_interactors(make_window, garments):
-    w = make_window(garments)
     w.ask_before_close = False
     assert w.close()
     assert w.views["A"]._closed and w.views["B"]._closed
-
-
-def test_bad_file_shows_message_naming_it(make_window, tmp_path, qtbot):
-    bad = tmp_path / "broken.obj"
-    bad.write_text("this is not a mesh\n")
-    w = make_window()
-    w.open_garments({"A": str(bad)})
-    qtbot.waitUntil(lambda: not w.runner.busy(), timeout=30000)
-    qtbot.waitUntil(lambda: any(isinstance(b, QMessageBox) and b.isVisible()
-                                for b in QApplication.topLevelWidgets()), timeout=5000)
-    box = next(b for b in QApplication.topLevelWidgets() if isinstance(b, QMessageBox) and b.isVisible())
-    assert "broken.obj" in box.text()
-    assert "Traceback" not in box.text()  # the traceback is only behind "Show Details..."
-    box.close()
-    assert w.act_open["A"].isEnabled()  # the window stays usable
-    assert not w.views["A"].has_mesh()
 
 
 def test_command_line_defaults(tmp_path):

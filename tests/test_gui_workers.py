@@ -8,7 +8,7 @@ import pytest
 
 pytest.importorskip("pyvistaqt")
 
-from PySide6.QtCore import QTimer  # noqa: E402
+from PySide6.QtCore import Qt, QTimer  # noqa: E402
 from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
 
 from engine.errors import SettingsError  # noqa: E402
@@ -19,10 +19,12 @@ from reconfig_gui.testing import make_window_factory, write_test_garments  # noq
 pytestmark = pytest.mark.gui
 
 
-@pytest.fixture
-def make_window(qtbot, tmp_path):
-    factory, cleanup = make_window_factory(qtbot, tmp_path)
-    yield factory
+@pytest.fixture(scope="module")
+def window(qapp, tmp_path_factory):
+    # One window (with a garment pair) for the module: windows are slow under software GL.
+    tmp = tmp_path_factory.mktemp("workers")
+    factory, cleanup = make_window_factory(None, tmp)
+    yield factory(write_test_garments(tmp / "g"))
     cleanup()
 
 
@@ -39,8 +41,8 @@ def busy_job(seconds):
     return job
 
 
-def test_gui_thread_keeps_ticking_while_a_worker_runs(make_window, qtbot):
-    w = make_window()
+def test_gui_thread_keeps_ticking_while_a_worker_runs(window, qtbot):
+    w = window
     ticks = []
     timer = QTimer()
     timer.setInterval(20)
@@ -61,8 +63,8 @@ def test_gui_thread_keeps_ticking_while_a_worker_runs(make_window, qtbot):
     assert w.act_open["A"].isEnabled()
 
 
-def test_cancel_returns_to_previous_state(make_window, qtbot, tmp_path):
-    w = make_window(write_test_garments(tmp_path / "g"))
+def test_cancel_returns_to_previous_state(window, qtbot):
+    w = window
     before, index = w.document.design, w.document.undo_stack.index()
     with qtbot.waitSignal(w.runner.cancelled, timeout=20000):
         if engine_api.has("decompose"):
@@ -70,7 +72,7 @@ def test_cancel_returns_to_previous_state(make_window, qtbot, tmp_path):
         else:
             w.run_task("Busy job", busy_job(30.0))
         qtbot.waitUntil(lambda: w.cancel_button.isVisible())
-        qtbot.mouseClick(w.cancel_button, __import__("PySide6.QtCore").QtCore.Qt.MouseButton.LeftButton)
+        qtbot.mouseClick(w.cancel_button, Qt.MouseButton.LeftButton)
     qtbot.waitUntil(lambda: not w.runner.busy())
     assert w.document.design is before
     assert w.document.undo_stack.index() == index
@@ -79,8 +81,8 @@ def test_cancel_returns_to_previous_state(make_window, qtbot, tmp_path):
     assert "cancelled" in w.log.toPlainText()
 
 
-def test_worker_error_is_a_plain_message(make_window, qtbot):
-    w = make_window()
+def test_worker_error_is_a_plain_message(window, qtbot):
+    w = window
 
     def failing(progress, cancel):
         raise SettingsError("30 patches is more than this garment can take; use at most 12.")

@@ -11,7 +11,10 @@ from engine.model import FREE_EDGE, Garment, PatchLayout, Settings
 
 
 def cylinder(n_around: int = 40, n_up: int = 16, radius: float = 0.15, height: float = 0.5) -> Garment:
-    """An open cylinder about the y axis (a developable tube, like a straight skirt)."""
+    """An open cylinder about the y axis (a developable tube, like a straight skirt).
+
+    Quads are split along opposite diagonals on the two sides of x = 0, so that the
+    triangulation itself is mirror-symmetric (n_around a multiple of 4)."""
     t = np.arange(n_around) * 2 * np.pi / n_around
     y = np.linspace(0.0, height, n_up + 1)
     v = np.array([[radius * np.cos(a), h, radius * np.sin(a)] for h in y for a in t])
@@ -20,7 +23,10 @@ def cylinder(n_around: int = 40, n_up: int = 16, radius: float = 0.15, height: f
         for i in range(n_around):
             a, b = j * n_around + i, j * n_around + (i + 1) % n_around
             c, d = a + n_around, b + n_around
-            f += [[a, c, b], [b, c, d]]
+            if np.cos(t[i] + np.pi / n_around) > 0:
+                f += [[a, c, b], [b, c, d]]
+            else:
+                f += [[a, c, d], [a, d, b]]
     return Garment("cylinder", v, np.asarray(f, dtype=np.int64))
 
 

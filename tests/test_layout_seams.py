@@ -90,3 +90,27 @@ def test_corners_of_a_square_patch_in_a_square_garment():
     labels = (c[:, 0] > 0.4).astype(np.int64) + 2 * (c[:, 1] > 0.4)
     corners = corners_per_patch(patch_boundaries(graph, labels), 4)
     assert corners.tolist() == [4, 4, 4, 4]
+
+
+def test_straighten_seams_turns_a_zigzag_into_a_straight_seam():
+    from engine.layout.boundaries import straighten_seams
+    from engine.layout.crossfield import solve_cross_field
+    from engine.layout.curvature import face_curvature
+    from engine.layout.frames import face_frames
+
+    g = grid(8, 8)
+    graph = build_dual_graph(g.vertices, g.faces)
+    c = g.vertices[g.faces].mean(axis=1)
+    row = np.floor(c[:, 1] / 0.1).astype(int)
+    split = np.where((row > 0) & (row < 7), 0.4 + 0.1 * ((row % 2) * 2 - 1), 0.4)  # teeth
+    labels = (c[:, 0] > split).astype(np.int64)
+
+    def seam_length(lab):
+        return sum(s.length for s in seams_from_labels(g, lab) if s.patch_b != FREE_EDGE)
+
+    assert seam_length(labels) > 0.8 + 1e-9
+    frames = face_frames(graph)
+    field = solve_cross_field(graph, frames, face_curvature(graph, frames))
+    out = straighten_seams(graph, labels, frames, field)
+    assert np.isclose(seam_length(out), 0.8)
+    assert patch_topology(graph, out).is_disk.all()

@@ -46,7 +46,7 @@ def test_works_from_a_worker_thread_and_keeps_locked_panels():
     first = fit_panels(pairs, FAST, processes=1)
     drawn = first[1]
     drawn.corners = drawn.corners * 0.9
-    drawn.edited = True
+    drawn.edited, drawn.locked = True, True
     out = {}
     t = threading.Thread(target=lambda: out.setdefault("r", fit_panels(pairs, FAST, locked={1: drawn}, processes=2)))
     t.start()

@@ -70,3 +70,26 @@ def test_fixed_corners_are_only_placed():
     assert p.edited and np.array_equal(p.corners, drawn)
     assert p.gap_a == pytest.approx(0.24 - 0.15, abs=1e-6)
     assert p.excess_b == pytest.approx(0.0, abs=1e-6)
+
+
+def _on_grain(angle, tol=np.radians(15) + 1e-9):
+    a = (angle + np.pi) % (2 * np.pi) - np.pi
+    return min(abs(a), np.pi - abs(a)) <= tol
+
+
+def test_upside_down_region_is_reached_by_half_a_turn():
+    trap = np.array([[0, 0], [0.5, 0], [0.4, 0.6], [0.1, 0.6]])
+    a = polygon_segment(trap, 0, "A")
+    b = polygon_segment(np.array([0.5, 0.6]) - trap, 1, "B")  # turned by 180 degrees
+    p = fit_panel(a, b, QUICK)
+    assert p.energy < 1e-2
+    turns = sorted(abs((pl.angle + np.pi) % (2 * np.pi) - np.pi) for pl in (p.placement_a, p.placement_b))
+    assert turns[0] < 0.02 and abs(turns[1] - np.pi) < 0.02
+
+
+def test_grain_stays_vertical_for_a_region_turned_sideways():
+    a = polygon_segment(RECT, 0, "A")
+    b = polygon_segment(RECT[:, ::-1][::-1].copy(), 1, "B")  # 0.6 wide, 0.4 high
+    p = fit_panel(a, b, QUICK)
+    assert _on_grain(p.placement_a.angle) and _on_grain(p.placement_b.angle)
+    assert p.gap_a > 0.01 or p.gap_b > 0.01  # a sideways region cannot be matched on grain

@@ -71,3 +71,22 @@ def test_a_misplaced_panel_has_a_larger_error():
     bad_panel.placement_a = Placement(False, 0.0, (0.1, 0.0))
     bad = reconstruct_garment(g, {0: seg}, [bad_panel], "A")
     assert reconstruction_error(g, bad, 20000) > 10 * reconstruction_error(g, good, 20000)
+
+
+def test_fitted_panel_rebuilds_two_bent_strips():
+    """Two strips of different cylinders with the same unrolled shape: one fitted panel
+    rebuilds both (fit -> placement -> reconstruction -> measures)."""
+    from engine.metrics import compute_metrics
+    from engine.model import Design, Settings
+    from engine.panels import fit_panel
+
+    ga, uva = cylinder_strip(0.2, 1.5, 0.5, nx=20, ny=8, name="a")
+    gb, uvb = cylinder_strip(0.3, 1.0, 0.5, nx=20, ny=8, name="b")
+    sa = make_segment(ga, np.arange(ga.n_faces), np.zeros(ga.n_faces, np.int64), uva, 0, "A", (0,))
+    sb = make_segment(gb, np.arange(gb.n_faces), np.zeros(gb.n_faces, np.int64), uvb, 0, "B", (0,))
+    panel = fit_panel(sa, sb, Settings(fit_iterations=100, fit_restarts=0))
+    design = Design(ga, gb, segments_a=[sa], segments_b=[sb], panels=[panel])
+    m = compute_metrics(design, samples=20000)
+    assert m["R_A"] > 0.995
+    assert m["E_rec"] < 1e-3
+    assert m["D_p"] == pytest.approx(1.0, abs=0.01)

@@ -289,7 +289,7 @@ def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.
         check(cancel)
         hi = min(na, lo + rows)
         prod = SA.spectra[lo:hi, None, :] * cB[None, :, :]
-        corr = np.fft.irfft(prod, n=N, axis=2)  # (r, nb, N): sum_k a[k+d] b[k] / N
+        corr = np.fft.irfft(prod, n=N, axis=2) / N  # (r, nb, N): sum_k a[k+d] b[k] / N
         hg = (SA.var[lo:hi, None, None] + SB.var[None, :, None]
               - 2.0 * (corr - SA.mean[lo:hi, None, None] * SB.mean[None, :, None]))
         h[lo:hi] = np.maximum(hg.min(axis=2), 0.0)

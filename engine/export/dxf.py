@@ -9,6 +9,7 @@ AAMA files do; R2000 also sets $INSUNITS = 4 (mm).
 
 from __future__ import annotations
 
+import logging
 import re
 
 import ezdxf
@@ -70,7 +71,14 @@ def export_dxf(design: Design, path: str, options: ExportOptions) -> ExportResul
         blk.add_text(f"CUT: {' / '.join(d.instruction)}", dxfattribs={"layer": "15", "height": 3.0}).set_placement((2.0, -11.0))
         msp.add_blockref(name, (placed.x, placed.y))
     msp.add_text("UNITS = METRIC (mm)", dxfattribs={"layer": "15", "height": 5.0}).set_placement((0.0, lay.height + 20.0))
-    doc.saveas(path)
+    # ezdxf warns that R12 cannot hold $INSUNITS; the file says its units in text instead
+    log = logging.getLogger("ezdxf")
+    level = log.level
+    log.setLevel(logging.ERROR)
+    try:
+        doc.saveas(path)
+    finally:
+        log.setLevel(level)
     return ExportResult("dxf", [str(path)], pages=1, page_size_mm=(lay.width, lay.height),
                         details={"blocks": names, "version": options.dxf_version},
                         notes=[] if options.dxf_version != "R12" else ["R12: units given as 'UNITS = METRIC (mm)' text; R12 has no $INSUNITS."])

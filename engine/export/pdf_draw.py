@@ -9,7 +9,7 @@ stream), and text is scaled by the same factors about its anchor.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterable, Tuple
+from typing import Iterable, Optional, Tuple
 
 import numpy as np
 from reportlab.lib.units import mm as MM_PT
@@ -25,6 +25,7 @@ class PageMap:
     offset: Tuple[float, float] = (0.0, 0.0)  # page mm
     sx: float = 1.0
     sy: float = 1.0
+    line_scale: Optional[float] = None  # widths times this; None: the mean of sx and sy
 
     def __call__(self, pts: np.ndarray) -> np.ndarray:
         p = np.asarray(pts, float).reshape(-1, 2)
@@ -49,7 +50,7 @@ def draw_items(canvas, items: Iterable[Item], pm: PageMap) -> None:
         st = STYLES[it.role]
         if isinstance(it, Line):
             canvas.setStrokeColorRGB(*st.colour)
-            canvas.setLineWidth(st.width_mm * MM_PT * (pm.sx + pm.sy) / 2)
+            canvas.setLineWidth(st.width_mm * MM_PT * (pm.line_scale if pm.line_scale is not None else (pm.sx + pm.sy) / 2))
             canvas.setLineJoin(0)  # mitre: the cut corners print sharp
             if st.dash_mm:
                 canvas.setDash([st.dash_mm[0] * MM_PT, st.dash_mm[1] * MM_PT])

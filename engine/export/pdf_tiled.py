@@ -14,12 +14,12 @@ from typing import List, Tuple
 import numpy as np
 from reportlab.lib.units import mm as MM_PT
 from reportlab.pdfgen.canvas import Canvas
-from shapely.geometry import box
+from shapely.geometry import Point, box
 from shapely.ops import unary_union
 
 from ..model import Design
-from .furniture import SQUARE_BOX, alignment_triangle, free_spot, glue_strip, scale_check, trim_line
-from .layout import Layout, shelf_layout
+from .furniture import SQUARE_BOX, alignment_triangle, free_spot, glue_strip, legend, scale_check, trim_line
+from .layout import GAP_MM, Layout, shelf_layout
 from .options import ExportOptions, ExportResult
 from .pdf_draw import PageMap, clip_rect, draw_items, visible
 from .pieces import PieceDrawing, piece_drawings, seam_allowance_mm
@@ -37,23 +37,57 @@ def printable_mm(options: ExportOptions) -> Tuple[float, float]:
 def plan_pages(drawings: List[PieceDrawing], options: ExportOptions) -> Tuple[Layout, TileGrid]:
     """The layout and page grid with the fewest printed pages: rows as wide as 1..6 page
     columns are tried, fewest pages first, then least paper area."""
+    from .marker import nest
+
     pw, ph = printable_mm(options)
     ov = options.overlap_mm
     best = None
     widest = max(d.size[0] for d in drawings)
+    all_in_a_row = sum(d.size[0] for d in drawings) + GAP_MM * len(drawings)
     for ncols in range(1, 7):
         row_w = ncols * (pw - ov) + ov - 2.0
-        if ncols > 1 and row_w < widest and best is not None:
+        if row_w < widest:
             continue
-        lay = shelf_layout(drawings, row_w)
-        grid = tile_grid(lay.width, lay.height, pw, ph, ov, lay.ink(4.0))
-        key = (len(grid.printed), grid.rows * grid.cols, ncols)
-        if best is None or key < best[0]:
-            best = (key, lay, grid)
+        # rows of pieces (easy to read) and a packed layout (fewer pages); pieces upright
+        packed = nest(drawings, row_w, GAP_MM, allow_mirror=False, allow_turn=False, x_step=20.0, y_step=10.0)
+        candidates = [shelf_layout(drawings, row_w), Layout(packed.pieces, max(p.x + p.drawing.size[0] for p in packed.pieces), packed.length)]
+        for kind, lay in enumerate(candidates):
+            grid = tile_grid(lay.width, lay.height, pw, ph, ov, lay.ink(4.0))
+            key = (len(grid.printed), grid.rows * grid.cols, kind, ncols)
+            if best is None or key < best[0]:
+                best = (key, lay, grid)
+        if row_w > all_in_a_row:  # wider rows cannot change the layout
+            break
+    if best is None:  # a piece wider than six pages: one column of rows per piece
+        lay = shelf_layout(drawings, widest)
+        return lay, tile_grid(lay.width, lay.height, pw, ph, ov, lay.ink(4.0))
     return best[1], best[2]
 
 
-def _page_items(grid: TileGrid, t, items: List[Item], total: int) -> Tuple[List[Item], List[Item]]:
+def _continued_labels(t, grid: TileGrid, lay: Layout, avoid) -> List[Item]:
+    """The piece's name on every page that shows a good part of it but not its label, so
+    no loose page is a mystery while the tailor puts them together."""
+    from shapely.geometry import Polygon
+    from shapely.ops import polylabel
+
+    out: List[Item] = []
+    core = grid.core(t)
+    for p in lay.pieces:
+        sew = Polygon(p.drawing.sewing @ p.matrix()[:2, :2].T + p.matrix()[:2, 2])
+        label_at = [it.pos for it in p.items() if isinstance(it, Text) and it.text == p.drawing.label and it.bold]
+        if label_at and box(t.x0, t.y0, t.x1, t.y1).buffer(-15).contains(Point(label_at[0])):
+            continue
+        part = sew.intersection(core).difference(avoid).buffer(-20.0)
+        if part.is_empty or part.area < 2000.0:
+            continue
+        biggest = max(getattr(part, "geoms", [part]), key=lambda g: g.area)
+        c = polylabel(biggest, tolerance=2.0)
+        out.append(Text((c.x, c.y), f"{p.drawing.label}", 10.0, "edge", "middle", bold=True))
+        out.append(Text((c.x, c.y - 5.0), f"piece {p.drawing.label}, continued", 3.5, "edge", "middle"))
+    return out
+
+
+def _page_items(grid: TileGrid, t, items: List[Item], total: int, lay: Layout) -> Tuple[List[Item], List[Item]]:
     """(items under the pieces, items over them) for printed tile ``t``."""
     under: List[Item] = []
     over: List[Item] = []
@@ -72,27 +106,9 @@ def _page_items(grid: TileGrid, t, items: List[Item], total: int) -> Tuple[List[
     text = [f"row {t.row + 1}, column {t.col + 1}", f"page {t.number} of {total}"]
     region = box(t.x0 + 1, t.y0 + 1, t.x1 - 1, t.y1 - 1)
     spot = free_spot(region, visible(items, t.x0, t.y0, t.x1, t.y1), keep_out, SQUARE_BOX)
+    over += _continued_labels(t, grid, lay, box(spot[0], spot[1], spot[0] + SQUARE_BOX[0], spot[1] + SQUARE_BOX[1]))
     over += scale_check(spot[0], spot[1], text)
     return under, over
-
-
-def _legend(x: float, y: float, design: Design) -> List[Item]:
-    """Legend of line kinds and garment colours, lower-left at (x, y) in cover mm."""
-    a = design.garment_a.name or "garment A"
-    b = design.garment_b.name or "garment B"
-    rows = [
-        ("cut", "cut line (seam allowance included)"),
-        ("sew", "sewing line"),
-        ("notch_A", f"A notch: garment A ({a})"),
-        ("notch_B", f"B notch: garment B ({b})"),
-        ("grain", "grainline: parallel to the selvage"),
-    ]
-    items: List[Item] = []
-    for i, (role, text) in enumerate(rows):
-        yy = y + (len(rows) - 1 - i) * 6.0
-        items.append(Line(np.array([[x, yy + 1.2], [x + 14, yy + 1.2]]), role))
-        items.append(Text((x + 17, yy), text, 3.5, "text" if "notch" not in role else f"text_{role[-1]}", "start"))
-    return items
 
 
 def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid: TileGrid, drawings) -> None:
@@ -128,21 +144,25 @@ def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid:
         p = np.asarray(p, float)
         return np.column_stack([(p[:, 0] - gx0) * k + ox, (p[:, 1] - gy0) * k + oy])
 
+    def cell(t):
+        # each page's own part (its core), so the map's cells do not overlap
+        x0, y0, x1, y1 = grid.core(t).bounds
+        return to_map([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
+
     for t in grid.tiles:
-        r = to_map([[t.x0, t.y0], [t.x1, t.y0], [t.x1, t.y1], [t.x0, t.y1]])
         if not t.printed:
-            items.append(Fill(r, "glue"))
+            items.append(Fill(cell(t), "glue"))
     for p in lay.pieces:
         items.append(Line(to_map(p.cut_polygon()), "cut", closed=True))
         cx, cy = to_map(p.cut_polygon()).mean(axis=0)
         items.append(Text((float(cx), float(cy) - 2), p.drawing.label, 6.0, "text", "middle", bold=True))
     for t in grid.tiles:
-        r = to_map([[t.x0, t.y0], [t.x1, t.y0], [t.x1, t.y1], [t.x0, t.y1]])
+        r = cell(t)
         items.append(Line(r, "grid", closed=True))
         label = f"p{t.number}" if t.printed else "skip"
         items.append(Text((float(r[3, 0] + 2), float(r[3, 1] - 5)), label, 4.0,
                           "flag" if t.printed else "mark", "start", bold=t.printed))
-    items += _legend(m, m + 26, design)
+    items += legend(m, m + 26, design.garment_a.name, design.garment_b.name)
     sa = seam_allowance_mm(design, options)
     items.append(Text((m, m + 18), f"Seam allowance {sa / 10:g} cm is included in every piece. "
                       "Notch labels name the seam: A = garment A, B = garment B.", 3.5, "text", "start"))
@@ -165,13 +185,19 @@ def render_tiled(c: Canvas, design: Design, options: ExportOptions, drawings, la
         c.setPageSize((W * MM_PT, H * MM_PT))
         pm = PageMap(origin=(t.x0, t.y0), offset=(options.margin_mm, options.margin_mm),
                      sx=options.scale_x, sy=options.scale_y)
-        under, over = _page_items(grid, t, items, total)
+        under, over = _page_items(grid, t, items, total, lay)
         c.saveState()
         clip_rect(c, pm, t.x0, t.y0, t.x1, t.y1)
         draw_items(c, under, pm)
         draw_items(c, visible(items, t.x0, t.y0, t.x1, t.y1), pm)
         draw_items(c, over, pm)
         c.restoreState()
+        # the page's name once more in the top margin, to sort a stack of pages quickly
+        # (printers that cannot print there lose only this copy)
+        c.setFont("Helvetica", 7)
+        c.setFillColorRGB(0.3, 0.3, 0.3)
+        c.drawString(options.margin_mm * MM_PT, (H - options.margin_mm + 3) * MM_PT,
+                     f"page {t.number} of {total} - row {t.row + 1}, column {t.col + 1}")
         c.showPage()
     return 1 + total
 
@@ -187,5 +213,6 @@ def export_pdf_tiled(design: Design, path: str, options: ExportOptions) -> Expor
         "pdf-tiled", [str(path)], pages=pages, page_size_mm=options.paper_size_mm(),
         details={"rows": grid.rows, "cols": grid.cols, "printed": len(grid.printed),
                  "skipped": grid.rows * grid.cols - len(grid.printed),
-                 "tiles": [(t.row, t.col, t.number) for t in grid.tiles]},
+                 "tiles": [(t.row, t.col, t.number) for t in grid.tiles],
+                 "layout": lay, "grid": grid},
     )

@@ -23,7 +23,6 @@ from .frames import FaceFrames, angle_in_frame
 HARD_ANISOTROPY = 0.3  # the reference's threshold for a hard curvature constraint
 SMOOTHNESS = 1000.0  # the reference's smoothness weight against soft weights in [0, 1]
 GRAIN_WEIGHT = 1e-3
-HARD_WEIGHT = 1e4  # ratio to smoothness: stiff enough to be exact to ~1e-4 rad
 
 
 @dataclass
@@ -53,27 +52,22 @@ def solve_cross_field(graph: DualGraph, frames: FaceFrames, curv: FaceCurvature)
     af, ag = edge_angles(graph, frames)
     r = np.exp(4j * (ag - af))  # u_g ~ u_f * r
 
-    # Normal equations of sum |u_f r - u_g|^2 (Hermitian, complex).
-    rows = np.concatenate([f, g, f, g])
-    cols = np.concatenate([f, g, g, f])
-    vals = SMOOTHNESS * np.concatenate([np.ones(len(f)), np.ones(len(f)), -np.conj(r), -r])
-    target = np.zeros(m, dtype=complex)
-    weight = np.zeros(m)
-
     # Grainline: the 3D vertical, everywhere, very softly.
     up = np.zeros((m, 3))
     up[:, 1] = 1.0
     grain = np.exp(4j * angle_in_frame(up, frames))
     tangent_up = np.linalg.norm(up - frames.n * frames.n[:, 1:2], axis=1)
-    weight += GRAIN_WEIGHT * tangent_up
-    target += GRAIN_WEIGHT * tangent_up * grain
+    weight = GRAIN_WEIGHT * tangent_up
+    target = GRAIN_WEIGHT * tangent_up * grain
 
     # Curvature: soft by anisotropy, hard above the threshold.
     q = curv.anisotropy
     rosy = np.where(np.abs(curv.rosy) > 0, curv.rosy / np.maximum(np.abs(curv.rosy), 1e-300), 0.0)
-    wq = np.where(q > HARD_ANISOTROPY, HARD_WEIGHT * SMOOTHNESS, q)
-    weight += wq
-    target += wq * rosy
+    hard = q > HARD_ANISOTROPY
+    u = np.zeros(m, dtype=complex)
+    u[hard] = rosy[hard]
+    weight = weight + np.where(hard, 0.0, q)
+    target = target + np.where(hard, 0.0, q) * rosy
 
     # Boundary faces follow their boundary edge (the last boundary edge wins on a corner
     # face with two; either is a valid constraint there).
@@ -81,18 +75,22 @@ def solve_cross_field(graph: DualGraph, frames: FaceFrames, curv: FaceCurvature)
     bf = graph.edge_faces[be, 0]
     ev = graph.vertices[graph.edge_verts[be, 1]] - graph.vertices[graph.edge_verts[be, 0]]
     ab = np.arctan2(np.einsum("ij,ij->i", ev, frames.e2[bf]), np.einsum("ij,ij->i", ev, frames.e1[bf]))
-    hb = np.zeros(m, dtype=complex)
-    hb[bf] = np.exp(4j * ab)
-    hard_b = np.zeros(m, dtype=bool)
-    hard_b[bf] = True
-    weight = np.where(hard_b, HARD_WEIGHT * SMOOTHNESS, weight)
-    target = np.where(hard_b, HARD_WEIGHT * SMOOTHNESS * hb, target)
+    u[bf] = np.exp(4j * ab)
+    hard[bf] = True
 
-    rows = np.concatenate([rows, np.arange(m)])
-    cols = np.concatenate([cols, np.arange(m)])
-    vals = np.concatenate([vals, weight + 1e-12])
-    a = scipy.sparse.csc_matrix((vals, (rows, cols)), shape=(m, m))
-    u = scipy.sparse.linalg.spsolve(a, target)
+    free = np.flatnonzero(~hard)
+    if len(free):
+        # Normal equations of SMOOTHNESS * sum |u_f r - u_g|^2 + sum w |u - target|^2
+        # (Hermitian), with the hard faces eliminated: a smaller, better conditioned system.
+        diag = np.zeros(m)
+        np.add.at(diag, f, SMOOTHNESS)
+        np.add.at(diag, g, SMOOTHNESS)
+        off = scipy.sparse.csr_matrix(
+            (SMOOTHNESS * np.concatenate([-np.conj(r), -r]), (np.concatenate([f, g]), np.concatenate([g, f]))), shape=(m, m)
+        )
+        a = (off[free][:, free] + scipy.sparse.diags(diag[free] + weight[free] + 1e-12)).tocsc()
+        rhs = target[free] - off[free][:, np.flatnonzero(hard)] @ u[hard]
+        u[free] = scipy.sparse.linalg.spsolve(a, rhs)
     u = np.where(np.abs(u) > 1e-12, u, grain)
     theta = np.angle(u) / 4.0
     d1 = frames.direction(theta)

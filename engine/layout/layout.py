@@ -2,9 +2,10 @@
 
 Pipeline (after the SIGGRAPH 2022 pattern-making method, with a target count instead of
 seam tracing): principal curvature -> smooth 4-RoSy cross field -> field-aware geodesic
-Lloyd partition to the requested count -> boundaries straightened -> disks enforced ->
-patches failing the stretch test split and neighbours passing together merged back ->
-corner limit enforced -> seams and statistics.
+Lloyd partition to the requested count -> saw teeth removed (boundary-face moves) ->
+disks enforced -> patches failing the stretch test split and neighbours passing together
+merged back towards the count -> every seam re-traced as the cheapest mesh path between
+its end points -> corner limit enforced -> stretch re-tested -> seams and statistics.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import numpy as np
 from ..errors import SettingsError
 from ..model import Garment, PatchLayout, Settings
 from ..progress import SubProgress, check, no_progress
-from .boundaries import cut_costs, repair_pieces, smooth_boundaries
+from .boundaries import cut_costs, repair_pieces, smooth_boundaries, straighten_seams
 from .crossfield import solve_cross_field
 from .curvature import face_curvature
 from .dual_graph import DualGraph, build_dual_graph
@@ -68,8 +69,9 @@ def compute_layout(
         # the seam x = 0 is a seam of the layout: lay out one half for half the count
         labels = _layout_labels(garment, graph, stretch, max(1, n_patches // 2), settings, SubProgress(progress, 0.0, 0.8), cancel, restrict=half)
         labels = symmetric_labels(labels, mirror, half, graph)
-        ctx = _context(graph, garment, stretch, settings, None)
-        labels = enforce_disks(ctx, labels, cancel)
+        # small asymmetries near x = 0 can leave a stray piece: repair on the whole garment
+        _frames, _field, metric = _field_metric(graph, n_patches)
+        labels = enforce_disks(_context(graph, garment, stretch, settings, metric), labels, cancel)
     else:
         labels = _layout_labels(garment, graph, stretch, n_patches, settings, SubProgress(progress, 0.0, 0.8), cancel)
     check(cancel)
@@ -100,6 +102,16 @@ def _context(graph: DualGraph, garment: Garment, stretch: StretchCache, settings
     )
 
 
+def _field_metric(graph: DualGraph, n_patches: int):
+    """The face frames, the cross field and the field-aware metric (m, m) of a garment."""
+    frames = face_frames(graph)
+    curv = face_curvature(graph, frames)
+    field = solve_cross_field(graph, frames, curv)
+    pairs = vertex_neighbour_pairs(graph)
+    metric = metric_graph(graph, pairs, step_costs(graph, field, face_density(graph, curv, n_patches), pairs))
+    return frames, field, metric
+
+
 def _layout_labels(
     garment: Garment,
     graph: DualGraph,
@@ -120,15 +132,9 @@ def _layout_labels(
         out = np.full(graph.n_faces, -1, dtype=np.int64)
         out[sub_faces] = inner
         return out
-    progress(0.0, "principal curvature")
-    frames = face_frames(graph)
-    curv = face_curvature(graph, frames)
+    progress(0.0, "principal curvature and cross field")
+    frames, field, metric = _field_metric(graph, n_patches)
     check(cancel)
-    progress(0.1, "cross field")
-    field = solve_cross_field(graph, frames, curv)
-    check(cancel)
-    pairs = vertex_neighbour_pairs(graph)
-    metric = metric_graph(graph, pairs, step_costs(graph, field, face_density(graph, curv, n_patches), pairs))
     ctx = _context(graph, garment, stretch, settings, metric)
     progress(0.2, f"growing {n_patches} patches")
     labels = lloyd_partition(metric, n_patches, ctx.free_faces, cancel=cancel)
@@ -142,11 +148,16 @@ def _layout_labels(
     progress(0.8, "straightening seams")
     labels = compact_labels(repair_pieces(graph, smooth_boundaries(graph, labels, cuts, cancel=cancel)))
     labels = enforce_disks(ctx, labels, cancel)
+    labels = straighten_seams(graph, labels, frames, field, cancel)
     progress(0.9, "corners")
     labels = enforce_corners(ctx, labels, max_count, cancel)
-    # straightening and corner fixes moved seams: test the stretch once more
-    labels = refine_stretch(ctx, compact_labels(labels), n_patches, max_count, cancel=cancel)
-    labels = enforce_corners(ctx, labels, max_count, cancel)
+    # straightening and corner fixes moved seams: test the stretch once more, and straighten
+    # the seams any split made
+    before = compact_labels(labels)
+    labels = refine_stretch(ctx, before, n_patches, max_count, cancel=cancel)
+    if not np.array_equal(labels, before):
+        labels = straighten_seams(graph, labels, frames, field, cancel)
+        labels = enforce_corners(ctx, labels, max_count, cancel)
     return compact_labels(labels)
 
 

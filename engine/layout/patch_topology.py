@@ -22,7 +22,7 @@ from .dual_graph import DualGraph
 
 SHARP_TURN = np.radians(60.0)
 TURN_WINDOW_EDGES = 3.0  # half-window of the turning sum, at least this many edge lengths
-TURN_WINDOW_SHARE = 1.0 / 16.0  # ... and at least this share of the loop's perimeter
+TURN_WINDOW_SHARE = 1.0 / 12.0  # ... and at least this share of the loop's perimeter
 # Neighbour changes closer than this many mesh edges are one corner of the cut piece: a
 # four-patch junction resolves on a triangle mesh into two junctions an edge apart.
 CORNER_MERGE_EDGES = 2.0
@@ -74,19 +74,20 @@ def patch_topology(graph: DualGraph, labels: np.ndarray, n: int | None = None) -
     return PatchTopology(pieces=pieces, euler=euler, pinched=pinched, loops=loops)
 
 
-def boundary_half_edges(graph: DualGraph, labels: np.ndarray):
-    """Directed boundary edges of every patch, following its faces' orientation.
+def boundary_half_edges(graph: DualGraph, labels: np.ndarray, faces: np.ndarray | None = None):
+    """Directed boundary edges of every patch (or of the faces ``faces`` (k,) only),
+    following the faces' orientation.
 
     Returns start, end, owner (patch), tag (patch across or FREE_EDGE), each (h,) int64."""
-    f = graph.faces
-    fe = graph.face_edges
+    fid = np.arange(graph.n_faces) if faces is None else np.asarray(faces, dtype=np.int64)
+    f = graph.faces[fid]
+    fe = graph.face_edges[fid]
     ef = graph.edge_faces
-    other = np.where(ef[fe, 0] == np.arange(len(f))[:, None], ef[fe, 1], ef[fe, 0])  # (m, 3)
+    other = np.where(ef[fe, 0] == fid[:, None], ef[fe, 1], ef[fe, 0])  # (k, 3)
     tag = np.where(other >= 0, labels[np.maximum(other, 0)], FREE_EDGE)
-    own = np.broadcast_to(labels[:, None], tag.shape)
-    on_b = tag != own
-    rows, cols = np.nonzero(on_b)
-    return f[rows, cols], f[rows, (cols + 1) % 3], labels[rows], tag[rows, cols]
+    own = labels[fid][:, None]
+    rows, cols = np.nonzero(tag != own)
+    return f[rows, cols], f[rows, (cols + 1) % 3], labels[fid][rows], tag[rows, cols]
 
 
 def corner_angles(graph: DualGraph) -> np.ndarray:
@@ -111,44 +112,53 @@ class PatchBoundary:
     corners: np.ndarray
 
 
-def patch_boundaries(graph: DualGraph, labels: np.ndarray, angles: np.ndarray | None = None) -> List[PatchBoundary]:
-    """Every boundary loop of every patch (pinched patches: loops split at the pinch)."""
+def patch_boundaries(
+    graph: DualGraph, labels: np.ndarray, angles: np.ndarray | None = None, only: np.ndarray | None = None
+) -> List[PatchBoundary]:
+    """Every boundary loop of every patch (or of the patches ``only`` (k,) int);
+    pinched patches have their loops split at the pinch."""
     if angles is None:
         angles = corner_angles(graph)
-    start, end, owner, tag = boundary_half_edges(graph, labels)
     nv = len(graph.vertices) + 1
+    sel_faces = np.ones(len(labels), dtype=bool)
+    if only is not None:
+        sel_faces = np.isin(labels, only)
+        start, end, owner, tag = boundary_half_edges(graph, labels, np.flatnonzero(sel_faces))
+    else:
+        start, end, owner, tag = boundary_half_edges(graph, labels)
     # angle sum of each patch's faces at each of its vertices
-    key_all = labels[:, None] * nv + graph.faces
+    key_all = labels[sel_faces, None] * nv + graph.faces[sel_faces]
     keys, inv = np.unique(key_all.ravel(), return_inverse=True)
-    angle_sum = np.bincount(inv, weights=angles.ravel())
+    angle_sum = np.bincount(inv, weights=angles[sel_faces].ravel())
     out: List[PatchBoundary] = []
-    order = np.lexsort((start, owner))
-    start, end, owner, tag = start[order], end[order], owner[order], tag[order]
-    bounds = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1], True])
-    for lo, hi in zip(bounds[:-1], bounds[1:]):
-        p = int(owner[lo])
-        s, e, t = start[lo:hi], end[lo:hi], tag[lo:hi]
-        used = np.zeros(hi - lo, dtype=bool)
-        pos = {}
-        for i, sv in enumerate(s):
-            pos.setdefault(int(sv), []).append(i)
-        for i0 in range(hi - lo):
-            if used[i0]:
-                continue
-            loop_v, loop_t = [], []
-            i = i0
-            while not used[i]:
-                used[i] = True
-                loop_v.append(int(s[i]))
-                loop_t.append(int(t[i]))
-                cand = [j for j in pos.get(int(e[i]), []) if not used[j]]
-                if not cand:
-                    break
-                i = cand[0]
-            lv = np.asarray(loop_v, dtype=np.int64)
-            lt = np.asarray(loop_t, dtype=np.int64)
-            turn = np.pi - angle_sum[np.searchsorted(keys, p * nv + lv)]
-            out.append(PatchBoundary(p, lv, lt, _corners(graph.vertices[lv], lt, turn)))
+    if len(start) == 0:
+        return out
+    key = owner * nv + start
+    order = np.argsort(key, kind="stable")
+    start, end, owner, tag, key = start[order], end[order], owner[order], tag[order], key[order]
+    # successor of each half-edge: the one of the same patch leaving its end vertex (at a
+    # pinch the first such; a pinched patch is no disk and its loops only need to exist)
+    succ = np.searchsorted(key, owner * nv + end)
+    succ = np.minimum(succ, len(key) - 1)
+    succ = np.where(key[succ] == owner * nv + end, succ, -1).tolist()
+    used = [False] * len(key)
+    s_l, t_l = start.tolist(), tag.tolist()
+    own_l = owner.tolist()
+    for i0 in range(len(key)):
+        if used[i0]:
+            continue
+        loop_v, loop_t = [], []
+        i = i0
+        while i >= 0 and not used[i]:
+            used[i] = True
+            loop_v.append(s_l[i])
+            loop_t.append(t_l[i])
+            i = succ[i]
+        p = own_l[i0]
+        lv = np.asarray(loop_v, dtype=np.int64)
+        lt = np.asarray(loop_t, dtype=np.int64)
+        turn = np.pi - angle_sum[np.searchsorted(keys, p * nv + lv)]
+        out.append(PatchBoundary(p, lv, lt, _corners(graph.vertices[lv], lt, turn)))
     return out
 
 
@@ -177,13 +187,21 @@ def _corners(points: np.ndarray, tags: np.ndarray, turn: np.ndarray) -> np.ndarr
         corners.append(int(i))
     if len(corners) > 1 and total - (arc[corners[-1]] - arc[corners[0]]) <= CORNER_MERGE_EDGES * med + 1e-12:
         corners.pop()
-    for i in np.argsort(-wturn, kind="stable"):
-        if wturn[i] < SHARP_TURN:
-            break
-        d = np.abs(arc[i] - arc[np.asarray(corners, dtype=np.int64)]) if corners else np.array([np.inf])
-        d = np.minimum(d, total - d)
-        if np.all(d > h):
+    # sharp turns, strongest first, each blocking the arc within h of it
+    blocked = np.zeros(b, dtype=bool)
+    starts = arc[:-1]
+
+    def block(i: int) -> None:
+        d = np.abs(starts - starts[i])
+        blocked[np.minimum(d, total - d) <= h] = True
+
+    for i in corners:
+        block(i)
+    cand = np.flatnonzero(wturn >= SHARP_TURN)
+    for i in cand[np.argsort(-wturn[cand], kind="stable")]:
+        if not blocked[i]:
             corners.append(int(i))
+            block(int(i))
     return np.asarray(sorted(corners), dtype=np.int64)
 
 

@@ -13,11 +13,12 @@ from typing import Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 import scipy.sparse
+import scipy.sparse.csgraph
 
 from ..progress import check
-from .boundaries import repair_pieces
+from .boundaries import faces_form_disk, repair_pieces
 from .dual_graph import DualGraph
-from .partition import compact_labels, lloyd_partition
+from .partition import compact_labels, farthest_point_seeds, lloyd_partition
 from .patch_stretch import StretchCache
 from .patch_topology import corners_per_patch, patch_boundaries, patch_topology
 
@@ -26,6 +27,8 @@ SPLIT_ITERATIONS = 6
 # Refinement flattens with fewer ARAP iterations than the final statistics and seams move a
 # little afterwards: aim this share of the allowed failing faces, not all of it.
 FAIL_MARGIN = 0.6
+RETREAT_CANDIDATES = 3
+RETREAT_LAYERS = 3
 
 
 @dataclass
@@ -47,7 +50,7 @@ def split_patch(ctx: RefineContext, labels: np.ndarray, p: int) -> np.ndarray:
     """Split patch p in two by a small Lloyd relaxation inside it; the new half gets a new
     label (n). Returns labels unchanged when p is too small to split."""
     idx = np.flatnonzero(labels == p)
-    if len(idx) < 2 * ctx.min_faces // 2 or len(idx) < 4:
+    if len(idx) < max(4, ctx.min_faces):
         return labels
     sub = ctx.metric[idx][:, idx].tocsr()
     # faces on p's boundary: garment edge or a metric step leaving p
@@ -56,8 +59,6 @@ def split_patch(ctx: RefineContext, labels: np.ndarray, p: int) -> np.ndarray:
     leaves = np.asarray((ctx.metric[idx] @ outside.astype(float)) > 0).ravel()
     local_free = ctx.free_faces[idx] | leaves
     start = int(np.argmax(local_free)) if local_free.any() else 0
-    from .partition import farthest_point_seeds
-
     seeds = farthest_point_seeds(sub, 2, start=start)
     if len(seeds) < 2:
         return labels
@@ -192,7 +193,7 @@ def merge_down(ctx: RefineContext, lab: np.ndarray, target: int, progress=None, 
             trial[trial == q] = p
             trial = compact_labels(trial)
             newp = int(trial[ids[0]])
-            if not patch_topology(ctx.graph, trial).is_disk[newp] or _corner_count(ctx, trial)[newp] > MAX_CORNERS:
+            if not patch_topology(ctx.graph, trial).is_disk[newp] or _corner_count(ctx, trial, [newp])[newp] > MAX_CORNERS:
                 rejected.add(key)
                 continue
             lab = trial
@@ -205,9 +206,25 @@ def merge_down(ctx: RefineContext, lab: np.ndarray, target: int, progress=None, 
     return lab
 
 
-def _corner_count(ctx: RefineContext, lab: np.ndarray) -> np.ndarray:
+def _corner_count(ctx: RefineContext, lab: np.ndarray, only=None) -> np.ndarray:
+    """(n,) corners per patch; with ``only`` (k,) int, counted for those patches only
+    (0 elsewhere)."""
     n = int(lab.max()) + 1
-    return corners_per_patch(patch_boundaries(ctx.graph, lab, ctx.angles), n)
+    sel = None if only is None else np.asarray(sorted(set(int(x) for x in only)), dtype=np.int64)
+    return corners_per_patch(patch_boundaries(ctx.graph, lab, ctx.angles, only=sel), n)
+
+
+def _excess(ctx: RefineContext, lab: np.ndarray, only=None) -> int:
+    return int(np.maximum(_corner_count(ctx, lab, only) - MAX_CORNERS, 0).sum())
+
+
+def _touching(ctx: RefineContext, lab: np.ndarray, patches) -> np.ndarray:
+    """(k,) the given patches and every patch sharing an edge with one of them."""
+    ie = ctx.graph.interior
+    a = lab[ctx.graph.edge_faces[ie, 0]]
+    b = lab[ctx.graph.edge_faces[ie, 1]]
+    sel = np.isin(a, patches) | np.isin(b, patches)
+    return np.unique(np.concatenate([np.asarray(patches, dtype=np.int64), a[sel], b[sel]]))
 
 
 def enforce_corners(ctx: RefineContext, labels: np.ndarray, max_count: int, cancel=None, rounds: int = 30) -> np.ndarray:
@@ -224,6 +241,8 @@ def enforce_corners(ctx: RefineContext, labels: np.ndarray, max_count: int, canc
         p = int(bad[np.argmax(corners[bad])])
         excess = int(np.maximum(corners - MAX_CORNERS, 0).sum())
         trial = _retreat_shortest(ctx, lab, p, excess)
+        if trial is not None:
+            trial = compact_labels(trial)
         if trial is None and int(lab.max()) + 1 < max_count:
             t2 = enforce_disks(ctx, split_patch(ctx, lab, p), cancel)
             if int(np.maximum(_corner_count(ctx, t2) - MAX_CORNERS, 0).sum()) < excess:
@@ -234,29 +253,51 @@ def enforce_corners(ctx: RefineContext, labels: np.ndarray, max_count: int, canc
     return lab
 
 
+def is_disk_patch(graph: DualGraph, ids: np.ndarray) -> bool:
+    """Whether faces ``ids`` (k,) are one edge-connected disk."""
+    if len(ids) == 0:
+        return False
+    inside = np.zeros(graph.n_faces, dtype=bool)
+    inside[ids] = True
+    ef = graph.edge_faces[np.unique(graph.face_edges[ids])]
+    ef = ef[(ef[:, 1] >= 0) & inside[ef[:, 0]] & inside[np.maximum(ef[:, 1], 0)]]
+    loc = np.full(graph.n_faces, -1, dtype=np.int64)
+    loc[ids] = np.arange(len(ids))
+    adj = scipy.sparse.coo_matrix((np.ones(len(ef)), (loc[ef[:, 0]], loc[ef[:, 1]])), shape=(len(ids), len(ids)))
+    n_c, _ = scipy.sparse.csgraph.connected_components(adj, directed=False)
+    return n_c == 1 and faces_form_disk(graph.faces[ids])
+
+
 def _retreat_shortest(ctx: RefineContext, lab: np.ndarray, p: int, excess: int) -> Optional[np.ndarray]:
+    """Labels where one neighbour q of p gave up its faces along p (up to RETREAT_LAYERS layers), so
+    the corner excess of the patches around falls; None when no neighbour can."""
     graph = ctx.graph
     ef = graph.edge_faces
     ie = graph.interior
     a, b = ef[ie].T
+    la, lb = lab[a], lab[b]
     runs: Dict[int, float] = {}
-    for x, y, ln in zip(lab[a], lab[b], graph.edge_len[ie]):
-        if x == p and y != p:
-            runs[int(y)] = runs.get(int(y), 0.0) + ln
-        elif y == p and x != p:
-            runs[int(x)] = runs.get(int(x), 0.0) + ln
-    for q, _len in sorted(runs.items(), key=lambda kv: (kv[1], kv[0])):
+    sel = (la == p) & (lb != p)
+    for y, ln in zip(lb[sel], graph.edge_len[ie][sel]):
+        runs[int(y)] = runs.get(int(y), 0.0) + ln
+    sel = (lb == p) & (la != p)
+    for x, ln in zip(la[sel], graph.edge_len[ie][sel]):
+        runs[int(x)] = runs.get(int(x), 0.0) + ln
+    n = int(lab.max()) + 1
+    # the shortest runs are the ones a retreat can remove; longer ones would need a redesign
+    for q, _len in sorted(runs.items(), key=lambda kv: (kv[1], kv[0]))[:RETREAT_CANDIDATES]:
+        around = _touching(ctx, lab, [p, q])
+        before = _excess(ctx, lab, around)
         trial = lab.copy()
-        for _layer in range(4):
+        for _layer in range(RETREAT_LAYERS):
             ta, tb = trial[a], trial[b]
-            grab = np.concatenate([a[(ta == q) & (tb == p)], b[(tb == q) & (ta == p)]])
-            if len(grab) == 0 or np.count_nonzero(trial == q) - len(np.unique(grab)) < ctx.min_faces:
+            grab = np.unique(np.concatenate([a[(ta == q) & (tb == p)], b[(tb == q) & (ta == p)]]))
+            if len(grab) == 0 or np.count_nonzero(trial == q) - len(grab) < ctx.min_faces:
                 break
             trial[grab] = p
-            t = tidy(ctx, trial)
-            top = patch_topology(graph, t)
-            if not top.is_disk.all() or int(t.max()) != int(lab.max()):
+            # only p and q changed: check just them (labels keep their numbers, no compaction)
+            if not (is_disk_patch(graph, np.flatnonzero(trial == p)) and is_disk_patch(graph, np.flatnonzero(trial == q))):
                 continue
-            if int(np.maximum(_corner_count(ctx, t) - MAX_CORNERS, 0).sum()) < excess:
-                return t
+            if _excess(ctx, trial, _touching(ctx, trial, [p, q])) < before:
+                return trial.copy()
     return None

@@ -2,7 +2,9 @@
 
 Faces are paired by their centroids (x negated) rather than by vertex ids, so the two
 halves need not share a numbering, only a shape; the seam along x = 0 becomes a seam
-between each patch and its mirror image.
+between each patch and its mirror image. The result is exactly symmetric when the
+triangulation is (a mirrored mesh); otherwise the pairing is approximate and the disk
+repair that follows may break exact symmetry for a few patches.
 """
 
 from __future__ import annotations

@@ -121,23 +121,63 @@ def build_program(segments_a: Sequence[Segment], segments_b: Sequence[Segment], 
 # ---------------------------------------------------------------- LP relaxation
 @dataclass
 class Relaxation:
-    status: str  # "optimal" or "infeasible"
+    status: str  # "optimal", "infeasible" or "cancelled"
     bound: float  # LP optimum (without the fixed pairs' cost)
     reduced: np.ndarray  # (q,) reduced costs, >= 0 up to tolerance
     x: np.ndarray  # (q,) LP solution
 
 
-def relax(prog: Program) -> Relaxation:
-    """LP relaxation of the cover program with HiGHS; x <= 1 is implied by the cover rows."""
-    q = prog.n_columns
-    if prog.rows.shape[0] == 0:
+def _lp(cost, rows):
+    res = linprog(cost, A_eq=rows, b_eq=np.ones(rows.shape[0]), bounds=(0, None), method="highs-ds")
+    return res
+
+
+def relax(prog: Program, start: int = 40, cancel: Optional[CancelFlag] = None) -> Relaxation:
+    """LP relaxation of the cover program (HiGHS) by column generation.
+
+    x <= 1 is implied by the cover rows. The LP is solved on a subset of columns (the
+    ``start`` cheapest per row) plus one expensive slack per row that keeps it feasible;
+    columns with negative reduced cost under its duals are added until there are none,
+    which makes it the full LP's optimum. A slack left in use means the full LP is
+    infeasible (confirmed on the full LP).
+    """
+    q, r = prog.n_columns, prog.rows.shape[0]
+    if r == 0:
         return Relaxation("optimal", 0.0, prog.cost.copy(), np.zeros(q))
-    res = linprog(prog.cost, A_eq=prog.rows, b_eq=np.ones(prog.rows.shape[0]), bounds=(0, None), method="highs")
+    big = 10.0 * (float(np.abs(prog.cost).max(initial=1.0)) * r + 1.0)
+    cols_of_row = prog.rows.tocsr()
+    pick = set()
+    for k in range(r):
+        cols = cols_of_row.indices[cols_of_row.indptr[k]:cols_of_row.indptr[k + 1]]
+        if len(cols):
+            pick.update(cols[np.argsort(prog.cost[cols], kind="stable")[:start]].tolist())
+    sub = np.array(sorted(pick), dtype=np.int64)
+    rows_t = prog.rows.T.tocsr()
+    slack = sparse.identity(r, format="csr")
+    for _ in range(200):
+        if cancel is not None and cancel.is_set():
+            return Relaxation("cancelled", -np.inf, np.zeros(q), np.zeros(q))
+        A = sparse.hstack([prog.rows[:, sub], slack], format="csc")
+        res = _lp(np.concatenate([prog.cost[sub], np.full(r, big)]), A)
+        if res.status != 0:
+            break
+        y = res.eqlin.marginals
+        rc = prog.cost - rows_t @ y
+        add = np.setdiff1d(np.nonzero(rc < -1e-9)[0], sub)
+        if len(add) == 0:
+            if np.any(res.x[len(sub):] > 1e-9):
+                break  # slack in use: let the full LP decide
+            x = np.zeros(q)
+            x[sub] = res.x[:len(sub)]
+            return Relaxation("optimal", float(prog.cost @ x), rc, x)
+        # Add the most negative ones first, a bounded number per round.
+        add = add[np.argsort(rc[add])[:max(200, 4 * r)]]
+        sub = np.union1d(sub, add)
+    res = _lp(prog.cost, prog.rows)
     if res.status != 0:
         return Relaxation("infeasible", np.inf, np.zeros(q), np.zeros(q))
     y = res.eqlin.marginals
-    rc = prog.cost - prog.rows.T @ y
-    return Relaxation("optimal", float(res.fun), rc, res.x)
+    return Relaxation("optimal", float(res.fun), prog.cost - prog.rows.T @ y, res.x)
 
 
 # ---------------------------------------------------------------- CP-SAT
@@ -201,14 +241,22 @@ def solve_cover(cost: np.ndarray, rows: sparse.csr_matrix, time_limit: float, wo
     is a global one (false when the columns are a heuristic restriction).
     """
     q = len(cost)
+    cancelled = _Solve("unknown", None, None, -np.inf)
     model = cp_model.CpModel()
-    x = [model.NewBoolVar(f"m{k}") for k in range(q)]
+    x = []
+    for lo in range(0, q, 5000):
+        # Building a large model takes a while: stay responsive to cancel.
+        if cancel is not None and cancel.is_set():
+            return cancelled
+        x.extend(model.NewBoolVar(f"m{k}") for k in range(lo, min(q, lo + 5000)))
     rows = rows.tocsr()
     for r in range(rows.shape[0]):
         cols = rows.indices[rows.indptr[r]:rows.indptr[r + 1]]
         if len(cols) == 0:
             return _Solve("infeasible", None, None, np.inf)
         model.AddExactlyOne([x[c] for c in cols])
+    if cancel is not None and cancel.is_set():
+        return cancelled
     icost = np.rint(np.asarray(cost) * COST_SCALE).astype(np.int64)
     model.Minimize(cp_model.LinearExpr.WeightedSum(x, icost.tolist()))
     if hint is not None:

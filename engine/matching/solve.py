@@ -21,11 +21,13 @@ from ..errors import InfeasibleError
 from ..model import PROPOSED, IPResult, Match, Segment
 from ..progress import CancelFlag, ProgressFn, no_progress
 from .decisions import DecisionsLike, check_decisions, normalise_decisions
+from .incumbent import greedy_incumbent
 from .infeasible import explain_infeasible
 from .program import Program, Reporter, build_program, relax, solve_cover
 from .result import MatchingResult
 
 FIRST_RESTRICTION = 2000  # columns in the first incumbent search
+MIN_SOLVE_S = 0.5  # no new CP-SAT phase with less time than this left (building one takes time)
 RC_TOL = 1e-5  # slack on reduced-cost fixing for LP tolerances and cost rounding
 
 
@@ -129,8 +131,10 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
 
     progress(None, f"LP relaxation of {prog.n_columns} pair columns")
     t_lp = time.perf_counter()
-    lp = relax(prog)
+    lp = relax(prog, cancel=cancel)
     stats["lp_s"] = time.perf_counter() - t_lp
+    if lp.status == "cancelled":
+        return stopped(None, None)
     if lp.status == "infeasible":
         return infeasible()
     stats["lp_bound"] = lp.bound + prog.fixed_cost
@@ -142,58 +146,61 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
             stats["kept_columns"] = int(len(chosen))
             return finish("optimal", chosen, lp.bound + prog.fixed_cost)
 
-    # Incumbent.
+    # Incumbent: the previous solution if still complete, else the LP-guided greedy.
     best: Optional[np.ndarray] = None
     if hinted.any() and _is_cover(prog, np.nonzero(hinted)[0]):
         best = np.nonzero(hinted)[0]
+    else:
+        best = greedy_incumbent(prog, lp)
+    if best is not None:
         report.solution(float(prog.cost[best].sum()), -np.inf)
+    stats["incumbent_s"] = time.perf_counter() - t0
     order = np.argsort(lp.reduced, kind="stable")
     size = min(prog.n_columns, max(FIRST_RESTRICTION, 20 * prog.rows.shape[0]))
-    # Every column with reduced cost below this was in a restricted program solved to optimality.
-    restricted_optimal_within = -np.inf
-    while best is None or size < prog.n_columns:
-        if cancel is not None and cancel.is_set():
+    support = np.nonzero((lp.x > 1e-9) | hinted)[0]
+    # Improve the incumbent on the columns of smallest reduced cost (growing), until
+    # either that restricted program is solved to optimality and holds every column
+    # that could still improve (then the incumbent is optimal), or few enough columns
+    # survive reduced-cost fixing to prove optimality on them directly.
+    while True:
+        if cancel is not None and cancel.is_set() or remaining() <= MIN_SOLVE_S:
             return stopped(best, report.floor)
-        if remaining() <= 0:
-            return stopped(best, report.floor)
-        sub = np.union1d(order[:size], np.nonzero((lp.x > 1e-9) | hinted)[0])
+        sub = np.union1d(order[:size], support if best is None else np.union1d(support, best))
         sub_hint = hinted[sub] if best is None else np.isin(sub, best)
-        res = solve_cover(prog.cost[sub], prog.rows[:, sub], max(0.05, 0.5 * remaining()), workers, sub_hint,
-                          report, False, cancel)
-        if res.chosen is not None:
-            cand = sub[res.chosen]
-            if best is None or prog.cost[cand].sum() < prog.cost[best].sum():
-                best = cand
-            if res.status == "optimal":
-                restricted_optimal_within = float(lp.reduced[order[size]]) if size < prog.n_columns else np.inf
-            break
-        if res.status == "infeasible":
-            if size >= prog.n_columns:
+        budget = max(0.05, min(remaining(), max(1.0, 0.25 * remaining())))
+        res = solve_cover(prog.cost[sub], prog.rows[:, sub], budget, workers, sub_hint, report, False, cancel)
+        if res.chosen is not None and (best is None or res.objective < prog.cost[best].sum() - 1e-12):
+            best = sub[res.chosen]
+        if best is None:
+            if res.status == "infeasible" and size >= prog.n_columns:
                 return infeasible()
+            if res.status not in ("infeasible", "optimal") and (cancel is not None and cancel.is_set()):
+                return stopped(None, None)
             size = min(prog.n_columns, size * 4)
             continue
-        return stopped(best, report.floor)  # time out or cancel in the restricted search
-    stats["incumbent_s"] = time.perf_counter() - t0
+        ub = float(prog.cost[best].sum())
+        threshold = ub - lp.bound + RC_TOL * (1 + prog.rows.shape[0])
+        first_out = float(lp.reduced[order[size]]) if size < prog.n_columns else np.inf
+        if res.status == "optimal" and threshold < first_out:
+            stats["kept_columns"] = int(np.count_nonzero(lp.reduced <= threshold))
+            return finish("optimal", best, ub + prog.fixed_cost)
+        n_keep = int(np.count_nonzero(lp.reduced <= threshold))
+        if n_keep <= 2 * size or size >= prog.n_columns:
+            break
+        size = min(prog.n_columns, size * 4)
 
-    ub = float(prog.cost[best].sum())
-    threshold = ub - lp.bound + RC_TOL * (1 + prog.rows.shape[0])
     keep = np.nonzero(lp.reduced <= threshold)[0]
+    keep = np.union1d(keep, best)
     stats["kept_columns"] = int(len(keep))
-    if threshold < restricted_optimal_within:
-        # Every column that could improve on the incumbent was in the restricted program,
-        # which was solved to optimality: the incumbent is optimal.
-        return finish("optimal", best, ub + prog.fixed_cost)
-    if cancel is not None and cancel.is_set():
+    if cancel is not None and cancel.is_set() or remaining() <= MIN_SOLVE_S:
         return stopped(best, report.floor)
     progress(None, f"{len(keep)} of {prog.n_columns} columns can still improve; proving optimality")
     res = solve_cover(prog.cost[keep], prog.rows[:, keep], max(0.05, remaining()), workers, np.isin(keep, best),
                       report, True, cancel)
     if res.chosen is not None and res.objective < ub:
         best, ub = keep[res.chosen], res.objective
-    if res.status == "optimal":
+    if res.status in ("optimal", "infeasible"):  # infeasible cannot happen with the incumbent kept
         return finish("optimal", best, ub + prog.fixed_cost)
     # The reduced program's bound is global for solutions better than the incumbent.
     bound = max(report.floor, min(res.bound, ub) + prog.fixed_cost) if np.isfinite(res.bound) else report.floor
-    if res.status == "infeasible":  # cannot happen with the incumbent kept, but be safe
-        return finish("optimal", best, ub + prog.fixed_cost)
     return stopped(best, bound)

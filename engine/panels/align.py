@@ -121,7 +121,9 @@ def align_polygons(
         ov = _overlap(moving, tgeom, pl)
         if ov > best[0]:
             best = (ov, pl, base)
-    return Alignment(best[1], best[0], float(mgeom.area), float(tgeom.area))
+    pl = best[1]
+    plain = Placement(bool(pl.mirror), float(pl.angle), (float(pl.translation[0]), float(pl.translation[1])))
+    return Alignment(plain, float(best[0]), float(mgeom.area), float(tgeom.area))
 
 
 def _wrap(a: float) -> float:

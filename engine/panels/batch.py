@@ -35,8 +35,8 @@ def _job(i: int, pair, settings: Settings, locked: Dict[int, Panel]):
 
 
 def _keep_flags(panel: Panel, old: Optional[Panel]) -> Panel:
-    if old is not None:  # a kept panel stays locked, and edited only if it was drawn by hand
-        panel.locked, panel.edited = True, old.edited
+    if old is not None:  # a kept panel keeps the designer's flags
+        panel.locked, panel.edited = old.locked, old.edited
     return panel
 
 
@@ -53,7 +53,7 @@ def fit_panels(pairs: List[Tuple[Segment, Segment]], settings: Settings,
     """One panel per (segment of A, segment of B) pair; panel id = index in ``pairs``.
 
     locked: panel id -> a panel the designer locked or drew; its corners are kept and
-    only placed again on its two segments.
+    only placed again on its two segments; its locked / edited flags are kept as given.
     """
     locked = dict(locked or {})
     jobs = [_job(i, pair, settings, locked) for i, pair in enumerate(pairs)]

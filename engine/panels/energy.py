@@ -23,7 +23,7 @@ import shapely
 from shapely.geometry import Polygon
 
 from ..model import Settings
-from .shape import signed_area, validity_penalty
+from .shape import FIT_TOLERANCE, TURN_TOLERANCE, signed_area, simplified, validity_penalty
 from .turning import TurningTarget, step_function, turning_cells
 
 
@@ -43,11 +43,13 @@ class Target:
 
     @classmethod
     def of(cls, fine: np.ndarray, coarse: np.ndarray) -> "Target":
-        g = Polygon(fine)
+        """Targets use the outline simplified far below cutting precision (see shape.py)."""
+        g = Polygon(simplified(fine, FIT_TOLERANCE))
         if not g.is_valid:
             g = shapely.make_valid(g)
         shapely.prepare(g)
-        return cls(fine, coarse, TurningTarget.of(fine), TurningTarget.of(coarse), g, float(g.area))
+        turn_fine = TurningTarget.of(simplified(fine, TURN_TOLERANCE))
+        return cls(fine, coarse, turn_fine, TurningTarget.of(simplified(coarse, TURN_TOLERANCE)), g, float(g.area))
 
     def distance(self, poly: np.ndarray, settings: Settings, cells=None) -> float:
         """D(poly, this segment); ``cells`` = turning_cells(poly) when already known."""

@@ -28,7 +28,7 @@ from ..model import Panel, Placement, Segment, Settings
 from .energy import PanelEnergy, Target, combine
 from .place import align_on_grain, place_panel
 from .rigid import applied_ccw, compose, inverse, translation
-from .shape import canonical_order, ensure_ccw, validity_penalty
+from .shape import FIT_TOLERANCE, canonical_order, ensure_ccw, simplified, validity_penalty
 
 PREFER_SIMPLER = 1e-6
 JITTER = 0.03  # restart jitter, as a share of the pair's size (sqrt of area)
@@ -105,7 +105,8 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
         edited = True
     else:
         # B's flattening coords -> A's frame
-        b_to_a = align_on_grain(fine_b, fine_a, settings.allow_mirror).placement
+        b_to_a = align_on_grain(simplified(fine_b, FIT_TOLERANCE), simplified(fine_a, FIT_TOLERANCE),
+                                settings.allow_mirror).placement
         ta = Target.of(fine_a, coarse_a)
         tb = Target.of(applied_ccw(b_to_a, fine_b), applied_ccw(b_to_a, coarse_b))
         energy = PanelEnergy(ta, tb, settings)

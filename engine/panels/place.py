@@ -21,6 +21,7 @@ from shapely.geometry import Polygon
 
 from ..model import Placement, Segment
 from .align import align_polygons
+from .shape import FIT_TOLERANCE, simplified
 
 GRAIN_TOLERANCE = np.radians(15.0)
 GRAIN_WINDOWS = (0.0, np.pi)
@@ -55,6 +56,6 @@ def place_panel(corners: np.ndarray, segment: Segment, allow_mirror: bool = True
     fitted in), so re-placing a fitted panel never does worse than its fitting frame.
     """
     target = segment.flattening.polygon
-    al = align_on_grain(np.asarray(corners, float), target, allow_mirror, initial)
-    _, gap, excess = cover_areas(corners, al.placement, target)
+    al = align_on_grain(np.asarray(corners, float), simplified(target, FIT_TOLERANCE), allow_mirror, initial)
+    _, gap, excess = cover_areas(corners, al.placement, target)  # reported on the full outline
     return al.placement, gap, excess

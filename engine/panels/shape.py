@@ -101,3 +101,25 @@ def canonical_order(poly: np.ndarray) -> np.ndarray:
     panel's corner numbering (and seam arc lengths measured from it) is reproducible."""
     p = ensure_ccw(poly)
     return np.roll(p, -int(np.argmin(p[:, 0] + p[:, 1])), axis=0)
+
+
+# Outline simplification used for the many overlap areas of fitting and placement: far
+# below cutting precision (~1 mm), yet it cuts a mesh boundary's hundreds of vertices
+# to tens, and shapely's overlay cost with them.
+FIT_TOLERANCE = 5e-4  # metres, for areas (gap, overlap)
+TURN_TOLERANCE = 1e-4  # metres, for turning functions: drops collinear runs only
+
+
+def simplified(poly: np.ndarray, tolerance: float) -> np.ndarray:
+    """(n, 2) -> (m, 2) CCW outline within ``tolerance`` metres of the input (Douglas-
+    Peucker, topology preserving); the input itself if simplification would break it."""
+    from shapely.geometry import Polygon
+
+    p = ensure_ccw(np.asarray(poly, dtype=float))
+    if len(p) <= 8:
+        return p
+    g = Polygon(p).simplify(tolerance, preserve_topology=True)
+    if g.is_empty or g.geom_type != "Polygon" or not g.is_valid:
+        return p
+    out = np.asarray(g.exterior.coords)[:-1]
+    return ensure_ccw(out) if len(out) >= 3 else p

@@ -101,6 +101,7 @@ class TurningTarget:
     F: np.ndarray
     G: np.ndarray
     ext: np.ndarray  # (3v,) vertex arc lengths over three turns, sorted, for look-ups
+    max_per_window: int = 8
 
     @classmethod
     def of(cls, poly: np.ndarray, n: int = N_CELLS) -> "TurningTarget":
@@ -116,7 +117,9 @@ class TurningTarget:
         G = np.concatenate([[0.0], np.cumsum(vals * vals * w)])
         b = breaks[:-1]
         ext = np.concatenate([b - 1.0, b, b + 1.0])
-        return cls(shifted, shifted.mean(axis=1), (shifted**2).mean(axis=1), breaks, knots, F, G, ext)
+        # most target vertices a window (2 x 1.5 cells, distance_cells' default) can hold
+        per = int(np.max(np.searchsorted(ext, b + 3.0 / n) - np.arange(len(b)) - len(b))) + 1
+        return cls(shifted, shifted.mean(axis=1), (shifted**2).mean(axis=1), breaks, knots, F, G, ext, per)
 
     def distance(self, poly: np.ndarray) -> float:
         """Turning distance from a (k, 2) CCW polygon to this target, in radians."""
@@ -141,7 +144,7 @@ class TurningTarget:
         cross = np.diff(Fb, axis=1) @ values
         return sa2 - 2.0 * cross + sb2 - (sa1 - sb1) ** 2
 
-    def distance_cells(self, f: np.ndarray, step=None, basins: int = 3, window: float = 1.5) -> float:
+    def distance_cells(self, f: np.ndarray, step=None, basins: int = 4, window: float = 1.5) -> float:
         """Distance from cell averages ``f`` (n,); with the polygon's exact ``step``
         function, refined exactly at the critical shifts within ``window`` cells of the
         ``basins`` best grid shifts."""
@@ -156,18 +159,19 @@ class TurningTarget:
         if step is None:
             return float(np.sqrt(max(d2.min(), 0.0)))
         breaks, values = step
-        is_min = (d2 <= np.roll(d2, 1)) & (d2 <= np.roll(d2, -1))
-        cand = np.flatnonzero(is_min)
-        centres = cand[np.argsort(d2[cand])[:basins]] / n
-        # target vertices landing near each polygon vertex under each basin's shift
-        x = ((breaks[:-1][None, :] + centres[:, None]) % 1.0).ravel()
-        src = np.tile(breaks[:-1], len(centres))
+        # the best few grid shifts (neighbours of the best included: cheap, and the
+        # windows below then cover its whole basin)
+        centres = np.argpartition(d2, basins)[:basins] / n if n > basins else np.arange(n) / n
+        # target vertices landing within the window of each polygon vertex, per centre
+        src = np.broadcast_to(breaks[:-1], (len(centres), len(breaks) - 1)).ravel()
+        x = (src + np.repeat(centres, len(breaks) - 1)) % 1.0
         w = window / n
         lo = np.searchsorted(self.ext, x - w)
-        hi = np.searchsorted(self.ext, x + w)
-        counts = hi - lo
-        idx = np.repeat(lo - np.cumsum(counts) + counts, counts) + np.arange(counts.sum())
-        t = (self.ext[idx] - np.repeat(src, counts)) % 1.0
+        k = min(self.max_per_window, len(self.ext))
+        idx = np.minimum(lo[:, None] + np.arange(k)[None, :], len(self.ext) - 1)
+        near = self.ext[idx]
+        keep = near <= (x + w)[:, None]
+        t = ((near - src[:, None]) % 1.0)[keep]
         h = self.exact_objective(breaks, values, np.concatenate([t, centres]))
         return float(np.sqrt(max(h.min(), 0.0)))
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from .body import BodyMeasurements
 from .clip import Cut
-from .implicit import smooth_union, union_bounds
+from .implicit import smooth_union, union, union_bounds
 from .parts import Section, legs, lower_torso_sections, profile_tube
 from .spec import GarmentSpec, check_range
 
@@ -28,4 +28,5 @@ def bottoms(body: BodyMeasurements, kind: str, length: float, flare: float) -> G
     lo, hi = union_bounds(parts, BLEND)
     lo[1], hi[1] = hem_y - 0.02, b.waist_y + 0.02
     cuts = [Cut((0.0, b.waist_y, 0.0), (0.0, 1.0, 0.0)), Cut((0.0, hem_y, 0.0), (0.0, -1.0, 0.0))]
-    return GarmentSpec(smooth_union(parts, BLEND), lo, hi, cuts)
+    # The legs meet only the pelvis: a fillet between the legs would bridge the gap.
+    return GarmentSpec(smooth_union([pelvis, union(parts[1:])], BLEND), lo, hi, cuts)

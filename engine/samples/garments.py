@@ -36,7 +36,7 @@ def _top(ease: float, neck_ease: float, scoop: float, sleeved: bool) -> Callable
 GARMENT_TYPES: Dict[str, GarmentType] = {
     "straight_skirt": GarmentType(skirt, 2, {"length": 0.58, "flare": 0.08}, "knee-length straight skirt"),
     "long_skirt": GarmentType(skirt, 2, {"length": 0.92, "flare": 0.6}, "ankle-length A-line skirt"),
-    "crop_top": GarmentType(_top(0.03, 0.12, 0.05, False), 4, {"length": 0.30, "flare": 0.0}, "sleeveless top ending above the waist"),
+    "crop_top": GarmentType(_top(0.03, 0.12, 0.05, False), 4, {"length": 0.34, "flare": 0.05}, "sleeveless top ending above the waist"),
     "short_sleeve_shirt": GarmentType(
         _top(0.08, 0.06, 0.05, True), 4, {"length": 0.66, "flare": 0.05, "sleeve_length": 0.22}, "hip-length shirt with short sleeves"
     ),

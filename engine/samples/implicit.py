@@ -121,3 +121,8 @@ def smooth_union(fields: Sequence[Field], blend: float) -> Field:
         return d
 
     return field
+
+
+def union(fields: Sequence[Field]) -> Field:
+    """The plain union of solids that do not touch (no fillet that could bridge them)."""
+    return lambda p: np.min(np.stack([f(p) for f in fields]), axis=0)

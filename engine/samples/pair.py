@@ -6,11 +6,10 @@ from __future__ import annotations
 from ..model import Garment
 from .garments import make_garment
 
-# A flared mini skirt and a waist-length crop top; the skirt length was found with
-# scripts/make_samples.py --tune so that the
-# two areas agree to within 0.5%.
+# A flared mini skirt and the default crop top (waist length); the skirt length was
+# found with scripts/make_samples.py --tune so that the two areas agree within 0.5%.
 PAIR_STYLE = {
-    "straight_skirt": {"length": 0.22, "flare": 0.25},
+    "straight_skirt": {"length": 0.3, "flare": 0.25},
     "crop_top": {"length": 0.34, "flare": 0.05},
 }
 

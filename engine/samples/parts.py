@@ -126,7 +126,9 @@ def legs(body: BodyMeasurements, hem_y: float, ease: float, flare: float) -> lis
     for side in (1, -1):
         sections = []
         for y, g in kept:
-            cx = side * (thigh_half_width + 0.012 + 0.03 * (b.crotch_y - y))
+            # Legs part slowly downwards, and a flared opening pushes them further apart.
+            half_width = ellipse_axes(g, ratio_at(y))[0]
+            cx = side * max(thigh_half_width + 0.015 + 0.03 * (b.crotch_y - y), half_width + 0.015)
             cz = -0.012 * float(np.clip((y - b.knee_y) / (top - b.knee_y), 0, 1))
             sections.append(Section(y, g, ratio_at(y), cz, cx))
         out.append(profile_tube(sections, cap_high=0.1))

@@ -14,7 +14,7 @@ import pymeshlab
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from .clip import Cut, clip
+from .clip import Cut, EllipsoidCut, clip
 from .implicit import Field
 from .isosurface import march
 
@@ -67,9 +67,9 @@ def garment_surface(
     field: Field,
     lo: Sequence[float],
     hi: Sequence[float],
-    cuts: Sequence[Cut],
+    cuts: Sequence[Cut | EllipsoidCut],
     target_faces: int = 5000,
-    spacing: float = 0.007,
+    spacing: float = 0.008,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Surface of ``field`` inside the box lo..hi, openings removed, remeshed to about
     ``target_faces`` triangles.

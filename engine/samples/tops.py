@@ -57,6 +57,8 @@ def top(
     shortest = round(b.neck_y - b.underbust_y - 0.03, 3)
     length = check_range(kind, "length", length, shortest, round(b.neck_y - 0.05, 3))
     flare = check_range(kind, "flare", flare, 0.0, 3.0)
+    if sleeve_length is not None:
+        sleeve_length = check_range(kind, "sleeve_length", sleeve_length, 0.05, 0.65)
     hem_y = b.neck_y - length
     torso = profile_tube(torso_sections(b, hem_y, ease, flare), cap_high=0.06)
     parts = [torso]

@@ -1,0 +1,152 @@
+"""The assembly sheets: for each garment, a picture of it front and back with the panel
+labels (when a reconstruction is given) and the seam list in the tailor's terms: "sew 3
+edge b to 5 edge d", with the seam lengths and the easing a tailor must do (seams whose
+two sides differ by more than 3% are flagged)."""
+
+from __future__ import annotations
+
+import re
+from typing import List, Optional, Tuple
+
+import numpy as np
+from reportlab.lib.units import mm as MM_PT
+from reportlab.lib.utils import ImageReader
+from reportlab.pdfgen.canvas import Canvas
+
+from ..errors import ReconfigError
+from ..model import Design, SeamStretch, SewnSeam
+from .edges import edge_letter, edge_lengths, edges_of_stretch, locate
+from .options import ExportOptions, ExportResult, Reconstruction
+from .render import render_garment
+from .scene import COLOUR_A, COLOUR_B
+
+PAGE = (210.0, 297.0)
+M = 15.0
+
+
+def _natural(label: str):
+    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", label)]
+
+
+def stretch_text(design: Design, st: SeamStretch) -> str:
+    """'3 edge b', '3 edges b-c', or '7 edge a (from 0.0 to 34.0 cm along it)' for part
+    of an edge (measured on the sewing line from the edge's first corner)."""
+    panel = next(p for p in design.panels if p.id == st.panel)
+    poly = np.asarray(panel.corners, float)
+    edges = edges_of_stretch(poly, st.start, st.end, tol=0.002)
+    lens = edge_lengths(poly)
+    if len(edges) == 1:
+        i = edges[0]
+        e0 = float(lens[:i].sum())
+        a, b = (st.start - e0) % lens.sum(), (st.end - e0) % lens.sum()
+        b = lens[i] if b < 1e-6 else b
+        if a < 0.002 and b > lens[i] - 0.002:
+            return f"{panel.label} edge {edge_letter(i)}"
+        return f"{panel.label} edge {edge_letter(i)} (from {a * 100:.1f} to {b * 100:.1f} cm along it)"
+    letters = [edge_letter(i) for i in edges]
+    return f"{panel.label} edges {letters[0]}-{letters[-1]}" if len(letters) > 1 else f"{panel.label} (no edge)"
+
+
+def seam_rows(design: Design, garment: str, flag: float) -> List[Tuple[str, str, str, bool]]:
+    """(label, instruction, lengths text, flagged) per seam, in label order."""
+    plan = design.assembly.get(garment)
+    if plan is None:
+        return []
+    rows = []
+    for s in sorted(plan.seams, key=lambda s: _natural(s.label)):
+        text = f"sew {stretch_text(design, s.first)} to {stretch_text(design, s.second)}, matching notches {s.label}"
+        mm = f"{s.length_first * 100:.1f} / {s.length_second * 100:.1f} cm"
+        ease = s.mismatch
+        if ease > flag:
+            longer, shorter = (s.first, s.second) if s.length_first >= s.length_second else (s.second, s.first)
+            lab = {p.id: p.label for p in design.panels}
+            extra = abs(s.length_first - s.length_second) * 100
+            mm += f"  EASE {ease * 100:.1f}%: {lab[longer.panel]} is {extra:.1f} cm longer, ease it into {lab[shorter.panel]}"
+        else:
+            mm += f"  ({ease * 100:.1f}%)"
+        rows.append((s.label, text, mm, ease > flag))
+    return rows
+
+
+def _reconstruction(design: Design, options: ExportOptions, garment: str) -> Tuple[Optional[Reconstruction], str]:
+    """(reconstruction, caption): the one given, else the target garment coloured by
+    panel region when the design holds its segments, else none."""
+    src = options.reconstruction
+    if src is not None:
+        r = src(garment) if callable(src) else src.get(garment)
+        if r is not None:
+            return (r if isinstance(r, Reconstruction) else Reconstruction(*r)), "reconstructed garment"
+    from .target_picture import target_reconstruction
+
+    r = target_reconstruction(design, garment)
+    return r, "target shape, coloured by the panel sewn there"
+
+
+def _garment_page(c: Canvas, design: Design, garment: str, options: ExportOptions) -> None:
+    W, H = PAGE
+    colour = COLOUR_A if garment == "A" else COLOUR_B
+    name = (design.garment_a if garment == "A" else design.garment_b).name or f"garment {garment}"
+    c.setPageSize((W * MM_PT, H * MM_PT))
+    c.setFillColorRGB(*colour)
+    c.setFont("Helvetica-Bold", 16)
+    c.drawString(M * MM_PT, (H - M - 6) * MM_PT, f"Garment {garment}: {name} - assembly")
+    c.setFillColorRGB(0, 0, 0)
+    c.setFont("Helvetica", 9)
+    c.drawString(M * MM_PT, (H - M - 12) * MM_PT,
+                 f"Sew right sides together on the sewing line, matching the {garment} notches of each seam.")
+    mirrored = [p.label for p in design.panels if (p.placement_a if garment == "A" else p.placement_b).mirror]
+    y = H - M - 17
+    if mirrored:
+        c.drawString(M * MM_PT, y * MM_PT, f"Face down in this garment (mirrored): {', '.join(mirrored)}.")
+        y -= 5
+    rec, caption = _reconstruction(design, options, garment)
+    if rec is not None:
+        labels = {p.id: p.label for p in design.panels}
+        img = render_garment(rec.vertices, rec.faces, rec.face_panel, labels, size=(520, 560))
+        iw = W - 2 * M
+        ih = iw * img.height / img.width
+        c.drawImage(ImageReader(img), M * MM_PT, (y - ih - 2) * MM_PT, iw * MM_PT, ih * MM_PT)
+        c.setFont("Helvetica-Oblique", 8)
+        c.drawCentredString(W / 2 * MM_PT, (y - ih - 4) * MM_PT, f"({caption}; labels are the piece names)")
+        y -= ih + 10
+    else:
+        c.setFont("Helvetica-Oblique", 9)
+        c.drawString(M * MM_PT, (y - 2) * MM_PT, "(no reconstruction given: seam list only)")
+        y -= 9
+    rows = seam_rows(design, garment, options.ease_flag)
+    c.setFont("Helvetica-Bold", 10)
+    c.drawString(M * MM_PT, y * MM_PT, f"Seams ({len(rows)}); edges are lettered a, b, c... from each piece's corner 0, counter-clockwise")
+    y -= 6
+    for label, text, lengths, flagged in rows:
+        if y < M + 8:
+            c.showPage()
+            c.setPageSize((W * MM_PT, H * MM_PT))
+            y = H - M - 6
+            c.setFont("Helvetica-Bold", 10)
+            c.drawString(M * MM_PT, y * MM_PT, f"Garment {garment}: {name} - seams, continued")
+            y -= 7
+        c.setFillColorRGB(*colour)
+        c.setFont("Helvetica-Bold", 9)
+        c.drawString(M * MM_PT, y * MM_PT, label)
+        c.setFillColorRGB(0, 0, 0)
+        c.setFont("Helvetica", 9)
+        c.drawString((M + 12) * MM_PT, y * MM_PT, text)
+        c.setFillColorRGB(*((0.8, 0, 0) if flagged else (0.3, 0.3, 0.3)))
+        c.setFont("Helvetica-Bold" if flagged else "Helvetica", 8.5)
+        c.drawString((M + 12) * MM_PT, (y - 4) * MM_PT, lengths)
+        c.setFillColorRGB(0, 0, 0)
+        y -= 10
+    c.showPage()
+
+
+def export_assembly(design: Design, path: str, options: ExportOptions) -> ExportResult:
+    if not design.assembly:
+        raise ReconfigError("the design has no assembly plans yet: compute them before exporting assembly sheets.")
+    c = Canvas(str(path), pageCompression=0)
+    garments = [g for g in ("A", "B") if g in design.assembly]
+    for g in garments:
+        _garment_page(c, design, g, options)
+    pages = c.getPageNumber() - 1
+    c.save()
+    flagged = {g: [r[0] for r in seam_rows(design, g, options.ease_flag) if r[3]] for g in garments}
+    return ExportResult("assembly", [str(path)], pages=pages, page_size_mm=PAGE, details={"flagged": flagged})

@@ -1,0 +1,104 @@
+"""A quick feasible matching to start from (an upper bound for reduced-cost fixing).
+
+LP-guided greedy: take pair columns in order of LP value (then reduced cost) while they
+do not clash; cover what is left of each garment with the largest remaining segments
+that fit (single patches last); equalise the two segment counts by splitting segments
+into single patches; then match the two selections one to one at least cost
+(Hungarian). Fails (returns None) when single-patch candidates are missing where they
+are needed or the assignment would need a disallowed pair; the caller then searches
+with CP-SAT instead.
+"""
+
+from __future__ import annotations
+
+from typing import Dict, List, Optional, Set, Tuple
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from .program import Program, Relaxation
+
+
+def _side_sets(prog: Program, side: str):
+    """Per allowed segment of one side: its free patches (as row indices)."""
+    n_a = len(prog.free_a)
+    seg_of_col = prog.pair_a if side == "A" else prog.pair_b
+    segs = np.unique(seg_of_col)
+    first = {}
+    for k, s in enumerate(seg_of_col):
+        first.setdefault(int(s), k)
+    cols = prog.rows.tocsc()
+    out: Dict[int, frozenset] = {}
+    for s in segs:
+        k = first[int(s)]
+        r = cols.indices[cols.indptr[k]:cols.indptr[k + 1]]
+        r = r[r < n_a] if side == "A" else r[r >= n_a] - n_a
+        out[int(s)] = frozenset(int(x) for x in r)
+    return out
+
+
+def _fill(uncovered: Set[int], chosen: List[int], patches: Dict[int, frozenset]) -> bool:
+    """Cover ``uncovered`` exactly with unused segments lying inside it, largest first."""
+    used = set(chosen)
+    by_size = sorted(patches, key=lambda s: -len(patches[s]))
+    for s in by_size:
+        if s not in used and patches[s] and patches[s] <= uncovered:
+            chosen.append(s)
+            used.add(s)
+            uncovered -= patches[s]
+            if not uncovered:
+                return True
+    return not uncovered
+
+
+def _equalise(chosen: List[int], target: int, patches: Dict[int, frozenset]) -> bool:
+    """Split chosen segments into single patches until there are ``target`` of them."""
+    single = {next(iter(p)): s for s, p in patches.items() if len(p) == 1}
+    while len(chosen) < target:
+        need = target - len(chosen)
+        fits = [s for s in chosen if 1 < len(patches[s]) <= need + 1 and all(p in single for p in patches[s])]
+        if not fits:
+            return False
+        s = max(fits, key=lambda s: len(patches[s]))
+        chosen.remove(s)
+        chosen.extend(single[p] for p in patches[s])
+    return len(chosen) == target
+
+
+def greedy_incumbent(prog: Program, lp: Relaxation) -> Optional[np.ndarray]:
+    """Column indices of a feasible matching, or None (see module doc)."""
+    pa, pb = _side_sets(prog, "A"), _side_sets(prog, "B")
+    order = np.lexsort((lp.reduced, -np.round(lp.x, 9)))
+    used_a: Set[int] = set()
+    used_b: Set[int] = set()
+    chosen_a: List[int] = []
+    chosen_b: List[int] = []
+    for k in order:
+        if lp.x[k] <= 1e-9 and len(chosen_a) > 0:
+            break
+        a, b = int(prog.pair_a[k]), int(prog.pair_b[k])
+        if pa[a] & used_a or pb[b] & used_b or a in chosen_a or b in chosen_b:
+            continue
+        chosen_a.append(a)
+        chosen_b.append(b)
+        used_a |= pa[a]
+        used_b |= pb[b]
+    if not _fill(set(range(len(prog.free_a))) - used_a, chosen_a, pa):
+        return None
+    if not _fill(set(range(len(prog.free_b))) - used_b, chosen_b, pb):
+        return None
+    target = max(len(chosen_a), len(chosen_b))
+    if not (_equalise(chosen_a, target, pa) and _equalise(chosen_b, target, pb)):
+        return None
+    col = {(int(a), int(b)): k for k, (a, b) in enumerate(zip(prog.pair_a, prog.pair_b))}
+    big = 1e9
+    C = np.full((target, target), big)
+    for i, a in enumerate(chosen_a):
+        for j, b in enumerate(chosen_b):
+            k = col.get((a, b))
+            if k is not None:
+                C[i, j] = prog.cost[k]
+    r, c = linear_sum_assignment(C)
+    if np.any(C[r, c] >= big):
+        return None
+    return np.array(sorted(col[(chosen_a[i], chosen_b[j])] for i, j in zip(r, c)), dtype=np.int64)

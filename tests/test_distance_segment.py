@@ -1,0 +1,60 @@
+"""Seam-aware segment distance D over Segments."""
+
+import numpy as np
+
+from engine.distance import distance_matrix, distance_matrix_with_mirror, scale_distance
+from engine.model import Flattening, Segment
+
+L_SHAPE = np.array([[0, 0], [2, 0], [2, 1], [1, 1], [1, 3], [0, 3]], dtype=float)
+
+
+def shoelace(p):
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def segment(poly, k, garment="A", per_edge=5):
+    """A Segment whose fine boundary resamples ``poly``'s edges and whose corners are its vertices."""
+    poly = np.asarray(poly, float)
+    n = len(poly)
+    fine = np.vstack([np.linspace(poly[i], poly[(i + 1) % n], per_edge, endpoint=False) for i in range(n)])
+    m = len(fine)
+    fl = Flattening(faces=np.zeros(0, np.int64), vertex_ids=np.arange(m), local_faces=np.zeros((0, 3), np.int64),
+                    uv=fine, stretch=np.zeros((0, 2)), boundary=np.arange(m), boundary_tags=np.zeros(m, np.int64),
+                    corners=np.arange(0, m, per_edge), area_2d=shoelace(fine), area_3d=shoelace(fine),
+                    distortion=0.0, compression=0.0)
+    return Segment(id=k, garment=garment, patches=(k,), flattening=fl)
+
+
+def test_scale_term_is_symmetric_and_zero_on_equal_areas():
+    a, b = np.array([1.0, 2.0, 0.5]), np.array([2.0, 1.0])
+    S = scale_distance(a, b)
+    assert np.allclose(S, scale_distance(b, a).T)
+    assert S[0, 1] == 0.0 and np.isclose(S[0, 0], np.log(2.0))
+
+
+def test_mirrored_l_shape_matches_only_with_mirror_allowed():
+    mirrored = L_SHAPE.copy()
+    mirrored[:, 0] *= -1
+    mirrored = mirrored[::-1]
+    A, B = [segment(L_SHAPE, 0)], [segment(mirrored + 5.0, 0, "B")]
+    D, flip = distance_matrix_with_mirror(A, B, allow_mirror=True)
+    assert D[0, 0] < 1e-6 and flip[0, 0]
+    D2, flip2 = distance_matrix_with_mirror(A, B, allow_mirror=False)
+    assert D2[0, 0] > 0.1 and not flip2[0, 0]
+
+
+def test_blend_of_levels_and_scale_penalty():
+    square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    A = [segment(square, 0), segment(L_SHAPE, 1)]
+    B = [segment(2.0 * square, 0, "B"), segment(L_SHAPE, 1, "B")]
+    D = distance_matrix(A, B, lam=0.2, beta=1.0)
+    assert np.isclose(D[0, 0], np.log(4.0), atol=1e-6)  # same shape, 4x area
+    assert D[1, 1] < 1e-6
+    D0 = distance_matrix(A, B, lam=0.2, beta=0.0)
+    assert D0[0, 0] < 1e-6 and D0[0, 1] > 0.1
+    # lam weights the coarse level: the blend lies between the two levels' values
+    fine = distance_matrix(A, B, lam=0.0, beta=0.0)
+    coarse = distance_matrix(A, B, lam=1.0, beta=0.0)
+    mid = distance_matrix(A, B, lam=0.5, beta=0.0)
+    assert np.allclose(mid, 0.5 * (fine + coarse), atol=1e-9)

@@ -1,0 +1,153 @@
+"""Patch graph and candidate segments on small meshes with hand-made layouts."""
+
+import itertools
+import threading
+
+import numpy as np
+import pytest
+
+from engine.errors import Cancelled, SettingsError
+from engine.model import FREE_EDGE, Garment, PatchLayout, Settings
+from engine.patch_graph import connected_groups, count_groups, is_connected, patch_adjacency, patch_faces
+from engine.progress import CancelToken
+from engine.segments import enumerate_segments
+
+# Connected vertex subsets of the 3x3 grid graph by size (polyominoes fitting in 3x3;
+# checked below by brute force too).
+GRID3_COUNTS = {1: 9, 2: 12, 3: 22, 4: 36}  # 36 tetrominoes: 16 L, 8 T, 8 S/Z, 4 O
+
+
+def grid_garment(cells=3, quads_per_cell=2, bend=0.0):
+    """A square of cells x cells patches, each quads_per_cell^2 quads; ``bend`` > 0 curls it
+    into part of a sphere so that large groups distort."""
+    n = cells * quads_per_cell
+    xs = np.linspace(0, 1, n + 1)
+    v = np.array([[x, y, 0.0] for y in xs for x in xs])
+    if bend:
+        r = 1.0 / bend
+        p = v[:, :2] - 0.5
+        th = np.linalg.norm(p, axis=1) / r
+        d = np.where(th[:, None] > 0, p / np.maximum(np.linalg.norm(p, axis=1), 1e-12)[:, None], 0)
+        v = np.column_stack([0.5 + d[:, 0] * r * np.sin(th), 0.5 + d[:, 1] * r * np.sin(th), r * (1 - np.cos(th))])
+    f = []
+    for j in range(n):
+        for i in range(n):
+            a = j * (n + 1) + i
+            f += [[a, a + 1, a + n + 2], [a, a + n + 2, a + n + 1]]
+    f = np.array(f, dtype=np.int64)
+    c = np.array([[x, y] for y in xs for x in xs])[f].mean(axis=1)
+    cell = np.minimum((c * cells).astype(int), cells - 1)
+    patch = cell[:, 1] * cells + cell[:, 0]
+    return Garment("grid", v, f), PatchLayout(face_patch=patch.astype(np.int64), n_patches=cells * cells)
+
+
+def brute_counts(adj, n, max_size):
+    return {s: sum(1 for g in itertools.combinations(range(n), s) if is_connected(adj, g)) for s in range(1, max_size + 1)}
+
+
+def test_patch_adjacency_of_a_grid():
+    g, layout = grid_garment()
+    adj = patch_adjacency(g, layout.face_patch)
+    assert adj[4] == {1, 3, 5, 7}  # the centre touches its 4 edge neighbours, not diagonals
+    assert adj[0] == {1, 3}
+    assert sum(len(a) for a in adj.values()) == 2 * 12
+    faces = patch_faces(layout.face_patch)
+    assert all(len(fs) == 8 for fs in faces)
+
+
+def test_connected_groups_are_each_found_once():
+    g, layout = grid_garment()
+    adj = patch_adjacency(g, layout.face_patch)
+    groups = list(connected_groups(adj, 5))
+    assert len(groups) == len(set(groups))
+    assert all(is_connected(adj, grp) for grp in groups)
+    counts = count_groups(adj, 5, budget=10**6)
+    assert counts == brute_counts(adj, 9, 5)
+    assert {s: counts[s] for s in GRID3_COUNTS} == GRID3_COUNTS
+    assert sum(count_groups(adj, 5, budget=30).values()) == 30
+
+
+def test_enumerate_keeps_every_flat_group_when_the_cap_allows():
+    g, layout = grid_garment()
+    res = enumerate_segments(g, layout, Settings(segment_max=4, candidate_cap=1000), parallel=False)
+    total = sum(GRID3_COUNTS.values())
+    assert res.stats["counted"] == total
+    assert res.stats["enumerated"] == total
+    assert res.stats["kept"] == total == len(res.segments)
+    assert [s.id for s in res.segments] == list(range(total))
+    assert [s.patches for s in res.segments[:9]] == [(p,) for p in range(9)]
+    assert len({s.patches for s in res.segments}) == total
+    for s in res.segments:
+        assert s.garment == "A"
+        assert s.flattening.distortion < 1e-6
+        assert np.isclose(s.area, len(s.patches) / 9.0)
+        tags = set(s.flattening.boundary_tags.tolist())
+        neighbours = {q for p in s.patches for q in patch_adjacency(g, layout.face_patch)[p]} - set(s.patches)
+        assert tags - {FREE_EDGE} == neighbours
+
+
+def test_cap_keeps_single_patches_and_hand_made_groups():
+    g, layout = grid_garment(bend=1.2)
+    res = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=14), hand_made=[(0, 1, 2)], parallel=False)
+    assert len(res.segments) == 14 == res.stats["kept"]
+    assert [s.patches for s in res.segments[:9]] == [(p,) for p in range(9)]
+    assert res.segments[9].patches == (0, 1, 2) and res.segments[9].hand_made
+    assert res.stats["dropped_cap"] > 0
+    kept = [s.flattening.distortion for s in res.segments[10:]]
+    assert kept == sorted(kept)
+    with pytest.raises(SettingsError):
+        enumerate_segments(g, layout, Settings(segment_max=2), hand_made=[(0, 8)], parallel=False)
+
+
+def test_distortion_limit_drops_curved_groups_but_never_single_patches():
+    g, layout = grid_garment(bend=2.5)
+    loose = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=1000, max_distortion=1.0, max_compression=-1.0), parallel=False)
+    limit = float(np.median([s.flattening.distortion for s in loose.segments if len(s.patches) > 1]))
+    tight = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=1000, max_distortion=limit, max_compression=-1.0), parallel=False)
+    assert tight.stats["dropped_distortion"] > 0
+    assert all(s.flattening.distortion <= limit for s in tight.segments if len(s.patches) > 1)
+    assert {(p,) for p in range(9)} <= {s.patches for s in tight.segments}
+
+
+def test_rings_of_patches_are_not_disks():
+    import tests.test_flatten as tf
+
+    tube = tf.cylinder(nu=16, nv=2, closed=True)
+    c = tube.vertices[tube.faces].mean(axis=1)
+    sector = (np.arctan2(c[:, 2], c[:, 0]) % (2 * np.pi) // (np.pi / 2)).astype(int)
+    row = (c[:, 1] > 0.4).astype(int)
+    layout = PatchLayout(face_patch=(row * 4 + sector).astype(np.int64), n_patches=8)
+    res = enumerate_segments(tube, layout, Settings(segment_max=4, candidate_cap=1000), parallel=False)
+    assert res.stats["dropped_not_disk"] >= 2  # each row of 4 sectors closes into a ring
+    assert all(len(s.patches) < 4 or len({p // 4 for p in s.patches}) == 2 for s in res.segments)
+    assert res.stats["enumerated"] == res.stats["counted"]
+
+
+def test_enumeration_is_deterministic_and_cancellable():
+    g, layout = grid_garment(bend=1.5)
+    s = Settings(segment_max=3, candidate_cap=25)
+    a = enumerate_segments(g, layout, s, parallel=False)
+    b = enumerate_segments(g, layout, s, parallel=False)
+    assert [x.patches for x in a.segments] == [x.patches for x in b.segments]
+    assert all(np.array_equal(x.flattening.uv, y.flattening.uv) for x, y in zip(a.segments, b.segments))
+    token = CancelToken()
+    token.set()
+    with pytest.raises(Cancelled):
+        enumerate_segments(g, layout, s, cancel=token, parallel=False)
+
+
+def test_parallel_from_a_worker_thread_matches_serial(monkeypatch):
+    import engine.segments
+
+    monkeypatch.setattr(engine.segments, "POOL_MIN_SECONDS", 0.0)  # small work: force the pool
+    g, layout = grid_garment(cells=4, bend=1.0)
+    s = Settings(segment_max=3, candidate_cap=60)
+    serial = enumerate_segments(g, layout, s, parallel=False)
+    out = {}
+    t = threading.Thread(target=lambda: out.update(res=enumerate_segments(g, layout, s, parallel=True)))
+    t.start()
+    t.join(120)
+    par = out["res"]
+    assert par.stats["workers"] == 2
+    assert [x.patches for x in par.segments] == [x.patches for x in serial.segments]
+    assert np.allclose([x.flattening.distortion for x in par.segments], [x.flattening.distortion for x in serial.segments])
