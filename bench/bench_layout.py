@@ -5,7 +5,7 @@ stretch, worst stretch, corners per patch (max / mean), time. Then the published
 SIGGRAPH 2022 wetsuit layout (its 50 connected components) measured by the same stretch
 code beside ours at 50 patches on the same wetsuit.
 
-    .venv/bin/python bench/bench_layout.py [--patches 30] [--only NAME] [--png-dir DIR]
+    .venv/bin/python bench/bench_layout.py [--patches 30] [--only NAME] [--png-dir DIR] [--symmetric]
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ sys.path.insert(0, str(ROOT))
 from engine.layout import compute_layout, layout_stats  # noqa: E402
 from engine.layout.picture import render_layout  # noqa: E402
 from engine.mesh import load_garment, weld_vertices  # noqa: E402
+from engine.errors import SettingsError  # noqa: E402
 from engine.model import Garment, PatchLayout, Settings  # noqa: E402
 
 GARMENTS = ROOT.parent / "shared" / "garments"
@@ -76,6 +77,7 @@ def main() -> int:
     ap.add_argument("--patches", type=int, default=30)
     ap.add_argument("--only", default=None)
     ap.add_argument("--png-dir", default=None)
+    ap.add_argument("--symmetric", action="store_true", help="mirror-symmetric layouts (garments symmetric about x = 0)")
     args = ap.parse_args()
     inputs = [(GARMENTS / n, u) for n, u in UNITS.items()]
     inputs += [(p, "auto") for p in sorted(SAMPLES.glob("*.obj"))]
@@ -86,12 +88,16 @@ def main() -> int:
             continue
         g = load_garment(path, units=units)
         t, c = time.perf_counter(), time.process_time()
-        lay = compute_layout(g, args.patches, Settings())
+        try:
+            lay = compute_layout(g, args.patches, Settings(symmetric=args.symmetric))
+        except SettingsError as exc:
+            print(f"{path.stem:<24} {g.n_faces:>6} {args.patches:>4}  skipped: {exc}")
+            continue
         dt, dc = time.perf_counter() - t, time.process_time() - c
         print(row(path.stem, g.n_faces, args.patches, lay.stats, dt, dc), flush=True)
         if args.png_dir:
             render_layout(g.vertices, g.faces, lay.face_patch, Path(args.png_dir) / f"{path.stem}.png")
-    if (GARMENTS / "reference-layouts").is_dir() and (not args.only or "wetsuit" in args.only):
+    if (GARMENTS / "reference-layouts").is_dir() and (not args.only or "wetsuit" in args.only) and not args.symmetric:
         print("\nwetsuit: published SIGGRAPH 2022 layout vs ours, same stretch code")
         print(HEADER)
         rg, rl = wetsuit_reference()

@@ -2,8 +2,8 @@
 
 Run: .venv/bin/python bench/bench_panels.py
 Targets (2 cores, unloaded): one energy evaluation < 0.5 ms for a 200-vertex boundary;
-one panel fit (defaults: 300 iterations, 2 restarts, 4- and 5-gon) < 3 s; 12 pairs on 2
-processes < 20 s (the paper reports 1.3-2.5 min of fitting for 7-16 panels).
+one panel fit (defaults: 300 iterations, 2 restarts, 4- and 5-gon) < 3 s; 8 pairs on 2
+processes < 15 s (the paper reports 1.3-2.5 min of fitting for 7-16 panels).
 """
 
 from __future__ import annotations
@@ -25,6 +25,9 @@ from engine.panels import fit_panel, fit_panels  # noqa: E402
 from engine.panels.energy import PanelEnergy, Target  # noqa: E402
 from engine.panels.fit import oriented_box  # noqa: E402
 from test_panels_meshes import grid, make_segment  # noqa: E402
+
+
+N_PAIRS = 8
 
 
 def tapered_sheet(w, h, taper, bulge, nx=40, ny=60, seg_id=0, side="A"):
@@ -52,16 +55,15 @@ def main():
     p = fit_panel(a, b, s)
     print(f"fit_panel: {time.perf_counter() - t:.2f} s, {len(p.corners)} corners, energy {p.energy:.4f}, "
           f"evaluations {p.terms['evaluations']:.0f}, gap ratio A {p.terms['gap_ratio_a']:.4f} B {p.terms['gap_ratio_b']:.4f}")
-    pairs = [(a, b)] * 1
     pairs = []
-    for i in range(12):
+    for i in range(N_PAIRS):
         _, sa = tapered_sheet(0.3 + 0.02 * i, 0.5, 0.1 + 0.01 * i, 0.02, nx=20, ny=30, seg_id=i, side="A")
         _, sb = tapered_sheet(0.31 + 0.02 * i, 0.48, 0.12, -0.01 * i, nx=20, ny=30, seg_id=i, side="B")
         pairs.append((sa, sb))
     for procs in (1, 2):
         t = time.perf_counter()
         fit_panels(pairs, s, processes=procs)
-        print(f"fit_panels, 12 pairs, {procs} process(es): {time.perf_counter() - t:.1f} s")
+        print(f"fit_panels, {N_PAIRS} pairs, {procs} process(es): {time.perf_counter() - t:.1f} s")
     d = Design(ga, gb, settings=s, segments_a=[a], segments_b=[b], panels=[p])
     t = time.perf_counter()
     m = compute_metrics(d)

@@ -189,8 +189,8 @@ def _initial_map(v3: np.ndarray, local_faces: np.ndarray, loop: np.ndarray) -> n
 def _arap(uv: np.ndarray, local_faces: np.ndarray, qinv: np.ndarray, area3: np.ndarray, iterations: int) -> np.ndarray:
     """Local/global ARAP (Liu et al. 2008) from ``uv``: per-face closest rotations, then one
     prefactored area-weighted Poisson solve per iteration. Vertex 0 is pinned, which only
-    removes the translation null space and so does not bias the result. Gathers and
-    scatters are plain numpy: the systems are small and sparse-matrix overhead dominates."""
+    removes the translation null space and so does not bias the result. The rotation is
+    taken in closed form (2x2 polar decomposition), without trigonometry or SVD."""
     import scipy.sparse.linalg
 
     q, k = len(uv), len(local_faces)
@@ -210,25 +210,33 @@ def _arap(uv: np.ndarray, local_faces: np.ndarray, qinv: np.ndarray, area3: np.n
         return uv
     pinned = ci == 0
     pin_rows, pin_vals = ri[pinned & (ri > 0)] - 1, vals[pinned & (ri > 0)]
-    flat_faces = local_faces.reshape(-1)
+    pin = np.bincount(pin_rows, pin_vals, minlength=q - 1)
+    # Both steps are linear maps, prebuilt as sparse matrices: grad (2k, q) stacks the
+    # frame-axis-0 then axis-1 gradients; scatter (q, 2k) sends per-face targets to the
+    # vertices, weighted by area.
+    fidx = np.repeat(np.arange(k), 3)
+    cols = local_faces.reshape(-1)
+    grad = scipy.sparse.csr_matrix(
+        (np.concatenate([coef[:, 0, :].reshape(-1), coef[:, 1, :].reshape(-1)]),
+         (np.concatenate([fidx, fidx + k]), np.concatenate([cols, cols]))),
+        shape=(2 * k, q),
+    )
+    scatter = grad.T.tocsr().multiply(np.tile(area3, 2)[None, :]).tocsr()[1:]
     uv = uv.copy()
-    wt = wcoef.transpose(0, 2, 1).copy()  # (k, 3, 2)
     for _ in range(int(iterations)):
-        jac = coef @ uv[local_faces]  # (k, a frame axis, d uv component)
-        theta = np.arctan2(jac[:, 0, 1] - jac[:, 1, 0], jac[:, 0, 0] + jac[:, 1, 1])
-        c, s = np.cos(theta), np.sin(theta)
-        # closest rotation R (uv from frame); target gradient of uv component d along frame
-        # axis a is R[d, a], stored [a, d] like jac
-        target = np.empty((k, 2, 2))
-        target[:, 0, 0], target[:, 0, 1] = c, s
-        target[:, 1, 0], target[:, 1, 1] = -s, c
-        contrib = (wt @ target).reshape(-1, 2)  # per face corner
-        rhs = np.empty((q, 2))
-        rhs[:, 0] = np.bincount(flat_faces, contrib[:, 0], minlength=q)
-        rhs[:, 1] = np.bincount(flat_faces, contrib[:, 1], minlength=q)
-        rhs = rhs[1:]
-        rhs[:, 0] -= np.bincount(pin_rows, pin_vals * uv[0, 0], minlength=q - 1)
-        rhs[:, 1] -= np.bincount(pin_rows, pin_vals * uv[0, 1], minlength=q - 1)
+        g = grad @ uv  # rows 0..k-1: d(u, v)/d axis 0; rows k..2k-1: d(u, v)/d axis 1
+        # closest rotation to J = [[u0, u1], [v0, v1]] (rows uv, columns frame axes)
+        cs = g[:k, 0] + g[k:, 1]
+        sn = g[:k, 1] - g[k:, 0]
+        r = np.hypot(cs, sn)
+        r[r == 0] = 1.0
+        cs, sn = cs / r, sn / r
+        # target gradients: axis 0 -> (c, s), axis 1 -> (-s, c)
+        target = np.empty((2 * k, 2))
+        target[:k, 0], target[:k, 1] = cs, sn
+        target[k:, 0], target[k:, 1] = -sn, cs
+        rhs = scatter @ target
+        rhs -= pin[:, None] * uv[0][None, :]
         new = lu.solve(rhs)
         if not np.all(np.isfinite(new)):
             break

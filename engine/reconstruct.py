@@ -94,11 +94,38 @@ def _segment_map(segments) -> Dict[int, Segment]:
     return {s.id: s for s in segments}
 
 
+def _folded_parts(corners: np.ndarray, placement, flattening: Flattening) -> List[np.ndarray]:
+    """The placed panel clipped to its region, in panel coordinates: what shows once the
+    excess is folded inward as seam allowance (paper Section 5)."""
+    from .panels.rigid import inverse
+
+    region = Polygon(flattening.polygon)
+    if not region.is_valid:
+        region = region.buffer(0)
+    clipped = Polygon(placement.apply(corners)).intersection(region)
+    parts = [g for g in getattr(clipped, "geoms", [clipped]) if g.geom_type == "Polygon" and g.area > 0]
+    back = inverse(placement)
+    out = []
+    for g in parts:
+        ring = np.asarray(g.exterior.coords)[:-1]
+        ring = back.apply(ring)
+        x, y = ring[:, 0], ring[:, 1]
+        if np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y) < 0:
+            ring = ring[::-1]
+        out.append(ring)
+    return out
+
+
 def reconstruct_garment(garment: Garment, segments: Union[Dict[int, Segment], List[Segment]],
                         panels: Iterable[Panel], side: str, resolution: float = 0.01,
-                        progress=None, cancel=None) -> ReconstructedGarment:
+                        fold_excess: bool = False, progress=None, cancel=None) -> ReconstructedGarment:
     """The garment ``side`` ("A" or "B") as sewn from ``panels``: one triangle soup per
-    panel (panels are separate pieces of fabric, so their meshes are not welded)."""
+    panel (panels are separate pieces of fabric, so their meshes are not welded).
+
+    fold_excess: False (the paper's measure): the whole panel, its excess extrapolated
+    past the region; True: the panel clipped to its region, as worn with the excess
+    folded in as seam allowance.
+    """
     from .progress import check
 
     if side not in ("A", "B"):
@@ -113,7 +140,14 @@ def reconstruct_garment(garment: Garment, segments: Union[Dict[int, Segment], Li
         if seg_id not in segs:
             raise ReconfigError(f"panel {p.label} is placed on segment {seg_id} of garment {side}, which does not exist")
         placement = p.placement_a if side == "A" else p.placement_b
-        pts, tri = triangulate_polygon(np.asarray(p.corners, float), resolution)
+        corners = np.asarray(p.corners, float)
+        shapes = _folded_parts(corners, placement, segs[seg_id].flattening) if fold_excess else [corners]
+        if not shapes:
+            continue
+        tris = [triangulate_polygon(s, resolution) for s in shapes]
+        pts = np.vstack([t[0] for t in tris])
+        starts = np.cumsum([0] + [len(t[0]) for t in tris[:-1]])
+        tri = np.vstack([t[1] + o for t, o in zip(tris, starts)])
         placed = placement.apply(pts)
         if placement.mirror:  # keep the reconstructed faces oriented like the garment's
             tri = tri[:, ::-1]

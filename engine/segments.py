@@ -11,9 +11,10 @@ too slow, so groups are grown best first. A group waits in a queue with the dist
 of the parent it was grown from (a parent plus one neighbour patch); the least distorted
 are flattened first, warm-started from the parent's and the new patch's flattenings. The
 search stops when 1.5x the free slots have passed the limits, or after
-FLATTEN_BUDGET_PER_CAP flattenings per slot. A group that is not a disk is still grown
-(filling a hole or cutting a ring open can give a disk); a group beyond WEAK_FACTOR times
-a limit is not (adding patches seldom makes a surface more developable). When there are
+FLATTEN_BUDGET_PER_CAP flattenings per slot. A group that is not a disk is grown, but
+only by a patch it encloses (filling a one-patch hole gives a disk; a ring of patches
+around a leg never becomes one; holes of several patches are missed); a group beyond
+WEAK_FACTOR times a limit is not (adding patches seldom makes a surface more developable). When there are
 more than GROUP_BUDGET connected groups of up to ``segment_max`` patches, the largest
 size is lowered and the stats say so.
 """
@@ -27,7 +28,7 @@ import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
-from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
+from typing import Any, Dict, Iterable, List, Optional, Tuple
 
 import numpy as np
 
@@ -63,7 +64,7 @@ class SegmentSet:
     those, flattened as disks), kept, dropped_not_disk, dropped_distortion,
     dropped_compression, dropped_overlap, dropped_cap (passed the limits but over the
     cap), unexplored (groups still queued when the search stopped), max_size (the largest
-    group size used), counted (connected groups up to that size: what exhaustive
+    group size used; max_size_asked is settings.segment_max), counted (connected groups up to that size: what exhaustive
     enumeration would examine), time_s, workers (1 or 2 processes), notes (for the user).
     """
 
@@ -283,11 +284,13 @@ def enumerate_segments(
     accepted = 0
     exhausted = False
 
-    def grow(g: Group, priority: float) -> None:
+    def grow(g: Group, priority: float, disk: bool = True) -> None:
         if len(g) >= max_size:
             return
         members = set(g)
         for p in sorted({q for m in g for q in adjacency[m]} - members):
+            if not disk and not adjacency[p] <= members:
+                continue  # a non-disk is grown only by a patch it encloses (filling its hole)
             child = tuple(sorted(members | {p}))
             if child not in queued:
                 queued.add(child)
@@ -315,7 +318,7 @@ def enumerate_segments(
         for g, fl, _ in singles_out:
             priority_of[g] = fl.distortion if fl is not None else 0.0
             if fl is None or not _is_weak(fl, settings):
-                grow(g, priority_of[g])
+                grow(g, priority_of[g], fl is not None)
         while heap:
             check(cancel)
             flattened = sum(1 for fl in results.values() if fl is not None)
@@ -339,7 +342,7 @@ def enumerate_segments(
                 if len(g) >= min_size and passes(fl):
                     accepted += 1
                 if fl is None or not _is_weak(fl, settings):
-                    grow(g, priority_of[g])
+                    grow(g, priority_of[g], fl is not None)
         extra = [(g, None) for g in hand if g not in results]
         flatten(extra)
     finally:
@@ -359,6 +362,7 @@ def enumerate_segments(
         dropped_overlap=0,
         dropped_cap=0,
         max_size=max_size,
+        max_size_asked=int(settings.segment_max),
         counted=counted,
         workers=flattener.workers,
         notes=notes,

@@ -11,6 +11,7 @@ from PySide6.QtWidgets import QApplication
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_PAIR = (ROOT / "resources" / "samples" / "skirt.obj", ROOT / "resources" / "samples" / "crop_top.obj")
+ICON = ROOT / "resources" / "icons" / "reconfig.svg"
 ORGANIZATION, APPLICATION = "reconfig", "reconfig"
 
 
@@ -38,6 +39,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     app.setOrganizationName(ORGANIZATION)
     app.setApplicationName(APPLICATION)
     app.setApplicationDisplayName("reconfig")
+    if ICON.is_file():
+        from PySide6.QtGui import QIcon
+
+        app.setWindowIcon(QIcon(str(ICON)))
     from .main_window import MainWindow
 
     window = MainWindow(units=args.units)

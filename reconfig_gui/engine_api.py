@@ -43,10 +43,15 @@ def new_design(garment_a: Garment, garment_b: Garment, settings: Optional[Settin
 
 
 def exporter() -> Optional[Callable]:
-    """The engine's template export, when it exists: (design, folder, formats...) -> paths."""
-    for mod, name in (("engine.export", "export_templates"), ("engine.exports", "export_templates"),
-                      ("engine.pipeline", "export_templates"), ("engine.export", "export")):
-        fn = function(mod, name)
-        if fn is not None:
-            return fn
-    return None
+    """The engine's ``export_design(design, fmt, path, options)``, when it exists."""
+    return function("engine.export", "export_design")
+
+
+def export_formats() -> tuple:
+    formats = function("engine.export", "FORMATS")
+    return tuple(formats) if formats else ()
+
+
+def export_options(**kwargs):
+    cls = function("engine.export", "ExportOptions")
+    return cls(**kwargs) if cls is not None else None

@@ -20,10 +20,12 @@ from PySide6.QtWidgets import (QDockWidget, QFileDialog, QLabel, QMainWindow, QM
 
 from engine.errors import ReconfigError
 from engine.model import Design, Garment, Settings
+from engine.progress import check
 
 from . import engine_api, scene, session, steps, undo
 from .document import Document
 from .error_dialog import show_error
+from .export_dialog import ExportDialog, output_paths
 from .garment_io import load_garment
 from .log_dock import LogView
 from .match_table import MatchTable
@@ -56,6 +58,7 @@ class MainWindow(QMainWindow):
         self._shown: Dict[str, tuple] = {}  # side -> (mesh identity, mode) last drawn
         self._selected_row = -1
         self._closing = False
+        self.task_text = ""
         self.ask_before_close = True
 
         # Size first: docks tabified in a window that is resized afterwards leave stray
@@ -145,23 +148,27 @@ class MainWindow(QMainWindow):
 
     def _build_status_bar(self) -> None:
         bar = self.statusBar()
+        # A native window of its own: repaints of a window holding OpenGL viewports are
+        # composed through OpenGL as a whole (slow with software GL); the progress bar's
+        # repaints then stay out of that composition and the GUI thread stays free.
+        bar.setAttribute(Qt.WidgetAttribute.WA_NativeWindow)
         self.stale_label = QLabel()
         self.stale_label.setObjectName("staleLabel")
         self.stale_label.setStyleSheet("background: #ffd98a; color: #5a3a00; padding: 1px 6px;")
         self.stale_label.hide()
-        self.task_label = QLabel()
-        # Fixed width: a message of a new length would otherwise re-lay out the window
-        # at every progress report, and with OpenGL viewports each relayout is costly.
-        self.task_label.setFixedWidth(380)
+        # The step's message is drawn inside the progress bar: changing a QLabel's text
+        # re-lays out the window, which with OpenGL viewports costs a frame per report.
         self.progress_bar = QProgressBar()
-        self.progress_bar.setMaximumWidth(260)
+        self.progress_bar.setObjectName("progressBar")
+        self.progress_bar.setFixedWidth(420)
         self.progress_bar.setRange(0, 1000)
+        self.progress_bar.setTextVisible(True)
         self.cancel_button = QPushButton("Cancel")
         self.cancel_button.setObjectName("cancelButton")
         self.cancel_button.clicked.connect(self.cancel_task)
-        for w in (self.stale_label, self.task_label, self.progress_bar, self.cancel_button):
+        for w in (self.stale_label, self.progress_bar, self.cancel_button):
             bar.addPermanentWidget(w)
-        for w in (self.task_label, self.progress_bar, self.cancel_button):
+        for w in (self.progress_bar, self.cancel_button):
             w.hide()
 
     def _action(self, text: str, slot, shortcut=None, tip: str = "", name: str = "") -> QAction:
@@ -346,17 +353,17 @@ class MainWindow(QMainWindow):
 
     def cancel_task(self) -> None:
         if self.runner.busy():
-            self.task_label.setText(f"{self.runner.title()}: cancelling…")
+            self._set_task_text(f"{self.runner.title()}: cancelling…")
             self.runner.cancel()
 
     def _task_started(self, title: str) -> None:
         self.log.log(f"{title}…")
-        self.task_label.setText(title)
+        self._set_task_text(title)
         # Determinate from the start: the busy animation repaints the window non-stop,
         # and with OpenGL viewports every repaint composes the whole window.
         self.progress_bar.setRange(0, 1000)
         self.progress_bar.setValue(0)
-        for w in (self.task_label, self.progress_bar, self.cancel_button):
+        for w in (self.progress_bar, self.cancel_button):
             w.show()
         self._update_actions()
 
@@ -364,13 +371,16 @@ class MainWindow(QMainWindow):
         if fraction >= 0:  # unknown (-1): keep the bar where it is, the message says more
             self.progress_bar.setValue(int(round(1000 * min(max(fraction, 0.0), 1.0))))
         if message:
-            text = f"{self.runner.title()}: {message}"
-            self.task_label.setToolTip(text)
-            self.task_label.setText(self.task_label.fontMetrics().elidedText(
-                text, Qt.TextElideMode.ElideRight, self.task_label.width()))
+            self._set_task_text(f"{self.runner.title()}: {message}")
+
+    def _set_task_text(self, text: str) -> None:
+        self.task_text = text
+        room = self.progress_bar.width() - 50
+        shown = self.progress_bar.fontMetrics().elidedText(text, Qt.TextElideMode.ElideRight, room)
+        self.progress_bar.setFormat(shown.replace("%", "%%") + "  %p%")
 
     def _task_finished(self, title: str) -> None:
-        for w in (self.task_label, self.progress_bar, self.cancel_button):
+        for w in (self.progress_bar, self.cancel_button):
             w.hide()
         self._update_actions()
 
@@ -522,14 +532,39 @@ class MainWindow(QMainWindow):
 
     # ------------------------------------------------------------------ export
     def ask_export(self) -> None:
+        design = self.document.design
+        if engine_api.exporter() is None or design is None or not design.panels:
+            return
+        folder = str(self.qsettings.value("export/folder", "") or "")
+        dialog = ExportDialog(engine_api.export_formats(), folder, self)
+        if dialog.exec() == ExportDialog.DialogCode.Accepted:
+            folder, formats, paper = dialog.choice()
+            self.qsettings.setValue("export/folder", folder)
+            self.export(folder, formats, paper)
+
+    def export(self, folder: str, formats: List[str], paper: str = "a4") -> None:
+        """Write the chosen formats into ``folder`` in a worker, then log the files."""
         fn = engine_api.exporter()
         design = self.document.design
-        if fn is None or design is None or not design.panels:
-            return
-        folder = QFileDialog.getExistingDirectory(self, "Export templates to")
-        if folder:
-            self.runner.run("Export", lambda progress, cancel: fn(design, folder),
-                            lambda result: self.log.log(f"exported to {folder}: {result}"))
+        name = Path(self.document.path()).stem.replace(".json", "") if self.document.path() else "reconfig"
+        paths = output_paths(folder, name, formats)
+
+        def job(progress, cancel):
+            results = []
+            for i, (fmt, path) in enumerate(paths.items()):
+                check(cancel)
+                progress(i / len(paths), f"writing {Path(path).name}")
+                results.append(fn(design, fmt, path, engine_api.export_options(paper=paper)))
+            return results
+
+        def done(results) -> None:
+            for r in results:
+                files = ", ".join(getattr(r, "paths", []) or [])
+                notes = "; ".join(getattr(r, "notes", []) or [])
+                self.log.log(f"exported {getattr(r, 'fmt', '?')}: {files}" + (f" ({notes})" if notes else ""))
+            self.statusBar().showMessage(f"Exported {len(results)} file(s) to {folder}", 8000)
+
+        self.runner.run("Export", job, done)
 
     # ------------------------------------------------------------------ drawing
     def _refresh(self) -> None:

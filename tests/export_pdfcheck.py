@@ -81,10 +81,13 @@ def need_pdftoppm() -> str:
 
 
 def rasterise(pdf: Path, dpi: int, out_dir: Path) -> List[np.ndarray]:
-    """Every page as a (h, w) uint8 grey image, in page order."""
+    """Every page as a (h, w) uint8 grey image, in page order. Vector antialiasing is off
+    so a line thinner than a pixel still sets whole pixels, whatever its sub-pixel phase
+    (two renderings of one line then agree)."""
     exe = need_pdftoppm()
     prefix = out_dir / (pdf.stem + f"-{dpi}")
-    subprocess.run([exe, "-r", str(dpi), "-gray", "-png", str(pdf), str(prefix)], check=True, capture_output=True)
+    subprocess.run([exe, "-r", str(dpi), "-gray", "-aaVector", "no", "-png", str(pdf), str(prefix)],
+                   check=True, capture_output=True)
     from PIL import Image
 
     files = sorted(out_dir.glob(prefix.name + "-*.png"), key=lambda p: int(p.stem.rsplit("-", 1)[1]))

@@ -43,3 +43,20 @@ def test_errors_exit_2_with_a_message(tmp_path, design_file, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["export", str(design_file), "-f", "pdf-tiled", "-o", str(tmp_path / "a.pdf"), "--paper", "b5"])
     assert exc.value.code == 2
+
+
+def test_cancelled_export_leaves_nothing_and_progress_is_reported(tmp_path):
+    from engine.errors import Cancelled
+    from engine.export import ExportOptions, export_design
+    from engine.progress import CancelToken
+
+    token = CancelToken()
+    token.set()
+    out = tmp_path / "x.svg"
+    with pytest.raises(Cancelled):
+        export_design(make_small_design(), "svg", out, ExportOptions(), cancel=token)
+    assert list(tmp_path.iterdir()) == []
+    seen = []
+    result = export_design(make_small_design(), "svg", out, ExportOptions(), progress=lambda f, m: seen.append(f))
+    assert result.paths == [str(out)] and out.exists() and seen[0] == 0.0 and seen[-1] == 1.0
+    assert [p.name for p in tmp_path.iterdir()] == ["x.svg"]  # no temporary file left

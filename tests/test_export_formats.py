@@ -10,7 +10,7 @@ import pytest
 
 from engine.errors import ReconfigError
 from engine.export import ExportOptions, export_design
-from export_fixtures import make_design
+from export_fixtures import make_design, make_small_design
 from export_pdfcheck import page_size_mm, read, squares
 
 NS = {"s": "http://www.w3.org/2000/svg"}
@@ -89,6 +89,11 @@ def test_pdf_sheet_is_one_large_page_with_a_true_scale_square(tmp_path):
     text = pages[0].extract_text()
     for label in map(str, range(1, 8)):
         assert label in text
-    # the 64 cm waistband with its scale check does not fit a 61 cm roll: said, not clipped
-    with pytest.raises(ReconfigError, match="wider roll"):
+    # the 64 cm waistband does not fit a 61 cm roll: said, not clipped
+    with pytest.raises(ReconfigError, match="do not fit on roll610"):
         export_design(make_design(), "pdf-sheet", tmp_path / "r.pdf", ExportOptions(sheet="roll610"))
+    # a few pieces go on A0
+    small = export_design(make_small_design((4, 6, 5)), "pdf-sheet", tmp_path / "a0.pdf", ExportOptions())
+    assert small.details["sheet"] == "a0"
+    w, h = page_size_mm(read(tmp_path / "a0.pdf").pages[0])
+    assert abs(w - 841) < 0.1 and abs(h - 1189) < 0.1

@@ -176,3 +176,34 @@ def test_metrics_and_sessions(window, qtbot, tmp_path, monkeypatch):
     monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Discard)
     assert w.close()
     assert w.views["A"]._closed and w.views["B"]._closed
+    assert w.qsettings.value("window/state") is not None  # the layout comes back next time
+
+
+def test_reconstruction_mode_and_export(window, qtbot, tmp_path):
+    w = window
+    if scene.RECONSTRUCTION in scene.available_modes(w.document.design):
+        w.set_mode(scene.RECONSTRUCTION)
+        assert w.mode == scene.RECONSTRUCTION, w.log.toPlainText()
+        for side in "AB":
+            assert non_background_share(w.views[side].screenshot()) > 0.03
+    if engine_api.exporter() is None:
+        pytest.skip("the engine has no export yet")
+    assert w.act_export.isEnabled()
+    errors = []
+    w.runner.failed.connect(lambda t, m, d: errors.append(m))
+    with qtbot.waitSignal(w.runner.finished, timeout=60000):
+        w.export(str(tmp_path), ["svg"])
+    assert not errors, errors
+    assert (tmp_path / "reconfig.svg").is_file()
+    assert "exported svg" in w.log.toPlainText()
+
+
+def test_recovery_file_is_offered_at_start(make_window, tmp_path, monkeypatch):
+    from engine.design_io import save_design
+
+    save_design(tube_design(n_matches=3), tmp_path / "recovery" / "recovery-design.json")
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Open)
+    w = make_window()
+    w.offer_recovery()
+    assert w.document.design is not None and len(w.rows) == 3
+    assert w.document.is_dirty()  # recovered work is unsaved work

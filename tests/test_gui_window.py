@@ -64,3 +64,31 @@ def test_command_line_defaults(tmp_path):
     none = app_module.build_parser().parse_args([])
     paths = app_module.initial_paths(none)
     assert set(paths) <= {"A", "B"}  # the bundled pair, when it exists
+
+
+def test_main_entry_point_opens_the_given_pair(garments, qapp, tmp_path, monkeypatch):
+    # The user's own settings and recovery folder stay untouched.
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "data"))
+    from PySide6.QtCore import QTimer
+
+    from reconfig_gui.main_window import MainWindow
+
+    seen = {}
+
+    def when_loaded():
+        windows = [x for x in qapp.topLevelWidgets() if isinstance(x, MainWindow) and x.isVisible()]
+        if not windows or windows[0].runner.busy() or not all(v.has_mesh() for v in windows[0].views.values()):
+            QTimer.singleShot(100, when_loaded)
+            return
+        w = windows[0]
+        seen["titles"] = [w.views[s].title() for s in "AB"]
+        seen["pixels"] = [non_background_share(w.views[s].screenshot()) for s in "AB"]
+        w.ask_before_close = False
+        w.close()
+        qapp.quit()
+
+    QTimer.singleShot(100, when_loaded)
+    assert app_module.main([str(garments["A"]), str(garments["B"]), "--units", "m"]) == 0
+    assert "test_skirt" in seen["titles"][0] and "test_top" in seen["titles"][1]
+    assert min(seen["pixels"]) > 0.05

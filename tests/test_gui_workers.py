@@ -96,4 +96,5 @@ def test_worker_error_is_a_plain_message(window, qtbot):
     assert "Traceback" in box.detailedText()
     assert not box.isModal()
     box.close()
-    assert w.act_open["A"].isEnabled()
+    qtbot.waitUntil(lambda: not w.runner.busy())
+    assert w.act_open["A"].isEnabled()  # the window stays usable

@@ -114,3 +114,11 @@ def test_straighten_seams_turns_a_zigzag_into_a_straight_seam():
     out = straighten_seams(graph, labels, frames, field)
     assert np.isclose(seam_length(out), 0.8)
     assert patch_topology(graph, out).is_disk.all()
+
+
+def test_a_square_garment_in_one_patch_has_its_four_corners():
+    g = grid(10, 10)
+    graph = build_dual_graph(g.vertices, g.faces)
+    (pb,) = patch_boundaries(graph, np.zeros(g.n_faces, dtype=np.int64))
+    pts = g.vertices[pb.vertices[pb.corners]][:, :2]
+    assert sorted(map(tuple, np.round(pts, 6))) == [(0, 0), (0, 1), (1, 0), (1, 1)]

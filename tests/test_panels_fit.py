@@ -81,8 +81,10 @@ def test_upside_down_region_is_reached_by_half_a_turn():
     trap = np.array([[0, 0], [0.5, 0], [0.4, 0.6], [0.1, 0.6]])
     a = polygon_segment(trap, 0, "A")
     b = polygon_segment(np.array([0.5, 0.6]) - trap, 1, "B")  # turned by 180 degrees
-    p = fit_panel(a, b, QUICK)
-    assert p.energy < 1e-2
+    p = fit_panel(a, b, Settings(fit_iterations=300, fit_restarts=0))
+    assert p.energy < 0.05  # the turning distance grows like sqrt(corner error)
+    placed = p.placement_a.apply(p.corners)
+    assert all(np.min(np.linalg.norm(trap - c, axis=1)) < 2e-3 for c in placed)
     turns = sorted(abs((pl.angle + np.pi) % (2 * np.pi) - np.pi) for pl in (p.placement_a, p.placement_b))
     assert turns[0] < 0.02 and abs(turns[1] - np.pi) < 0.02
 
@@ -92,4 +94,5 @@ def test_grain_stays_vertical_for_a_region_turned_sideways():
     b = polygon_segment(RECT[:, ::-1][::-1].copy(), 1, "B")  # 0.6 wide, 0.4 high
     p = fit_panel(a, b, QUICK)
     assert _on_grain(p.placement_a.angle) and _on_grain(p.placement_b.angle)
-    assert p.gap_a > 0.01 or p.gap_b > 0.01  # a sideways region cannot be matched on grain
+    # on grain, one panel can only cover both by growing past each: excess, not a turn
+    assert p.excess_a > 0.05 and p.excess_b > 0.05

@@ -90,3 +90,14 @@ def test_fitted_panel_rebuilds_two_bent_strips():
     assert m["R_A"] > 0.995
     assert m["E_rec"] < 1e-3
     assert m["D_p"] == pytest.approx(1.0, abs=0.01)
+
+
+def test_folded_excess_stays_on_the_region():
+    g, seg = _strip_segment()
+    big = _exact_panel()
+    big.corners = np.array([[-0.05, -0.05], [R * ANGLE + 0.05, -0.05], [R * ANGLE + 0.05, H + 0.05], [-0.05, H + 0.05]])
+    spread = reconstruct_garment(g, [seg], [big], "A")
+    folded = reconstruct_garment(g, [seg], [big], "A", fold_excess=True)
+    assert spread.area() > 1.3 * g.area()
+    assert folded.area() == pytest.approx(g.area(), rel=2e-3)
+    assert reconstruction_error(g, folded, 20000) < 1e-3 < reconstruction_error(g, spread, 20000)

@@ -151,3 +151,15 @@ def test_parallel_from_a_worker_thread_matches_serial(monkeypatch):
     assert par.stats["workers"] == 2
     assert [x.patches for x in par.segments] == [x.patches for x in serial.segments]
     assert np.allclose([x.flattening.distortion for x in par.segments], [x.flattening.distortion for x in serial.segments])
+
+
+def test_too_many_groups_lower_the_largest_size(monkeypatch):
+    import engine.segments
+
+    monkeypatch.setattr(engine.segments, "GROUP_BUDGET", 30)  # 3x3 grid: 43 groups up to 3, 21 up to 2
+    g, layout = grid_garment()
+    res = enumerate_segments(g, layout, Settings(segment_max=4, candidate_cap=1000), parallel=False)
+    assert res.stats["max_size"] == 2 and res.stats["max_size_asked"] == 4
+    assert res.stats["counted"] == 21
+    assert max(len(s.patches) for s in res.segments) == 2
+    assert any("lowered" in note for note in res.stats["notes"])

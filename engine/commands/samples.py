@@ -42,5 +42,5 @@ def register(subparsers) -> None:
     mp.add_argument("--length", type=float, help="garment length in metres (skirts/pants from the waist, tops from the neck)")
     mp.add_argument("--flare", type=float, help="hem widening as a fraction of the fitted girth (0 = straight)")
     mp.add_argument("--sleeve-length", dest="sleeve_length", type=float, help="sleeve length from the shoulder, metres")
-    mp.add_argument("--faces", type=int, default=5000, help="target triangle count, 2000-10000 (default 5000)")
+    mp.add_argument("--faces", type=int, default=5000, help="target triangle count, 2500-9000 (default 5000)")
     mp.set_defaults(func=_make)

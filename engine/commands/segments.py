@@ -66,7 +66,7 @@ def run(args) -> int:
     for seg in res.segments:
         sizes[len(seg.patches)] = sizes.get(len(seg.patches), 0) + 1
     print(f"{garment.name}: {garment.n_faces} faces, {layout.n_patches} patches (layout {t_layout:.2f} s)")
-    print(f"connected groups of up to {s['max_size']} patches: {s['counted']}; flattened {s['enumerated']}, "
+    print(f"connected groups of up to {s['max_size']} patches: {s['counted']}; examined {s['enumerated']}, "
           f"disks {s['disk']}")
     print(f"kept {s['kept']} (by size: " + ", ".join(f"{k}: {v}" for k, v in sorted(sizes.items())) + ")")
     print(f"dropped: not a disk {s['dropped_not_disk']}, distortion {s['dropped_distortion']}, "

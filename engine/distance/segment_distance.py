@@ -19,9 +19,9 @@ from ..model import Segment
 from ..progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
 from .turning import turning_distance_matrix
 
-# The coarse polygons have a handful of corners: a coarser FFT grid is enough since their
-# shifts are refined exactly (see turning_distance_matrix).
-COARSE_SAMPLES = 128
+# FFT grid sizes. The coarse level is refined exactly around the grid's basins, and a
+# finer grid means fewer nearby events to evaluate (measured faster than 128 overall).
+COARSE_SAMPLES = 256
 FINE_SAMPLES = 256
 
 

@@ -249,20 +249,81 @@ class ExactTable:
         return np.maximum(out, 0.0)
 
 
+def _events_near(t0: np.ndarray, ca: np.ndarray, cb_sorted: np.ndarray, ib: np.ndarray, reach: float):
+    """Critical shifts (a_i - b_j) mod 1 within ``reach`` of shifts t0.
+
+    t0: (p, R) shifts per pair; ca: (p, K) A corner arc lengths; cb_sorted: (nb, K) B
+    corner arc lengths, each row sorted; ib: (p,) B polygon of each pair. For every A
+    corner only the B corners just before and after a_i - t0 can give a nearby event, so
+    they are found by one search in all B rows laid end to end (row k offset by 2k).
+    Returns (pair index (c,), shift (c,)).
+    """
+    p, R = t0.shape
+    K = ca.shape[1]
+    nbk = cb_sorted.shape[1]
+    flat = (cb_sorted + 2.0 * np.arange(len(cb_sorted))[:, None]).ravel()
+    u = (ca[:, None, :] - t0[:, :, None]) % 1.0  # (p, R, K): where a B corner should be
+    pos = np.searchsorted(flat, u + 2.0 * ib[:, None, None]) - (ib * nbk)[:, None, None]
+    out_p, out_t = [], []
+    for k in (pos % nbk, (pos - 1) % nbk):  # the B corners after and before (cyclically)
+        b = cb_sorted[ib[:, None, None], k]
+        t = (ca[:, None, :] - b) % 1.0
+        d = (t - t0[:, :, None] + 0.5) % 1.0 - 0.5
+        pi, ri, ki = np.nonzero(np.abs(d) <= reach)
+        out_p.append(pi)
+        out_t.append(t[pi, ri, ki])
+    return np.concatenate(out_p), np.concatenate(out_t)
+
+
+def _refine(hg: np.ndarray, ia: np.ndarray, ib: np.ndarray, ca: np.ndarray, cb_sorted: np.ndarray, basins: int,
+            window: float, with_grid: bool, exact: "ExactTable") -> np.ndarray:
+    """(p,) best exact h over candidate shifts for pairs (ia, ib), inf where none.
+
+    hg: (p, N) grid objective of the pairs; the candidates are the critical shifts
+    between the corners ca (p, K) and cb_sorted (rows of B) lying within ``window`` cells
+    of one of the ``basins`` lowest local minima of hg, plus (``with_grid``) the grid
+    shifts of those minima themselves.
+    """
+    p, N = hg.shape
+    if basins <= 1:
+        t0 = (hg.argmin(axis=1) / N)[:, None]
+        valid = np.ones((p, 1), dtype=bool)
+    else:
+        R = min(int(basins), N)
+        is_min = (hg <= np.roll(hg, 1, axis=1)) & (hg <= np.roll(hg, -1, axis=1))
+        score = np.where(is_min, hg, np.inf)
+        top = np.argpartition(score, R - 1, axis=1)[:, :R]
+        valid = np.isfinite(np.take_along_axis(score, top, axis=1))
+        t0 = top / N
+    pi, tq = _events_near(t0, ca, cb_sorted, ib, window / N)
+    if with_grid:
+        gp, gr = np.nonzero(valid)
+        pi, tq = np.concatenate([pi, gp]), np.concatenate([tq, t0[gp, gr]])
+    best = np.full(p, np.inf)
+    if len(pi):
+        np.minimum.at(best, pi, exact(ia[pi], ib[pi], tq))
+    return best
+
+
 def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.ndarray], samples: int = 256,
                             mirror: bool = False, refine_max_vertices: int = 16, basins: int = 3,
-                            window: float = 3.0, progress=None, cancel=None) -> np.ndarray:
+                            window: float = 3.0, large_corners: int = 6, progress=None,
+                            cancel=None) -> np.ndarray:
     """(na, nb) turning distances between every polygon of ``polys_a`` and of ``polys_b``.
 
     mirror: compare each A polygon mirrored (x -> -x, order reversed) instead.
     samples: N, the number of uniform arc-length cells of the FFT search.
-    Refinement (pairs whose polygons both have <= ``refine_max_vertices`` vertices, e.g.
-    the coarse seam-corner polygons): the ``basins`` best local minima of the grid
-    objective are re-evaluated exactly at the grid shift and at every critical shift
-    within ``window`` cells of it; the result is the best exact value, an achievable
-    objective that equals the exact optimum whenever the optimum's basin is among those
-    kept (agreement with :func:`turning_distance_exact` is tested to 1e-3). Larger pairs
-    keep the grid estimate, whose error is about one cell's worth of shift (bench).
+    Small pairs (both polygons with <= ``refine_max_vertices`` vertices, e.g. the coarse
+    seam-corner polygons): the ``basins`` lowest local minima of the grid objective are
+    re-evaluated exactly at the grid shift and at every critical shift within ``window``
+    cells; the result is the best exact value, an achievable objective that equals the
+    exact optimum whenever the optimum's basin is among those kept (agreement with
+    :func:`turning_distance_exact` is tested to 1e-3).
+    Large pairs: the grid estimate, lowered to the exact value at the critical shifts of
+    the ``large_corners`` sharpest vertices of each polygon near the best grid shift
+    when that is smaller (corners aligning is where the objective has its sharpest
+    minima, which the grid misses by up to a cell). This is an estimate (see bench for
+    its error), not a bound.
     Assumes both polygons turn by the same total (2 pi for simple counter-clockwise
     boundaries), which makes phi periodic.
     """
@@ -275,15 +336,17 @@ def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.
     fb = [turning_function(p) for p in polys_b]
     small_a = np.array([tf.n <= refine_max_vertices for tf in fa])
     small_b = np.array([tf.n <= refine_max_vertices for tf in fb])
-    # Pad corner lists only to the largest polygon that is refined.
+    # Corner lists: every vertex of a refined polygon, the sharpest few of the others.
     K = max([tf.n for tf, s in zip(fa, small_a) if s] + [tf.n for tf, s in zip(fb, small_b) if s] + [1])
-    SA = sample_turning(fa, samples, K)
-    SB = sample_turning(fb, samples, K)
+    KL = max(0, int(large_corners))
+    SA = sample_turning(fa, samples, max(K, KL, 1))
+    SB = sample_turning(fb, samples, max(K, KL, 1))
     N = SA.samples
-    exact = ExactTable(fa, fb) if small_a.any() and small_b.any() else None
+    exact = ExactTable(fa, fb)
+    cb_small = np.sort(SB.corners[:, :K], axis=1)
+    cb_large = np.sort(SB.corners[:, :KL], axis=1) if KL > 0 else None
     h = np.empty((na, nb))
     cB = np.conj(SB.spectra)
-    R = max(1, min(int(basins), N))
     rows = max(1, 1_000_000 // (nb * N))
     for lo in range(0, na, rows):
         check(cancel)
@@ -293,24 +356,16 @@ def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.
         hg = (SA.var[lo:hi, None, None] + SB.var[None, :, None]
               - 2.0 * (corr - SA.mean[lo:hi, None, None] * SB.mean[None, :, None]))
         h[lo:hi] = np.maximum(hg.min(axis=2), 0.0)
-        ra, rb = np.nonzero(small_a[lo:hi, None] & small_b[None, :])
-        if exact is not None and len(ra):
-            g = hg[ra, rb]  # (p, N)
-            # Local minima of the circular grid objective; the R lowest are the basins.
-            is_min = (g <= np.roll(g, 1, axis=1)) & (g <= np.roll(g, -1, axis=1))
-            score = np.where(is_min, g, np.inf)
-            top = np.argpartition(score, R - 1, axis=1)[:, :R] if R < N else np.argsort(score, axis=1)
-            valid = np.isfinite(np.take_along_axis(score, top, axis=1))
-            t0 = top / N  # (p, R)
-            ev = ((SA.corners[ra + lo][:, :, None] - SB.corners[rb][:, None, :]) % 1.0).reshape(len(ra), -1)
-            d = (ev[:, None, :] - t0[:, :, None] + 0.5) % 1.0 - 0.5  # (p, R, K*K)
-            near = ((np.abs(d) <= window / N) & valid[:, :, None]).any(axis=1)
-            cand = np.concatenate([t0, ev], axis=1)  # (p, R + K*K)
-            use = np.concatenate([valid, near], axis=1)
-            pi, ci = np.nonzero(use)
-            hq = np.full(use.shape, np.inf)
-            hq[pi, ci] = exact(ra[pi] + lo, rb[pi], cand[pi, ci])
-            h[ra + lo, rb] = hq.min(axis=1)
+        both = small_a[lo:hi, None] & small_b[None, :]
+        ra, rb = np.nonzero(both)
+        if len(ra):
+            ia = ra + lo
+            h[ia, rb] = _refine(hg[ra, rb], ia, rb, SA.corners[ia, :K], cb_small, basins, window, True, exact)
+        ra, rb = np.nonzero(~both)
+        if len(ra) and KL > 0:
+            ia = ra + lo
+            he = _refine(hg[ra, rb], ia, rb, SA.corners[ia, :KL], cb_large, 1, 1.0, False, exact)
+            h[ia, rb] = np.minimum(h[ia, rb], he)
         if progress is not None:
             progress(hi / na, "turning distances")
     return np.sqrt(h)

@@ -14,8 +14,8 @@ from reportlab.lib.utils import ImageReader
 from reportlab.pdfgen.canvas import Canvas
 
 from ..errors import ReconfigError
-from ..model import Design, SeamStretch, SewnSeam
-from .edges import edge_letter, edge_lengths, edges_of_stretch, locate
+from ..model import Design, SeamStretch
+from .edges import edge_letter, edge_lengths, edges_of_stretch
 from .options import ExportOptions, ExportResult, Reconstruction
 from .render import render_garment
 from .scene import COLOUR_A, COLOUR_B

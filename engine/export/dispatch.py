@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import os
+import tempfile
 from typing import Callable, Dict, Optional
 
 from ..errors import ReconfigError
 from ..model import Design
+from ..progress import CancelFlag, ProgressFn, check, no_progress
 from .options import ExportOptions, ExportResult
 
 
@@ -46,17 +48,39 @@ FORMATS: Dict[str, Callable[[Design, str, ExportOptions], ExportResult]] = {
 }
 
 
-def export_design(design: Design, fmt: str, path: str | os.PathLike,
-                  options: Optional[ExportOptions] = None) -> ExportResult:
-    """Write ``design`` as ``fmt`` (one of :data:`FORMATS`) to ``path``."""
+def export_design(design: Design, fmt: str, path: str | os.PathLike, options: Optional[ExportOptions] = None,
+                  progress: Optional[ProgressFn] = None, cancel: Optional[CancelFlag] = None) -> ExportResult:
+    """Write ``design`` as ``fmt`` (one of :data:`FORMATS`) to ``path``.
+
+    Single-file formats are written to a temporary file in the same folder and renamed,
+    so a failed or cancelled export never leaves half a pattern where a good one was.
+    The marker writes ``path`` and its sibling (.pdf and .svg) directly.
+    """
     options = options or ExportOptions()
+    report = progress or no_progress
     if fmt not in FORMATS:
         raise ReconfigError(f"export format '{fmt}': use one of {', '.join(FORMATS)}.")
     options.validate()
+    path = str(path)
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
         raise ReconfigError(f"cannot write {path}: the folder {folder} does not exist.")
+    check(cancel)
+    report(0.0, f"exporting {fmt}")
+    target = path
+    if fmt != "marker":
+        fd, target = tempfile.mkstemp(prefix=".export-", suffix=os.path.splitext(path)[1], dir=folder)
+        os.close(fd)
     try:
-        return FORMATS[fmt](design, str(path), options)
+        result = FORMATS[fmt](design, target, options)
+        check(cancel)
+        if target != path:
+            os.replace(target, path)
+            result.paths = [path if p == target else p for p in result.paths]
     except PermissionError:
         raise ReconfigError(f"cannot write {path}: permission denied.") from None
+    finally:
+        if target != path and os.path.exists(target):
+            os.unlink(target)
+    report(1.0, f"wrote {', '.join(result.paths)}")
+    return result

@@ -13,7 +13,6 @@ import logging
 import re
 
 import ezdxf
-import numpy as np
 
 from ..model import Design
 from .layout import shelf_layout
@@ -58,8 +57,7 @@ def export_dxf(design: Design, path: str, options: ExportOptions) -> ExportResul
                 t = blk.add_text(it.text, dxfattribs={"layer": layer, "height": it.size_mm * 0.72})
                 t.set_placement(it.pos, align=ezdxf.enums.TextEntityAlignment[align])
             elif isinstance(it, Fill):
-                pts = [tuple(map(float, p)) for p in it.points]
-                blk.add_polyline2d(pts, close=True, dxfattribs={"layer": layer})
+                continue  # arrow heads: a cutting system reads layer 7 as the grain line itself
             elif isinstance(it, Line):
                 pts = [tuple(map(float, p)) for p in it.points]
                 if len(pts) == 2 and not it.closed:

@@ -29,7 +29,7 @@ def outward_normals(poly: np.ndarray) -> np.ndarray:
     return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
 
 
-def locate(poly: np.ndarray, s: float, corner_tol: float = 0.0) -> Tuple[int, float]:
+def locate(poly: np.ndarray, s: float) -> Tuple[int, float]:
     """Arc length s -> (edge index, parameter t in [0, 1]); s wraps around the perimeter."""
     lens = edge_lengths(poly)
     s = float(s) % float(lens.sum())

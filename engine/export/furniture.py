@@ -4,10 +4,9 @@ millimetres, as scene items."""
 
 from __future__ import annotations
 
-from typing import List, Optional, Tuple
+from typing import List, Tuple
 
 import numpy as np
-from shapely.geometry import box
 
 from .scene import Fill, Item, Line, Text, text_width_mm
 

@@ -27,11 +27,9 @@ from .layout import PlacedPiece
 from .options import ExportOptions, ExportResult
 from .pdf_draw import PageMap, draw_items
 from .pieces import PieceDrawing, piece_drawings
-from .scene import Fill, Item, Line, Text
+from .scene import Item, Line, Text
 from .svg import svg_document
 
-X_STEP = 10.0  # mm between trial positions across the fabric
-Y_STEP = 5.0  # and along it
 
 
 @dataclass
@@ -59,9 +57,39 @@ def _orientations(allow_mirror: bool, allow_turn: bool) -> List[Tuple[bool, bool
     return out
 
 
+RASTER_MM = 5.0  # the candidate search grid; positions are then refined exactly
+
+
+def _raster(polys, shape: Tuple[int, int], res: float, grow_cells: int = 0) -> np.ndarray:
+    """(rows, cols) uint8 mask of ``polys`` (lists of (n, 2) mm points), row = y / res."""
+    from PIL import Image, ImageDraw
+
+    img = Image.new("L", (shape[1], shape[0]), 0)
+    dr = ImageDraw.Draw(img)
+    for p in polys:
+        pts = [(float(x) / res, float(y) / res) for x, y in p]
+        dr.polygon(pts, fill=1, outline=1)
+        if grow_cells:
+            dr.line(pts + pts[:1], fill=1, width=2 * grow_cells + 1)
+    return np.asarray(img, dtype=np.float32)
+
+
+ORDERS = {
+    "area": lambda d: (-d.cut_area_mm2, d.panel_id),
+    "height": lambda d: (-d.size[1], -d.size[0], d.panel_id),
+    "width": lambda d: (-d.size[0], -d.size[1], d.panel_id),
+}
+
+
 def nest(drawings: List[PieceDrawing], width: float, gap: float, allow_mirror: bool, allow_turn: bool = True,
-         x_step: float = X_STEP, y_step: float = Y_STEP) -> Marker:
-    order = sorted(drawings, key=lambda d: (-d.cut_area_mm2, d.panel_id))
+         res: float = RASTER_MM, order_by: str = "area") -> Marker:
+    """Bottom-left fill. Candidates come from a raster: the placed pieces grown by the gap
+    and the piece (grown by a cell, so the raster never hides a collision) are correlated
+    by FFT; the lowest, then leftmost, free cell is checked exactly with shapely and slid
+    down and left to touch its neighbours at exactly ``gap``."""
+    from scipy.signal import fftconvolve
+
+    order = sorted(drawings, key=ORDERS[order_by])
     for d in order:
         if d.size[0] > width:
             raise ReconfigError(
@@ -69,46 +97,63 @@ def nest(drawings: List[PieceDrawing], width: float, gap: float, allow_mirror: b
                 f"{width / 10:.0f} cm fabric: use a wider fabric (--fabric-width)."
             )
     placed: List[PlacedPiece] = []
-    occupied = None  # placed pieces grown by the gap
+    grown: List[np.ndarray] = []  # placed cut lines grown by the gap, (n, 2) mm
+    occupied = None
     length = 0.0
+    cols = int(np.ceil(width / res)) + 1
     for d in order:
-        best = None
         w, h = d.size
+        rows = int(np.ceil((length + h + gap) / res)) + 3
+        occ = _raster(grown, (rows, cols), res)
+        best = None
         for rot, mir in _orientations(allow_mirror, allow_turn):
             base = PlacedPiece(d, 0.0, 0.0, rot, mir).cut_polygon()
-            xs = set(np.arange(0.0, width - w + 1e-9, x_step).round(3))
-            xs.add(round(width - w, 3))
-            ys = set(np.arange(0.0, length + y_step, y_step).round(3))
-            for p in placed:
-                bx0, _, bx1, by1 = p_bounds(p)
-                ys.add(round(by1 + gap, 3))
-                for x in (bx1 + gap, bx0 - gap - w):
-                    if 0 <= x <= width - w:
-                        xs.add(round(x, 3))
-            xs_arr = np.array(sorted(xs))
-            for y in sorted(ys):
-                key0 = (max(y + h, length), y)
-                if best is not None and key0 >= best[0][:2]:
-                    break  # higher rows only do worse
-                if occupied is None:
-                    ok = np.ones(len(xs_arr), bool)
-                else:
-                    # every x of this row at once: the piece's polygon shifted, tested in C
-                    coords = base[None, :, :] + np.column_stack([xs_arr, np.full(len(xs_arr), y)])[:, None, :]
-                    ok = ~shapely.intersects(occupied, shapely.polygons(coords))
-                if ok.any():
-                    x = float(xs_arr[np.argmax(ok)])
-                    key = (max(y + h, length), y, x)
-                    if best is None or key < best[0]:
-                        best = (key, x, y, rot, mir)
+            shape_poly = Polygon(base)
+            mh, mw = int(np.ceil(h / res)) + 2, int(np.ceil(w / res)) + 2
+            mask = _raster([base], (mh, mw), res, grow_cells=1)
+            hits = fftconvolve(occ, mask[::-1, ::-1], mode="valid") if occupied is not None else np.zeros((rows - mh + 1, cols - mw + 1))
+            jmax = int(np.floor((width - w) / res))
+            free = hits[:, : jmax + 1] < 0.5
+            for i, j in zip(*np.nonzero(free)):  # row-major: lowest row first, then leftmost
+                x, y = float(j * res), float(i * res)
+                if best is not None and (max(y + h, length), y, x) >= best[0]:
                     break
+                cand = shapely.transform(shape_poly, lambda c: c + (x, y))
+                if occupied is not None and occupied.intersects(cand):
+                    continue
+                x, y = _slide(shape_poly, x, y, occupied, width - w)
+                key = (max(y + h, length), y, x)
+                if best is None or key < best[0]:
+                    best = (key, x, y, rot, mir)
+                break
+        if best is None:  # nothing free below the top: lay it above everything
+            best = ((length + gap + h, length + gap, 0.0), 0.0, length + gap if placed else 0.0, False, False)
         _, x, y, rot, mir = best
         pp = PlacedPiece(d, float(x), float(y), rot, mir)
         placed.append(pp)
         length = max(length, y + d.size[1])
-        occupied = unary_union([Polygon(p.cut_polygon()).buffer(gap - 1e-6, quad_segs=4) for p in placed])
+        g = Polygon(pp.cut_polygon()).buffer(gap - 1e-6, quad_segs=4)
+        grown.append(np.asarray(g.exterior.coords))
+        occupied = g if occupied is None else unary_union([occupied, g])
         shapely.prepare(occupied)
     return Marker(placed, width, length, gap)
+
+
+def _slide(shape: Polygon, x: float, y: float, occupied, x_max: float) -> Tuple[float, float]:
+    """Move a free position down, then left, in shrinking steps while it stays free."""
+    for axis in (1, 0):
+        step = RASTER_MM
+        while step >= 0.25:
+            nx, ny = (x - step, y) if axis == 0 else (x, y - step)
+            if nx < 0 or ny < 0 or nx > x_max:
+                step /= 2
+                continue
+            cand = shapely.transform(shape, lambda c: c + (nx, ny))
+            if occupied is None or not occupied.intersects(cand):
+                x, y = nx, ny
+            else:
+                step /= 2
+    return x, y
 
 
 def p_bounds(p: PlacedPiece) -> Tuple[float, float, float, float]:
@@ -186,7 +231,10 @@ def write_marker_svg(marker: Marker, path: str) -> None:
 def export_marker(design: Design, path: str, options: ExportOptions) -> ExportResult:
     drawings = piece_drawings(design, options)
     allow_mirror = design.settings.allow_mirror if options.allow_mirror is None else options.allow_mirror
-    marker = nest(drawings, options.fabric_width_mm, options.marker_gap_mm, allow_mirror)
+    # a finer search grid than paper layouts get, and the best of three piece orders:
+    # fabric costs money, computing little
+    marker = min((nest(drawings, options.fabric_width_mm, options.marker_gap_mm, allow_mirror, res=2.5, order_by=o)
+                  for o in ORDERS), key=lambda m: m.length)
     stem, ext = os.path.splitext(str(path))
     ext = ext.lower()
     pdf_path, svg_path = (str(path), stem + ".svg") if ext != ".svg" else (stem + ".pdf", str(path))

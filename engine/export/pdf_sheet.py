@@ -28,7 +28,7 @@ BLOCK = (max(SQUARE_BOX[0], 80.0), SQUARE_BOX[1] + 42.0)  # scale check with the
 def _layout(drawings: List[PieceDrawing], room: float) -> Layout:
     """Rows of pieces, or packed when that saves paper; pieces upright either way."""
     lay = shelf_layout(drawings, room)
-    packed = nest(drawings, room, GAP_MM, allow_mirror=False, allow_turn=False, x_step=20.0, y_step=10.0)
+    packed = nest(drawings, room, GAP_MM, allow_mirror=False, allow_turn=False)
     if packed.length < lay.height - 1.0:
         lay = Layout(packed.pieces, max(p.x + p.drawing.size[0] for p in packed.pieces), packed.length)
     return lay

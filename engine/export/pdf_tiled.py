@@ -15,7 +15,6 @@ import numpy as np
 from reportlab.lib.units import mm as MM_PT
 from reportlab.pdfgen.canvas import Canvas
 from shapely.geometry import Point, box
-from shapely.ops import unary_union
 
 from ..model import Design
 from .furniture import SQUARE_BOX, alignment_triangle, free_spot, glue_strip, legend, scale_check, trim_line
@@ -37,7 +36,7 @@ def printable_mm(options: ExportOptions) -> Tuple[float, float]:
 def plan_pages(drawings: List[PieceDrawing], options: ExportOptions) -> Tuple[Layout, TileGrid]:
     """The layout and page grid with the fewest printed pages: rows as wide as 1..6 page
     columns are tried, fewest pages first, then least paper area."""
-    from .marker import nest
+    from .marker import ORDERS, nest
 
     pw, ph = printable_mm(options)
     ov = options.overlap_mm
@@ -49,8 +48,10 @@ def plan_pages(drawings: List[PieceDrawing], options: ExportOptions) -> Tuple[La
         if row_w < widest:
             continue
         # rows of pieces (easy to read) and a packed layout (fewer pages); pieces upright
-        packed = nest(drawings, row_w, GAP_MM, allow_mirror=False, allow_turn=False, x_step=20.0, y_step=10.0)
-        candidates = [shelf_layout(drawings, row_w), Layout(packed.pieces, max(p.x + p.drawing.size[0] for p in packed.pieces), packed.length)]
+        candidates = [shelf_layout(drawings, row_w)]
+        for order in ORDERS:
+            packed = nest(drawings, row_w, GAP_MM, allow_mirror=False, allow_turn=False, order_by=order)
+            candidates.append(Layout(packed.pieces, max(p.x + p.drawing.size[0] for p in packed.pieces), packed.length))
         for kind, lay in enumerate(candidates):
             grid = tile_grid(lay.width, lay.height, pw, ph, ov, lay.ink(4.0))
             key = (len(grid.printed), grid.rows * grid.cols, kind, ncols)

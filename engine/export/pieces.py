@@ -9,10 +9,10 @@ translation (and a 180 degree turn or a mirror in the marker).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Tuple
+from typing import List, Optional, Tuple
 
 import numpy as np
-from shapely.geometry import Point, Polygon
+from shapely.geometry import Polygon
 from shapely.ops import polylabel
 
 from ..model import Design, Panel

@@ -114,24 +114,3 @@ def text_width_mm(text: str, size_mm: float) -> float:
     """Helvetica width estimate (0.55 em per character) for laying text out."""
     return 0.55 * size_mm * len(text)
 
-
-def line_ink(items: List[Item], pad: float = 3.0):
-    """Where the items put ink (lines grown by ``pad``, text boxes), as shapely geometry:
-    the free room on a page is what this leaves, even inside a large piece."""
-    from shapely.geometry import LineString, Polygon, box
-    from shapely.ops import unary_union
-
-    geoms = []
-    for it in items:
-        if isinstance(it, Text):
-            w = text_width_mm(it.text, it.size_mm)
-            x0 = it.pos[0] - (w / 2 if it.anchor == "middle" else w if it.anchor == "end" else 0)
-            geoms.append(box(x0 - pad, it.pos[1] - pad - 0.3 * it.size_mm, x0 + w + pad, it.pos[1] + it.size_mm + pad))
-        elif isinstance(it, Fill):
-            geoms.append(Polygon(it.points).buffer(pad))
-        else:
-            pts = np.asarray(it.points)
-            if it.closed:
-                pts = np.vstack([pts, pts[:1]])
-            geoms.append(LineString(pts).buffer(pad))
-    return unary_union(geoms)

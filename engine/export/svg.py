@@ -12,7 +12,7 @@ from ..model import Design
 from .layout import Layout, shelf_layout
 from .options import ExportOptions, ExportResult
 from .pieces import piece_drawings
-from .scene import STYLES, Fill, Item, Line, Text
+from .scene import STYLES, Fill, Item, Text
 
 MARGIN = 10.0
 
@@ -67,9 +67,16 @@ def layout_svg(lay: Layout, extra: List[Item] = (), pad: float = MARGIN) -> str:
 
 
 def export_svg(design: Design, path: str, options: ExportOptions) -> ExportResult:
+    from .furniture import SQUARE_BOX, legend, scale_check
+
     drawings = piece_drawings(design, options)
     lay = shelf_layout(drawings, row_width=1500.0)
-    text = layout_svg(lay)
+    # the scale check and legend beside the pieces: the file is printed at real size too
+    x = lay.width + 20.0
+    extra = scale_check(x, 0.0, ["scale check"]) + legend(x, SQUARE_BOX[1] + 4.0, design.garment_a.name, design.garment_b.name)
+    lay.width = max(lay.width, x + 110.0)
+    lay.height = max(lay.height, SQUARE_BOX[1] + 45.0)
+    text = layout_svg(lay, extra)
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(text)
     return ExportResult("svg", [str(path)], pages=1,

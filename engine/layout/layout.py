@@ -27,7 +27,7 @@ from .metric import face_density, metric_graph, step_costs, vertex_neighbour_pai
 from .partition import compact_labels, lloyd_partition
 from .patch_stretch import StretchCache
 from .patch_topology import corner_angles, corners_per_patch, patch_boundaries, patch_topology
-from .refine import RefineContext, enforce_corners, enforce_disks, refine_stretch
+from .refine import MAX_CORNERS, RefineContext, enforce_corners, enforce_disks, merge_down, refine_stretch
 from .seams import seams_from_labels
 from .symmetry import mirror_map, symmetric_labels
 
@@ -65,13 +65,15 @@ def compute_layout(
     stretch = StretchCache(garment)
     if settings.symmetric:
         mirror = mirror_map(graph)  # raises SettingsError when not symmetric
-        half = graph.centroids[:, 0] >= 0
+        frames, field, metric = _field_metric(graph, n_patches)
+        half = symmetric_half(graph, frames, field, cancel)
         # the seam x = 0 is a seam of the layout: lay out one half for half the count
         labels = _layout_labels(garment, graph, stretch, max(1, n_patches // 2), settings, SubProgress(progress, 0.0, 0.8), cancel, restrict=half)
         labels = symmetric_labels(labels, mirror, half, graph)
         # small asymmetries near x = 0 can leave a stray piece: repair on the whole garment
-        _frames, _field, metric = _field_metric(graph, n_patches)
-        labels = enforce_disks(_context(graph, garment, stretch, settings, metric), labels, cancel)
+        ctx = _context(graph, garment, stretch, settings, metric)
+        labels = enforce_disks(ctx, labels, cancel)
+        labels = _symmetric_corner_fix(ctx, labels, mirror, half, n_patches, cancel)
     else:
         labels = _layout_labels(garment, graph, stretch, n_patches, settings, SubProgress(progress, 0.0, 0.8), cancel)
     check(cancel)
@@ -82,6 +84,8 @@ def compute_layout(
     progress(0.9, "stretch statistics")
     layout.stats = layout_stats(garment, layout, graph=graph, cancel=cancel)
     layout.stats["requested"] = int(n_patches)
+    if settings.symmetric:
+        layout.stats["symmetric"] = bool(len(set(zip(labels.tolist(), labels[mirror].tolist()))) == n)
     layout.stats["time_s"] = round(t_layout, 3)
     progress(1.0, f"{n} patches")
     return layout
@@ -100,6 +104,48 @@ def _context(graph: DualGraph, garment: Garment, stretch: StretchCache, settings
         angles=corner_angles(graph),
         min_faces=MIN_FACES_PER_PATCH // 2,
     )
+
+
+def _symmetric_corner_fix(ctx: RefineContext, labels, mirror, half, n_patches: int, cancel) -> np.ndarray:
+    """The centre seams (patch against its mirror) exist only once the halves are joined,
+    so their corners are checked there: fix on the whole garment, copy the fixed side to
+    the other side again, keep that when the corner excess fell; when the excess remains,
+    keep the (slightly asymmetric) fix itself."""
+    def excess(lab):
+        n = int(lab.max()) + 1
+        return int(np.maximum(corners_per_patch(patch_boundaries(ctx.graph, lab, ctx.angles), n) - MAX_CORNERS, 0).sum())
+
+    before = excess(labels)
+    if before == 0:
+        return labels
+    fixed = enforce_corners(ctx, labels, int(np.floor(n_patches * (1 + COUNT_TOLERANCE))), cancel)
+    best, best_excess = labels, before
+    # the fix may have happened on either side: copy each side in turn
+    for master in (half, ~half):
+        one = np.where(master, fixed, -1)
+        _u, inv = np.unique(one[master], return_inverse=True)
+        one[master] = inv
+        again = enforce_disks(ctx, symmetric_labels(one, mirror, master, ctx.graph), cancel)
+        e = excess(again)
+        if e < best_excess:
+            best, best_excess = again, e
+    if best_excess > 0 and excess(fixed) < best_excess:
+        # the corner limit is a requirement, exact symmetry a wish: give up symmetry for
+        # the few patches the fix touched (stats["symmetric"] says so)
+        return fixed
+    return best
+
+
+def symmetric_half(graph: DualGraph, frames, field, cancel=None) -> np.ndarray:
+    """(m,) bool, the faces of the half x >= 0, its edge along x = 0 straightened.
+
+    Faces picked by the sign of their centroid's x leave a staircase along x = 0 unless
+    the mesh has an edge loop there; that staircase would become the centre seams. The
+    other half is split front / back (z) so that each centre seam is one run that
+    :func:`straighten_seams` can re-trace."""
+    c = graph.centroids
+    three = np.where(c[:, 0] >= 0, 0, np.where(c[:, 2] >= 0, 1, 2)).astype(np.int64)
+    return straighten_seams(graph, three, frames, field, cancel) == 0
 
 
 def _field_metric(graph: DualGraph, n_patches: int):
@@ -158,13 +204,21 @@ def _layout_labels(
     if not np.array_equal(labels, before):
         labels = straighten_seams(graph, labels, frames, field, cancel)
         labels = enforce_corners(ctx, labels, max_count, cancel)
-    return compact_labels(labels)
+    labels = compact_labels(labels)
+    if int(labels.max()) + 1 > max_count:
+        # disk repairs split without regard to the count: merge back within tolerance
+        labels = merge_down(ctx, labels, max_count, cancel=cancel, force=True)
+    return labels
 
 
 def layout_stats(garment: Garment, layout: PatchLayout, graph: DualGraph | None = None, cancel=None) -> Dict[str, Any]:
-    """Patch count, share of faces within +-2.5% and +-5% stretch, worst stretch, corners
-    per patch (max, mean), boundary loops per patch (max), disks, per engine.flatten's
-    default flattening. Faces of a patch that is not a disk count as failing."""
+    """Statistics of a layout, each patch flattened by engine.flatten (30 ARAP iterations).
+
+    Keys: n_patches, n_faces; within_2.5pct, within_5pct (share of faces whose |stretch|
+    along u and v is within the limit); worst_stretch (max |stretch|, None when nothing
+    flattens); failed_faces (faces of patches that are not disks: they count as failing);
+    corners_max, corners_mean, corners (per patch); loops_max (boundary loops per patch);
+    all_disks, non_disks."""
     if graph is None:
         graph = build_dual_graph(garment.vertices, garment.faces)
     labels = np.asarray(layout.face_patch, dtype=np.int64)

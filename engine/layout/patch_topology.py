@@ -197,8 +197,10 @@ def _corners(points: np.ndarray, tags: np.ndarray, turn: np.ndarray) -> np.ndarr
 
     for i in corners:
         block(i)
-    cand = np.flatnonzero(wturn >= SHARP_TURN)
-    for i in cand[np.argsort(-wturn[cand], kind="stable")]:
+    cand = np.flatnonzero(wturn >= SHARP_TURN - 1e-9)
+    # all vertices within h of a sharp vertex see its turn: the strongest window first, and
+    # among equal windows the vertex that turns most itself (the corner, not its neighbours)
+    for i in cand[np.lexsort((-np.abs(turn[cand]), -np.round(wturn[cand], 9)))]:
         if not blocked[i]:
             corners.append(int(i))
             block(int(i))

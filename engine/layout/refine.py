@@ -161,13 +161,14 @@ def refine_stretch(
     return merge_down(ctx, lab, target, progress, cancel)
 
 
-def merge_down(ctx: RefineContext, lab: np.ndarray, target: int, progress=None, cancel=None) -> np.ndarray:
+def merge_down(ctx: RefineContext, lab: np.ndarray, target: int, progress=None, cancel=None, force: bool = False) -> np.ndarray:
     """Merge neighbour pairs, smallest union first, while the count exceeds ``target``.
 
     A pair is merged when its union is a disk with at most MAX_CORNERS corners and either
     adds no failing face or keeps the garment within the target share. Pairs are tried
     smallest first (which also evens out patch sizes), so only a few unions are flattened
-    per merge instead of every neighbour pair."""
+    per merge instead of every neighbour pair. ``force`` drops the stretch condition (to
+    bring a count back within its tolerance: disks and corners still hold)."""
     m = len(lab)
     allowed_over = int(np.floor(FAIL_MARGIN * (1.0 - ctx.share) * m))
     rejected: set = set()
@@ -186,7 +187,7 @@ def merge_down(ctx: RefineContext, lab: np.ndarray, target: int, progress=None, 
                 continue
             res = ctx.stretch.measure(ids)
             extra = res.n_over(ctx.limit) - over[p] - over[q] if res.worst is not None else None
-            if extra is None or (extra > 0 and total + extra > allowed_over):
+            if extra is None or (not force and extra > 0 and total + extra > allowed_over):
                 rejected.add(key)
                 continue
             trial = lab.copy()

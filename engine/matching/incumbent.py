@@ -102,3 +102,46 @@ def greedy_incumbent(prog: Program, lp: Relaxation) -> Optional[np.ndarray]:
     if np.any(C[r, c] >= big):
         return None
     return np.array(sorted(col[(chosen_a[i], chosen_b[j])] for i, j in zip(r, c)), dtype=np.int64)
+
+
+def lp_dive(prog: Program, lp: Relaxation, deadline: float, cancel=None) -> Optional[np.ndarray]:
+    """Column indices of a feasible matching by LP diving, or None.
+
+    Repeatedly fix the column of largest LP value (cheapest on ties), drop the rows it
+    covers and every column clashing with it, and re-solve the LP on what is left; stop
+    as soon as the LP optimum is integral. None when a dive ends infeasible or time runs out.
+    """
+    import dataclasses
+    import time
+
+    from .program import relax
+
+    rows = prog.rows.tocsc()
+    alive_cols = np.arange(prog.n_columns)
+    alive_rows = np.arange(prog.rows.shape[0])
+    chosen: List[int] = []
+    x = lp.x
+    while True:
+        if time.perf_counter() > deadline or (cancel is not None and cancel.is_set()):
+            return None
+        support = np.nonzero(x > 1e-9)[0]
+        if np.all(np.abs(x[support] - 1.0) < 1e-7):
+            chosen.extend(int(alive_cols[k]) for k in support)
+            return np.array(sorted(chosen), dtype=np.int64)
+        k = support[np.lexsort((prog.cost[alive_cols[support]], -x[support]))[0]]
+        col = int(alive_cols[k])
+        chosen.append(col)
+        hit = rows.indices[rows.indptr[col]:rows.indptr[col + 1]]
+        alive_rows = np.setdiff1d(alive_rows, hit)
+        if len(alive_rows) == 0:
+            return np.array(sorted(chosen), dtype=np.int64)
+        clash = np.asarray(prog.rows[hit][:, alive_cols].sum(axis=0)).ravel() > 0
+        alive_cols = alive_cols[~clash]
+        if len(alive_cols) == 0:
+            return None
+        sub = dataclasses.replace(prog, pair_a=prog.pair_a[alive_cols], pair_b=prog.pair_b[alive_cols],
+                                  cost=prog.cost[alive_cols], rows=prog.rows[alive_rows][:, alive_cols].tocsr())
+        r = relax(sub, cancel=cancel)
+        if r.status != "optimal":
+            return None
+        x = r.x

@@ -240,6 +240,7 @@ def solve_cover(cost: np.ndarray, rows: sparse.csr_matrix, time_limit: float, wo
     infeasible). report: where each better solution goes; trust_bound: the solver's bound
     is a global one (false when the columns are a heuristic restriction).
     """
+    started = time.perf_counter()
     q = len(cost)
     cancelled = _Solve("unknown", None, None, -np.inf)
     model = cp_model.CpModel()
@@ -263,7 +264,8 @@ def solve_cover(cost: np.ndarray, rows: sparse.csr_matrix, time_limit: float, wo
         for k in np.nonzero(hint)[0]:
             model.AddHint(x[k], 1)
     solver = cp_model.CpSolver()
-    solver.parameters.max_time_in_seconds = max(0.01, float(time_limit))
+    # The time limit counts from the call: building a large model is part of it.
+    solver.parameters.max_time_in_seconds = max(0.01, float(time_limit) - (time.perf_counter() - started))
     solver.parameters.num_workers = max(1, int(workers))
     stop = threading.Event()
     watchdog = None

@@ -4,8 +4,9 @@ Phases (see program.py for why each is exact):
 1. build the pair-column program after the designer's decisions;
 2. LP relaxation -> lower bound and reduced costs (an integral LP optimum is proven
    optimal at once);
-3. incumbent: the previous solution if still a complete cover, else CP-SAT on the
-   columns of smallest reduced cost (grown until feasible);
+3. incumbent: the previous solution if still a complete cover, else the better of an
+   LP-guided greedy and an LP dive (incumbent.py), improved by CP-SAT on the columns of
+   smallest reduced cost (grown while it pays);
 4. reduced-cost fixing against the incumbent, then CP-SAT on what is left, hinted with
    the incumbent; its optimum is the global optimum.
 """
@@ -21,7 +22,7 @@ from ..errors import InfeasibleError
 from ..model import PROPOSED, IPResult, Match, Segment
 from ..progress import CancelFlag, ProgressFn, no_progress
 from .decisions import DecisionsLike, check_decisions, normalise_decisions
-from .incumbent import greedy_incumbent
+from .incumbent import greedy_incumbent, lp_dive
 from .infeasible import explain_infeasible
 from .program import Program, Reporter, build_program, relax, solve_cover
 from .result import MatchingResult
@@ -49,6 +50,19 @@ def _hint_columns(prog: Program, hint: Optional[Iterable]) -> np.ndarray:
     return mask
 
 
+def _nearest_only(D: np.ndarray, k: int, decisions, hint) -> np.ndarray:
+    """D with every pair set to inf that is not among the k nearest of either segment."""
+    keep = np.zeros(D.shape, dtype=bool)
+    k = max(1, min(k, D.shape[0], D.shape[1]))
+    rows = np.argpartition(D, k - 1, axis=1)[:, :k]
+    keep[np.arange(D.shape[0])[:, None], rows] = True
+    cols = np.argpartition(D, k - 1, axis=0)[:k, :]
+    keep[cols, np.arange(D.shape[1])[None, :]] = True
+    for a, b in list(decisions) + [((h.a, h.b) if isinstance(h, Match) else tuple(h[:2])) for h in (hint or [])]:
+        keep[a, b] = True
+    return np.where(keep, D, np.inf)
+
+
 def _is_cover(prog: Program, chosen: np.ndarray) -> bool:
     if prog.rows.shape[0] == 0:
         return len(chosen) == 0
@@ -62,12 +76,15 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
                    D: np.ndarray, decisions: DecisionsLike = None, time_limit: float = 60.0,
                    hint: Optional[Iterable] = None, progress: Optional[ProgressFn] = None,
                    cancel: Optional[CancelFlag] = None, workers: int = 2, reduce: bool = True,
-                   on_infeasible: str = "raise") -> MatchingResult:
+                   on_infeasible: str = "raise", nearest: Optional[int] = None) -> MatchingResult:
     """Best matching of segments_a to segments_b (paper eqs. 4-6) honouring decisions.
 
     D: (na, nb) segment distances (inf = never pair); decisions: {(a, b): status} or
     Matches; hint: the previous matches (Match or (a, b)), used where still allowed;
     time_limit: seconds for the whole call; reduce: LP reduced-cost fixing (exact).
+    nearest: HEURISTIC, off by default: keep only each segment's ``nearest`` closest
+    partners (either side), plus decided and hinted pairs. The result is then never
+    reported "optimal" (at best "feasible"), since pairs were left out unproven.
     Infeasible programs raise InfeasibleError with the diagnosis, or with
     ``on_infeasible="return"`` give status "infeasible" and the diagnosis in ``message``.
     """
@@ -76,7 +93,8 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
     dec = normalise_decisions(decisions)
     check_decisions(segments_a, segments_b, dec)
     D = np.asarray(D, dtype=float)
-    prog = build_program(segments_a, segments_b, n_patches_a, n_patches_b, D, dec)
+    D_prog = D if nearest is None else _nearest_only(D, int(nearest), dec, hint)
+    prog = build_program(segments_a, segments_b, n_patches_a, n_patches_b, D_prog, dec)
     report = Reporter(t0, prog.fixed_cost, progress, time_limit)
     stats = {"columns": prog.n_columns, "rows": int(prog.rows.shape[0])}
 
@@ -84,7 +102,9 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
         return time_limit - (time.perf_counter() - t0)
 
     def finish(status: str, chosen: Optional[np.ndarray], bound: Optional[float], message: str = "") -> MatchingResult:
-        matches = [Match(a, b, float(D[a, b]), dec[(a, b)]) for a, b in prog.fixed]
+        if nearest is not None and status == "optimal":
+            status = "feasible"  # optimal only among the kept nearest pairs
+        matches = [] if status == "infeasible" else [Match(a, b, float(D[a, b]), dec[(a, b)]) for a, b in prog.fixed]
         objective = None
         if chosen is not None:
             matches += [Match(int(prog.pair_a[k]), int(prog.pair_b[k]), float(prog.cost[k]), PROPOSED) for k in chosen]
@@ -152,6 +172,9 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
         best = np.nonzero(hinted)[0]
     else:
         best = greedy_incumbent(prog, lp)
+        dive = lp_dive(prog, lp, t0 + 0.3 * time_limit, cancel)
+        if dive is not None and (best is None or prog.cost[dive].sum() < prog.cost[best].sum()):
+            best = dive
     if best is not None:
         report.solution(float(prog.cost[best].sum()), -np.inf)
     stats["incumbent_s"] = time.perf_counter() - t0

@@ -127,6 +127,6 @@ def voronoi_instance(n_patches: int = 30, n_segments: int = 300, max_size: int =
     rng = np.random.default_rng(seed)
     sa, fa, ca, aa = voronoi_garment(n_patches, n_segments, max_size, rng, "A")
     sb, fb, cb, ab = voronoi_garment(n_patches, n_segments, max_size, rng, "B")
-    D = ((1 - lam) * turning_distance_matrix(fa, fb) + lam * turning_distance_matrix(ca, cb, samples=128)
+    D = ((1 - lam) * turning_distance_matrix(fa, fb) + lam * turning_distance_matrix(ca, cb)
          + beta * scale_distance(aa, ab))
     return sa, sb, D, dict(fine_a=fa, coarse_a=ca, area_a=aa, fine_b=fb, coarse_b=cb, area_b=ab)

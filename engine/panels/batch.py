@@ -1,8 +1,11 @@
 """Fit the panels of every matched pair, in parallel when there are several.
 
-Pairs are independent, so they go to a ProcessPoolExecutor (the 'spawn' start method:
-forking a process that runs Qt or other threads is unsafe, and spawn works from any
-thread). If a pool cannot be started or breaks, the remaining pairs are fitted serially.
+Pairs are independent, so they go to a ProcessPoolExecutor. Start method: 'fork' when
+the caller is single-threaded (a script or the command line: fast, nothing re-imported),
+'spawn' when other threads run (the application: forking a process with Qt or BLAS
+threads can deadlock the child). Spawn re-imports the main module in each worker, so an
+application entry script must keep its start-up under ``if __name__ == "__main__"``.
+If a pool cannot be started or breaks, the remaining pairs are fitted serially.
 Restart seeds come from the pair (fit.pair_seed), so serial and parallel runs agree.
 Labels are "1", "2", ... in order of decreasing panel area (ties: by panel id), so the
 largest piece is always "1" on the cutting table.
@@ -12,6 +15,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import multiprocessing as mp
+import threading
 from concurrent.futures.process import BrokenProcessPool
 from typing import Dict, List, Optional, Tuple
 
@@ -85,7 +89,8 @@ def fit_panels(pairs: List[Tuple[Segment, Segment]], settings: Settings,
 
 
 def _fit_parallel(jobs, processes, results, report, cancel) -> None:
-    ctx = mp.get_context("spawn")
+    method = "fork" if threading.active_count() == 1 and "fork" in mp.get_all_start_methods() else "spawn"
+    ctx = mp.get_context(method)
     pool = cf.ProcessPoolExecutor(max_workers=min(processes, len(jobs)), mp_context=ctx)
     try:
         futures = {pool.submit(_fit_job, job): job[3] for job in jobs}

@@ -6,7 +6,8 @@
    5-gon splits its longest edge).
 3. Nelder-Mead (adaptive) on the corner coordinates for the 4-gon and the 5-gon, from the
    start and from a few jittered copies of the best so far; the 5-gon is kept only if its
-   energy is lower by more than PREFER_SIMPLER (a simpler piece is easier to cut and sew).
+   energy is lower by more than PREFER_SIMPLER (a simpler piece is easier to cut and sew);
+   the 5-gon is not tried when the 4-gon's energy is already below GOOD_ENOUGH.
 4. Re-place the final panel on each segment (place_panel, seeded with the fitting frame)
    and report the energy terms, gaps and excesses of those placements.
 Panel coordinates: A's frame shifted so the panel's bounding box starts at (0, 0); v is
@@ -31,6 +32,7 @@ from .rigid import applied_ccw, compose, inverse, translation
 from .shape import FIT_TOLERANCE, canonical_order, ensure_ccw, simplified, validity_penalty
 
 PREFER_SIMPLER = 1e-6
+GOOD_ENOUGH = 1e-3  # a 4-gon below this energy is kept without trying the 5-gon
 JITTER = 0.03  # restart jitter, as a share of the pair's size (sqrt of area)
 
 
@@ -116,6 +118,8 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
         deadline = None if time_budget is None else t0 + time_budget
         best = None
         for start in (box, split_longest(box)):
+            if best is not None and best[1] < GOOD_ENOUGH:
+                break  # a 5th corner cannot pay for itself on a near-perfect 4-gon
             c, f = _optimise(energy, start, size, rng, restarts, maxiter, deadline)
             info[f"energy_{len(start)}"] = f
             if best is None or f < best[1] - PREFER_SIMPLER:

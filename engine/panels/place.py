@@ -44,7 +44,7 @@ def cover_areas(corners: np.ndarray, placement: Placement, target: np.ndarray) -
     if not tg.is_valid:
         tg = shapely.make_valid(tg)
     inter = float(pg.intersection(tg).area)
-    return inter, float(tg.area - inter), float(pg.area - inter)
+    return inter, max(float(tg.area - inter), 0.0), max(float(pg.area - inter), 0.0)
 
 
 def place_panel(corners: np.ndarray, segment: Segment, allow_mirror: bool = True,

@@ -38,7 +38,7 @@ GARMENT_TYPES: Dict[str, GarmentType] = {
     "long_skirt": GarmentType(skirt, 2, {"length": 0.92, "flare": 0.6}, "ankle-length A-line skirt"),
     "crop_top": GarmentType(_top(0.03, 0.12, 0.05, False), 4, {"length": 0.34, "flare": 0.05}, "sleeveless top ending above the waist"),
     "short_sleeve_shirt": GarmentType(
-        _top(0.08, 0.06, 0.05, True), 4, {"length": 0.66, "flare": 0.05, "sleeve_length": 0.22}, "hip-length shirt with short sleeves"
+        _top(0.08, 0.10, 0.06, True), 4, {"length": 0.66, "flare": 0.05, "sleeve_length": 0.22}, "hip-length shirt with short sleeves"
     ),
     "vest": GarmentType(_top(0.06, 0.10, 0.14, False), 4, {"length": 0.56, "flare": 0.05}, "hip-length sleeveless vest, deep neckline"),
     "shorts": GarmentType(bottoms, 3, {"length": 0.42, "flare": 0.1}, "mid-thigh shorts"),
@@ -55,8 +55,8 @@ def garment_types() -> list[str]:
 def make_garment(kind: str, body: BodyMeasurements | None = None, target_faces: int = 5000, **style) -> Garment:
     """A sample garment of family ``kind`` on ``body`` (default: a 1.70 m adult).
 
-    style: the family's style values in metres (``length``, ``flare``, ``sleeve_length``);
-    None means the default. Raises SettingsError for an unknown family, an unknown style
+    style: the family's style values (``length``, ``sleeve_length`` in metres, ``flare`` a
+    ratio); None means the default, whose lengths are scaled to the body's height. Raises SettingsError for an unknown family, an unknown style
     name or a value out of range.
     """
     gt = GARMENT_TYPES.get(kind)
@@ -67,10 +67,14 @@ def make_garment(kind: str, body: BodyMeasurements | None = None, target_faces: 
         raise SettingsError(
             f"{kind} has no style setting {', '.join(unknown)}; its settings are: {', '.join(gt.defaults)}"
         )
-    if not 2000 <= target_faces <= 10000:
-        raise SettingsError(f"target_faces = {target_faces} is out of range; use 2000 to 10000")
-    values = {**gt.defaults, **{k: v for k, v in style.items() if v is not None}}
+    # Remeshing lands within a few percent of the target: keep the result in 2k-10k faces.
+    if not 2500 <= target_faces <= 9000:
+        raise SettingsError(f"target_faces = {target_faces} is out of range; use 2500 to 9000")
     body = body or BodyMeasurements()
+    # Default lengths are for a 1.70 m body: scale them with the stature (flare is a ratio).
+    scale = body.height / 1.70
+    defaults = {k: (v if k == "flare" else round(v * scale, 4)) for k, v in gt.defaults.items()}
+    values = {**defaults, **{k: v for k, v in style.items() if v is not None}}
     spec = gt.build(body, kind, **values)
     v, f = garment_surface(spec.field, spec.lo, spec.hi, spec.cuts, target_faces)
     return Garment(name=kind, vertices=v, faces=f, source="reconfig samples (procedural)", units="m", scale=1.0)

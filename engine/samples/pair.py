@@ -9,7 +9,7 @@ from .garments import make_garment
 # A flared mini skirt and the default crop top (waist length); the skirt length was
 # found with scripts/make_samples.py --tune so that the two areas agree within 0.5%.
 PAIR_STYLE = {
-    "straight_skirt": {"length": 0.3, "flare": 0.25},
+    "straight_skirt": {"length": 0.217, "flare": 0.25},
     "crop_top": {"length": 0.34, "flare": 0.05},
 }
 

@@ -66,12 +66,16 @@ def top(
     r_arm = (b.upper_arm_girth + ease) / (2 * np.pi)
     for side in (1, -1):
         if sleeve_length is None:
-            # Armhole: scooped out of the side of the torso, leaving a shoulder strap.
-            centre = (side * (b.shoulder_half_width + 0.01), b.armpit_y + 0.07, -0.005)
-            cuts.append(EllipsoidCut(centre, (0.075, 0.105, 0.13)))
+            # Armhole: scooped out of the side of the torso, leaving a shoulder strap;
+            # sized for the default body and scaled with its girth and stature.
+            wide, tall = b.bust / 0.9, b.height / 1.7
+            centre = (side * (b.shoulder_half_width + 0.01), b.armpit_y + 0.07 * tall, -0.005)
+            cuts.append(EllipsoidCut(centre, (0.075 * wide, 0.105 * tall, 0.13 * wide)))
             continue
         reach = 0.065 + sleeve_length
         tube, j, d = arm(b, side, 40.0, reach + 0.04, root=(0.085, 0.065), end=(r_arm, r_arm))
+        # Limited to a ball round the sleeve end so the plane spares the torso; any bit of
+        # the tube's end cap left outside the ball is a separate piece, dropped later.
         cuts.append(Cut(tuple(j + reach * d), tuple(d), radius=0.1))
         parts.append(tube)
     lo, hi = union_bounds(parts, BLEND)

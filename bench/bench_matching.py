@@ -1,0 +1,96 @@
+"""Speed of the segment distance and the matching program (paper Section 4.2).
+
+Instances: two random "garments" of 30 patches (Voronoi cells of random points in a
+rectangle), 300 candidate segments each (every patch, every neighbour pair, then random
+connected groups of 3-6 patches); fine outline ~200 vertices, coarse = its corners.
+
+Prints: distance matrix time (both levels, direct and mirrored), the fast distance's
+error against the exact one on a sample, the IP's time to proven optimum (or its gap at
+the time limit), its history, and a re-solve after rejecting one chosen pair.
+Targets: distance 300 x 300 < 2 s; IP optimal < 10 s; re-solve < 3 s.
+
+    .venv/bin/python bench/bench_matching.py [--seeds 0 1] [--time-limit 30]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from engine.distance.segment_distance import scale_distance, shape_distance  # noqa: E402
+from engine.distance.turning import turning_distance_exact  # noqa: E402
+from engine.matching import solve_matching  # noqa: E402
+from engine.matching.synthetic import synthetic_instance, voronoi_garment  # noqa: E402
+from engine.model import REJECTED  # noqa: E402
+
+
+def distances(fa, ca, aa, fb, cb, ab, lam=0.2, beta=1.0):
+    t0 = time.perf_counter()
+    direct = shape_distance(fa, ca, fb, cb, lam, False)
+    mirrored = shape_distance(fa, ca, fb, cb, lam, True)
+    D = np.minimum(direct, mirrored) + beta * scale_distance(aa, ab)
+    return D, time.perf_counter() - t0
+
+
+def fine_error(fa, fb, n=12):
+    from engine.distance.turning import turning_distance_matrix
+
+    exact = np.array([[turning_distance_exact(a, b) for b in fb[:n]] for a in fa[:n]])
+    fast = turning_distance_matrix(fa[:n], fb[:n])
+    e = fast - exact
+    return float(np.abs(e).max()), float(np.abs(e).mean()), float(exact.mean())
+
+
+def ip_run(sa, sb, D, time_limit, label):
+    t0 = time.perf_counter()
+    res = solve_matching(sa, sb, 30, 30, D, time_limit=time_limit)
+    t1 = time.perf_counter() - t0
+    print(f"  {label}: status {res.ip.status}, objective {res.ip.objective:.4f}, bound {res.ip.bound:.4f}, "
+          f"gap {100 * res.ip.gap:.2f}%, {t1:.2f} s, {len(res.matches)} pairs, "
+          f"columns {res.stats.get('columns')} -> {res.stats.get('kept_columns')}, LP {res.stats.get('lp_s', 0):.2f} s")
+    print("    history (s, objective, bound):", ", ".join(f"({t:.2f}, {o:.3f}, {b:.3f})" for t, o, b in res.history))
+    bad = (res.matches[0].a, res.matches[0].b)
+    t0 = time.perf_counter()
+    res2 = solve_matching(sa, sb, 30, 30, D, decisions={bad: REJECTED}, hint=res.matches, time_limit=time_limit)
+    t2 = time.perf_counter() - t0
+    print(f"  re-solve after rejecting (A{bad[0]}, B{bad[1]}): status {res2.ip.status}, objective "
+          f"{res2.ip.objective:.4f}, gap {100 * res2.ip.gap:.2f}%, {t2:.2f} s")
+    return res.ip.status, t1, res2.ip.status, t2
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0])
+    ap.add_argument("--time-limit", type=float, default=30.0)
+    args = ap.parse_args()
+    rows = []
+    for seed in args.seeds:
+        rng = np.random.default_rng(seed)
+        sa, fa, ca, aa = voronoi_garment(30, 300, 6, rng, "A")
+        sb, fb, cb, ab = voronoi_garment(30, 300, 6, rng, "B")
+        D, t_dist = distances(fa, ca, aa, fb, cb, ab)
+        emax, emean, dmean = fine_error(fa, fb)
+        print(f"seed {seed}: {len(sa)} x {len(sb)} segments, fine {np.mean([len(f) for f in fa]):.0f} vertices, "
+              f"coarse {np.mean([len(c) for c in ca]):.1f}")
+        print(f"  distance matrix (fine + coarse, direct + mirrored): {t_dist:.2f} s")
+        print(f"  fine-level fast vs exact (12 x 12): max |err| {emax:.2e}, mean {emean:.2e} (mean d {dmean:.3f})")
+        v = ip_run(sa, sb, D, args.time_limit, "IP, Voronoi instance")
+        sa2, sb2, D2 = synthetic_instance(30, 300, seed=seed)
+        s = ip_run(sa2, sb2, D2, args.time_limit, "IP, synthetic-distance instance")
+        rows.append((seed, t_dist, emax) + v + s)
+    print()
+    print(f"{'seed':>4} {'dist s':>7} {'fine err':>9} | {'voronoi IP':>12} {'s':>6} {'re-solve':>10} {'s':>6} | "
+          f"{'synthetic IP':>12} {'s':>6} {'re-solve':>10} {'s':>6}")
+    for r in rows:
+        print(f"{r[0]:>4} {r[1]:>7.2f} {r[2]:>9.1e} | {r[3]:>12} {r[4]:>6.2f} {r[5]:>10} {r[6]:>6.2f} | "
+              f"{r[7]:>12} {r[8]:>6.2f} {r[9]:>10} {r[10]:>6.2f}")
+
+
+if __name__ == "__main__":
+    main()
