@@ -152,8 +152,9 @@ def test_panel_canvas_draws_panels_and_drags_a_corner(window, qtbot):
     assert w.document.design is before
 
 
-def test_metrics_and_sessions(window, qtbot, tmp_path, monkeypatch):
-    w = window
+def test_metrics_and_sessions(make_window, qtbot, tmp_path, monkeypatch):
+    w = make_window()  # its own window: this test closes it
+    w.document.reset(tube_design())
     values = w.metrics_panel.values()
     assert values["Panels"] == "6" and "R_A (area reused)" in values
     w.settings_panel.editors["beta"].setValue(2.0)

@@ -20,8 +20,10 @@ Two versions:
 - :func:`turning_distance_matrix`: for many pairs at once. Both functions are sampled
   (cell averages) at N uniform arc lengths; with phi(s) = theta(s) - tau s (periodic),
   h(t) = var(phiA) + var(phiB) - 2 cov(phiA(. + t), phiB), and the circular
-  cross-correlation for all N shifts comes from one FFT product. The best grid shift is
-  then refined exactly at the nearby events (small polygons).
+  cross-correlation for all N shifts comes from one FFT product (the integrals of phi
+  and phi^2 are exact; only the correlation is sampled). The grid optimum is then
+  refined with exact evaluations at nearby events: all vertices of small polygons (the
+  coarse level; tested equal to the exact distance), the sharpest corners of large ones.
 """
 
 from __future__ import annotations
@@ -173,7 +175,7 @@ class SampledTurning:
 
 def sample_turning(funcs: Sequence[TurningFunction], samples: int = 256, corners: int = 6) -> SampledTurning:
     """Samples turning functions, periodic part phi = theta - tau s (see module doc)."""
-    polys = funcs
+    polys = list(funcs)
     N = int(samples)
     grid = np.arange(N + 1) / N
     cells = np.empty((len(polys), N))

@@ -132,14 +132,19 @@ def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid:
         items.append(Text((m, y), t, 3.6, "text", "start"))
         y -= 5.2
     # the map: layout and page grid scaled into the free part of the cover
-    map_top = y - 4
-    map_h = map_top - (m + 60)
-    map_w = W - 2 * m
+    # the map under the text (portrait) or in the right part of the page (landscape)
+    if W > H:
+        map_x0, map_top = W * 0.5, H - m - 12
+        map_w, map_h = W - m - map_x0, map_top - m
+    else:
+        map_x0, map_top = m, y - 4
+        map_w, map_h = W - 2 * m, map_top - (m + 60)
     gx0, gy0 = grid.tiles[0].x0, grid.tiles[-1].y0
     gw = grid.tiles[-1].x1 - gx0
     gh = grid.tiles[0].y1 - gy0
     k = min(map_w / gw, map_h / gh)
-    ox, oy = m + (map_w - gw * k) / 2, map_top - gh * k
+    ox, oy = map_x0 + (map_w - gw * k) / 2, map_top - gh * k
+    cell_mm = min(grid.page_w - grid.overlap, grid.page_h - grid.overlap) * k  # a page on the map
 
     def to_map(p):
         p = np.asarray(p, float)
@@ -161,7 +166,8 @@ def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid:
         r = cell(t)
         items.append(Line(r, "grid", closed=True))
         label = f"p{t.number}" if t.printed else "skip"
-        items.append(Text((float(r[3, 0] + 2), float(r[3, 1] - 5)), label, 4.0,
+        fs = min(4.0, 0.28 * cell_mm)
+        items.append(Text((float(r[3, 0] + 0.12 * cell_mm), float(r[3, 1] - 1.2 * fs)), label, fs,
                           "flag" if t.printed else "mark", "start", bold=t.printed))
     items += legend(m, m + 26, design.garment_a.name, design.garment_b.name)
     sa = seam_allowance_mm(design, options)

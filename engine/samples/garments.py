@@ -27,6 +27,9 @@ class GarmentType:
 
 
 def _top(ease: float, neck_ease: float, scoop: float, sleeved: bool) -> Callable[..., GarmentSpec]:
+    """A top family: girth ease over the body, neckline ease over the neck girth, front
+    scoop depth (metres), and sleeves or armholes."""
+
     def build(body, kind, length, flare, sleeve_length=None):
         return top(body, kind, length, ease, flare, sleeve_length if sleeved else None, neck_ease, scoop)
 
