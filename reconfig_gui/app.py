@@ -33,7 +33,9 @@ def initial_paths(args) -> dict:
     return {s: str(p) for s, p in zip("AB", DEFAULT_PAIR) if p.is_file()}
 
 
-def main(argv: Optional[List[str]] = None) -> int:
+def start(argv: Optional[List[str]] = None):
+    """Create the application and the window, and start opening the garments.
+    Returns (app, window); :func:`main` then runs the event loop."""
     args = build_parser().parse_args(argv)
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setOrganizationName(ORGANIZATION)
@@ -54,6 +56,11 @@ def main(argv: Optional[List[str]] = None) -> int:
         paths = initial_paths(args)
         if paths:
             window.open_garments(paths, args.units)
+    return app, window
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    app, _window = start(argv)
     return app.exec()
 
 

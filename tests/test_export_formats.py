@@ -68,7 +68,17 @@ def test_dxf_layers_blocks_and_sizes(tmp_path, version):
     assert np.allclose(_extent([e for e in by_layer("14")]), [620, 200], atol=1e-6)
     grain = by_layer("7")
     assert any(e.dxftype() == "LINE" and abs(e.dxf.start[0] - e.dxf.end[0]) < 1e-9 for e in grain)
-    assert len([e for e in by_layer("4") if e.dxftype() == "LINE"]) >= 6  # notches
+    notches = [e for e in by_layer("4") if e.dxftype() == "LINE"]
+    assert len(notches) >= 6
+    # AAMA notches start on the cut line and run 6 mm into the piece
+    from shapely.geometry import Point, Polygon
+
+    cut = Polygon([tuple(v.dxf.location)[:2] for v in by_layer("1")[0].vertices])
+    for e in notches:
+        ends = [Point(tuple(e.dxf.start)[:2]), Point(tuple(e.dxf.end)[:2])]
+        assert min(cut.exterior.distance(p) for p in ends) < 1e-6
+        assert all(cut.buffer(1e-6).contains(p) for p in ends)
+        assert abs(ends[0].distance(ends[1]) - 6.0) < 0.5
     texts = [e.dxf.text for e in by_layer("15") if e.dxftype() == "TEXT"]
     assert "7" in texts and any(t.startswith("PIECE NAME: 7") for t in texts)
     if version == "R2000":

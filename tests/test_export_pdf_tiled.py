@@ -27,7 +27,7 @@ def tiled(tmp_path_factory):
 
 @pytest.mark.parametrize("paper,landscape,size", [
     ("a4", False, (210.0, 297.0)), ("letter", True, (279.4, 215.9)),
-    ("a3", False, (297.0, 420.0)), ("500x700", True, (700.0, 500.0)),
+    ("a3", False, (297.0, 420.0)), ("500x700", True, (700.0, 500.0)), ("700x500", False, (700.0, 500.0)),
 ])
 def test_page_size_and_orientation(tmp_path, paper, landscape, size):
     path = tmp_path / "p.pdf"

@@ -66,29 +66,19 @@ def test_command_line_defaults(tmp_path):
     assert set(paths) <= {"A", "B"}  # the bundled pair, when it exists
 
 
-def test_main_entry_point_opens_the_given_pair(garments, qapp, tmp_path, monkeypatch):
+def test_main_entry_point_opens_the_given_pair(garments, qapp, qtbot, tmp_path, monkeypatch):
     # The user's own settings and recovery folder stay untouched.
     monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
     monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "data"))
-    from PySide6.QtCore import QTimer
-
-    from reconfig_gui.main_window import MainWindow
-
-    seen = {}
-
-    def when_loaded():
-        windows = [x for x in qapp.topLevelWidgets() if isinstance(x, MainWindow) and x.isVisible()]
-        if not windows or windows[0].runner.busy() or not all(v.has_mesh() for v in windows[0].views.values()):
-            QTimer.singleShot(100, when_loaded)
-            return
-        w = windows[0]
-        seen["titles"] = [w.views[s].title() for s in "AB"]
-        seen["pixels"] = [non_background_share(w.views[s].screenshot()) for s in "AB"]
+    # start() is main() without the event loop (qtbot runs it; app.quit() would end it
+    # for every later test).
+    _app, w = app_module.start([str(garments["A"]), str(garments["B"]), "--units", "m"])
+    try:
+        qtbot.waitUntil(lambda: not w.runner.busy() and all(v.has_mesh() for v in w.views.values()),
+                        timeout=60000)
+        assert "test_skirt" in w.views["A"].title() and "test_top" in w.views["B"].title()
+        assert min(non_background_share(w.views[s].screenshot()) for s in "AB") > 0.05
+    finally:
         w.ask_before_close = False
         w.close()
-        qapp.quit()
-
-    QTimer.singleShot(100, when_loaded)
-    assert app_module.main([str(garments["A"]), str(garments["B"]), "--units", "m"]) == 0
-    assert "test_skirt" in seen["titles"][0] and "test_top" in seen["titles"][1]
-    assert min(seen["pixels"]) > 0.05
+        w.deleteLater()

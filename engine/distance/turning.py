@@ -197,8 +197,10 @@ def sample_turning(funcs: Sequence[TurningFunction], samples: int = 256, corners
         m2 = np.sum(v * v * w - v * tau * (s1 ** 2 - s0 ** 2) + tau * tau * (s1 ** 3 - s0 ** 3) / 3.0)
         mean[k], var[k] = m1, m2 - m1 * m1
         order = np.argsort(-np.abs(tf.jumps))[:corners]
+        # Polygons with fewer vertices repeat their last corner: a repeat finds the same
+        # events again, harmless, and keeps rows sorted-able without a mask.
         picks = b[:-1][order]
-        corner_s[k] = np.resize(picks, corners)
+        corner_s[k] = np.concatenate([picks, np.full(corners - len(picks), picks[-1])]) if len(picks) < corners else picks
     spectra = np.fft.rfft(cells, axis=1)
     return SampledTurning(spectra, var, mean, corner_s, list(funcs), N)
 

@@ -13,6 +13,7 @@ import logging
 import re
 
 import ezdxf
+from shapely.geometry import LineString, Polygon
 
 from ..model import Design
 from .layout import shelf_layout
@@ -50,6 +51,7 @@ def export_dxf(design: Design, path: str, options: ExportOptions) -> ExportResul
         used.add(name)
         names.append(name)
         blk = doc.blocks.new(name)
+        cut = Polygon(d.cut)
         for it in d.items:
             layer = STYLES[it.role].layer
             if isinstance(it, Text):
@@ -60,6 +62,11 @@ def export_dxf(design: Design, path: str, options: ExportOptions) -> ExportResul
                 continue  # arrow heads: a cutting system reads layer 7 as the grain line itself
             elif isinstance(it, Line):
                 pts = [tuple(map(float, p)) for p in it.points]
+                if layer == "4":
+                    # AAMA notch: a line from the boundary into the piece, not across it
+                    inside = LineString(pts).intersection(cut)
+                    if not inside.is_empty and inside.geom_type == "LineString":
+                        pts = [tuple(map(float, c)) for c in inside.coords]
                 if len(pts) == 2 and not it.closed:
                     blk.add_line(pts[0], pts[1], dxfattribs={"layer": layer})
                 else:

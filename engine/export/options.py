@@ -62,9 +62,12 @@ class ExportOptions:
     title: str = ""
 
     def paper_size_mm(self) -> Tuple[float, float]:
-        """(width, height) of the paper as it lies, landscape applied."""
+        """(width, height) of the paper as it lies: named papers are portrait unless
+        ``landscape``; a custom WxH lies as given, ``landscape`` turning it wide."""
         w, h = parse_paper(self.paper)
-        return (max(w, h), min(w, h)) if self.landscape else (min(w, h), max(w, h))
+        if self.landscape:
+            return max(w, h), min(w, h)
+        return (min(w, h), max(w, h)) if self.paper.strip().lower() in PAPERS_MM else (w, h)
 
     def validate(self) -> None:
         for name in ("scale_x", "scale_y"):

@@ -134,11 +134,11 @@ def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid:
     # the map: layout and page grid scaled into the free part of the cover
     # the map under the text (portrait) or in the right part of the page (landscape)
     if W > H:
-        map_x0, map_top = W * 0.5, H - m - 12
+        map_x0, map_top = W * 0.45, y - 4
         map_w, map_h = W - m - map_x0, map_top - m
     else:
         map_x0, map_top = m, y - 4
-        map_w, map_h = W - 2 * m, map_top - (m + 60)
+        map_w, map_h = W - 2 * m, map_top - (m + 72)
     gx0, gy0 = grid.tiles[0].x0, grid.tiles[-1].y0
     gw = grid.tiles[-1].x1 - gx0
     gh = grid.tiles[0].y1 - gy0
@@ -169,15 +169,19 @@ def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid:
         fs = min(4.0, 0.28 * cell_mm)
         items.append(Text((float(r[3, 0] + 0.12 * cell_mm), float(r[3, 1] - 1.2 * fs)), label, fs,
                           "flag" if t.printed else "mark", "start", bold=t.printed))
-    items += legend(m, m + 26, design.garment_a.name, design.garment_b.name)
+    items += legend(m, m + 32, design.garment_a.name, design.garment_b.name)
     sa = seam_allowance_mm(design, options)
-    items.append(Text((m, m + 18), f"Seam allowance {sa / 10:g} cm is included in every piece. "
-                      "Notch labels name the seam: A = garment A, B = garment B.", 3.5, "text", "start"))
-    items.append(Text((m, m + 12), "Edge letters (a), (b)... run counter-clockwise from corner 0; "
-                      "the assembly sheet says which edges to sew.", 3.5, "text", "start"))
+    notes = [
+        f"Seam allowance {sa / 10:g} cm is included in every piece.",
+        "Notch labels name the seam: A = garment A, B = garment B.",
+        "Edge letters (a), (b)... run counter-clockwise from corner 0;",
+        "the assembly sheet says which edges to sew.",
+    ]
     fx, fy = options.scale_x, options.scale_y
     if (fx, fy) != (1.0, 1.0):
-        items.append(Text((m, m + 6), f"Printer correction applied: x {fx:g}, y {fy:g}.", 3.5, "text", "start"))
+        notes.append(f"Printer correction applied: x {fx:g}, y {fy:g}.")
+    for i, t in enumerate(notes):
+        items.append(Text((m, m + 2 + 5 * (len(notes) - 1 - i)), t, 3.5, "text", "start"))
     draw_items(c, items, PageMap(offset=(0, 0)))
 
 

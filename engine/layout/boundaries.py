@@ -1,4 +1,6 @@
-"""Straightening patch boundaries: faces on a boundary move to a neighbour patch when that
+"""Straightening patch boundaries, in two ways.
+
+:func:`smooth_boundaries`: faces on a boundary move to a neighbour patch when that
 shortens the seams, seams running along the cross field counting as shorter.
 
 This is iterated conditional modes on the labelling with a cut cost per mesh edge of
@@ -6,6 +8,9 @@ length x (1 + ALIGN_WEIGHT x misalignment), misalignment = (1 - cos 4(edge angle
 angle)) / 2 (0 along either field direction, 1 at 45 degrees). It removes the saw teeth
 a graph-distance partition leaves and turns seams towards principal curvature lines. A
 move that would leave a patch in pieces is repaired afterwards by :func:`repair_pieces`.
+
+:func:`straighten_seams`: each seam re-traced as the cheapest mesh-edge path between its
+two end points, the two patches then re-cut along it.
 """
 
 from __future__ import annotations
@@ -14,10 +19,12 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.csgraph
 
+from ..model import FREE_EDGE, Garment
 from ..progress import check
 from .crossfield import CrossField, edge_angles
 from .dual_graph import DualGraph
 from .frames import FaceFrames
+from .seams import seams_from_labels
 
 ALIGN_WEIGHT = 1.0
 SWEEPS = 8
@@ -140,9 +147,6 @@ def straighten_seams(graph: DualGraph, labels: np.ndarray, frames: FaceFrames, f
     path between its two end points inside the two patches (cost: length x (1 +
     PATH_ALIGN_WEIGHT x field misalignment)). A replacement is kept only when both patches
     stay disks; seams that close on themselves, or pairs sharing several runs, are kept."""
-    from .seams import seams_from_labels
-    from ..model import FREE_EDGE, Garment
-
     lab = labels.copy()
     ie = graph.interior
     f0, f1 = graph.edge_faces[ie].T

@@ -211,7 +211,7 @@ class Reporter:
         obj = objective + self.offset
         bound = min(max(bound + self.offset, self.floor), obj)
         t = time.perf_counter() - self.t0
-        if self.history and obj >= self.history[-1][1] - 1e-12:
+        if self.history and obj >= self.history[-1][1] - 1e-9 * max(1.0, abs(obj)):
             return
         self.history.append((t, obj, bound))
         gap = _gap(obj, bound)
@@ -268,16 +268,18 @@ def solve_cover(cost: np.ndarray, rows: sparse.csr_matrix, time_limit: float, wo
     solver.parameters.max_time_in_seconds = max(0.01, float(time_limit) - (time.perf_counter() - started))
     solver.parameters.num_workers = max(1, int(workers))
     stop = threading.Event()
-    watchdog = None
-    if cancel is not None:
-        # A long search can go without new solutions: poll the flag from a thread too.
-        def poll():
-            while not stop.wait(POLL_S):
-                if cancel.is_set():
-                    solver.StopSearch()
-                    return
-        watchdog = threading.Thread(target=poll, daemon=True)
-        watchdog.start()
+    deadline = started + float(time_limit)
+
+    # A long search can go without new solutions, and CP-SAT's own clock starts after
+    # the model is built: a thread stops it on cancel or at the caller's deadline.
+    def poll():
+        while not stop.wait(POLL_S):
+            if (cancel is not None and cancel.is_set()) or time.perf_counter() > deadline:
+                solver.StopSearch()
+                return
+
+    watchdog = threading.Thread(target=poll, daemon=True)
+    watchdog.start()
     try:
         if report is not None or cancel is not None:
             code = solver.Solve(model, _Watch(report or Reporter(0.0, 0.0, no_progress, 0.0), cancel, trust_bound))
@@ -285,8 +287,7 @@ def solve_cover(cost: np.ndarray, rows: sparse.csr_matrix, time_limit: float, wo
             code = solver.Solve(model)
     finally:
         stop.set()
-        if watchdog is not None:
-            watchdog.join()
+        watchdog.join()
     if code in (cp_model.OPTIMAL, cp_model.FEASIBLE):
         vals = np.array([solver.BooleanValue(v) for v in x], dtype=bool)
         chosen = np.nonzero(vals)[0]
