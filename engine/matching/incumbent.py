@@ -65,16 +65,23 @@ def _equalise(chosen: List[int], target: int, patches: Dict[int, frozenset]) -> 
     return len(chosen) == target
 
 
-def greedy_incumbent(prog: Program, lp: Relaxation) -> Optional[np.ndarray]:
-    """Column indices of a feasible matching, or None (see module doc)."""
+def greedy_incumbent(prog: Program, lp: Relaxation, first: Optional[np.ndarray] = None) -> Optional[np.ndarray]:
+    """Column indices of a feasible matching, or None (see module doc).
+
+    first: columns to take before the LP order (the designer's previous solution, so a
+    re-solve after a decision starts from a repair of it).
+    """
     pa, pb = _side_sets(prog, "A"), _side_sets(prog, "B")
     order = np.lexsort((lp.reduced, -np.round(lp.x, 9)))
+    if first is not None and len(first):
+        order = np.concatenate([np.asarray(first, dtype=np.int64), order])
+    first_set = set() if first is None else set(int(k) for k in first)
     used_a: Set[int] = set()
     used_b: Set[int] = set()
     chosen_a: List[int] = []
     chosen_b: List[int] = []
     for k in order:
-        if lp.x[k] <= 1e-9 and len(chosen_a) > 0:
+        if lp.x[k] <= 1e-9 and len(chosen_a) > 0 and (first is None or k not in first_set):
             break
         a, b = int(prog.pair_a[k]), int(prog.pair_b[k])
         if pa[a] & used_a or pb[b] & used_b or a in chosen_a or b in chosen_b:

@@ -242,12 +242,12 @@ def solve_cover(cost: np.ndarray, rows: sparse.csr_matrix, time_limit: float, wo
     """
     started = time.perf_counter()
     q = len(cost)
-    cancelled = _Solve("unknown", None, None, -np.inf)
+    cancelled = _Solve("unknown", None, None, -np.inf)  # also: out of time while building
     model = cp_model.CpModel()
     x = []
     for lo in range(0, q, 5000):
         # Building a large model takes a while: stay responsive to cancel.
-        if cancel is not None and cancel.is_set():
+        if (cancel is not None and cancel.is_set()) or time.perf_counter() > started + time_limit:
             return cancelled
         x.extend(model.NewBoolVar(f"m{k}") for k in range(lo, min(q, lo + 5000)))
     rows = rows.tocsr()
@@ -256,7 +256,7 @@ def solve_cover(cost: np.ndarray, rows: sparse.csr_matrix, time_limit: float, wo
         if len(cols) == 0:
             return _Solve("infeasible", None, None, np.inf)
         model.AddExactlyOne([x[c] for c in cols])
-    if cancel is not None and cancel.is_set():
+    if (cancel is not None and cancel.is_set()) or time.perf_counter() > started + time_limit:
         return cancelled
     icost = np.rint(np.asarray(cost) * COST_SCALE).astype(np.int64)
     model.Minimize(cp_model.LinearExpr.WeightedSum(x, icost.tolist()))

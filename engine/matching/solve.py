@@ -171,7 +171,11 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
     if hinted.any() and _is_cover(prog, np.nonzero(hinted)[0]):
         best = np.nonzero(hinted)[0]
     else:
-        best = greedy_incumbent(prog, lp)
+        best = greedy_incumbent(prog, lp, np.nonzero(hinted)[0])
+        if hinted.any():  # also the plain greedy: the repair is not always better
+            plain = greedy_incumbent(prog, lp)
+            if plain is not None and (best is None or prog.cost[plain].sum() < prog.cost[best].sum()):
+                best = plain
         dive = lp_dive(prog, lp, t0 + 0.3 * time_limit, cancel)
         if dive is not None and (best is None or prog.cost[dive].sum() < prog.cost[best].sum()):
             best = dive
