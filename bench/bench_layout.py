@@ -36,7 +36,7 @@ def row(name: str, faces: int, req: int, stats: dict, seconds: float, cpu: float
         f"{name:<24} {faces:>6} {req:>4} {stats['n_patches']:>4} {100 * stats['within_2.5pct']:>7.1f} "
         f"{100 * stats['within_5pct']:>7.1f} {100 * stats['worst_stretch']:>7.1f} {stats['corners_max']:>4} "
         f"{stats['corners_mean']:>5.1f} {'yes' if stats['all_disks'] else 'NO':>5} {seconds:>7.2f} {cpu:>6.2f}"
-        + ("" if "symmetric" not in stats else f" {'exact' if stats['symmetric'] else 'approx':>6}")
+        + ("" if "mirror_agreement" not in stats else f" {100 * stats['mirror_agreement']:>6.1f}")
     )
 
 
@@ -44,7 +44,7 @@ HEADER = (
     f"{'garment':<24} {'faces':>6} {'req':>4} {'got':>4} {'<=2.5%':>7} {'<=5%':>7} {'worst%':>7} "
     f"{'cmax':>4} {'cmean':>5} {'disks':>5} {'time_s':>7} {'cpu_s':>6}"
 )
-SYM_HEADER = " mirror"
+SYM_HEADER = " mirror%"  # share of faces whose mirror face is in the mirror patch
 
 
 def read_obj_in_order(path: Path) -> tuple[np.ndarray, np.ndarray]:

@@ -1,41 +1,59 @@
-# PyInstaller spec: a one-folder build of reconfig-gui with its resources.
-#   pyinstaller --noconfirm --distpath packaging/dist --workpath packaging/build packaging/reconfig.spec
+# PyInstaller spec: the one-folder build of reconfig-gui with its resources.
+#   packaging/build.sh   (or: pyinstaller --noconfirm --distpath packaging/dist
+#                              --workpath packaging/build packaging/reconfig.spec)
+# Hooks for what PyInstaller misses are in packaging/hooks/ (pyvista's lazily imported VTK
+# modules, OR-Tools' libraries); pymeshlab's filter plug-ins come with the stock hook in
+# pyinstaller-hooks-contrib. packaging/shims/vtk.py replaces VTK's all-modules ``vtk``.
 import os
-from PyInstaller.utils.hooks import collect_all, collect_submodules
+
+from PyInstaller.utils.hooks import collect_data_files, collect_submodules
 
 ROOT = os.path.abspath(os.path.join(SPECPATH, ".."))
 
-datas = [(os.path.join(ROOT, "resources"), "resources")]
-binaries = []
-hiddenimports = collect_submodules("engine") + collect_submodules("reconfig_gui")
+# Resources travel as <bundle>/resources/ (reconfig_gui.app looks for ROOT/resources).
+datas = [
+    (os.path.join(ROOT, "resources", "icons"), os.path.join("resources", "icons")),
+    (os.path.join(ROOT, "resources", "samples"), os.path.join("resources", "samples")),
+]
+# Fonts and templates the exports read (not found by the import scan).
+datas += collect_data_files("reportlab", excludes=["**/tests/**"])
+datas += collect_data_files("ezdxf", excludes=["**/tests/**"])
 
-# What PyInstaller's own hooks miss: pymeshlab loads its filter plugins from a folder next
-# to the module; OR-Tools and libigl ship compiled extensions found only at run time; pyvista
-# imports VTK modules lazily by name.
-for pkg in ("pymeshlab", "ortools", "igl", "pyvista", "pyvistaqt", "superqt", "ezdxf", "reportlab", "shapely", "trimesh"):
-    d, b, h = collect_all(pkg)
-    datas += d
-    binaries += b
-    hiddenimports += h
-hiddenimports += [
-    "vtkmodules.all",
-    "vtkmodules.util.numpy_support",
-    "vtkmodules.qt.QVTKRenderWindowInteractor",
-    "vtkmodules.vtkRenderingOpenGL2",
-    "vtkmodules.vtkInteractionStyle",
-    "vtkmodules.vtkRenderingFreeType",
-    "scipy.sparse.linalg",
-    "scipy.optimize",
-    "scipy.spatial",
+hiddenimports = (
+    collect_submodules("engine")
+    + collect_submodules("reconfig_gui", filter=lambda n: n != "reconfig_gui.testing")
+)
+
+# Not needed by the application; most are pulled in by optional imports of its
+# dependencies. Qt: only Core, Gui, Widgets, OpenGL(Widgets) are used.
+QT_UNUSED = [
+    "QtWebEngineCore", "QtWebEngineWidgets", "QtWebEngineQuick", "QtWebChannel", "QtWebSockets", "QtWebView",
+    "QtQuick", "QtQuick3D", "QtQuickControls2", "QtQuickWidgets", "QtQml", "Qt3DCore", "Qt3DRender",
+    "Qt3DInput", "Qt3DLogic", "Qt3DAnimation", "Qt3DExtras", "QtMultimedia", "QtMultimediaWidgets",
+    "QtDataVisualization", "QtGraphs", "QtCharts", "QtPdf", "QtPdfWidgets", "QtBluetooth", "QtNfc",
+    "QtPositioning", "QtLocation", "QtSensors", "QtSerialPort", "QtSerialBus", "QtSql", "QtTest",
+    "QtDesigner", "QtHelp", "QtUiTools", "QtScxml", "QtRemoteObjects", "QtTextToSpeech",
+    "QtSpatialAudio", "QtHttpServer", "QtNetworkAuth", "QtStateMachine", "QtSvgWidgets", "QtAxContainer",
+]
+excludes = [f"PySide6.{m}" for m in QT_UNUSED] + [
+    "PyQt5", "PyQt6", "PySide2", "tkinter", "_tkinter", "IPython", "jupyter", "jupyter_client",
+    "ipykernel", "ipywidgets", "notebook", "nbformat", "trame", "trame_vtk", "trame_client",
+    "vtkmodules.all", "vtkmodules.web", "vtkmodules.test", "vtkmodules.tk", "vtkmodules.gtk",
+    "vtkmodules.wx", "vtkmodules.qt", "vtkmodules.generate_pyi",
+    "matplotlib.backends.backend_tkagg", "matplotlib.backends._backend_tk", "matplotlib.tests",
+    "numpy.tests", "scipy.tests", "pandas.tests", "pytest", "pytest_qt", "pytestqt", "_pytest",
+    "sphinx", "docutils", "torch", "tensorflow", "numba", "sympy", "dask", "pyarrow",
+    "pymeshlab.tests", "pyvista.examples", "pyvista.demos", "pyvista.jupyter", "pyvista.trame",
 ]
 
 a = Analysis(
     [os.path.join(SPECPATH, "launcher.py")],
-    pathex=[ROOT],
-    binaries=binaries,
+    pathex=[os.path.join(SPECPATH, "shims"), ROOT],
+    binaries=[],
     datas=datas,
     hiddenimports=hiddenimports,
-    excludes=["tkinter", "IPython", "PySide6.QtWebEngineCore", "PySide6.QtWebEngineWidgets", "torch"],
+    hookspath=[os.path.join(SPECPATH, "hooks")],
+    excludes=excludes,
     noarchive=False,
 )
 pyz = PYZ(a.pure)
@@ -45,7 +63,7 @@ exe = EXE(
     [],
     exclude_binaries=True,
     name="reconfig-gui",
-    console=True,
+    console=True,  # --selftest and errors print to the terminal; the .desktop entry hides it
     icon=os.path.join(ROOT, "resources", "icons", "app", "reconfig-256.png"),
 )
 coll = COLLECT(exe, a.binaries, a.datas, strip=False, upx=False, name="reconfig-gui")

@@ -59,6 +59,7 @@ class MainWindow(QMainWindow):
         self._selected_row = -1
         self._closing = False
         self.task_text = ""
+        self._recon_cache: dict = {}
         self.ask_before_close = True
 
         # Size first: docks tabified in a window that is resized afterwards leave stray
@@ -247,7 +248,7 @@ class MainWindow(QMainWindow):
         for dock in (self.settings_dock, self.matches_dock, self.metrics_dock, self.panels_dock):
             m.addAction(dock.toggleViewAction())
 
-        tb = self.addToolBar("Steps")
+        tb = self.steps_toolbar = self.addToolBar("Steps")
         tb.setObjectName("stepsToolbar")
         tb.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
         tb.addAction(self.act_open["A"])
@@ -265,7 +266,6 @@ class MainWindow(QMainWindow):
         tb.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
         for act in self.act_mode.values():
             tb.addAction(act)
-        self.steps_toolbar = self.findChild(type(tb), "stepsToolbar")
 
     # ------------------------------------------------------------------ garments
     def ask_open_garment(self, side: str) -> None:
@@ -319,8 +319,7 @@ class MainWindow(QMainWindow):
             settings = self.document.design.settings if self.document.design else self.settings
             design = engine_api.new_design(self.garments["A"], self.garments["B"], settings)
             if self.document.design is None:
-                self.document.reset(design)
-                self.document.undo_stack.resetClean()  # new garments: unsaved work
+                self.document.reset(design)  # nothing to save yet: the meshes are on disk
             else:
                 undo.push(self.document, design, "Open " + ", ".join(f"{s}: {g.name}" for s, g in loaded.items()))
         else:
@@ -466,6 +465,9 @@ class MainWindow(QMainWindow):
             self.open_session(path)
 
     def open_session(self, path: str) -> bool:
+        if self.runner.busy():
+            self.statusBar().showMessage(f"Wait for '{self.runner.title()}' to finish or cancel it.", 5000)
+            return False
         try:
             design = session.open_session(path)
         except ReconfigError as exc:
@@ -593,6 +595,8 @@ class MainWindow(QMainWindow):
 
     def _draw_views(self) -> None:
         design = self.document.design
+        # Reconstructions are kept for the current design only (designs are immutable).
+        self._recon_cache = {k: v for k, v in self._recon_cache.items() if k[0] == id(design)}
         for side, view in self.views.items():
             g = self.garments[side]
             if g is None:
@@ -605,16 +609,17 @@ class MainWindow(QMainWindow):
                 if design is None:
                     verts, faces, rgb, keys = scene.input_mesh(g)
                 else:
-                    verts, faces, rgb, keys = scene.mesh_for(design, side, mode, self.rows)
+                    verts, faces, rgb, keys = scene.mesh_for(design, side, mode, self.rows, self._recon_cache)
             except Exception as exc:  # a failed reconstruction must not blank the window
                 self.log.log(f"garment {side}: cannot show {scene.MODE_TITLES[mode].lower()} ({exc})")
                 mode = scene.INPUT
                 verts, faces, rgb, keys = scene.input_mesh(g)
-            identity = (id(g), mode == scene.RECONSTRUCTION)
-            new_geometry = self._shown.get(side, (None,))[0] != identity
-            if new_geometry or not view.has_mesh():
-                view.show_mesh(verts, faces, rgb, keys, reset_camera=self._shown.get(side, (None,))[0] is None
-                               or self._shown[side][0][0] != id(g))
+            # Same faces as last time: recolour only; new faces (another garment, or a
+            # reconstruction of another design): rebuild, and reframe for a new garment.
+            identity = (id(g), id(design) if mode == scene.RECONSTRUCTION else None, len(faces))
+            previous = self._shown.get(side)
+            if previous is None or previous[0] != identity or not view.has_mesh():
+                view.show_mesh(verts, faces, rgb, keys, reset_camera=previous is None or previous[0][0] != id(g))
             else:
                 view.set_colors(rgb, keys)
             self._shown[side] = (identity, mode)
@@ -650,11 +655,10 @@ class MainWindow(QMainWindow):
         self.match_table.setEnabled(not busy)
         self.panel_canvas.setInteractive(not busy)
         self.undo_view.setEnabled(not busy)
-        if self.steps_toolbar is not None:
-            for step, act in self.act_step.items():
-                button = self.steps_toolbar.widgetForAction(act)
-                if button is not None:
-                    button.setStyleSheet("background: #ffd98a;" if step in steps.stale(design) else "")
+        for step, act in self.act_step.items():
+            button = self.steps_toolbar.widgetForAction(act)
+            if button is not None:
+                button.setStyleSheet("background: #ffd98a;" if step in steps.stale(design) else "")
 
     def _update_title(self, *_) -> None:
         name = Path(self.document.path()).name if self.document.path() else "untitled"

@@ -115,8 +115,8 @@ class PanelItem(QGraphicsPathItem):
         pen.setCosmetic(True)
         grain.setPen(pen)
         grain.setZValue(2)
-        label = QGraphicsSimpleTextItem(f"{panel.label}  (A{panel.seg_a} / B{panel.seg_b})"
-                                        + ("  edited" if panel.edited else ""), self)
+        label = QGraphicsSimpleTextItem(f"{panel.label}: A{panel.seg_a} · B{panel.seg_b}"
+                                        + (" (edited)" if panel.edited else ""), self)
         label.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
         label.setPos(QPointF(lo[0], hi[1] + 8))
         label.setZValue(3)
@@ -165,15 +165,29 @@ class PanelCanvas(QGraphicsView):
             self.centerOn(text)
             return
         by_row = scene.panel_rows(design, table)
-        x = 0.0
+        items = []
         for panel, row in zip(design.panels, by_row):
             item = PanelItem(self, design, panel, int(row), editable)
-            box = item.childrenBoundingRect()
-            item.setPos(x - box.left(), 0)
-            x += box.width() + GAP_MM
             s.addItem(item)
             self.items_by_panel[panel.id] = item
+            items.append(item)
+        self._arrange(items)
         self.fit_all()
+
+    @staticmethod
+    def _arrange(items: List["PanelItem"]) -> None:
+        """Lay the panels out in rows (about twice as many columns as rows, to suit a
+        wide dock), each row as tall as its tallest panel."""
+        cols = max(1, int(np.ceil(np.sqrt(2 * len(items)))))
+        y = 0.0
+        for start in range(0, len(items), cols):
+            row = items[start:start + cols]
+            boxes = [it.childrenBoundingRect() for it in row]
+            x = 0.0
+            for it, box in zip(row, boxes):
+                it.setPos(x - box.left(), y - box.top())
+                x += box.width() + GAP_MM
+            y += max(b.height() for b in boxes) + GAP_MM * 1.5
 
     def highlight_row(self, design: Optional[Design], table: List[scene.Row], row: int) -> None:
         if design is None:

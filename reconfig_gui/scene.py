@@ -89,18 +89,24 @@ def panel_rows(design: Design, table: List[Row]) -> np.ndarray:
     return np.array([index.get((p.seg_a, p.seg_b), -1) for p in design.panels], dtype=np.int64)
 
 
-def mesh_for(design: Design, side: str, mode: str, table: List[Row]) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def mesh_for(design: Design, side: str, mode: str, table: List[Row], cache: Optional[dict] = None) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(vertices, faces, face_rgb uint8, face_keys) for one viewport in one mode.
 
     face_keys is the row index of each face whatever the mode, so a click selects a
-    match even while patches are shown.
+    match even while patches are shown. ``cache`` keeps reconstructions, keyed by
+    (id(design), side), since rebuilding one takes a while.
     """
     g = garment(design, side)
     if mode == RECONSTRUCTION:
         fn = engine_api.pipeline("reconstruct")
         if fn is None or not design.panels:
             raise LookupError("no reconstruction: fit the panels first")
-        rec = fn(design, side)
+        key = (id(design), side)
+        rec = cache.get(key) if cache is not None else None
+        if rec is None:
+            rec = fn(design, side)
+            if cache is not None:
+                cache[key] = rec
         if hasattr(rec, "face_panel"):
             vertices, faces, face_panel = rec.vertices, rec.faces, rec.face_panel
         else:

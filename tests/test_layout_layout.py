@@ -113,7 +113,7 @@ def test_symmetric_layout_mirrors_about_x0():
     pairs = set(zip(lay.face_patch.tolist(), lay.face_patch[mirror].tolist()))
     # the mirror of a patch is one patch: the face pairs define a bijection of patches
     assert len(pairs) == lay.n_patches
-    assert lay.stats["symmetric"] and lay.stats["all_disks"]
+    assert lay.stats["mirror_agreement"] == 1.0 and lay.stats["all_disks"]
 
 
 def test_asymmetric_garment_refuses_symmetry():

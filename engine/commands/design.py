@@ -91,7 +91,7 @@ def run(args) -> int:
     tmp = Path(tempfile.mkdtemp(prefix=".reconfig-", dir=out))
     try:
         from ..export import ExportOptions, export_design
-        from ..export.render import render_preview
+        from ..preview import render_preview
 
         save_design(design, tmp / "design.json")
         with open(tmp / "report.json", "w", encoding="utf-8") as fh:

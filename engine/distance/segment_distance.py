@@ -17,7 +17,7 @@ import numpy as np
 
 from ..model import Segment
 from ..progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
-from .turning import turning_distance_matrix
+from .turning import clean_polygon, turning_distance_matrix
 
 # FFT grid sizes. The coarse level is refined exactly around the grid's basins, and a
 # finer grid means fewer nearby events to evaluate (measured faster than 128 overall).
@@ -34,7 +34,10 @@ def scale_distance(areas_a: np.ndarray, areas_b: np.ndarray) -> np.ndarray:
 
 def _polygons(segments: Sequence[Segment]):
     fine = [np.asarray(s.flattening.polygon, dtype=float) for s in segments]
-    coarse = [np.asarray(s.flattening.coarse_polygon, dtype=float) for s in segments]
+    # A boundary with fewer than 3 distinct seam end points has no coarse shape of its
+    # own: its coarse level is the fine boundary.
+    coarse = [c if len(clean_polygon(c)) >= 3 else f
+              for c, f in zip((np.asarray(s.flattening.coarse_polygon, dtype=float) for s in segments), fine)]
     areas = np.array([s.flattening.area_2d for s in segments], dtype=float)
     bad = [s.id for s, a in zip(segments, areas) if not (a > 0)]
     if bad:

@@ -29,7 +29,7 @@ from .patch_stretch import StretchCache
 from .patch_topology import corner_angles, corners_per_patch, patch_boundaries, patch_topology
 from .refine import MAX_CORNERS, RefineContext, enforce_corners, enforce_disks, merge_down, refine_stretch
 from .seams import seams_from_labels
-from .symmetry import mirror_map, symmetric_labels
+from .symmetry import mirror_agreement, mirror_map, symmetric_labels
 
 MIN_FACES_PER_PATCH = 20
 COUNT_TOLERANCE = 0.15  # the patch count may end within 15% of the request
@@ -85,7 +85,7 @@ def compute_layout(
     layout.stats = layout_stats(garment, layout, graph=graph, cancel=cancel)
     layout.stats["requested"] = int(n_patches)
     if settings.symmetric:
-        layout.stats["symmetric"] = bool(len(set(zip(labels.tolist(), labels[mirror].tolist()))) == n)
+        layout.stats["mirror_agreement"] = mirror_agreement(labels, mirror)
     layout.stats["time_s"] = round(t_layout, 3)
     progress(1.0, f"{n} patches")
     return layout
@@ -131,7 +131,7 @@ def _symmetric_corner_fix(ctx: RefineContext, labels, mirror, half, n_patches: i
             best, best_excess = again, e
     if best_excess > 0 and excess(fixed) < best_excess:
         # the corner limit is a requirement, exact symmetry a wish: give up symmetry for
-        # the few patches the fix touched (stats["symmetric"] says so)
+        # the few patches the fix touched (stats["mirror_agreement"] says how much)
         return fixed
     return best
 
@@ -197,6 +197,8 @@ def _layout_labels(
     labels = straighten_seams(graph, labels, frames, field, cancel)
     progress(0.9, "corners")
     labels = enforce_corners(ctx, labels, max_count, cancel)
+    # corner fixes move faces by whole layers: re-trace the seams they left jagged
+    labels = enforce_corners(ctx, straighten_seams(graph, labels, frames, field, cancel), max_count, cancel)
     # straightening and corner fixes moved seams: test the stretch once more, and straighten
     # the seams any split made
     before = compact_labels(labels)

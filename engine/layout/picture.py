@@ -40,23 +40,22 @@ def render_layout(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarra
     img = Image.new("RGB", (2 * size, size), (255, 255, 255))
     draw = ImageDraw.Draw(img)
     light = np.array([0.3, 0.4, 1.0]) / np.linalg.norm([0.3, 0.4, 1.0])
-    seam = np.flatnonzero(
-        (graph.edge_faces[:, 1] < 0) | (face_patch[graph.edge_faces[:, 0]] != face_patch[np.maximum(graph.edge_faces[:, 1], 0)])
-    )
+    ef = graph.edge_faces
+    is_seam = (ef[:, 1] < 0) | (face_patch[ef[:, 0]] != face_patch[np.maximum(ef[:, 1], 0)])
+    face_seams = is_seam[graph.face_edges]  # (m, 3): side k of face f is a seam
     for view, sign in enumerate((1.0, -1.0)):  # front: camera on +z; back: on -z, x mirrored
         x = sign * v[:, 0] * scale + size * (view + 0.5)
         y = -v[:, 1] * scale + size * 0.5
-        depth = sign * v[:, 2]
-        fdepth = depth[faces].mean(axis=1)
+        fdepth = (sign * v[:, 2])[faces].mean(axis=1)
         nz = np.abs(np.einsum("ij,j->i", graph.normals * np.array([sign, 1.0, sign]), light))
         shade = 0.35 + 0.65 * nz
         for fi in np.argsort(fdepth, kind="stable"):
             c = tuple(int(255 * k) for k in cols[face_patch[fi]] * shade[fi])
-            pts = [(float(x[j]), float(y[j])) for j in faces[fi]]
+            tri = faces[fi]
+            pts = [(float(x[j]), float(y[j])) for j in tri]
             draw.polygon(pts, fill=c, outline=c)
-        # seams only where they face the camera: both sides' faces not all behind
-        front = depth[graph.edge_verts[seam]].mean(axis=1) >= np.percentile(fdepth, 35)
-        for e in seam[front]:
-            a, b = graph.edge_verts[e]
-            draw.line([(float(x[a]), float(y[a])), (float(x[b]), float(y[b]))], fill=(20, 20, 20), width=2)
+            # a face's seams are drawn with it, so nearer faces hide them (painter's order)
+            for k in np.flatnonzero(face_seams[fi]):
+                a, b = tri[k], tri[(k + 1) % 3]
+                draw.line([(float(x[a]), float(y[a])), (float(x[b]), float(y[b]))], fill=(20, 20, 20), width=2)
     img.save(str(path))

@@ -70,3 +70,13 @@ def fill_unlabelled(graph: DualGraph, labels: np.ndarray) -> np.ndarray:
             break
         out = np.where(todo & (take >= 0), take, out)
     return out
+
+
+def mirror_agreement(labels: np.ndarray, mirror: np.ndarray) -> float:
+    """Share of faces whose mirror face lies in their patch's mirror patch (the patch most
+    of the patch's mirrored faces fall in): 1.0 for an exactly symmetric layout."""
+    n = int(labels.max()) + 1
+    pair = labels * n + labels[mirror]
+    counts = np.bincount(pair, minlength=n * n).reshape(n, n)
+    best = counts.argmax(axis=1)
+    return float(np.mean(labels[mirror] == best[labels]))

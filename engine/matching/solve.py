@@ -5,8 +5,9 @@ Phases (see program.py for why each is exact):
 2. LP relaxation -> lower bound and reduced costs (an integral LP optimum is proven
    optimal at once);
 3. incumbent: the previous solution if still a complete cover, else the better of an
-   LP-guided greedy and an LP dive (incumbent.py), improved by CP-SAT on the columns of
-   smallest reduced cost (grown while it pays);
+   LP-guided greedy and an LP dive (incumbent.py), improved by exact re-solves of small
+   neighbourhoods (neighbourhood.py) and CP-SAT on the columns of smallest reduced
+   cost (grown while it pays);
 4. reduced-cost fixing against the incumbent, then CP-SAT on what is left, hinted with
    the incumbent; its optimum is the global optimum.
 """
@@ -24,10 +25,12 @@ from ..progress import CancelFlag, ProgressFn, no_progress
 from .decisions import DecisionsLike, check_decisions, normalise_decisions
 from .incumbent import greedy_incumbent, lp_dive
 from .infeasible import explain_infeasible
+from .neighbourhood import improve
 from .program import Program, Reporter, build_program, relax, solve_cover
 from .result import MatchingResult
 
 FIRST_RESTRICTION = 2000  # columns in the first incumbent search
+NEIGHBOURHOOD_SHARE = 0.3  # of the remaining time, for neighbourhood search on the incumbent
 MIN_SOLVE_S = 0.5  # no new CP-SAT phase with less time than this left (building one takes time)
 RC_TOL = 1e-5  # slack on reduced-cost fixing for LP tolerances and cost rounding
 
@@ -181,6 +184,9 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
             best = dive
     if best is not None:
         report.solution(float(prog.cost[best].sum()), -np.inf)
+        # Local improvement first: far cheaper than CP-SAT on the whole program, and a
+        # better incumbent makes reduced-cost fixing drop more columns.
+        best = improve(prog, best, time.perf_counter() + NEIGHBOURHOOD_SHARE * remaining(), report, cancel)
     stats["incumbent_s"] = time.perf_counter() - t0
     order = np.argsort(lp.reduced, kind="stable")
     size = min(prog.n_columns, max(FIRST_RESTRICTION, 20 * prog.rows.shape[0]))
