@@ -8,6 +8,7 @@ crash never leaves a half-written file where a good one was.
 
 from __future__ import annotations
 
+import base64
 import dataclasses
 import json
 import os
@@ -15,6 +16,8 @@ import tempfile
 import typing
 from pathlib import Path
 from typing import Any
+
+import zlib
 
 import numpy as np
 
@@ -26,7 +29,13 @@ def to_jsonable(obj: Any) -> Any:
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         return {f.name: to_jsonable(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
     if isinstance(obj, np.ndarray):
-        return {"__nd__": str(obj.dtype), "shape": list(obj.shape), "data": obj.ravel().tolist()}
+        if obj.size <= 16 or obj.dtype == object:
+            return {"__nd__": str(obj.dtype), "shape": list(obj.shape), "data": obj.ravel().tolist()}
+        # Big arrays (meshes, flattenings) as compressed little-endian bytes: a design with
+        # 600 flattened candidates is then a few MB instead of tens.
+        raw = np.ascontiguousarray(obj, dtype=obj.dtype.newbyteorder("<")).tobytes()
+        return {"__nd__": str(obj.dtype), "shape": list(obj.shape),
+                "zb64": base64.b64encode(zlib.compress(raw, 6)).decode("ascii")}
     if isinstance(obj, (np.integer,)):
         return int(obj)
     if isinstance(obj, (np.floating,)):
@@ -46,7 +55,11 @@ def _decode(value: Any, hint: Any) -> Any:
     if value is None:
         return None
     if isinstance(value, dict) and "__nd__" in value:
-        return np.asarray(value["data"], dtype=value["__nd__"]).reshape(value["shape"])
+        dtype = np.dtype(value["__nd__"])
+        if "zb64" in value:
+            raw = zlib.decompress(base64.b64decode(value["zb64"]))
+            return np.frombuffer(raw, dtype=dtype.newbyteorder("<")).astype(dtype).reshape(value["shape"])
+        return np.asarray(value["data"], dtype=dtype).reshape(value["shape"])
     origin = typing.get_origin(hint)
     args = typing.get_args(hint)
     if origin is typing.Union:
@@ -89,6 +102,10 @@ def write_json_atomic(path: str | os.PathLike, data: Any, indent: int | None = N
             json.dump(data, fh, indent=indent, allow_nan=False)
             fh.flush()
             os.fsync(fh.fileno())
+        # mkstemp makes the file private (0600); a design is an ordinary document.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
     except BaseException:
         try:

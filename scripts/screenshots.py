@@ -42,7 +42,7 @@ def main() -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     app = QApplication.instance() or QApplication(sys.argv[:1])
-    from reconfig_gui import app as app_module, engine_api, scene, steps
+    from reconfig_gui import app as app_module, scene, steps
     from reconfig_gui.main_window import MainWindow
     from reconfig_gui.testing import tube_design, write_test_garments
 
@@ -85,6 +85,8 @@ def main() -> int:
             real = False
             break
         w.set_mode(mode)
+        if step == steps.FIT:
+            w.show_tab(w.panel_canvas)
         shot(name)
     if not real:
         print("showing the review views on the hand-made design")
@@ -93,10 +95,10 @@ def main() -> int:
         shot("02-patches.png")
         w.set_mode(scene.SEGMENTS)
         shot("03-matches.png")
+        w.show_tab(w.panel_canvas)
+        shot("04-panels.png")
     w.match_table.select_row(1)
     shot("05-selected-match.png")
-    w.show_tab(w.panel_canvas)
-    shot("04-panels.png")
     if scene.RECONSTRUCTION in scene.available_modes(w.document.design):
         w.set_mode(scene.RECONSTRUCTION)
         shot("06-reconstruction.png")

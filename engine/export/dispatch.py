@@ -75,6 +75,9 @@ def export_design(design: Design, fmt: str, path: str | os.PathLike, options: Op
         result = FORMATS[fmt](design, target, options)
         check(cancel)
         if target != path:
+            umask = os.umask(0)  # mkstemp made it private (0600); an export is a document
+            os.umask(umask)
+            os.chmod(target, 0o666 & ~umask)
             os.replace(target, path)
             result.paths = [path if p == target else p for p in result.paths]
     except PermissionError:
