@@ -8,6 +8,7 @@ Prints: distance matrix time (both levels, direct and mirrored), the fast distan
 error against the exact one on a sample, the IP's time to proven optimum (or its gap at
 the time limit), its history, and a re-solve after rejecting one chosen pair.
 Targets: distance 300 x 300 < 2 s; IP optimal < 10 s; re-solve < 3 s.
+Also prints os.getloadavg(): on a shared machine wall times are inflated by the load.
 
     .venv/bin/python bench/bench_matching.py [--seeds 0 1] [--time-limit 30]
 """
@@ -31,11 +32,11 @@ from engine.model import REJECTED  # noqa: E402
 
 
 def distances(fa, ca, aa, fb, cb, ab, lam=0.2, beta=1.0):
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     direct = shape_distance(fa, ca, fb, cb, lam, False)
     mirrored = shape_distance(fa, ca, fb, cb, lam, True)
     D = np.minimum(direct, mirrored) + beta * scale_distance(aa, ab)
-    return D, time.perf_counter() - t0
+    return D, time.perf_counter() - t0, time.process_time() - c0
 
 
 def fine_error(fa, fb, n=12):
@@ -69,22 +70,26 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[0])
     ap.add_argument("--time-limit", type=float, default=30.0)
     args = ap.parse_args()
+    import os
+
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     rows = []
     for seed in args.seeds:
         rng = np.random.default_rng(seed)
         sa, fa, ca, aa = voronoi_garment(30, 300, 6, rng, "A")
         sb, fb, cb, ab = voronoi_garment(30, 300, 6, rng, "B")
-        D, t_dist = distances(fa, ca, aa, fb, cb, ab)
+        D, t_dist, cpu_dist = distances(fa, ca, aa, fb, cb, ab)
         emax, emean, dmean = fine_error(fa, fb)
         print(f"seed {seed}: {len(sa)} x {len(sb)} segments, fine {np.mean([len(f) for f in fa]):.0f} vertices, "
               f"coarse {np.mean([len(c) for c in ca]):.1f}")
-        print(f"  distance matrix (fine + coarse, direct + mirrored): {t_dist:.2f} s")
+        print(f"  distance matrix (fine + coarse, direct + mirrored): {t_dist:.2f} s wall, {cpu_dist:.2f} s CPU")
         print(f"  fine-level fast vs exact (12 x 12): max |err| {emax:.2e}, mean {emean:.2e} (mean d {dmean:.3f})")
         v = ip_run(sa, sb, D, args.time_limit, "IP, Voronoi instance")
         sa2, sb2, D2 = synthetic_instance(30, 300, seed=seed)
         s = ip_run(sa2, sb2, D2, args.time_limit, "IP, synthetic-distance instance")
-        rows.append((seed, t_dist, emax) + v + s)
+        rows.append((seed, cpu_dist, emax) + v + s)
     print()
+    print("(dist s = CPU seconds of the distance matrix: the machine is shared, wall time varies)")
     print(f"{'seed':>4} {'dist s':>7} {'fine err':>9} | {'voronoi IP':>12} {'s':>6} {'re-solve':>10} {'s':>6} | "
           f"{'synthetic IP':>12} {'s':>6} {'re-solve':>10} {'s':>6}")
     for r in rows:

@@ -23,6 +23,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("garment_b", nargs="?", help="mesh of garment B (default: the bundled crop top)")
     p.add_argument("--units", choices=UNITS, default="auto", help="units of the mesh files (default: guess)")
     p.add_argument("--design", help="open a saved design instead of two meshes")
+    p.add_argument("--selftest", action="store_true",
+                   help="check the installation: run the steps on the bundled pair, exit 0 if all went well")
     return p
 
 
@@ -60,6 +62,11 @@ def start(argv: Optional[List[str]] = None):
 
 
 def main(argv: Optional[List[str]] = None) -> int:
+    args = build_parser().parse_args(argv)
+    if args.selftest:  # check the installation: run the steps on the bundled pair, then exit
+        from .selftest import run_selftest
+
+        return run_selftest(args)
     app, _window = start(argv)
     return app.exec()
 

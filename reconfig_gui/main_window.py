@@ -134,6 +134,7 @@ class MainWindow(QMainWindow):
         self.metrics_dock = self._dock("Metrics and history", "metricsDock", self.review_tabs, R)
         self.panel_canvas = PanelCanvas()
         self.panel_canvas.corners_edited.connect(self._on_corners_edited)
+        self.panel_canvas.refit_requested.connect(self._on_refit)
         self.log = LogView()
         self.bottom_tabs = QTabWidget()
         self.bottom_tabs.setDocumentMode(True)
@@ -430,6 +431,15 @@ class MainWindow(QMainWindow):
         label = next((p.label for p in design.panels if p.id == panel_id), str(panel_id))
         self.runner.run(f"Edit panel {label}", lambda progress, cancel: fn(design, panel_id, corners),
                         lambda new: undo.push(self.document, new, f"Move corners of panel {label}"))
+
+    def _on_refit(self, panel_id: int) -> None:
+        design = self.document.design
+        fn = engine_api.pipeline("refit_panel")
+        if design is None or fn is None or self.runner.busy():
+            return
+        label = next((p.label for p in design.panels if p.id == panel_id), str(panel_id))
+        self.runner.run(f"Refit panel {label}", lambda progress, cancel: fn(design, panel_id),
+                        lambda new: undo.push(self.document, new, f"Refit panel {label}"))
 
     def _on_face_picked(self, side: str, face: int, key: int) -> None:
         if key >= 0:

@@ -13,7 +13,7 @@ import numpy as np
 from PySide6.QtCore import QPointF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPen, QPolygonF
 from PySide6.QtWidgets import (QGraphicsEllipseItem, QGraphicsItem, QGraphicsPathItem, QGraphicsPolygonItem,
-                               QGraphicsScene, QGraphicsSimpleTextItem, QGraphicsView, QWidget)
+                               QGraphicsScene, QGraphicsSimpleTextItem, QGraphicsView, QMenu, QWidget)
 
 from engine.model import Design, Panel, Placement
 
@@ -141,6 +141,7 @@ class PanelCanvas(QGraphicsView):
     """Signals: corners_edited(panel_id, corners (k, 2) metres)."""
 
     corners_edited = Signal(int, object)
+    refit_requested = Signal(int)
 
     def __init__(self, parent: Optional[QWidget] = None):
         super().__init__(parent)
@@ -158,6 +159,7 @@ class PanelCanvas(QGraphicsView):
         s = self.scene()
         s.clear()
         self.items_by_panel = {}
+        self.editable = editable
         if design is None or not design.panels:
             text = s.addSimpleText("No panels yet: run Fit panels.")
             text.setBrush(QBrush(QColor("#777777")))
@@ -205,6 +207,22 @@ class PanelCanvas(QGraphicsView):
         rect = self.scene().itemsBoundingRect()
         if rect.isValid() and not rect.isEmpty():
             self.fitInView(rect.adjusted(-20, -20, 20, 20), Qt.AspectRatioMode.KeepAspectRatio)
+
+    def panel_at(self, pos) -> Optional[PanelItem]:
+        item = self.itemAt(pos)
+        while item is not None and not isinstance(item, PanelItem):
+            item = item.parentItem()
+        return item
+
+    def contextMenuEvent(self, event):
+        item = self.panel_at(event.pos())
+        if item is None or not self.editable:
+            return
+        menu = QMenu(self)
+        act = menu.addAction(f"Refit panel {item.panel.label} (undo the hand edits)")
+        act.setEnabled(item.panel.edited)
+        act.triggered.connect(lambda: self.refit_requested.emit(item.panel.id))
+        menu.exec(event.globalPos())
 
     def wheelEvent(self, event):
         factor = 1.2 if event.angleDelta().y() > 0 else 1 / 1.2

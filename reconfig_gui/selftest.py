@@ -87,22 +87,34 @@ def _run(args, tmp: Path) -> str:
     from .main_window import MainWindow
 
     t_start = time.perf_counter()
-    app = QApplication.instance() or QApplication(sys.argv[:1])
-    app.setOrganizationName(app_module.ORGANIZATION)
-    app.setApplicationName(app_module.APPLICATION)
-    app.setApplicationDisplayName("reconfig")
-    qs = QSettings(str(tmp / "settings.ini"), QSettings.Format.IniFormat)
-    window = MainWindow(qsettings=qs, recovery_dir=tmp / "recovery", units=getattr(args, "units", "auto"))
+    paths = _bundled_pair(args)
+    units = getattr(args, "units", "auto")
+    # The user's settings, recent files and recovery folder stay untouched: Qt finds them
+    # through these variables (QSettings, QStandardPaths).
+    for var, sub in (("XDG_CONFIG_HOME", "config"), ("XDG_DATA_HOME", "data"), ("XDG_STATE_HOME", "state")):
+        os.environ[var] = str(tmp / sub)
+    if hasattr(app_module, "start"):
+        # The application's own start-up: QApplication, icon, main window, opening the
+        # garments (the reading runs in a worker; its result is applied when events run).
+        app, window = app_module.start([paths["A"], paths["B"], "--units", units])
+        opened = True
+    else:
+        app = QApplication.instance() or QApplication(sys.argv[:1])
+        app.setOrganizationName(app_module.ORGANIZATION)
+        app.setApplicationName(app_module.APPLICATION)
+        window = MainWindow(qsettings=QSettings(str(tmp / "settings.ini"), QSettings.Format.IniFormat),
+                            recovery_dir=tmp / "recovery", units=units)
+        window.show()
+        opened = False
     window.ask_before_close = False
+    # The settings a new design takes (applied when both garments are read).
+    window.settings = dataclasses.replace(window.settings, **SELFTEST_SETTINGS)
     errors = []
     window.runner.failed.connect(lambda title, message, details: errors.append((title, message, details)))
     try:
         window.show()
         _wait(app, window.isVisible, 30, "showing the main window")
-        # The settings the window uses for a new design (the settings dock shows them).
-        window.settings = dataclasses.replace(window.settings, **SELFTEST_SETTINGS)
-        paths = _bundled_pair(args)
-        if not window.open_garments(paths, getattr(args, "units", "auto")):
+        if not opened and not window.open_garments(paths, units):
             raise SelftestError("the window refused to open the garments")
         _wait(app, lambda: not window.runner.busy() and (errors or window.document.design is not None),
               STEP_TIMEOUT_S, "opening the garments")

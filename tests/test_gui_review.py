@@ -148,6 +148,13 @@ def test_panel_canvas_draws_panels_and_drags_a_corner(window, qtbot):
     assert w.document.design is not before, w.log.toPlainText()
     assert w.document.design.panels[0].edited
     assert not np.allclose(w.document.design.panels[0].corners, before.panels[0].corners)
+    edited = w.document.design
+    if engine_api.has("refit_panel"):  # the canvas's context menu: back to the optimiser
+        with qtbot.waitSignal(w.runner.finished, timeout=30000):
+            canvas.refit_requested.emit(0)
+        assert not w.document.design.panels[0].edited, w.log.toPlainText()
+        w.act_undo.trigger()
+        assert w.document.design is edited
     w.act_undo.trigger()
     assert w.document.design is before
 

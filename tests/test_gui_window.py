@@ -7,7 +7,8 @@ pytest.importorskip("pyvistaqt")
 
 from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
 
-from reconfig_gui import app as app_module  # noqa: E402
+from reconfig_gui import app as app_module, engine_api  # noqa: E402
+from reconfig_gui.recent import recent_files  # noqa: E402
 from reconfig_gui.testing import make_window_factory, non_background_share, write_test_garments  # noqa: E402
 
 pytestmark = pytest.mark.gui
@@ -35,7 +36,9 @@ def test_window_shows_both_garments_reports_bad_files_and_closes_cleanly(make_wi
         assert share > 0.05, f"viewport {side} looks blank ({share:.1%} non-background pixels)"
         assert w.garments[side].name in view.title()
     assert w.document.design is not None
-    assert w.act_step["decompose"].isEnabled()
+    assert not w.document.is_dirty()  # nothing to save yet: the meshes are on disk
+    assert {str(p.resolve()) for p in garments.values()} <= set(recent_files(w.qsettings))
+    assert w.act_step["decompose"].isEnabled() == engine_api.has("decompose")
     assert not w.act_step["fit"].isEnabled()
     assert not w.act_export.isEnabled()
 

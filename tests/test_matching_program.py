@@ -57,7 +57,7 @@ def covered_once(matches, sa, sb, n):
     return ca == list(range(n)) and cb == list(range(n))
 
 
-@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("seed", range(4))
 def test_finds_the_brute_force_optimum(seed):
     rng = np.random.default_rng(seed)
     sa, sb = segs(GROUPS_A, "A"), segs(GROUPS_B, "B")

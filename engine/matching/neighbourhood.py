@@ -57,6 +57,6 @@ def improve(prog: Program, best: np.ndarray, deadline: float, report: Optional[R
             stale = 0
         else:
             stale += 1
-            if stale > 200:  # every small neighbourhood has been tried many times
+            if stale > 50:  # the small neighbourhoods have been tried many times over
                 break
     return best

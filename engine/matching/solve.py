@@ -186,7 +186,8 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
         report.solution(float(prog.cost[best].sum()), -np.inf)
         # Local improvement first: far cheaper than CP-SAT on the whole program, and a
         # better incumbent makes reduced-cost fixing drop more columns.
-        best = improve(prog, best, time.perf_counter() + NEIGHBOURHOOD_SHARE * remaining(), report, cancel)
+        if prog.n_columns > FIRST_RESTRICTION:  # small programs go straight to CP-SAT
+            best = improve(prog, best, time.perf_counter() + NEIGHBOURHOOD_SHARE * remaining(), report, cancel)
     stats["incumbent_s"] = time.perf_counter() - t0
     order = np.argsort(lp.reduced, kind="stable")
     size = min(prog.n_columns, max(FIRST_RESTRICTION, 20 * prog.rows.shape[0]))
