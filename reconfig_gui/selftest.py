@@ -24,7 +24,8 @@ from pathlib import Path
 from typing import Callable, Optional
 
 # Small settings: the whole run takes well under a minute on the bundled pair.
-SELFTEST_SETTINGS = dict(patches_a=8, patches_b=8, segment_max=3, candidate_cap=60, time_limit=20.0)
+SELFTEST_SETTINGS = dict(patches_a=8, patches_b=8, segment_max=3, candidate_cap=60, time_limit=20.0,
+                         fit_iterations=150, fit_restarts=1)
 TIMEOUT_S = float(os.environ.get("RECONFIG_SELFTEST_TIMEOUT", "300"))
 STEP_TIMEOUT_S = TIMEOUT_S
 

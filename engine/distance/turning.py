@@ -228,6 +228,7 @@ class ExactTable:
         self.bv = np.zeros((len(fb), mB - 1))
         self.sb1 = np.empty(len(fb))
         self.sb2 = np.empty(len(fb))
+        self.nb = np.array([len(tf.breaks) for tf in fb], dtype=np.int64)  # breakpoints of each B
         for k, tf in enumerate(fb):
             n = len(tf.breaks)
             self.bb[k, :n] = tf.breaks
@@ -239,18 +240,29 @@ class ExactTable:
     def __call__(self, ia: np.ndarray, ib: np.ndarray, t: np.ndarray) -> np.ndarray:
         """(q,) exact h for pairs (ia, ib) (q,) at shifts t (q,) in [0, 1)."""
         out = np.empty(len(t))
-        mB = self.bb.shape[1]
-        chunk = max(1, 2_000_000 // mB)
+        # Candidates are grouped by B's size so the padding only reaches the group's largest.
+        size = self.nb[ib]
+        group = np.ceil(np.log2(np.maximum(size, 2))).astype(np.int64)
+        for g in np.unique(group):
+            idx = np.nonzero(group == g)[0]
+            m = int(size[idx].max())
+            out[idx] = self._eval(ia[idx], ib[idx], t[idx], m)
+        return np.maximum(out, 0.0)
+
+    def _eval(self, ia, ib, t, m):
+        out = np.empty(len(t))
+        chunk = max(1, 2_000_000 // m)
         kn, F, G = self.knots, self.F, self.G
+        bb, bv = self.bb[:, :m], self.bv[:, :m - 1]
         for lo in range(0, len(t), chunk):
             sl = slice(lo, lo + chunk)
             off = 3.0 * ia[sl] + t[sl]
             sa1 = np.interp(off + 1.0, kn, F) - np.interp(off, kn, F)
             sa2 = np.interp(off + 1.0, kn, G) - np.interp(off, kn, G)
-            Fb = np.interp(self.bb[ib[sl]] + off[:, None], kn, F)
-            cross = np.einsum("qm,qm->q", Fb[:, 1:] - Fb[:, :-1], self.bv[ib[sl]])
+            Fb = np.interp(bb[ib[sl]] + off[:, None], kn, F)
+            cross = np.einsum("qm,qm->q", Fb[:, 1:] - Fb[:, :-1], bv[ib[sl]])
             out[sl] = sa2 - 2.0 * cross + self.sb2[ib[sl]] - (sa1 - self.sb1[ib[sl]]) ** 2
-        return np.maximum(out, 0.0)
+        return out
 
 
 def _events_near(t0: np.ndarray, ca: np.ndarray, cb_sorted: np.ndarray, ib: np.ndarray, reach: float):

@@ -179,7 +179,7 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
             plain = greedy_incumbent(prog, lp)
             if plain is not None and (best is None or prog.cost[plain].sum() < prog.cost[best].sum()):
                 best = plain
-        dive = lp_dive(prog, lp, t0 + 0.3 * time_limit, cancel)
+        dive = lp_dive(prog, lp, t0 + 0.5 * time_limit, cancel)
         if dive is not None and (best is None or prog.cost[dive].sum() < prog.cost[best].sum()):
             best = dive
     if best is not None:
