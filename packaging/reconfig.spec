@@ -5,6 +5,9 @@
 # modules, OR-Tools' libraries); pymeshlab's filter plug-ins come with the stock hook in
 # pyinstaller-hooks-contrib. packaging/shims/vtk.py replaces VTK's all-modules ``vtk``.
 import os
+import re
+import shutil
+import subprocess
 
 from PyInstaller.utils.hooks import collect_data_files, collect_submodules
 
@@ -56,6 +59,43 @@ a = Analysis(
     excludes=excludes,
     noarchive=False,
 )
+
+# Qt plug-ins that pull in QML/Quick, PDF and the embedded-Linux back ends, with the
+# libraries only they need (bindepend collected them with the plug-ins).
+UNUSED_QT = re.compile(
+    r"(platforminputcontexts/libqtvirtualkeyboardplugin|imageformats/libqpdf|platforms/libqeglfs"
+    r"|platforms/libqvkkhrdisplay|platforms/libqvnc|platforms/libqlinuxfb|egldeviceintegrations/.*)\.so$"
+    r"|(^|/)libQt6(Qml\w*|Quick\w*|VirtualKeyboard\w*|Pdf\w*|EglFS\w*|EglFs\w*)\.so\.6$")
+
+
+def _soname(path):
+    try:
+        out = subprocess.run(["readelf", "-d", path], capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    m = re.search(r"Library soname: \[([^\]]+)\]", out)
+    return m.group(1) if m else None
+
+
+def _prune(toc):
+    """Drop the unused Qt parts, and the copies of pymeshlab's libraries under names
+    nothing loads (its wheel holds libfoo.so, libfoo.so.1 and libfoo.so.1.2.3 as three
+    files; the loader only ever asks for the soname)."""
+    names = {dest for dest, _, _ in toc}
+    out = []
+    for dest, src, kind in toc:
+        if UNUSED_QT.search(dest.replace(os.sep, "/")):
+            continue
+        if dest.startswith("pymeshlab/lib/") and "/plugins/" not in dest and ".so" in dest and shutil.which("readelf"):
+            soname = _soname(src)
+            if soname and soname != os.path.basename(dest) and f"pymeshlab/lib/{soname}" in names:
+                continue
+        out.append((dest, src, kind))
+    return out
+
+
+a.binaries = _prune(a.binaries)
+a.datas = _prune(a.datas)
 pyz = PYZ(a.pure)
 exe = EXE(
     pyz,

@@ -141,6 +141,7 @@ class MainWindow(QMainWindow):
         self.bottom_tabs.addTab(self.panel_canvas, "Panels")
         self.bottom_tabs.addTab(self.log, "Log")
         self.panels_dock = self._dock("Panels and log", "panelsDock", self.bottom_tabs, B)
+        self.resizeDocks([self.panels_dock], [330], Qt.Orientation.Vertical)
 
     def show_tab(self, widget: QWidget) -> None:
         """Bring the review tab holding ``widget`` (panel canvas, log, metrics, history) forward."""

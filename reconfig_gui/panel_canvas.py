@@ -115,8 +115,12 @@ class PanelItem(QGraphicsPathItem):
         pen.setCosmetic(True)
         grain.setPen(pen)
         grain.setZValue(2)
-        label = QGraphicsSimpleTextItem(f"{panel.label}: A{panel.seg_a} · B{panel.seg_b}"
-                                        + (" (edited)" if panel.edited else ""), self)
+        # Short on the canvas (labels keep their size when zoomed out); the rest in the tooltip.
+        label = QGraphicsSimpleTextItem(panel.label + ("*" if panel.edited else ""), self)
+        self.body.setToolTip(f"Panel {panel.label}: segment A{panel.seg_a} of A, B{panel.seg_b} of B"
+                             + (", corners edited by hand" if panel.edited else "")
+                             + f"\ngap A {panel.gap_a:.4f} m², B {panel.gap_b:.4f} m²; "
+                             f"excess A {panel.excess_a:.4f} m², B {panel.excess_b:.4f} m²")
         label.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
         label.setPos(QPointF(lo[0], hi[1] + 8))
         label.setZValue(3)
@@ -180,6 +184,8 @@ class PanelCanvas(QGraphicsView):
     def _arrange(items: List["PanelItem"]) -> None:
         """Lay the panels out in rows (about twice as many columns as rows, to suit a
         wide dock), each row as tall as its tallest panel."""
+        # Tallest first, so panels of a size share a row and small ones are not dwarfed.
+        items = sorted(items, key=lambda it: -it.childrenBoundingRect().height())
         cols = max(1, int(np.ceil(np.sqrt(2 * len(items)))))
         y = 0.0
         for start in range(0, len(items), cols):

@@ -1,14 +1,16 @@
 """``reconfig-gui --selftest``: proves an installed (or frozen) application really works.
 
-It builds the real main window the way ``reconfig-gui`` does, opens the bundled garment
-pair, runs Decompose, Find matches and Fit panels through the window's own step actions
-(the same engine calls, worker thread and progress path a designer uses) with small
-settings, saves the design with ``engine.design_io.save_design`` into a temporary folder,
-reads it back and compares. Prints a short summary; returns 0 on success, 1 on any
-failure (with a message on stderr). A watchdog ends the process (exit 3) if a step hangs.
+It starts the application the way ``reconfig-gui`` does (``app.start``: QApplication,
+main window, opening the bundled garment pair), runs Decompose, Find matches and Fit
+panels through the window's own step actions (the same engine calls, worker thread and
+progress path a designer uses) with small settings, checks that both viewports really
+drew and that pymeshlab's repair filters load, saves the design with
+``engine.design_io.save_design`` into a temporary folder, reads it back and compares.
+Prints a short summary; returns 0 on success, 1 on any failure (message on stderr). A
+watchdog ends the process (exit 3) after RECONFIG_SELFTEST_TIMEOUT seconds (300).
 
-The user's own settings, recent files and recovery folder are never touched: the window
-gets a QSettings file and a recovery folder inside the temporary folder.
+The user's own settings, recent files and recovery folder are never touched: Qt is
+pointed (XDG_* variables) at folders inside the temporary folder.
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ from typing import Callable, Optional
 SELFTEST_SETTINGS = dict(patches_a=8, patches_b=8, segment_max=3, candidate_cap=60, time_limit=20.0,
                          fit_iterations=150, fit_restarts=1)
 TIMEOUT_S = float(os.environ.get("RECONFIG_SELFTEST_TIMEOUT", "300"))
-STEP_TIMEOUT_S = TIMEOUT_S
+STEP_TIMEOUT_S = max(TIMEOUT_S - 15, 10)  # before the watchdog: names the step that hung
 
 
 class SelftestError(RuntimeError):
@@ -75,6 +77,33 @@ def _bundled_pair(args) -> dict:
     if missing:
         raise SelftestError(f"bundled sample garments not found: {', '.join(missing)}")
     return paths
+
+
+def _drawn_share(img) -> float:
+    """Share of pixels that differ from the background (the corner pixel)."""
+    import numpy as np
+
+    img = np.asarray(img)[..., :3].astype(int)
+    return float((np.abs(img - img[0, 0]).sum(axis=2) > 24).mean())
+
+
+def _check_pymeshlab(garment) -> None:
+    """Mesh repair (what opening a damaged garment runs): pymeshlab and its filter
+    plug-ins, which a frozen build can lose."""
+    import pymeshlab
+
+    from engine.mesh.repair import repair_mesh
+
+    n = pymeshlab.plugin_number()
+    ms = pymeshlab.MeshSet()
+    missing = [f for f in ("meshing_isotropic_explicit_remeshing", "meshing_repair_non_manifold_edges",
+                           "meshing_remove_duplicate_vertices") if not hasattr(ms, f)]
+    if n < 10 or missing:
+        raise SelftestError(f"pymeshlab: {n} filter plug-ins loaded, missing filters: {missing}")
+    v, f = repair_mesh(garment.vertices, garment.faces)
+    if len(f) < 0.9 * garment.n_faces:
+        raise SelftestError(f"pymeshlab: repairing {garment.name} left {len(f)} of {garment.n_faces} faces")
+    _say(f"pymeshlab: {n} plug-ins, repair of {garment.name} kept {len(f)} faces")
 
 
 def _run(args, tmp: Path) -> str:
@@ -155,6 +184,11 @@ def _run(args, tmp: Path) -> str:
                 _say(f"fit: {len(after.panels)} panels, R_A {r_a:.3f} ({dt:.1f} s)")
 
         design = window.document.design
+        for side in "AB":  # VTK really drew the result (OpenGL works)
+            share = _drawn_share(window.views[side].screenshot())
+            if share < 0.02:
+                raise SelftestError(f"viewport {side} looks blank ({share:.1%} of pixels drawn)")
+        _check_pymeshlab(design.garment_a)
         if not design.panels or len(design.panels) != len(design.matches):
             raise SelftestError(f"{len(design.panels)} panels for {len(design.matches)} matches")
         out = tmp / "selftest-design.json"

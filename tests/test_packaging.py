@@ -48,7 +48,7 @@ def _run_selftest(cmd, tmp_path: Path) -> subprocess.CompletedProcess:
 def _check_selftest_output(proc: subprocess.CompletedProcess) -> None:
     assert proc.returncode == 0, f"--selftest exited {proc.returncode}:\n{proc.stdout}\n{proc.stderr[-4000:]}"
     out = proc.stdout
-    for step in ("opened ", "decompose: ", "match: ", "fit: ", "saved and read back", "selftest: OK"):
+    for step in ("opened ", "decompose: ", "match: ", "fit: ", "pymeshlab: ", "saved and read back", "selftest: OK"):
         assert step in out, f"{step!r} missing from the self-test's output:\n{out}"
 
 

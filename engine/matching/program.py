@@ -12,8 +12,8 @@ Exact reduction (on by default): the LP relaxation (HiGHS) gives a lower bound L
 reduced costs rc >= 0 with cost(x) = LB + sum rc_q x_q for every cover x. With any
 feasible incumbent of cost UB, a column with rc_q > UB - LB cannot be in a solution
 better than UB, so it is dropped; the optimum of what is left is the global optimum.
-The incumbent comes from the program restricted to the columns of smallest reduced
-cost (and the designer's previous solution, when still allowed).
+The incumbent comes from solve.py's heuristics (previous solution, LP greedy, LP dive,
+neighbourhood search, CP-SAT on the columns of smallest reduced cost).
 
 Decisions: accepted and locked pairs are fixed; their patches leave the cover rows and
 every column touching them (or re-using their segments) is dropped; rejected pairs are

@@ -1,16 +1,32 @@
-"""The panel fitting energy of the paper's Eq. (7)-(11), plus validity penalties.
+"""The panel fitting energy: the paper's Eq. (7)-(11), an oversize term, validity penalties.
 
-    E = E_shape + E_balance + w_g E_gap + penalty
+    E = E_shape + E_balance + w_g E_gap + w_x E_excess + penalty
     E_shape = e_A + e_B,  e_X = D(p, s_X)
     D(p, s) = (1 - lam) turn(p, fine s) + lam turn(p, coarse s) + beta |log(area p / area s)|
     E_balance = |e_A - e_B|
-    E_gap = G(p, s_A) + G(p, s_B),  G = (area s - area(p n s)) / area s
+    E_gap = G(p, s_A) + G(p, s_B),      G = (area s - area(p n s)) / area s
+    E_excess = X(p, s_A) + X(p, s_B),   X = (area p - area(p n s)) / area s
 
-G is normalised by the segment's (flattened) area so w_g is scale free: the same weight
-means the same thing for a 10 cm gusset and a 60 cm skirt panel. During fitting the panel
-lives in segment A's flattening frame and s_B has been rigidly aligned into that frame
-(see fit.py), so G uses that fixed frame; the final placements are then re-optimised,
-which can only lower G. The area in D is the flattened (2D) area, as the panel is 2D.
+E_excess (the reference implementation's "oversize penalty"): the paper lets a panel carry
+"a small amount of excess" as seam allowance (Fig. 5), but E_gap alone rewards growing a
+panel until it covers everything: the turning and area terms are weak next to
+w_g E_gap, so panels came out up to 2.5x their regions (D_p 1.7). With the excess priced
+at EXCESS_WEIGHT per unit area ratio, below w_g, fabric lying on one region but not the
+other still pays for itself (it closes a gap: w_g > w_x), fabric outside both regions
+does not (it costs 2 w_x and closes nothing): the panel hugs the union of the two
+regions. E_shape and E_balance are kept as the paper has them.
+
+G and X are normalised by the segment's (flattened) area so the weights are scale free: the
+same weight means the same thing for a 10 cm gusset and a 60 cm skirt panel. During
+fitting the panel lives in segment A's flattening frame and s_B has been rigidly aligned
+into that frame (see fit.py), so G and X use that fixed frame; the final placements are
+then re-optimised. The area in D is the flattened (2D) area, as the panel is 2D.
+
+Cost of one evaluation (what Nelder-Mead calls ~500 times per panel): one step function
+of the panel, four exact turning distances (every critical shift at once, see
+turning.TurningTarget.exact_distance, against outlines simplified to TURN_TOLERANCE), and
+one vectorised shapely intersection of the panel with both regions (outlines simplified
+to FIT_TOLERANCE).
 """
 
 from __future__ import annotations
@@ -24,14 +40,20 @@ from shapely.geometry import Polygon
 
 from ..model import Settings
 from .shape import FIT_TOLERANCE, TURN_TOLERANCE, signed_area, simplified, validity_penalty
-from .turning import TurningTarget, step_function, turning_cells
+from .turning import TurningTarget, step_function
+
+# Weight of the excess (oversize) area ratio; see the module docstring. Below the gap
+# weight on purpose (a gap stretches the fabric, an excess is folded in as seam
+# allowance), so panels cover both regions, yet above zero, so they stop there.
+EXCESS_WEIGHT = 1.0
 
 
 @dataclass
 class Target:
     """One segment as a fitting target, in the fitting frame.
 
-    fine: (n, 2) CCW boundary; coarse: (c, 2) CCW corner polygon.
+    fine: (n, 2) CCW boundary; coarse: (c, 2) CCW corner polygon; outline: the
+    simplified boundary used for areas.
     """
 
     fine: np.ndarray
@@ -40,32 +62,40 @@ class Target:
     coarse_turn: TurningTarget
     geom: object
     area: float
+    outline: np.ndarray = None
 
     @classmethod
     def of(cls, fine: np.ndarray, coarse: np.ndarray) -> "Target":
         """Targets use the outline simplified far below cutting precision (see shape.py)."""
-        g = Polygon(simplified(fine, FIT_TOLERANCE))
+        outline = simplified(fine, FIT_TOLERANCE)
+        g = Polygon(outline)
         if not g.is_valid:
             g = shapely.make_valid(g)
         shapely.prepare(g)
         turn_fine = TurningTarget.of(simplified(fine, TURN_TOLERANCE))
-        return cls(fine, coarse, turn_fine, TurningTarget.of(simplified(coarse, TURN_TOLERANCE)), g, float(g.area))
+        return cls(fine, coarse, turn_fine, TurningTarget.of(simplified(coarse, TURN_TOLERANCE)), g,
+                   float(g.area), outline)
 
-    def distance(self, poly: np.ndarray, settings: Settings, cells=None) -> float:
-        """D(poly, this segment); ``cells`` = turning_cells(poly) when already known."""
-        f = turning_cells(poly) if cells is None else cells
-        step = step_function(poly)
-        turn = ((1 - settings.lam) * self.fine_turn.distance_cells(f, step)
-                + settings.lam * self.coarse_turn.distance_cells(f, step))
-        area = abs(signed_area(poly))
+    def distance(self, poly: np.ndarray, settings: Settings, step=None, area=None) -> float:
+        """D(poly, this segment), exact; ``step`` = step_function(poly) and ``area`` its
+        area when already known."""
+        step = step_function(poly) if step is None else step
+        turn = ((1 - settings.lam) * self.fine_turn.exact_distance(step)
+                + settings.lam * self.coarse_turn.exact_distance(step))
+        area = abs(signed_area(poly)) if area is None else area
         return turn + settings.beta * abs(np.log(max(area, 1e-12) / self.area))
 
-    def gap_ratio(self, poly: np.ndarray) -> float:
+    def intersection_area(self, poly: np.ndarray) -> float:
         try:
-            inter = shapely.area(shapely.intersection(shapely.polygons(poly), self.geom))
+            return float(shapely.area(shapely.intersection(shapely.polygons(poly), self.geom)))
         except shapely.errors.GEOSException:
-            inter = 0.0
-        return float((self.area - inter) / self.area)
+            return 0.0
+
+    def gap_ratio(self, poly: np.ndarray) -> float:
+        return float((self.area - self.intersection_area(poly)) / self.area)
+
+    def excess_ratio(self, poly: np.ndarray) -> float:
+        return float(max(abs(signed_area(poly)) - self.intersection_area(poly), 0.0) / self.area)
 
 
 @dataclass
@@ -79,34 +109,56 @@ class EnergyTerms:
     gap_ratio_a: float
     gap_ratio_b: float
     penalty: float
+    excess: float = 0.0  # E_excess (sum of the two excess area ratios)
+    excess_ratio_a: float = 0.0
+    excess_ratio_b: float = 0.0
 
     def as_dict(self) -> Dict[str, float]:
         return {k: float(v) for k, v in asdict(self).items()}
 
 
-def combine(e_a: float, e_b: float, g_a: float, g_b: float, penalty: float, w_gap: float) -> EnergyTerms:
+def combine(e_a: float, e_b: float, g_a: float, g_b: float, penalty: float, w_gap: float,
+            x_a: float = 0.0, x_b: float = 0.0, w_excess: float = EXCESS_WEIGHT) -> EnergyTerms:
     shape = e_a + e_b
     balance = abs(e_a - e_b)
     gap = g_a + g_b
-    return EnergyTerms(shape + balance + w_gap * gap + penalty, shape, balance, gap, e_a, e_b, g_a, g_b, penalty)
+    excess = x_a + x_b
+    return EnergyTerms(shape + balance + w_gap * gap + w_excess * excess + penalty, shape, balance, gap,
+                       e_a, e_b, g_a, g_b, penalty, excess, x_a, x_b)
+
+
+def _invalid(pen: float) -> EnergyTerms:
+    return EnergyTerms(pen, 0, 0, 0, 0, 0, 1, 1, pen, 0, 0, 0)
 
 
 class PanelEnergy:
     """Callable energy of a flat corner vector (2k,) for Nelder-Mead."""
 
-    def __init__(self, target_a: Target, target_b: Target, settings: Settings):
+    def __init__(self, target_a: Target, target_b: Target, settings: Settings,
+                 w_excess: float = EXCESS_WEIGHT):
         self.a, self.b, self.settings = target_a, target_b, settings
+        self.w_excess = w_excess
+        self._geoms = np.array([target_a.geom, target_b.geom], dtype=object)
+        self._areas = np.array([target_a.area, target_b.area])
         self.evaluations = 0
 
     def terms(self, corners: np.ndarray) -> EnergyTerms:
         p = np.asarray(corners, dtype=float).reshape(-1, 2)
         pen = validity_penalty(p, self.settings.min_edge)
         if pen >= 1.0e3:  # no meaningful shape terms for a crossing / clockwise polygon
-            return EnergyTerms(pen, 0, 0, 0, 0, 0, 1, 1, pen)
-        f = turning_cells(p)
-        e_a = self.a.distance(p, self.settings, f)
-        e_b = self.b.distance(p, self.settings, f)
-        return combine(e_a, e_b, self.a.gap_ratio(p), self.b.gap_ratio(p), pen, self.settings.w_gap)
+            return _invalid(pen)
+        step = step_function(p)
+        area = signed_area(p)
+        e_a = self.a.distance(p, self.settings, step, area)
+        e_b = self.b.distance(p, self.settings, step, area)
+        try:
+            inter = shapely.area(shapely.intersection(shapely.polygons(p), self._geoms))
+        except shapely.errors.GEOSException:
+            return _invalid(pen + 1.0e3)
+        g = (self._areas - inter) / self._areas
+        x = np.maximum(area - inter, 0.0) / self._areas
+        return combine(e_a, e_b, float(g[0]), float(g[1]), pen, self.settings.w_gap,
+                       float(x[0]), float(x[1]), self.w_excess)
 
     def __call__(self, x: np.ndarray) -> float:
         self.evaluations += 1

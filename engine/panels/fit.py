@@ -2,12 +2,17 @@
 
 1. Align s_B onto s_A (mirror x rotation x translation maximising overlap, within the
    grain policy of place.py), so both live in A's flattening frame.
-2. Start from the oriented bounding box of the union of the aligned pair (4 corners; the
-   5-gon splits its longest edge).
-3. Nelder-Mead (adaptive) on the corner coordinates for the 4-gon and the 5-gon, from the
-   start and from a few jittered copies of the best so far; the 5-gon is kept only if its
-   energy is lower by more than PREFER_SIMPLER (a simpler piece is easier to cut and sew);
-   the 5-gon is not tried when the 4-gon's energy is already below GOOD_ENOUGH.
+2. Start from the best (lowest energy) of a few candidate 4-gons (initial_panels): the
+   paper's oriented bounding box of the aligned pair's union, the boxes of the
+   intersection and of each region, and 4-gon reductions of those outlines. A start
+   near the optimum is most of the speed: Nelder-Mead then needs a few hundred
+   evaluations, not thousands.
+3. Nelder-Mead (adaptive) on the corner coordinates, stopped by tolerance (FATOL on the
+   energy, XATOL on the corners), then one polishing run from a fresh small simplex;
+   Settings.fit_restarts jittered restarts on top (default none). The 5-gon is tried only
+   when the 4-gon is poor (poor_fit: a large gap/excess share or turning misfit), from
+   5-gons grown out of the fitted 4-gon or the paper's split box; it is kept only if its
+   energy is lower by more than PREFER_SIMPLER (a simpler piece is easier to cut and sew).
 4. Re-place the final panel on each segment (place_panel, seeded with the fitting frame)
    and report the energy terms, gaps and excesses of those placements.
 Panel coordinates: A's frame shifted so the panel's bounding box starts at (0, 0); v is
@@ -18,7 +23,7 @@ from __future__ import annotations
 
 import time
 import zlib
-from typing import Optional
+from typing import List, Optional
 
 import numpy as np
 import shapely
@@ -33,7 +38,15 @@ from .shape import FIT_TOLERANCE, canonical_order, ensure_ccw, simplified, valid
 
 PREFER_SIMPLER = 1e-6
 GOOD_ENOUGH = 1e-3  # a 4-gon below this energy is kept without trying the 5-gon
+# The 5-gon is tried only when the 4-gon is poor: more than this share of a region left
+# uncovered or covered in excess (gap + excess ratio, worse side), or a turning misfit.
+POOR_MISFIT = 0.06
+POOR_TURN = 0.25  # radians, turning part of e_A or e_B
 JITTER = 0.03  # restart jitter, as a share of the pair's size (sqrt of area)
+SIMPLEX = 0.04  # initial simplex step, as a share of the pair's size
+POLISH = 0.01  # simplex of the polishing restart (from the converged point)
+FATOL = 1e-4  # energy tolerance of the Nelder-Mead stop
+XATOL = 1e-3  # corner tolerance, as a share of the pair's size (about 0.3 mm)
 
 
 def _ccw(poly: np.ndarray) -> np.ndarray:
@@ -55,18 +68,81 @@ def split_longest(poly: np.ndarray) -> np.ndarray:
     return np.insert(poly, i + 1, mid, axis=0)
 
 
-def _minimise(energy: PanelEnergy, x0: np.ndarray, size: float, maxiter: int):
+def reduce_polygon(poly: np.ndarray, k: int) -> np.ndarray:
+    """(n, 2) CCW -> (k, 2): Visvalingam-Whyatt, dropping the corner of least triangle
+    area until k remain (area-preserving in spirit: a k-gon tracing the outline)."""
+    p = ensure_ccw(np.asarray(poly, dtype=float))
+    while len(p) > k:
+        prev, nxt = np.roll(p, 1, axis=0), np.roll(p, -1, axis=0)
+        tri = np.abs((p[:, 0] - prev[:, 0]) * (nxt[:, 1] - prev[:, 1])
+                     - (nxt[:, 0] - prev[:, 0]) * (p[:, 1] - prev[:, 1]))
+        p = np.delete(p, int(np.argmin(tri)), axis=0)
+    return p
+
+
+def _outline(g) -> Optional[np.ndarray]:
+    """Exterior ring of the largest polygon of a shapely geometry, (n, 2) CCW."""
+    if g is None or g.is_empty:
+        return None
+    polys = [x for x in getattr(g, "geoms", [g]) if x.geom_type == "Polygon" and x.area > 0]
+    if not polys:
+        return None
+    big = max(polys, key=lambda x: x.area)
+    return ensure_ccw(np.asarray(big.exterior.coords)[:-1])
+
+
+def initial_panels(ta: Target, tb: Target, k: int = 4) -> List[np.ndarray]:
+    """Candidate starting k-gons for the aligned pair: the paper's oriented bounding box
+    of the union (its longest edge split for k = 5), the boxes of the intersection and of
+    each region, and k-gon reductions of the union, the intersection and each outline.
+    The energy picks among them; they cost one evaluation each."""
+    union = shapely.union(ta.geom, tb.geom)
+    inter = shapely.intersection(ta.geom, tb.geom)
+    out = []
+    for g in (union, inter, ta.geom, tb.geom):
+        if g.is_empty or g.area <= 0:
+            continue
+        box = np.array(shapely.oriented_envelope(g).exterior.coords)[:-1]
+        if len(box) == 4:
+            box = canonical_order(box)
+            out.append(box if k == 4 else split_longest(box))
+    for g in (union, inter, ta.geom, tb.geom):
+        ring = _outline(g)
+        if ring is not None and len(ring) >= k:
+            out.append(reduce_polygon(simplified(ring, FIT_TOLERANCE), k))
+    return out
+
+
+def _minimise(energy: PanelEnergy, x0: np.ndarray, size: float, maxiter: int, step: float = SIMPLEX):
     n = x0.size
-    simplex = np.vstack([x0, x0 + np.eye(n) * (0.05 * size)])
+    simplex = np.vstack([x0, x0 + np.eye(n) * (step * size)])
     res = minimize(energy, x0, method="Nelder-Mead",
                    options=dict(adaptive=True, maxiter=maxiter, initial_simplex=simplex,
-                                xatol=1e-4 * size, fatol=1e-6))
+                                xatol=XATOL * size, fatol=FATOL))
     return res.x, float(res.fun)
+
+
+def _descend(energy: PanelEnergy, x0: np.ndarray, size: float, maxiter: int):
+    """Nelder-Mead from x0, then one polishing run from a fresh small simplex around the
+    result (a collapsed simplex is Nelder-Mead's usual way of stalling in 8-10
+    dimensions); stops when the polish gains less than FATOL."""
+    x, f = _minimise(energy, x0, size, maxiter)
+    x2, f2 = _minimise(energy, x, size, maxiter, POLISH)
+    return (x2, f2) if f2 < f else (x, f)
+
+
+def _best_start(energy: PanelEnergy, starts: List[np.ndarray]) -> Optional[np.ndarray]:
+    best, best_f = None, np.inf
+    for s in starts:
+        f = energy(np.asarray(s, float).ravel())
+        if f < best_f:
+            best, best_f = np.asarray(s, float), f
+    return best
 
 
 def _optimise(energy: PanelEnergy, start: np.ndarray, size: float, rng, restarts: int,
               maxiter: int, deadline: Optional[float]):
-    best_x, best_f = _minimise(energy, start.ravel(), size, maxiter)
+    best_x, best_f = _descend(energy, start.ravel(), size, maxiter)
     for _ in range(restarts):
         if deadline is not None and time.monotonic() > deadline:
             break
@@ -77,6 +153,26 @@ def _optimise(energy: PanelEnergy, start: np.ndarray, size: float, rng, restarts
         if f < best_f:
             best_x, best_f = x, f
     return best_x.reshape(-1, 2), best_f
+
+
+def five_gon_starts(energy: PanelEnergy, quad: np.ndarray) -> List[np.ndarray]:
+    """5-gons grown from a fitted 4-gon: a corner inserted on each edge, at the middle,
+    pushed out or in along the edge normal by a few shares of the edge length."""
+    out = []
+    k = len(quad)
+    for i in range(k):
+        a, b = quad[i], quad[(i + 1) % k]
+        e = b - a
+        normal = np.array([e[1], -e[0]])  # outward for a CCW polygon
+        for t in (-0.1, 0.0, 0.1, 0.2):
+            out.append(np.insert(quad, i + 1, a + 0.5 * e + t * normal, axis=0))
+    return out
+
+
+def poor_fit(terms) -> bool:
+    """True when a fitted 4-gon leaves enough misfit for a 5th corner to be worth trying."""
+    misfit = max(terms.gap_ratio_a + terms.excess_ratio_a, terms.gap_ratio_b + terms.excess_ratio_b)
+    return misfit > POOR_MISFIT or max(terms.e_a, terms.e_b) > POOR_TURN + misfit
 
 
 def pair_seed(seg_a: Segment, seg_b: Segment) -> int:
@@ -93,7 +189,7 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
     restarts, maxiter: default to settings.fit_restarts / settings.fit_iterations.
     time_budget: seconds after which no further jittered restart is started.
     """
-    t0 = time.monotonic()
+    t0, c0 = time.monotonic(), time.process_time()
     restarts = settings.fit_restarts if restarts is None else restarts
     maxiter = settings.fit_iterations if maxiter is None else maxiter
     fa, fb = seg_a.flattening, seg_b.flattening
@@ -112,17 +208,21 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
         ta = Target.of(fine_a, coarse_a)
         tb = Target.of(applied_ccw(b_to_a, fine_b), applied_ccw(b_to_a, coarse_b))
         energy = PanelEnergy(ta, tb, settings)
-        box = oriented_box(fine_a, tb.fine)
-        size = float(np.sqrt(Polygon(box).area))
+        size = float(np.sqrt(max(ta.area, tb.area)))
         rng = np.random.default_rng(pair_seed(seg_a, seg_b))
         deadline = None if time_budget is None else t0 + time_budget
-        best = None
-        for start in (box, split_longest(box)):
-            if best is not None and best[1] < GOOD_ENOUGH:
-                break  # a 5th corner cannot pay for itself on a near-perfect 4-gon
-            c, f = _optimise(energy, start, size, rng, restarts, maxiter, deadline)
-            info[f"energy_{len(start)}"] = f
-            if best is None or f < best[1] - PREFER_SIMPLER:
+        start4 = _best_start(energy, initial_panels(ta, tb, 4))
+        if start4 is None:
+            start4 = oriented_box(fine_a, tb.fine)
+        best = _optimise(energy, start4, size, rng, restarts, maxiter, deadline)
+        info["energy_4"] = best[1]
+        if best[1] >= GOOD_ENOUGH and poor_fit(energy.terms(best[0])) and (deadline is None or time.monotonic() < deadline):
+            # a 5th corner only where the 4-gon is poor: grown from the fitted 4-gon, or
+            # the paper's split box, whichever starts lower
+            start5 = _best_start(energy, five_gon_starts(energy, best[0]) + initial_panels(ta, tb, 5))
+            c, f = _optimise(energy, start5, size, rng, restarts, maxiter, deadline)
+            info["energy_5"] = f
+            if f < best[1] - PREFER_SIMPLER:
                 best = (c, f)
         info["evaluations"] = float(energy.evaluations)
         in_a = canonical_order(best[0])
@@ -137,6 +237,7 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
     terms = panel_terms(corners, pl_a, pl_b, fine_a, coarse_a, fine_b, coarse_b, settings)
     terms.update(info)
     terms["time_s"] = time.monotonic() - t0
+    terms["cpu_s"] = time.process_time() - c0
     return Panel(id=panel_id, label=label, corners=corners, seg_a=seg_a.id, seg_b=seg_b.id,
                  placement_a=pl_a, placement_b=pl_b, energy=terms["total"], terms=terms,
                  gap_a=gap_a, gap_b=gap_b, excess_a=exc_a, excess_b=exc_b, edited=edited)
@@ -150,4 +251,5 @@ def panel_terms(corners, pl_a: Placement, pl_b: Placement, fine_a, coarse_a, fin
     on_a, on_b = applied_ccw(pl_a, corners), applied_ccw(pl_b, corners)
     pen = validity_penalty(np.asarray(corners, float), settings.min_edge)
     return combine(ta.distance(on_a, settings), tb.distance(on_b, settings),
-                   ta.gap_ratio(on_a), tb.gap_ratio(on_b), pen, settings.w_gap).as_dict()
+                   ta.gap_ratio(on_a), tb.gap_ratio(on_b), pen, settings.w_gap,
+                   ta.excess_ratio(on_a), tb.excess_ratio(on_b)).as_dict()

@@ -144,6 +144,15 @@ class TurningTarget:
         cross = np.diff(Fb, axis=1) @ values
         return sa2 - 2.0 * cross + sb2 - (sa1 - sb1) ** 2
 
+    def exact_distance(self, step) -> float:
+        """Distance from a polygon's exact step function (breaks, values), minimised over
+        every critical shift (a polygon vertex meeting a target vertex): exact, and the
+        cheapest way for a 4- or 5-gon panel against a target of up to a few hundred
+        vertices (one vectorised call of v x k shifts, no grid)."""
+        breaks, values = step
+        t = ((self.breaks[:-1][:, None] - breaks[:-1][None, :]) % 1.0).ravel()
+        return float(np.sqrt(max(self.exact_objective(breaks, values, t).min(), 0.0)))
+
     def distance_cells(self, f: np.ndarray, step=None, basins: int = 4, window: float = 1.5) -> float:
         """Distance from cell averages ``f`` (n,); with the polygon's exact ``step``
         function, refined exactly at the critical shifts within ``window`` cells of the
