@@ -46,7 +46,7 @@ excludes = [f"PySide6.{m}" for m in QT_UNUSED] + [
     "matplotlib.backends.backend_tkagg", "matplotlib.backends._backend_tk", "matplotlib.tests",
     "numpy.tests", "scipy.tests", "pandas.tests", "pytest", "pytest_qt", "pytestqt", "_pytest",
     "sphinx", "docutils", "torch", "tensorflow", "numba", "sympy", "dask", "pyarrow",
-    "pymeshlab.tests", "pyvista.examples", "pyvista.demos", "pyvista.jupyter", "pyvista.trame",
+    "pymeshlab.tests", "pyvista.examples", "pyvista.demos", "pyvista.trame",
 ]
 
 a = Analysis(

@@ -22,9 +22,9 @@ fitting the panel lives in segment A's flattening frame and s_B has been rigidly
 into that frame (see fit.py), so G and X use that fixed frame; the final placements are
 then re-optimised. The area in D is the flattened (2D) area, as the panel is 2D.
 
-Cost of one evaluation (what Nelder-Mead calls ~500 times per panel): one step function
-of the panel, four exact turning distances (every critical shift at once, see
-turning.TurningTarget.exact_distance, against outlines simplified to TURN_TOLERANCE), and
+Cost of one evaluation (what Nelder-Mead calls a few hundred times per panel): one step
+function of the panel, the four exact turning distances in one vectorised pass (every
+critical shift, see turning.TurningSet, against outlines simplified to TURN_TOLERANCE), and
 one vectorised shapely intersection of the panel with both regions (outlines simplified
 to FIT_TOLERANCE).
 """
@@ -32,7 +32,7 @@ to FIT_TOLERANCE).
 from __future__ import annotations
 
 from dataclasses import dataclass, asdict
-from typing import Dict
+from typing import Dict, Optional
 
 import numpy as np
 import shapely
@@ -40,7 +40,7 @@ from shapely.geometry import Polygon
 
 from ..model import Settings
 from .shape import FIT_TOLERANCE, TURN_TOLERANCE, signed_area, simplified, validity_penalty
-from .turning import TurningTarget, step_function
+from .turning import TurningSet, TurningTarget, step_function
 
 # Weight of the excess (oversize) area ratio; see the module docstring. Below the gap
 # weight on purpose (a gap stretches the fabric, an excess is folded in as seam
@@ -118,7 +118,8 @@ class EnergyTerms:
 
 
 def combine(e_a: float, e_b: float, g_a: float, g_b: float, penalty: float, w_gap: float,
-            x_a: float = 0.0, x_b: float = 0.0, w_excess: float = EXCESS_WEIGHT) -> EnergyTerms:
+            x_a: float = 0.0, x_b: float = 0.0, w_excess: Optional[float] = None) -> EnergyTerms:
+    w_excess = EXCESS_WEIGHT if w_excess is None else w_excess
     shape = e_a + e_b
     balance = abs(e_a - e_b)
     gap = g_a + g_b
@@ -135,11 +136,14 @@ class PanelEnergy:
     """Callable energy of a flat corner vector (2k,) for Nelder-Mead."""
 
     def __init__(self, target_a: Target, target_b: Target, settings: Settings,
-                 w_excess: float = EXCESS_WEIGHT):
+                 w_excess: Optional[float] = None):
         self.a, self.b, self.settings = target_a, target_b, settings
-        self.w_excess = w_excess
+        self.w_excess = EXCESS_WEIGHT if w_excess is None else w_excess
         self._geoms = np.array([target_a.geom, target_b.geom], dtype=object)
         self._areas = np.array([target_a.area, target_b.area])
+        self._turn = TurningSet([target_a.fine_turn, target_a.coarse_turn, target_b.fine_turn, target_b.coarse_turn])
+        lam = settings.lam
+        self._mix = np.array([1.0 - lam, lam, 1.0 - lam, lam])
         self.evaluations = 0
 
     def terms(self, corners: np.ndarray) -> EnergyTerms:
@@ -147,10 +151,11 @@ class PanelEnergy:
         pen = validity_penalty(p, self.settings.min_edge)
         if pen >= 1.0e3:  # no meaningful shape terms for a crossing / clockwise polygon
             return _invalid(pen)
-        step = step_function(p)
         area = signed_area(p)
-        e_a = self.a.distance(p, self.settings, step, area)
-        e_b = self.b.distance(p, self.settings, step, area)
+        turn = self._turn.distances(step_function(p)) * self._mix
+        logs = self.settings.beta * np.abs(np.log(max(area, 1e-12) / self._areas))
+        e_a = float(turn[0] + turn[1] + logs[0])
+        e_b = float(turn[2] + turn[3] + logs[1])
         try:
             inter = shapely.area(shapely.intersection(shapely.polygons(p), self._geoms))
         except shapely.errors.GEOSException:

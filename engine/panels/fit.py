@@ -45,8 +45,8 @@ POOR_TURN = 0.25  # radians, turning part of e_A or e_B
 JITTER = 0.03  # restart jitter, as a share of the pair's size (sqrt of area)
 SIMPLEX = 0.04  # initial simplex step, as a share of the pair's size
 POLISH = 0.01  # simplex of the polishing restart (from the converged point)
-FATOL = 1e-4  # energy tolerance of the Nelder-Mead stop
-XATOL = 1e-3  # corner tolerance, as a share of the pair's size (about 0.3 mm)
+FATOL = 2e-4  # energy tolerance of the Nelder-Mead stop
+XATOL = 2e-3  # corner tolerance, as a share of the pair's size (about 0.5 mm)
 
 
 def _ccw(poly: np.ndarray) -> np.ndarray:
@@ -114,10 +114,11 @@ def initial_panels(ta: Target, tb: Target, k: int = 4) -> List[np.ndarray]:
 
 
 def _minimise(energy: PanelEnergy, x0: np.ndarray, size: float, maxiter: int, step: float = SIMPLEX):
+    """One Nelder-Mead run: at most ``maxiter`` iterations and as many evaluations."""
     n = x0.size
     simplex = np.vstack([x0, x0 + np.eye(n) * (step * size)])
     res = minimize(energy, x0, method="Nelder-Mead",
-                   options=dict(adaptive=True, maxiter=maxiter, initial_simplex=simplex,
+                   options=dict(adaptive=True, maxiter=maxiter, maxfev=maxiter, initial_simplex=simplex,
                                 xatol=XATOL * size, fatol=FATOL))
     return res.x, float(res.fun)
 
@@ -127,7 +128,7 @@ def _descend(energy: PanelEnergy, x0: np.ndarray, size: float, maxiter: int):
     result (a collapsed simplex is Nelder-Mead's usual way of stalling in 8-10
     dimensions); stops when the polish gains less than FATOL."""
     x, f = _minimise(energy, x0, size, maxiter)
-    x2, f2 = _minimise(energy, x, size, maxiter, POLISH)
+    x2, f2 = _minimise(energy, x, size, max(maxiter // 2, 1), POLISH)
     return (x2, f2) if f2 < f else (x, f)
 
 

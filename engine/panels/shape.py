@@ -107,7 +107,9 @@ def canonical_order(poly: np.ndarray) -> np.ndarray:
 # below cutting precision (~1 mm), yet it cuts a mesh boundary's hundreds of vertices
 # to tens, and shapely's overlay cost with them.
 FIT_TOLERANCE = 5e-4  # metres, for areas (gap, overlap)
-TURN_TOLERANCE = 1e-4  # metres, for turning functions: drops collinear runs only
+# metres, for turning functions: mesh-edge zigzags below half a millimetre are noise for
+# a 4- or 5-gon panel, and each dropped vertex saves k critical shifts per evaluation
+TURN_TOLERANCE = 5e-4
 
 
 def simplified(poly: np.ndarray, tolerance: float) -> np.ndarray:

@@ -140,8 +140,10 @@ class TurningTarget:
         sa2 = G[v] + 2.0 * TWO_PI * Ft + TWO_PI**2 * t
         wb = np.diff(breaks)
         sb1, sb2 = values @ wb, (values * values) @ wb
-        Fb = np.interp(breaks[None, :] + t[:, None], kn, F)
-        cross = np.diff(Fb, axis=1) @ values
+        # queries laid out break-major, so each run of them is as ordered as t is:
+        # np.interp's guessed binary search is ~8x faster on ordered queries
+        Fb = np.interp((breaks[:, None] + t[None, :]).ravel(), kn, F).reshape(len(breaks), len(t))
+        cross = values @ np.diff(Fb, axis=0)
         return sa2 - 2.0 * cross + sb2 - (sa1 - sb1) ** 2
 
     def exact_distance(self, step) -> float:
@@ -150,7 +152,7 @@ class TurningTarget:
         cheapest way for a 4- or 5-gon panel against a target of up to a few hundred
         vertices (one vectorised call of v x k shifts, no grid)."""
         breaks, values = step
-        t = ((self.breaks[:-1][:, None] - breaks[:-1][None, :]) % 1.0).ravel()
+        t = np.sort(((self.breaks[:-1][:, None] - breaks[:-1][None, :]) % 1.0).ravel())
         return float(np.sqrt(max(self.exact_objective(breaks, values, t).min(), 0.0)))
 
     def distance_cells(self, f: np.ndarray, step=None, basins: int = 4, window: float = 1.5) -> float:
@@ -188,3 +190,57 @@ class TurningTarget:
 def turning_distance(p: np.ndarray, q: np.ndarray, n: int = N_CELLS) -> float:
     """Turning distance between two (k, 2) CCW polygons (one-off convenience)."""
     return TurningTarget.of(q, n).distance(p)
+
+
+class TurningSet:
+    """Exact turning distances from one polygon to several fixed targets in one
+    vectorised pass (what one panel energy evaluation needs: fine and coarse outlines of
+    both regions).
+
+    The targets' antiderivatives are laid side by side on one axis (target g on
+    [OFFSET g, OFFSET g + 2)), so a single np.interp over ordered queries serves them
+    all; every critical shift of every target is evaluated, as in
+    TurningTarget.exact_distance, so the result is the same, only cheaper.
+    """
+
+    OFFSET = 10.0
+
+    def __init__(self, targets):
+        self.targets = list(targets)
+        g = len(self.targets)
+        self.knots = np.concatenate([t.knots + self.OFFSET * i for i, t in enumerate(self.targets)])
+        self.F = np.concatenate([t.F for t in self.targets])
+        self.vertex_breaks = [t.breaks[:-1] for t in self.targets]
+        self.F1 = np.array([t.F[len(t.breaks) - 1] for t in self.targets])
+        self.G1 = np.array([t.G[len(t.breaks) - 1] for t in self.targets])
+        self.sizes = np.array([len(b) for b in self.vertex_breaks])
+        self.n = g
+        self._by_k = {}
+
+    def _layout(self, k: int):
+        """Per shift: its target's offset, F(1), G(1); group starts (for k panel edges)."""
+        if k not in self._by_k:
+            counts = self.sizes * k
+            rep = lambda a: np.repeat(a, counts)
+            starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+            self._by_k[k] = (rep(self.OFFSET * np.arange(self.n)), rep(self.F1), rep(self.G1), starts)
+        return self._by_k[k]
+
+    def distances(self, step) -> np.ndarray:
+        """(g,) turning distances from the polygon with step function ``step``."""
+        breaks, values = step
+        k = len(values)
+        off, F1, G1, starts = self._layout(k)
+        b0 = breaks[:-1]
+        t = np.concatenate([np.sort(((vb[:, None] - b0[None, :]) % 1.0).ravel()) for vb in self.vertex_breaks])
+        q = t + off
+        kn, F = self.knots, self.F
+        Ft = np.interp(q, kn, F)
+        sa1 = F1 + TWO_PI * t
+        sa2 = G1 + 2.0 * TWO_PI * Ft + TWO_PI**2 * t
+        wb = np.diff(breaks)
+        sb1, sb2 = values @ wb, (values * values) @ wb
+        Fb = np.interp((breaks[:, None] + q[None, :]).ravel(), kn, F).reshape(len(breaks), len(q))
+        cross = values @ np.diff(Fb, axis=0)
+        h = sa2 - 2.0 * cross + sb2 - (sa1 - sb1) ** 2
+        return np.sqrt(np.maximum(np.minimum.reduceat(h, starts), 0.0))
