@@ -29,7 +29,8 @@ def to_jsonable(obj: Any) -> Any:
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         return {f.name: to_jsonable(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
     if isinstance(obj, np.ndarray):
-        if obj.size <= 16 or obj.dtype == object:
+        small = obj.size <= 16 and (obj.dtype.kind != "f" or bool(np.isfinite(obj).all()))
+        if small or obj.dtype == object:
             return {"__nd__": str(obj.dtype), "shape": list(obj.shape), "data": obj.ravel().tolist()}
         # Big arrays (meshes, flattenings) as compressed little-endian bytes: a design with
         # 600 flattened candidates is then a few MB instead of tens.
@@ -38,8 +39,10 @@ def to_jsonable(obj: Any) -> Any:
                 "zb64": base64.b64encode(zlib.compress(raw, 6)).decode("ascii")}
     if isinstance(obj, (np.integer,)):
         return int(obj)
-    if isinstance(obj, (np.floating,)):
-        return float(obj)
+    if isinstance(obj, (float, np.floating)):
+        f = float(obj)
+        # JSON has no NaN or infinity; keep them (an unknown distance is NaN) as a tagged string.
+        return f if np.isfinite(f) else {"__float__": repr(f)}
     if isinstance(obj, (np.bool_,)):
         return bool(obj)
     if isinstance(obj, dict):
@@ -54,6 +57,8 @@ def to_jsonable(obj: Any) -> Any:
 def _decode(value: Any, hint: Any) -> Any:
     if value is None:
         return None
+    if isinstance(value, dict) and "__float__" in value:
+        return float(value["__float__"])
     if isinstance(value, dict) and "__nd__" in value:
         dtype = np.dtype(value["__nd__"])
         if "zb64" in value:

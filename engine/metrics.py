@@ -13,6 +13,11 @@
   mean over points sampled on the input of their distance to the reconstruction) / 2,
   point-to-triangle distances, CHAMFER_SAMPLES area-uniform samples per surface with a
   fixed seed; divided by the input's bounding-box diagonal; averaged over both garments.
+- E_rec_worn: the same Chamfer measure against the garment as worn, each panel clipped
+  to its region (the excess folded inward as seam allowance, paper Section 5;
+  reconstruct_garment(fold_excess=True)). E_rec (the whole panel, its excess extrapolated
+  through the flattening) is the issue's measure and stays the headline number;
+  E_rec_worn shows what the excess costs in the worn garment (usually less).
 - D_p (panel distortion): mean over panels and their two regions of
   area(panel) / area3d(region): 1 is a perfect fit, above 1 the panel carries excess.
 - per panel: its corners count, area, gaps and excesses on both regions (m^2).
@@ -103,10 +108,12 @@ def _patch_count(layout, segments: List[Segment]) -> int:
 
 
 def compute_metrics(design: Design, reconstructions: Optional[Dict[str, ReconstructedGarment]] = None,
-                    samples: int = CHAMFER_SAMPLES, progress=None, cancel=None) -> dict:
+                    samples: int = CHAMFER_SAMPLES, progress=None, cancel=None, worn: bool = True,
+                    worn_reconstructions: Optional[Dict[str, ReconstructedGarment]] = None) -> dict:
     """Every measure of Table 1 for ``design`` (see the module docstring).
 
     reconstructions: {"A": ..., "B": ...}; rebuilt from the panels when absent.
+    worn: also E_rec_worn (from ``worn_reconstructions``, or rebuilt with fold_excess).
     """
     from .progress import check
 
@@ -138,6 +145,17 @@ def compute_metrics(design: Design, reconstructions: Optional[Dict[str, Reconstr
         if progress is not None:
             progress((i + 1) / 2, f"reconstruction error of garment {side}")
     out.update(E_rec=0.5 * (errors["A"] + errors["B"]), E_rec_a=errors["A"], E_rec_b=errors["B"])
+    if worn:
+        worn_recs = dict(worn_reconstructions or {})
+        worn_err = {}
+        for side, garment, segs in (("A", design.garment_a, sa), ("B", design.garment_b, sb)):
+            check(cancel)
+            if side not in worn_recs:
+                worn_recs[side] = reconstruct_garment(garment, segs, design.panels, side, fold_excess=True,
+                                                      cancel=cancel)
+            worn_err[side] = reconstruction_error(garment, worn_recs[side], samples)
+        out.update(E_rec_worn=0.5 * (worn_err["A"] + worn_err["B"]), E_rec_worn_a=worn_err["A"],
+                   E_rec_worn_b=worn_err["B"])
     out["D_p"] = panel_distortion(design)
     per = []
     for p in design.panels:

@@ -237,14 +237,16 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     return out
 
 
-def reconstruct(design: Design, side: str):
+def reconstruct(design: Design, side: str, fold_excess: bool = False):
     """The garment ``side`` rebuilt from the panels: a ReconstructedGarment (vertices,
-    faces, face_panel)."""
+    faces, face_panel). fold_excess=True: as worn, each panel clipped to its region (the
+    excess folded in as seam allowance), for pictures; False: whole panels, as E_rec
+    measures them."""
     from .reconstruct import reconstruct_garment
 
     garment = design.garment_a if side == "A" else design.garment_b
     segments = design.segments_a if side == "A" else design.segments_b
-    return reconstruct_garment(garment, segments, design.panels, side)
+    return reconstruct_garment(garment, segments, design.panels, side, fold_excess=fold_excess)
 
 
 def set_panel_corners(design: Design, panel_id: int, corners: np.ndarray) -> Design:

@@ -96,3 +96,39 @@ def test_grain_stays_vertical_for_a_region_turned_sideways():
     assert _on_grain(p.placement_a.angle) and _on_grain(p.placement_b.angle)
     # on grain, one panel can only cover both by growing past each: excess, not a turn
     assert p.excess_a > 0.05 and p.excess_b > 0.05
+
+
+def test_reduce_polygon_and_starts():
+    from engine.panels.fit import initial_panels, reduce_polygon
+
+    th = np.linspace(0, 2 * np.pi, 60, endpoint=False)
+    # a rounded rectangle: its 4-gon reduction keeps the four corners' neighbourhood
+    sq = np.c_[np.sign(np.cos(th)) * np.abs(np.cos(th)) ** 0.2 * 0.2, np.sign(np.sin(th)) * np.abs(np.sin(th)) ** 0.2 * 0.3]
+    q = reduce_polygon(sq, 4)
+    assert len(q) == 4 and is_simple(q) and signed_area(q) > 0
+    assert 0.8 < signed_area(q) / signed_area(sq) < 1.05
+    starts = initial_panels(Target.of(RECT, RECT), Target.of(RECT + [0.02, 0], RECT + [0.02, 0]), 5)
+    assert starts and all(len(s) == 5 for s in starts)
+
+
+def test_panels_hug_their_regions():
+    """The oversize term: for two regions that differ (a rectangle and a tall trapezoid,
+    aligned), the panel covers them without growing far past both (D_p-like ratio)."""
+    trap = np.array([[0, 0], [0.5, 0], [0.4, 0.65], [0.1, 0.65]])
+    a, b = polygon_segment(RECT, 0, "A"), polygon_segment(trap + [3, 0], 1, "B")
+    p = fit_panel(a, b, Settings(fit_restarts=0))
+    area = signed_area(p.corners)
+    assert area / 0.24 < 1.2 and area / signed_area(trap) < 1.2
+    assert p.gap_a / 0.24 < 0.08 and p.gap_b / signed_area(trap) < 0.08
+    for key in ("excess", "excess_ratio_a", "excess_ratio_b", "cpu_s"):
+        assert key in p.terms
+    # the excess term is priced: the same panel grown by 20% scores worse
+    e = PanelEnergy(Target.of(RECT, RECT), Target.of(RECT, RECT), Settings())
+    assert e(RECT.ravel()) < e((RECT * 1.1 - [0.02, 0.03]).ravel())
+
+
+def test_a_good_four_gon_is_not_split():
+    a = polygon_segment(RECT, 0, "A")
+    b = polygon_segment(RECT * [1.02, 0.99] + [1, 0], 1, "B")
+    p = fit_panel(a, b, Settings(fit_restarts=0))
+    assert len(p.corners) == 4 and "energy_5" not in p.terms

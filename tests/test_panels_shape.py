@@ -59,3 +59,21 @@ def test_fast_turning_distance_matches_the_exact_one():
         seg = np.c_[r * np.cos(th), 1.5 * r * np.sin(th)]
         panel = np.array([[0, 0], [0.5, 0.02], [0.55, 0.7], [0.2, 0.9], [-0.1, 0.5]]) + rng.normal(0, 0.05, (5, 2))
         assert turning_distance(panel, seg) == pytest.approx(turning_distance_exact(panel, seg), abs=1e-9)
+
+
+def test_turning_set_equals_the_single_exact_distances():
+    from engine.distance.turning import turning_distance_exact
+    from engine.panels.turning import TurningSet, step_function
+
+    rng = np.random.default_rng(3)
+    th = np.linspace(0, 2 * np.pi, 120, endpoint=False)
+    polys = []
+    for i in range(4):
+        r = 0.3 * (1 + 0.25 * np.sin(3 * th + i))
+        polys.append(np.c_[r * np.cos(th), 1.3 * r * np.sin(th)][:: (1 if i % 2 == 0 else 12)])
+    tset = TurningSet([TurningTarget.of(p) for p in polys])
+    for k in (4, 5):
+        panel = np.array([[0, 0], [0.5, 0.02], [0.55, 0.7], [0.2, 0.9], [-0.1, 0.5]])[:k] + rng.normal(0, 0.03, (k, 2))
+        d = tset.distances(step_function(panel))
+        for di, p in zip(d, polys):
+            assert di == pytest.approx(turning_distance_exact(panel, p), abs=1e-9)

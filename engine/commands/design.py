@@ -97,7 +97,8 @@ def run(args) -> int:
         with open(tmp / "report.json", "w", encoding="utf-8") as fh:
             json.dump(design_report(design), fh, indent=2)
         export_design(design, "svg", tmp / "panels.svg", ExportOptions())
-        render_preview(design, {s: reconstruct(design, s) for s in ("A", "B")}, tmp / "preview.png")
+        render_preview(design, {s: reconstruct(design, s, fold_excess=True) for s in ("A", "B")},
+                       tmp / "preview.png")
         for f in ("design.json", "report.json", "panels.svg", "preview.png"):
             (tmp / f).replace(out / f)
     finally:
