@@ -346,7 +346,32 @@ class MainWindow(QMainWindow):
             if step == steps.FIT:
                 self.show_tab(self.panel_canvas)
 
-        self.runner.run(title, lambda progress, cancel: fn(design, progress=progress, cancel=cancel), done)
+        self.runner.run(title, self._with_reconstructions(
+            lambda progress, cancel: fn(design, progress=progress, cancel=cancel)), self._unwrap(done))
+
+    def _with_reconstructions(self, job):
+        """Wrap a worker job that returns a design so that the worker also rebuilds both
+        garments from its panels: the reconstruction view then never computes on the GUI
+        thread. The cache is filled on the GUI thread, when the result arrives."""
+        rebuild = engine_api.pipeline("reconstruct")
+
+        def run(progress, cancel):
+            new = job(progress, cancel)
+            recon = {}
+            if rebuild is not None and isinstance(new, Design) and new.panels:
+                progress(None, "rebuilding both garments from the panels")
+                recon = {(id(new), side): rebuild(new, side) for side in ("A", "B")}
+            return new, recon
+
+        return run
+
+    def _unwrap(self, on_result):
+        def done(result):
+            new, recon = result
+            self._recon_cache.update(recon)
+            on_result(new)
+
+        return done
 
     def run_task(self, title: str, fn, on_result=None) -> None:
         """Run any ``fn(progress, cancel)`` with the step UI (progress, cancel, errors)."""
@@ -430,8 +455,9 @@ class MainWindow(QMainWindow):
             self._refresh()  # put the drawn corners back where the design has them
             return
         label = next((p.label for p in design.panels if p.id == panel_id), str(panel_id))
-        self.runner.run(f"Edit panel {label}", lambda progress, cancel: fn(design, panel_id, corners),
-                        lambda new: undo.push(self.document, new, f"Move corners of panel {label}"))
+        self.runner.run(f"Edit panel {label}",
+                        self._with_reconstructions(lambda progress, cancel: fn(design, panel_id, corners)),
+                        self._unwrap(lambda new: undo.push(self.document, new, f"Move corners of panel {label}")))
 
     def _on_refit(self, panel_id: int) -> None:
         design = self.document.design
@@ -439,8 +465,9 @@ class MainWindow(QMainWindow):
         if design is None or fn is None or self.runner.busy():
             return
         label = next((p.label for p in design.panels if p.id == panel_id), str(panel_id))
-        self.runner.run(f"Refit panel {label}", lambda progress, cancel: fn(design, panel_id),
-                        lambda new: undo.push(self.document, new, f"Refit panel {label}"))
+        self.runner.run(f"Refit panel {label}",
+                        self._with_reconstructions(lambda progress, cancel: fn(design, panel_id)),
+                        self._unwrap(lambda new: undo.push(self.document, new, f"Refit panel {label}")))
 
     def _on_face_picked(self, side: str, face: int, key: int) -> None:
         if key >= 0:
@@ -606,8 +633,12 @@ class MainWindow(QMainWindow):
 
     def _draw_views(self) -> None:
         design = self.document.design
-        # Reconstructions are kept for the current design only (designs are immutable).
-        self._recon_cache = {k: v for k, v in self._recon_cache.items() if k[0] == id(design)}
+        # Designs are immutable, so a reconstruction stays valid for its design; keep the
+        # last few (undo and redo move between recent designs) and drop the rest.
+        keys = list(self._recon_cache)
+        for k in keys[:-12]:
+            if k[0] != id(design):
+                del self._recon_cache[k]
         for side, view in self.views.items():
             g = self.garments[side]
             if g is None:
