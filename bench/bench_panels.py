@@ -1,9 +1,16 @@
-"""Speed of panel fitting, reconstruction and the measures on synthetic garments.
+"""Speed and quality of panel fitting, reconstruction and the measures.
 
-Run: .venv/bin/python bench/bench_panels.py
-Targets (2 cores, unloaded): one energy evaluation < 0.5 ms for a 200-vertex boundary;
-one panel fit (defaults: 300 iterations, 2 restarts, 4- and 5-gon) < 3 s; 8 pairs on 2
-processes < 15 s (the paper reports 1.3-2.5 min of fitting for 7-16 panels).
+Run: .venv/bin/python bench/bench_panels.py                  (synthetic sheets)
+     .venv/bin/python bench/bench_panels.py --build NAME A.obj B.obj PATCHES
+         decompose + match once, cached as /tmp/tune_NAME.json (real pairs from
+         ../shared/garments stay outside the repository)
+     .venv/bin/python bench/bench_panels.py /tmp/tune_*.json [--processes 2]
+         fit + evaluate only, on cached designs: prints the table
+         (panels, R_A, E_rec, E_rec_worn, D_p, fit CPU / wall seconds)
+Targets (issue, ~30 patches per garment): R_A >= 0.95, E_rec <= 0.012, D_p <= 1.10; the
+fit a few seconds for 10-15 panels (~0.2-0.5 s CPU per panel on an idle core).
+CPU time (time.process_time, summed over the panels' own cpu_s when fitted in worker
+processes) is the number to compare on a shared, loaded machine.
 """
 
 from __future__ import annotations
@@ -74,5 +81,59 @@ def main():
     print(f"assembly_plan: {time.perf_counter() - t:.3f} s")
 
 
+def build(name, path_a, path_b, patches, time_limit=30.0):
+    from engine import pipeline
+    from engine.design_io import save_design
+    from engine.mesh import compare_areas, load_garment, scale_to_area
+
+    ga, gb = load_garment(path_a), load_garment(path_b)
+    if compare_areas(ga, gb).warning:
+        gb = scale_to_area(gb, ga.area())
+    s = Settings(patches_a=patches, patches_b=patches, time_limit=time_limit)
+    d = pipeline.find_matches(pipeline.decompose(pipeline.new_design(ga, gb, s)))
+    out = f"/tmp/tune_{name}.json"
+    save_design(d, out)
+    print(f"{out}: {len(d.matches)} matched pairs")
+
+
+def table(paths, processes=1):
+    import dataclasses
+
+    from engine import pipeline
+    from engine.design_io import load_design
+    from engine.panels import fit_panels as fit_all
+
+    print(f"{'design':28s} {'panels':>6s} {'R_A':>6s} {'E_rec':>7s} {'E_worn':>7s} {'D_p':>6s} "
+          f"{'fit CPU s':>9s} {'wall s':>7s} {'CPU/panel':>9s} {'evals/panel':>11s} {'5-gons':>6s}")
+    for path in paths:
+        d = load_design(path)
+        # the current defaults for the fit (the cached design keeps its layout settings)
+        defaults = Settings()
+        d = dataclasses.replace(d, settings=dataclasses.replace(
+            d.settings, w_gap=defaults.w_gap, fit_iterations=defaults.fit_iterations,
+            fit_restarts=defaults.fit_restarts))
+        c0, w0 = time.process_time(), time.perf_counter()
+        panels = fit_all(pipeline._pairs(d), d.settings, processes=processes)
+        wall = time.perf_counter() - w0
+        cpu = time.process_time() - c0 if processes == 1 else sum(p.terms.get("cpu_s", 0.0) for p in panels)
+        m = pipeline.evaluate(pipeline._copy(d, panels=panels)).metrics
+        n = max(m["panels"], 1)
+        print(f"{Path(path).stem:28s} {m['panels']:6d} {m['R_A']:6.3f} {m['E_rec']:7.4f} "
+              f"{m.get('E_rec_worn', float('nan')):7.4f} {m['D_p']:6.3f} {cpu:9.1f} {wall:7.1f} {cpu / n:9.2f} "
+              f"{np.mean([p.terms.get('evaluations', 0.0) for p in panels]):11.0f} "
+              f"{sum(len(p.corners) == 5 for p in panels):6d}", flush=True)
+
+
 if __name__ == "__main__":
-    main()
+    args = sys.argv[1:]
+    if args and args[0] == "--build":
+        build(args[1], args[2], args[3], int(args[4]))
+    elif args:
+        procs = 1
+        if "--processes" in args:
+            i = args.index("--processes")
+            procs = int(args[i + 1])
+            del args[i:i + 2]
+        table(args, procs)
+    else:
+        main()

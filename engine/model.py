@@ -268,10 +268,16 @@ class Settings:
     beta: float = 1.0  # weight of the scale penalty
     allow_mirror: bool = True  # the fabric has no face side: panels may be cut face down
     time_limit: float = 60.0  # integer program, seconds
-    w_gap: float = 10.0  # weight of the gap term in panel fitting (per unit area ratio)
+    # weight of the gap term in panel fitting (per unit area ratio). 5, not 10: at 10 the
+    # gap swamped the shape terms and panels grew to 1.5-2.5x their regions; 5 against the
+    # oversize term (engine.panels.energy.EXCESS_WEIGHT = 1) trades coverage (R_A) for
+    # fit (D_p) about evenly on the test pairs (see bench/bench_panels.py)
+    w_gap: float = 5.0
     min_edge: float = 0.03  # shortest panel edge, metres
     fit_iterations: int = 300  # Nelder-Mead iterations per panel fitting run
-    fit_restarts: int = 2  # jittered restarts per corner count (4 and 5)
+    # extra jittered restarts per corner count (4 and 5); 0: the fit starts from the best
+    # of several candidate panels instead, which is as good and several times faster
+    fit_restarts: int = 0
     seam_allowance: float = 0.01  # metres, for exports
 
 

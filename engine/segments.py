@@ -3,25 +3,27 @@
 Every single patch is a candidate and is always kept (so that some choice of candidates
 partitions the garment), and so is every group the designer picked by hand. Connected
 groups of ``segment_min..segment_max`` patches are kept when they are disks, do not
-overlap in 2D, and stay within ``max_distortion`` and ``max_compression``; the least
-distorted are kept up to ``candidate_cap`` in all (the paper's and the authors' rule).
+overlap in 2D, and stay within ``max_distortion`` and ``max_compression``, up to
+``candidate_cap`` in all.
 
-Search: flattening every connected group of up to 6 of 30 patches (10^4 groups) is far
-too slow, so groups are grown best first. A group waits in a queue with the distortion
-of the parent it was grown from (a parent plus one neighbour patch); the least distorted
-are flattened first, warm-started from the parent's and the new patch's flattenings. The
-search stops when 1.5x the free slots have passed the limits, or after
-FLATTEN_BUDGET_PER_CAP flattenings per slot. A group that is not a disk is grown, but
-only by a patch it encloses (filling a one-patch hole gives a disk; a ring of patches
-around a leg never becomes one; holes of several patches are missed); a group beyond
-WEAK_FACTOR times a limit is not (adding patches seldom makes a surface more developable). When there are
-more than GROUP_BUDGET connected groups of up to ``segment_max`` patches, the largest
-size is lowered and the stats say so.
+Which groups: the matching program must tile both garments exactly with candidates, so
+the candidates must be spread over the garment at every size, not crowded around its
+flattest patches (the authors' rule, keep the least distorted, does that). All connected
+groups (10^3..10^4 for 30 patches) are measured without flattening (patch_graph.group_table:
+Euler characteristic, |Gaussian curvature| inside, compactness perimeter^2 / area) and
+ranked within their size by curvature and compactness. The free slots are split evenly
+over the sizes 2..segment_max. Each size takes first the groups of PARTITIONS seeded random
+greedy partitions of the garment into large blocky groups (exact tilings), up to
+PARTITION_SHARE of its slots, then groups chosen greedily for coverage: the next group is
+the one whose patches the groups of its size chosen so far cover least, plus its score.
+FLATTEN_FACTOR times the slots are chosen; they are flattened in priority order until
+each size has its share passing the limits, and groups that fail leave room to the next.
+When there are more than GROUP_BUDGET connected groups of up to ``segment_max`` patches,
+the largest size is lowered and the stats say so.
 """
 
 from __future__ import annotations
 
-import heapq
 import multiprocessing
 import os
 import threading
@@ -33,24 +35,26 @@ from typing import Any, Dict, Iterable, List, Optional, Tuple
 import numpy as np
 
 from .errors import Cancelled, SettingsError
-from .flatten import GarmentEdges, NotADiskError, flatten_faces, garment_edges, union_warm_start
+from .flatten import GarmentEdges, NotADiskError, flatten_faces, garment_edges
 from .model import Flattening, Garment, PatchLayout, Segment, Settings
-from .patch_graph import Group, count_groups, group_faces, is_connected, patch_adjacency, patch_faces
+from .patch_graph import Group, GroupTable, count_groups, group_faces, group_table, is_connected, patch_adjacency, patch_faces
 from .progress import check
 
 GROUP_BUDGET = 20000  # connected groups counted before the largest size is lowered
-WEAK_FACTOR = 2.0  # groups beyond this multiple of the limits are not grown further
-ITERATIONS = 30  # ARAP iterations from LSCM (single patches, hand-made groups)
-WARM_ITERATIONS = 10  # ARAP iterations from the parent group + added patch start map
-FLATTEN_BUDGET_PER_CAP = 4  # flatten at most this many groups per candidate slot
-NON_DISK_COST = 0.2  # budget share of a group found not to be a disk (no flattening)
-STOP_MARGIN = 1.5  # stop growing once this many times the free slots pass the limits
+ITERATIONS = 30  # ARAP iterations from LSCM
+FLATTEN_FACTOR = 1.4  # groups chosen for flattening per free candidate slot (reserve for rejects)
+CURVATURE_WEIGHT = 0.5  # share of the |Gaussian curvature| rank in the proxy score (rest: compactness)
+SCORE_WEIGHT = 2.0  # proxy score (0..1) against mean coverage count in the greedy choice
+PARTITIONS = 16  # seeded random partitions of the garment whose groups are chosen first
+PARTITION_SHARE = 0.5  # at most this share of a size's slots from the partitions
+PARTITION_NOISE = 1.0  # random noise added to the score when growing a partition
+PARTITION_SEED = 0
 POOL_MIN_SECONDS = 6.0  # estimated serial work below which a process pool costs more than it saves
 WORKERS = 2
 WATCHDOG_S = 90.0  # a pool with no chunk done for this long is given up for serial work
 CHUNK = 8
 # Groups flattened per round, the same with or without a pool so results do not depend on
-# it: big enough to keep two workers busy, small enough to follow the best-first order.
+# it: big enough to keep two workers busy, small enough to stop soon after the cap is met.
 BATCH = 64
 
 
@@ -60,12 +64,14 @@ class SegmentSet:
 
     segments: ids 0..n-1 in list order: single patches (by patch id), then hand-made
     groups (as given), then the other kept groups, least distorted first.
-    stats: enumerated (groups examined: flattened, or found not to be disks), disk (of
-    those, flattened as disks), kept, dropped_not_disk, dropped_distortion,
+    stats: measured (connected groups measured without flattening), flattened,
+    enumerated (groups examined: flattened, or found not to be disks by their Euler
+    characteristic), disk (flattened as disks), kept, dropped_not_disk, dropped_distortion,
     dropped_compression, dropped_overlap, dropped_cap (passed the limits but over the
-    cap), unexplored (groups still queued when the search stopped), max_size (the largest
-    group size used; max_size_asked is settings.segment_max), counted (connected groups up to that size: what exhaustive
-    enumeration would examine), time_s, workers (1 or 2 processes), notes (for the user).
+    cap), max_size (the largest group size used; max_size_asked is settings.segment_max),
+    counted (connected groups up to that size), coverage ({size: [min, mean]} over patches
+    of the kept candidates of that size containing the patch), time_s, workers (1 or 2
+    processes), notes (for the user).
     """
 
     segments: List[Segment] = field(default_factory=list)
@@ -88,20 +94,11 @@ def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray,
     )
 
 
-def _flatten_group(task) -> Tuple[Group, Optional[Flattening], str]:
-    """task: (group, parts) where parts are (vertex_ids, uv) flattenings covering the
-    group (its parent and the added patch) for a warm start, or None for a cold start."""
-    group, parts = task
+def _flatten_group(group: Group) -> Tuple[Group, Optional[Flattening], str]:
     s = _STATE
     faces = group_faces(s["per_patch"], group)
     try:
-        warm, iterations = None, s["iterations"]
-        if parts:
-            ids = np.unique(s["garment"].faces[faces].reshape(-1))
-            warm = union_warm_start(ids, parts)
-            if warm is not None:
-                iterations = WARM_ITERATIONS
-        fl = flatten_faces(s["garment"], faces, s["face_patch"], iterations=iterations, warm_start=warm, edges=s["edges"])
+        fl = flatten_faces(s["garment"], faces, s["face_patch"], iterations=s["iterations"], edges=s["edges"])
     except NotADiskError as exc:
         return group, None, str(exc)
     return group, fl, ""
@@ -220,8 +217,138 @@ def _choose_max_size(adjacency, settings: Settings, cancel) -> Tuple[int, int, L
         size -= 1
 
 
-def _is_weak(fl: Flattening, settings: Settings) -> bool:
-    return fl.distortion > WEAK_FACTOR * settings.max_distortion or fl.compression < WEAK_FACTOR * settings.max_compression
+def _quotas(total: int, available: Dict[int, int]) -> Dict[int, int]:
+    """Split ``total`` slots evenly over the sizes, never more than a size has (water
+    filling: what a small size cannot use goes to the others)."""
+    quota = {s: 0 for s in available}
+    left = {s for s, a in available.items() if a > 0}
+    rest = int(total)
+    while left and rest > 0:
+        share = rest // len(left)
+        if share == 0:
+            for s in sorted(left, reverse=True)[:rest]:  # the remainder to the largest sizes
+                quota[s] += 1
+            break
+        full = {s for s in left if available[s] - quota[s] <= share}
+        if not full:
+            for s in left:
+                quota[s] += share
+            rest -= share * len(left)
+            continue
+        for s in full:
+            rest -= available[s] - quota[s]
+            quota[s] = available[s]
+        left -= full
+    return quota
+
+
+def _percentile_within_size(values: np.ndarray, size: np.ndarray) -> np.ndarray:
+    """Rank of each value among the groups of its size, scaled to [0, 1] (ties by index)."""
+    out = np.zeros(len(values))
+    for s in np.unique(size):
+        idx = np.where(size == s)[0]
+        order = idx[np.argsort(values[idx], kind="stable")]
+        out[order] = np.arange(len(idx)) / max(len(idx) - 1, 1)
+    return out
+
+
+def _group_scores(table: GroupTable) -> np.ndarray:
+    """Proxy cost of every group in [0, 1] (lower is better), within its size: the rank of
+    its |Gaussian curvature| (developability) and of its compactness (blocky groups match
+    the 4- and 5-gon panels best)."""
+    return CURVATURE_WEIGHT * _percentile_within_size(table.curvature, table.size) + (
+        1.0 - CURVATURE_WEIGHT
+    ) * _percentile_within_size(table.compactness, table.size)
+
+
+def _partitions(table: GroupTable, adjacency, eligible: np.ndarray, score: np.ndarray,
+                sizes: Tuple[int, int], count: int, cancel) -> List[List[int]]:
+    """``count`` partitions of the garment's patches into eligible groups, each grown by a
+    seeded random greedy: take the uncovered patch with the fewest uncovered neighbours,
+    give it the best (score + noise) eligible group of the partition's target size (or
+    smaller) among the uncovered patches, repeat. Patches left alone stay single patches.
+    Returns, per partition, the table rows of its groups."""
+    members = table.members
+    n = members.shape[1]
+    lo, hi = sizes
+    big = list(range(max(lo, hi - 2), hi + 1))
+    out = []
+    for k in range(count):
+        check(cancel)
+        rng = np.random.default_rng(PARTITION_SEED + k)
+        covered = np.zeros(n)
+        noise = rng.uniform(0.0, PARTITION_NOISE, len(score))
+        tie = rng.permutation(n)
+        rows = []
+        free_rows = eligible.copy()
+        while covered.sum() < n:
+            uncovered = np.where(covered == 0)[0]
+            nb = np.array([sum(1 for q in adjacency[p] if covered[q] == 0) for p in uncovered])
+            seed = uncovered[np.lexsort((tie[uncovered], nb))[0]]
+            free_rows &= (members @ covered) == 0
+            cand = free_rows & (members[:, seed] > 0)
+            target = int(rng.choice(big))
+            picked = None
+            for t in range(target, lo - 1, -1):
+                rows_t = np.where(cand & (table.size == t))[0]
+                if len(rows_t):
+                    picked = int(rows_t[np.argmin(score[rows_t] + noise[rows_t])])
+                    break
+            if picked is None:
+                covered[seed] = 1.0
+                continue
+            rows.append(picked)
+            covered += members[picked]
+        out.append(rows)
+    return out
+
+
+def _select(table: GroupTable, adjacency, eligible: np.ndarray, sizes: Tuple[int, int], total: int,
+            cancel) -> Dict[int, List[int]]:
+    """Table rows to flatten, per size, in priority order: groups of a few exact
+    partitions of the garment first (so that large groups can tile it), then a greedy
+    that balances coverage: each next group of a size is the one whose patches are the
+    least covered by the groups of that size chosen so far (mean count), plus
+    SCORE_WEIGHT times its proxy score. ``total`` slots are split evenly over the sizes."""
+    lo, hi = sizes
+    members = table.members
+    score = _group_scores(table)
+    available = {s: int((eligible & (table.size == s)).sum()) for s in range(lo, hi + 1)}
+    quota = _quotas(total, available)
+    chosen: Dict[int, List[int]] = {s: [] for s in quota}
+    taken = np.zeros(len(table.groups), dtype=bool)
+    if hi >= lo:
+        for rows in _partitions(table, adjacency, eligible, score, sizes, PARTITIONS, cancel):
+            for r in rows:
+                s = int(table.size[r])
+                if not taken[r] and len(chosen[s]) < PARTITION_SHARE * quota[s]:
+                    chosen[s].append(r)
+                    taken[r] = True
+    for s in sorted(quota):
+        check(cancel)
+        rows = np.where(eligible & (table.size == s))[0]
+        if not len(rows):
+            continue
+        sub = members[rows]
+        cover = members[chosen[s]].sum(axis=0) if chosen[s] else np.zeros(members.shape[1])
+        free = ~taken[rows]
+        while len(chosen[s]) < quota[s] and free.any():
+            key = (sub @ cover) / s + SCORE_WEIGHT * score[rows]
+            key[~free] = np.inf
+            i = int(np.argmin(key))
+            chosen[s].append(int(rows[i]))
+            free[i] = False
+            cover += sub[i]
+    return chosen
+
+
+def coverage(segments: Iterable[Segment], n_patches: int) -> Dict[int, Tuple[int, float]]:
+    """(min, mean) over patches of the number of candidates of each size containing it."""
+    counts: Dict[int, np.ndarray] = {}
+    for seg in segments:
+        c = counts.setdefault(len(seg.patches), np.zeros(n_patches, dtype=np.int64))
+        c[list(seg.patches)] += 1
+    return {s: (int(c.min()), float(c.mean())) for s, c in sorted(counts.items())}
 
 
 def enumerate_segments(
@@ -254,10 +381,19 @@ def enumerate_segments(
     report(0.0, "counting connected patch groups")
     max_size, counted, notes = _choose_max_size(adjacency, settings, cancel)
     min_size = max(2, int(settings.segment_min))
+    report(0.0, f"measuring {counted} connected patch groups")
+    table = group_table(garment, face_patch, adjacency, max_size, edges, cancel)
+    hand_set = set(hand)
+    in_range = (table.size >= min_size) & (table.size <= max_size)
+    in_range &= np.array([g not in hand_set for g in table.groups], dtype=bool)
+    eligible = in_range & (table.euler == 1)  # V - E + F = 1: a disk (connected groups)
 
     room = max(0, int(settings.candidate_cap) - n - len(hand))
-    budget = n + len(hand) + FLATTEN_BUDGET_PER_CAP * max(room, 1)
-    expected = min(counted, budget)
+    flatten_slots = int(np.ceil(FLATTEN_FACTOR * room))
+    report(0.0, "choosing patch groups spread over the garment")
+    chosen = _select(table, adjacency, eligible, (min_size, max_size), flatten_slots, cancel)
+    planned = _quotas(room, {s: len(rows) for s, rows in chosen.items()})
+    expected = n + len(hand) + sum(planned.values())
     done_count = [0]
 
     def done(k: int) -> None:
@@ -268,33 +404,11 @@ def enumerate_segments(
     results: Dict[Group, Optional[Flattening]] = {}
     reasons: Dict[Group, str] = {}
 
-    def flatten(tasks) -> List[Tuple[Group, Optional[Flattening], str]]:
-        out = sorted(flattener.run(tasks, cancel, done), key=lambda r: r[0])
-        for g, fl, why in out:
+    def flatten(groups: List[Group]) -> None:
+        for g, fl, why in flattener.run(groups, cancel, done):
             results[g] = fl
             if fl is None:
                 reasons[g] = why
-        return out
-
-    # Best first: a group waits with the distortion of the parent that found it (a
-    # non-disk parent passes on its own priority); the least distorted are flattened
-    # first, so the enumeration can stop once the cap is filled with room to spare.
-    heap: List[Tuple[float, Group, Optional[Group]]] = []
-    queued = set()
-    accepted = 0
-    exhausted = False
-
-    def grow(g: Group, priority: float, disk: bool = True) -> None:
-        if len(g) >= max_size:
-            return
-        members = set(g)
-        for p in sorted({q for m in g for q in adjacency[m]} - members):
-            if not disk and not adjacency[p] <= members:
-                continue  # a non-disk is grown only by a patch it encloses (filling its hole)
-            child = tuple(sorted(members | {p}))
-            if child not in queued:
-                queued.add(child)
-                heapq.heappush(heap, (priority, child, g))
 
     def passes(fl: Optional[Flattening]) -> bool:
         return (
@@ -306,57 +420,53 @@ def enumerate_segments(
 
     try:
         report(0.0, f"flattening {n} patches")
-        priority_of: Dict[Group, float] = {}
         t_single = time.perf_counter()
-        singles_out = flatten([((p,), None) for p in range(n)])
-        # Estimate the rest from the patches' time: a group of s patches costs ~s patches
-        # (warm-started groups run a third of the iterations; count them as half).
+        flatten([(p,) for p in range(n)] + [g for g in hand if len(g) > 1])
+        # A group of s patches costs about s patches to flatten.
         per_patch_s = (time.perf_counter() - t_single) / max(n, 1)
-        mean_size = 0.5 * (2 + max_size)
-        estimate = 0.5 * per_patch_s * mean_size * max(expected - n, 0)
+        estimate = per_patch_s * sum(size * k for size, k in planned.items())
         flattener.parallel = parallel and estimate >= POOL_MIN_SECONDS and (os.cpu_count() or 1) > 1
-        for g, fl, _ in singles_out:
-            priority_of[g] = fl.distortion if fl is not None else 0.0
-            if fl is None or not _is_weak(fl, settings):
-                grow(g, priority_of[g], fl is not None)
-        while heap:
+        # Each size's groups in priority order, a batch at a time, until every size has its
+        # share of the room passing the limits (batches do not depend on the pool: same
+        # results). When groups fail, the next ones of their size take their place: first
+        # the reserve chosen above, then the groups not chosen, best proxy score first.
+        score = _group_scores(table)
+        queue: Dict[int, List[int]] = {}
+        for s in chosen:
+            picked = set(chosen[s])
+            rest = [int(r) for r in np.flatnonzero(eligible & (table.size == s)) if int(r) not in picked]
+            queue[s] = list(chosen[s]) + sorted(rest, key=lambda r: (score[r], r))
+        head = {s: 0 for s in chosen}
+        passed = {s: 0 for s in chosen}
+        while True:
             check(cancel)
-            flattened = sum(1 for fl in results.values() if fl is not None)
-            # Non-disks cost a topology check only, so they count against the budget
-            # lightly; rings of patches around a leg otherwise stop the search early.
-            spent = flattened + NON_DISK_COST * (len(results) - flattened)
-            if accepted >= STOP_MARGIN * room or spent >= budget:
-                exhausted = True
+            # a size whose groups run out before its share passes gives the rest away
+            room_quota = _quotas(room, {s: passed[s] + len(queue[s]) - head[s] for s in chosen})
+            want = {s: min(room_quota[s] - passed[s], len(queue[s]) - head[s]) for s in chosen}
+            if not any(w > 0 for w in want.values()):
                 break
-            batch = []
-            while heap and len(batch) < min(BATCH, max(1, int(budget - spent))):
-                _, child, parent = heapq.heappop(heap)
-                added = (set(child) - set(parent)).pop()
-                parts = None
-                if results.get(parent) is not None and results.get((added,)) is not None:
-                    pf, af = results[parent], results[(added,)]
-                    parts = [(pf.vertex_ids, pf.uv), (af.vertex_ids, af.uv)]
-                batch.append((child, parts, priority_of[parent]))
-            for (g, fl, _), (_, _, inherited) in zip(flatten([(c, p) for c, p, _ in batch]), sorted(batch, key=lambda t: t[0])):
-                priority_of[g] = fl.distortion if fl is not None else inherited
-                if len(g) >= min_size and passes(fl):
-                    accepted += 1
-                if fl is None or not _is_weak(fl, settings):
-                    grow(g, priority_of[g], fl is not None)
-        extra = [(g, None) for g in hand if g not in results]
-        flatten(extra)
+            batch: List[Group] = []
+            while len(batch) < BATCH and any(w > 0 for w in want.values()):
+                for s in sorted(want):  # round robin over the sizes
+                    if want[s] > 0 and len(batch) < BATCH:
+                        batch.append(table.groups[queue[s][head[s]]])
+                        head[s] += 1
+                        want[s] -= 1
+            flatten(batch)
+            for g in batch:
+                if passes(results[g]):
+                    passed[len(g)] += 1
     finally:
         flattener.close()
-    if exhausted and heap:
-        notes.append(
-            f"stopped after {len(results)} of {counted} connected groups: the least distorted fill the cap of {settings.candidate_cap}"
-        )
 
+    not_disk = int((in_range & (table.euler != 1)).sum())
     stats: Dict[str, Any] = dict(
-        enumerated=len(results),
+        enumerated=len(results) + not_disk,
+        measured=len(table.groups),
+        flattened=len(results),
         disk=sum(1 for fl in results.values() if fl is not None),
         kept=0,
-        dropped_not_disk=0,
+        dropped_not_disk=not_disk,
         dropped_distortion=0,
         dropped_compression=0,
         dropped_overlap=0,
@@ -367,6 +477,12 @@ def enumerate_segments(
         workers=flattener.workers,
         notes=notes,
     )
+    unflattened = int(eligible.sum()) - sum(1 for g in results if len(g) >= min_size and g not in hand_set)
+    if unflattened > 0:
+        notes.append(
+            f"flattened {len(results)} of {counted} connected groups, chosen for coverage from cheap measures "
+            f"of all of them; the cap is {settings.candidate_cap}"
+        )
 
     singles = []
     for p in range(n):
@@ -383,10 +499,14 @@ def enumerate_segments(
         handed.append((g, fl))
     fixed = {g for g, _ in singles} | set(hand)
 
-    pool = []
-    for g, fl in results.items():
-        if g in fixed or len(g) < min_size:
+    # Keep, per size, the first passing groups in priority order up to the size's share of
+    # the room; room a size cannot use goes to the others' next passing groups.
+    passing: List[Group] = []
+    for r in (r for sz in sorted(queue) for r in queue[sz][: head[sz]]):
+        g = table.groups[r]
+        if g in fixed:
             continue
+        fl = results[g]
         if fl is None:
             stats["dropped_not_disk"] += 1
         elif fl.overlapping:
@@ -396,12 +516,17 @@ def enumerate_segments(
         elif fl.compression < settings.max_compression:
             stats["dropped_compression"] += 1
         else:
-            pool.append((fl.distortion, g, fl))
-    pool.sort(key=lambda item: (item[0], len(item[1]), item[1]))
+            passing.append(g)
     room = max(0, int(settings.candidate_cap) - len(singles) - len(handed))
-    stats["unexplored"] = len(heap)
-    stats["dropped_cap"] = max(0, len(pool) - room)
-    chosen = [(g, fl) for _, g, fl in pool[:room]]
+    final_quota = _quotas(room, {s: sum(1 for g in passing if len(g) == s) for s in chosen})
+    keep: List[Group] = []
+    used = {s: 0 for s in chosen}
+    for g in passing:
+        if used[len(g)] < final_quota[len(g)]:
+            keep.append(g)
+            used[len(g)] += 1
+    stats["dropped_cap"] = len(passing) - len(keep)
+    keep.sort(key=lambda g: (results[g].distortion, len(g), g))
 
     segments: List[Segment] = []
     for g, fl in singles:
@@ -409,9 +534,10 @@ def enumerate_segments(
     for g, fl in handed:
         if len(g) > 1:
             segments.append(Segment(id=len(segments), garment=garment_label, patches=g, flattening=fl, hand_made=True))
-    for g, fl in chosen:
-        segments.append(Segment(id=len(segments), garment=garment_label, patches=g, flattening=fl))
+    for g in keep:
+        segments.append(Segment(id=len(segments), garment=garment_label, patches=g, flattening=results[g]))
     stats["kept"] = len(segments)
+    stats["coverage"] = {str(s): list(v) for s, v in coverage(segments, n).items()}
     stats["time_s"] = time.perf_counter() - t0
-    report(1.0, f"{len(segments)} candidate segments kept of {len(results)} groups")
+    report(1.0, f"{len(segments)} candidate segments kept of {len(results)} groups flattened")
     return SegmentSet(segments=segments, stats=stats)

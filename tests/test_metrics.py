@@ -46,3 +46,17 @@ def test_chamfer_is_stable_and_seeded():
     assert d1 == pytest.approx(0.01, abs=1e-9)
     s1 = sample_surface(ga.vertices, ga.faces, 100)
     assert np.array_equal(s1, sample_surface(ga.vertices, ga.faces, 100))
+
+
+def test_worn_error_folds_the_excess_away():
+    d = _design()
+    m = compute_metrics(d, samples=20000)
+    # no excess anywhere: the worn garment is the sewn one
+    assert m["E_rec_worn"] == pytest.approx(m["E_rec"], rel=0.05)
+    wide = np.array([[0, 0], [0.7, 0], [0.7, 1.0], [0, 1.0]])  # 0.2 m past B's edge
+    d.panels[0].corners = wide
+    m = compute_metrics(d, samples=20000)
+    # E_rec counts the excess extrapolated past B; as worn it is folded in
+    assert m["E_rec_b"] > 0.01 and m["E_rec_worn_b"] < 1e-6
+    assert m["E_rec_worn"] < m["E_rec"]
+    assert "E_rec_worn" not in compute_metrics(d, samples=2000, worn=False)

@@ -94,8 +94,11 @@ def test_grain_stays_vertical_for_a_region_turned_sideways():
     b = polygon_segment(RECT[:, ::-1][::-1].copy(), 1, "B")  # 0.6 wide, 0.4 high
     p = fit_panel(a, b, QUICK)
     assert _on_grain(p.placement_a.angle) and _on_grain(p.placement_b.angle)
-    # on grain, one panel can only cover both by growing past each: excess, not a turn
-    assert p.excess_a > 0.05 and p.excess_b > 0.05
+    # on grain, one panel cannot fit both: the misfit shows as gap or excess on the
+    # regions (how it is split depends on w_gap against the oversize weight), never as a
+    # quarter turn
+    assert p.gap_a + p.excess_a + p.gap_b + p.excess_b > 0.1
+    assert max(p.excess_a, p.excess_b) > 0.05
 
 
 def test_reduce_polygon_and_starts():
@@ -122,6 +125,8 @@ def test_panels_hug_their_regions():
     assert p.gap_a / 0.24 < 0.08 and p.gap_b / signed_area(trap) < 0.08
     for key in ("excess", "excess_ratio_a", "excess_ratio_b", "cpu_s"):
         assert key in p.terms
+    # speed guard: tolerance-stopped runs from a good start, the 5-gon only if needed
+    assert p.terms["evaluations"] <= 3 * Settings().fit_iterations
     # the excess term is priced: the same panel grown by 20% scores worse
     e = PanelEnergy(Target.of(RECT, RECT), Target.of(RECT, RECT), Settings())
     assert e(RECT.ravel()) < e((RECT * 1.1 - [0.02, 0.03]).ravel())

@@ -92,7 +92,7 @@ def test_cap_keeps_single_patches_and_hand_made_groups():
     assert len(res.segments) == 14 == res.stats["kept"]
     assert [s.patches for s in res.segments[:9]] == [(p,) for p in range(9)]
     assert res.segments[9].patches == (0, 1, 2) and res.segments[9].hand_made
-    assert res.stats["dropped_cap"] > 0
+    assert res.stats["measured"] > res.stats["kept"]  # the cap left groups out
     kept = [s.flattening.distortion for s in res.segments[10:]]
     assert kept == sorted(kept)
     with pytest.raises(SettingsError):
@@ -107,6 +107,12 @@ def test_distortion_limit_drops_curved_groups_but_never_single_patches():
     assert tight.stats["dropped_distortion"] > 0
     assert all(s.flattening.distortion <= limit for s in tight.segments if len(s.patches) > 1)
     assert {(p,) for p in range(9)} <= {s.patches for s in tight.segments}
+    # a cap below what passes: groups that fail are replaced by the next ones in priority order
+    passing = len(tight.segments) - 9
+    capped = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=9 + passing - 3, max_distortion=limit,
+                                                    max_compression=-1.0), parallel=False)
+    assert len(capped.segments) == 9 + passing - 3
+    assert all(s.flattening.distortion <= limit for s in capped.segments if len(s.patches) > 1)
 
 
 def test_rings_of_patches_are_not_disks():
@@ -163,3 +169,98 @@ def test_too_many_groups_lower_the_largest_size(monkeypatch):
     assert res.stats["counted"] == 21
     assert max(len(s.patches) for s in res.segments) == 2
     assert any("lowered" in note for note in res.stats["notes"])
+
+
+def test_group_table_measures_match_the_faces():
+    from engine.patch_graph import group_faces, group_table
+
+    g, layout = grid_garment(cells=3, quads_per_cell=2)
+    adj = patch_adjacency(g, layout.face_patch)
+    t = group_table(g, layout.face_patch, adj, 4)
+    assert len(t.groups) == sum(GRID3_COUNTS.values())
+    per_patch = patch_faces(layout.face_patch)
+    for i, grp in enumerate(t.groups):
+        f = g.faces[group_faces(per_patch, grp)]
+        edges = {tuple(sorted(e)) for tri in f for e in ((tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0]))}
+        assert t.euler[i] == len(np.unique(f)) - len(edges) + len(f) == 1
+        assert np.isclose(t.area[i], len(grp) / 9.0)
+        assert t.size[i] == len(grp)
+    cell = 1.0 / 3.0
+    assert np.isclose(t.perimeter[t.groups.index((0,))], 4 * cell)
+    assert np.isclose(t.perimeter[t.groups.index((0, 1))], 6 * cell)
+    assert np.isclose(t.perimeter[t.groups.index((0, 1, 3, 4))], 8 * cell)  # a 2x2 block
+    assert np.isclose(t.perimeter[t.groups.index((0, 1, 2, 5))], 10 * cell)  # an L
+    block, line = t.groups.index((0, 1, 3, 4)), t.groups.index((0, 1, 2))
+    assert t.compactness[block] < t.compactness[line]
+    assert np.allclose(t.curvature, 0.0, atol=1e-9)  # flat: developable everywhere
+    curved, _ = grid_garment(cells=3, quads_per_cell=2, bend=2.0)
+    tc = group_table(curved, layout.face_patch, adj, 4)
+    assert tc.curvature[tc.groups.index((0, 1, 3, 4))] > tc.curvature[tc.groups.index((0, 1))] > 0
+
+
+def test_rings_have_euler_characteristic_zero():
+    import tests.test_flatten as tf
+    from engine.patch_graph import group_table
+
+    tube = tf.cylinder(nu=16, nv=2, closed=True)
+    c = tube.vertices[tube.faces].mean(axis=1)
+    sector = (np.arctan2(c[:, 2], c[:, 0]) % (2 * np.pi) // (np.pi / 2)).astype(int)
+    row = (c[:, 1] > 0.4).astype(int)
+    fp = (row * 4 + sector).astype(np.int64)
+    t = group_table(tube, fp, patch_adjacency(tube, fp), 4)
+    ring = [i for i, grp in enumerate(t.groups) if grp in ((0, 1, 2, 3), (4, 5, 6, 7))]
+    assert len(ring) == 2 and all(t.euler[i] == 0 for i in ring)
+    assert all(t.euler[i] == 1 for i in range(len(t.groups)) if i not in ring)
+    assert np.allclose(t.curvature, 0.0, atol=1e-6)  # a cylinder is developable
+
+
+def test_quotas_split_evenly_and_pass_on_what_a_size_cannot_use():
+    from engine.segments import _quotas
+
+    assert _quotas(50, {2: 100, 3: 100}) == {2: 25, 3: 25}
+    assert _quotas(50, {2: 5, 3: 100, 4: 100}) == {2: 5, 3: 22, 4: 23}
+    assert _quotas(10, {2: 3, 3: 2}) == {2: 3, 3: 2}
+    assert _quotas(0, {2: 3}) == {2: 0}
+    q = _quotas(37, {2: 12, 3: 40, 4: 90, 5: 0})
+    assert sum(q.values()) == 37 and q[5] == 0 and q[2] == 12
+
+
+def test_a_tight_cap_spreads_candidates_over_every_patch_and_size():
+    g, layout = grid_garment(cells=5, quads_per_cell=2, bend=1.0)
+    n, cap = 25, 25 + 60
+    res = enumerate_segments(g, layout, Settings(segment_max=4, candidate_cap=cap), parallel=False)
+    assert len(res.segments) == cap
+    sizes = [len(s.patches) for s in res.segments]
+    assert [sizes.count(k) for k in (2, 3, 4)] == [20, 20, 20]
+    cov = res.stats["coverage"]
+    assert all(cov[str(k)][0] >= 1 for k in (2, 3, 4))  # every patch in a candidate of every size
+    assert res.stats["flattened"] < res.stats["measured"]
+    # exact tilings: candidates of 3-4 patches partition most of the garment in several ways
+    big = [set(s.patches) for s in res.segments if len(s.patches) >= 3]
+    tilings = 0
+    for first in big:
+        used, parts = set(first), 1
+        for other in big:
+            if not other & used:
+                used |= other
+                parts += 1
+        tilings += len(used) >= n - 4
+    assert tilings >= 5
+
+
+def test_partitions_are_disjoint_and_deterministic():
+    from engine.patch_graph import group_table
+    from engine.segments import _group_scores, _partitions
+
+    g, layout = grid_garment(cells=4, quads_per_cell=2, bend=1.0)
+    adj = patch_adjacency(g, layout.face_patch)
+    t = group_table(g, layout.face_patch, adj, 5)
+    eligible = (t.size >= 2) & (t.euler == 1)
+    parts = _partitions(t, adj, eligible, _group_scores(t), (2, 5), 6, None)
+    assert parts == _partitions(t, adj, eligible, _group_scores(t), (2, 5), 6, None)
+    assert len({tuple(p) for p in parts}) > 1  # the seeds give different tilings
+    for rows in parts:
+        patches = [p for r in rows for p in t.groups[r]]
+        assert len(patches) == len(set(patches))  # disjoint (the rest are single patches)
+        assert len(patches) >= 12
+        assert all(t.size[r] >= 3 for r in rows[:2])

@@ -171,6 +171,14 @@ class SampledTurning:
     corners: np.ndarray
     functions: List[TurningFunction]
     samples: int
+    n_corners: Optional[np.ndarray] = None  # (k,) real (not repeated) entries of each corners row
+
+    def corners_masked(self, idx: np.ndarray, K: int) -> np.ndarray:
+        """(len(idx), K) corner arc lengths with the repeated padding set to NaN (finds no event)."""
+        c = self.corners[idx, :K].copy()
+        if self.n_corners is not None:
+            c[np.arange(K)[None, :] >= self.n_corners[idx][:, None]] = np.nan
+        return c
 
 
 def sample_turning(funcs: Sequence[TurningFunction], samples: int = 256, corners: int = 6) -> SampledTurning:
@@ -202,7 +210,8 @@ def sample_turning(funcs: Sequence[TurningFunction], samples: int = 256, corners
         picks = b[:-1][order]
         corner_s[k] = np.concatenate([picks, np.full(corners - len(picks), picks[-1])]) if len(picks) < corners else picks
     spectra = np.fft.rfft(cells, axis=1)
-    return SampledTurning(spectra, var, mean, corner_s, list(funcs), N)
+    return SampledTurning(spectra, var, mean, corner_s, list(funcs), N,
+                          np.array([min(tf.n, corners) for tf in polys], dtype=np.int64))
 
 
 class ExactTable:
@@ -276,6 +285,11 @@ def _events_near(t0: np.ndarray, ca: np.ndarray, cb_sorted: np.ndarray, ib: np.n
     """
     p, R = t0.shape
     K = ca.shape[1]
+    with np.errstate(invalid="ignore"):  # NaN corners (padding) give NaN shifts: no events
+        return _events_near_impl(t0, ca, cb_sorted, ib, reach, p, R, K)
+
+
+def _events_near_impl(t0, ca, cb_sorted, ib, reach, p, R, K):
     nbk = cb_sorted.shape[1]
     flat = (cb_sorted + 2.0 * np.arange(len(cb_sorted))[:, None]).ravel()
     u = (ca[:, None, :] - t0[:, :, None]) % 1.0  # (p, R, K): where a B corner should be
@@ -376,11 +390,11 @@ def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.
         ra, rb = np.nonzero(both)
         if len(ra):
             ia = ra + lo
-            h[ia, rb] = _refine(hg[ra, rb], ia, rb, SA.corners[ia, :K], cb_small, basins, window, True, exact)
+            h[ia, rb] = _refine(hg[ra, rb], ia, rb, SA.corners_masked(ia, K), cb_small, basins, window, True, exact)
         ra, rb = np.nonzero(~both)
         if len(ra) and KL > 0:
             ia = ra + lo
-            he = _refine(hg[ra, rb], ia, rb, SA.corners[ia, :KL], cb_large, 1, 1.0, False, exact)
+            he = _refine(hg[ra, rb], ia, rb, SA.corners_masked(ia, KL), cb_large, 1, 1.0, False, exact)
             h[ia, rb] = np.minimum(h[ia, rb], he)
         if progress is not None:
             progress(hi / na, "turning distances")

@@ -26,6 +26,7 @@ from .decisions import DecisionsLike, check_decisions, normalise_decisions
 from .incumbent import greedy_incumbent, lp_dive
 from .infeasible import explain_infeasible
 from .neighbourhood import improve
+from .mip import prove, solve_mip
 from .program import Program, Reporter, build_program, relax, solve_cover
 from .result import MatchingResult
 
@@ -33,6 +34,8 @@ FIRST_RESTRICTION = 2000  # columns in the first incumbent search
 NEIGHBOURHOOD_SHARE = 0.3  # of the remaining time, for neighbourhood search on the incumbent
 MIN_SOLVE_S = 0.5  # no new CP-SAT phase with less time than this left (building one takes time)
 RC_TOL = 1e-5  # slack on reduced-cost fixing for LP tolerances and cost rounding
+RESTRICTION_START = 500  # columns in the first restricted HiGHS MIP (engine "highs")
+RESTRICTION_SLICE_S = 2.0  # time for each restricted HiGHS MIP
 
 
 def _hint_columns(prog: Program, hint: Optional[Iterable]) -> np.ndarray:
@@ -79,7 +82,8 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
                    D: np.ndarray, decisions: DecisionsLike = None, time_limit: float = 60.0,
                    hint: Optional[Iterable] = None, progress: Optional[ProgressFn] = None,
                    cancel: Optional[CancelFlag] = None, workers: int = 2, reduce: bool = True,
-                   on_infeasible: str = "raise", nearest: Optional[int] = None) -> MatchingResult:
+                   on_infeasible: str = "raise", nearest: Optional[int] = None,
+                   engine: str = "highs") -> MatchingResult:
     """Best matching of segments_a to segments_b (paper eqs. 4-6) honouring decisions.
 
     D: (na, nb) segment distances (inf = never pair); decisions: {(a, b): status} or
@@ -88,9 +92,13 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
     nearest: HEURISTIC, off by default: keep only each segment's ``nearest`` closest
     partners (either side), plus decided and hinted pairs. The result is then never
     reported "optimal" (at best "feasible"), since pairs were left out unproven.
+    engine: after the LP, "highs" (default: restricted HiGHS MIPs for the incumbent, then
+    the proof by pair count, see mip.py) or "cpsat" (neighbourhood search and CP-SAT).
     Infeasible programs raise InfeasibleError with the diagnosis, or with
     ``on_infeasible="return"`` give status "infeasible" and the diagnosis in ``message``.
     """
+    if engine not in ("highs", "cpsat"):
+        raise ValueError(f"engine must be 'highs' or 'cpsat', not {engine!r}")
     t0 = time.perf_counter()
     progress = progress or no_progress
     dec = normalise_decisions(decisions)
@@ -169,6 +177,9 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
             stats["kept_columns"] = int(len(chosen))
             return finish("optimal", chosen, lp.bound + prog.fixed_cost)
 
+    if engine == "highs":
+        return _highs_search(prog, lp, hinted, report, stats, remaining, finish, stopped, infeasible, cancel)
+
     # Incumbent: the previous solution if still complete, else the LP-guided greedy.
     best: Optional[np.ndarray] = None
     if hinted.any() and _is_cover(prog, np.nonzero(hinted)[0]):
@@ -238,3 +249,78 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
     # The reduced program's bound is global for solutions better than the incumbent.
     bound = max(report.floor, min(res.bound, ub) + prog.fixed_cost) if np.isfinite(res.bound) else report.floor
     return stopped(best, bound)
+
+
+def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats: dict, remaining, finish, stopped,
+                  infeasible, cancel) -> MatchingResult:
+    """Phases 3-4 with HiGHS (see mip.py): restricted MIPs for the incumbent, then fixing
+    and the proof split by pair count. Every "optimal" is a proof (to 1e-6)."""
+    q, r = prog.n_columns, prog.rows.shape[0]
+    best: Optional[np.ndarray] = None
+    if hinted.any() and _is_cover(prog, np.nonzero(hinted)[0]):
+        best = np.nonzero(hinted)[0]
+    else:
+        best = greedy_incumbent(prog, lp, np.nonzero(hinted)[0] if hinted.any() else None)
+        if hinted.any():
+            plain = greedy_incumbent(prog, lp)
+            if plain is not None and (best is None or prog.cost[plain].sum() < prog.cost[best].sum()):
+                best = plain
+    if best is not None:
+        report.solution(float(prog.cost[best].sum()), -np.inf)
+    order = np.argsort(lp.reduced, kind="stable")
+    support = np.nonzero((lp.x > 1e-9) | hinted)[0]
+    size = min(q, max(RESTRICTION_START, 10 * r))
+    tol = RC_TOL * (1 + r)
+
+    def threshold_of(ub: float) -> float:
+        return ub - lp.bound + tol
+
+    # Restricted programs on the columns of smallest reduced cost, growing while each
+    # is solved quickly and fixing would still keep many more columns than it has.
+    while True:
+        if cancel is not None and cancel.is_set() or remaining() <= 0.05:
+            return stopped(best, report.floor)
+        sub = np.union1d(order[:size], support if best is None else np.union1d(support, best))
+        res = solve_mip(prog.cost[sub], prog.rows[:, sub], min(remaining(), RESTRICTION_SLICE_S), None, cancel)
+        if res.status == "cancelled":
+            return stopped(best, report.floor)
+        if res.chosen is not None and (best is None or res.objective < prog.cost[best].sum() - 1e-12):
+            best = sub[res.chosen]
+            report.solution(float(res.objective), -np.inf)
+        if best is None:
+            if size >= q:
+                return infeasible() if res.status == "infeasible" else stopped(None, None)
+            size = min(q, size * 2)
+            continue
+        ub = float(prog.cost[best].sum())
+        first_out = float(lp.reduced[order[size]]) if size < q else np.inf
+        if res.status == "optimal" and threshold_of(ub) < first_out:
+            stats["kept_columns"] = int(np.count_nonzero(lp.reduced <= threshold_of(ub)))
+            stats["incumbent_s"] = stats["proof_s"] = time.perf_counter() - report.t0
+            return finish("optimal", best, ub + prog.fixed_cost)
+        n_keep = int(np.count_nonzero(lp.reduced <= threshold_of(ub)))
+        if res.status != "optimal" or n_keep <= 5 * size or size >= q:
+            break
+        size = min(q, size * 2)
+    stats["incumbent_s"] = time.perf_counter() - report.t0
+
+    keep = np.union1d(np.nonzero(lp.reduced <= threshold_of(ub))[0], best)
+    stats["kept_columns"] = int(len(keep))
+    report.progress(None, f"{len(keep)} of {q} columns can still improve; proving optimality")
+    pos = np.searchsorted(keep, best)
+
+    def on_better(chosen, obj):
+        report.solution(float(obj), -np.inf)
+
+    def on_bound(b):
+        if np.isfinite(b):
+            report.floor = max(report.floor, b + prog.fixed_cost)
+
+    status, chosen, bound = prove(prog.cost[keep], prog.rows[:, keep], pos, report.t0 + report.time_limit,
+                                  on_better, on_bound, cancel)
+    best = keep[chosen]
+    stats["proof_s"] = time.perf_counter() - report.t0
+    ub = float(prog.cost[best].sum())
+    if status == "optimal":
+        return finish("optimal", best, ub + prog.fixed_cost)
+    return stopped(best, report.floor)

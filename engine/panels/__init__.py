@@ -3,9 +3,9 @@ segments and place it on both.
 
 - align: rigid alignment of two polygons maximising overlap
 - shape: validity of a panel polygon (simple, CCW, minimum edge)
-- turning: fast turning-function distance against precomputed targets
-- energy: E_shape + E_balance + w_g E_gap
-- fit: Nelder-Mead fit of one panel
+- turning: fast exact turning-function distance against precomputed targets
+- energy: E_shape + E_balance + w_g E_gap + w_x E_excess (oversize)
+- fit: best of several starting panels, then Nelder-Mead; 5-gon only when the 4-gon is poor
 - place: grain-respecting placement of a panel on a segment
 - batch: all pairs, in parallel
 """

@@ -26,7 +26,7 @@ Cost of one evaluation (what Nelder-Mead calls a few hundred times per panel): o
 function of the panel, the four exact turning distances in one vectorised pass (every
 critical shift, see turning.TurningSet, against outlines simplified to TURN_TOLERANCE), and
 one vectorised shapely intersection of the panel with both regions (outlines simplified
-to FIT_TOLERANCE).
+to ENERGY_TOLERANCE).
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ import shapely
 from shapely.geometry import Polygon
 
 from ..model import Settings
-from .shape import FIT_TOLERANCE, TURN_TOLERANCE, signed_area, simplified, validity_penalty
+from .shape import ENERGY_TOLERANCE, TURN_TOLERANCE, signed_area, simplified, validity_penalty
 from .turning import TurningSet, TurningTarget, step_function
 
 # Weight of the excess (oversize) area ratio; see the module docstring. Below the gap
@@ -67,7 +67,7 @@ class Target:
     @classmethod
     def of(cls, fine: np.ndarray, coarse: np.ndarray) -> "Target":
         """Targets use the outline simplified far below cutting precision (see shape.py)."""
-        outline = simplified(fine, FIT_TOLERANCE)
+        outline = simplified(fine, ENERGY_TOLERANCE)
         g = Polygon(outline)
         if not g.is_valid:
             g = shapely.make_valid(g)

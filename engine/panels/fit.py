@@ -132,6 +132,13 @@ def _descend(energy: PanelEnergy, x0: np.ndarray, size: float, maxiter: int):
     return (x2, f2) if f2 < f else (x, f)
 
 
+def _finish(energy: PanelEnergy, best, size: float, maxiter: int):
+    """_descend from a partly converged (corners, energy): the rest of the run, then the
+    polish; never worse than ``best``."""
+    x, f = _descend(energy, best[0].ravel(), size, max(maxiter - maxiter // 2, 1))
+    return (x.reshape(-1, 2), f) if f < best[1] else best
+
+
 def _best_start(energy: PanelEnergy, starts: List[np.ndarray]) -> Optional[np.ndarray]:
     best, best_f = None, np.inf
     for s in starts:
@@ -142,8 +149,11 @@ def _best_start(energy: PanelEnergy, starts: List[np.ndarray]) -> Optional[np.nd
 
 
 def _optimise(energy: PanelEnergy, start: np.ndarray, size: float, rng, restarts: int,
-              maxiter: int, deadline: Optional[float]):
-    best_x, best_f = _descend(energy, start.ravel(), size, maxiter)
+              maxiter: int, deadline: Optional[float], polish: bool = True):
+    if polish:
+        best_x, best_f = _descend(energy, start.ravel(), size, maxiter)
+    else:
+        best_x, best_f = _minimise(energy, start.ravel(), size, maxiter)
     for _ in range(restarts):
         if deadline is not None and time.monotonic() > deadline:
             break
@@ -215,16 +225,26 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
         start4 = _best_start(energy, initial_panels(ta, tb, 4))
         if start4 is None:
             start4 = oriented_box(fine_a, tb.fine)
-        best = _optimise(energy, start4, size, rng, restarts, maxiter, deadline)
-        info["energy_4"] = best[1]
+        # a first, shorter 4-gon run: enough to judge it (poor_fit) and to seed the 5-gon;
+        # the 4-gon is run to convergence only if it is the one kept
+        best = _optimise(energy, start4, size, rng, restarts, max(maxiter // 2, 1), deadline, polish=False)
         if best[1] >= GOOD_ENOUGH and poor_fit(energy.terms(best[0])) and (deadline is None or time.monotonic() < deadline):
             # a 5th corner only where the 4-gon is poor: grown from the fitted 4-gon, or
             # the paper's split box, whichever starts lower
             start5 = _best_start(energy, five_gon_starts(energy, best[0]) + initial_panels(ta, tb, 5))
             c, f = _optimise(energy, start5, size, rng, restarts, maxiter, deadline)
             info["energy_5"] = f
-            if f < best[1] - PREFER_SIMPLER:
+            # the 5-gon must beat the 4-gon (a 5-gon can always mimic one): against the
+            # short run first, against the finished 4-gon only when that is close
+            four = best if f < best[1] - 0.05 * abs(best[1]) else _finish(energy, best, size, maxiter)
+            if f >= four[1] - PREFER_SIMPLER:  # the 4-gon stays
+                best = four
+            else:
+                info["energy_4"] = four[1]
                 best = (c, f)
+        else:
+            best = _finish(energy, best, size, maxiter)
+        info.setdefault("energy_4", best[1] if len(best[0]) == 4 else np.nan)
         info["evaluations"] = float(energy.evaluations)
         in_a = canonical_order(best[0])
         origin = in_a.min(axis=0)

@@ -107,6 +107,10 @@ def canonical_order(poly: np.ndarray) -> np.ndarray:
 # below cutting precision (~1 mm), yet it cuts a mesh boundary's hundreds of vertices
 # to tens, and shapely's overlay cost with them.
 FIT_TOLERANCE = 5e-4  # metres, for areas (gap, overlap)
+# metres, for the gap / excess areas inside the fitting energy only (evaluated hundreds of
+# times; 1 mm = cutting precision, areas move by ~0.1%, the overlay is ~30% cheaper). The
+# gaps and excesses reported for a fitted panel use the full outline.
+ENERGY_TOLERANCE = 1e-3
 # metres, for turning functions: mesh-edge zigzags below half a millimetre are noise for
 # a 4- or 5-gon panel, and each dropped vertex saves k critical shifts per evaluation
 TURN_TOLERANCE = 5e-4
