@@ -173,12 +173,12 @@ class SampledTurning:
     samples: int
     n_corners: Optional[np.ndarray] = None  # (k,) real (not repeated) entries of each corners row
 
-    def corners_masked(self, idx: np.ndarray, K: int) -> np.ndarray:
-        """(len(idx), K) corner arc lengths with the repeated padding set to NaN (finds no event)."""
-        c = self.corners[idx, :K].copy()
-        if self.n_corners is not None:
-            c[np.arange(K)[None, :] >= self.n_corners[idx][:, None]] = np.nan
-        return c
+    def corners_masked(self, idx: np.ndarray, K: int):
+        """((len(idx), K) corner arc lengths, (len(idx), K) bool: a real corner, not padding)."""
+        c = self.corners[idx, :K]
+        if self.n_corners is None:
+            return c, None
+        return c, np.arange(K)[None, :] < self.n_corners[idx][:, None]
 
 
 def sample_turning(funcs: Sequence[TurningFunction], samples: int = 256, corners: int = 6) -> SampledTurning:
@@ -283,13 +283,11 @@ def _events_near(t0: np.ndarray, ca: np.ndarray, cb_sorted: np.ndarray, ib: np.n
     they are found by one search in all B rows laid end to end (row k offset by 2k).
     Returns (pair index (c,), shift (c,)).
     """
+    valid = None
+    if isinstance(ca, tuple):  # (corners, mask of real corners): padding finds no events
+        ca, valid = ca
     p, R = t0.shape
     K = ca.shape[1]
-    with np.errstate(invalid="ignore"):  # NaN corners (padding) give NaN shifts: no events
-        return _events_near_impl(t0, ca, cb_sorted, ib, reach, p, R, K)
-
-
-def _events_near_impl(t0, ca, cb_sorted, ib, reach, p, R, K):
     nbk = cb_sorted.shape[1]
     flat = (cb_sorted + 2.0 * np.arange(len(cb_sorted))[:, None]).ravel()
     u = (ca[:, None, :] - t0[:, :, None]) % 1.0  # (p, R, K): where a B corner should be
@@ -299,7 +297,10 @@ def _events_near_impl(t0, ca, cb_sorted, ib, reach, p, R, K):
         b = cb_sorted[ib[:, None, None], k]
         t = (ca[:, None, :] - b) % 1.0
         d = (t - t0[:, :, None] + 0.5) % 1.0 - 0.5
-        pi, ri, ki = np.nonzero(np.abs(d) <= reach)
+        near = np.abs(d) <= reach
+        if valid is not None:
+            near &= valid[:, None, :]
+        pi, ri, ki = np.nonzero(near)
         out_p.append(pi)
         out_t.append(t[pi, ri, ki])
     return np.concatenate(out_p), np.concatenate(out_t)
