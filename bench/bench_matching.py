@@ -10,7 +10,12 @@ the time limit), its history, and a re-solve after rejecting one chosen pair.
 Targets: distance 300 x 300 < 2 s; IP optimal < 10 s; re-solve < 3 s.
 Also prints os.getloadavg(): on a shared machine wall times are inflated by the load.
 
-    .venv/bin/python bench/bench_matching.py [--seeds 0 1] [--time-limit 30]
+Real instances first (designs after decompose: the bundled skirt + crop top at 30 and
+20 patches, the real skirt + leggings at 30), from /tmp/tune_*.json when present, else
+decomposed from the meshes: distance matrix time, IP to proven optimum with its gap over
+time, re-solve after rejecting one chosen pair.
+
+    .venv/bin/python bench/bench_matching.py [--seeds 0 1] [--time-limit 30] [--real [NAMES]]
 """
 
 from __future__ import annotations
@@ -65,14 +70,92 @@ def ip_run(sa, sb, D, time_limit, label):
     return res.ip.status, t1, res2.ip.status, t2
 
 
+REPO = Path(__file__).resolve().parent.parent
+GARMENTS = Path("/work/shared/garments")
+# Real instances: (name, design file made by bench_panels.py build, or the meshes to build it from).
+REAL = [
+    ("sample30", "/tmp/tune_sample30.json", (REPO / "resources/samples/skirt.obj", "auto"),
+     (REPO / "resources/samples/crop_top.obj", "auto"), 30),
+    ("sample20", "/tmp/tune_sample20.json", (REPO / "resources/samples/skirt.obj", "auto"),
+     (REPO / "resources/samples/crop_top.obj", "auto"), 20),
+    ("skirtleg30", "/tmp/tune_skirtleg30.json", (GARMENTS / "skirt_fixed.obj", "cm"), (GARMENTS / "leggins.ply", "m"), 30),
+]
+
+
+def real_instance(name, path, mesh_a, mesh_b, patches):
+    """(segments_a, segments_b, n_a, n_b, settings) of a decomposed real design: the
+    design file when present, else decompose the meshes (slow: minutes)."""
+    from engine import pipeline
+    from engine.design_io import load_design
+    from engine.model import Settings
+
+    if Path(path).exists():
+        d = load_design(path)
+    else:
+        from engine.mesh import compare_areas, load_garment, scale_to_area
+
+        if not (Path(mesh_a[0]).exists() and Path(mesh_b[0]).exists()):
+            return None
+        print(f"{name}: {path} absent, decomposing {mesh_a[0].name} + {mesh_b[0].name} ...", flush=True)
+        ga, gb = load_garment(str(mesh_a[0]), units=mesh_a[1]), load_garment(str(mesh_b[0]), units=mesh_b[1])
+        if compare_areas(ga, gb).warning:
+            gb = scale_to_area(gb, ga.area())
+        d = pipeline.decompose(pipeline.new_design(ga, gb, Settings(patches_a=patches, patches_b=patches)))
+    return d.segments_a, d.segments_b, d.layout_a.n_patches, d.layout_b.n_patches, d.settings
+
+
+def real_run(name, inst, time_limit):
+    from engine.distance import distance_matrix_with_mirror
+
+    sa, sb, na, nb, st = inst
+    t0, c0 = time.perf_counter(), time.process_time()
+    D, _ = distance_matrix_with_mirror(sa, sb, lam=st.lam, beta=st.beta, allow_mirror=st.allow_mirror)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    print(f"{name}: {len(sa)} x {len(sb)} segments, {na} + {nb} patches")
+    print(f"  distance matrix: {wall:.2f} s wall, {cpu:.2f} s CPU")
+    out = [name, cpu]
+    for label, dec, hint in (("IP", None, None), ("re-solve", "reject", None)):
+        if dec == "reject":
+            bad = (first.matches[0].a, first.matches[0].b)
+            dec, hint = {bad: REJECTED}, first.matches
+        t0, c0 = time.perf_counter(), time.process_time()
+        res = solve_matching(sa, sb, na, nb, D, decisions=dec, hint=hint, time_limit=time_limit)
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        print(f"  {label}: {res.ip.status}, objective {res.ip.objective:.4f}, bound {res.ip.bound:.4f}, gap "
+              f"{100 * res.ip.gap:.2f}%, {wall:.2f} s wall, {cpu:.2f} s CPU, columns {res.stats.get('columns')} -> "
+              f"{res.stats.get('kept_columns')}, LP bound {res.stats.get('lp_bound', float('nan')):.4f}")
+        print("    gap over time (s, objective, bound):",
+              ", ".join(f"({t:.2f}, {o:.4f}, {b:.4f})" for t, o, b in res.history))
+        if label == "IP":
+            first = res
+        out += [res.ip.status, wall, cpu]
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, nargs="+", default=[0])
     ap.add_argument("--time-limit", type=float, default=30.0)
+    ap.add_argument("--real", nargs="*", default=None, help="real instances only (names; none = all)")
     args = ap.parse_args()
     import os
 
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    real_rows = []
+    for name, path, ma, mb, patches in REAL:
+        if args.real and name not in args.real:
+            continue
+        inst = real_instance(name, path, ma, mb, patches)
+        if inst is None:
+            print(f"{name}: neither {path} nor its meshes found, skipped")
+            continue
+        real_rows.append(real_run(name, inst, args.time_limit))
+    if real_rows:
+        print(f"{'real':>10} {'dist CPU':>8} | {'IP':>9} {'wall':>6} {'CPU':>6} | {'re-solve':>9} {'wall':>6} {'CPU':>6}")
+        for r in real_rows:
+            print(f"{r[0]:>10} {r[1]:>8.2f} | {r[2]:>9} {r[3]:>6.2f} {r[4]:>6.2f} | {r[5]:>9} {r[6]:>6.2f} {r[7]:>6.2f}")
+    if args.real is not None:
+        return
     rows = []
     for seed in args.seeds:
         rng = np.random.default_rng(seed)

@@ -110,9 +110,11 @@ def align_polygons(
             pl = Placement(pl0.mirror, angle, (pl0.translation[0] + x[1] * scale, pl0.translation[1] + x[2] * scale))
             return -_overlap(moving, tgeom, pl) / norm + pen
 
+        # stops at 1e-4 (radians, and shares of the size: 0.03 mm on a 30 cm panel) or an
+        # overlap gain below 1e-6 of the area: far below cutting precision
         simplex = np.array([[0, 0, 0], [np.radians(3), 0, 0], [0, 0.05, 0], [0, 0, 0.05]], dtype=float)
         res = minimize(neg_overlap, np.zeros(3), method="Nelder-Mead",
-                       options=dict(initial_simplex=simplex, maxiter=maxiter, xatol=1e-5, fatol=1e-7))
+                       options=dict(initial_simplex=simplex, maxiter=maxiter, xatol=1e-4, fatol=1e-6))
         x = res.x
         angle = pl0.angle + x[0]
         if windows is not None and abs(_wrap(angle - base)) > half_width:

@@ -1,0 +1,87 @@
+"""The HiGHS path of the matching program (mip.py): restricted MIPs, the proof split by
+pair count, cancel; cross-checked against CP-SAT and the paper's formulation."""
+
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from engine.matching import solve_matching, solve_paper_formulation
+from engine.matching.mip import count_lp, count_range, prove, solve_mip
+from engine.matching.program import build_program, relax
+from engine.matching.synthetic import synthetic_instance
+from engine.model import REJECTED
+from engine.progress import CancelToken
+
+from test_matching_program import GROUPS_A, GROUPS_B, brute_force, covered_once, segs
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_highs_and_cpsat_engines_agree_with_the_paper_formulation(seed):
+    sa, sb, D = synthetic_instance(10, 40, 4, seed=seed)
+    res_h = solve_matching(sa, sb, 10, 10, D, time_limit=30, engine="highs")
+    res_c = solve_matching(sa, sb, 10, 10, D, time_limit=30, engine="cpsat")
+    status, obj, _ = solve_paper_formulation(sa, sb, 10, 10, D, time_limit=30)
+    assert res_h.ip.status == res_c.ip.status == status == "optimal"
+    assert np.isclose(res_h.ip.objective, obj, atol=1e-5) and np.isclose(res_c.ip.objective, obj, atol=1e-5)
+    assert covered_once(res_h.matches, sa, sb, 10)
+    assert res_h.ip.gap == 0.0
+
+
+def test_count_split_bounds_and_proof():
+    rng = np.random.default_rng(3)
+    sa, sb = segs(GROUPS_A, "A"), segs(GROUPS_B, "B")
+    D = rng.uniform(0.1, 1.0, (len(sa), len(sb)))
+    prog = build_program(sa, sb, 5, 5, D)
+    lp = relax(prog)
+    kmin, kmax = count_range(prog.cost, prog.rows)
+    assert 2 <= kmin <= kmax <= 5  # A needs >= 2 segments (largest has 3 patches), at most 5
+    # min over k of LP(k) is the LP optimum (the LP's own count lies between two integers)
+    vals = [count_lp(prog.cost, prog.rows, k)[0] for k in range(kmin, kmax + 1)]
+    assert min(vals) >= lp.bound - 1e-9
+    # prove from the worst possible start (single patches in order) reaches the brute-force optimum
+    col = {(int(a), int(b)): k for k, (a, b) in enumerate(zip(prog.pair_a, prog.pair_b))}
+    start = np.array([col[(i, i)] for i in range(5)])
+    found = []
+    status, best, bound = prove(prog.cost, prog.rows, start, time.perf_counter() + 20,
+                                lambda c, o: found.append(o), lambda b: None)
+    opt, _ = brute_force(GROUPS_A, GROUPS_B, 5, D)
+    assert status == "optimal" and np.isclose(prog.cost[best].sum(), opt) and np.isclose(bound, opt)
+    assert found == sorted(found, reverse=True)
+
+
+def test_solve_mip_with_pair_count():
+    rng = np.random.default_rng(0)
+    sa, sb = segs(GROUPS_A, "A"), segs(GROUPS_B, "B")
+    D = rng.uniform(0.1, 1.0, (len(sa), len(sb)))
+    prog = build_program(sa, sb, 5, 5, D)
+    for k in (2, 3, 5):
+        res = solve_mip(prog.cost, prog.rows, 10.0, count=k)
+        assert res.status == "optimal" and len(res.chosen) == k
+        cover = np.asarray(prog.rows[:, res.chosen].sum(axis=1)).ravel()
+        assert np.all(cover == 1)
+    assert solve_mip(prog.cost, prog.rows, 10.0, count=6).status == "infeasible"
+
+
+def test_resolve_after_rejection_is_optimal_and_avoids_the_pair():
+    sa, sb, D = synthetic_instance(12, 60, 4, seed=5)
+    first = solve_matching(sa, sb, 12, 12, D, time_limit=30)
+    bad = (first.matches[0].a, first.matches[0].b)
+    res = solve_matching(sa, sb, 12, 12, D, decisions={bad: REJECTED}, hint=first.matches, time_limit=30)
+    ref = solve_matching(sa, sb, 12, 12, D, decisions={bad: REJECTED}, time_limit=30)  # from scratch
+    assert res.ip.status == ref.ip.status == "optimal"
+    assert np.isclose(res.ip.objective, ref.ip.objective, atol=1e-5)
+    assert res.ip.objective >= first.ip.objective - 1e-9
+    assert bad not in {(m.a, m.b) for m in res.matches}
+
+
+def test_solve_mip_cancel_returns_at_once():
+    sa, sb, D = synthetic_instance(30, 300, seed=3)
+    prog = build_program(sa, sb, 30, 30, D)
+    token = CancelToken()
+    threading.Timer(0.2, token.set).start()
+    t0 = time.perf_counter()
+    res = solve_mip(prog.cost, prog.rows, 30.0, cancel=token)
+    assert time.perf_counter() - t0 < 1.5
+    assert res.status in ("cancelled", "optimal")
