@@ -290,3 +290,56 @@ def run_all(garment_a: Garment, garment_b: Garment, settings: Optional[Settings]
     d = fit_panels(d, SubProgress(progress, 0.7, 1.0, "fit: "), cancel)
     d.timings_s["total"] = time.perf_counter() - t0
     return d
+
+
+def add_hand_segment(design: Design, side: str, patches: Sequence[int]) -> Design:
+    """Add a segment the designer drew by hand (connected patches of garment ``side``) to
+    the candidates, flattened like the others, with its row or column of distances.
+
+    An existing candidate with the same patches is marked hand-made instead of added
+    twice. The current matches stay; the next Find matches can choose the new segment.
+    """
+    from .distance import distance_matrix_with_mirror
+    from .flatten import NotADiskError, flatten_faces
+    from .patch_graph import is_connected, patch_adjacency
+
+    if side not in ("A", "B"):
+        raise SettingsError(f"garment {side!r}: use 'A' or 'B'")
+    layout = design.layout_a if side == "A" else design.layout_b
+    garment = design.garment_a if side == "A" else design.garment_b
+    segments = list(design.segments_a if side == "A" else design.segments_b)
+    if layout is None:
+        raise SettingsError("decompose the garments before drawing a segment")
+    group = tuple(sorted({int(p) for p in patches}))
+    if not group:
+        raise SettingsError("pick at least one patch for the new segment")
+    if group[0] < 0 or group[-1] >= layout.n_patches:
+        raise SettingsError(f"patches {list(group)}: garment {side} has patches 0 to {layout.n_patches - 1}")
+    if not is_connected(patch_adjacency(garment, layout.face_patch), group):
+        raise SettingsError(f"patches {list(group)} of garment {side} are not connected: pick neighbouring patches")
+    for i, seg in enumerate(segments):
+        if tuple(sorted(seg.patches)) == group:
+            segments[i] = dataclasses.replace(seg, hand_made=True)
+            return _copy(design, **{f"segments_{side.lower()}": segments})
+    faces = np.flatnonzero(np.isin(layout.face_patch, group))
+    try:
+        flat = flatten_faces(garment, faces, layout.face_patch)
+    except NotADiskError:
+        raise SettingsError(f"patches {list(group)} of garment {side} do not form a disk (they enclose a hole or "
+                            "wrap around the body): add the enclosed patches or split the group") from None
+    seg = Segment(id=len(segments), garment=side, patches=group, flattening=flat, hand_made=True)
+    segments.append(seg)
+    changes = {f"segments_{side.lower()}": segments}
+    if design.distance is not None:
+        s = design.settings
+        if side == "A":
+            row, mir = distance_matrix_with_mirror([seg], design.segments_b, lam=s.lam, beta=s.beta,
+                                                   allow_mirror=s.allow_mirror)
+            changes["distance"] = np.vstack([design.distance, row])
+            changes["mirrored"] = np.vstack([design.mirrored, mir]) if design.mirrored is not None else None
+        else:
+            col, mir = distance_matrix_with_mirror(design.segments_a, [seg], lam=s.lam, beta=s.beta,
+                                                   allow_mirror=s.allow_mirror)
+            changes["distance"] = np.hstack([design.distance, col])
+            changes["mirrored"] = np.hstack([design.mirrored, mir]) if design.mirrored is not None else None
+    return _copy(design, **changes)

@@ -1,0 +1,87 @@
+"""The pipeline's steps over a Design: pure functions, decisions, stale marks, hand-made
+segments. Small settings on the bundled pair."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from engine import pipeline as P
+from engine.errors import DecisionError, SettingsError
+from engine.mesh import load_garment
+from engine.model import ACCEPTED, LOCKED, REJECTED, Settings
+
+SMALL = Settings(patches_a=8, patches_b=8, segment_max=2, candidate_cap=30, time_limit=10)
+
+
+@pytest.fixture(scope="module")
+def decomposed():
+    from conftest import SAMPLES
+
+    d = P.new_design(load_garment(SAMPLES / "skirt.obj"), load_garment(SAMPLES / "crop_top.obj"), SMALL)
+    return P.decompose(d)
+
+
+@pytest.fixture(scope="module")
+def matched(decomposed):
+    return P.find_matches(decomposed)
+
+
+def test_steps_never_mutate_their_input(decomposed, matched):
+    assert decomposed.matches == [] and decomposed.distance is None
+    assert matched is not decomposed and matched.matches
+    assert matched.segments_a is not decomposed.segments_a
+
+
+def test_decisions_are_honoured_and_contradictions_refused(matched):
+    first, second = matched.matches[0], matched.matches[1]
+    d = P.set_decision(matched, first.a, first.b, ACCEPTED)
+    d = P.set_decision(d, second.a, second.b, REJECTED)
+    assert P.decision_map(d) == {(first.a, first.b): ACCEPTED, (second.a, second.b): REJECTED}
+    assert P.decision_map(matched) == {}  # the old design is untouched
+    again = P.find_matches(d)
+    pairs = {(m.a, m.b) for m in again.matches}
+    assert (first.a, first.b) in pairs and (second.a, second.b) not in pairs
+    # accepting a second pair that shares a patch of A with an accepted one is refused
+    other = next(j for j in range(len(matched.segments_b)) if j != first.b)
+    clash = P.set_decision(d, first.a, other, ACCEPTED)
+    with pytest.raises(DecisionError):
+        P.find_matches(clash)
+
+
+def test_lock_marks_the_panel_and_clear_removes_the_decision(matched):
+    m = matched.matches[0]
+    d = P.set_decision(matched, m.a, m.b, LOCKED)
+    assert P.decision_map(d)[(m.a, m.b)] == LOCKED
+    d = P.set_decision(d, m.a, m.b, "proposed")
+    assert P.decision_map(d) == {}
+    with pytest.raises(DecisionError):
+        P.set_decision(matched, 10_000, 0, ACCEPTED)
+
+
+def test_settings_change_marks_later_steps_stale(matched):
+    d = P.with_settings(matched, dataclasses.replace(matched.settings, beta=2.0))
+    assert d.stale == ["match", "fit"]
+    d = P.with_settings(matched, dataclasses.replace(matched.settings, patches_a=9))
+    assert d.stale[0] == "decompose"
+    assert matched.stale == []
+
+
+def test_hand_made_segment_joins_the_candidates(matched):
+    layout = matched.layout_a
+    nb = layout.neighbours()
+    existing = {tuple(sorted(s.patches)) for s in matched.segments_a}
+    # grow a connected group larger than any candidate (segment_max is 2)
+    group = [0]
+    while len(group) < 3:
+        group.append(min(p for q in group for p in nb[q] if p not in group))
+    assert tuple(sorted(group)) not in existing
+    d = P.add_hand_segment(matched, "A", group)
+    seg = d.segments_a[-1]
+    assert seg.hand_made and tuple(seg.patches) == tuple(sorted(group))
+    assert d.distance.shape == (len(d.segments_a), len(d.segments_b))
+    assert np.isfinite(d.distance[-1]).all()
+    assert len(matched.segments_a) == len(d.segments_a) - 1
+    with pytest.raises(SettingsError, match="not connected"):
+        far = max(range(layout.n_patches), key=lambda p: 0 if p in nb[0] or p == 0 else p)
+        P.add_hand_segment(matched, "A", [0, far])
