@@ -21,6 +21,7 @@ time, re-solve after rejecting one chosen pair.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -104,31 +105,37 @@ def real_instance(name, path, mesh_a, mesh_b, patches):
     return d.segments_a, d.segments_b, d.layout_a.n_patches, d.layout_b.n_patches, d.settings
 
 
+def cpu() -> float:
+    """CPU seconds of this process and its finished children (HiGHS runs in forked children)."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
 def real_run(name, inst, time_limit):
     from engine.distance import distance_matrix_with_mirror
 
     sa, sb, na, nb, st = inst
-    t0, c0 = time.perf_counter(), time.process_time()
+    t0, c0 = time.perf_counter(), cpu()
     D, _ = distance_matrix_with_mirror(sa, sb, lam=st.lam, beta=st.beta, allow_mirror=st.allow_mirror)
-    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    wall, used = time.perf_counter() - t0, cpu() - c0
     print(f"{name}: {len(sa)} x {len(sb)} segments, {na} + {nb} patches")
-    print(f"  distance matrix: {wall:.2f} s wall, {cpu:.2f} s CPU")
-    out = [name, cpu]
+    print(f"  distance matrix: {wall:.2f} s wall, {used:.2f} s CPU")
+    out = [name, used]
     for label, dec, hint in (("IP", None, None), ("re-solve", "reject", None)):
         if dec == "reject":
             bad = (first.matches[0].a, first.matches[0].b)
             dec, hint = {bad: REJECTED}, first.matches
-        t0, c0 = time.perf_counter(), time.process_time()
+        t0, c0 = time.perf_counter(), cpu()
         res = solve_matching(sa, sb, na, nb, D, decisions=dec, hint=hint, time_limit=time_limit)
-        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        wall, used = time.perf_counter() - t0, cpu() - c0
         print(f"  {label}: {res.ip.status}, objective {res.ip.objective:.4f}, bound {res.ip.bound:.4f}, gap "
-              f"{100 * res.ip.gap:.2f}%, {wall:.2f} s wall, {cpu:.2f} s CPU, columns {res.stats.get('columns')} -> "
+              f"{100 * res.ip.gap:.2f}%, {wall:.2f} s wall, {used:.2f} s CPU, columns {res.stats.get('columns')} -> "
               f"{res.stats.get('kept_columns')}, LP bound {res.stats.get('lp_bound', float('nan')):.4f}")
         print("    gap over time (s, objective, bound):",
               ", ".join(f"({t:.2f}, {o:.4f}, {b:.4f})" for t, o, b in res.history))
         if label == "IP":
             first = res
-        out += [res.ip.status, wall, cpu]
+        out += [res.ip.status, wall, used]
     return out
 
 

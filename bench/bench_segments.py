@@ -144,8 +144,9 @@ def match_row(label: str, design, t_seg: float, t_match: float) -> None:
         cov = {k: v for k, v in coverage(segs, lay.n_patches).items() if k > 1}
         covs.append(f"{min((v[0] for v in cov.values()), default=0)}/{np.mean([v[1] for v in cov.values()]) if cov else 0:.1f}")
     ip = design.ip
+    num = lambda x: "-" if x is None else f"{x:.3f}"  # noqa: E731  (no solution within the time limit)
     print(f"{label:8s} {sizes(design.segments_a):>22s} {sizes(design.segments_b):>22s} {covs[0]:>8s} {covs[1]:>8s} "
-          f"{t_seg:7.1f} {t_match:7.1f} {ip.objective:7.3f} {ip.bound:7.3f} {ip.status:>9s} {len(design.matches):5d}  "
+          f"{t_seg:7.1f} {t_match:7.1f} {num(ip.objective):>7s} {num(ip.bound):>7s} {ip.status:>9s} {len(design.matches):5d}  "
           + " ".join(f"{a}-{b}:{c}" for (a, b), c in sorted(mix.items())))
 
 

@@ -12,10 +12,10 @@ flattest patches (the authors' rule, keep the least distorted, does that). All c
 groups (10^3..10^4 for 30 patches) are measured without flattening (patch_graph.group_table:
 Euler characteristic, |Gaussian curvature| inside, compactness perimeter^2 / area) and
 ranked within their size by curvature and compactness. The free slots are split evenly
-over the sizes 2..segment_max. Each size takes first the groups of PARTITIONS seeded random
-greedy partitions of the garment into large blocky groups (exact tilings), up to
-PARTITION_SHARE of its slots, then groups chosen greedily for coverage: the next group is
-the one whose patches the groups of its size chosen so far cover least, plus its score.
+over the sizes 2..segment_max. Each size takes groups chosen greedily for coverage: the
+next group is the one whose patches the groups of its size chosen so far cover least, plus
+its score (optionally, first the groups of PARTITIONS seeded random greedy partitions of
+the garment into large blocky groups, up to PARTITION_SHARE of its slots; off by default).
 FLATTEN_FACTOR times the slots are chosen; they are flattened in priority order until
 each size has its share passing the limits, and groups that fail leave room to the next.
 When there are more than GROUP_BUDGET connected groups of up to ``segment_max`` patches,
@@ -45,7 +45,10 @@ ITERATIONS = 30  # ARAP iterations from LSCM
 FLATTEN_FACTOR = 1.4  # groups chosen for flattening per free candidate slot (reserve for rejects)
 CURVATURE_WEIGHT = 0.5  # share of the |Gaussian curvature| rank in the proxy score (rest: compactness)
 SCORE_WEIGHT = 2.0  # proxy score (0..1) against mean coverage count in the greedy choice
-PARTITIONS = 16  # seeded random partitions of the garment whose groups are chosen first
+# Seeded random partitions of the garment whose groups are chosen first. Off: on the
+# bundled pair and skirt + leggins they lowered the LP bound but made the matching program
+# harder (worse solutions in 30 s, once none at all) than coverage balancing alone.
+PARTITIONS = 0
 PARTITION_SHARE = 0.5  # at most this share of a size's slots from the partitions
 PARTITION_NOISE = 1.0  # random noise added to the score when growing a partition
 PARTITION_SEED = 0
@@ -305,11 +308,12 @@ def _partitions(table: GroupTable, adjacency, eligible: np.ndarray, score: np.nd
 
 def _select(table: GroupTable, adjacency, eligible: np.ndarray, sizes: Tuple[int, int], total: int,
             cancel) -> Dict[int, List[int]]:
-    """Table rows to flatten, per size, in priority order: groups of a few exact
-    partitions of the garment first (so that large groups can tile it), then a greedy
+    """Table rows to flatten, per size, in priority order: groups of PARTITIONS exact
+    partitions of the garment first (none by default), then a greedy
     that balances coverage: each next group of a size is the one whose patches are the
     least covered by the groups of that size chosen so far (mean count), plus
-    SCORE_WEIGHT times its proxy score. ``total`` slots are split evenly over the sizes."""
+    SCORE_WEIGHT times its proxy score. (Forcing the least covered patch in first raised
+    the minimum coverage a little but gave worse matchings on both test pairs.) ``total`` slots are split evenly over the sizes."""
     lo, hi = sizes
     members = table.members
     score = _group_scores(table)

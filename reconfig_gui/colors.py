@@ -16,6 +16,7 @@ FABRIC = (0.62, 0.70, 0.86)
 # Faces that belong to no chosen segment / no panel.
 UNMATCHED = (0.80, 0.80, 0.80)
 HIGHLIGHT_DIM = 0.65  # how far faces outside the selection fade towards white
+OUTLINE = (0.10, 0.10, 0.12)  # the boundary of hand-made segments in the 3D views
 
 # Panel canvas: the two garments' segment outlines.
 SIDE_A = "#d1495b"

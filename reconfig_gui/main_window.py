@@ -13,10 +13,11 @@ import traceback
 from pathlib import Path
 from typing import Dict, List, Optional
 
-from PySide6.QtCore import QSettings, Qt
-from PySide6.QtGui import QAction, QActionGroup, QKeySequence
-from PySide6.QtWidgets import (QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QProgressBar,
-                               QPushButton, QSplitter, QTabWidget, QUndoView, QWidget)
+import numpy as np
+from PySide6.QtCore import QPoint, QSettings, Qt
+from PySide6.QtGui import QAction, QActionGroup, QCursor, QKeySequence
+from PySide6.QtWidgets import (QDockWidget, QFileDialog, QLabel, QMainWindow, QMenu, QMessageBox, QProgressBar,
+                               QPushButton, QSplitter, QTabWidget, QToolTip, QUndoView, QWidget)
 
 from engine.errors import ReconfigError
 from engine.model import Design, Garment, Settings
@@ -61,6 +62,13 @@ class MainWindow(QMainWindow):
         self.task_text = ""
         self._recon_cache: dict = {}
         self.ask_before_close = True
+        # The designer's patch selection (shift-click in Patches mode): one garment at a time.
+        self.patch_selection: Dict[str, set] = {"A": set(), "B": set()}
+        self._selection_layouts: Dict[str, object] = {"A": None, "B": None}
+        self.hover_text = ""
+        self._syncing_cameras = False
+        self.context_menu: Optional[QMenu] = None
+        self.export_dialog: Optional[ExportDialog] = None
 
         # Size first: docks tabified in a window that is resized afterwards leave stray
         # tab bars behind (seen with Qt 6.12).
@@ -101,6 +109,10 @@ class MainWindow(QMainWindow):
             view = GarmentView(f"Garment {side}: none (File > Open garment {side})")
             view.setObjectName(f"view{side}")
             view.face_picked.connect(lambda face, key, s=side: self._on_face_picked(s, face, key))
+            view.face_shift_picked.connect(lambda face, s=side: self._on_face_shift_picked(s, face))
+            view.face_hovered.connect(lambda face, key, s=side: self._on_face_hovered(s, face, key))
+            view.context_requested.connect(lambda pos, s=side: self._show_view_menu(s, pos))
+            view.camera_changed.connect(lambda s=side: self._on_camera_changed(s))
             splitter.addWidget(view)
             self.views[side] = view
         self.setCentralWidget(splitter)
@@ -209,6 +221,14 @@ class MainWindow(QMainWindow):
         self.act_undo = self._action("Undo", self.document.undo_stack.undo, QKeySequence.StandardKey.Undo, "", "undo")
         self.act_redo = self._action("Redo", self.document.undo_stack.redo, "Ctrl+Shift+Z", "", "redo")
         self.act_reset_camera = self._action("Reset cameras", self.reset_cameras, "Home", "", "resetCamera")
+        self.act_link_cameras = self._action("Link cameras", self._link_cameras_toggled, "Ctrl+L",
+                                             "Turn and zoom both garments together", "linkCameras")
+        self.act_link_cameras.setCheckable(True)
+        self.act_make_segment = self._action(
+            "Make candidate segment", self.make_candidate_segment, "Ctrl+G",
+            "Add the selected patches (shift-click in Patches mode) as one candidate segment", "makeSegment")
+        self.act_clear_selection = self._action("Clear patch selection", self.clear_patch_selection, None,
+                                                "Forget the selected patches", "clearSelection")
         self.mode_group = QActionGroup(self)
         self.act_mode = {}
         for i, mode in enumerate(scene.MODES):
@@ -236,6 +256,9 @@ class MainWindow(QMainWindow):
         m = self.menuBar().addMenu("&Edit")
         m.addAction(self.act_undo)
         m.addAction(self.act_redo)
+        m.addSeparator()
+        m.addAction(self.act_make_segment)
+        m.addAction(self.act_clear_selection)
         m = self.menuBar().addMenu("&Run")
         for act in self.act_step.values():
             m.addAction(act)
@@ -246,6 +269,7 @@ class MainWindow(QMainWindow):
             m.addAction(act)
         m.addSeparator()
         m.addAction(self.act_reset_camera)
+        m.addAction(self.act_link_cameras)
         m.addSeparator()
         for dock in (self.settings_dock, self.matches_dock, self.metrics_dock, self.panels_dock):
             m.addAction(dock.toggleViewAction())
@@ -258,6 +282,8 @@ class MainWindow(QMainWindow):
         tb.addSeparator()
         for act in self.act_step.values():
             tb.addAction(act)
+        tb.addSeparator()
+        tb.addAction(self.act_make_segment)
         tb.addSeparator()
         tb.addAction(self.act_export)
         tb.addSeparator()
@@ -470,11 +496,177 @@ class MainWindow(QMainWindow):
                         self._unwrap(lambda new: undo.push(self.document, new, f"Refit panel {label}")))
 
     def _on_face_picked(self, side: str, face: int, key: int) -> None:
+        if self.mode == scene.PATCHES:  # a plain click starts a new patch selection
+            patch = self._patch_of(side, face)
+            self._set_patch_selection(side, set() if patch < 0 else {patch})
         if key >= 0:
             self.match_table.select_row(key)
         else:
             self.match_table.select_row(-1)
             self._on_row_selected(-1)
+
+    # -- patch selection and hand-made segments
+    def _patch_of(self, side: str, face: int) -> int:
+        design = self.document.design
+        lay = scene.layout(design, side) if design is not None else None
+        if lay is None or not (0 <= face < len(lay.face_patch)):
+            return -1
+        return int(lay.face_patch[face])
+
+    def _on_face_shift_picked(self, side: str, face: int) -> None:
+        """Shift-click: add the patch under the mouse to the selection, or take it out."""
+        if self.mode != scene.PATCHES:
+            self.statusBar().showMessage("Shift-click selects patches in Patches mode (View > Patches).", 5000)
+            return
+        patch = self._patch_of(side, face)
+        if patch < 0:
+            return
+        chosen = set(self.patch_selection[side])
+        chosen.symmetric_difference_update({patch})
+        self._set_patch_selection(side, chosen)
+
+    def select_patches(self, side: str, patches) -> None:
+        """Select these patches of garment ``side`` (what shift-clicks build up)."""
+        self._set_patch_selection(side, {int(p) for p in patches})
+
+    def _set_patch_selection(self, side: str, patches: set) -> None:
+        other = "B" if side == "A" else "A"
+        self.patch_selection = {side: set(patches), other: set()}
+        design = self.document.design
+        for s in SIDES:
+            self._selection_layouts[s] = scene.layout(design, s) if design is not None else None
+        self._show_patch_selection()
+        self._update_actions()
+        chosen = sorted(patches)
+        if chosen:
+            self.statusBar().showMessage(f"Garment {side}: patches {', '.join(map(str, chosen))} selected "
+                                         "(shift-click adds or removes; Make candidate segment adds them)", 8000)
+
+    def clear_patch_selection(self) -> None:
+        self._set_patch_selection("A", set())
+
+    def selected_patches(self):
+        """(side, sorted patches) of the current selection, or (None, [])."""
+        for s in SIDES:
+            if self.patch_selection[s]:
+                return s, sorted(self.patch_selection[s])
+        return None, []
+
+    def _show_patch_selection(self) -> None:
+        design = self.document.design
+        for side, view in self.views.items():
+            if not view.has_mesh():
+                continue
+            faces = np.zeros(0, dtype=np.int64)
+            lay = scene.layout(design, side) if design is not None else None
+            if self.mode == scene.PATCHES and lay is not None and self.patch_selection[side]:
+                faces = np.flatnonzero(np.isin(lay.face_patch, sorted(self.patch_selection[side])))
+            if len(faces) or len(view.marked_faces()):
+                view.mark_faces(faces)
+
+    def _show_hand_made(self) -> None:
+        design = self.document.design
+        for side, view in self.views.items():
+            groups = []
+            if design is not None and self.mode in (scene.PATCHES, scene.SEGMENTS):
+                groups = [np.asarray(seg.flattening.faces) for seg in scene.segments(design, side)
+                          if getattr(seg, "hand_made", False)]
+            if view.has_mesh() and (groups or view.outlines()):
+                view.set_outlines(groups)
+
+    def make_candidate_segment(self) -> None:
+        """Add the selected patches as one candidate segment (engine in a worker; undoable)."""
+        design = self.document.design
+        fn = engine_api.pipeline("add_hand_segment")
+        side, patches = self.selected_patches()
+        if design is None or fn is None or self.runner.busy():
+            return
+        if not patches:
+            show_error(self, "No patches selected",
+                       "Shift-click the patches of one garment in Patches mode first, then make the segment.")
+            return
+        before = len(scene.segments(design, side))
+
+        def job(progress, cancel):
+            progress(None, f"flattening patches {', '.join(map(str, patches))} of garment {side}")
+            return fn(design, side, patches)
+
+        def done(new: Design) -> None:
+            segs = scene.segments(new, side)
+            seg = next((g for g in segs if tuple(sorted(g.patches)) == tuple(patches)), segs[-1])
+            what = "added" if len(segs) > before else "already a candidate; marked hand-made"
+            undo.push(self.document, new, f"Make segment {side}{seg.id} from patches {patches}")
+            self.log.log(f"hand-made segment {side}{seg.id} {what} (garment {side}, patches {patches}, "
+                         f"area {seg.area * 1e4:.0f} cm²); run Find matches to use it")
+            self.statusBar().showMessage(f"Segment {side}{seg.id} {what}: run Find matches to use it.", 8000)
+            self.clear_patch_selection()
+
+        self.runner.run(f"Make candidate segment ({side}: patches {patches})", job, done)
+
+    def _show_view_menu(self, side: str, global_pos: QPoint) -> None:
+        menu = QMenu(self)
+        menu.setObjectName(f"viewMenu{side}")
+        menu.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        menu.addAction(self.act_make_segment)
+        menu.addAction(self.act_clear_selection)
+        menu.addSeparator()
+        menu.addAction(self.act_reset_camera)
+        menu.addAction(self.act_link_cameras)
+        self.context_menu = menu
+        menu.popup(global_pos)
+
+    # -- hover
+    def describe_face(self, side: str, face: int, key: int) -> str:
+        """What the mouse rests on: patch, segment and match, area and distance D."""
+        design = self.document.design
+        g = self.garments.get(side)
+        if g is None or face < 0:
+            return ""
+        parts = [f"Garment {side}"]
+        patch = self._patch_of(side, face)
+        if patch >= 0 and self.mode == scene.PATCHES:
+            lay = scene.layout(design, side)
+            area = float(g.face_areas()[lay.face_patch == patch].sum())
+            parts.append(f"patch {patch}: {_area_text(area)}")
+        if design is not None and 0 <= key < len(self.rows):
+            r = self.rows[key]
+            seg_id = r.a if side == "A" else r.b
+            segs = scene.segments(design, side)
+            area = segs[seg_id].area if 0 <= seg_id < len(segs) else float("nan")
+            parts.append(f"match {key + 1} (A{r.a}–B{r.b}, {r.status}): segment {side}{seg_id}, "
+                         f"{_area_text(area)}, D = {r.distance:.3f}")
+        elif design is not None and self.mode != scene.INPUT:
+            parts.append("not in any match")
+        if len(parts) == 1:
+            parts.append(f"face {face}")
+        return " · ".join(parts)
+
+    def _on_face_hovered(self, side: str, face: int, key: int) -> None:
+        self._hovered = (side, face) if face >= 0 else None
+        text = self.describe_face(side, face, key)
+        self.hover_text = text
+        view = self.views[side]
+        if text:
+            self.statusBar().showMessage(text, 10000)
+            QToolTip.showText(QCursor.pos(), text, view.plotter.interactor)
+        else:
+            self.statusBar().clearMessage()
+            QToolTip.hideText()
+
+    # -- linked cameras
+    def _link_cameras_toggled(self, on: bool) -> None:
+        if on:
+            self._on_camera_changed("A")
+
+    def _on_camera_changed(self, side: str) -> None:
+        if not self.act_link_cameras.isChecked() or self._syncing_cameras or self._closing:
+            return
+        other = "B" if side == "A" else "A"
+        self._syncing_cameras = True
+        try:
+            self.views[other].follow_camera(self.views[side])
+        finally:
+            self._syncing_cameras = False
 
     def _on_row_selected(self, row: int) -> None:
         self._selected_row = row
@@ -490,9 +682,13 @@ class MainWindow(QMainWindow):
         self._draw_views()
 
     def reset_cameras(self) -> None:
-        for view in self.views.values():
-            view.reset_camera()
-            view.plotter.render()
+        self._syncing_cameras = True
+        try:
+            for view in self.views.values():
+                view.reset_camera()
+                view.plotter.render()
+        finally:
+            self._syncing_cameras = False
 
     # ------------------------------------------------------------------ sessions
     def ask_open_session(self) -> None:
@@ -576,32 +772,50 @@ class MainWindow(QMainWindow):
         if engine_api.exporter() is None or design is None or not design.panels:
             return
         folder = str(self.qsettings.value("export/folder", "") or "")
-        dialog = ExportDialog(engine_api.export_formats(), folder, self)
-        if dialog.exec() == ExportDialog.DialogCode.Accepted:
-            folder, formats, paper = dialog.choice()
+        dialog = ExportDialog(engine_api.export_formats(), folder, self, design=design)
+        self.export_dialog = dialog
+        paper = str(self.qsettings.value("export/paper", "a4") or "a4")
+        if dialog.paper.findData(paper) >= 0:
+            dialog.set_paper(paper)
+        accepted = dialog.exec() == ExportDialog.DialogCode.Accepted
+        self.export_dialog = None
+        if accepted:
+            folder, formats, options = dialog.choice()
             self.qsettings.setValue("export/folder", folder)
-            self.export(folder, formats, paper)
+            self.qsettings.setValue("export/paper", dialog.paper.currentData())
+            self.export(folder, formats, options=options)
 
-    def export(self, folder: str, formats: List[str], paper: str = "a4") -> None:
-        """Write the chosen formats into ``folder`` in a worker, then log the files."""
+    def export(self, folder: str, formats: List[str], paper: str = "a4", options=None) -> None:
+        """Write the chosen formats into ``folder`` in a worker, then log the files.
+        ``options``: an engine ExportOptions (the dialog's); default: ``paper`` only."""
         fn = engine_api.exporter()
         design = self.document.design
+        if fn is None or design is None or self.runner.busy():
+            return
         name = Path(self.document.path()).stem.replace(".json", "") if self.document.path() else "reconfig"
         paths = output_paths(folder, name, formats)
+        options = options if options is not None else engine_api.export_options(paper=paper)
+        if not paths:
+            self.statusBar().showMessage("Nothing to export: no format chosen.", 5000)
+            return
 
         def job(progress, cancel):
+            options.validate()  # a plain message before any file is written
+            Path(folder).mkdir(parents=True, exist_ok=True)
             results = []
             for i, (fmt, path) in enumerate(paths.items()):
                 check(cancel)
                 progress(i / len(paths), f"writing {Path(path).name}")
-                results.append(fn(design, fmt, path, engine_api.export_options(paper=paper)))
+                results.append(fn(design, fmt, path, options))
+            progress(1.0, "done")
             return results
 
         def done(results) -> None:
             for r in results:
                 files = ", ".join(getattr(r, "paths", []) or [])
                 notes = "; ".join(getattr(r, "notes", []) or [])
-                self.log.log(f"exported {getattr(r, 'fmt', '?')}: {files}" + (f" ({notes})" if notes else ""))
+                pages = f", {r.pages} page(s)" if getattr(r, "pages", 0) else ""
+                self.log.log(f"exported {getattr(r, 'fmt', '?')}: {files}{pages}" + (f" ({notes})" if notes else ""))
             self.statusBar().showMessage(f"Exported {len(results)} file(s) to {folder}", 8000)
 
         self.runner.run("Export", job, done)
@@ -668,6 +882,20 @@ class MainWindow(QMainWindow):
             if self._selected_row >= 0 and self._selected_row < len(self.rows):
                 view.highlight([self._selected_row])
             view.set_title(f"{side}: {g.name} — {scene.MODE_TITLES[mode]} ({g.n_faces} faces)")
+        # A selection belongs to the patches it was made on: a new decomposition drops it.
+        for side in SIDES:
+            if self.patch_selection[side] and (design is None or scene.layout(design, side)
+                                               is not self._selection_layouts[side]):
+                self.patch_selection[side] = set()
+        self._show_patch_selection()
+        self._show_hand_made()
+        # the mouse still rests on a face: say what it is in the new mode / design
+        hovered = getattr(self, "_hovered", None)
+        if hovered is not None and self.views[hovered[0]].has_mesh():
+            side, face = hovered
+            self.hover_text = self.describe_face(side, face, self.views[side].key_of(face))
+            if self.hover_text:
+                self.statusBar().showMessage(self.hover_text, 10000)
 
     def _update_actions(self) -> None:
         busy = self.runner.busy()
@@ -685,6 +913,9 @@ class MainWindow(QMainWindow):
         self.act_export.setEnabled(not busy and design is not None and bool(design.panels)
                                    and engine_api.exporter() is not None)
         self.act_cancel.setEnabled(busy)
+        self.act_make_segment.setEnabled(not busy and design is not None and engine_api.has("add_hand_segment")
+                                         and any(self.patch_selection.values()))
+        self.act_clear_selection.setEnabled(any(self.patch_selection.values()))
         self.act_save.setEnabled(design is not None and not busy)
         self.act_save_as.setEnabled(design is not None and not busy)
         self.act_undo.setEnabled(not busy and self.document.undo_stack.canUndo())
@@ -723,3 +954,10 @@ class MainWindow(QMainWindow):
         for view in self.views.values():
             view.close_view()
         super().closeEvent(event)
+
+
+def _area_text(area_m2: float) -> str:
+    """An area for the designer: cm² below a tenth of a square metre, else m²."""
+    if not np.isfinite(area_m2):
+        return "area ?"
+    return f"area {area_m2 * 1e4:.0f} cm²" if area_m2 < 0.1 else f"area {area_m2:.3f} m²"

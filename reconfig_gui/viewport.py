@@ -14,19 +14,28 @@ import numpy as np
 import pyvista as pv
 import vtk
 from pyvistaqt import QtInteractor
-from PySide6.QtCore import Qt, Signal
+from PySide6.QtCore import QPoint, Qt, QTimer, Signal
 from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 
 from . import colors
 
 # A press and release closer than this (pixels) is a click, not a camera drag.
 CLICK_TOLERANCE = 4
+# The mouse must rest this long (ms) before the face under it is picked for the hover text.
+HOVER_DELAY_MS = 120
+# Faces of the designer's patch selection are tinted towards this colour.
+SELECTION_RGB = np.array([255, 236, 64], dtype=float)
+SELECTION_TINT = 0.75
 
 
 class GarmentView(QWidget):
     """One garment viewport. Call :meth:`close_view` before the window goes away."""
 
     face_picked = Signal(int, int)  # face id, its key (-1: none)
+    face_shift_picked = Signal(int)  # shift-click: face id (-1: none), to extend a selection
+    face_hovered = Signal(int, int)  # the face the mouse rests on and its key; (-1, -1) when none
+    context_requested = Signal(QPoint)  # right click without drag, at this global position
+    camera_changed = Signal()  # after a render whose camera differs from the last one
 
     def __init__(self, title: str, parent: Optional[QWidget] = None):
         super().__init__(parent)
@@ -46,12 +55,27 @@ class GarmentView(QWidget):
         self._base_rgb: Optional[np.ndarray] = None
         self._keys: Optional[np.ndarray] = None
         self._highlight: Optional[set] = None
+        self._marked: Optional[np.ndarray] = None  # faces of the patch selection
+        self._outlines: list = []  # face arrays whose boundary is drawn as a line
         self._press = None
+        self._right_press = None
         self._closed = False
         self._picker = vtk.vtkCellPicker()
         self._picker.SetTolerance(0.0005)
+        self._hover_xy = None
+        self._hover_face = -1
+        self._hover_timer = QTimer(self)
+        self._hover_timer.setSingleShot(True)
+        self._hover_timer.setInterval(HOVER_DELAY_MS)
+        self._hover_timer.timeout.connect(self._hover_pick)
+        self._last_camera = None
         self.plotter.iren.add_observer("LeftButtonPressEvent", self._on_press)
         self.plotter.iren.add_observer("LeftButtonReleaseEvent", self._on_release)
+        self.plotter.iren.add_observer("RightButtonPressEvent", self._on_right_press)
+        self.plotter.iren.add_observer("RightButtonReleaseEvent", self._on_right_release)
+        self.plotter.iren.add_observer("MouseMoveEvent", self._on_move)
+        self.plotter.iren.add_observer("LeaveEvent", self._on_leave)
+        self.plotter.render_window.AddObserver("EndEvent", self._on_rendered)
 
     # -- content -------------------------------------------------------------------
     def set_title(self, text: str) -> None:
@@ -73,6 +97,9 @@ class GarmentView(QWidget):
         self._keys = (np.full(len(faces), -1, dtype=np.int64) if face_keys is None
                       else np.asarray(face_keys, dtype=np.int64))
         self._highlight = None
+        self._marked = None
+        self._outlines = []
+        self._hover_face = -1
         self._draw()
         if first or reset_camera:
             self.reset_camera()
@@ -99,9 +126,32 @@ class GarmentView(QWidget):
     def highlighted(self) -> Optional[set]:
         return self._highlight
 
+    def mark_faces(self, faces: Optional[Iterable[int]]) -> None:
+        """Tint ``faces`` (the designer's patch selection); None or empty: no tint."""
+        arr = None if faces is None else np.asarray(list(faces), dtype=np.int64)
+        self._marked = arr if arr is not None and len(arr) else None
+        if self._mesh is not None:
+            self._draw()
+            self.plotter.render()
+
+    def marked_faces(self) -> np.ndarray:
+        return np.zeros(0, dtype=np.int64) if self._marked is None else self._marked.copy()
+
+    def set_outlines(self, groups: Iterable[np.ndarray]) -> None:
+        """Draw the boundary of each face group (hand-made segments) as a dark line."""
+        self._outlines = [np.asarray(g, dtype=np.int64) for g in groups if len(g)]
+        if self._mesh is not None:
+            self._draw_outlines()
+            self.plotter.render()
+
+    def outlines(self) -> list:
+        return list(self._outlines)
+
     def clear(self) -> None:
         self.plotter.clear()
         self._mesh = self._base_rgb = self._keys = None
+        self._marked = None
+        self._outlines = []
         self.plotter.render()
 
     def reset_camera(self) -> None:
@@ -118,11 +168,34 @@ class GarmentView(QWidget):
             fade = (rgb[~chosen].astype(float) * (1 - colors.HIGHLIGHT_DIM)
                     + 255 * colors.HIGHLIGHT_DIM)
             rgb[~chosen] = fade.round().astype(np.uint8)
+        if self._marked is not None:
+            m = self._marked[(self._marked >= 0) & (self._marked < len(rgb))]
+            rgb[m] = (rgb[m].astype(float) * (1 - SELECTION_TINT) + SELECTION_RGB * SELECTION_TINT).round().astype(np.uint8)
         self._mesh.cell_data["rgb"] = rgb
         # name= replaces the previous actor; keeping the camera where the designer put it.
         self.plotter.add_mesh(self._mesh, scalars="rgb", rgb=True, name="garment",
                               show_edges=False, smooth_shading=False, reset_camera=False,
                               pickable=True, render=False)
+        self._draw_outlines()
+
+    def _draw_outlines(self) -> None:
+        self.plotter.remove_actor("outlines", render=False)
+        if self._mesh is None or not self._outlines:
+            return
+        faces = np.unique(np.concatenate(self._outlines))
+        faces = faces[(faces >= 0) & (faces < self._mesh.n_cells)]
+        lines = []
+        for group in self._outlines:
+            part = self._mesh.extract_cells(group[(group >= 0) & (group < self._mesh.n_cells)])
+            edges = part.extract_feature_edges(boundary_edges=True, feature_edges=False,
+                                               manifold_edges=False, non_manifold_edges=False)
+            if edges.n_points:
+                lines.append(edges)
+        if not lines or not len(faces):
+            return
+        merged = lines[0].merge(lines[1:]) if len(lines) > 1 else lines[0]
+        self.plotter.add_mesh(merged, color=colors.OUTLINE, line_width=4, name="outlines", pickable=False,
+                              reset_camera=False, render=False, render_lines_as_tubes=False)
 
     # -- picking -------------------------------------------------------------------
     def _event_xy(self):
@@ -138,18 +211,106 @@ class GarmentView(QWidget):
         px, py = self._press
         self._press = None
         if abs(x - px) <= CLICK_TOLERANCE and abs(y - py) <= CLICK_TOLERANCE:
-            self.pick_at(x, y)
+            self.pick_at(x, y, extend=bool(self.plotter.iren.interactor.GetShiftKey()))
 
-    def pick_at(self, x: int, y: int) -> int:
+    def _on_right_press(self, *_):
+        self._right_press = self._event_xy()
+
+    def _on_right_release(self, *_):
+        if self._right_press is None:
+            return
+        x, y = self._event_xy()
+        px, py = self._right_press
+        self._right_press = None
+        if abs(x - px) <= CLICK_TOLERANCE and abs(y - py) <= CLICK_TOLERANCE:
+            widget = self.plotter.interactor
+            # VTK's y counts from the bottom; Qt's from the top (device-independent pixels).
+            ratio = widget.devicePixelRatioF() or 1.0
+            local = QPoint(int(x / ratio), int(widget.height() - y / ratio))
+            self.context_requested.emit(widget.mapToGlobal(local))
+
+    def _face_at(self, x: int, y: int) -> int:
+        self._picker.Pick(x, y, 0, self.plotter.renderer)
+        return int(self._picker.GetCellId())
+
+    def key_of(self, face: int) -> int:
+        return int(self._keys[face]) if self._keys is not None and 0 <= face < len(self._keys) else -1
+
+    def pick_at(self, x: int, y: int, extend: bool = False) -> int:
         """Pick the face under display position (x, y) (VTK coordinates, origin bottom
-        left); emits face_picked and returns the face id, or -1."""
+        left); emits face_picked (face_shift_picked when ``extend``) and returns the face id, or -1."""
         if self._mesh is None:
             return -1
-        self._picker.Pick(x, y, 0, self.plotter.renderer)
-        face = int(self._picker.GetCellId())
-        key = int(self._keys[face]) if 0 <= face < len(self._keys) else -1
-        self.face_picked.emit(face, key)
+        face = self._face_at(x, y)
+        if extend:
+            self.face_shift_picked.emit(face)
+        else:
+            self.face_picked.emit(face, self.key_of(face))
         return face
+
+    # -- hover -----------------------------------------------------------------------
+    def _on_move(self, *_):
+        if self._mesh is None or self._press is not None or self._right_press is not None:
+            return  # no picking while the camera is dragged
+        self._hover_xy = self._event_xy()
+        self._hover_timer.start()
+
+    def _on_leave(self, *_):
+        self._hover_timer.stop()
+        if self._hover_face != -1:
+            self._hover_face = -1
+            self.face_hovered.emit(-1, -1)
+
+    def _hover_pick(self) -> None:
+        if self._mesh is None or self._hover_xy is None or self._closed:
+            return
+        face = self._face_at(*self._hover_xy)
+        if face != self._hover_face:
+            self._hover_face = face
+            self.face_hovered.emit(face, self.key_of(face))
+
+    def hover_at(self, x: int, y: int) -> int:
+        """Pick for the hover text at once (VTK display coordinates); returns the face."""
+        self._hover_xy = (x, y)
+        self._hover_face = -2  # always report
+        self._hover_pick()
+        return self._hover_face
+
+    # -- camera ------------------------------------------------------------------------
+    def camera_state(self) -> tuple:
+        cam = self.plotter.renderer.GetActiveCamera()
+        return (tuple(cam.GetPosition()), tuple(cam.GetFocalPoint()), tuple(cam.GetViewUp()),
+                cam.GetViewAngle(), cam.GetParallelScale(), bool(cam.GetParallelProjection()))
+
+    def mesh_center(self) -> np.ndarray:
+        return np.zeros(3) if self._mesh is None else np.asarray(self._mesh.center, dtype=float)
+
+    def follow_camera(self, other: "GarmentView") -> None:
+        """Turn and zoom like ``other``: the same view direction, up and distance, about
+        this garment's own centre (the two garments stand at different heights)."""
+        if self._mesh is None or other._mesh is None:
+            return
+        (pos, focal, up, angle, scale, parallel) = other.camera_state()
+        offset = np.asarray(focal) - other.mesh_center()
+        new_focal = self.mesh_center() + offset
+        cam = self.plotter.renderer.GetActiveCamera()
+        cam.SetFocalPoint(*new_focal)
+        cam.SetPosition(*(new_focal + np.asarray(pos) - np.asarray(focal)))
+        cam.SetViewUp(*up)
+        cam.SetViewAngle(angle)
+        cam.SetParallelScale(scale)
+        cam.SetParallelProjection(parallel)
+        self.plotter.renderer.ResetCameraClippingRange()
+        self._last_camera = None  # the next render reports (the linker ignores its own)
+        self.plotter.render()
+
+    def _on_rendered(self, *_):
+        if self._closed:
+            return
+        state = self.camera_state()
+        if state != self._last_camera:
+            self._last_camera = state
+            self.camera_changed.emit()
 
     def project(self, point) -> tuple:
         """Display coordinates (VTK, origin bottom left) of a 3D point."""
@@ -173,4 +334,5 @@ class GarmentView(QWidget):
         """Close the interactor (its render window and OpenGL context). Idempotent."""
         if not self._closed:
             self._closed = True
+            self._hover_timer.stop()
             self.plotter.close()

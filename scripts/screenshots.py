@@ -102,12 +102,76 @@ def main() -> int:
     if scene.RECONSTRUCTION in scene.available_modes(w.document.design):
         w.set_mode(scene.RECONSTRUCTION)
         shot("06-reconstruction.png")
+    shot_hand_made_and_export(app, w, shot, wait, out)
     w.show_tab(w.undo_view)
     w._on_setting_changed("lam", 0.35)
     shot("07-stale-after-settings-change.png")
     w.ask_before_close = False
     w.close()
     return 0
+
+
+def shot_hand_made_and_export(app, w, shot, wait, out: Path) -> None:
+    """08: two neighbouring patches of A made into a hand-made segment (outlined), two
+    more selected (tinted), the hover text in the status bar; 09: the export dialog."""
+    import numpy as np
+    from PySide6.QtCore import QTimer
+
+    from engine.patch_graph import patch_adjacency
+    from reconfig_gui import scene
+
+    d = w.document.design
+    if d is None or d.layout_a is None:
+        return
+    w.match_table.select_row(-1)
+    w._on_row_selected(-1)
+    w.set_mode(scene.PATCHES)
+    view = w.views["A"]
+    g, lay = d.garment_a, d.layout_a
+    centres = g.vertices[g.faces].mean(axis=1)
+    xy = np.array([view.project(c) for c in centres])
+    mid = np.array(view.plotter.renderer.GetSize()) / 2
+    front = centres[:, 2] >= np.percentile(centres[:, 2], 60)
+    face = int(np.argmin(np.linalg.norm(xy - mid, axis=1) + 1e6 * ~front))
+    adj = patch_adjacency(g, lay.face_patch)
+    first = int(lay.face_patch[face])
+    pairs = [(first, n) for n in sorted(adj[first])]
+    failed = []
+    w.runner.failed.connect(lambda t, m, det: failed.append(m))
+    for pair in pairs[:3]:
+        failed.clear()
+        w.select_patches("A", pair)
+        w.make_candidate_segment()
+        wait(app, lambda: not w.runner.busy())
+        for box in app.topLevelWidgets():
+            if box.objectName() == "errorBox":
+                box.close()
+        if not failed:
+            print("hand-made segment from patches", pair)
+            break
+        print("patches", pair, "->", failed[0])
+    # a second group, lower down the front, selected but not yet made into a segment
+    lower = int(np.argmin(np.linalg.norm(xy - (mid[0], mid[1] * 0.5), axis=1) + 1e6 * ~front))
+    second = int(lay.face_patch[lower])
+    if second not in pairs[0]:
+        facing = {int(lay.face_patch[f]) for f in np.flatnonzero(front)}
+        near = [n for n in sorted(adj[second]) if n in facing and n not in pairs[0]]
+        w.select_patches("A", [second] + near[:1])
+    view.hover_at(*view.project(centres[face]))
+    shot("08-hand-made-segment.png")
+    w.clear_patch_selection()
+    if not d.panels or not w.act_export.isEnabled():
+        return
+
+    def interact():
+        dialog = w.export_dialog
+        wait(app, lambda: dialog.plan is not None or bool(dialog.last_error), 300)
+        dialog.grab().save(str(out / "09-export-dialog.png"))
+        print("wrote", out / "09-export-dialog.png")
+        dialog.reject()
+
+    QTimer.singleShot(0, interact)
+    w.ask_export()
 
 
 if __name__ == "__main__":

@@ -75,3 +75,21 @@ def test_distance_is_symmetric():
     rng = np.random.default_rng(5)
     P, Q = random_polygon(rng, 7), random_polygon(rng, 4)
     assert np.isclose(turning_distance_exact(P, Q), turning_distance_exact(Q, P), atol=1e-9)
+
+
+def test_mixed_sizes_up_to_20_vertices_agree_with_exact_with_the_coarse_settings():
+    # Real coarse polygons have 3..20 corners; blocks are processed in order of vertex
+    # count with the padding corners masked: results must still be the exact ones.
+    from engine.distance.segment_distance import COARSE_REFINE_MAX_VERTICES, COARSE_WINDOW
+
+    rng = np.random.default_rng(21)
+    A = [random_polygon(rng, int(n)) for n in rng.integers(3, 21, 14)]
+    B = [random_polygon(rng, int(n)) for n in rng.integers(3, 21, 11)]
+    exact = np.array([[turning_distance_exact(a, b) for b in B] for a in A])
+    fast = turning_distance_matrix(A, B, refine_max_vertices=COARSE_REFINE_MAX_VERTICES, window=COARSE_WINDOW)
+    assert np.abs(fast - exact).max() < 1e-3
+    assert np.all(fast >= exact - 1e-9)  # refined values are achieved by a shift: never below the optimum
+    exact_m = np.array([[turning_distance_exact(mirror_polygon(a), b) for b in B] for a in A])
+    fast_m = turning_distance_matrix(A, B, mirror=True, refine_max_vertices=COARSE_REFINE_MAX_VERTICES,
+                                     window=COARSE_WINDOW)
+    assert np.abs(fast_m - exact_m).max() < 1e-3

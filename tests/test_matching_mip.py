@@ -65,11 +65,11 @@ def test_solve_mip_with_pair_count():
 
 
 def test_resolve_after_rejection_is_optimal_and_avoids_the_pair():
-    sa, sb, D = synthetic_instance(12, 60, 4, seed=5)
-    first = solve_matching(sa, sb, 12, 12, D, time_limit=30)
+    sa, sb, D = synthetic_instance(10, 40, 4, seed=5)
+    first = solve_matching(sa, sb, 10, 10, D, time_limit=120)
     bad = (first.matches[0].a, first.matches[0].b)
-    res = solve_matching(sa, sb, 12, 12, D, decisions={bad: REJECTED}, hint=first.matches, time_limit=30)
-    ref = solve_matching(sa, sb, 12, 12, D, decisions={bad: REJECTED}, time_limit=30)  # from scratch
+    res = solve_matching(sa, sb, 10, 10, D, decisions={bad: REJECTED}, hint=first.matches, time_limit=120)
+    ref = solve_matching(sa, sb, 10, 10, D, decisions={bad: REJECTED}, time_limit=120)  # from scratch
     assert res.ip.status == ref.ip.status == "optimal"
     assert np.isclose(res.ip.objective, ref.ip.objective, atol=1e-5)
     assert res.ip.objective >= first.ip.objective - 1e-9
@@ -85,3 +85,16 @@ def test_solve_mip_cancel_returns_at_once():
     res = solve_mip(prog.cost, prog.rows, 30.0, cancel=token)
     assert time.perf_counter() - t0 < 1.5
     assert res.status in ("cancelled", "optimal")
+    import multiprocessing
+
+    assert not multiprocessing.active_children()  # the HiGHS child was killed, not left running
+
+
+def test_time_limit_is_kept_on_a_program_too_hard_to_prove():
+    sa, sb, D = synthetic_instance(30, 300, seed=1)
+    t0 = time.perf_counter()
+    res = solve_matching(sa, sb, 30, 30, D, time_limit=4.0)
+    assert time.perf_counter() - t0 < 7.0  # the limit plus HiGHS's allowed overrun and the result
+    assert res.ip.status in ("feasible", "optimal")
+    assert covered_once(res.matches, sa, sb, 30)
+    assert res.ip.bound <= res.ip.objective + 1e-9

@@ -23,6 +23,13 @@ from .turning import clean_polygon, turning_distance_matrix
 # finer grid means fewer nearby events to evaluate (measured faster than 128 overall).
 COARSE_SAMPLES = 256
 FINE_SAMPLES = 256
+# Coarse polygons of real designs have up to ~20 corners: all of them take the exact
+# refinement (the default limit of 16 sent ~10% of real coarse polygons to the grid
+# estimate, off by up to 4e-3), and a window of 5 cells finds the events the default 3
+# missed (measured on 15 000 real coarse pairs: max error vs exact 1e-3 at one pair,
+# < 1e-11 at the others; before: 4e-3, 5% of pairs off by > 1e-6).
+COARSE_REFINE_MAX_VERTICES = 32
+COARSE_WINDOW = 5.0
 
 
 def scale_distance(areas_a: np.ndarray, areas_b: np.ndarray) -> np.ndarray:
@@ -53,6 +60,7 @@ def shape_distance(fine_a, coarse_a, fine_b, coarse_b, lam: float, mirror: bool,
                                      progress=SubProgress(progress, 0.0, 0.7, "fine: "), cancel=cancel)
     check(cancel)
     d_coarse = turning_distance_matrix(coarse_a, coarse_b, samples=COARSE_SAMPLES, mirror=mirror,
+                                       refine_max_vertices=COARSE_REFINE_MAX_VERTICES, window=COARSE_WINDOW,
                                        progress=SubProgress(progress, 0.7, 1.0, "coarse: "), cancel=cancel)
     return (1.0 - lam) * d_fine + lam * d_coarse
 

@@ -251,7 +251,7 @@ class ExactTable:
         out = np.empty(len(t))
         # Candidates are grouped by B's size so the padding only reaches the group's largest.
         size = self.nb[ib]
-        group = np.ceil(np.log2(np.maximum(size, 2))).astype(np.int64)
+        group = np.ceil(np.log(np.maximum(size, 2)) / np.log(1.25)).astype(np.int64)
         for g in np.unique(group):
             idx = np.nonzero(group == g)[0]
             m = int(size[idx].max())
@@ -379,22 +379,29 @@ def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.
     h = np.empty((na, nb))
     cB = np.conj(SB.spectra)
     rows = max(1, 1_000_000 // (nb * N))
+    # A polygons in order of vertex count: a block's corner arrays are only as wide as
+    # its largest small polygon (the coarse level's counts vary from 3 to ~17).
+    n_a = np.array([tf.n for tf in fa])
+    order = np.argsort(np.where(small_a, n_a, K), kind="stable")
     for lo in range(0, na, rows):
         check(cancel)
         hi = min(na, lo + rows)
-        prod = SA.spectra[lo:hi, None, :] * cB[None, :, :]
+        blk = order[lo:hi]
+        prod = SA.spectra[blk, None, :] * cB[None, :, :]
         corr = np.fft.irfft(prod, n=N, axis=2) / N  # (r, nb, N): sum_k a[k+d] b[k] / N
-        hg = (SA.var[lo:hi, None, None] + SB.var[None, :, None]
-              - 2.0 * (corr - SA.mean[lo:hi, None, None] * SB.mean[None, :, None]))
-        h[lo:hi] = np.maximum(hg.min(axis=2), 0.0)
-        both = small_a[lo:hi, None] & small_b[None, :]
+        hg = (SA.var[blk, None, None] + SB.var[None, :, None]
+              - 2.0 * (corr - SA.mean[blk, None, None] * SB.mean[None, :, None]))
+        h[blk] = np.maximum(hg.min(axis=2), 0.0)
+        both = small_a[blk, None] & small_b[None, :]
         ra, rb = np.nonzero(both)
         if len(ra):
-            ia = ra + lo
-            h[ia, rb] = _refine(hg[ra, rb], ia, rb, SA.corners_masked(ia, K), cb_small, basins, window, True, exact)
+            ia = blk[ra]
+            kb = max(1, min(K, int(n_a[ia].max())))
+            h[ia, rb] = _refine(hg[ra, rb], ia, rb, SA.corners_masked(ia, kb), cb_small, basins, window, True,
+                                exact)
         ra, rb = np.nonzero(~both)
         if len(ra) and KL > 0:
-            ia = ra + lo
+            ia = blk[ra]
             he = _refine(hg[ra, rb], ia, rb, SA.corners_masked(ia, KL), cb_large, 1, 1.0, False, exact)
             h[ia, rb] = np.minimum(h[ia, rb], he)
         if progress is not None:

@@ -12,15 +12,19 @@ Flow (every step exact; tolerances: HiGHS mip_rel_gap = 0, absolute gap 1e-6):
    by the number of pairs k: LP(k) (the LP with sum x = k) is a bound for covers of k
    pairs, so a k with LP(k) >= UB is pruned, and within k a column is also dropped when
    its LP(k) reduced cost exceeds UB - LP(k); each surviving k is solved with HiGHS (the
-   cheapest LP(k) first), a better cover lowering UB for the next ones.
+   cheapest LP(k) first; for k other than the incumbent's, with the cutoff cost <= UB),
+   a better cover lowering UB for the next ones.
 
-scipy's milp cannot be interrupted, but it releases the GIL: it runs in a worker thread
-and the caller returns at once on cancel; its time limit (doubling slices) bounds how
-long an abandoned thread keeps computing.
+scipy's milp cannot be interrupted: on Linux it runs in a forked child process that is
+killed on cancel or when it overruns its time limit; elsewhere in a worker thread (it
+releases the GIL), the caller returning at once and the thread finishing on its own time
+limit (doubling slices bound that).
 """
 
 from __future__ import annotations
 
+import multiprocessing
+import sys
 import threading
 import time
 from dataclasses import dataclass
@@ -33,7 +37,13 @@ from scipy.optimize import Bounds, LinearConstraint, linprog, milp
 POLL_S = 0.05
 ABS_TOL = 1e-6  # HiGHS's absolute MIP gap: "optimal" means within this of the optimum
 OVERRUN_S = 0.5  # a HiGHS call that overruns its time limit by this much is abandoned
-FIRST_PROOF_SLICE_S = 4.0  # first time slice of a proof; doubled after each unfinished one
+# On Linux each HiGHS call runs in a forked child process, killed on cancel or overrun
+# (scipy's milp cannot be interrupted; an abandoned thread would keep a core busy until
+# its own time limit, which HiGHS overruns under load). Elsewhere: a thread.
+USE_PROCESS = sys.platform.startswith("linux")
+FIRST_PROOF_SLICE_S = 4.0
+SPLIT_MAX_COLUMNS = 30_000  # larger programs are proved whole (their count LPs are slow)
+SPLIT_LP_S = 2.0  # time limit of each LP of the split  # first time slice of a proof; doubled after each unfinished one
 
 
 @dataclass
@@ -44,9 +54,85 @@ class MipResult:
     bound: float  # lower bound (valid when status is not cancelled)
 
 
+class _Res:
+    """What the caller reads of scipy's OptimizeResult (picklable, small)."""
+
+    def __init__(self, r):
+        self.status, self.x, self.fun = r.status, r.x, r.fun
+        self.mip_dual_bound = r.get("mip_dual_bound")
+
+
+def _milp(args) -> _Res:
+    c, A, lo, hi, limit = args
+    return _Res(milp(c, constraints=LinearConstraint(A, lo, hi), integrality=np.ones(len(c)), bounds=Bounds(0, 1),
+                     options={"time_limit": limit, "mip_rel_gap": 0.0}))
+
+
+def _in_thread(args, cancel, deadline):
+    out = {}
+
+    def run():
+        try:
+            out["res"] = _milp(args)
+        except Exception as exc:  # re-raised in the caller's thread
+            out["error"] = exc
+
+    worker = threading.Thread(target=run, daemon=True)
+    worker.start()
+    while worker.is_alive():
+        worker.join(POLL_S)
+        if cancel is not None and cancel.is_set():
+            return MipResult("cancelled", None, None, -np.inf)
+        if time.perf_counter() > deadline:
+            return MipResult("unknown", None, None, -np.inf)
+    if "error" in out:
+        raise out["error"]
+    return out["res"]
+
+
+def _child(conn, args):
+    try:
+        conn.send(("ok", _milp(args)))
+    except Exception as exc:
+        conn.send(("error", repr(exc)))
+    finally:
+        conn.close()
+
+
+def _in_process(args, cancel, deadline):
+    """HiGHS in a forked child: killed (its CPU freed at once) on cancel or overrun."""
+    ctx = multiprocessing.get_context("fork")
+    parent, child = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=_child, args=(child, args), daemon=True)
+    proc.start()
+    child.close()
+    try:
+        while True:
+            if parent.poll(POLL_S):
+                try:
+                    kind, payload = parent.recv()
+                except EOFError:
+                    return MipResult("unknown", None, None, -np.inf)
+                if kind == "error":
+                    raise RuntimeError(f"HiGHS failed on the matching program: {payload}")
+                return payload
+            if cancel is not None and cancel.is_set():
+                return MipResult("cancelled", None, None, -np.inf)
+            if time.perf_counter() > deadline or not proc.is_alive() and not parent.poll(0):
+                return MipResult("unknown", None, None, -np.inf)
+    finally:
+        if proc.is_alive():
+            proc.kill()
+        proc.join(1.0)
+        parent.close()
+
+
 def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count: Optional[int] = None,
-              cancel=None) -> MipResult:
+              cancel=None, cutoff: Optional[float] = None) -> MipResult:
     """min cost . x, rows x = 1 (and sum x = count), x binary, with HiGHS in a thread.
+
+    cutoff: only covers with cost . x <= cutoff (one more row); "infeasible" then means
+    no cover that cheap exists, and the bound returned is min(bound, cutoff).
 
     Returns "cancelled" at once on cancel, and "unknown" when HiGHS overruns its time
     limit by more than OVERRUN_S (under load its clock checks are coarse); in both cases
@@ -63,31 +149,17 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
     if count is not None:
         A = sparse.vstack([A, sparse.csr_matrix(np.ones((1, q)))], format="csr")
         lo = hi = np.concatenate([np.ones(rows.shape[0]), [float(count)]])
-    out = {}
-
-    def run():
-        try:
-            out["res"] = milp(np.asarray(cost, float), constraints=LinearConstraint(A, lo, hi),
-                              integrality=np.ones(q), bounds=Bounds(0, 1),
-                              options={"time_limit": max(0.05, float(time_limit)), "mip_rel_gap": 0.0})
-        except Exception as exc:  # reported in the caller's thread
-            out["error"] = exc
-
-    worker = threading.Thread(target=run, daemon=True)
-    worker.start()
-    while worker.is_alive():
-        worker.join(POLL_S)
-        if cancel is not None and cancel.is_set():
-            return MipResult("cancelled", None, None, -np.inf)
-        if time.perf_counter() > deadline:
-            return MipResult("unknown", None, None, -np.inf)
-    if "error" in out:
-        raise out["error"]
-    res = out["res"]
+    if cutoff is not None:
+        A = sparse.vstack([A, sparse.csr_matrix(np.asarray(cost, float)[None, :])], format="csr")
+        lo, hi = np.concatenate([lo, [-np.inf]]), np.concatenate([hi, [float(cutoff)]])
+    args = (np.asarray(cost, float), A, lo, hi, max(0.05, float(time_limit)))
+    res = (_in_process if USE_PROCESS else _in_thread)(args, cancel, deadline)
+    if isinstance(res, MipResult):  # cancelled or overrun
+        return res
     bound = getattr(res, "mip_dual_bound", None)
     bound = float(bound) if bound is not None and np.isfinite(bound) else -np.inf
     if res.status == 2:
-        return MipResult("infeasible", None, None, np.inf)
+        return MipResult("infeasible", None, None, np.inf if cutoff is None else float(cutoff))
     if res.x is None:
         return MipResult("unknown", None, None, bound)
     chosen = np.nonzero(res.x > 0.5)[0]
@@ -97,23 +169,31 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
     return MipResult("feasible", chosen, obj, min(bound, obj))
 
 
-def count_lp(cost: np.ndarray, rows: sparse.spmatrix, k: int) -> Tuple[float, Optional[np.ndarray]]:
-    """LP(k): (optimum, reduced costs) of the cover LP with sum x = k; (inf, None) if infeasible."""
+def count_lp(cost: np.ndarray, rows: sparse.spmatrix, k: int,
+             time_limit: float = np.inf) -> Tuple[float, Optional[np.ndarray]]:
+    """LP(k): (optimum, reduced costs) of the cover LP with sum x = k; (inf, None) if
+    infeasible; (nan, None) when out of time."""
     q = len(cost)
     A = sparse.vstack([sparse.csr_matrix(rows), sparse.csr_matrix(np.ones((1, q)))], format="csc")
     res = linprog(cost, A_eq=A, b_eq=np.concatenate([np.ones(rows.shape[0]), [float(k)]]), bounds=(0, None),
-                  method="highs-ds")
+                  method="highs-ds", options={"time_limit": max(0.05, float(time_limit))})
+    if res.status == 1:
+        return np.nan, None
     if res.status != 0:
         return np.inf, None
     return float(res.fun), cost - A.T @ res.eqlin.marginals
 
 
-def count_range(cost: np.ndarray, rows: sparse.spmatrix) -> Tuple[int, int]:
-    """(kmin, kmax): the integer pair counts the cover LP allows (covers have one of them)."""
+def count_range(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float = np.inf) -> Optional[Tuple[int, int]]:
+    """(kmin, kmax): the integer pair counts the cover LP allows (covers have one of
+    them); (1, 0) when the LP is infeasible, None when out of time."""
     q = len(cost)
     out = []
     for sign in (1.0, -1.0):
-        res = linprog(np.full(q, sign), A_eq=rows, b_eq=np.ones(rows.shape[0]), bounds=(0, None), method="highs-ds")
+        res = linprog(np.full(q, sign), A_eq=rows, b_eq=np.ones(rows.shape[0]), bounds=(0, None), method="highs-ds",
+                      options={"time_limit": max(0.05, float(time_limit))})
+        if res.status == 1:
+            return None
         if res.status != 0:
             return 1, 0
         out.append(sign * res.fun)
@@ -124,7 +204,7 @@ def count_range(cost: np.ndarray, rows: sparse.spmatrix) -> Tuple[int, int]:
 class Part:
     """The covers with ``k`` pairs: their LP bound and the columns that can still improve."""
 
-    k: int
+    k: Optional[int]  # None: the whole program, not split
     lp: float
     reduced: np.ndarray  # LP(k) reduced costs over the kept columns
     bound: float  # best known lower bound for covers of k pairs
@@ -141,14 +221,18 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
     """
     rows = sparse.csr_matrix(rows)
     ub = float(cost[best].sum())
-    kmin, kmax = count_range(cost, rows)
-    parts: List[Part] = []
-    for k in range(kmin, kmax + 1):
+    rc_tol = 1e-5 * (1 + rows.shape[0])  # LP tolerances on the reduced costs, as in solve.py
+    q = len(cost)
+    whole = [Part(None, -np.inf, np.full(q, -np.inf), -np.inf)]  # no split: every column, no count row
+    rng = count_range(cost, rows, min(SPLIT_LP_S, deadline - time.perf_counter())) if q <= SPLIT_MAX_COLUMNS else None
+    parts: List[Part] = [] if rng is not None else whole
+    for k in range(rng[0], rng[1] + 1) if rng is not None else ():
         if cancel is not None and cancel.is_set():
             return "cancelled", best, -np.inf
-        if time.perf_counter() > deadline:
-            return "feasible", best, -np.inf  # not every k bounded yet: the caller keeps the LP bound
-        v, rc = count_lp(cost, rows, k)
+        v, rc = count_lp(cost, rows, k, min(SPLIT_LP_S, deadline - time.perf_counter()))
+        if np.isnan(v):  # out of time: prove without the split
+            parts = whole
+            break
         if rc is not None and v < ub - ABS_TOL:
             parts.append(Part(k, v, rc, v))
     parts.sort(key=lambda p: p.lp)
@@ -168,8 +252,12 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
         if part.bound >= ub - ABS_TOL:
             parts.pop(0)
             continue
-        cols = np.nonzero(part.reduced <= ub - part.lp + ABS_TOL)[0]
-        res = solve_mip(cost[cols], rows[:, cols], min(left, slice_s), part.k, cancel)
+        cols = np.nonzero(part.reduced <= ub - part.lp + rc_tol)[0]
+        # A pair count other than the incumbent's rarely holds a better cover: asking
+        # HiGHS for one below UB (a cutoff row) proves that much faster (measured 0.4 s
+        # vs 2.5 s); at the incumbent's count the plain program is faster (3.9 s vs 10 s).
+        cut = None if part.k is None or part.k == len(best) else ub - ABS_TOL
+        res = solve_mip(cost[cols], rows[:, cols], min(left, slice_s), part.k, cancel, cut)
         if res.status == "cancelled":
             return "cancelled", best, floor()
         if res.chosen is not None and res.objective < ub - 1e-12:

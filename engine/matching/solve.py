@@ -1,15 +1,22 @@
 """solve_matching: the matching program under a time limit, with progress, cancel, hints.
 
-Phases (see program.py for why each is exact):
+Phases (see program.py and mip.py for why each is exact):
 1. build the pair-column program after the designer's decisions;
 2. LP relaxation -> lower bound and reduced costs (an integral LP optimum is proven
    optimal at once);
-3. incumbent: the previous solution if still a complete cover, else the better of an
-   LP-guided greedy and an LP dive (incumbent.py), improved by exact re-solves of small
-   neighbourhoods (neighbourhood.py) and CP-SAT on the columns of smallest reduced
-   cost (grown while it pays);
-4. reduced-cost fixing against the incumbent, then CP-SAT on what is left, hinted with
-   the incumbent; its optimum is the global optimum.
+3-4, engine "highs" (default): incumbent = the previous solution if still a cover, else
+   the LP-guided greedy; then HiGHS MIPs on the 500, 1000, ... columns of smallest
+   reduced cost (their optimum proves global optimality when every column that could
+   improve is inside); then reduced-cost fixing against the incumbent and the proof with
+   HiGHS, split by the number of pairs (mip.py).
+   Measured on the real designs (300 x 300 candidates, CPU s): skirt + leggings 30
+   patches optimal in 0.8 s (CP-SAT path: 9 s), bundled pair 20 patches optimal in 4.6 s
+   (CP-SAT path: not proven in 30 s, 13% worse objective); bundled pair 30 patches: best
+   cover found in ~3 s but the proof (LP gap 5%) is not reached in 60 s.
+3-4, engine "cpsat" (the previous default): the better of the greedy and an LP dive
+   (incumbent.py), improved by exact re-solves of small neighbourhoods (neighbourhood.py)
+   and CP-SAT on the columns of smallest reduced cost (grown while it pays); then
+   reduced-cost fixing and CP-SAT on what is left, hinted with the incumbent.
 """
 
 from __future__ import annotations
