@@ -18,7 +18,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .errors import DecisionError, SettingsError
+from .errors import DecisionError, InfeasibleError, SettingsError
 from .model import (
     ACCEPTED,
     LOCKED,
@@ -179,6 +179,11 @@ def find_matches(design: Design, progress: Optional[ProgressFn] = None, cancel: 
         decisions=decisions, time_limit=s.time_limit, hint=design.matches or None,
         progress=SubProgress(progress, 0.2, 1.0, "matching: "), cancel=cancel)
     timings["ip"] = time.perf_counter() - t0
+    if not result.matches:
+        status = result.ip.status if result.ip else "no status"
+        raise InfeasibleError(
+            f"the matching program found no solution ({status}) within its time limit of {s.time_limit:g} s. "
+            "Raise the time limit, or lower the candidate cap or the largest segment size, and find matches again.")
     kept = {(m.a, m.b) for m in result.matches}
     panels = [p for p in design.panels if (p.seg_a, p.seg_b) in kept]
     stale = [st for st in design.stale if st not in ("decompose", "match")]
