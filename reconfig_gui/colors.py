@@ -17,6 +17,7 @@ FABRIC = (0.62, 0.70, 0.86)
 UNMATCHED = (0.80, 0.80, 0.80)
 HIGHLIGHT_DIM = 0.65  # how far faces outside the selection fade towards white
 OUTLINE = (0.10, 0.10, 0.12)  # the boundary of hand-made segments in the 3D views
+SELECTION_OUTLINE = (1.0, 1.0, 1.0)  # the boundary of the designer's patch selection
 
 # Panel canvas: the two garments' segment outlines.
 SIDE_A = "#d1495b"

@@ -97,10 +97,15 @@ def plan_print(design: Design, options: ExportOptions, with_items: bool = True) 
             under, over = page_items(grid, t, items, total)
             pages.append(PrintPage(t.number, t.row, t.col, (t.x0, t.y0, t.x1, t.y1),
                                    under + visible(items, t.x0, t.y0, t.x1, t.y1) + over))
+    from shapely.geometry import Polygon
+    from shapely.ops import polylabel
+
     labels = []
     for p in lay.pieces:
-        cut = p.cut_polygon()
-        labels.append((p.drawing.label, (float(cut[:, 0].mean()), float(cut[:, 1].mean()))))
+        shape = Polygon(p.cut_polygon()).buffer(0)  # the label inside the piece, however concave
+        shape = max(getattr(shape, "geoms", [shape]), key=lambda g: g.area)
+        at = polylabel(shape, tolerance=2.0)
+        labels.append((p.drawing.label, (float(at.x), float(at.y))))
     return PrintPlan(paper_mm=options.paper_size_mm(), options=options, pages=pages, rows=grid.rows,
                      cols=grid.cols, pieces=[p.cut_polygon() for p in lay.pieces], labels=labels,
                      tiles=[(t.row, t.col, (t.x0, t.y0, t.x1, t.y1), t.number) for t in grid.tiles])

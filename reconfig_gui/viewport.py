@@ -178,24 +178,32 @@ class GarmentView(QWidget):
                               pickable=True, render=False)
         self._draw_outlines()
 
-    def _draw_outlines(self) -> None:
-        self.plotter.remove_actor("outlines", render=False)
-        if self._mesh is None or not self._outlines:
-            return
-        faces = np.unique(np.concatenate(self._outlines))
-        faces = faces[(faces >= 0) & (faces < self._mesh.n_cells)]
+    def _boundary(self, groups) -> Optional[pv.PolyData]:
+        """The boundary edges of each face group, merged into one line mesh (None if none)."""
         lines = []
-        for group in self._outlines:
-            part = self._mesh.extract_cells(group[(group >= 0) & (group < self._mesh.n_cells)])
-            edges = part.extract_feature_edges(boundary_edges=True, feature_edges=False,
-                                               manifold_edges=False, non_manifold_edges=False)
+        for group in groups:
+            group = group[(group >= 0) & (group < self._mesh.n_cells)]
+            if not len(group):
+                continue
+            edges = self._mesh.extract_cells(group).extract_feature_edges(
+                boundary_edges=True, feature_edges=False, manifold_edges=False, non_manifold_edges=False)
             if edges.n_points:
                 lines.append(edges)
-        if not lines or not len(faces):
-            return
-        merged = lines[0].merge(lines[1:]) if len(lines) > 1 else lines[0]
-        self.plotter.add_mesh(merged, color=colors.OUTLINE, line_width=4, name="outlines", pickable=False,
-                              reset_camera=False, render=False, render_lines_as_tubes=False)
+        if not lines:
+            return None
+        return lines[0].merge(lines[1:]) if len(lines) > 1 else lines[0]
+
+    def _draw_outlines(self) -> None:
+        """Hand-made segments: a dark line; the patch selection: a white line over its
+        tint (the tint alone can vanish on a patch of a similar colour)."""
+        for name, groups, colour, width in (("outlines", self._outlines, colors.OUTLINE, 4),
+                                            ("selection", [] if self._marked is None else [self._marked],
+                                             colors.SELECTION_OUTLINE, 5)):
+            self.plotter.remove_actor(name, render=False)
+            lines = self._boundary(groups) if self._mesh is not None and groups else None
+            if lines is not None:
+                self.plotter.add_mesh(lines, color=colour, line_width=width, name=name, pickable=False,
+                                      reset_camera=False, render=False)
 
     # -- picking -------------------------------------------------------------------
     def _event_xy(self):
