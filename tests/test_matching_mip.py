@@ -98,3 +98,18 @@ def test_time_limit_is_kept_on_a_program_too_hard_to_prove():
     assert res.ip.status in ("feasible", "optimal")
     assert covered_once(res.matches, sa, sb, 30)
     assert res.ip.bound <= res.ip.objective + 1e-9
+
+
+def test_singles_incumbent_is_a_cover_even_with_unequal_patch_counts():
+    from engine.matching.incumbent import singles_incumbent
+    from engine.matching.program import build_program
+    from engine.matching.synthetic import synthetic_instance
+
+    seg_a, _, _ = synthetic_instance(n_patches=12, n_segments=60, max_size=3, seed=3)
+    _, seg_b, _ = synthetic_instance(n_patches=10, n_segments=50, max_size=3, seed=4)
+    D = np.random.default_rng(0).uniform(0.1, 2.0, (len(seg_a), len(seg_b)))
+    prog = build_program(seg_a, seg_b, 12, 10, D)
+    chosen = singles_incumbent(prog)
+    assert chosen is not None
+    rows = prog.rows[:, chosen].toarray()
+    assert (rows.sum(axis=1) == 1).all()  # every patch of both garments exactly once

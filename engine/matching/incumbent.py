@@ -152,3 +152,61 @@ def lp_dive(prog: Program, lp: Relaxation, deadline: float, cancel=None) -> Opti
         if r.status != "optimal":
             return None
         x = r.x
+
+
+def singles_incumbent(prog: Program) -> Optional[np.ndarray]:
+    """Column indices of a plain feasible matching, or None: mostly single patches.
+
+    The side with more free patches first merges disjoint small segments (cheapest best
+    partner first) until both sides have the same number of pieces; then the pieces are
+    matched one to one at least cost (Hungarian). Far from optimal, but it exists on
+    almost every real instance, so the solver always has an answer to improve and to
+    fix columns against, even when the LP-guided greedy cannot complete a cover.
+    """
+    pa, pb = _side_sets(prog, "A"), _side_sets(prog, "B")
+    best_partner_a: Dict[int, float] = {}
+    best_partner_b: Dict[int, float] = {}
+    for a, b, c in zip(prog.pair_a, prog.pair_b, prog.cost):
+        best_partner_a[int(a)] = min(best_partner_a.get(int(a), np.inf), float(c))
+        best_partner_b[int(b)] = min(best_partner_b.get(int(b), np.inf), float(c))
+
+    def pieces(patches: Dict[int, frozenset], n: int, target: int, cheap: Dict[int, float]) -> Optional[List[int]]:
+        single = {next(iter(p)): s for s, p in patches.items() if len(p) == 1}
+        chosen: List[int] = []
+        used: Set[int] = set()
+        need = n - target  # pieces to remove by merging
+        for s in sorted((s for s, p in patches.items() if len(p) > 1), key=lambda s: (len(patches[s]), cheap.get(s, np.inf))):
+            if need <= 0:
+                break
+            p = patches[s]
+            if len(p) - 1 <= need and not (p & used):
+                chosen.append(s)
+                used |= p
+                need -= len(p) - 1
+        if need != 0:
+            return None
+        for patch in range(n):
+            if patch not in used:
+                if patch not in single:
+                    return None
+                chosen.append(single[patch])
+        return chosen
+
+    n_a, n_b = len(prog.free_a), len(prog.free_b)
+    target = min(n_a, n_b)
+    chosen_a = pieces(pa, n_a, target, best_partner_a)
+    chosen_b = pieces(pb, n_b, target, best_partner_b)
+    if chosen_a is None or chosen_b is None or len(chosen_a) != len(chosen_b):
+        return None
+    col = {(int(a), int(b)): k for k, (a, b) in enumerate(zip(prog.pair_a, prog.pair_b))}
+    big = 1e9
+    C = np.full((len(chosen_a), len(chosen_b)), big)
+    for i, a in enumerate(chosen_a):
+        for j, b in enumerate(chosen_b):
+            k = col.get((a, b))
+            if k is not None:
+                C[i, j] = prog.cost[k]
+    r, c = linear_sum_assignment(C)
+    if np.any(C[r, c] >= big):
+        return None
+    return np.array(sorted(col[(chosen_a[i], chosen_b[j])] for i, j in zip(r, c)), dtype=np.int64)

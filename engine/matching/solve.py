@@ -30,7 +30,7 @@ from ..errors import InfeasibleError
 from ..model import PROPOSED, IPResult, Match, Segment
 from ..progress import CancelFlag, ProgressFn, no_progress
 from .decisions import DecisionsLike, check_decisions, normalise_decisions
-from .incumbent import greedy_incumbent, lp_dive
+from .incumbent import greedy_incumbent, lp_dive, singles_incumbent
 from .infeasible import explain_infeasible
 from .neighbourhood import improve
 from .mip import prove, solve_mip
@@ -272,6 +272,8 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
             plain = greedy_incumbent(prog, lp)
             if plain is not None and (best is None or prog.cost[plain].sum() < prog.cost[best].sum()):
                 best = plain
+    if best is None:  # the greedy could not complete a cover: start from mostly singles
+        best = singles_incumbent(prog)
     if best is not None:
         report.solution(float(prog.cost[best].sum()), -np.inf)
     order = np.argsort(lp.reduced, kind="stable")
