@@ -1,0 +1,36 @@
+"""Run every benchmark in bench/ in turn (``make bench``); each prints its own table.
+
+    .venv/bin/python bench/run_all.py [--quick]
+
+--quick skips the slowest (Table 1 on all pairs).
+"""
+
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ORDER = ["bench_mesh_import.py", "bench_layout.py", "bench_segments.py", "bench_matching.py", "bench_panels.py",
+         "table1.py"]
+
+
+def main() -> int:
+    quick = "--quick" in sys.argv[1:]
+    failed = []
+    for name in ORDER:
+        if quick and name == "table1.py":
+            continue
+        path = HERE / name
+        if not path.exists():
+            continue
+        print(f"\n===== {name} =====", flush=True)
+        rc = subprocess.call([sys.executable, str(path)], cwd=HERE.parent)
+        if rc != 0:
+            failed.append(name)
+    if failed:
+        print("failed: " + ", ".join(failed))
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
