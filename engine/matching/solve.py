@@ -144,6 +144,12 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
 
     def stopped(chosen, bound) -> MatchingResult:
         cancelled = cancel is not None and cancel.is_set()
+        if chosen is None and not cancelled:
+            # Out of time with no cover found: a plain mostly-singles matching is still
+            # an answer the designer can work from (reported as feasible, with its gap).
+            # Only here, as a last resort: as an early incumbent it steers the restricted
+            # programs away from the large segments.
+            chosen = singles_incumbent(prog)
         if chosen is None:
             return finish("cancelled" if cancelled else "timeout", None, None)
         return finish("cancelled" if cancelled else "feasible", chosen, bound)
@@ -272,8 +278,6 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
             plain = greedy_incumbent(prog, lp)
             if plain is not None and (best is None or prog.cost[plain].sum() < prog.cost[best].sum()):
                 best = plain
-    if best is None:  # the greedy could not complete a cover: start from mostly singles
-        best = singles_incumbent(prog)
     if best is not None:
         report.solution(float(prog.cost[best].sum()), -np.inf)
     order = np.argsort(lp.reduced, kind="stable")
