@@ -89,7 +89,8 @@ def main() -> int:
             notes.append(f"- {name}: FAILED: {exc.__class__.__name__}: {exc}")
             continue
         ours.append(row)
-        notes.append(f"- {name}: IP {ip['status']}, objective {ip['objective']:.4f}, gap {ip['gap'] or 0:.4f}")
+        gap = "n/a (no bound)" if ip["gap"] is None else f"{ip['gap']:.4f}"
+        notes.append(f"- {name}: IP {ip['status']}, objective {ip['objective']:.4f}, gap {gap}")
         print(fmt_table(ours), flush=True)
     paper = [HEADER] + [(r[0], r[1], r[2], r[3], f"{r[4]:.2f}", f"{r[5]:.2f}", f"{r[6]:.3f}", f"{r[7]:.2f}",
                          f"{r[8] * 60:.0f}", f"{r[9] * 60:.0f}", f"{r[10] * 60:.0f}") for r in PAPER]

@@ -107,7 +107,8 @@ def run(args) -> int:
     m, t, ip = rep["metrics"], rep["timings_s"], rep["ip"]
     print(f"panels {m['panels']}  patches {m['patches_a']}+{m['patches_b']}  segments {m['segments_a']}+{m['segments_b']}")
     print(f"R_D {m['R_D']:.3f}  R_A {m['R_A']:.3f}  E_rec {m['E_rec']:.4f}  D_p {m['D_p']:.3f}")
-    print(f"IP {ip['status']} objective {ip['objective']:.4f} gap {ip['gap'] or 0:.4f}")
+    gap = "n/a (no bound)" if ip["gap"] is None else f"{ip['gap']:.4f}"
+    print(f"IP {ip['status']} objective {ip['objective']:.4f} gap {gap}")
     print("times (s): " + "  ".join(f"{k} {v:.1f}" for k, v in t.items()))
     print(f"written to {out}/: design.json report.json panels.svg preview.png")
     return 0
