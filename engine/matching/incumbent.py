@@ -65,6 +65,24 @@ def _equalise(chosen: List[int], target: int, patches: Dict[int, frozenset]) -> 
     return len(chosen) == target
 
 
+def assign_pieces(prog: Program, chosen_a: List[int], chosen_b: List[int]) -> Optional[np.ndarray]:
+    """Match two equal-sized selections of segments one to one at least cost (Hungarian)
+    over the allowed pair columns: their column indices, or None when the assignment
+    would need a pair that is not allowed."""
+    col = {(int(a), int(b)): k for k, (a, b) in enumerate(zip(prog.pair_a, prog.pair_b))}
+    big = 1e9
+    C = np.full((len(chosen_a), len(chosen_b)), big)
+    for i, a in enumerate(chosen_a):
+        for j, b in enumerate(chosen_b):
+            k = col.get((a, b))
+            if k is not None:
+                C[i, j] = prog.cost[k]
+    r, c = linear_sum_assignment(C)
+    if np.any(C[r, c] >= big):
+        return None
+    return np.array(sorted(col[(chosen_a[i], chosen_b[j])] for i, j in zip(r, c)), dtype=np.int64)
+
+
 def greedy_incumbent(prog: Program, lp: Relaxation, first: Optional[np.ndarray] = None) -> Optional[np.ndarray]:
     """Column indices of a feasible matching, or None (see module doc).
 
@@ -97,18 +115,7 @@ def greedy_incumbent(prog: Program, lp: Relaxation, first: Optional[np.ndarray] 
     target = max(len(chosen_a), len(chosen_b))
     if not (_equalise(chosen_a, target, pa) and _equalise(chosen_b, target, pb)):
         return None
-    col = {(int(a), int(b)): k for k, (a, b) in enumerate(zip(prog.pair_a, prog.pair_b))}
-    big = 1e9
-    C = np.full((target, target), big)
-    for i, a in enumerate(chosen_a):
-        for j, b in enumerate(chosen_b):
-            k = col.get((a, b))
-            if k is not None:
-                C[i, j] = prog.cost[k]
-    r, c = linear_sum_assignment(C)
-    if np.any(C[r, c] >= big):
-        return None
-    return np.array(sorted(col[(chosen_a[i], chosen_b[j])] for i, j in zip(r, c)), dtype=np.int64)
+    return assign_pieces(prog, chosen_a, chosen_b)
 
 
 def lp_dive(prog: Program, lp: Relaxation, deadline: float, cancel=None) -> Optional[np.ndarray]:
@@ -198,15 +205,4 @@ def singles_incumbent(prog: Program) -> Optional[np.ndarray]:
     chosen_b = pieces(pb, n_b, target, best_partner_b)
     if chosen_a is None or chosen_b is None or len(chosen_a) != len(chosen_b):
         return None
-    col = {(int(a), int(b)): k for k, (a, b) in enumerate(zip(prog.pair_a, prog.pair_b))}
-    big = 1e9
-    C = np.full((len(chosen_a), len(chosen_b)), big)
-    for i, a in enumerate(chosen_a):
-        for j, b in enumerate(chosen_b):
-            k = col.get((a, b))
-            if k is not None:
-                C[i, j] = prog.cost[k]
-    r, c = linear_sum_assignment(C)
-    if np.any(C[r, c] >= big):
-        return None
-    return np.array(sorted(col[(chosen_a[i], chosen_b[j])] for i, j in zip(r, c)), dtype=np.int64)
+    return assign_pieces(prog, chosen_a, chosen_b)
