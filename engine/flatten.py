@@ -23,6 +23,7 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.csgraph
 
+from .edges import edge_table
 from .errors import ReconfigError
 from .model import FREE_EDGE, Flattening, Garment
 
@@ -49,24 +50,8 @@ class GarmentEdges:
 
 
 def garment_edges(garment: Garment) -> GarmentEdges:
-    f = np.asarray(garment.faces, dtype=np.int64)
-    m = len(f)
-    a = f.reshape(-1)
-    b = np.roll(f, -1, axis=1).reshape(-1)
-    lo, hi = np.minimum(a, b), np.maximum(a, b)
-    key = lo * (int(f.max(initial=0)) + 1) + hi
-    uniq, inverse = np.unique(key, return_inverse=True)
-    face_of_half = np.repeat(np.arange(m, dtype=np.int64), 3)
-    edge_faces = np.full((len(uniq), 2), -1, dtype=np.int64)
-    order = np.argsort(inverse, kind="stable")
-    inv_sorted = inverse[order]
-    first = np.ones(len(order), dtype=bool)
-    first[1:] = inv_sorted[1:] != inv_sorted[:-1]
-    edge_faces[inv_sorted[first], 0] = face_of_half[order[first]]
-    second = ~first
-    # Non-manifold edges (3+ faces) keep their last extra face: the loader rejects them.
-    edge_faces[inv_sorted[second], 1] = face_of_half[order[second]]
-    return GarmentEdges(face_edges=inverse.reshape(m, 3).astype(np.int64), edge_faces=edge_faces)
+    _, face_edges, edge_faces = edge_table(garment.faces)
+    return GarmentEdges(face_edges=face_edges, edge_faces=edge_faces)
 
 
 @dataclass

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse
 
+from ..edges import edge_table
+
 
 @dataclass
 class DualGraph:
@@ -53,22 +55,7 @@ def build_dual_graph(vertices: np.ndarray, faces: np.ndarray) -> DualGraph:
     """Build the dual graph of a manifold triangle mesh (n, 3) / (m, 3)."""
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
-    m = len(f)
-    half = np.stack([f, np.roll(f, -1, axis=1)], axis=2).reshape(-1, 2)
-    und = np.sort(half, axis=1)
-    edges, inverse = np.unique(und, axis=0, return_inverse=True)
-    inverse = inverse.reshape(-1)
-    face_of_half = np.repeat(np.arange(m), 3)
-    edge_faces = np.full((len(edges), 2), -1, dtype=np.int64)
-    order = np.argsort(inverse, kind="stable")
-    inv_sorted = inverse[order]
-    first = np.ones(len(order), dtype=bool)
-    first[1:] = inv_sorted[1:] != inv_sorted[:-1]
-    edge_faces[inv_sorted[first], 0] = face_of_half[order[first]]
-    second = ~first
-    # A non-manifold edge (3+ faces) keeps only its first two faces: the loader rejects
-    # such garments, this only keeps the graph well formed.
-    edge_faces[inv_sorted[second], 1] = face_of_half[order[second]]
+    edges, face_edges, edge_faces = edge_table(f)
     tri = v[f]
     cr = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     dbl = np.linalg.norm(cr, axis=1)
@@ -79,7 +66,7 @@ def build_dual_graph(vertices: np.ndarray, faces: np.ndarray) -> DualGraph:
         edge_verts=edges.astype(np.int64),
         edge_faces=edge_faces,
         edge_len=np.linalg.norm(v[edges[:, 1]] - v[edges[:, 0]], axis=1),
-        face_edges=inverse.reshape(m, 3).astype(np.int64),
+        face_edges=face_edges,
         centroids=tri.mean(axis=1),
         normals=normals,
         areas=0.5 * dbl,
