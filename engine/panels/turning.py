@@ -28,13 +28,10 @@ SMALL_TARGET = 16  # targets with at most this many vertices are always solved e
 TWO_PI = 2.0 * np.pi
 
 
-def turning_cells(poly: np.ndarray, n: int = N_CELLS) -> np.ndarray:
-    """(k, 2) counter-clockwise polygon -> (n,) cell averages of its turning function.
-
-    The function starts at the direction of the edge leaving vertex 0 and gains the
-    signed exterior angle at each vertex, so a simple CCW polygon ends 2 pi higher.
-    (Written with few numpy calls: it runs once per energy evaluation.)
-    """
+def _edges_and_turning(poly) -> tuple:
+    """(k, 2) closed polygon -> (lengths (e,), theta (e,)): the length of each edge
+    (zero-length edges dropped) and its direction, unwrapped so that it accumulates
+    the signed exterior angles."""
     p = np.asarray(poly, dtype=float)
     e = np.empty_like(p)
     e[:-1] = p[1:] - p[:-1]
@@ -47,6 +44,17 @@ def turning_cells(poly: np.ndarray, n: int = N_CELLS) -> np.ndarray:
     theta = np.empty_like(ang)
     theta[0] = ang[0]
     theta[1:] = ang[0] + np.cumsum((np.diff(ang) + np.pi) % TWO_PI - np.pi)
+    return lengths, theta
+
+
+def turning_cells(poly: np.ndarray, n: int = N_CELLS) -> np.ndarray:
+    """(k, 2) counter-clockwise polygon -> (n,) cell averages of its turning function.
+
+    The function starts at the direction of the edge leaving vertex 0 and gains the
+    signed exterior angle at each vertex, so a simple CCW polygon ends 2 pi higher.
+    (Written with few numpy calls: it runs once per energy evaluation.)
+    """
+    lengths, theta = _edges_and_turning(poly)
     k = len(lengths)
     s = np.zeros(k + 1)
     integral = np.zeros(k + 1)
@@ -65,18 +73,7 @@ def _grid(n: int) -> np.ndarray:
 def step_function(poly: np.ndarray):
     """(k, 2) CCW polygon -> (breaks (k+1,) in [0, 1], values (k,) edge directions),
     the exact turning function, consistent with turning_cells."""
-    p = np.asarray(poly, dtype=float)
-    e = np.empty_like(p)
-    e[:-1] = p[1:] - p[:-1]
-    e[-1] = p[0] - p[-1]
-    lengths = np.hypot(e[:, 0], e[:, 1])
-    if lengths.min() <= 1e-12 * lengths.max():
-        keep = lengths > 1e-12 * lengths.max()
-        e, lengths = e[keep], lengths[keep]
-    ang = np.arctan2(e[:, 1], e[:, 0])
-    theta = np.empty_like(ang)
-    theta[0] = ang[0]
-    theta[1:] = ang[0] + np.cumsum((np.diff(ang) + np.pi) % TWO_PI - np.pi)
+    lengths, theta = _edges_and_turning(poly)
     breaks = np.zeros(len(lengths) + 1)
     np.cumsum(lengths / lengths.sum(), out=breaks[1:])
     breaks[-1] = 1.0
