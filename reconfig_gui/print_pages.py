@@ -57,30 +57,10 @@ def plan_layout(design: Design, options: ExportOptions):
 
 
 def page_items(grid, t, items, total: int) -> Tuple[list, list]:
-    """(under, over) furniture of printed tile ``t``: glue strips under the pieces; trim
-    lines, alignment triangles and the scale check over them (as on the PDF's pages)."""
-    from shapely.geometry import box
+    """(under, over) furniture of printed tile ``t``, exactly as on the PDF's pages."""
+    from engine.export.pdf_tiled import page_items as engine_page_items
 
-    from engine.export.furniture import SQUARE_BOX, alignment_triangle, free_spot, glue_strip, scale_check, trim_line
-    from engine.export.pdf_draw import visible
-    from engine.export.tiling import joins_of
-
-    under, over, keep_out = [], [], []
-    for j, side in joins_of(grid, t):
-        lo, hi = (t.y0, t.y1) if j.kind == "v" else (t.x0, t.x1)
-        if side in ("right", "bottom"):
-            under += glue_strip(j.kind, j.at, lo, hi, grid.overlap, j.second.number)
-        else:
-            over += trim_line(j.kind, j.at, lo, hi, j.first.number)
-        over += alignment_triangle(j.kind, j.at, j.mid, j.number)
-        if j.kind == "v":
-            keep_out.append(box(j.at - 1, lo, j.at + grid.overlap + 1, hi))
-        else:
-            keep_out.append(box(lo, j.at - grid.overlap - 1, hi, j.at + 1))
-    region = box(t.x0 + 1, t.y0 + 1, t.x1 - 1, t.y1 - 1)
-    spot = free_spot(region, visible(items, t.x0, t.y0, t.x1, t.y1), keep_out, SQUARE_BOX)
-    over += scale_check(spot[0], spot[1], [f"row {t.row + 1}, column {t.col + 1}", f"page {t.number} of {total}"])
-    return under, over
+    return engine_page_items(grid, t, items, total)
 
 
 def plan_print(design: Design, options: ExportOptions, with_items: bool = True) -> PrintPlan:

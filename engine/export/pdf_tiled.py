@@ -9,7 +9,7 @@ a printer that prints 10 cm as 10.2 cm across is fixed by scale_x = 100 / 102.
 
 from __future__ import annotations
 
-from typing import List, Tuple
+from typing import Optional, List, Tuple
 
 import numpy as np
 from reportlab.lib.units import mm as MM_PT
@@ -88,8 +88,12 @@ def _continued_labels(t, grid: TileGrid, lay: Layout, avoid) -> List[Item]:
     return out
 
 
-def _page_items(grid: TileGrid, t, items: List[Item], total: int, lay: Layout) -> Tuple[List[Item], List[Item]]:
-    """(items under the pieces, items over them) for printed tile ``t``."""
+def page_items(grid: TileGrid, t, items: List[Item], total: int,
+               lay: Optional[Layout] = None) -> Tuple[List[Item], List[Item]]:
+    """(items under the pieces, items over them) for printed tile ``t``: glue strips under
+    the pieces; trim lines, alignment triangles, "continued" labels (when the layout
+    ``lay`` is given) and the scale check over them. Also used by the application's
+    Print, so printed and exported pages carry the same marks."""
     under: List[Item] = []
     over: List[Item] = []
     keep_out = []
@@ -107,7 +111,8 @@ def _page_items(grid: TileGrid, t, items: List[Item], total: int, lay: Layout) -
     text = [f"row {t.row + 1}, column {t.col + 1}", f"page {t.number} of {total}"]
     region = box(t.x0 + 1, t.y0 + 1, t.x1 - 1, t.y1 - 1)
     spot = free_spot(region, visible(items, t.x0, t.y0, t.x1, t.y1), keep_out, SQUARE_BOX)
-    over += _continued_labels(t, grid, lay, box(spot[0], spot[1], spot[0] + SQUARE_BOX[0], spot[1] + SQUARE_BOX[1]))
+    if lay is not None:
+        over += _continued_labels(t, grid, lay, box(spot[0], spot[1], spot[0] + SQUARE_BOX[0], spot[1] + SQUARE_BOX[1]))
     over += scale_check(spot[0], spot[1], text)
     return under, over
 
@@ -196,7 +201,7 @@ def render_tiled(c: Canvas, design: Design, options: ExportOptions, drawings, la
         c.setPageSize((W * MM_PT, H * MM_PT))
         pm = PageMap(origin=(t.x0, t.y0), offset=(options.margin_mm, options.margin_mm),
                      sx=options.scale_x, sy=options.scale_y)
-        under, over = _page_items(grid, t, items, total, lay)
+        under, over = page_items(grid, t, items, total, lay)
         c.saveState()
         clip_rect(c, pm, t.x0, t.y0, t.x1, t.y1)
         draw_items(c, under, pm)
