@@ -36,6 +36,13 @@ from .progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
 
 # Later steps made stale by an earlier one, in order.
 STEPS = ("decompose", "match", "fit")
+# The settings each step reads (the others, like seam_allowance, only the exports read).
+STEP_SETTINGS = {
+    "decompose": ("patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric",
+                  "segment_min", "segment_max", "candidate_cap", "max_distortion", "max_compression"),
+    "match": ("lam", "beta", "allow_mirror", "time_limit"),
+    "fit": ("w_gap", "min_edge"),
+}
 
 
 def new_design(garment_a: Garment, garment_b: Garment, settings: Optional[Settings] = None) -> Design:
@@ -59,16 +66,12 @@ def with_settings(design: Design, settings: Settings) -> Design:
     """Change the settings and mark the steps they affect as stale (results are kept)."""
     old = design.settings
     changed = {f.name for f in dataclasses.fields(Settings) if getattr(old, f.name) != getattr(settings, f.name)}
-    layout_keys = {"patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric",
-                   "segment_min", "segment_max", "candidate_cap", "max_distortion", "max_compression"}
-    match_keys = {"lam", "beta", "allow_mirror", "time_limit"}
-    fit_keys = {"w_gap", "min_edge"}
     first = None
-    if changed & layout_keys and design.layout_a is not None:
+    if changed & set(STEP_SETTINGS["decompose"]) and design.layout_a is not None:
         first = "decompose"
-    elif changed & match_keys and design.matches:
+    elif changed & set(STEP_SETTINGS["match"]) and design.matches:
         first = "match"
-    elif changed & fit_keys and design.panels:
+    elif changed & set(STEP_SETTINGS["fit"]) and design.panels:
         first = "fit"
     stale = list(design.stale)
     if first is not None:

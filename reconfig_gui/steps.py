@@ -9,18 +9,14 @@ from __future__ import annotations
 from typing import Dict, Optional
 
 from engine.model import Design
+from engine.pipeline import STEP_SETTINGS
 
 DECOMPOSE, MATCH, FIT = "decompose", "match", "fit"
 ORDER = (DECOMPOSE, MATCH, FIT)
 TITLES = {DECOMPOSE: "Decompose", MATCH: "Find matches", FIT: "Fit panels"}
 ENGINE_FUNCTION = {DECOMPOSE: "decompose", MATCH: "find_matches", FIT: "fit_panels"}
 
-FIELDS: Dict[str, tuple] = {
-    DECOMPOSE: ("patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric",
-                "segment_min", "segment_max", "candidate_cap", "max_distortion", "max_compression"),
-    MATCH: ("lam", "beta", "allow_mirror", "time_limit"),
-    FIT: ("w_gap", "min_edge"),
-}
+FIELDS: Dict[str, tuple] = {step: STEP_SETTINGS[step] for step in ORDER}
 
 
 def step_of_field(name: str) -> Optional[str]:
