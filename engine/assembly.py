@@ -95,7 +95,7 @@ def assembly_plan(design: Design, side: str) -> AssemblyPlan:
     if side not in ("A", "B"):
         raise ReconfigError(f"garment side must be 'A' or 'B', not {side!r}")
     segs = {s.id: s for s in (design.segments_a if side == "A" else design.segments_b)}
-    garment = design.garment_a if side == "A" else design.garment_b
+    garment = design.cut_garment(side)
     regions = {p.id: (p.seg_a if side == "A" else p.seg_b) for p in design.panels}
     panel_of: Dict[int, Panel] = {}
     for p in design.panels:

@@ -8,7 +8,8 @@
   share is measured in the flattening (where the panel is placed) and weighted by the
   region's 3D area, so flattening distortion does not inflate it. Uncovered garment
   parts (no panel) count as 0.
-- E_rec: symmetric Chamfer distance between the reconstructed and the input surface:
+- E_rec: symmetric Chamfer distance between the reconstructed and the input surface (the
+  garment as loaded, not the layout's smoothed cut, Design.cut_garment):
   (mean over points sampled on the reconstruction of their distance to the input +
   mean over points sampled on the input of their distance to the reconstruction) / 2,
   point-to-triangle distances, CHAMFER_SAMPLES area-uniform samples per surface with a
@@ -132,15 +133,15 @@ def compute_metrics(design: Design, reconstructions: Optional[Dict[str, Reconstr
     if not design.panels:
         out.update(R_A=0.0, R_A_a=0.0, R_A_b=0.0, E_rec=float("nan"), D_p=float("nan"), per_panel=[])
         return out
-    ra = reusable_area_ratio(design.garment_a, sa, design.panels, "A")
-    rb = reusable_area_ratio(design.garment_b, sb, design.panels, "B")
+    ra = reusable_area_ratio(design.cut_garment("A"), sa, design.panels, "A")
+    rb = reusable_area_ratio(design.cut_garment("B"), sb, design.panels, "B")
     out.update(R_A=0.5 * (ra + rb), R_A_a=ra, R_A_b=rb)
     recs = dict(reconstructions or {})
     errors = {}
     for i, (side, garment, segs) in enumerate((("A", design.garment_a, sa), ("B", design.garment_b, sb))):
         check(cancel)
         if side not in recs:
-            recs[side] = reconstruct_garment(garment, segs, design.panels, side, cancel=cancel)
+            recs[side] = reconstruct_garment(design.cut_garment(side), segs, design.panels, side, cancel=cancel)
         errors[side] = reconstruction_error(garment, recs[side], samples)
         if progress is not None:
             progress((i + 1) / 2, f"reconstruction error of garment {side}")
@@ -151,8 +152,8 @@ def compute_metrics(design: Design, reconstructions: Optional[Dict[str, Reconstr
         for side, garment, segs in (("A", design.garment_a, sa), ("B", design.garment_b, sb)):
             check(cancel)
             if side not in worn_recs:
-                worn_recs[side] = reconstruct_garment(garment, segs, design.panels, side, fold_excess=True,
-                                                      cancel=cancel)
+                worn_recs[side] = reconstruct_garment(design.cut_garment(side), segs, design.panels, side,
+                                                      fold_excess=True, cancel=cancel)
             worn_err[side] = reconstruction_error(garment, worn_recs[side], samples)
         out.update(E_rec_worn=0.5 * (worn_err["A"] + worn_err["B"]), E_rec_worn_a=worn_err["A"],
                    E_rec_worn_b=worn_err["B"])

@@ -10,6 +10,7 @@ Conventions used everywhere in the engine:
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Tuple
 
@@ -76,12 +77,17 @@ class PatchLayout:
     seams: every pair of neighbour patches with their shared boundary (one Seam per
     connected run; two patches can share more than one run).
     stats: stretch statistics and timings, for reports.
+    vertices: (n, 3) float64 the garment's vertices with every seam slid along the
+    surface onto a smooth cut line (engine.layout.seam_smoothing), or None: the garment's
+    own. Same faces; segments, flattenings and reconstructions use these (see
+    :meth:`Design.cut_garment`).
     """
 
     face_patch: np.ndarray
     n_patches: int
     seams: List[Seam] = field(default_factory=list)
     stats: Dict[str, Any] = field(default_factory=dict)
+    vertices: Optional[np.ndarray] = None
 
     def neighbours(self) -> Dict[int, set]:
         out: Dict[int, set] = {p: set() for p in range(self.n_patches)}
@@ -141,6 +147,9 @@ class Segment:
     patches: Tuple[int, ...]
     flattening: Flattening
     hand_made: bool = False
+    # share of the outline a simple 4/5-sided panel cannot follow (engine.segment_misfit);
+    # None until measured
+    misfit: Optional[float] = None
 
     @property
     def area(self) -> float:
@@ -259,6 +268,8 @@ class Settings:
     max_stretch: float = 0.05  # per-face stretch limit of a patch, both signs
     stretch_share: float = 0.95  # share of faces that must lie within the limit
     symmetric: bool = False
+    # slide seam vertices along the surface onto smooth cut lines (layout/seam_smoothing.py)
+    smooth_seams: bool = True
     segment_min: int = 1
     segment_max: int = 6
     candidate_cap: int = 300
@@ -267,6 +278,9 @@ class Settings:
     lam: float = 0.2  # weight of the coarse (corner) turning distance
     beta: float = 1.0  # weight of the scale penalty
     allow_mirror: bool = True  # the fabric has no face side: panels may be cut face down
+    # weight of the segments' misfit to a simple panel in the matching cost
+    # (pipeline.matching_cost; 0 = the paper's objective, D alone)
+    w_misfit: float = 1.0
     time_limit: float = 60.0  # integer program, seconds
     # weight of the gap term in panel fitting (per unit area ratio). 5, not 10: at 10 the
     # gap swamped the shape terms and panels grew to 1.5-2.5x their regions; 5 against the
@@ -312,3 +326,14 @@ class Design:
     timings_s: Dict[str, float] = field(default_factory=dict)
     assembly: Dict[str, AssemblyPlan] = field(default_factory=dict)  # "A" / "B"
     version: int = FORMAT_VERSION
+
+    def cut_garment(self, side: str) -> Garment:
+        """Garment ``side`` ("A" or "B") as its layout cuts it: the input with its seam
+        vertices slid onto smooth cut lines (PatchLayout.vertices), else the input itself.
+        Everything built on the layout (segments, flattenings, reconstructions, assembly
+        lengths) uses this; the measures compare against the input."""
+        garment = self.garment_a if side == "A" else self.garment_b
+        layout = self.layout_a if side == "A" else self.layout_b
+        if layout is None or layout.vertices is None or len(layout.vertices) != len(garment.vertices):
+            return garment
+        return dataclasses.replace(garment, vertices=np.asarray(layout.vertices, dtype=float))

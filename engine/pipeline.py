@@ -38,9 +38,9 @@ from .progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
 STEPS = ("decompose", "match", "fit")
 # The settings each step reads (the others, like seam_allowance, only the exports read).
 STEP_SETTINGS = {
-    "decompose": ("patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric",
+    "decompose": ("patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric", "smooth_seams",
                   "segment_min", "segment_max", "candidate_cap", "max_distortion", "max_compression"),
-    "match": ("lam", "beta", "allow_mirror", "time_limit"),
+    "match": ("lam", "beta", "allow_mirror", "time_limit", "w_misfit"),
     "fit": ("w_gap", "min_edge"),
 }
 
@@ -100,9 +100,10 @@ def decompose(design: Design, progress: Optional[ProgressFn] = None, cancel: Opt
     timings["layout"] = time.perf_counter() - t0
     check(cancel)
     t0 = time.perf_counter()
-    seg_a = enumerate_segments(design.garment_a, layout_a, s, garment_label="A",
+    cut = _copy(design, layout_a=layout_a, layout_b=layout_b)
+    seg_a = enumerate_segments(cut.cut_garment("A"), layout_a, s, garment_label="A",
                                progress=SubProgress(progress, 0.6, 0.8, "A segments: "), cancel=cancel)
-    seg_b = enumerate_segments(design.garment_b, layout_b, s, garment_label="B",
+    seg_b = enumerate_segments(cut.cut_garment("B"), layout_b, s, garment_label="B",
                                progress=SubProgress(progress, 0.8, 1.0, "B segments: "), cancel=cancel)
     timings["segments"] = time.perf_counter() - t0
     layout_a.stats["segments"] = dict(seg_a.stats)
@@ -178,10 +179,12 @@ def find_matches(design: Design, progress: Optional[ProgressFn] = None, cancel: 
     check(cancel)
     t0 = time.perf_counter()
     result = solve_matching(
-        design.segments_a, design.segments_b, design.layout_a.n_patches, design.layout_b.n_patches, D,
-        decisions=decisions, time_limit=s.time_limit, hint=design.matches or None,
+        design.segments_a, design.segments_b, design.layout_a.n_patches, design.layout_b.n_patches,
+        matching_cost(design, D), decisions=decisions, time_limit=s.time_limit, hint=design.matches or None,
         progress=SubProgress(progress, 0.2, 1.0, "matching: "), cancel=cancel)
     timings["ip"] = time.perf_counter() - t0
+    # the matches report the segment distance D; the program's objective includes the misfits
+    result.matches = [dataclasses.replace(m, distance=float(D[m.a, m.b])) for m in result.matches]
     if not result.matches:
         status = result.ip.status if result.ip else "no status"
         raise InfeasibleError(
@@ -195,6 +198,21 @@ def find_matches(design: Design, progress: Optional[ProgressFn] = None, cancel: 
     return _copy(design, distance=D, mirrored=mirrored, matches=list(result.matches), ip=result.ip,
                  panels=panels, timings_s=timings, stale=stale,
                  metrics={}, assembly={})
+
+
+def matching_cost(design: Design, D: np.ndarray) -> np.ndarray:
+    """(na, nb) what the matching program minimises: D + w_misfit (m_a + m_b + x_ab), with
+    m a segment's misfit to a simple panel and x the pair's mismatch in a grain-true
+    placement (engine.segment_misfit): together, about the share of the two regions one
+    4/5-sided panel cannot serve. w_misfit = 0 is the paper's objective, D alone."""
+    from .segment_misfit import pair_mismatch, segment_misfits
+
+    w = design.settings.w_misfit
+    if not w:
+        return D
+    ma, mb = segment_misfits(design.segments_a), segment_misfits(design.segments_b)
+    x = pair_mismatch(design.segments_a, design.segments_b, design.settings.allow_mirror)
+    return D + w * (ma[:, None] + mb[None, :] + x)
 
 
 # ---------------------------------------------------------------- step 3: fit
@@ -252,9 +270,8 @@ def reconstruct(design: Design, side: str, fold_excess: bool = False):
     measures them."""
     from .reconstruct import reconstruct_garment
 
-    garment = design.garment_a if side == "A" else design.garment_b
     segments = design.segments_a if side == "A" else design.segments_b
-    return reconstruct_garment(garment, segments, design.panels, side, fold_excess=fold_excess)
+    return reconstruct_garment(design.cut_garment(side), segments, design.panels, side, fold_excess=fold_excess)
 
 
 def set_panel_corners(design: Design, panel_id: int, corners: np.ndarray) -> Design:
@@ -310,11 +327,12 @@ def add_hand_segment(design: Design, side: str, patches: Sequence[int]) -> Desig
     from .distance import distance_matrix_with_mirror
     from .flatten import NotADiskError, flatten_faces
     from .patch_graph import is_connected, patch_adjacency
+    from .segment_misfit import with_misfits
 
     if side not in ("A", "B"):
         raise SettingsError(f"garment {side!r}: use 'A' or 'B'")
     layout = design.layout_a if side == "A" else design.layout_b
-    garment = design.garment_a if side == "A" else design.garment_b
+    garment = design.cut_garment(side)
     segments = list(design.segments_a if side == "A" else design.segments_b)
     if layout is None:
         raise SettingsError("decompose the garments before drawing a segment")
@@ -335,7 +353,7 @@ def add_hand_segment(design: Design, side: str, patches: Sequence[int]) -> Desig
     except NotADiskError:
         raise SettingsError(f"patches {list(group)} of garment {side} do not form a disk (they enclose a hole or "
                             "wrap around the body): add the enclosed patches or split the group") from None
-    seg = Segment(id=len(segments), garment=side, patches=group, flattening=flat, hand_made=True)
+    seg = with_misfits([Segment(id=len(segments), garment=side, patches=group, flattening=flat, hand_made=True)])[0]
     segments.append(seg)
     changes = {f"segments_{side.lower()}": segments}
     if design.distance is not None:

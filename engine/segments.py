@@ -39,6 +39,7 @@ from .flatten import GarmentEdges, NotADiskError, flatten_faces, garment_edges
 from .model import Flattening, Garment, PatchLayout, Segment, Settings
 from .patch_graph import Group, GroupTable, count_groups, group_faces, group_table, is_connected, patch_adjacency, patch_faces
 from .progress import check
+from .segment_misfit import with_misfits
 
 GROUP_BUDGET = 20000  # connected groups counted before the largest size is lowered
 ITERATIONS = 30  # ARAP iterations from LSCM
@@ -540,6 +541,7 @@ def enumerate_segments(
             segments.append(Segment(id=len(segments), garment=garment_label, patches=g, flattening=fl, hand_made=True))
     for g in keep:
         segments.append(Segment(id=len(segments), garment=garment_label, patches=g, flattening=results[g]))
+    segments = with_misfits(segments)
     stats["kept"] = len(segments)
     stats["coverage"] = {str(s): list(v) for s, v in coverage(segments, n).items()}
     stats["time_s"] = time.perf_counter() - t0

@@ -52,7 +52,8 @@ def rows(design: Optional[Design]) -> List[Row]:
 
 
 def garment(design: Design, side: str):
-    return design.garment_a if side == "A" else design.garment_b
+    """The garment as its layout cuts it (smooth seams), else as loaded."""
+    return design.cut_garment(side)
 
 
 def segments(design: Design, side: str):

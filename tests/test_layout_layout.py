@@ -60,7 +60,11 @@ def test_cylinder_patches_are_disks_with_few_corners(cylinder_layout):
     assert top.is_disk.all() and (top.loops == 1).all()
     corners = corners_per_patch(patch_boundaries(graph, lay.face_patch), lay.n_patches)
     assert corners.max() <= 8 and corners.min() >= 3
-    assert lay.stats["all_disks"] and lay.stats["corners_max"] == corners.max()
+    # the statistics describe the cut as smoothed (sharp turns are geometric corners)
+    cut = build_dual_graph(lay.vertices, g.faces)
+    cut_corners = corners_per_patch(patch_boundaries(cut, lay.face_patch), lay.n_patches)
+    assert cut_corners.max() <= 8 and cut_corners.min() >= 3
+    assert lay.stats["all_disks"] and lay.stats["corners_max"] == cut_corners.max()
 
 
 def test_cylinder_is_developable_so_patches_flatten_without_stretch(cylinder_layout):

@@ -14,7 +14,7 @@ from .options import Reconstruction
 def target_reconstruction(design: Design, garment: str) -> Optional[Reconstruction]:
     """Reconstruction of garment "A" or "B" from its mesh and segments, or None when the
     design has no segments or none of its panels cover a face."""
-    mesh = design.garment_a if garment == "A" else design.garment_b
+    mesh = design.cut_garment(garment)
     segments = {s.id: s for s in (design.segments_a if garment == "A" else design.segments_b)}
     if mesh is None or not segments or len(mesh.faces) == 0:
         return None

@@ -5,11 +5,13 @@ seam tracing): principal curvature -> smooth 4-RoSy cross field -> field-aware g
 Lloyd partition to the requested count -> saw teeth removed (boundary-face moves) ->
 disks enforced -> patches failing the stretch test split and neighbours passing together
 merged back towards the count -> every seam re-traced as the cheapest mesh path between
-its end points -> corner limit enforced -> stretch re-tested -> seams and statistics.
+its end points -> corner limit enforced -> stretch re-tested -> seams and statistics ->
+seam vertices slid onto smooth cut lines (seam_smoothing.py; statistics on the smoothed cut).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from typing import Any, Dict, Optional
 
@@ -28,6 +30,7 @@ from .partition import compact_labels, lloyd_partition
 from .patch_stretch import StretchCache
 from .patch_topology import corner_angles, corners_per_patch, patch_boundaries, patch_topology
 from .refine import MAX_CORNERS, RefineContext, enforce_corners, enforce_disks, merge_down, refine_stretch
+from .seam_smoothing import smooth_seams
 from .seams import seams_from_labels
 from .symmetry import mirror_agreement, mirror_map, symmetric_labels
 
@@ -79,16 +82,27 @@ def compute_layout(
     check(cancel)
     n = int(labels.max()) + 1
     progress(0.85, "seams")
-    layout = PatchLayout(face_patch=labels.astype(np.int64), n_patches=n, seams=seams_from_labels(garment, labels, graph))
+    seams = seams_from_labels(garment, labels, graph)
+    vertices = None
+    if settings.smooth_seams:
+        progress(0.87, "smoothing the cut lines")
+        vertices = smooth_seams(garment.vertices, garment.faces, seams, cancel)
+        seams = [dataclasses.replace(s, length=_path_length(vertices, s.vertices)) for s in seams]
+    layout = PatchLayout(face_patch=labels.astype(np.int64), n_patches=n, seams=seams, vertices=vertices)
     t_layout = time.perf_counter() - t0
     progress(0.9, "stretch statistics")
-    layout.stats = layout_stats(garment, layout, graph=graph, cancel=cancel)
+    cut = garment if vertices is None else dataclasses.replace(garment, vertices=vertices)
+    layout.stats = layout_stats(cut, layout, graph=None if vertices is not None else graph, cancel=cancel)
     layout.stats["requested"] = int(n_patches)
     if settings.symmetric:
         layout.stats["mirror_agreement"] = mirror_agreement(labels, mirror)
     layout.stats["time_s"] = round(t_layout, 3)
     progress(1.0, f"{n} patches")
     return layout
+
+
+def _path_length(vertices: np.ndarray, path: np.ndarray) -> float:
+    return float(np.linalg.norm(np.diff(vertices[np.asarray(path, dtype=np.int64)], axis=0), axis=1).sum())
 
 
 def _context(graph: DualGraph, garment: Garment, stretch: StretchCache, settings: Settings, metric) -> RefineContext:
