@@ -280,7 +280,7 @@ class Settings:
     allow_mirror: bool = True  # the fabric has no face side: panels may be cut face down
     # weight of the segments' misfit to a simple panel in the matching cost
     # (pipeline.matching_cost; 0 = the paper's objective, D alone)
-    w_misfit: float = 1.0
+    w_misfit: float = 10.0
     time_limit: float = 60.0  # integer program, seconds
     # weight of the gap term in panel fitting (per unit area ratio). 5, not 10: at 10 the
     # gap swamped the shape terms and panels grew to 1.5-2.5x their regions; 5 against the

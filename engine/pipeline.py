@@ -201,18 +201,28 @@ def find_matches(design: Design, progress: Optional[ProgressFn] = None, cancel: 
 
 
 def matching_cost(design: Design, D: np.ndarray) -> np.ndarray:
-    """(na, nb) what the matching program minimises: D + w_misfit (m_a + m_b + x_ab), with
-    m a segment's misfit to a simple panel and x the pair's mismatch in a grain-true
-    placement (engine.segment_misfit): together, about the share of the two regions one
-    4/5-sided panel cannot serve. w_misfit = 0 is the paper's objective, D alone."""
+    """(na, nb) what the matching program minimises:
+
+        D_ab + w_misfit (f_a (m_a + x_ab) + f_b (m_b + x_ab))
+
+    m: a segment's misfit to a simple panel, x: the pair's mismatch in a grain-true
+    placement (engine.segment_misfit), f: the segment's share of its garment's area. The
+    added term estimates the share of each garment one 4/5-sided panel cannot serve, so
+    over a whole solution it adds up to the coverage lost (R_A) plus the excess fabric
+    (D_p), however the garments are split; D keeps the paper's preference for few,
+    alike pairs. w_misfit = 0 is the paper's objective, D alone.
+    """
     from .segment_misfit import pair_mismatch, segment_misfits
 
     w = design.settings.w_misfit
     if not w:
         return D
-    ma, mb = segment_misfits(design.segments_a), segment_misfits(design.segments_b)
-    x = pair_mismatch(design.segments_a, design.segments_b, design.settings.allow_mirror)
-    return D + w * (ma[:, None] + mb[None, :] + x)
+    sa, sb = design.segments_a, design.segments_b
+    fa = np.array([s.flattening.area_3d for s in sa]) / design.cut_garment("A").area()
+    fb = np.array([s.flattening.area_3d for s in sb]) / design.cut_garment("B").area()
+    ma, mb = segment_misfits(sa), segment_misfits(sb)
+    x = pair_mismatch(sa, sb, design.settings.allow_mirror)
+    return D + w * ((fa * ma)[:, None] + (fb * mb)[None, :] + x * (fa[:, None] + fb[None, :]))
 
 
 # ---------------------------------------------------------------- step 3: fit
