@@ -85,3 +85,30 @@ def test_hand_made_segment_joins_the_candidates(matched):
     with pytest.raises(SettingsError, match="not connected"):
         far = max(range(layout.n_patches), key=lambda p: 0 if p in nb[0] or p == 0 else p)
         P.add_hand_segment(matched, "A", [0, far])
+
+
+def test_the_matching_cost_adds_the_misfits_to_d_and_the_matches_report_d(matched):
+    D = matched.distance
+    assert all(s.misfit is not None and 0.0 <= s.misfit <= 1.0 for s in matched.segments_a + matched.segments_b)
+    paper = dataclasses.replace(matched, settings=dataclasses.replace(matched.settings, w_misfit=0.0))
+    assert P.matching_cost(paper, D) is D
+    cost = P.matching_cost(matched, D)
+    assert cost.shape == D.shape and (cost >= D).all() and (cost > D).any()
+    heavier = dataclasses.replace(matched, settings=dataclasses.replace(matched.settings, w_misfit=20.0))
+    np.testing.assert_allclose(P.matching_cost(heavier, D) - D, 2.0 * (cost - D))
+    for m in matched.matches:
+        assert m.distance == pytest.approx(D[m.a, m.b])
+
+
+def test_decompose_cuts_along_smoothed_seams_on_the_input_surface(decomposed):
+    import igl
+
+    for side in "AB":
+        g = decomposed.garment_a if side == "A" else decomposed.garment_b
+        cut = decomposed.cut_garment(side)
+        assert cut is not g and np.array_equal(cut.faces, g.faces)
+        moved = np.linalg.norm(cut.vertices - g.vertices, axis=1)
+        assert (moved > 0).sum() > 20
+        d2, _, _ = igl.point_mesh_squared_distance(cut.vertices, g.vertices, g.faces)
+        assert np.sqrt(d2).max() < 1e-6
+        assert abs(cut.area() - g.area()) < 0.01 * g.area()
