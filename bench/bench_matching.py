@@ -16,6 +16,10 @@ decomposed from the meshes: distance matrix time, IP to proven optimum with its 
 time, re-solve after rejecting one chosen pair.
 
     .venv/bin/python bench/bench_matching.py [--seeds 0 1] [--time-limit 30] [--real [NAMES]]
+        [--distance-only] [--repeat N]
+
+--distance-only skips the IPs (distance time and errors only); --repeat N reports the
+median distance time of N runs.
 """
 
 from __future__ import annotations
@@ -30,19 +34,25 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from engine.distance.segment_distance import scale_distance, shape_distance  # noqa: E402
+from engine.distance.segment_distance import (COARSE_REFINE_MAX_VERTICES, scale_distance,  # noqa: E402
+                                              shape_distances)
 from engine.distance.turning import turning_distance_exact  # noqa: E402
 from engine.matching import solve_matching  # noqa: E402
 from engine.matching.synthetic import synthetic_instance, voronoi_garment  # noqa: E402
 from engine.model import REJECTED  # noqa: E402
 
 
-def distances(fa, ca, aa, fb, cb, ab, lam=0.2, beta=1.0):
-    t0, c0 = time.perf_counter(), time.process_time()
-    direct = shape_distance(fa, ca, fb, cb, lam, False)
-    mirrored = shape_distance(fa, ca, fb, cb, lam, True)
-    D = np.minimum(direct, mirrored) + beta * scale_distance(aa, ab)
-    return D, time.perf_counter() - t0, time.process_time() - c0
+def distances(fa, ca, aa, fb, cb, ab, lam=0.2, beta=1.0, repeat=1):
+    """(D, wall s, CPU s): both levels, direct and mirrored together as the pipeline does;
+    the times are medians over ``repeat`` runs."""
+    walls, cpus = [], []
+    for _ in range(max(1, repeat)):
+        t0, c0 = time.perf_counter(), time.process_time()
+        direct, mirrored = shape_distances(fa, ca, fb, cb, lam, (False, True))
+        D = np.minimum(direct, mirrored) + beta * scale_distance(aa, ab)
+        walls.append(time.perf_counter() - t0)
+        cpus.append(time.process_time() - c0)
+    return D, float(np.median(walls)), float(np.median(cpus))
 
 
 def fine_error(fa, fb, n=12):
@@ -52,6 +62,16 @@ def fine_error(fa, fb, n=12):
     fast = turning_distance_matrix(fa[:n], fb[:n])
     e = fast - exact
     return float(np.abs(e).max()), float(np.abs(e).mean()), float(exact.mean())
+
+
+def coarse_error(ca, cb, n=40):
+    """(max, mean) |fast - exact| of the coarse level on n x n pairs, direct and mirrored."""
+    from engine.distance.turning import mirror_polygon, turning_distance_matrices
+
+    fast = turning_distance_matrices(ca[:n], cb[:n], (False, True), refine_max_vertices=COARSE_REFINE_MAX_VERTICES)
+    e = np.concatenate([(f - np.array([[turning_distance_exact(mirror_polygon(a) if m else a, b) for b in cb[:n]]
+                                       for a in ca[:n]])).ravel() for f, m in zip(fast, (False, True))])
+    return float(np.abs(e).max()), float(np.abs(e).mean())
 
 
 def ip_run(sa, sb, D, time_limit, label):
@@ -111,16 +131,22 @@ def cpu() -> float:
     return t.user + t.system + t.children_user + t.children_system
 
 
-def real_run(name, inst, time_limit):
+def real_run(name, inst, time_limit, distance_only=False, repeat=1):
     from engine.distance import distance_matrix_with_mirror
 
     sa, sb, na, nb, st = inst
-    t0, c0 = time.perf_counter(), cpu()
-    D, _ = distance_matrix_with_mirror(sa, sb, lam=st.lam, beta=st.beta, allow_mirror=st.allow_mirror)
-    wall, used = time.perf_counter() - t0, cpu() - c0
+    walls, cpus = [], []
+    for _ in range(max(1, repeat)):
+        t0, c0 = time.perf_counter(), cpu()
+        D, _ = distance_matrix_with_mirror(sa, sb, lam=st.lam, beta=st.beta, allow_mirror=st.allow_mirror)
+        walls.append(time.perf_counter() - t0)
+        cpus.append(cpu() - c0)
+    wall, used = float(np.median(walls)), float(np.median(cpus))
     print(f"{name}: {len(sa)} x {len(sb)} segments, {na} + {nb} patches")
-    print(f"  distance matrix: {wall:.2f} s wall, {used:.2f} s CPU")
+    print(f"  distance matrix: {wall:.2f} s wall, {used:.2f} s CPU" + (f" (median of {repeat})" if repeat > 1 else ""))
     out = [name, used]
+    if distance_only:
+        return out + [""] + [float("nan")] * 2 + [""] + [float("nan")] * 2
     for label, dec, hint in (("IP", None, None), ("re-solve", "reject", None)):
         if dec == "reject":
             bad = (first.matches[0].a, first.matches[0].b)
@@ -144,6 +170,8 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[0])
     ap.add_argument("--time-limit", type=float, default=30.0)
     ap.add_argument("--real", nargs="*", default=None, help="real instances only (names; none = all)")
+    ap.add_argument("--distance-only", action="store_true", help="time the distance matrix only, no IP")
+    ap.add_argument("--repeat", type=int, default=1, help="distance timings: median of this many runs")
     args = ap.parse_args()
     import os
 
@@ -156,7 +184,7 @@ def main():
         if inst is None:
             print(f"{name}: neither {path} nor its meshes found, skipped")
             continue
-        real_rows.append(real_run(name, inst, args.time_limit))
+        real_rows.append(real_run(name, inst, args.time_limit, args.distance_only, args.repeat))
     if real_rows:
         print(f"{'real':>10} {'dist CPU':>8} | {'IP':>9} {'wall':>6} {'CPU':>6} | {'re-solve':>9} {'wall':>6} {'CPU':>6}")
         for r in real_rows:
@@ -168,12 +196,18 @@ def main():
         rng = np.random.default_rng(seed)
         sa, fa, ca, aa = voronoi_garment(30, 300, 6, rng, "A")
         sb, fb, cb, ab = voronoi_garment(30, 300, 6, rng, "B")
-        D, t_dist, cpu_dist = distances(fa, ca, aa, fb, cb, ab)
+        D, t_dist, cpu_dist = distances(fa, ca, aa, fb, cb, ab, repeat=args.repeat)
         emax, emean, dmean = fine_error(fa, fb)
+        cmax, cmean = coarse_error(ca, cb)
         print(f"seed {seed}: {len(sa)} x {len(sb)} segments, fine {np.mean([len(f) for f in fa]):.0f} vertices, "
               f"coarse {np.mean([len(c) for c in ca]):.1f}")
-        print(f"  distance matrix (fine + coarse, direct + mirrored): {t_dist:.2f} s wall, {cpu_dist:.2f} s CPU")
+        print(f"  distance matrix (fine + coarse, direct + mirrored): {t_dist:.2f} s wall, {cpu_dist:.2f} s CPU"
+              + (f" (median of {args.repeat})" if args.repeat > 1 else ""))
         print(f"  fine-level fast vs exact (12 x 12): max |err| {emax:.2e}, mean {emean:.2e} (mean d {dmean:.3f})")
+        print(f"  coarse-level fast vs exact (40 x 40, direct + mirrored): max |err| {cmax:.2e}, mean {cmean:.2e}")
+        if args.distance_only:
+            rows.append((seed, cpu_dist, emax) + ("", float("nan")) * 4)
+            continue
         v = ip_run(sa, sb, D, args.time_limit, "IP, Voronoi instance")
         sa2, sb2, D2 = synthetic_instance(30, 300, seed=seed)
         s = ip_run(sa2, sb2, D2, args.time_limit, "IP, synthetic-distance instance")

@@ -1,9 +1,11 @@
 """Turning-function distance: exact vs fast, invariances, mirroring."""
 
 import numpy as np
+import pytest
 
-from engine.distance.turning import (critical_shifts, mirror_polygon, shift_objective, turning_distance_exact,
-                                     turning_distance_matrix, turning_function)
+from engine.distance.turning import (critical_shifts, merged_turning, mirror_polygon, mirrored_turning, shift_objective,
+                                     turning_distance_exact, turning_distance_matrices, turning_distance_matrix,
+                                     turning_function, turning_functions)
 
 
 def random_polygon(rng, n):
@@ -78,18 +80,92 @@ def test_distance_is_symmetric():
 
 
 def test_mixed_sizes_up_to_20_vertices_agree_with_exact_with_the_coarse_settings():
-    # Real coarse polygons have 3..20 corners; blocks are processed in order of vertex
-    # count with the padding corners masked: results must still be the exact ones.
-    from engine.distance.segment_distance import COARSE_REFINE_MAX_VERTICES, COARSE_WINDOW
+    # Real coarse polygons have 3..20 corners; tiles group them by vertex count and pad
+    # the shorter ones with zero-weight vertices: results must still be the exact ones.
+    from engine.distance.segment_distance import COARSE_REFINE_MAX_VERTICES
 
     rng = np.random.default_rng(21)
     A = [random_polygon(rng, int(n)) for n in rng.integers(3, 21, 14)]
     B = [random_polygon(rng, int(n)) for n in rng.integers(3, 21, 11)]
     exact = np.array([[turning_distance_exact(a, b) for b in B] for a in A])
-    fast = turning_distance_matrix(A, B, refine_max_vertices=COARSE_REFINE_MAX_VERTICES, window=COARSE_WINDOW)
-    assert np.abs(fast - exact).max() < 1e-3
-    assert np.all(fast >= exact - 1e-9)  # refined values are achieved by a shift: never below the optimum
+    fast = turning_distance_matrix(A, B, refine_max_vertices=COARSE_REFINE_MAX_VERTICES)
+    assert np.abs(fast - exact).max() < 1e-9
     exact_m = np.array([[turning_distance_exact(mirror_polygon(a), b) for b in B] for a in A])
-    fast_m = turning_distance_matrix(A, B, mirror=True, refine_max_vertices=COARSE_REFINE_MAX_VERTICES,
-                                     window=COARSE_WINDOW)
-    assert np.abs(fast_m - exact_m).max() < 1e-3
+    fast_m = turning_distance_matrix(A, B, mirror=True, refine_max_vertices=COARSE_REFINE_MAX_VERTICES)
+    assert np.abs(fast_m - exact_m).max() < 1e-9
+
+
+def test_direct_and_mirrored_together_equal_the_separate_calls():
+    rng = np.random.default_rng(4)
+    small = [random_polygon(rng, int(n)) for n in rng.integers(3, 10, 5)]
+    big = [np.vstack([np.linspace(p[i], p[(i + 1) % len(p)], 9, endpoint=False) for i in range(len(p))])
+           for p in small[:2]]
+    A, B = small[:3] + big[:1], small[2:] + big[1:]  # small x small, small x large, large x all
+    direct, mirrored = turning_distance_matrices(A, B, (False, True))
+    assert np.allclose(direct, turning_distance_matrix(A, B), atol=1e-12)
+    assert np.allclose(mirrored, turning_distance_matrix(A, B, mirror=True), atol=1e-12)
+    assert np.allclose(mirrored[:3, :3], [[turning_distance_exact(mirror_polygon(a), b) for b in B[:3]] for a in A[:3]],
+                       atol=1e-9)
+
+
+def test_large_pairs_estimate_is_close_to_exact():
+    # Resampled polygons (collinear vertices) take the FFT path; their exact distance is
+    # the one of the corner polygons.
+    rng = np.random.default_rng(8)
+    P = [random_polygon(rng, int(n)) for n in rng.integers(4, 9, 6)]
+    dense = [np.vstack([np.linspace(p[i], p[(i + 1) % len(p)], 6, endpoint=False) for i in range(len(p))]) for p in P]
+    exact = np.array([[turning_distance_exact(a, b) for b in P[3:]] for a in P[:3]])
+    fast = turning_distance_matrix(dense[:3], dense[3:])
+    assert np.abs(fast - exact).max() < 2e-2  # an estimate: the grid misses sharp minima by up to a cell
+
+
+def test_batched_turning_functions_equal_the_single_ones():
+    rng = np.random.default_rng(9)
+    polys = [random_polygon(rng, int(n)) for n in rng.integers(3, 30, 20)]
+    polys += [p[::-1] for p in polys[:5]]  # clockwise: reversed
+    polys += [np.vstack([L_SHAPE, L_SHAPE[:1]]), np.repeat(L_SHAPE, 2, axis=0)]  # closing copy, repeats
+    for a, b in zip((turning_function(p) for p in polys), turning_functions(polys)):
+        assert a.n == b.n and np.isclose(a.total, b.total, atol=1e-12)
+        assert np.allclose(a.breaks, b.breaks, atol=1e-14) and np.allclose(a.values, b.values, atol=1e-12)
+        assert np.allclose(a.jumps, b.jumps, atol=1e-12)
+    with pytest.raises(ValueError, match="at least 3 distinct vertices"):
+        turning_functions([L_SHAPE, np.array([[0.0, 0.0], [1.0, 1.0], [0.0, 0.0]])])
+
+
+def test_mirrored_and_merged_turning_functions_keep_the_distance():
+    rng = np.random.default_rng(10)
+    P, Q = random_polygon(rng, 7), random_polygon(rng, 5)
+    A, B = turning_function(P), turning_function(Q)
+    derived, recomputed = mirrored_turning(A), turning_function(mirror_polygon(P))
+    h_derived = shift_objective(derived, B, critical_shifts(derived, B)).min()
+    assert np.isclose(h_derived, shift_objective(recomputed, B, critical_shifts(recomputed, B)).min(), atol=1e-12)
+    dense = np.vstack([np.linspace(P[i], P[(i + 1) % 7], 5, endpoint=False) for i in range(7)])
+    M = merged_turning(turning_function(dense))
+    assert M.n == 7 and np.isclose(M.total, A.total)
+    s = np.linspace(0, 1, 50, endpoint=False)
+    assert np.allclose(shift_objective(M, B, s), shift_objective(turning_function(dense), B, s), atol=1e-12)
+
+
+def test_progress_reaches_one_and_cancel_stops():
+    from engine.errors import Cancelled
+    from engine.progress import CancelToken
+
+    rng = np.random.default_rng(12)
+    A = [random_polygon(rng, int(n)) for n in rng.integers(3, 40, 10)]
+    seen = []
+    turning_distance_matrices(A, A, (False, True), progress=lambda f, m: seen.append(f))
+    assert seen and seen[-1] == pytest.approx(1.0) and all(b >= a for a, b in zip(seen, seen[1:]))
+    token = CancelToken()
+    token.cancel()
+    with pytest.raises(Cancelled):
+        turning_distance_matrices(A, A, (False, True), cancel=token)
+
+
+def test_pairs_with_unequal_total_turning_fall_back_to_the_reference():
+    # A bow tie turns by 0, not 2 pi: phi is not periodic and the sweep does not apply.
+    bow_tie = np.array([[0, 0], [2, 2], [2, 0], [0, 2]], dtype=float)
+    assert abs(turning_function(bow_tie).total) < 1e-9
+    A, B = [bow_tie, L_SHAPE], [L_SHAPE, bow_tie]
+    for mirror in (False, True):
+        exact = [[turning_distance_exact(mirror_polygon(a) if mirror else a, b) for b in B] for a in A]
+        assert np.allclose(turning_distance_matrix(A, B, mirror=mirror), exact, atol=1e-6)  # sqrt of 1e-15 noise

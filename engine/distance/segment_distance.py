@@ -11,25 +11,24 @@ smaller shape distance kept.
 
 from __future__ import annotations
 
-from typing import Optional, Sequence, Tuple
+from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from ..model import Segment
 from ..progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
-from .turning import clean_polygon, turning_distance_matrix
+from .turning import clean_polygon, turning_distance_matrices
 
-# FFT grid sizes. The coarse level is refined exactly around the grid's basins, and a
-# finer grid means fewer nearby events to evaluate (measured faster than 128 overall).
+# FFT grid sizes, for the pairs with a large polygon: every fine pair, and the coarse pairs
+# whose coarse level fell back to the fine boundary (see _polygons).
 COARSE_SAMPLES = 256
 FINE_SAMPLES = 256
-# Coarse polygons of real designs have up to ~20 corners: all of them take the exact
-# refinement (the default limit of 16 sent ~10% of real coarse polygons to the grid
-# estimate, off by up to 4e-3), and a window of 5 cells finds the events the default 3
-# missed (measured on 15 000 real coarse pairs: max error vs exact 1e-3 at one pair,
-# < 1e-11 at the others; before: 4e-3, 5% of pairs off by > 1e-6).
+# Coarse polygons of real designs have up to ~20 corners: every pair with both polygons up
+# to this size is exact (all critical shifts, see turning.py). Measured on the coarse
+# pairs of three real designs and a synthetic one, 2 x 90 000 pairs each: max error 2.4e-13
+# against an independent exact sweep, 2.1e-13 against turning_distance_exact on 5 000 of
+# them (the former grid refinement: up to 1e-3).
 COARSE_REFINE_MAX_VERTICES = 32
-COARSE_WINDOW = 5.0
 
 
 def scale_distance(areas_a: np.ndarray, areas_b: np.ndarray) -> np.ndarray:
@@ -52,17 +51,26 @@ def _polygons(segments: Sequence[Segment]):
     return fine, coarse, areas
 
 
+def shape_distances(fine_a, coarse_a, fine_b, coarse_b, lam: float, mirrors: Sequence[bool] = (False, True),
+                    progress: Optional[ProgressFn] = None, cancel: Optional[CancelFlag] = None) -> List[np.ndarray]:
+    """[(na, nb) D_shape = (1 - lam) fine + lam coarse for each flag of ``mirrors``], A
+    mirrored where the flag is set. Both placements of a level are computed together,
+    sharing the turning functions and the B side."""
+    progress = progress or no_progress
+    # The two levels take about the same time (measured 0.4-1.0 s each on 300 x 300).
+    d_fine = turning_distance_matrices(fine_a, fine_b, mirrors, samples=FINE_SAMPLES,
+                                       progress=SubProgress(progress, 0.0, 0.5, "fine: "), cancel=cancel)
+    check(cancel)
+    d_coarse = turning_distance_matrices(coarse_a, coarse_b, mirrors, samples=COARSE_SAMPLES,
+                                         refine_max_vertices=COARSE_REFINE_MAX_VERTICES,
+                                         progress=SubProgress(progress, 0.5, 1.0, "coarse: "), cancel=cancel)
+    return [(1.0 - lam) * f + lam * c for f, c in zip(d_fine, d_coarse)]
+
+
 def shape_distance(fine_a, coarse_a, fine_b, coarse_b, lam: float, mirror: bool,
                    progress: Optional[ProgressFn] = None, cancel: Optional[CancelFlag] = None) -> np.ndarray:
     """(na, nb) D_shape = (1 - lam) fine + lam coarse, A mirrored when ``mirror``."""
-    progress = progress or no_progress
-    d_fine = turning_distance_matrix(fine_a, fine_b, samples=FINE_SAMPLES, mirror=mirror,
-                                     progress=SubProgress(progress, 0.0, 0.7, "fine: "), cancel=cancel)
-    check(cancel)
-    d_coarse = turning_distance_matrix(coarse_a, coarse_b, samples=COARSE_SAMPLES, mirror=mirror,
-                                       refine_max_vertices=COARSE_REFINE_MAX_VERTICES, window=COARSE_WINDOW,
-                                       progress=SubProgress(progress, 0.7, 1.0, "coarse: "), cancel=cancel)
-    return (1.0 - lam) * d_fine + lam * d_coarse
+    return shape_distances(fine_a, coarse_a, fine_b, coarse_b, lam, (mirror,), progress, cancel)[0]
 
 
 def distance_matrix_with_mirror(segments_a: Sequence[Segment], segments_b: Sequence[Segment], lam: float = 0.2,
@@ -77,15 +85,13 @@ def distance_matrix_with_mirror(segments_a: Sequence[Segment], segments_b: Seque
         return np.zeros((na, nb)), np.zeros((na, nb), dtype=bool)
     fa, ca, area_a = _polygons(segments_a)
     fb, cb, area_b = _polygons(segments_b)
-    split = 0.5 if allow_mirror else 1.0
-    shape = shape_distance(fa, ca, fb, cb, lam, False, SubProgress(progress, 0.0, split, "direct "), cancel)
+    shapes = shape_distances(fa, ca, fb, cb, lam, (False, True) if allow_mirror else (False,), progress, cancel)
+    shape = shapes[0]
     mirrored = np.zeros((na, nb), dtype=bool)
     if allow_mirror:
-        check(cancel)
-        shape_m = shape_distance(fa, ca, fb, cb, lam, True, SubProgress(progress, split, 1.0, "mirrored "), cancel)
         # Ties go to the direct placement: no reason to cut a panel face down.
-        mirrored = shape_m < shape - 1e-12
-        shape = np.where(mirrored, shape_m, shape)
+        mirrored = shapes[1] < shape - 1e-12
+        shape = np.where(mirrored, shapes[1], shape)
     D = shape + beta * scale_distance(area_a, area_b)
     progress(1.0, f"{na} x {nb} segment distances")
     return D, mirrored

@@ -11,25 +11,44 @@ invariant to translation, rotation, scale and the choice of starting vertex. For
 shift t the best rotation is c* = -mean(thetaA(. + t) - thetaB), leaving
 h(t) = integral f^2 - (integral f)^2 with f(s) = thetaA(s + t) - thetaB(s).
 
-Two versions:
-- :func:`turning_distance_exact`: integral f^2 is piecewise *linear* in t between the
-  critical shifts where a vertex of A meets a vertex of B (its t-derivative only changes
-  when a breakpoint crosses another), and integral f is linear in t everywhere (the 2 pi
-  jump adds tau * t), so h is concave between events and its minimum lies at an event.
-  Evaluating h exactly at all O(mn) events gives the exact optimum.
-- :func:`turning_distance_matrix`: for many pairs at once. Both functions are sampled
-  (cell averages) at N uniform arc lengths; with phi(s) = theta(s) - tau s (periodic),
-  h(t) = var(phiA) + var(phiB) - 2 cov(phiA(. + t), phiB), and the circular
-  cross-correlation for all N shifts comes from one FFT product (the integrals of phi
-  and phi^2 are exact; only the correlation is sampled). The grid optimum is then
-  refined with exact evaluations at nearby events: all vertices of small polygons (the
-  coarse level; tested equal to the exact distance), the sharpest corners of large ones.
+Three evaluations:
+- :func:`turning_distance_exact` (the reference): integral f^2 is piecewise *linear* in t
+  between the critical shifts where a vertex of A meets a vertex of B (its t-derivative
+  only changes when a breakpoint crosses another), and integral f is linear in t
+  everywhere (the 2 pi jump adds tau * t), so h is concave between events and its minimum
+  lies at an event. Evaluating h exactly at all O(nm) events gives the exact optimum.
+- :func:`turning_distance_matrix`, small pairs (both polygons with few vertices: the
+  coarse level), exact, all pairs at once. With phi(s) = theta(s) - tau s (periodic when
+  both polygons turn by the same tau), phi' = sum_i J_i delta(s - a_i) - tau (J_i the
+  exterior angle at vertex a_i), so phi's Fourier coefficients are
+  sum_i J_i exp(-2 pi i k a_i) / (2 pi i k) and, summing the series,
+
+      h(t) = var(phiA) + var(phiB) - sum_{i,j} w_ij B2({t - t_ij}),
+      t_ij = (a_i - b_j) mod 1,  w_ij = JA_i JB_j,  B2(x) = x^2 - x + 1/6,
+
+  a parabola (curvature -2 tau^2) plus hinges at the events. With the events of a pair
+  sorted, h at the k-th event is, exactly (c0 = var(phiA) + var(phiB); W_k, V_k: running
+  sums of w and w t up to k; tau^2 = sum w, S1 = sum w t, S2 = sum w t^2),
+
+      h_k = c0 - tau^2 / 6 - S2 + S1 + t_k (2 S1 - tau^2 - tau^2 t_k) + 2 (t_k W_k - V_k),
+
+  so one sort and two running sums per pair give h at every critical shift: the exact
+  optimum, in O(nm log nm) instead of the reference's O(n m^2). Mirroring A only moves
+  its vertices to -a_i (the exterior angles stay), so both placements share the weights.
+- :func:`turning_distance_matrix`, large pairs (the fine boundaries): both functions are
+  sampled (cell averages) at N uniform arc lengths, h(t) = var(phiA) + var(phiB) -
+  2 cov(phiA(. + t), phiB), and the circular cross-correlation for all N shifts comes from
+  one FFT product (the integrals of phi and phi^2 are exact; only the correlation is
+  sampled). The grid optimum is then lowered to the exact value at the critical shifts of
+  the sharpest corners near it when that is smaller: an estimate, not a bound (measured
+  on the bundled and synthetic designs, 2 x 90 000 pairs each: max error 1e-2, mean 1e-3
+  and 3e-4).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import List, Optional, Sequence
+from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -62,9 +81,11 @@ def clean_polygon(poly: np.ndarray, tol: float = 1e-12) -> np.ndarray:
     p = np.asarray(poly, dtype=float).reshape(-1, 2)
     if len(p) == 0:
         return p
-    scale = max(float(np.ptp(p, axis=0).max()), 1e-300)
-    nxt = np.roll(p, -1, axis=0)
-    keep = np.linalg.norm(nxt - p, axis=1) > tol * scale
+    scale = max(float((p.max(axis=0) - p.min(axis=0)).max()), 1e-300)
+    edge = np.empty_like(p)
+    np.subtract(p[1:], p[:-1], out=edge[:-1])
+    np.subtract(p[0], p[-1], out=edge[-1])
+    keep = np.hypot(edge[:, 0], edge[:, 1]) > tol * scale
     if not keep.any():
         return p[:1]
     return p[keep]
@@ -94,20 +115,185 @@ def turning_function(poly: np.ndarray) -> TurningFunction:
         p = p[::-1]
     if len(p) < 3:
         raise ValueError(f"a turning function needs a polygon of at least 3 distinct vertices, got {len(p)}")
-    edges = np.roll(p, -1, axis=0) - p
-    lengths = np.linalg.norm(edges, axis=1)
+    edges = np.empty_like(p)
+    np.subtract(p[1:], p[:-1], out=edges[:-1])
+    np.subtract(p[0], p[-1], out=edges[-1])
+    lengths = np.hypot(edges[:, 0], edges[:, 1])
     direction = np.arctan2(edges[:, 1], edges[:, 0])
     # Exterior angle at the start of each edge, in (-pi, pi].
-    turn = direction - np.roll(direction, 1)
+    turn = np.empty_like(direction)
+    np.subtract(direction[1:], direction[:-1], out=turn[1:])
+    turn[0] = direction[0] - direction[-1]
     turn = (turn + np.pi) % TWO_PI - np.pi
-    values = direction[0] + np.concatenate([[0.0], np.cumsum(turn[1:])])
+    values = np.empty_like(direction)
+    values[0] = 0.0
+    np.cumsum(turn[1:], out=values[1:])
+    values += direction[0]
     total = float(turn.sum())
-    breaks = np.concatenate([[0.0], np.cumsum(lengths)]) / lengths.sum()
+    breaks = np.empty(len(p) + 1)
+    breaks[0] = 0.0
+    np.cumsum(lengths, out=breaks[1:])
+    breaks /= breaks[-1]
     breaks[-1] = 1.0
     return TurningFunction(breaks=breaks, values=values, total=total, jumps=turn)
 
 
-# ---------------------------------------------------------------- exact
+def _next_index(count: np.ndarray, width: int) -> np.ndarray:
+    """(k, width) index of the next vertex, cyclically within each polygon's ``count``."""
+    nxt = np.tile(np.arange(1, width + 1), (len(count), 1))
+    nxt[np.arange(len(count)), count - 1] = 0
+    return np.minimum(nxt, width - 1)
+
+
+def turning_functions(polys: Sequence[np.ndarray]) -> List[TurningFunction]:
+    """[turning_function(p) for p in polys], the arithmetic done for all polygons at once
+    (padded to the longest): for a few hundred polygons the per-polygon numpy calls cost
+    several times the arithmetic. Same values, same errors."""
+    ps = [np.asarray(p, dtype=float).reshape(-1, 2) for p in polys]
+    if not ps:
+        return []
+    count = np.array([len(p) for p in ps])
+    if count.min() < 3:
+        turning_function(ps[int(np.argmin(count))])  # raises the single-polygon error
+    k, width = len(ps), int(count.max())
+    rows = np.arange(k)[:, None]
+    inside = np.arange(width)[None, :] < count[:, None]
+    P = np.zeros((k, width, 2))
+    P[inside] = np.concatenate(ps)
+    # clean_polygon: drop a vertex whose edge to the next is shorter than tol x the extent.
+    lo = np.where(inside[:, :, None], P, np.inf).min(axis=1)
+    hi = np.where(inside[:, :, None], P, -np.inf).max(axis=1)
+    scale = np.maximum((hi - lo).max(axis=1), 1e-300)
+    E = P[rows, _next_index(count, width)] - P
+    keep = inside & (np.hypot(E[:, :, 0], E[:, :, 1]) > 1e-12 * scale[:, None])
+    count = keep.sum(axis=1)
+    if count.min() < 3:
+        turning_function(ps[int(np.argmin(count))])
+    P = P[rows, np.argsort(~keep, axis=1, kind="stable")]  # kept vertices first, in order
+    inside = np.arange(width)[None, :] < count[:, None]
+    nxt = _next_index(count, width)
+    area = np.where(inside, P[:, :, 0] * P[rows, nxt, 1] - P[rows, nxt, 0] * P[:, :, 1], 0.0).sum(axis=1)
+    # Clockwise polygons are reversed (their first count entries).
+    rev = np.where((area < 0)[:, None] & inside, count[:, None] - 1 - np.arange(width)[None, :], np.arange(width))
+    P = P[rows, rev]
+    E = np.where(inside[:, :, None], P[rows, nxt] - P, 0.0)
+    lengths = np.hypot(E[:, :, 0], E[:, :, 1])
+    direction = np.arctan2(E[:, :, 1], E[:, :, 0])
+    turn = np.empty_like(direction)
+    turn[:, 1:] = direction[:, 1:] - direction[:, :-1]
+    turn[:, 0] = direction[:, 0] - direction[np.arange(k), count - 1]
+    turn = np.where(inside, (turn + np.pi) % TWO_PI - np.pi, 0.0)
+    values = np.empty_like(direction)
+    values[:, 0] = 0.0
+    np.cumsum(turn[:, 1:], axis=1, out=values[:, 1:])
+    values += direction[:, :1]
+    breaks = np.zeros((k, width + 1))
+    np.cumsum(lengths, axis=1, out=breaks[:, 1:])
+    breaks /= breaks[np.arange(k), count][:, None]
+    total = turn.sum(axis=1)
+    out = []
+    for i, c in enumerate(count):
+        b = breaks[i, :c + 1].copy()
+        b[-1] = 1.0
+        out.append(TurningFunction(breaks=b, values=values[i, :c].copy(), total=float(total[i]),
+                                   jumps=turn[i, :c].copy()))
+    return out
+
+
+def mirrored_turning(tf: TurningFunction) -> TurningFunction:
+    """The turning function of the mirrored polygon (see :func:`mirror_polygon`), from tf.
+
+    Mirroring reverses the traversal and negates every edge direction, so the exterior
+    angles come in reverse order with their signs kept (a convex corner stays convex) and
+    the edge lengths are reversed. Equal to turning_function(mirror_polygon(p)) up to the
+    starting vertex and a 2 pi multiple in the values, neither of which changes a distance.
+    """
+    n = tf.n
+    widths = np.diff(tf.breaks)
+    # Mirrored edge k is the original edge n - 2 - k (mod n) walked backwards.
+    widths_m = np.roll(widths[::-1], -1)
+    jumps = tf.jumps[::-1].copy()
+    breaks = np.empty(n + 1)
+    breaks[0] = 0.0
+    np.cumsum(widths_m, out=breaks[1:])
+    breaks[-1] = 1.0
+    values = np.empty(n)
+    values[0] = 0.0
+    np.cumsum(jumps[1:], out=values[1:])
+    values -= tf.values[n - 2]
+    return TurningFunction(breaks=breaks, values=values, total=tf.total, jumps=jumps)
+
+
+def merged_turning(tf: TurningFunction, tol: float = 1e-10) -> TurningFunction:
+    """tf without its straight vertices (|exterior angle| <= tol, vertex 0 kept).
+
+    A resampled outline has many: removing them leaves the step function unchanged (each
+    value moves by at most the sum of the dropped angles, so a distance moves by at most
+    that), while every exact evaluation costs a lookup per breakpoint.
+    """
+    keep = np.abs(tf.jumps) > tol
+    keep[0] = True
+    if keep.all():
+        return tf
+    idx = np.nonzero(keep)[0]
+    # A kept vertex's piece runs on to the next kept vertex; the angles dropped in between
+    # are added to the next kept one, so the total turning stays the same.
+    values = tf.values[idx]
+    jumps = np.empty(len(idx))
+    jumps[1:] = np.diff(values)
+    jumps[0] = values[0] + tf.total - values[-1]
+    return TurningFunction(breaks=np.append(tf.breaks[idx], 1.0), values=values, total=tf.total, jumps=jumps)
+
+
+@dataclass
+class Stacked:
+    """Many turning functions as padded rows, for per-polygon arithmetic in one pass.
+
+    breaks: (k, w + 1), 1.0 past a function's own end; values, jumps: (k, w), 0 past it
+    (zero-width pieces and zero jumps add nothing to any sum); count: (k,); total: (k,).
+    """
+
+    breaks: np.ndarray
+    values: np.ndarray
+    jumps: np.ndarray
+    count: np.ndarray
+    total: np.ndarray
+
+    @classmethod
+    def of(cls, funcs: Sequence[TurningFunction]) -> "Stacked":
+        count = np.array([tf.n for tf in funcs], dtype=np.int64)
+        width = max(int(count.max(initial=1)), 1)
+        breaks = np.ones((len(funcs), width + 1))
+        values = np.zeros((len(funcs), width))
+        jumps = np.zeros((len(funcs), width))
+        for k, tf in enumerate(funcs):
+            breaks[k, :tf.n + 1] = tf.breaks
+            values[k, :tf.n] = tf.values
+            jumps[k, :tf.n] = tf.jumps
+        return cls(breaks, values, jumps, count, np.array([tf.total for tf in funcs], dtype=float))
+
+    def moments(self) -> Tuple[np.ndarray, np.ndarray]:
+        """((k,) mean, (k,) variance) of phi = theta - tau s, in closed form per piece."""
+        b, v, tau = self.breaks, self.values, self.total[:, None]
+        w = np.diff(b, axis=1)
+        s0, s1 = b[:, :-1], b[:, 1:]
+        m1 = np.einsum("ij,ij->i", v, w) - 0.5 * self.total
+        m2 = np.sum(v * v * w - v * tau * (s1 ** 2 - s0 ** 2) + tau * tau * (s1 ** 3 - s0 ** 3) / 3.0, axis=1)
+        return m1, m2 - m1 * m1
+
+    def sharpest(self, corners: int) -> np.ndarray:
+        """(k, corners) arc lengths of each function's sharpest vertices (largest |jump|
+        first), NaN past its vertex count."""
+        key = np.where(np.arange(self.jumps.shape[1])[None, :] < self.count[:, None], -np.abs(self.jumps), np.inf)
+        order = np.argsort(key, axis=1, kind="stable")[:, :corners]
+        out = np.take_along_axis(self.breaks, order, axis=1)
+        out[np.take_along_axis(key, order, axis=1) == np.inf] = np.nan
+        if out.shape[1] < corners:
+            out = np.concatenate([out, np.full((len(out), corners - out.shape[1]), np.nan)], axis=1)
+        return out
+
+
+# ---------------------------------------------------------------- exact (the reference)
 def _extended(tf: TurningFunction):
     """Knots (2n + 1,) on [0, 2] and the antiderivatives of theta and theta^2 there."""
     b = tf.breaks
@@ -155,185 +341,387 @@ def turning_distance_exact(P: np.ndarray, Q: np.ndarray) -> float:
     return float(np.sqrt(h.min()))
 
 
-# ---------------------------------------------------------------- fast, batched
-@dataclass
-class SampledTurning:
-    """Turning functions of a list of polygons, ready for batched comparison.
+# ---------------------------------------------------------------- exact, batched (small pairs)
+# Events per tile (all placements): its work arrays (about 8 MB) are reused from
+# tile to tile. Measured on 300 x 300 coarse pairs, both placements: 2^17 and 2^18 equal,
+# 2^16 5% and 2^15 15% slower (per-call overhead).
+SWEEP_TILE = 1 << 17
 
-    spectra: (k, N // 2 + 1) complex rfft of the cell-averaged phi = theta - tau s;
-    var: (k,) variance of phi over [0, 1) (exact); corners: (k, K) arc lengths of the
-    K sharpest vertices (repeats when a polygon has fewer); functions: the exact ones.
+
+@dataclass
+class Vertices:
+    """The vertices of many polygons, padded to a common count, for the exact sweep.
+
+    pos: (k, n) arc lengths in [0, 1), jump: (k, n) exterior angles, both 0 past a
+    polygon's own count (a zero-weight event changes no sum); count: (k,); var: (k,)
+    variance of phi; total: (k,) total turning.
     """
 
-    spectra: np.ndarray
+    pos: np.ndarray
+    jump: np.ndarray
+    count: np.ndarray
     var: np.ndarray
-    mean: np.ndarray
-    corners: np.ndarray
-    functions: List[TurningFunction]
-    samples: int
-    n_corners: Optional[np.ndarray] = None  # (k,) real (not repeated) entries of each corners row
+    total: np.ndarray
 
-    def corners_masked(self, idx: np.ndarray, K: int):
-        """((len(idx), K) corner arc lengths, (len(idx), K) bool: a real corner, not padding)."""
-        c = self.corners[idx, :K]
-        if self.n_corners is None:
-            return c, None
-        return c, np.arange(K)[None, :] < self.n_corners[idx][:, None]
+    @classmethod
+    def of(cls, funcs: Sequence[TurningFunction]) -> "Vertices":
+        st = Stacked.of(funcs)
+        inside = np.arange(st.jumps.shape[1])[None, :] < st.count[:, None]
+        return cls(np.where(inside, st.breaks[:, :-1], 0.0), st.jumps, st.count, st.moments()[1], st.total)
 
-
-def sample_turning(funcs: Sequence[TurningFunction], samples: int = 256, corners: int = 6) -> SampledTurning:
-    """Samples turning functions, periodic part phi = theta - tau s (see module doc)."""
-    polys = list(funcs)
-    N = int(samples)
-    grid = np.arange(N + 1) / N
-    cells = np.empty((len(polys), N))
-    var = np.empty(len(polys))
-    mean = np.empty(len(polys))
-    corner_s = np.empty((len(polys), corners))
-    for k, tf in enumerate(funcs):
-        b, v, tau = tf.breaks, tf.values, tf.total
-        w = np.diff(b)
-        # Antiderivative of phi = theta - tau s at the breakpoints, then at the grid.
-        Phi = np.concatenate([[0.0], np.cumsum(v * w)]) - 0.5 * tau * b * b
-        # theta is piecewise constant, so integral theta is piecewise linear: exact interp.
-        Ftheta = np.concatenate([[0.0], np.cumsum(v * w)])
-        Fg = np.interp(grid, b, Ftheta) - 0.5 * tau * grid * grid
-        cells[k] = np.diff(Fg) * N
-        m1 = Phi[-1]
-        # integral of phi^2 = integral (v - tau s)^2 over each piece, in closed form.
-        s0, s1 = b[:-1], b[1:]
-        m2 = np.sum(v * v * w - v * tau * (s1 ** 2 - s0 ** 2) + tau * tau * (s1 ** 3 - s0 ** 3) / 3.0)
-        mean[k], var[k] = m1, m2 - m1 * m1
-        order = np.argsort(-np.abs(tf.jumps))[:corners]
-        # Polygons with fewer vertices repeat their last corner: a repeat finds the same
-        # events again, harmless, and keeps rows sorted-able without a mask.
-        picks = b[:-1][order]
-        corner_s[k] = np.concatenate([picks, np.full(corners - len(picks), picks[-1])]) if len(picks) < corners else picks
-    spectra = np.fft.rfft(cells, axis=1)
-    return SampledTurning(spectra, var, mean, corner_s, list(funcs), N,
-                          np.array([min(tf.n, corners) for tf in polys], dtype=np.int64))
+    def mirrored_pos(self) -> np.ndarray:
+        """(k, n) vertex arc lengths of the mirrored polygons, up to a shift of the start:
+        mirroring reverses the traversal (s -> -s) and keeps every exterior angle."""
+        return (1.0 - self.pos) * (self.pos > 0.0)
 
 
+class Scratch:
+    """Work arrays reused from tile to tile (one per call, so threads never share one):
+    a fresh array of a few MB costs a page fault per 4 kB on every tile (measured: 40% of
+    the exact sweep's time)."""
+
+    def __init__(self):
+        self._arrays = {}
+
+    def get(self, name: str, shape: Tuple[int, ...], dtype=float) -> np.ndarray:
+        """An uninitialised array of ``shape``, the same memory on every call with ``name``."""
+        size = 1
+        for k in shape:
+            size *= int(k)
+        a = self._arrays.get(name)
+        if a is None or a.size < size or a.dtype != np.dtype(dtype):
+            a = self._arrays[name] = np.empty(max(size, 1), dtype=dtype)
+        return a[:size].reshape(shape)
+
+    def arange(self, size: int) -> np.ndarray:
+        """(size,) 0, 1, ..., size - 1."""
+        a = self._arrays.get("arange")
+        if a is None or a.size < size:
+            a = self._arrays["arange"] = np.arange(max(size, 1), dtype=np.int64)
+        return a[:size]
+
+
+def sweep_block(pos_a: np.ndarray, jump_a: np.ndarray, pos_b: np.ndarray, jump_b: np.ndarray, c0: np.ndarray,
+                scratch: Optional[Scratch] = None) -> np.ndarray:
+    """(M, ra, rb) exact min over t of h for every pair of a tile, from all its critical shifts.
+
+    pos_a: (M, ra, n) vertex arc lengths in [0, 1) of the A polygons, in M placements
+    (direct, mirrored) sharing jump_a: (ra, n) exterior angles; pos_b, jump_b: (rb, m)
+    the same for B; c0: (ra, rb) var(phiA) + var(phiB). Evaluates h_k of the module doc at
+    every event of every pair (one row of n m events per pair and placement): each value
+    is h at a real shift, so the minimum is achieved. Both polygons of a pair must turn by
+    the same total.
+    """
+    M, ra, n = pos_a.shape
+    rb, m = pos_b.shape
+    P, L = M * ra * rb, n * m
+    buf = scratch or Scratch()
+    # Events u = 1 + (a_i - b_j) mod 1 in [1, 2): a + (2 - b) lies in (1, 3), and
+    # subtracting 1 from [2, 3) is exact, so u < 2 always and its 52 mantissa bits order
+    # the events (t = u - 1 would need a clamp: t + 1 can round up to 2). Event (i, j) of a
+    # pair is column i m + j: A's values repeated, B's tiled, so the broadcasts run over
+    # whole rows (twice as fast as over (n, m) blocks).
+    u = buf.get("u", (P, L))
+    np.add(np.repeat(pos_a, m, axis=2)[:, :, None, :], np.tile(2.0 - pos_b, n)[None, None, :, :],
+           out=u.reshape(M, ra, rb, L))
+    wrap = buf.get("wrap", (P, L), bool)
+    np.greater_equal(u, 2.0, out=wrap)
+    np.subtract(u, wrap, out=u)
+    # Weights w = JA_i JB_j (doubled), the same in every placement.
+    w2 = buf.get("w2", (ra * rb, L))
+    np.multiply(np.repeat(jump_a, m, axis=1)[:, None, :], np.tile(2.0 * jump_b, n)[None, :, :],
+                out=w2.reshape(ra, rb, L))
+    tau2 = np.tile(np.multiply.outer(jump_a.sum(axis=1), jump_b.sum(axis=1)).reshape(-1), M)  # sum w = tauA tauB
+    s1 = 0.5 * np.einsum("pij,ij->pi", u.reshape(M, ra * rb, L), w2).reshape(-1)  # sum w u, in any order
+    # Sort key: the top mantissa bits of u above the event's index in the tile (np.sort
+    # of integer rows is several times faster than an argsort, and the index comes back
+    # in the low bits). Events closer than 2^-min(52, 64 - bits) may swap: h moves ~1e-14.
+    bits = max(1, (P * L - 1).bit_length())
+    key = buf.get("key", (P, L), np.uint64)
+    np.left_shift(u.view(np.uint64), np.uint64(12), out=key)  # drops the sign and exponent
+    key &= np.uint64(~((1 << bits) - 1) & 0xFFFFFFFFFFFFFFFF)
+    key |= buf.arange(P * L).reshape(P, L).view(np.uint64)
+    key.sort(axis=1)
+    idx = buf.get("idx", (P, L), np.int64)
+    np.bitwise_and(key.view(np.int64), (1 << bits) - 1, out=idx)
+    t = buf.get("t", (P, L))
+    np.take(u.reshape(-1), idx, out=t, mode="clip")
+    # Back to t in [0, 1): h_k holds for u too, but with 4x the cancellation.
+    t -= 1.0
+    s1 -= tau2
+    # One complex running sum gives both 2 W_k (real part, plus 2 S1 - tau^2 folded into
+    # its first term) and 2 V_k (imaginary part). "wrap" maps an index of any placement
+    # to its event in w2.
+    z = buf.get("z", (P, L), complex)
+    np.take(w2.reshape(-1), idx, out=z.real, mode="wrap")
+    np.multiply(z.real, t, out=z.imag)
+    s2 = 0.5 * np.einsum("ij,ij->i", z.imag, t)
+    z.real[:, 0] += 2.0 * s1 - tau2
+    np.cumsum(z, axis=1, out=z)
+    y = buf.get("y", (P, L))
+    np.multiply(t, -tau2[:, None], out=y)
+    y += z.real
+    y *= t
+    y -= z.imag
+    h = y.min(axis=1).reshape(M, ra, rb) + c0[None] + (s1 - s2 - tau2 / 6.0).reshape(M, ra, rb)
+    return np.maximum(h, 0.0)  # rounding can leave -1e-14 at a perfect match
+
+
+def size_classes(counts: np.ndarray, ratio: float = 1.15) -> List[np.ndarray]:
+    """Indices of ``counts`` (k,) in groups of similar count (largest <= ratio x smallest),
+    so a tile padded to its largest polygon wastes little."""
+    order = np.argsort(counts, kind="stable")
+    s = counts[order]
+    groups, lo = [], 0
+    while lo < len(s):
+        hi = max(lo + 1, int(np.searchsorted(s, s[lo] * ratio, side="right")))
+        groups.append(order[lo:hi])
+        lo = hi
+    return groups
+
+
+def _sweep_tiles(count_a: np.ndarray, count_b: np.ndarray, tile: int = SWEEP_TILE):
+    """Yields (rows, cols): index arrays into count_a and count_b, covering all pairs, in
+    tiles of about ``tile`` events padded to the tile's largest polygons."""
+    for ga in size_classes(count_a):
+        n = int(count_a[ga].max())
+        for gb in size_classes(count_b):
+            m = int(count_b[gb].max())
+            cols = max(1, min(len(gb), tile // (n * m)))
+            for c in range(0, len(gb), cols):
+                gc = gb[c:c + cols]
+                rows = max(1, tile // (n * m * len(gc)))
+                for r in range(0, len(ga), rows):
+                    yield ga[r:r + rows], gc
+
+
+# ---------------------------------------------------------------- fast, batched (large pairs)
 class ExactTable:
-    """Exact h(t) for many (A, B, t) at once, in a few numpy calls.
+    """Exact h(t) for many (A, B, t) at once.
 
     Every A's extended antiderivatives are laid end to end on one axis (polygon k on
-    [3k, 3k + 2]) so a single np.interp serves all pairs; B's breakpoints are padded with
-    zero-width pieces to a common length.
+    [3k, 3k + 2]) so one np.interp serves all the candidates of a B polygon. By parts,
+
+        integral thetaA(s + t) thetaB(s) ds = sum_j wB_j FA(b_j + t),
+
+    FA the antiderivative of thetaA and wB = (-vB_0, -JB_1, ..., -JB_(m-1), vB_(m-1)) (the
+    values of B at both ends, its jumps between), and FA(t), FA(1 + t) also give the
+    integral of thetaA over the window.
     """
 
     def __init__(self, fa: List[TurningFunction], fb: List[TurningFunction]):
         knots, F, G = [], [], []
-        base = 0.0
         for k, tf in enumerate(fa):
             kn, f, g = _extended(tf)
             knots.append(kn + 3.0 * k)
-            F.append(f + base)  # offsets keep F increasing; only in-polygon differences are used
+            F.append(f)
             G.append(g)
-            base = F[-1][-1]
         self.knots, self.F, self.G = np.concatenate(knots), np.concatenate(F), np.concatenate(G)
-        mB = max(len(tf.breaks) for tf in fb)
-        self.bb = np.ones((len(fb), mB))
-        self.bv = np.zeros((len(fb), mB - 1))
-        self.sb1 = np.empty(len(fb))
-        self.sb2 = np.empty(len(fb))
-        self.nb = np.array([len(tf.breaks) for tf in fb], dtype=np.int64)  # breakpoints of each B
-        for k, tf in enumerate(fb):
-            n = len(tf.breaks)
-            self.bb[k, :n] = tf.breaks
-            self.bv[k, :n - 1] = tf.values
-            w = np.diff(tf.breaks)
-            self.sb1[k] = tf.values @ w
-            self.sb2[k] = (tf.values ** 2) @ w
+        self.breaks = [tf.breaks for tf in fb]
+        self.weights = [np.concatenate([[-tf.values[0]], -np.diff(tf.values), [tf.values[-1]]]) for tf in fb]
+        w = [np.diff(tf.breaks) for tf in fb]
+        self.sb1 = np.array([tf.values @ wk for tf, wk in zip(fb, w)])
+        self.sb2 = np.array([(tf.values ** 2) @ wk for tf, wk in zip(fb, w)])
 
     def __call__(self, ia: np.ndarray, ib: np.ndarray, t: np.ndarray) -> np.ndarray:
         """(q,) exact h for pairs (ia, ib) (q,) at shifts t (q,) in [0, 1)."""
         out = np.empty(len(t))
-        # Candidates are grouped by B's size so the padding only reaches the group's largest.
-        size = self.nb[ib]
-        group = np.ceil(np.log(np.maximum(size, 2)) / np.log(1.25)).astype(np.int64)
-        for g in np.unique(group):
-            idx = np.nonzero(group == g)[0]
-            m = int(size[idx].max())
-            out[idx] = self._eval(ia[idx], ib[idx], t[idx], m)
+        order = np.argsort(ib, kind="stable")
+        cuts = np.searchsorted(ib[order], np.arange(len(self.breaks) + 1))
+        kn, F, G = self.knots, self.F, self.G
+        for j in np.nonzero(np.diff(cuts))[0]:
+            sel = order[cuts[j]:cuts[j + 1]]
+            off = 3.0 * ia[sel] + t[sel]
+            Fb = np.interp(off[:, None] + self.breaks[j][None, :], kn, F)  # (q, m + 1)
+            sa1 = Fb[:, -1] - Fb[:, 0]
+            sa2 = np.interp(off + 1.0, kn, G) - np.interp(off, kn, G)
+            out[sel] = sa2 - 2.0 * (Fb @ self.weights[j]) + self.sb2[j] - (sa1 - self.sb1[j]) ** 2
         return np.maximum(out, 0.0)
 
-    def _eval(self, ia, ib, t, m):
-        out = np.empty(len(t))
-        chunk = max(1, 2_000_000 // m)
-        kn, F, G = self.knots, self.F, self.G
-        bb, bv = self.bb[:, :m], self.bv[:, :m - 1]
-        for lo in range(0, len(t), chunk):
-            sl = slice(lo, lo + chunk)
-            off = 3.0 * ia[sl] + t[sl]
-            sa1 = np.interp(off + 1.0, kn, F) - np.interp(off, kn, F)
-            sa2 = np.interp(off + 1.0, kn, G) - np.interp(off, kn, G)
-            Fb = np.interp(bb[ib[sl]] + off[:, None], kn, F)
-            cross = np.einsum("qm,qm->q", Fb[:, 1:] - Fb[:, :-1], bv[ib[sl]])
-            out[sl] = sa2 - 2.0 * cross + self.sb2[ib[sl]] - (sa1 - self.sb1[ib[sl]]) ** 2
-        return out
 
+@dataclass
+class Sampled:
+    """Polygons ready for the FFT search.
 
-def _events_near(t0: np.ndarray, ca: np.ndarray, cb_sorted: np.ndarray, ib: np.ndarray, reach: float):
-    """Critical shifts (a_i - b_j) mod 1 within ``reach`` of shifts t0.
-
-    t0: (p, R) shifts per pair; ca: (p, K) A corner arc lengths; cb_sorted: (nb, K) B
-    corner arc lengths, each row sorted; ib: (p,) B polygon of each pair. For every A
-    corner only the B corners just before and after a_i - t0 can give a nearby event, so
-    they are found by one search in all B rows laid end to end (row k offset by 2k).
-    Returns (pair index (c,), shift (c,)).
+    spectra: (k, N // 2 + 1) rfft of the cell averages of phi minus its mean (so the
+    inverse FFT of a product is a covariance); var: (k,) exact variance of phi; corners:
+    (k, K) arc lengths of the K sharpest vertices, NaN past a polygon's count; merged: the
+    turning functions without straight vertices, for the exact evaluations.
     """
-    valid = None
-    if isinstance(ca, tuple):  # (corners, mask of real corners): padding finds no events
-        ca, valid = ca
-    p, R = t0.shape
-    K = ca.shape[1]
-    nbk = cb_sorted.shape[1]
-    flat = (cb_sorted + 2.0 * np.arange(len(cb_sorted))[:, None]).ravel()
-    u = (ca[:, None, :] - t0[:, :, None]) % 1.0  # (p, R, K): where a B corner should be
-    pos = np.searchsorted(flat, u + 2.0 * ib[:, None, None]) - (ib * nbk)[:, None, None]
-    out_p, out_t = [], []
-    for k in (pos % nbk, (pos - 1) % nbk):  # the B corners after and before (cyclically)
-        b = cb_sorted[ib[:, None, None], k]
-        t = (ca[:, None, :] - b) % 1.0
-        d = (t - t0[:, :, None] + 0.5) % 1.0 - 0.5
-        near = np.abs(d) <= reach
-        if valid is not None:
-            near &= valid[:, None, :]
-        pi, ri, ki = np.nonzero(near)
-        out_p.append(pi)
-        out_t.append(t[pi, ri, ki])
-    return np.concatenate(out_p), np.concatenate(out_t)
+
+    spectra: np.ndarray
+    var: np.ndarray
+    corners: np.ndarray
+    merged: List[TurningFunction]
+
+    @classmethod
+    def of(cls, funcs: Sequence[TurningFunction], samples: int, corners: int) -> "Sampled":
+        N = int(samples)
+        grid = np.arange(N + 1) / N
+        st = Stacked.of(funcs)
+        mean, var = st.moments()
+        # theta is piecewise constant, so its antiderivative is piecewise linear: exact interp.
+        Ftheta = np.zeros_like(st.breaks)
+        np.cumsum(st.values * np.diff(st.breaks, axis=1), axis=1, out=Ftheta[:, 1:])
+        Fg = np.empty((len(funcs), N + 1))
+        for k, c in enumerate(st.count):
+            Fg[k] = np.interp(grid, st.breaks[k, :c + 1], Ftheta[k, :c + 1])
+        Fg -= 0.5 * st.total[:, None] * grid[None, :] ** 2
+        cells = np.diff(Fg, axis=1) * N - mean[:, None]
+        merged = [merged_turning(tf) for tf in funcs]
+        # Corners of the merged functions: a straight vertex is no corner (its events are
+        # not minima of h), even when a polygon has fewer than ``corners`` real ones.
+        return cls(np.fft.rfft(cells, axis=1), var, Stacked.of(merged).sharpest(max(int(corners), 1)), merged)
 
 
-def _refine(hg: np.ndarray, ia: np.ndarray, ib: np.ndarray, ca: np.ndarray, cb_sorted: np.ndarray, basins: int,
-            window: float, with_grid: bool, exact: "ExactTable") -> np.ndarray:
-    """(p,) best exact h over candidate shifts for pairs (ia, ib), inf where none.
+def _corner_events(d: np.ndarray, ca: np.ndarray, cb: np.ndarray, samples: int):
+    """Critical shifts between the corners of A and of B within a cell of the grid shifts.
 
-    hg: (p, N) grid objective of the pairs; the candidates are the critical shifts
-    between the corners ca (p, K) and cb_sorted (rows of B) lying within ``window`` cells
-    of one of the ``basins`` lowest local minima of hg, plus (``with_grid``) the grid
-    shifts of those minima themselves.
+    d: (r, c) grid shifts (in cells); ca: (r, K) corner arc lengths of the A rows, cb:
+    (c, K) of the B columns (NaN: no corner). Returns (row (q,), column (q,), shift (q,)
+    in [0, 1)) of the events a - b (mod 1) within one cell of d / N around the circle.
     """
-    p, N = hg.shape
-    if basins <= 1:
-        t0 = (hg.argmin(axis=1) / N)[:, None]
-        valid = np.ones((p, 1), dtype=bool)
-    else:
-        R = min(int(basins), N)
-        is_min = (hg <= np.roll(hg, 1, axis=1)) & (hg <= np.roll(hg, -1, axis=1))
-        score = np.where(is_min, hg, np.inf)
-        top = np.argpartition(score, R - 1, axis=1)[:, :R]
-        valid = np.isfinite(np.take_along_axis(score, top, axis=1))
-        t0 = top / N
-    pi, tq = _events_near(t0, ca, cb_sorted, ib, window / N)
-    if with_grid:
-        gp, gr = np.nonzero(valid)
-        pi, tq = np.concatenate([pi, gp]), np.concatenate([tq, t0[gp, gr]])
-    best = np.full(p, np.inf)
-    if len(pi):
-        np.minimum.at(best, pi, exact(ia[pi], ib[pi], tq))
-    return best
+    N = float(samples)
+    u = ca[:, None, :] * N - d[:, :, None]  # (r, c, K) in (-N, N), in cells
+    u += N * (u < 0.0)
+    x = u[:, :, :, None] - (cb * N)[None, :, None, :]  # (r, c, K, K) in (-N, N)
+    np.abs(x, out=x)
+    with np.errstate(invalid="ignore"):  # NaN corners are never near
+        ri, ci, k, l = np.nonzero((x <= 1.0) | (x >= N - 1.0))
+    return ri, ci, (ca[ri, k] - cb[ci, l]) % 1.0
+
+
+# FFT blocks of about this many grid values (A rows x B columns x samples): the product and
+# its inverse transform, 4 MB each, are reused from block to block (2^18 to 2^20 measured equal).
+GRID_BLOCK = 1 << 19
+
+
+def _grid_block(SA: Sampled, SB: Sampled, conj_b: np.ndarray, samples: int, rows: np.ndarray,
+                scratch: Scratch):
+    """The FFT search of A polygons ``rows`` against every B.
+
+    conj_b: (nb, N // 2 + 1) conjugated spectra of SB. Returns (h (r, nb): the grid
+    minimum of h, (row (q,), column (q,), shift (q,)): the corner events within a cell of
+    each pair's grid optimum, to evaluate exactly).
+    """
+    N, r, c = int(samples), len(rows), len(SB.var)
+    prod = scratch.get("prod", (r, c, N // 2 + 1), complex)
+    np.multiply(SA.spectra[rows, None, :], conj_b[None, :, :], out=prod)
+    corr = np.fft.irfft(prod, n=N, axis=2, out=scratch.get("corr", (r, c, N)))  # N cov(phiA(. + d / N), phiB)
+    d = corr.argmax(axis=2)
+    best = np.take_along_axis(corr, d[:, :, None], axis=2)[:, :, 0]
+    h = SA.var[rows, None] + SB.var[None, :] - (2.0 / N) * best
+    return h, _corner_events(d, SA.corners[rows], SB.corners, N)
+
+
+def _grid_refined(SA: Sampled, SB: Sampled, samples: int, check_cancel, report, scratch: Scratch) -> np.ndarray:
+    """(na, nb) h of every SA polygon against every SB polygon: the FFT grid minimum,
+    lowered to the exact value at the corner events within a cell of the grid optimum.
+    ``check_cancel()`` runs between row blocks, ``report(pairs)`` after each."""
+    N, na, nb = int(samples), len(SA.var), len(SB.var)
+    conj_b = np.conj(SB.spectra)
+    h = np.empty((na, nb))
+    events = []
+    step = max(1, GRID_BLOCK // (nb * N))
+    for lo in range(0, na, step):
+        check_cancel()
+        rows = np.arange(lo, min(lo + step, na))
+        h[rows], (ri, ci, tq) = _grid_block(SA, SB, conj_b, N, rows, scratch)
+        events.append((rows[ri], ci, tq))
+        report(len(rows) * nb)
+    check_cancel()
+    ri, ci, tq = (np.concatenate(x) for x in zip(*events))
+    if len(ri):
+        # All the candidates at once: the exact evaluation runs B polygon by B polygon.
+        he = np.full(h.shape, np.inf)
+        np.minimum.at(he, (ri, ci), ExactTable(SA.merged, SB.merged)(ri, ci, tq))
+        np.minimum(h, he, out=h)
+    return np.maximum(h, 0.0)
+
+
+# ---------------------------------------------------------------- the matrices
+def _unequal_turning(fa: List[TurningFunction], fb: List[TurningFunction], rows: np.ndarray,
+                     cols: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """(i (q,), j (q,)): the pairs of rows x cols whose polygons turn by different totals
+    (a self-intersecting outline), where phi is not periodic and the sweep does not apply."""
+    ta = np.array([fa[i].total for i in rows])
+    tb = np.array([fb[j].total for j in cols])
+    i, j = np.nonzero(np.abs(ta[:, None] - tb[None, :]) > 1e-9)
+    return rows[i], cols[j]
+
+
+def _small_pairs(fa, fb, rows, cols, mirrors, h, check_cancel, report, scratch):
+    """Fills h[k][rows x cols] (h: one (na, nb) array per flag of ``mirrors``) with the
+    exact h of every pair of the small polygons fa[rows], fb[cols]."""
+    VA, VB = Vertices.of([fa[i] for i in rows]), Vertices.of([fb[j] for j in cols])
+    pos_a = np.stack([VA.mirrored_pos() if mir else VA.pos for mir in mirrors])  # (M, len(rows), n)
+    for ta, tb in _sweep_tiles(VA.count, VB.count, SWEEP_TILE // len(mirrors)):
+        check_cancel()
+        n, m = int(VA.count[ta].max()), int(VB.count[tb].max())
+        c0 = VA.var[ta, None] + VB.var[None, tb]
+        hk = sweep_block(pos_a[:, ta, :n], VA.jump[ta, :n], VB.pos[tb, :m], VB.jump[tb, :m], c0, scratch)
+        cell = np.ix_(rows[ta], cols[tb])
+        for k in range(len(mirrors)):
+            h[k][cell] = hk[k]
+        report(len(ta) * len(tb) * len(mirrors))
+    i, j = _unequal_turning(fa, fb, rows, cols)
+    for k, mir in enumerate(mirrors):
+        for a, b in zip(i, j):
+            A = mirrored_turning(fa[a]) if mir else fa[a]
+            h[k][a, b] = shift_objective(A, fb[b], critical_shifts(A, fb[b])).min()
+
+
+def _large_pairs(fa, fb, rows, cols, mirrors, h, samples, corners, check_cancel, report, scratch):
+    """Fills h[k][rows x cols] with the FFT estimate (see :func:`turning_distance_matrix`)."""
+    SB = Sampled.of([fb[j] for j in cols], samples, corners)
+    for k, mir in enumerate(mirrors):
+        SA = Sampled.of([mirrored_turning(fa[i]) if mir else fa[i] for i in rows], samples, corners)
+        h[k][np.ix_(rows, cols)] = _grid_refined(SA, SB, samples, check_cancel, report, scratch)
+
+
+def turning_distance_matrices(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.ndarray],
+                              mirrors: Sequence[bool] = (False, True), samples: int = 256,
+                              refine_max_vertices: int = 16, large_corners: int = 6, progress=None,
+                              cancel=None) -> List[np.ndarray]:
+    """[(na, nb) turning distances for each flag of ``mirrors``]: every polygon of
+    ``polys_a`` (mirrored, x -> -x and order reversed, where the flag is set) against every
+    polygon of ``polys_b``; see :func:`turning_distance_matrix`. Computing the direct and
+    the mirrored matrices together shares the turning functions, the B side and the tiling.
+    """
+    from ..progress import check
+
+    mirrors = [bool(m) for m in mirrors]
+    na, nb = len(polys_a), len(polys_b)
+    if na == 0 or nb == 0 or not mirrors:
+        return [np.zeros((na, nb)) for _ in mirrors]
+    fa, fb = turning_functions(polys_a), turning_functions(polys_b)
+    small_a = np.array([tf.n for tf in fa]) <= refine_max_vertices
+    small_b = np.array([tf.n for tf in fb]) <= refine_max_vertices
+    h = [np.empty((na, nb)) for _ in mirrors]
+    total, done, shown = na * nb * len(mirrors), 0, -1.0
+
+    def report(pairs: int):
+        nonlocal done, shown
+        done += pairs
+        # At most every 1%: a tile of the sweep is a few hundred pairs.
+        if progress is not None and (done / total >= shown + 0.01 or done == total):
+            shown = done / total
+            progress(shown, "turning distances")
+
+    def check_cancel():
+        check(cancel)
+
+    scratch = Scratch()
+    rows, cols = np.nonzero(small_a)[0], np.nonzero(small_b)[0]
+    if len(rows) and len(cols):
+        _small_pairs(fa, fb, rows, cols, mirrors, h, check_cancel, report, scratch)
+    # Either polygon large: the A rows that are large against every B, the small ones
+    # against the large B columns.
+    for rows, cols in ((np.nonzero(~small_a)[0], np.arange(nb)), (np.nonzero(small_a)[0], np.nonzero(~small_b)[0])):
+        if len(rows) and len(cols):
+            _large_pairs(fa, fb, rows, cols, mirrors, h, int(samples), max(1, int(large_corners)), check_cancel,
+                         report, scratch)
+    return [np.sqrt(x) for x in h]
 
 
 def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.ndarray], samples: int = 256,
@@ -343,67 +731,19 @@ def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.
     """(na, nb) turning distances between every polygon of ``polys_a`` and of ``polys_b``.
 
     mirror: compare each A polygon mirrored (x -> -x, order reversed) instead.
-    samples: N, the number of uniform arc-length cells of the FFT search.
     Small pairs (both polygons with <= ``refine_max_vertices`` vertices, e.g. the coarse
-    seam-corner polygons): the ``basins`` lowest local minima of the grid objective are
-    re-evaluated exactly at the grid shift and at every critical shift within ``window``
-    cells; the result is the best exact value, an achievable objective that equals the
-    exact optimum whenever the optimum's basin is among those kept (agreement with
-    :func:`turning_distance_exact` is tested to 1e-3).
-    Large pairs: the grid estimate, lowered to the exact value at the critical shifts of
-    the ``large_corners`` sharpest vertices of each polygon near the best grid shift
-    when that is smaller (corners aligning is where the objective has its sharpest
-    minima, which the grid misses by up to a cell). This is an estimate (see bench for
-    its error), not a bound.
-    Assumes both polygons turn by the same total (2 pi for simple counter-clockwise
-    boundaries), which makes phi periodic.
+    seam-corner polygons): exact, h at every critical shift by the sweep of the module doc
+    (equal to :func:`turning_distance_exact` to rounding, about 1e-13).
+    Large pairs: the grid estimate on ``samples`` (N) uniform arc-length cells, lowered to
+    the exact value at the critical shifts of the ``large_corners`` sharpest vertices of
+    each polygon within a cell of the best grid shift when that is smaller (corners
+    aligning is where the objective has its sharpest minima, which the grid misses by up
+    to a cell). This is an estimate (see bench for its error), not a bound; it assumes
+    both polygons turn by the same total (2 pi for simple counter-clockwise boundaries),
+    which makes phi periodic. Small pairs that turn by different totals are evaluated at
+    every critical shift with the reference method instead.
+    basins, window: no longer used (the small pairs' former grid refinement); kept so
+    existing calls stay valid.
     """
-    from ..progress import check
-
-    na, nb = len(polys_a), len(polys_b)
-    if na == 0 or nb == 0:
-        return np.zeros((na, nb))
-    fa = [turning_function(mirror_polygon(p) if mirror else p) for p in polys_a]
-    fb = [turning_function(p) for p in polys_b]
-    small_a = np.array([tf.n <= refine_max_vertices for tf in fa])
-    small_b = np.array([tf.n <= refine_max_vertices for tf in fb])
-    # Corner lists: every vertex of a refined polygon, the sharpest few of the others.
-    K = max([tf.n for tf, s in zip(fa, small_a) if s] + [tf.n for tf, s in zip(fb, small_b) if s] + [1])
-    KL = max(0, int(large_corners))
-    SA = sample_turning(fa, samples, max(K, KL, 1))
-    SB = sample_turning(fb, samples, max(K, KL, 1))
-    N = SA.samples
-    exact = ExactTable(fa, fb)
-    cb_small = np.sort(SB.corners[:, :K], axis=1)
-    cb_large = np.sort(SB.corners[:, :KL], axis=1) if KL > 0 else None
-    h = np.empty((na, nb))
-    cB = np.conj(SB.spectra)
-    rows = max(1, 1_000_000 // (nb * N))
-    # A polygons in order of vertex count: a block's corner arrays are only as wide as
-    # its largest small polygon (the coarse level's counts vary from 3 to ~17).
-    n_a = np.array([tf.n for tf in fa])
-    order = np.argsort(np.where(small_a, n_a, K), kind="stable")
-    for lo in range(0, na, rows):
-        check(cancel)
-        hi = min(na, lo + rows)
-        blk = order[lo:hi]
-        prod = SA.spectra[blk, None, :] * cB[None, :, :]
-        corr = np.fft.irfft(prod, n=N, axis=2) / N  # (r, nb, N): sum_k a[k+d] b[k] / N
-        hg = (SA.var[blk, None, None] + SB.var[None, :, None]
-              - 2.0 * (corr - SA.mean[blk, None, None] * SB.mean[None, :, None]))
-        h[blk] = np.maximum(hg.min(axis=2), 0.0)
-        both = small_a[blk, None] & small_b[None, :]
-        ra, rb = np.nonzero(both)
-        if len(ra):
-            ia = blk[ra]
-            kb = max(1, min(K, int(n_a[ia].max())))
-            h[ia, rb] = _refine(hg[ra, rb], ia, rb, SA.corners_masked(ia, kb), cb_small, basins, window, True,
-                                exact)
-        ra, rb = np.nonzero(~both)
-        if len(ra) and KL > 0:
-            ia = blk[ra]
-            he = _refine(hg[ra, rb], ia, rb, SA.corners_masked(ia, KL), cb_large, 1, 1.0, False, exact)
-            h[ia, rb] = np.minimum(h[ia, rb], he)
-        if progress is not None:
-            progress(hi / na, "turning distances")
-    return np.sqrt(h)
+    return turning_distance_matrices(polys_a, polys_b, (mirror,), samples, refine_max_vertices, large_corners,
+                                     progress, cancel)[0]
