@@ -45,6 +45,9 @@ STEP_SETTINGS = {
 }
 
 
+_RECONSTRUCTIONS = "_reconstructions"  # evaluate's reconstructions, on the design object
+
+
 def new_design(garment_a: Garment, garment_b: Garment, settings: Optional[Settings] = None) -> Design:
     """A design holding only the two input garments."""
     return Design(garment_a=garment_a, garment_b=garment_b, settings=settings or Settings())
@@ -269,6 +272,9 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     out.assembly = {side: assembly_plan(out, side) for side in ("A", "B")}
     out.metrics = compute_metrics(out, recon)
     out.timings_s["reconstruct"] = time.perf_counter() - t0
+    # Kept on this design object only (not a field: never saved, never copied to a
+    # changed design), so reconstruct(out, side) does not rebuild what was just built.
+    out.__dict__[_RECONSTRUCTIONS] = recon
     progress(1.0, f"{len(out.panels)} panels, R_A {out.metrics.get('R_A', float('nan')):.3f}")
     return out
 
@@ -280,6 +286,8 @@ def reconstruct(design: Design, side: str, fold_excess: bool = False):
     measures them."""
     from .reconstruct import reconstruct_garment
 
+    if not fold_excess and side in design.__dict__.get(_RECONSTRUCTIONS, {}):
+        return design.__dict__[_RECONSTRUCTIONS][side]
     segments = design.segments_a if side == "A" else design.segments_b
     return reconstruct_garment(design.cut_garment(side), segments, design.panels, side, fold_excess=fold_excess)
 

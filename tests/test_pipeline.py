@@ -112,3 +112,13 @@ def test_decompose_cuts_along_smoothed_seams_on_the_input_surface(decomposed):
         d2, _, _ = igl.point_mesh_squared_distance(cut.vertices, g.vertices, g.faces)
         assert np.sqrt(d2).max() < 1e-6
         assert abs(cut.area() - g.area()) < 0.01 * g.area()
+
+
+def test_evaluate_keeps_its_reconstructions_for_the_same_design_only(decomposed):
+    d = P.fit_panels(P.find_matches(decomposed))
+    first = P.reconstruct(d, "A")
+    assert P.reconstruct(d, "A") is first  # built once, by evaluate
+    assert P.reconstruct(d, "A", fold_excess=True) is not first
+    changed = dataclasses.replace(d, panels=d.panels[:-1])
+    assert P.reconstruct(changed, "A") is not first
+    assert len(np.unique(P.reconstruct(changed, "A").face_panel)) < len(np.unique(first.face_panel))
