@@ -23,14 +23,10 @@ def _side_sets(prog: Program, side: str):
     """Per allowed segment of one side: its free patches (as row indices)."""
     n_a = len(prog.free_a)
     seg_of_col = prog.pair_a if side == "A" else prog.pair_b
-    segs = np.unique(seg_of_col)
-    first = {}
-    for k, s in enumerate(seg_of_col):
-        first.setdefault(int(s), k)
+    segs, first = np.unique(seg_of_col, return_index=True)  # each segment's first column
     cols = prog.rows.tocsc()
     out: Dict[int, frozenset] = {}
-    for s in segs:
-        k = first[int(s)]
+    for s, k in zip(segs.tolist(), first.tolist()):
         r = cols.indices[cols.indptr[k]:cols.indptr[k + 1]]
         r = r[r < n_a] if side == "A" else r[r >= n_a] - n_a
         out[int(s)] = frozenset(int(x) for x in r)

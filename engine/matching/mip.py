@@ -4,6 +4,10 @@ Measured on the real instances (design files after decompose, 300 x 300 candidat
 HiGHS's MIP is far stronger than CP-SAT on this set-partitioning program, both for
 finding good covers and for closing the gap, once reduced-cost fixing has shrunk it.
 
+solve.py runs this only where the partition enumeration (enumeration.py, which proves the
+real designs in seconds) ran out of its share of the time; its bound and any cover it
+found carry over.
+
 Flow (every step exact; tolerances: HiGHS mip_rel_gap = 0, absolute gap 1e-6):
 1. restricted MIPs on the columns of smallest LP reduced cost (500, 1000, ...): each
    optimum is an incumbent UB; if the restricted program holds every column with reduced

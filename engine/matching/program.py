@@ -125,6 +125,9 @@ class Relaxation:
     bound: float  # LP optimum (without the fixed pairs' cost)
     reduced: np.ndarray  # (q,) reduced costs, >= 0 up to tolerance
     x: np.ndarray  # (q,) LP solution
+    # Sum of the row duals y behind ``reduced`` (= cost - rows^T y): every cover x costs
+    # exactly dual + reduced . x, which enumeration.py prunes on. nan when not solved.
+    dual: float = float("nan")
 
 
 def _lp(cost, rows):
@@ -143,7 +146,7 @@ def relax(prog: Program, start: int = 40, cancel: Optional[CancelFlag] = None) -
     """
     q, r = prog.n_columns, prog.rows.shape[0]
     if r == 0:
-        return Relaxation("optimal", 0.0, prog.cost.copy(), np.zeros(q))
+        return Relaxation("optimal", 0.0, prog.cost.copy(), np.zeros(q), 0.0)
     big = 10.0 * (float(np.abs(prog.cost).max(initial=1.0)) * r + 1.0)
     cols_of_row = prog.rows.tocsr()
     pick = set()
@@ -169,7 +172,7 @@ def relax(prog: Program, start: int = 40, cancel: Optional[CancelFlag] = None) -
                 break  # slack in use: let the full LP decide
             x = np.zeros(q)
             x[sub] = res.x[:len(sub)]
-            return Relaxation("optimal", float(prog.cost @ x), rc, x)
+            return Relaxation("optimal", float(prog.cost @ x), rc, x, float(np.sum(y)))
         # Add the most negative ones first, a bounded number per round.
         add = add[np.argsort(rc[add])[:max(200, 4 * r)]]
         sub = np.union1d(sub, add)
@@ -177,7 +180,7 @@ def relax(prog: Program, start: int = 40, cancel: Optional[CancelFlag] = None) -
     if res.status != 0:
         return Relaxation("infeasible", np.inf, np.zeros(q), np.zeros(q))
     y = res.eqlin.marginals
-    return Relaxation("optimal", float(res.fun), prog.cost - prog.rows.T @ y, res.x)
+    return Relaxation("optimal", float(res.fun), prog.cost - prog.rows.T @ y, res.x, float(np.sum(y)))
 
 
 # ---------------------------------------------------------------- CP-SAT

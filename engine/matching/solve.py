@@ -5,14 +5,20 @@ Phases (see program.py and mip.py for why each is exact):
 2. LP relaxation -> lower bound and reduced costs (an integral LP optimum is proven
    optimal at once);
 3-4, engine "highs" (default): incumbent = the previous solution if still a cover, else
-   the LP-guided greedy; then HiGHS MIPs on the 500, 1000, ... columns of smallest
-   reduced cost (their optimum proves global optimality when every column that could
-   improve is inside); then reduced-cost fixing against the incumbent and the proof with
-   HiGHS, split by the number of pairs (mip.py).
-   Measured on the real designs (300 x 300 candidates, CPU s): skirt + leggings 30
-   patches optimal in 0.8 s (CP-SAT path: 9 s), bundled pair 20 patches optimal in 4.6 s
-   (CP-SAT path: not proven in 30 s, 13% worse objective); bundled pair 30 patches: best
-   cover found in ~3 s but the proof (LP gap 5%) is not reached in 60 s.
+   the LP-guided greedy; then the exact partition enumeration (enumeration.py: every
+   cover costs LP bound + its reduced costs, so the covers within a reduced-cost gap G
+   use partitions of each garment whose segments' least reduced costs sum to <= G, and
+   those are few; G grows until a cover within it is found, which is then optimal).
+   Measured on the real designs (30 patches, 300 x 300 candidates, D alone): pants +
+   leggings, skirt + leggings, the two shirts and the bundled pair all proven optimal in
+   0.6-2.5 s, re-solves after one rejection in 1-2.5 s (before: pants + leggings had no
+   cover in 30 s, skirt + leggings and the shirts 5% gaps at 30 s). Where it runs out of
+   its share of the time (the synthetic instances: random distances, a far wider gap) its
+   last level's bound stands, an LP dive gives an incumbent if it has none better
+   (HEURISTIC), and HiGHS goes on: MIPs on the 500, 1000, ... columns of smallest reduced
+   cost (their optimum proves global optimality when every column that could improve is
+   inside); then reduced-cost fixing against the incumbent and the proof with HiGHS,
+   split by the number of pairs (mip.py).
 3-4, engine "cpsat" (the previous default): the better of the greedy and an LP dive
    (incumbent.py), improved by exact re-solves of small neighbourhoods (neighbourhood.py)
    and CP-SAT on the columns of smallest reduced cost (grown while it pays); then
@@ -29,7 +35,9 @@ import numpy as np
 from ..errors import InfeasibleError
 from ..model import PROPOSED, IPResult, Match, Segment
 from ..progress import CancelFlag, ProgressFn, no_progress
+from . import enumeration
 from .decisions import DecisionsLike, check_decisions, normalise_decisions
+from .enumeration import EnumerationResult
 from .incumbent import greedy_incumbent, lp_dive, singles_incumbent
 from .infeasible import explain_infeasible
 from .neighbourhood import improve
@@ -43,6 +51,10 @@ MIN_SOLVE_S = 0.5  # no new CP-SAT phase with less time than this left (building
 RC_TOL = 1e-5  # slack on reduced-cost fixing for LP tolerances and cost rounding
 RESTRICTION_START = 500  # columns in the first restricted HiGHS MIP (engine "highs")
 RESTRICTION_SLICE_S = 2.0  # time for each restricted HiGHS MIP
+# Of the time left after the LP, what the partition enumeration may use (engine "highs"):
+# on the real designs it needs 0.2-2 s; where it runs out HiGHS gets the rest.
+ENUMERATION_SHARE = 0.5
+DIVE_S = 2.0  # at most this for the LP dive when the enumeration did not prove
 
 
 def _hint_columns(prog: Program, hint: Optional[Iterable]) -> np.ndarray:
@@ -264,21 +276,67 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
     return stopped(best, bound)
 
 
+def _first_incumbent(prog: Program, lp, hinted: np.ndarray) -> Optional[np.ndarray]:
+    """Column indices of a quick cover, or None: the hinted previous solution when still a
+    cover, else the better of the LP greedy repairing it and the plain LP greedy."""
+    if hinted.any() and _is_cover(prog, np.nonzero(hinted)[0]):
+        return np.nonzero(hinted)[0]
+    best = greedy_incumbent(prog, lp, np.nonzero(hinted)[0] if hinted.any() else None)
+    if hinted.any():
+        plain = greedy_incumbent(prog, lp)
+        if plain is not None and (best is None or prog.cost[plain].sum() < prog.cost[best].sum()):
+            best = plain
+    return best
+
+
+def _enumerate(prog: Program, lp, best: Optional[np.ndarray], report: Reporter, stats: dict, remaining,
+               cancel) -> EnumerationResult:
+    """The exact partition enumeration (enumeration.py) on a share of the time left.
+
+    Measured on the real designs (30 patches, 300 x 300 candidates) it proves the optimum
+    in 0.2-2 s after the LP where HiGHS had no proof in 30 s; on the synthetic instances
+    (random distances, a wider gap) it runs out, and HiGHS goes on with its bound.
+    """
+    t_en = time.perf_counter()
+
+    def on_better(chosen: np.ndarray, cost: float) -> None:
+        report.solution(cost, -np.inf)
+
+    def on_bound(bound: float) -> None:
+        report.floor = max(report.floor, bound + prog.fixed_cost)
+
+    report.progress(None, "enumerating partitions for the proof")
+    en = enumeration.search(prog, lp, best, t_en + ENUMERATION_SHARE * max(0.0, remaining()), cancel,
+                            on_better, on_bound)
+    stats["enumeration"] = {"status": en.status, "levels": en.levels, "nodes": en.nodes,
+                            "s": time.perf_counter() - t_en}
+    return en
+
+
 def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats: dict, remaining, finish, stopped,
                   infeasible, cancel) -> MatchingResult:
-    """Phases 3-4 with HiGHS (see mip.py): restricted MIPs for the incumbent, then fixing
-    and the proof split by pair count. Every "optimal" is a proof (to 1e-6)."""
+    """Phases 3-4: the partition enumeration (enumeration.py); where it does not finish,
+    HiGHS (see mip.py): restricted MIPs for the incumbent, then fixing and the proof split
+    by pair count. Every "optimal" is a proof (to 1e-6)."""
     q, r = prog.n_columns, prog.rows.shape[0]
-    best: Optional[np.ndarray] = None
-    if hinted.any() and _is_cover(prog, np.nonzero(hinted)[0]):
-        best = np.nonzero(hinted)[0]
-    else:
-        best = greedy_incumbent(prog, lp, np.nonzero(hinted)[0] if hinted.any() else None)
-        if hinted.any():
-            plain = greedy_incumbent(prog, lp)
-            if plain is not None and (best is None or prog.cost[plain].sum() < prog.cost[best].sum()):
-                best = plain
+    best = _first_incumbent(prog, lp, hinted)
     if best is not None:
+        report.solution(float(prog.cost[best].sum()), -np.inf)
+    en = _enumerate(prog, lp, best, report, stats, remaining, cancel)
+    if en.status == "optimal":
+        stats["incumbent_s"] = stats["proof_s"] = time.perf_counter() - report.t0
+        return finish("optimal", en.chosen, float(prog.cost[en.chosen].sum()) + prog.fixed_cost)
+    if en.status == "infeasible":
+        return infeasible()
+    best = en.chosen
+    if en.status == "cancelled":
+        return stopped(best, report.floor)
+    # HEURISTIC incumbent for HiGHS: an LP dive (~0.5 s; on the synthetic instances it
+    # halves the cost of the greedy's cover, and every restricted program below then
+    # holds a cover).
+    dive = lp_dive(prog, lp, time.perf_counter() + min(DIVE_S, 0.5 * max(0.0, remaining())), cancel)
+    if dive is not None and (best is None or prog.cost[dive].sum() < prog.cost[best].sum() - 1e-12):
+        best = dive
         report.solution(float(prog.cost[best].sum()), -np.inf)
     order = np.argsort(lp.reduced, kind="stable")
     support = np.nonzero((lp.x > 1e-9) | hinted)[0]

@@ -1,0 +1,543 @@
+"""Exact search of the matching program by enumerating one garment's partitions.
+
+Why: on the real designs (30 patches, 300 x 300 candidates) the LP bound is 5-8% below
+the optimum and HiGHS's branch and cut is slow on the ~10^4 columns that reduced-cost
+fixing keeps (on pants + leggings its presolve alone took 35 s on 7,000 columns, and its
+heuristics found no cover at all in 2 s slices). The program has a structure HiGHS does
+not see: a cover is a partition P_A of garment A's free patches, a partition P_B of B's
+with as many segments, and a one-to-one assignment between them.
+
+The bound (exact): with the LP's row duals y, every cover x costs exactly
+S + rc . x (S = sum y, rc = cost - rows^T y >= 0, the LP reduced costs). Let
+r_A(a) = min_b rc(a, b) over the allowed pairs of segment a; a cover whose reduced costs
+sum to at most G then uses a partition P_A with sum_{a in P_A} r_A(a) <= G, and likewise
+for B. Those partitions are few (10^2 to 10^3 on the real designs at G = the true gap,
+for the garment with fewer), so for a level G:
+
+1. enumerate every partition of one garment (the one with fewer) with sum r <= G: depth
+   first on the lowest uncovered patch, segments in order of r (no estimate of what is
+   left helps: the LP prices every garment's own cover at 0), dead ends memoised;
+2. for each of them, the cheapest first, search the other garment's partition and the
+   assignment together: depth first on the other garment's lowest uncovered patch, each
+   step choosing a segment b and a still unassigned partner a, in the excess
+   rc(a, b) - r(a) >= 0 (the partition's own bound already counts r(a)), pruned by each
+   unassigned partner's cheapest pair that still fits;
+3. the cheapest cover found with reduced-cost sum <= G is optimal, since every other cover
+   sums to more than G; when there is none, S + G is a lower bound.
+
+G grows by GROWTH from a small first level up to the incumbent's reduced-cost sum, where
+finding nothing better proves the incumbent optimal; each level reuses the bounds of the
+one before. Measured (pants + leggings, after the LP): 5 levels, 0.2 M nodes, 1 s; the
+last level costs more than all before it. Out of nodes, time or on cancel, the last
+completed level's bound stands and solve.py goes on with HiGHS; with no cover found at
+all, complete() (a HEURISTIC) pairs two cheap partitions. Tolerances: reduced costs are
+clipped at 0 and pruning allows TOL (plus the clipped amount): "optimal" means within
+1e-6, as HiGHS's.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from .incumbent import _side_sets
+from .program import Program, Relaxation
+
+TOL = 1e-6  # absolute optimality tolerance, as HiGHS's in mip.py
+GROWTH = 1.6  # factor between the reduced-cost gaps of two levels
+FIRST_GAP = 0.01  # first level's gap, relative to the LP bound (the real designs' is 5-8%)
+NODE_LIMIT = 4_000_000  # depth-first nodes per call, both phases: ~30 s of Python
+SIDE_TRIAL_NODES = 20_000  # first node budget when trying which garment has fewer partitions
+CHECK_EVERY = 1024  # nodes between looks at the clock and the cancel flag
+# The completion heuristic (complete): share of the time kept for it when there is no
+# incumbent, partitions paired per segment count, nodes for each of its three searches.
+COMPLETION_RESERVE = 0.2
+COMPLETION_PAIRS = 3
+COMPLETION_NODES = 100_000
+
+Partition = Tuple[float, Tuple[int, ...]]  # (sum of r over its segments, local segment ids)
+
+
+class _OutOfBudget(Exception):
+    """Raised from deep in a search when nodes, time or the designer's patience run out."""
+
+
+class _Budget:
+    """Counts search nodes; raises _OutOfBudget past ``limit``, the deadline or on cancel."""
+
+    def __init__(self, limit: int, deadline: float, cancel=None):
+        self.limit, self.deadline, self.cancel = limit, deadline, cancel
+        self.used = 0
+
+    def tick(self) -> None:
+        self.used += 1
+        if self.used % CHECK_EVERY == 0 and (
+                self.used > self.limit or time.perf_counter() > self.deadline
+                or (self.cancel is not None and self.cancel.is_set())):
+            raise _OutOfBudget
+
+    def child(self, limit: int) -> "_Budget":
+        """A budget of at most ``limit`` nodes drawn from this one (settle with ``spend``)."""
+        return _Budget(min(limit, self.limit - self.used), self.deadline, self.cancel)
+
+    def spend(self, child: "_Budget") -> None:
+        self.used += child.used
+
+    @property
+    def stopped(self) -> bool:
+        return time.perf_counter() > self.deadline or (self.cancel is not None and self.cancel.is_set())
+
+
+@dataclass
+class ReducedProgram:
+    """The program by segment, in LP reduced costs.
+
+    S: sum of the LP row duals (every cover costs S + its reduced costs); rc: (sa, sb)
+    reduced cost of the pair (local A segment i, local B segment j), clipped at 0, inf
+    where that pair is no column; col: (sa, sb) its column index, -1 where none;
+    masks_a, masks_b: per local segment, the bitmask of its free patches (cover rows of
+    its garment, numbered from 0); n_a, n_b: free patches per garment; tol: pruning slack.
+    """
+
+    S: float
+    rc: np.ndarray
+    col: np.ndarray
+    masks_a: List[int]
+    masks_b: List[int]
+    n_a: int
+    n_b: int
+    tol: float
+
+
+def reduced_program(prog: Program, lp: Relaxation) -> ReducedProgram:
+    """The reduced-cost view of ``prog`` under the LP's duals."""
+    seg_a, ia = np.unique(prog.pair_a, return_inverse=True)
+    seg_b, ib = np.unique(prog.pair_b, return_inverse=True)
+    rc = np.full((len(seg_a), len(seg_b)), np.inf)
+    rc[ia, ib] = np.maximum(lp.reduced, 0.0)
+    col = np.full(rc.shape, -1, dtype=np.int64)
+    col[ia, ib] = np.arange(prog.n_columns)
+    sets_a, sets_b = _side_sets(prog, "A"), _side_sets(prog, "B")
+    masks_a = [sum(1 << p for p in sets_a[int(s)]) for s in seg_a]
+    masks_b = [sum(1 << p for p in sets_b[int(s)]) for s in seg_b]
+    n_a, n_b = len(prog.free_a), len(prog.free_b)
+    # Clipping negative reduced costs (LP tolerance) raises each pair's by at most this much.
+    clipped = max(0.0, -float(lp.reduced.min(initial=0.0)))
+    return ReducedProgram(float(lp.dual), rc, col, masks_a, masks_b, n_a, n_b, TOL + min(n_a, n_b) * clipped)
+
+
+def _bits(mask: int) -> List[int]:
+    out, p = [], 0
+    while mask:
+        if mask & 1:
+            out.append(p)
+        mask >>= 1
+        p += 1
+    return out
+
+
+@dataclass
+class _Oriented:
+    """The program seen from the garment whose partitions are enumerated ("this").
+
+    rc: (s_this, s_other) reduced costs; r: (s_this,) = rc.min(1); masks/bits/n: per
+    garment, the segments' patch bitmasks and patch lists and the free patch count.
+
+    No bound on the patches left to cover is used: the LP duals already price them at 0
+    (the LP optimum covers both garments fractionally with reduced cost 0), so the only
+    pruning is the reduced-cost sum so far.
+    """
+
+    side: str
+    rc: np.ndarray
+    r: np.ndarray
+    masks: List[int]
+    bits: List[List[int]]
+    n: int
+    masks_o: List[int]
+    bits_o: List[List[int]]
+    n_o: int
+    largest_o: int  # patches in the other garment's largest segment
+    # partitions()'s bounds on completing a set of covered patches: valid at every level.
+    memo: Dict[int, float] = field(default_factory=dict)
+    # Per segment of this garment: its pairs sorted by excess (built on first use, see _pairs_of).
+    pairs: Dict[int, "_Pairs"] = field(default_factory=dict)
+
+
+def _orient(red: ReducedProgram, side: str) -> _Oriented:
+    """The program seen from garment ``side``."""
+    rc = red.rc if side == "A" else red.rc.T
+    (m, n), (mo, no) = ((red.masks_a, red.n_a), (red.masks_b, red.n_b))[::1 if side == "A" else -1]
+    bits_o = [_bits(x) for x in mo]
+    return _Oriented(side, rc, rc.min(axis=1), m, [_bits(x) for x in m], n, mo, bits_o, no,
+                     max((len(b) for b in bits_o), default=1))
+
+
+def partitions(o: _Oriented, gap: float, tol: float, budget: _Budget, anytime: bool = False) -> List[Partition]:
+    """Every exact cover of this garment's patches by its segments with sum r <= gap + tol.
+
+    Returns [(sum r, (local segment ids))]. Depth first on the lowest uncovered patch,
+    segments in order of r. Raises _OutOfBudget, unless ``anytime``: then returns those
+    found so far.
+    """
+    full = (1 << o.n) - 1
+    usable = [i for i in range(len(o.masks)) if o.masks[i] and np.isfinite(o.r[i])]
+    by_patch: List[List[Tuple[float, int, int]]] = [[] for _ in range(o.n)]
+    for i in sorted(usable, key=lambda i: o.r[i]):
+        for p in o.bits[i]:
+            by_patch[p].append((float(o.r[i]), o.masks[i], i))
+    limit = gap + tol
+    out: List[Partition] = []
+    chosen: List[int] = []
+    tick = budget.tick
+    # memo[cov]: a lower bound on the r-sum of any completion of ``cov`` (exact when one
+    # was found). Dead ends recur along many paths and levels: pruned on the next visit.
+    memo = o.memo
+
+    def rec(cov: int, tot: float) -> float:
+        """Emit every completion of ``cov`` within the limit; return a bound on its cost."""
+        tick()
+        if cov == full:
+            out.append((tot, tuple(chosen)))
+            return 0.0
+        if memo.get(cov, -np.inf) > limit - tot:
+            return memo[cov]
+        free = ~cov & full
+        p = (free & -free).bit_length() - 1
+        low = np.inf
+        for ri, m, i in by_patch[p]:
+            if tot + ri > limit:
+                low = min(low, ri)  # sorted: every later segment costs at least this
+                break
+            if m & cov:
+                continue
+            chosen.append(i)
+            low = min(low, ri + rec(cov | m, tot + ri))
+            chosen.pop()
+        memo[cov] = low
+        return low
+
+    try:
+        rec(0, 0.0)
+    except _OutOfBudget:
+        if not anytime:
+            raise
+    return out
+
+
+@dataclass
+class _Pairs:
+    """One segment a's pairs with the other garment, by excess e = rc(a, b) - r(a).
+
+    by_patch: per patch p of the other garment, [(e, mask of b, b)] over the b holding p,
+    cheapest first; cheapest: [(e, mask of b)] over all b, cheapest first.
+    """
+
+    by_patch: List[List[Tuple[float, int, int]]]
+    cheapest: List[Tuple[float, int]]
+
+
+def _pairs_of(o: _Oriented, a: int) -> _Pairs:
+    """Segment a's _Pairs, cached on ``o`` (a partition search touches a few hundred)."""
+    got = o.pairs.get(a)
+    if got is None:
+        e = o.rc[a] - o.r[a]
+        order = [int(j) for j in np.argsort(e, kind="stable") if np.isfinite(e[j])]
+        by_patch: List[List[Tuple[float, int, int]]] = [[] for _ in range(o.n_o)]
+        for b in order:
+            item = (float(e[b]), o.masks_o[b], b)
+            for p in o.bits_o[b]:
+                by_patch[p].append(item)
+        got = o.pairs[a] = _Pairs(by_patch, [(float(e[b]), o.masks_o[b]) for b in order])
+    return got
+
+
+def cheapest_partner(o: _Oriented, part: Sequence[int], base: float, limit: float, tol: float, budget: _Budget,
+                     anytime: bool = False) -> Tuple[Optional[Tuple[float, List[Tuple[int, int]]]], float]:
+    """The other garment's cheapest partition with its assignment to ``part``.
+
+    part: k segments of this garment, base = sum of their r. Returns (found, bound):
+    found = (reduced-cost sum, [(this, other)]) of the cheapest cover using exactly
+    ``part`` on this side with sum <= limit + tol, or None; bound = a lower bound on the
+    reduced-cost sum of every cover using ``part`` (kept across levels: a partition whose
+    bound exceeds the next level's limit is not searched again).
+
+    Depth first on the other garment's lowest uncovered patch, each step a segment b
+    holding it and an unassigned partner a, in the excess e = rc(a, b) - r(a) >= 0 (base
+    counts r(a)). Bound on what is left: each unassigned partner takes at least its
+    cheapest pair that still fits (a per-patch share bound as well cost more time than it
+    saved). States (uncovered patches, unassigned partners) reached again by another
+    assignment are cut by a memo of their bound. Raises _OutOfBudget, unless
+    ``anytime``: then the best cover found so far is returned.
+    """
+    k = len(part)
+    lists = [_pairs_of(o, a) for a in part]
+    by_patch = [x.by_patch for x in lists]
+    cheapest = [x.cheapest for x in lists]
+    n_o = o.n_o
+    largest = o.largest_o
+    full, all_used = (1 << n_o) - 1, (1 << k) - 1
+    best: List = [limit - base + tol, None]  # best excess sum (the pruning limit) and its pairs
+    pairs: List[Tuple[int, int]] = []
+    memo: Dict[int, float] = {}  # (uncovered, unassigned) -> bound on the excess to complete
+    tick = budget.tick
+
+    def rec(cov: int, used: int, t: float, unused: int) -> float:
+        """Search the completions of this state; return a bound on their excess."""
+        tick()
+        if cov == full:
+            if used != all_used:
+                return np.inf
+            if t <= best[0]:
+                best[0], best[1] = t, list(pairs)
+            return 0.0
+        key = cov | (used << n_o)
+        known = memo.get(key)
+        lim = best[0] - t
+        if known is not None and known > lim:
+            return known
+        n_free = (~cov & full).bit_count()
+        if n_free < unused or n_free > unused * largest:  # each unassigned partner takes 1..largest patches
+            memo[key] = np.inf
+            return np.inf
+        need = 0.0
+        for i in range(k):
+            if not used >> i & 1:
+                for e, m in cheapest[i]:
+                    if not m & cov:
+                        need += e
+                        break
+                else:
+                    need = np.inf
+                if need > lim:
+                    memo[key] = need
+                    return need
+        free = ~cov & full
+        p = (free & -free).bit_length() - 1
+        low = np.inf
+        for i in range(k):
+            bit = 1 << i
+            if used & bit:
+                continue
+            for e, m, b in by_patch[i][p]:
+                if e > lim:
+                    if e < low:
+                        low = e  # sorted: every later pair of this partner costs at least this
+                    break
+                if m & cov:
+                    continue
+                pairs.append((i, b))
+                sub = e + rec(cov | m, used | bit, t + e, unused - 1)
+                pairs.pop()
+                if sub < low:
+                    low = sub
+                lim = best[0] - t
+        low = max(low, need)
+        memo[key] = low
+        return low
+
+    try:
+        low = rec(0, 0, 0.0, k)
+    except _OutOfBudget:
+        if not anytime:
+            raise
+        low = -np.inf
+    if best[1] is None:
+        return None, base + low
+    return (base + best[0], [(int(part[i]), int(b)) for i, b in best[1]]), base + low
+
+
+def _fewer_partitions(sides: Dict[str, _Oriented], gap: float, tol: float, budget: _Budget,
+                      prefer: Optional[str], retry: bool) -> Tuple[_Oriented, List[Partition], bool]:
+    """The garment with fewer partitions at this gap, its partitions (sorted by r), and
+    whether the other garment's enumeration completed too.
+
+    prefer: the garment chosen at the previous level, enumerated first; the other is then
+    tried with half the nodes that took (at least SIDE_TRIAL_NODES), unless it failed at
+    the previous level (``retry`` false) and this one was cheap. Without one, both
+    are tried with node budgets growing by 4 until one completes (the other may explode:
+    on skirt + leggings A has 1.6 million where B has 1,300). Raises _OutOfBudget.
+    """
+    if prefer is not None:
+        first = budget.child(budget.limit)
+        try:
+            mine = partitions(sides[prefer], gap, tol, first)
+        finally:
+            budget.spend(first)
+        other = "B" if prefer == "A" else "A"
+        if retry or first.used > 2 * SIDE_TRIAL_NODES:
+            child = budget.child(max(SIDE_TRIAL_NODES, first.used // 2))
+            try:
+                theirs = partitions(sides[other], gap, tol, child)
+            except _OutOfBudget:
+                theirs = None
+            budget.spend(child)
+            if budget.stopped:
+                raise _OutOfBudget
+            if theirs is not None:
+                if len(theirs) < len(mine):
+                    return sides[other], sorted(theirs), True
+                return sides[prefer], sorted(mine), True
+        return sides[prefer], sorted(mine), False
+    trial = SIDE_TRIAL_NODES
+    while True:
+        done = {}
+        for side in ("A", "B"):
+            child = budget.child(trial)
+            try:
+                done[side] = partitions(sides[side], gap, tol, child)
+            except _OutOfBudget:
+                pass
+            budget.spend(child)
+        if done:
+            side = min(done, key=lambda s: len(done[s]))
+            return sides[side], sorted(done[side]), len(done) == 2
+        if budget.used >= budget.limit or budget.stopped:
+            raise _OutOfBudget
+        trial *= 4
+
+
+@dataclass
+class EnumerationResult:
+    status: str  # "optimal", "infeasible", "bounded" (out of budget) or "cancelled"
+    chosen: Optional[np.ndarray]  # column indices of the best cover known (the incumbent if none better)
+    bound: float  # lower bound on the cost (without the fixed pairs), -inf if none proven
+    levels: int  # levels completed
+    nodes: int
+
+
+def _columns(red: ReducedProgram, side: str, pairs: List[Tuple[int, int]]) -> np.ndarray:
+    cols = [red.col[i, j] if side == "A" else red.col[j, i] for i, j in pairs]
+    return np.array(sorted(int(c) for c in cols), dtype=np.int64)
+
+
+def _cheapest_by_count(parts: List[Partition], n: int) -> Dict[int, List[Partition]]:
+    """The n cheapest partitions of each segment count."""
+    out: Dict[int, List[Partition]] = {}
+    for base, part in sorted(parts):
+        got = out.setdefault(len(part), [])
+        if len(got) < n:
+            got.append((base, part))
+    return out
+
+
+def complete(sides: Dict[str, _Oriented], side: str, parts: List[Partition], gap: float, tol: float,
+             budget: _Budget) -> Optional[Tuple[float, List[Tuple[int, int]]]]:
+    """HEURISTIC (never a proof): a cover made of two cheap partitions with as many segments.
+
+    ``parts``: the partitions of garment ``side`` found at the last completed level. The
+    other garment's partitions are listed at the same gap (then at any cost) within the
+    budget; for each segment count both have, the COMPLETION_PAIRS cheapest of each are
+    matched one to one at least reduced cost (Hungarian), and the best cover's partner
+    side is then improved by cheapest_partner within what is left of the budget. Used
+    when the levels found no cover at all (the synthetic instances, where HiGHS's
+    restricted programs found none either). Returns (reduced-cost sum, pairs as
+    (segment of ``side``, segment of the other)) or None.
+    """
+    o = sides[side]
+    other = sides["B" if side == "A" else "A"]
+    mine = _cheapest_by_count(parts, COMPLETION_PAIRS)
+    best = None
+    for other_gap in (gap, np.inf):
+        child = budget.child(COMPLETION_NODES)
+        theirs = _cheapest_by_count(partitions(other, other_gap, tol, child, anytime=True), COMPLETION_PAIRS)
+        budget.spend(child)
+        for k in set(mine) & set(theirs):
+            for base, part in mine[k]:
+                for _, their in theirs[k]:
+                    sub = o.rc[np.ix_(part, their)]
+                    rows, cols = linear_sum_assignment(np.where(np.isfinite(sub), sub, 1e18))
+                    value = float(sub[rows, cols].sum())
+                    if np.isfinite(value) and (best is None or value < best[0]):
+                        best = (value, [(int(part[i]), int(their[j])) for i, j in zip(rows, cols)], base, part)
+        if best is not None:
+            break
+    if best is None:
+        return None
+    value, pairs, base, part = best
+    child = budget.child(COMPLETION_NODES)
+    found, _ = cheapest_partner(o, part, base, value, tol, child, anytime=True)
+    budget.spend(child)
+    if found is not None and found[0] < value:
+        return found
+    return value, pairs
+
+
+def search(prog: Program, lp: Relaxation, incumbent: Optional[np.ndarray], deadline: float, cancel=None,
+           on_better: Optional[Callable[[np.ndarray, float], None]] = None,
+           on_bound: Optional[Callable[[float], None]] = None, node_limit: int = NODE_LIMIT) -> EnumerationResult:
+    """Prove ``incumbent`` (column indices, or None) optimal or find the optimum; see module doc.
+
+    on_better(chosen, cost) on each better cover; on_bound(bound) after each level.
+    Costs are without the fixed pairs' (as prog.cost). Without an incumbent the levels
+    stop COMPLETION_RESERVE of the time early, for the completion heuristic (complete)
+    if they found no cover.
+    """
+    red = reduced_program(prog, lp)
+    start = time.perf_counter()
+    best = None if incumbent is None else np.asarray(incumbent, dtype=np.int64)
+    reserve = COMPLETION_RESERVE * max(0.0, deadline - start) if best is None else 0.0
+    budget = _Budget(node_limit, deadline - reserve, cancel)
+    sides = {s: _orient(red, s) for s in ("A", "B")}
+    finite = red.rc[np.isfinite(red.rc)]
+    # No cover has a larger reduced-cost sum: a level this wide that finds nothing proves infeasibility.
+    cap = min(red.n_a, red.n_b) * float(finite.max(initial=0.0)) + red.tol
+    best_rc = np.inf if best is None else float(np.maximum(lp.reduced[best], 0.0).sum())
+    top = min(cap, best_rc)
+    gap = min(top, max(FIRST_GAP * abs(red.S), 1e-3))
+    proven = -np.inf  # every cover's reduced-cost sum exceeds this
+    known: Dict[Tuple[str, Tuple[int, ...]], float] = {}  # partition -> bound on its covers' sum
+    prefer: Optional[str] = None  # the garment enumerated at the previous level
+    retry = True  # the other garment's enumeration completed at the previous level
+    last = None  # (garment, partitions) of the last completed level
+    levels = 0
+
+    def better(value: float, o: _Oriented, pairs: List[Tuple[int, int]]) -> None:
+        nonlocal best, best_rc
+        best_rc, best = value, _columns(red, o.side, pairs)
+        if on_better is not None:
+            on_better(best, float(prog.cost[best].sum()))
+
+    def bound() -> float:
+        return red.S + proven - red.tol if np.isfinite(proven) else -np.inf
+
+    while True:
+        try:
+            o, parts, retry = _fewer_partitions(sides, gap, red.tol, budget, prefer, retry)
+            prefer = o.side
+            # Most promising first: by the best bound known on the partition's covers (an
+            # earlier level's search, else its own r-sum), so that a good cover lowers the
+            # limit for the rest early.
+            ranked = sorted((max(base, known.get((o.side, part), base)), base, part) for base, part in parts)
+            for low_bound, base, part in ranked:
+                limit = min(gap, best_rc)
+                if low_bound > limit + red.tol:
+                    break  # sorted: no later partition can do better
+                found, low = cheapest_partner(o, part, base, limit, red.tol, budget)
+                known[(o.side, part)] = max(known.get((o.side, part), -np.inf), low)
+                if found is not None and found[0] < best_rc - 1e-12:
+                    better(found[0], o, found[1])
+        except _OutOfBudget:
+            if cancel is not None and cancel.is_set():
+                return EnumerationResult("cancelled", best, bound(), levels, budget.used)
+            if best is None and last is not None:
+                extra = _Budget(3 * COMPLETION_NODES, deadline, cancel)
+                found = complete(sides, last[0].side, last[1], proven, red.tol, extra)
+                budget.used += extra.used
+                if found is not None:
+                    better(found[0], last[0], found[1])
+            return EnumerationResult("bounded", best, bound(), levels, budget.used)
+        levels += 1
+        last = (o, parts)
+        if best is not None and best_rc <= gap + red.tol:
+            return EnumerationResult("optimal", best, float(prog.cost[best].sum()), levels, budget.used)
+        proven = gap
+        if on_bound is not None:
+            on_bound(bound())
+        if gap >= cap:
+            return EnumerationResult("infeasible", None, np.inf, levels, budget.used)
+        gap = min(top, gap * GROWTH)
