@@ -279,8 +279,11 @@ class Settings:
     beta: float = 1.0  # weight of the scale penalty
     allow_mirror: bool = True  # the fabric has no face side: panels may be cut face down
     # weight of the segments' misfit to a simple panel in the matching cost
-    # (pipeline.matching_cost; 0 = the paper's objective, D alone)
-    w_misfit: float = 10.0
+    # (pipeline.matching_cost; 0 = the paper's objective, D alone). 7: on the bundled
+    # pair 7 panels, R_A 0.955, D_p 1.084, proven in 2.5 s; 10 covers more with more,
+    # smaller panels (bundled: 10 panels, R_A 0.963, D_p 1.076) and is harder to prove;
+    # 5 and below lets the real pairs' R_A drop under 0.95 (bench/RESULTS.md)
+    w_misfit: float = 7.0
     time_limit: float = 60.0  # integer program, seconds
     # weight of the gap term in panel fitting (per unit area ratio). 5, not 10: at 10 the
     # gap swamped the shape terms and panels grew to 1.5-2.5x their regions; 5 against the

@@ -94,7 +94,8 @@ def test_the_matching_cost_adds_the_misfits_to_d_and_the_matches_report_d(matche
     assert P.matching_cost(paper, D) is D
     cost = P.matching_cost(matched, D)
     assert cost.shape == D.shape and (cost >= D).all() and (cost > D).any()
-    heavier = dataclasses.replace(matched, settings=dataclasses.replace(matched.settings, w_misfit=20.0))
+    heavier = dataclasses.replace(matched, settings=dataclasses.replace(matched.settings,
+                                                                       w_misfit=2.0 * matched.settings.w_misfit))
     np.testing.assert_allclose(P.matching_cost(heavier, D) - D, 2.0 * (cost - D))
     for m in matched.matches:
         assert m.distance == pytest.approx(D[m.a, m.b])
