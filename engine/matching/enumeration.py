@@ -25,7 +25,8 @@ for the garment with fewer), so for a level G:
 3. the cheapest cover found with reduced-cost sum <= G is optimal, since every other cover
    sums to more than G; when there is none, S + G is a lower bound.
 
-G grows by GROWTH from a small first level up to the incumbent's reduced-cost sum, where
+G grows (by at most GROWTH, see COUNT_GROWTH: about x3 partitions a level) from a
+small first level up to the incumbent's reduced-cost sum, where
 finding nothing better proves the incumbent optimal; each level reuses the bounds of the
 one before. Measured (pants + leggings, after the LP): 5 levels, 0.2 M nodes, 1 s; the
 last level costs more than all before it. Out of nodes, time or on cancel, the last
@@ -48,9 +49,20 @@ from .incumbent import _side_sets
 from .program import Program, Relaxation
 
 TOL = 1e-6  # absolute optimality tolerance, as HiGHS's in mip.py
-GROWTH = 1.6  # factor between the reduced-cost gaps of two levels
+GROWTH = 1.6  # largest factor between the reduced-cost gaps of two levels
+# The partition count grows steeply with the gap (measured ~gap^4 to gap^6 on the real
+# designs), so a fixed factor of 1.6 could make the last level ~10-16x dearer than the
+# one that would just do: after two levels on the same garment the next gap is chosen so
+# that the count grows by about COUNT_GROWTH (extrapolating that power law), never by a
+# factor below MIN_GROWTH nor above GROWTH. Only the level sequence changes: each level
+# is still exact.
+COUNT_GROWTH = 3.0
+MIN_GROWTH = 1.1
 FIRST_GAP = 0.01  # first level's gap, relative to the LP bound (the real designs' is 5-8%)
-NODE_LIMIT = 4_000_000  # depth-first nodes per call, both phases: ~30 s of Python
+# Depth-first nodes per call, both phases: ~25-60 s of Python (2-5 us a node); the time
+# share solve.py gives (ENUMERATION_SHARE) is what binds (4 M, before, stopped pants +
+# leggings and the bundled pair at ~10 s of their 15 s share, a few levels short).
+NODE_LIMIT = 12_000_000
 SIDE_TRIAL_NODES = 20_000  # first node budget when trying which garment has fewer partitions
 CHECK_EVERY = 1024  # nodes between looks at the clock and the cancel flag
 # The completion heuristic (complete): share of the time kept for it when there is no
@@ -111,6 +123,11 @@ class ReducedProgram:
     n_a: int
     n_b: int
     tol: float
+    seg_a: Optional[np.ndarray] = None  # (sa,) segment id of each local A segment
+    seg_b: Optional[np.ndarray] = None
+    cost: Optional[np.ndarray] = None  # (sa, sb) cost of each pair, nan where no column
+    free_a: Optional[np.ndarray] = None  # the programs' free patches (cover rows)
+    free_b: Optional[np.ndarray] = None
 
 
 def reduced_program(prog: Program, lp: Relaxation) -> ReducedProgram:
@@ -127,7 +144,61 @@ def reduced_program(prog: Program, lp: Relaxation) -> ReducedProgram:
     n_a, n_b = len(prog.free_a), len(prog.free_b)
     # Clipping negative reduced costs (LP tolerance) raises each pair's by at most this much.
     clipped = max(0.0, -float(lp.reduced.min(initial=0.0)))
-    return ReducedProgram(float(lp.dual), rc, col, masks_a, masks_b, n_a, n_b, TOL + min(n_a, n_b) * clipped)
+    cost = np.full(rc.shape, np.nan)
+    cost[ia, ib] = prog.cost
+    return ReducedProgram(float(lp.dual), rc, col, masks_a, masks_b, n_a, n_b, TOL + min(n_a, n_b) * clipped,
+                          seg_a, seg_b, cost, np.asarray(prog.free_a).copy(), np.asarray(prog.free_b).copy())
+
+
+@dataclass
+class _Learned:
+    """What a search proved, for the next one (a re-solve after a rejection).
+
+    Any row duals y that are dual feasible give exact reduced costs: every cover costs
+    sum y + its reduced costs. Dropping columns (a rejected pair) keeps the previous
+    LP's duals feasible, so the re-solve can search in the previous reduced costs (its
+    own LP bound is at most REUSE_MAX_LOSS better), and then everything the previous
+    search proved still holds, since the re-solve's covers are some of the previous
+    ones at the same reduced-cost sums: the levels proven (``proven``), each partition's
+    bound on its covers (``known``) and the partition searches' memos (r can only
+    rise). Reused only when the free patches, the segments and the costs of the
+    remaining pairs are the same and every remaining pair was a column before.
+
+    Off in solve.py: measured on the real re-solves (one rejection) it saved no nodes
+    (skirt + leggings 2.57 M vs 2.54 M fresh, the bundled pair 0.64 M vs 0.52 M) and on
+    pants + leggings its first level did not finish in 2.8 M nodes where the fresh search
+    proved in 2.0 M: the last level dominates and must be searched again anyway.
+    """
+
+    red: ReducedProgram
+    memos: Dict[str, Dict[int, float]]
+    known: Dict[Tuple[str, Tuple[int, ...]], float]
+    proven: float
+    counts: List[Tuple[str, float, int]]
+
+
+REUSE_MAX_LOSS = 1e-4  # relative LP bound a re-solve gives up to reuse the previous search
+_learned: Optional[_Learned] = None  # the last search's (one entry: a re-solve follows its solve)
+
+
+def _reusable(red: ReducedProgram, lp: Relaxation) -> Optional[Tuple[_Learned, ReducedProgram]]:
+    """The previous search's learning and ``red`` in its reduced costs, if valid (see _Learned)."""
+    got = _learned
+    if got is None:
+        return None
+    old = got.red
+    if not (np.array_equal(old.free_a, red.free_a) and np.array_equal(old.free_b, red.free_b)
+            and np.array_equal(old.seg_a, red.seg_a) and np.array_equal(old.seg_b, red.seg_b)
+            and old.masks_a == red.masks_a and old.masks_b == red.masks_b):
+        return None
+    here = np.isfinite(red.rc)
+    if not np.all(np.isfinite(old.rc[here])) or not np.array_equal(old.cost[here], red.cost[here]):
+        return None
+    if not np.isfinite(lp.dual) or lp.dual - old.S > REUSE_MAX_LOSS * max(1.0, abs(lp.dual)):
+        return None
+    rc = np.where(here, old.rc, np.inf)
+    return got, ReducedProgram(old.S, rc, red.col, red.masks_a, red.masks_b, red.n_a, red.n_b, old.tol,
+                               red.seg_a, red.seg_b, red.cost, red.free_a, red.free_b)
 
 
 def _bits(mask: int) -> List[int]:
@@ -239,6 +310,10 @@ class _Pairs:
 
     by_patch: List[List[Tuple[float, int, int]]]
     cheapest: List[Tuple[float, int]]
+    # (n_o,): per patch p of the other garment, min over the b holding p of e / |b|
+    # (inf where none): a partition's excess is at least the sum over p of the least
+    # share among its segments (each pair's excess spread evenly over b's patches).
+    share: np.ndarray
 
 
 def _pairs_of(o: _Oriented, a: int) -> _Pairs:
@@ -248,11 +323,16 @@ def _pairs_of(o: _Oriented, a: int) -> _Pairs:
         e = o.rc[a] - o.r[a]
         order = [int(j) for j in np.argsort(e, kind="stable") if np.isfinite(e[j])]
         by_patch: List[List[Tuple[float, int, int]]] = [[] for _ in range(o.n_o)]
+        share = np.full(o.n_o, np.inf)
         for b in order:
             item = (float(e[b]), o.masks_o[b], b)
+            if o.bits_o[b]:
+                each = float(e[b]) / len(o.bits_o[b])
             for p in o.bits_o[b]:
                 by_patch[p].append(item)
-        got = o.pairs[a] = _Pairs(by_patch, [(float(e[b]), o.masks_o[b]) for b in order])
+                if each < share[p]:
+                    share[p] = each
+        got = o.pairs[a] = _Pairs(by_patch, [(float(e[b]), o.masks_o[b]) for b in order], share)
     return got
 
 
@@ -268,14 +348,21 @@ def cheapest_partner(o: _Oriented, part: Sequence[int], base: float, limit: floa
 
     Depth first on the other garment's lowest uncovered patch, each step a segment b
     holding it and an unassigned partner a, in the excess e = rc(a, b) - r(a) >= 0 (base
-    counts r(a)). Bound on what is left: each unassigned partner takes at least its
-    cheapest pair that still fits (a per-patch share bound as well cost more time than it
-    saved). States (uncovered patches, unassigned partners) reached again by another
+    counts r(a)). Before any search, the per-patch share bound (_Pairs.share) may prune
+    the whole partition. Bound on what is left: each unassigned partner takes at least its
+    cheapest pair that still fits (a per-patch share bound at every node as well cost
+    more time than it saved), and a step giving partner i a pair of excess e is pruned
+    when e plus the other partners' cheapest fitting pairs exceeds the limit (measured on
+    pants + leggings, both: 1.43 M -> 0.86 M second-stage nodes). States (uncovered patches, unassigned partners) reached again by another
     assignment are cut by a memo of their bound. Raises _OutOfBudget, unless
     ``anytime``: then the best cover found so far is returned.
     """
     k = len(part)
     lists = [_pairs_of(o, a) for a in part]
+    # Root bound (see _Pairs.share): prunes a partition before any search.
+    root = float(np.min([x.share for x in lists], axis=0).sum()) if lists else 0.0
+    if base + root > limit + tol:
+        return None, base + root
     by_patch = [x.by_patch for x in lists]
     cheapest = [x.cheapest for x in lists]
     n_o = o.n_o
@@ -305,11 +392,13 @@ def cheapest_partner(o: _Oriented, part: Sequence[int], base: float, limit: floa
             memo[key] = np.inf
             return np.inf
         need = 0.0
+        own = [0.0] * k  # each unassigned partner's cheapest pair that still fits
         for i in range(k):
             if not used >> i & 1:
                 for e, m in cheapest[i]:
                     if not m & cov:
                         need += e
+                        own[i] = e
                         break
                 else:
                     need = np.inf
@@ -323,10 +412,13 @@ def cheapest_partner(o: _Oriented, part: Sequence[int], base: float, limit: floa
             bit = 1 << i
             if used & bit:
                 continue
+            # The other unassigned partners still need at least this once i takes a pair
+            # (cov only grows, so their cheapest pair that fits only gets dearer).
+            others = need - own[i]
             for e, m, b in by_patch[i][p]:
-                if e > lim:
-                    if e < low:
-                        low = e  # sorted: every later pair of this partner costs at least this
+                if e + others > lim:
+                    if e + others < low:
+                        low = e + others  # sorted: every later pair of this partner costs at least this
                     break
                 if m & cov:
                     continue
@@ -346,6 +438,7 @@ def cheapest_partner(o: _Oriented, part: Sequence[int], base: float, limit: floa
         if not anytime:
             raise
         low = -np.inf
+    low = max(low, root)
     if best[1] is None:
         return None, base + low
     return (base + best[0], [(int(part[i]), int(b)) for i, b in best[1]]), base + low
@@ -370,7 +463,9 @@ def _fewer_partitions(sides: Dict[str, _Oriented], gap: float, tol: float, budge
             budget.spend(first)
         other = "B" if prefer == "A" else "A"
         if retry or first.used > 2 * SIDE_TRIAL_NODES:
-            child = budget.child(max(SIDE_TRIAL_NODES, first.used // 2))
+            # A garment that failed at the previous level rarely becomes the cheaper one:
+            # a smaller trial (measured: 0.9 M of 4 M nodes went to such trials on pants).
+            child = budget.child(max(SIDE_TRIAL_NODES, first.used // (2 if retry else 8)))
             try:
                 theirs = partitions(sides[other], gap, tol, child)
             except _OutOfBudget:
@@ -467,26 +562,52 @@ def complete(sides: Dict[str, _Oriented], side: str, parts: List[Partition], gap
     return value, pairs
 
 
+def _growth(counts: List[Tuple[str, float, int]]) -> float:
+    """The factor to the next level's gap (see COUNT_GROWTH) from the levels so far."""
+    if len(counts) < 2:
+        return GROWTH
+    (s0, g0, n0), (s1, g1, n1) = counts[-2:]
+    if s0 != s1 or n0 < 1 or n1 <= n0 or g1 <= g0:
+        return GROWTH
+    power = np.log(n1 / n0) / np.log(g1 / g0)
+    return float(min(GROWTH, max(MIN_GROWTH, COUNT_GROWTH ** (1.0 / power))))
+
+
 def search(prog: Program, lp: Relaxation, incumbent: Optional[np.ndarray], deadline: float, cancel=None,
            on_better: Optional[Callable[[np.ndarray, float], None]] = None,
-           on_bound: Optional[Callable[[float], None]] = None, node_limit: int = NODE_LIMIT) -> EnumerationResult:
+           on_bound: Optional[Callable[[float], None]] = None, node_limit: int = NODE_LIMIT,
+           reuse: bool = False) -> EnumerationResult:
     """Prove ``incumbent`` (column indices, or None) optimal or find the optimum; see module doc.
 
     on_better(chosen, cost) on each better cover; on_bound(bound) after each level.
+    reuse: start from what the previous search (with reuse) proved when that is still
+    valid for ``prog`` (see _Learned: a re-solve after a rejection), and keep what this
+    one proves for the next.
     Costs are without the fixed pairs' (as prog.cost). Without an incumbent the levels
     stop COMPLETION_RESERVE of the time early, for the completion heuristic (complete)
     if they found no cover.
     """
     red = reduced_program(prog, lp)
+    learned = None
+    if reuse:
+        got = _reusable(red, lp)
+        if got is not None:
+            learned, red = got
     start = time.perf_counter()
     best = None if incumbent is None else np.asarray(incumbent, dtype=np.int64)
     reserve = COMPLETION_RESERVE * max(0.0, deadline - start) if best is None else 0.0
     budget = _Budget(node_limit, deadline - reserve, cancel)
     sides = {s: _orient(red, s) for s in ("A", "B")}
+    if learned is not None:
+        for s_ in sides:
+            sides[s_].memo = dict(learned.memos[s_])  # copies: another search may hold the originals
     finite = red.rc[np.isfinite(red.rc)]
     # No cover has a larger reduced-cost sum: a level this wide that finds nothing proves infeasibility.
     cap = min(red.n_a, red.n_b) * float(finite.max(initial=0.0)) + red.tol
-    best_rc = np.inf if best is None else float(np.maximum(lp.reduced[best], 0.0).sum())
+    if best is None:
+        best_rc = np.inf
+    else:  # in red's reduced costs (the previous search's when reused)
+        best_rc = float(red.rc[np.isin(red.col, best)].sum())
     top = min(cap, best_rc)
     gap = min(top, max(FIRST_GAP * abs(red.S), 1e-3))
     proven = -np.inf  # every cover's reduced-cost sum exceeds this
@@ -495,6 +616,30 @@ def search(prog: Program, lp: Relaxation, incumbent: Optional[np.ndarray], deadl
     retry = True  # the other garment's enumeration completed at the previous level
     last = None  # (garment, partitions) of the last completed level
     levels = 0
+    counts: List[Tuple[str, float, int]] = []  # (garment, gap, partitions) per completed level
+    if learned is not None:
+        known, proven, counts = dict(learned.known), learned.proven, list(learned.counts)
+        if np.isfinite(proven):
+            # A small first step: the rejection usually costs little, and too wide a
+            # level may not finish at all (measured on the bundled pair: 5 M nodes for
+            # one level at x1.2 vs 4.7 M for the whole search without reuse).
+            gap = min(top, max(gap, proven * MIN_GROWTH))
+            if on_bound is not None:
+                on_bound(red.S + proven - red.tol)
+
+    def result(status: str) -> EnumerationResult:
+        global _learned
+        if reuse and status != "infeasible":
+            done = proven
+            if status == "optimal":  # every cover sums to at least best_rc (less 1e-12)
+                done = max(proven, best_rc - red.tol)
+            _learned = _Learned(red, {s_: sides[s_].memo for s_ in sides}, known, done, counts)
+        chosen = None if status == "infeasible" else best
+        if status == "optimal":
+            return EnumerationResult(status, best, float(prog.cost[best].sum()), levels, budget.used)
+        if status == "infeasible":
+            return EnumerationResult(status, None, np.inf, levels, budget.used)
+        return EnumerationResult(status, chosen, bound(), levels, budget.used)
 
     def better(value: float, o: _Oriented, pairs: List[Tuple[int, int]]) -> None:
         nonlocal best, best_rc
@@ -523,21 +668,22 @@ def search(prog: Program, lp: Relaxation, incumbent: Optional[np.ndarray], deadl
                     better(found[0], o, found[1])
         except _OutOfBudget:
             if cancel is not None and cancel.is_set():
-                return EnumerationResult("cancelled", best, bound(), levels, budget.used)
+                return result("cancelled")
             if best is None and last is not None:
                 extra = _Budget(3 * COMPLETION_NODES, deadline, cancel)
                 found = complete(sides, last[0].side, last[1], proven, red.tol, extra)
                 budget.used += extra.used
                 if found is not None:
                     better(found[0], last[0], found[1])
-            return EnumerationResult("bounded", best, bound(), levels, budget.used)
+            return result("bounded")
         levels += 1
         last = (o, parts)
+        counts.append((o.side, gap, len(parts)))
         if best is not None and best_rc <= gap + red.tol:
-            return EnumerationResult("optimal", best, float(prog.cost[best].sum()), levels, budget.used)
+            return result("optimal")
         proven = gap
         if on_bound is not None:
             on_bound(bound())
         if gap >= cap:
-            return EnumerationResult("infeasible", None, np.inf, levels, budget.used)
-        gap = min(top, gap * GROWTH)
+            return result("infeasible")
+        gap = min(top, gap * _growth(counts))
