@@ -870,9 +870,10 @@ class MainWindow(QMainWindow):
                 self.log.log(f"garment {side}: cannot show {scene.MODE_TITLES[mode].lower()} ({exc})")
                 mode = scene.INPUT
                 verts, faces, rgb, keys = scene.input_mesh(g)
-            # Same faces as last time: recolour only; new faces (another garment, or a
-            # reconstruction of another design): rebuild, and reframe for a new garment.
-            identity = (id(g), id(design) if mode == scene.RECONSTRUCTION else None, len(faces))
+            # Same mesh as last time: recolour only; another mesh (another garment, a
+            # reconstruction of another design, or the layout's smoothed cut of the input
+            # after Decompose, whose vertices differ): rebuild, reframe for a new garment.
+            identity = (id(g), id(design) if mode == scene.RECONSTRUCTION else None, len(faces), id(verts))
             previous = self._shown.get(side)
             if previous is None or previous[0] != identity or not view.has_mesh():
                 view.show_mesh(verts, faces, rgb, keys, reset_camera=previous is None or previous[0][0] != id(g))

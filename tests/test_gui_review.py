@@ -215,3 +215,17 @@ def test_recovery_file_is_offered_at_start(make_window, tmp_path, monkeypatch):
     w.offer_recovery()
     assert w.document.design is not None and len(w.rows) == 3
     assert w.document.is_dirty()  # recovered work is unsaved work
+
+
+def test_patch_views_show_the_layouts_smoothed_cut_not_the_input_vertices(window, qtbot):
+    import dataclasses
+
+    w = window
+    w.set_mode(scene.PATCHES)  # the input vertices are on screen now
+    d = w.document.design
+    cut = d.garment_a.vertices + np.array([0.0, 0.001, 0.0])  # as if the cut had moved every vertex
+    w.document.reset(dataclasses.replace(d, layout_a=dataclasses.replace(d.layout_a, vertices=cut)))
+    w.set_mode(scene.INPUT)
+    w.set_mode(scene.PATCHES)
+    np.testing.assert_allclose(np.asarray(w.views["A"]._mesh.points), cut)
+    np.testing.assert_allclose(np.asarray(w.views["B"]._mesh.points), d.garment_b.vertices)
