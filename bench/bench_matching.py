@@ -5,8 +5,10 @@ rectangle), 300 candidate segments each (every patch, every neighbour pair, then
 connected groups of 3-6 patches); fine outline ~200 vertices, coarse = its corners.
 
 Prints: distance matrix time (both levels, direct and mirrored), the fast distance's
-error against the exact one on a sample, the IP's time to proven optimum (or its gap at
-the time limit), its history, and a re-solve after rejecting one chosen pair.
+error against the exact one on a sample (fine level: the production setting
+segment_distance.LARGE_TOLERANCE and the guaranteed tolerance 1e-3, direct and
+mirrored), the IP's time to proven optimum (or its gap at the time limit), its history,
+and a re-solve after rejecting one chosen pair.
 Targets: distance 300 x 300 < 2 s; IP optimal < 10 s; re-solve < 3 s.
 Also prints os.getloadavg(): on a shared machine wall times are inflated by the load.
 
@@ -16,10 +18,12 @@ decomposed from the meshes: distance matrix time, IP to proven optimum with its 
 time, re-solve after rejecting one chosen pair.
 
     .venv/bin/python bench/bench_matching.py [--seeds 0 1] [--time-limit 30] [--real [NAMES]]
-        [--distance-only] [--repeat N]
+        [--distance-only] [--repeat N] [--fine-pairs N] [--guaranteed]
 
 --distance-only skips the IPs (distance time and errors only); --repeat N reports the
-median distance time of N runs.
+median distance time of N runs; --fine-pairs N sets the n x n sample of the fine-level
+error (real instances too; default 12); --guaranteed also times the whole matrix with
+every large pair within 1e-3 (LARGE_TOLERANCE = 1e-3).
 """
 
 from __future__ import annotations
@@ -34,7 +38,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from engine.distance.segment_distance import (COARSE_REFINE_MAX_VERTICES, scale_distance,  # noqa: E402
+from engine.distance import segment_distance  # noqa: E402
+from engine.distance.segment_distance import (COARSE_REFINE_MAX_VERTICES, FINE_REFINE_MAX_VERTICES,  # noqa: E402
+                                              FINE_SAMPLES, scale_distance,
                                               shape_distances)
 from engine.distance.turning import turning_distance_exact  # noqa: E402
 from engine.matching import solve_matching  # noqa: E402
@@ -55,13 +61,47 @@ def distances(fa, ca, aa, fb, cb, ab, lam=0.2, beta=1.0, repeat=1):
     return D, float(np.median(walls)), float(np.median(cpus))
 
 
-def fine_error(fa, fb, n=12):
-    from engine.distance.turning import turning_distance_matrix
+def exact_fine(fa, fb, mirror=False):
+    """(n, m) exact turning distances by the full sweep of every critical shift (the
+    small-pair method, itself checked against turning_distance_exact to 2e-13), on the
+    turning functions without their straight vertices: fast enough for 200-vertex outlines."""
+    from engine.distance.turning import (Vertices, merged_turning, mirrored_turning, sweep_block,
+                                         turning_functions)
 
-    exact = np.array([[turning_distance_exact(a, b) for b in fb[:n]] for a in fa[:n]])
-    fast = turning_distance_matrix(fa[:n], fb[:n])
-    e = fast - exact
-    return float(np.abs(e).max()), float(np.abs(e).mean()), float(exact.mean())
+    ta = [merged_turning(t) for t in turning_functions(fa)]
+    ta = [mirrored_turning(t) for t in ta] if mirror else ta
+    tb = [merged_turning(t) for t in turning_functions(fb)]
+    out = np.empty((len(ta), len(tb)))
+    for i, A in enumerate(ta):
+        VA = Vertices.of([A])
+        for j, B in enumerate(tb):
+            VB = Vertices.of([B])
+            out[i, j] = sweep_block(VA.pos[None], VA.jump, VB.pos, VB.jump, VA.var[:, None] + VB.var[None, :])[0, 0, 0]
+    return np.sqrt(np.maximum(out, 0.0))
+
+
+def fine_error(fa, fb, n=12):
+    """{setting: (max |err|, most negative err, mean |err|)} of the fine level on n x n
+    pairs, direct and mirrored, for the production setting and the guaranteed one; and
+    the mean exact distance."""
+    from engine.distance.turning import turning_distance_matrices
+
+    exact = [exact_fine(fa[:n], fb[:n], m) for m in (False, True)]
+    out = {}
+    for label, tol in (("production", segment_distance.LARGE_TOLERANCE), ("guaranteed 1e-3", 1e-3)):
+        fast = turning_distance_matrices(fa[:n], fb[:n], (False, True), samples=FINE_SAMPLES,
+                                         refine_max_vertices=FINE_REFINE_MAX_VERTICES, tolerance=tol)
+        e = np.concatenate([(f - x).ravel() for f, x in zip(fast, exact)])
+        out[label] = (float(np.abs(e).max()), float(e.min()), float(np.abs(e).mean()))
+    return out, float(np.mean(exact))
+
+
+def print_fine_error(fa, fb, n):
+    errs, dmean = fine_error(fa, fb, n)
+    for label, (emax, emin, emean) in errs.items():
+        print(f"  fine-level {label} vs exact ({n} x {n}, direct + mirrored): max |err| {emax:.2e}, most negative "
+              f"{emin:.1e}, mean {emean:.2e} (mean d {dmean:.3f})")
+    return errs["production"][0]
 
 
 def coarse_error(ca, cb, n=40):
@@ -131,19 +171,36 @@ def cpu() -> float:
     return t.user + t.system + t.children_user + t.children_system
 
 
-def real_run(name, inst, time_limit, distance_only=False, repeat=1):
+def real_matrix_time(sa, sb, st, repeat):
+    """(D, median wall s, median CPU s) of the production distance matrix."""
     from engine.distance import distance_matrix_with_mirror
 
-    sa, sb, na, nb, st = inst
     walls, cpus = [], []
     for _ in range(max(1, repeat)):
         t0, c0 = time.perf_counter(), cpu()
         D, _ = distance_matrix_with_mirror(sa, sb, lam=st.lam, beta=st.beta, allow_mirror=st.allow_mirror)
         walls.append(time.perf_counter() - t0)
         cpus.append(cpu() - c0)
-    wall, used = float(np.median(walls)), float(np.median(cpus))
+    return D, float(np.median(walls)), float(np.median(cpus))
+
+
+def real_run(name, inst, time_limit, distance_only=False, repeat=1, fine_pairs=12, guaranteed=False):
+    sa, sb, na, nb, st = inst
+    D, wall, used = real_matrix_time(sa, sb, st, repeat)
     print(f"{name}: {len(sa)} x {len(sb)} segments, {na} + {nb} patches")
     print(f"  distance matrix: {wall:.2f} s wall, {used:.2f} s CPU" + (f" (median of {repeat})" if repeat > 1 else ""))
+    if guaranteed:
+        kept = segment_distance.LARGE_TOLERANCE
+        segment_distance.LARGE_TOLERANCE = 1e-3
+        try:
+            _, gwall, gused = real_matrix_time(sa, sb, st, 1)
+        finally:
+            segment_distance.LARGE_TOLERANCE = kept
+        print(f"  distance matrix, every large pair within 1e-3: {gwall:.2f} s wall, {gused:.2f} s CPU")
+    if fine_pairs:
+        fine = [np.asarray(s.flattening.polygon, dtype=float) for s in sa], \
+            [np.asarray(s.flattening.polygon, dtype=float) for s in sb]
+        print_fine_error(*fine, fine_pairs)
     out = [name, used]
     if distance_only:
         return out + [""] + [float("nan")] * 2 + [""] + [float("nan")] * 2
@@ -172,6 +229,8 @@ def main():
     ap.add_argument("--real", nargs="*", default=None, help="real instances only (names; none = all)")
     ap.add_argument("--distance-only", action="store_true", help="time the distance matrix only, no IP")
     ap.add_argument("--repeat", type=int, default=1, help="distance timings: median of this many runs")
+    ap.add_argument("--fine-pairs", type=int, default=12, help="fine-level error sample: n x n pairs (0: none)")
+    ap.add_argument("--guaranteed", action="store_true", help="also time the matrix with LARGE_TOLERANCE = 1e-3")
     args = ap.parse_args()
     import os
 
@@ -184,7 +243,8 @@ def main():
         if inst is None:
             print(f"{name}: neither {path} nor its meshes found, skipped")
             continue
-        real_rows.append(real_run(name, inst, args.time_limit, args.distance_only, args.repeat))
+        real_rows.append(real_run(name, inst, args.time_limit, args.distance_only, args.repeat, args.fine_pairs,
+                                  args.guaranteed))
     if real_rows:
         print(f"{'real':>10} {'dist CPU':>8} | {'IP':>9} {'wall':>6} {'CPU':>6} | {'re-solve':>9} {'wall':>6} {'CPU':>6}")
         for r in real_rows:
@@ -197,13 +257,12 @@ def main():
         sa, fa, ca, aa = voronoi_garment(30, 300, 6, rng, "A")
         sb, fb, cb, ab = voronoi_garment(30, 300, 6, rng, "B")
         D, t_dist, cpu_dist = distances(fa, ca, aa, fb, cb, ab, repeat=args.repeat)
-        emax, emean, dmean = fine_error(fa, fb)
         cmax, cmean = coarse_error(ca, cb)
         print(f"seed {seed}: {len(sa)} x {len(sb)} segments, fine {np.mean([len(f) for f in fa]):.0f} vertices, "
               f"coarse {np.mean([len(c) for c in ca]):.1f}")
         print(f"  distance matrix (fine + coarse, direct + mirrored): {t_dist:.2f} s wall, {cpu_dist:.2f} s CPU"
               + (f" (median of {args.repeat})" if args.repeat > 1 else ""))
-        print(f"  fine-level fast vs exact (12 x 12): max |err| {emax:.2e}, mean {emean:.2e} (mean d {dmean:.3f})")
+        emax = print_fine_error(fa, fb, args.fine_pairs) if args.fine_pairs else float("nan")
         print(f"  coarse-level fast vs exact (40 x 40, direct + mirrored): max |err| {cmax:.2e}, mean {cmean:.2e}")
         if args.distance_only:
             rows.append((seed, cpu_dist, emax) + ("", float("nan")) * 4)

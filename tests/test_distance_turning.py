@@ -59,10 +59,11 @@ def test_zero_for_rotated_shifted_scaled_and_restarted_copies():
     Q = np.roll(Q, 4, axis=0)
     assert turning_distance_exact(P, Q) < 1e-9
     assert turning_distance_matrix([P], [Q])[0, 0] < 1e-6
-    # large polygons (grid path, no exact refinement) also see the copy as identical
+    # resampled copies too (their straight vertices are dropped), and on the grid path
     big = np.vstack([np.linspace(P[i], P[(i + 1) % 9], 8, endpoint=False) for i in range(9)])
     big_q = np.roll(2.0 * big @ np.array([[c, -s], [s, c]]).T, 17, axis=0)
-    assert turning_distance_matrix([big], [big_q])[0, 0] < 1e-3
+    assert turning_distance_matrix([big], [big_q])[0, 0] < 1e-6
+    assert turning_distance_matrix([P], [Q], refine_max_vertices=3)[0, 0] < 1e-6
 
 
 def test_mirror_of_an_l_shape():
@@ -108,15 +109,46 @@ def test_direct_and_mirrored_together_equal_the_separate_calls():
                        atol=1e-9)
 
 
-def test_large_pairs_estimate_is_close_to_exact():
-    # Resampled polygons (collinear vertices) take the FFT path; their exact distance is
-    # the one of the corner polygons.
+def test_resampled_polygons_are_exact_as_their_corner_polygons():
+    # Straight vertices are dropped before choosing a method: a resampled outline is as
+    # small, and as exact, as its corner polygon.
     rng = np.random.default_rng(8)
     P = [random_polygon(rng, int(n)) for n in rng.integers(4, 9, 6)]
     dense = [np.vstack([np.linspace(p[i], p[(i + 1) % len(p)], 6, endpoint=False) for i in range(len(p))]) for p in P]
     exact = np.array([[turning_distance_exact(a, b) for b in P[3:]] for a in P[:3]])
-    fast = turning_distance_matrix(dense[:3], dense[3:])
-    assert np.abs(fast - exact).max() < 2e-2  # an estimate: the grid misses sharp minima by up to a cell
+    assert np.abs(turning_distance_matrix(dense[:3], dense[3:]) - exact).max() < 1e-9
+
+
+def convex_polygon(rng, n):
+    """A random convex counter-clockwise polygon (an ellipse's points at random angles)."""
+    ang = np.sort(rng.uniform(0.0, 2 * np.pi, n))
+    return np.c_[rng.uniform(1.0, 2.0) * np.cos(ang), np.sin(ang)]
+
+
+def test_production_path_agrees_with_exact_within_1e3_on_random_polygons_up_to_100_vertices():
+    # Jagged (star-shaped) and convex polygons of 17-100 vertices take the large-pair path
+    # (the grid bound and exact local sweeps), a few of them against near copies of
+    # themselves: every distance within 1e-3 of the reference and never below it.
+    rng = np.random.default_rng(17)
+    for make in (random_polygon, convex_polygon):
+        A = [make(rng, int(n)) for n in rng.integers(17, 101, 6)]
+        B = [make(rng, int(n)) for n in rng.integers(17, 101, 5)] + [A[0] + 1e-6 * rng.standard_normal(A[0].shape)]
+        direct, mirrored = turning_distance_matrices(A, B, (False, True))
+        for fast, mir in ((direct, False), (mirrored, True)):
+            exact = np.array([[turning_distance_exact(mirror_polygon(a) if mir else a, b) for b in B] for a in A])
+            assert (fast - exact).max() <= 1e-3 and (fast - exact).min() > -1e-9
+        assert direct[0, -1] < 1e-2  # the near copy
+
+
+def test_a_looser_tolerance_is_kept_and_the_estimate_stays_available():
+    rng = np.random.default_rng(19)
+    A = [random_polygon(rng, int(n)) for n in rng.integers(40, 81, 4)]
+    B = [random_polygon(rng, int(n)) for n in rng.integers(40, 81, 4)]
+    exact = np.array([[turning_distance_exact(a, b) for b in B] for a in A])
+    loose = turning_distance_matrix(A, B, tolerance=2e-2)
+    assert (loose - exact).max() <= 2e-2 and (loose - exact).min() > -1e-9
+    estimate = turning_distance_matrix(A, B, tolerance=None)  # the FFT estimate: no bound
+    assert np.abs(estimate - exact).max() < 0.1
 
 
 def test_batched_turning_functions_equal_the_single_ones():

@@ -23,12 +23,22 @@ from .turning import clean_polygon, turning_distance_matrices
 # whose coarse level fell back to the fine boundary (see _polygons).
 COARSE_SAMPLES = 256
 FINE_SAMPLES = 256
+# The large pairs' accuracy: None keeps the FFT estimate (measured on three real designs,
+# 2 x 90 000 pairs each: max error 1e-2, mean 1e-4 to 1e-3, see bench); 1e-3 guarantees
+# every large pair within 1e-3 of the exact distance (turning.py), but costs 2-6x the
+# estimate on real outlines (4.4-5.3 s for a 300 x 300 design with 60-200-vertex outlines,
+# 13 s with 100-260) and would break the 2 s budget of the whole matrix.
+LARGE_TOLERANCE = None
 # Coarse polygons of real designs have up to ~20 corners: every pair with both polygons up
 # to this size is exact (all critical shifts, see turning.py). Measured on the coarse
 # pairs of three real designs and a synthetic one, 2 x 90 000 pairs each: max error 2.4e-13
 # against an independent exact sweep, 2.1e-13 against turning_distance_exact on 5 000 of
 # them (the former grid refinement: up to 1e-3).
 COARSE_REFINE_MAX_VERTICES = 32
+# The same for the fine level, counted once straight vertices are dropped: a resampled
+# straight-edged outline (the synthetic instances: 200 vertices, 3-29 corners) is exact at
+# the cost of its corner polygon.
+FINE_REFINE_MAX_VERTICES = 32
 
 
 def scale_distance(areas_a: np.ndarray, areas_b: np.ndarray) -> np.ndarray:
@@ -59,11 +69,14 @@ def shape_distances(fine_a, coarse_a, fine_b, coarse_b, lam: float, mirrors: Seq
     progress = progress or no_progress
     # The two levels take about the same time (measured 0.4-1.0 s each on 300 x 300).
     d_fine = turning_distance_matrices(fine_a, fine_b, mirrors, samples=FINE_SAMPLES,
-                                       progress=SubProgress(progress, 0.0, 0.5, "fine: "), cancel=cancel)
+                                       refine_max_vertices=FINE_REFINE_MAX_VERTICES,
+                                       progress=SubProgress(progress, 0.0, 0.5, "fine: "), cancel=cancel,
+                                       tolerance=LARGE_TOLERANCE)
     check(cancel)
     d_coarse = turning_distance_matrices(coarse_a, coarse_b, mirrors, samples=COARSE_SAMPLES,
                                          refine_max_vertices=COARSE_REFINE_MAX_VERTICES,
-                                         progress=SubProgress(progress, 0.5, 1.0, "coarse: "), cancel=cancel)
+                                         progress=SubProgress(progress, 0.5, 1.0, "coarse: "), cancel=cancel,
+                                         tolerance=LARGE_TOLERANCE)
     return [(1.0 - lam) * f + lam * c for f, c in zip(d_fine, d_coarse)]
 
 

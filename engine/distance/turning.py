@@ -11,38 +11,70 @@ invariant to translation, rotation, scale and the choice of starting vertex. For
 shift t the best rotation is c* = -mean(thetaA(. + t) - thetaB), leaving
 h(t) = integral f^2 - (integral f)^2 with f(s) = thetaA(s + t) - thetaB(s).
 
-Three evaluations:
+Evaluations:
 - :func:`turning_distance_exact` (the reference): integral f^2 is piecewise *linear* in t
   between the critical shifts where a vertex of A meets a vertex of B (its t-derivative
   only changes when a breakpoint crosses another), and integral f is linear in t
   everywhere (the 2 pi jump adds tau * t), so h is concave between events and its minimum
   lies at an event. Evaluating h exactly at all O(nm) events gives the exact optimum.
-- :func:`turning_distance_matrix`, small pairs (both polygons with few vertices: the
-  coarse level), exact, all pairs at once. With phi(s) = theta(s) - tau s (periodic when
-  both polygons turn by the same tau), phi' = sum_i J_i delta(s - a_i) - tau (J_i the
-  exterior angle at vertex a_i), so phi's Fourier coefficients are
-  sum_i J_i exp(-2 pi i k a_i) / (2 pi i k) and, summing the series,
+- :func:`turning_distance_matrix`, small pairs (both polygons with few vertices once their
+  straight vertices are dropped: the coarse level, resampled straight-edged outlines),
+  exact, all pairs at once. With phi(s) = theta(s) - tau s (periodic when both polygons
+  turn by the same tau), phi' = sum_i J_i delta(s - a_i) - tau (J_i the exterior angle at
+  vertex a_i), so phi's Fourier coefficients are sum_i J_i exp(-2 pi i k a_i) / (2 pi i k)
+  and, summing the series,
 
       h(t) = var(phiA) + var(phiB) - sum_{i,j} w_ij B2({t - t_ij}),
       t_ij = (a_i - b_j) mod 1,  w_ij = JA_i JB_j,  B2(x) = x^2 - x + 1/6,
 
-  a parabola (curvature -2 tau^2) plus hinges at the events. With the events of a pair
-  sorted, h at the k-th event is, exactly (c0 = var(phiA) + var(phiB); W_k, V_k: running
-  sums of w and w t up to k; tau^2 = sum w, S1 = sum w t, S2 = sum w t^2),
+  a parabola (curvature -2 tau^2) plus hinges at the events, convex where w_ij > 0. With
+  the events of a pair sorted, h at the k-th event is, exactly (c0 = var(phiA) +
+  var(phiB); W_k, V_k: running sums of w and w t up to k; tau^2 = sum w, S1 = sum w t,
+  S2 = sum w t^2),
 
       h_k = c0 - tau^2 / 6 - S2 + S1 + t_k (2 S1 - tau^2 - tau^2 t_k) + 2 (t_k W_k - V_k),
 
   so one sort and two running sums per pair give h at every critical shift: the exact
   optimum, in O(nm log nm) instead of the reference's O(n m^2). Mirroring A only moves
   its vertices to -a_i (the exterior angles stay), so both placements share the weights.
-- :func:`turning_distance_matrix`, large pairs (the fine boundaries): both functions are
-  sampled (cell averages) at N uniform arc lengths, h(t) = var(phiA) + var(phiB) -
-  2 cov(phiA(. + t), phiB), and the circular cross-correlation for all N shifts comes from
-  one FFT product (the integrals of phi and phi^2 are exact; only the correlation is
-  sampled). The grid optimum is then lowered to the exact value at the critical shifts of
-  the sharpest corners near it when that is smaller: an estimate, not a bound (measured
-  on the bundled and synthetic designs, 2 x 90 000 pairs each: max error 1e-2, mean 1e-3
-  and 3e-4).
+- :func:`turning_distance_matrix`, large pairs (the fine boundaries), within a tolerance
+  (1e-3 by default): never below the exact distance, at most the tolerance above it (up to
+  rounding, about 1e-13 in h). On N cells of width 1/N (N a power of two, so a * N is
+  exact), with cell means of phi and each vertex's cell alpha_i and position x_i in it,
+
+      h(d / N) = hN(d) - (2 / N) sum_{alpha_i - beta_j = d} w_ij (min(x_i, y_j) - x_i y_j)
+
+  exactly, hN(d) = var(phiA) + var(phiB) - (2 / N) sum_k meanA_{k+d} meanB_k
+  + tauA sum JA x (1 - x) / N^2 + tauB sum JB y (1 - y) / N^2 - tauA tauB / (6 N^2): the
+  grid correlation of the cell means, corrected by the vertex pairs on the diagonal d of
+  cells (the cell-mean residuals of two step functions overlap only there). As
+  0 <= min(x, y) - x y <= 1/4, h(d / N) >= hN(d) - P(d) / (2 N), P(e) the sum of the
+  positive w_ij with alpha_i - beta_j = e; between two grid shifts h is concave but for its
+  convex hinges, each dipping below the chord by at most w / (2 N), and the events of cell
+  [d / N, (d + 1) / N] lie on the diagonals d and d + 1. Hence over that cell
+
+      h >= min(M(d), M(d + 1)),  M = hN - (P(e - 1) / 2 + P(e) + P(e + 1) / 2) / N,
+
+  and M for all shifts of many pairs is one inverse FFT of three spectrum products (the
+  cell means; the cell sums of the positive exterior angles; of the negative ones, as
+  convex-convex and concave-concave pairs make P). Every cell next to a shift with
+  M < (sqrt(h_best) - tol)^2 is then swept exactly, h_best the best exact value found
+  (first against the grid minimum plus a typical slack, then once more if the exact
+  minimum calls for it): h at a window's two ends from the identity (the vertex pairs of
+  the two end diagonals), and at each event inside from the sorted events,
+
+      h(t0 + u) = h(t0) + s u - tau^2 u^2 + 2 sum_{u_l <= u} w_l (u - u_l),
+
+  s fixed by the far end. Each swept value is h at a real shift and every shift left out
+  has h >= (sqrt(h_best) - tol)^2, so 0 <= d_found - d_exact <= tol. A pair whose bound
+  leaves more than a quarter of the circle (very jagged polygons) is swept whole. Cost on
+  real outlines (60-260 vertices): 2-5 s for 300 x 300 pairs and both placements, about
+  4x the estimate's.
+- ``tolerance=None``: the former estimate on the same grid, both functions sampled (cell
+  averages) and the circular cross-correlation for all N shifts from one FFT product; the
+  grid optimum is then lowered to the exact value at the critical shifts of the sharpest
+  corners near it when that is smaller: not a bound (measured on the bundled and synthetic
+  designs: max error 1e-2, mean 1e-3 and 3e-4).
 """
 
 from __future__ import annotations
@@ -495,7 +527,7 @@ def _sweep_tiles(count_a: np.ndarray, count_b: np.ndarray, tile: int = SWEEP_TIL
                     yield ga[r:r + rows], gc
 
 
-# ---------------------------------------------------------------- fast, batched (large pairs)
+# ---------------------------------------------------------------- large pairs: the FFT estimate
 class ExactTable:
     """Exact h(t) for many (A, B, t) at once.
 
@@ -639,15 +671,447 @@ def _grid_refined(SA: Sampled, SB: Sampled, samples: int, check_cancel, report, 
     return np.maximum(h, 0.0)
 
 
+# ---------------------------------------------------------------- large pairs: a grid bound, exact local sweeps
+# The guarantee of the large pairs: the reported distance is at most this above the exact
+# one (never below it).
+TOLERANCE = 1e-3
+# FFT blocks of about this many grid values (A rows x B columns x N); the product, the
+# bound and the candidate mask are reused from block to block.
+BOUND_BLOCK = 1 << 18
+# Windows are swept in groups of about this many slots (events padded to the longest window
+# of the group): the group's work arrays stay in the cache.
+WINDOW_SLOTS = 1 << 14
+# Candidate cells closer than this many cells are swept as one window (the cells between
+# cost less than a second window's vertex pass).
+WINDOW_GAP = 1
+# A pair whose candidate cells cover more than this fraction of the circle (the grid bound
+# is too loose: very jagged polygons) is swept whole instead.
+FULL_SWEEP_FRACTION = 0.25
+# First threshold: the grid minimum plus this times (sum of the positive angles of A x of
+# B + the same for the negative ones) / N, a typical gap between the bound and the exact
+# minimum; a pair whose exact minimum lands higher gets a second pass. Measured on real
+# outlines at N = 256 and 512: half this doubles the second passes (7% of the pairs), twice
+# it the swept cells, both about 15% slower.
+SLACK_FACTOR = 1.0 / 32.0
+U64_MAX = np.uint64(0xFFFFFFFFFFFFFFFF)
+
+
+def _ragged(counts: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """(owner (T,), first (k,)) for counts (k,): entry t belongs to item owner[t], item k's
+    entries start at first[k] (T = counts.sum())."""
+    first = np.cumsum(counts) - counts
+    return np.repeat(np.arange(len(counts)), counts), first
+
+
+def _cell_sums(count: np.ndarray, cell: np.ndarray, values: np.ndarray, N: int) -> np.ndarray:
+    """(k, N) sums of ``values`` (V,) per polygon and cell (polygon k owns count[k] entries)."""
+    out = np.zeros((len(count), N))
+    np.add.at(out, (np.repeat(np.arange(len(count)), count), cell), values)
+    return out
+
+
+@dataclass
+class Grid:
+    """Turning functions on N uniform cells of arc length (N a power of two: a * N is exact).
+
+    spec: (3, k, N // 2 + 1) rfft of, per cell: the mean of phi (minus its overall mean),
+    the sum of the positive exterior angles of its vertices, the sum of the negative ones
+    (as positive numbers); smooth: (2, k, N) the last two smoothed by [1/2, 1, 1/2]
+    (cyclically); base: (k,) var(phi) + tau / N^2 sum J x (1 - x) (the constant of the
+    grid identity, module doc); total, count: (k,); start: (k + 1,); pos, jump, frac: (V,)
+    vertex arc lengths, exterior angles and positions within their cell, cell: (V,) int;
+    polygon k's vertices are start[k]:start[k + 1]; tv: (2, k) sums of the positive and of
+    the negative exterior angles per polygon; vert: (5, V) pos, jump, frac and the positive
+    and negative parts of jump, stacked (one gather moves them all).
+    """
+
+    N: int
+    spec: np.ndarray
+    smooth: np.ndarray
+    base: np.ndarray
+    total: np.ndarray
+    count: np.ndarray
+    start: np.ndarray
+    pos: np.ndarray
+    jump: np.ndarray
+    frac: np.ndarray
+    cell: np.ndarray
+    tv: np.ndarray
+    vert: np.ndarray
+
+    @classmethod
+    def of(cls, funcs: Sequence[TurningFunction], N: int) -> "Grid":
+        st = Stacked.of(funcs)
+        mean, var = st.moments()
+        grid = np.arange(N + 1) / N
+        # theta is piecewise constant, so its antiderivative is piecewise linear: exact interp.
+        Ftheta = np.zeros_like(st.breaks)
+        np.cumsum(st.values * np.diff(st.breaks, axis=1), axis=1, out=Ftheta[:, 1:])
+        Fg = np.empty((len(funcs), N + 1))
+        for k, c in enumerate(st.count):
+            Fg[k] = np.interp(grid, st.breaks[k, :c + 1], Ftheta[k, :c + 1])
+        Fg -= 0.5 * st.total[:, None] * grid[None, :] ** 2
+        cells = np.diff(Fg, axis=1) * N - mean[:, None]
+        inside = np.arange(st.jumps.shape[1])[None, :] < st.count[:, None]
+        pos, jump = st.breaks[:, :-1][inside], st.jumps[inside]
+        cell = np.floor(pos * N).astype(np.int64)
+        frac = pos * N - cell
+        jplus, jminus = np.maximum(jump, 0.0), np.maximum(-jump, 0.0)
+        sums = np.stack([_cell_sums(st.count, cell, jplus, N), _cell_sums(st.count, cell, jminus, N)])
+        smooth = 0.5 * np.roll(sums, 1, axis=2) + sums + 0.5 * np.roll(sums, -1, axis=2)
+        spec = np.fft.rfft(np.concatenate([cells[None], sums]), axis=2)
+        corner = np.bincount(np.repeat(np.arange(len(funcs)), st.count), jump * frac * (1.0 - frac), len(funcs))
+        base = var + st.total * corner / (N * N)
+        return cls(N, spec, smooth, base, st.total, st.count, np.concatenate([[0], np.cumsum(st.count)]), pos, jump,
+                   frac, cell, sums.sum(axis=2), np.stack([pos, jump, frac, jplus, jminus]))
+
+
+@dataclass
+class Table:
+    """A Grid's polygons laid out for lookups by cell, as the B side of the bound and the
+    table side of the local sweeps.
+
+    cspec: (3, k, N // 2 + 1) conjugate spectra scaled so that the inverse FFT of
+    sum_c specA[c] * cspec[c] is the bound M (module doc); each polygon's vertices appear
+    three times, at arc lengths pos - 2, pos - 1, pos (vert: (3, 3V) arc length, exterior
+    angle, position in the cell), so the vertices of any run of up to 2N cells are one
+    contiguous range; look: (k * S, 4), S = 3N + 1: at row k S + c + 2N, for the extended
+    cell c in [-2N, N) of polygon k, its first vertex, the next cell's first vertex (as
+    floats, exact) and Grid.smooth there; base, total, count: (k,) as in the Grid.
+    """
+
+    cspec: np.ndarray
+    base: np.ndarray
+    total: np.ndarray
+    count: np.ndarray
+    vert: np.ndarray
+    look: np.ndarray
+    stride: int
+
+    @classmethod
+    def of(cls, g: Grid) -> "Table":
+        N, k = g.N, len(g.count)
+        cspec = np.conj(g.spec)
+        cspec[0] *= -2.0 / N
+        cspec[1:] *= -(1.0 / N) * (1.0 + np.cos(TWO_PI * np.arange(N // 2 + 1) / N))  # [1/2, 1, 1/2]
+        owner, first = _ragged(3 * g.count)
+        rank = np.arange(len(owner)) - first[owner]
+        m = g.count[owner]
+        src = g.start[:-1][owner] + rank % m
+        copy = rank // m - 2
+        xcell = g.cell[src] + copy * N
+        S = 3 * N + 1
+        cnt = np.zeros((k, S), dtype=np.int64)
+        np.add.at(cnt, (owner, xcell + 2 * N + 1), 1)
+        ptr = np.cumsum(cnt, axis=1).reshape(-1) + np.repeat(3 * g.start[:-1], S)
+        q = np.zeros((k, S, 2))
+        q[:, :3 * N] = np.tile(g.smooth, 3).transpose(1, 2, 0)
+        look = np.empty((k * S, 4))
+        look[:, 0] = ptr
+        look[:-1, 1] = ptr[1:]
+        look[-1, 1] = ptr[-1]
+        look[:, 2:] = q.reshape(-1, 2)
+        return cls(cspec, g.base, g.total, g.count, np.stack([g.pos[src] + copy, g.jump[src], g.frac[src]]), look, S)
+
+
+def _bound_block(X: Grid, Y: Table, rows: np.ndarray, scratch: Scratch) -> np.ndarray:
+    """(r, c, N) the bound M(d) of X polygons ``rows`` against every Y polygon, for every
+    grid shift d / N: the minimum of h over a cell is at least min(M(d), M(d + 1))."""
+    N, r, c = X.N, len(rows), Y.cspec.shape[1]
+    prod = scratch.get("prod", (r, c, N // 2 + 1), complex)
+    tmp = scratch.get("tmp", (r, c, N // 2 + 1), complex)
+    np.multiply(X.spec[0][rows, None, :], Y.cspec[0][None], out=prod)
+    for s in (1, 2):
+        np.multiply(X.spec[s][rows, None, :], Y.cspec[s][None], out=tmp)
+        prod += tmp
+    # The constant of the grid identity, through the zero frequency (irfft divides by N).
+    prod[:, :, 0] += N * (X.base[rows, None] + Y.base[None, :] - X.total[rows, None] * Y.total[None, :] / (6.0 * N * N))
+    return np.fft.irfft(prod, n=N, axis=2, out=scratch.get("bound", (r, c, N)))
+
+
+def _window_minima(X: Grid, Y: Table, ix: np.ndarray, iy: np.ndarray, d0: np.ndarray, d1: np.ndarray,
+                   m0: np.ndarray, m1: np.ndarray, scratch: Scratch) -> np.ndarray:
+    """(q,) the exact minimum of h over each window: the shifts d0 / N .. (d1 + 1) / N
+    (d0 < N, d1 - d0 < N - 1) of X polygon ix against Y polygon iy; m0, m1: (q,) the bound
+    M at d0 and d1 + 1.
+
+    h at both ends comes from the grid identity (M, the Q and c terms of the vertices in
+    the end cells), h between from the sorted events of the window (module doc).
+    """
+    N, Q = X.N, len(ix)
+    D = 1.0 / N
+    W = d1 - d0 + 1
+    Wt = W * D
+    # Every X vertex i of a window (its cell alpha): the Y vertices of the cells
+    # alpha - d1 - 1 (diagonal e = W) .. alpha - d0 (e = 0), one contiguous extended range.
+    nx = X.count[ix]
+    first1 = np.cumsum(nx) - nx
+    T1 = int(nx.sum())
+    vi = np.arange(T1) + np.repeat(X.start[ix] - first1, nx)
+    c0 = X.cell[vi] + np.repeat(iy * Y.stride + 2 * N - d0, nx)
+    L0 = np.take(Y.look, c0, axis=0)          # (T1, 4): first of cell e = 0, first after it, Q terms
+    LW = np.take(Y.look, c0 - np.repeat(W, nx), axis=0)  # the same for the cell e = W
+    V = np.take(X.vert, vi, axis=1)           # (5, T1): pos, jump, frac, jplus, jminus
+    lo = LW[:, 0].astype(np.int64)
+    cnt = L0[:, 1].astype(np.int64) - lo
+    first2 = np.cumsum(cnt) - cnt
+    T2 = int(cnt.sum())
+    # Per X vertex, what its events need: (5, T1) shift of the window start, jump, frac,
+    # window width, slot of its first event; repeated to its events in one go.
+    K = np.add.reduceat(cnt, first1)          # events per window (every window has >= 3 vertices)
+    L = max(int(K.max()), 1)
+    firstq = np.cumsum(K) - K
+    P = np.empty((5, T1))
+    P[0] = V[0] - np.repeat(d0 * D, nx)
+    P[1:3] = V[1:3]
+    P[3] = np.repeat(Wt, nx)
+    P[4] = np.repeat(np.arange(Q) * L - firstq, nx)  # slot = this + the event's index
+    E = np.repeat(P, cnt, axis=1)             # (5, T2)
+    vj = np.arange(T2) + np.repeat(lo - first2, cnt)
+    Ye = np.take(Y.vert, vj, axis=1)          # (3, T2): arc length, jump, frac
+    u = E[0] - Ye[0]                          # t - t0
+    w = E[1] * Ye[1]
+    wm = np.minimum(E[2], Ye[2])
+    wm -= E[2] * Ye[2]
+    wm *= w
+    C = np.zeros(T2 + 1)
+    np.cumsum(wm, out=C[1:])
+    # Per X vertex: its share of Q and of the correction c at both ends (e = 0: the last
+    # entries of its range, from the first of cell e = 0; e = W: the first ones, up to
+    # the first after cell e = W).
+    start0 = first2 + (L0[:, 0].astype(np.int64) - lo)  # first event of cell e = 0
+    stopW = first2 + (LW[:, 1].astype(np.int64) - lo)   # past the last event of cell e = W
+    ends = np.empty((T1, 2))
+    ends[:, 0] = V[3] * L0[:, 2] + V[4] * L0[:, 3] - 2.0 * (C[first2 + cnt] - C[start0])
+    ends[:, 1] = V[3] * LW[:, 2] + V[4] * LW[:, 3] - 2.0 * (C[stopW] - C[first2])
+    sums = np.add.reduceat(ends, first1, axis=0)
+    h0 = m0 + D * sums[:, 0]
+    h1 = m1 + D * sums[:, 1]
+    best = np.minimum(h0, h1)
+    if T2 == 0:
+        return best
+    slot = E[4].astype(np.int64) + np.arange(T2)
+    return np.minimum(best, _sorted_sweep(u, w, E[3], slot, K, L, Wt, h0, h1, X.total[ix] * Y.total[iy], scratch))
+
+
+def _sorted_sweep(u, w, wt, slot, K, L, Wt, h0, h1, tau2, scratch: Scratch) -> np.ndarray:
+    """(q,) min of h at the events inside each window, from h at its ends.
+
+    u, w, wt: (T,) the events' shifts from their window's start, weights, and window
+    widths; slot: (T,) their places in the (q, L) rows of the windows (K (q,) each, L =
+    K.max()); Wt: (q,) window widths; h0, h1: (q,) exact h at both ends; tau2: (q,)
+    tauA tauB. With W_k, V_k the running sums of w and w u,
+        h(u_k) = h0 + s u_k - tau^2 u_k^2 + 2 (u_k W_k - V_k),
+    s fixed by h1. Events outside (0 <= u < Wt) and the padding sort last with w = 0, u = Wt.
+    """
+    Q = len(K)
+    inside = (u >= 0.0) & (u < wt)
+    # Sort key: the bits of u >= 0 (ordered like u; shifted past the sign, so -0.0 is 0),
+    # with the slot in the low bits (events closer than u 2^-(52 - bits) may swap: h moves
+    # by ~1e-15).
+    bits = max(1, (L - 1).bit_length())
+    mask = np.uint64((1 << bits) - 1)
+    keys = scratch.get("keys", (Q, L), np.uint64)
+    keys.fill(U64_MAX)
+    flat = keys.reshape(-1)
+    flat[slot] = np.where(inside, u.view(np.uint64) << np.uint64(1), U64_MAX)
+    keys &= ~mask
+    keys |= scratch.arange(L).view(np.uint64)[None, :]
+    keys.sort(axis=1)
+    order = (keys & mask).view(np.int64)
+    order += (np.arange(Q) * L)[:, None]
+    z = scratch.get("z", (Q, L), complex)
+    z[:] = Wt[:, None]
+    zf = z.reshape(-1)
+    zf.real[slot] = np.where(inside, u, wt)
+    zf.imag[slot] = w * inside
+    zs = np.take(zf, order)  # (Q, L): u + i w, sorted
+    us = zs.real.copy()
+    # One complex running sum gives W_k (real part) and V_k (imaginary part).
+    zs.real = zs.imag
+    zs.imag *= us
+    run = np.cumsum(zs.reshape(-1)).reshape(Q, L)
+    run[1:] -= run[:-1, -1:].copy()  # back to per-window sums (the chunk keeps them small)
+    Wk, Vk = run.real, run.imag
+    s = (h1 - h0 + tau2 * Wt * Wt - 2.0 * (Wt * Wk[:, -1] - Vk[:, -1])) / Wt
+    h = us * Wk
+    h -= Vk
+    h *= 2.0
+    us *= s[:, None] - tau2[:, None] * us
+    h += us
+    return h0 + h.min(axis=1)
+
+
+def _windows(pair: np.ndarray, point: np.ndarray, N: int, gap: int = WINDOW_GAP):
+    """Candidate grid points (pair (p,), d (p,)) -> windows (pair (q,), d0 (q,), d1 (q,)).
+
+    Point d bounds cells d - 1 and d (module doc); runs of cells closer than ``gap`` + 1
+    become one window, cyclically (d0 < N, d1 may pass N).
+    """
+    key = np.unique(np.concatenate([pair * N + point, pair * N + (point - 1) % N]))
+    pair, cell = key // N, key % N
+    new = np.ones(len(key), dtype=bool)
+    new[1:] = (pair[1:] != pair[:-1]) | (cell[1:] - cell[:-1] > gap + 1)
+    first = np.nonzero(new)[0]
+    last = np.append(first[1:], len(key)) - 1
+    wp, d0, d1 = pair[first], cell[first], cell[last]
+    # The first run of a pair continues its last across N when the gap is small.
+    head = np.ones(len(wp), dtype=bool)
+    head[1:] = wp[1:] != wp[:-1]
+    tail = np.ones(len(wp), dtype=bool)
+    tail[:-1] = wp[1:] != wp[:-1]
+    hi, ti = np.nonzero(head)[0], np.nonzero(tail)[0]
+    join = (hi != ti) & (d0[hi] + N - d1[ti] - 1 <= gap)
+    d1[ti[join]] = d1[hi[join]] + N
+    keep = np.ones(len(wp), dtype=bool)
+    keep[hi[join]] = False
+    return wp[keep], d0[keep], d1[keep]
+
+
+def _sweep_windows(GA: Grid, TA: Table, GB: Grid, TB: Table, ia, ib, d0, d1, m0, m1, scratch: Scratch) -> np.ndarray:
+    """(q,) exact minima of the windows (A polygon ia, B polygon ib, cells d0 .. d1, bound
+    m0, m1 at both ends), each swept from its polygon with fewer vertices (h_AB(t) =
+    h_BA(-t)), in groups of similar size."""
+    N = GA.N
+    out = np.empty(len(ia))
+    flip = GA.count[ia] > GB.count[ib]
+    for side in (False, True):
+        sel = np.nonzero(flip == side)[0]
+        if not len(sel):
+            continue
+        if side:  # cells d0 .. d1 of t are -d1 - 1 .. -d0 - 1 of -t
+            X, Y, ix, iy = GB, TA, ib[sel], ia[sel]
+            e0 = (N - 1 - d1[sel]) % N
+            e1, n0, n1 = e0 + (d1[sel] - d0[sel]), m1[sel], m0[sel]
+        else:
+            X, Y, ix, iy = GA, TB, ia[sel], ib[sel]
+            e0, e1, n0, n1 = d0[sel], d1[sel], m0[sel], m1[sel]
+        # Group by estimated events per window, so the padding to the longest stays small.
+        est = X.count[ix] * Y.count[iy] * (e1 - e0 + 2) // N + 1
+        order = np.argsort(est, kind="stable")
+        est = est[order]
+        lo = 0
+        while lo < len(order):
+            hi = int(np.searchsorted(est, 1.25 * est[lo] + 4, side="right"))
+            hi = max(lo + 1, min(hi, lo + max(1, WINDOW_SLOTS // int(est[hi - 1]))))
+            g = sel[order[lo:hi]]
+            k = order[lo:hi]
+            out[g] = _window_minima(X, Y, ix[k], iy[k], e0[k], e1[k], n0[k], n1[k], scratch)
+            lo = hi
+    return out
+
+
+def _full_sweeps(fa: List[TurningFunction], fb: List[TurningFunction], ia: np.ndarray, ib: np.ndarray,
+                 scratch: Scratch) -> np.ndarray:
+    """(q,) exact min of h of pairs (fa[ia], fb[ib]) at all their critical shifts."""
+    out = np.empty(len(ia))
+    for k, (a, b) in enumerate(zip(ia, ib)):
+        VA, VB = Vertices.of([fa[a]]), Vertices.of([fb[b]])
+        c0 = VA.var[:, None] + VB.var[None, :]
+        out[k] = sweep_block(VA.pos[None], VA.jump, VB.pos, VB.jump, c0, scratch)[0, 0, 0]
+    return out
+
+
+def _bound_pairs(GA: Grid, TB: Table, ia: np.ndarray, ib: np.ndarray) -> np.ndarray:
+    """(q, N) the bound M of the pairs (ia, ib) (q,), as in :func:`_bound_block`."""
+    N = GA.N
+    prod = GA.spec[0][ia] * TB.cspec[0][ib] + GA.spec[1][ia] * TB.cspec[1][ib] + GA.spec[2][ia] * TB.cspec[2][ib]
+    prod[:, 0] += N * (GA.base[ia] + TB.base[ib] - GA.total[ia] * TB.total[ib] / (6.0 * N * N))
+    return np.fft.irfft(prod, n=N, axis=1)
+
+
+def _large_matrix(GA: Grid, TA: Table, GB: Grid, TB: Table, fa, fb, tol: float, check_cancel, report,
+                  scratch: Scratch) -> np.ndarray:
+    """(na, nb) h of every A polygon against every B polygon, each within ``tol`` in
+    distance of the exact minimum (module doc). ``check_cancel()`` runs between blocks,
+    ``report(pairs)`` after each (half a pair for the bound, half for the sweeps)."""
+    N, na, nb = GA.N, len(GA.count), len(GB.count)
+    thr = np.empty(na * nb)
+    found = []  # per block: (pair, d0, d1, M at d0, M at d1 + 1)
+    step = max(1, BOUND_BLOCK // (nb * N))
+    for lo in range(0, na, step):
+        check_cancel()
+        rows = np.arange(lo, min(lo + step, na))
+        M = _bound_block(GA, TB, rows, scratch).reshape(-1, N)
+        pairs = np.arange(len(M))
+        dmin = M.argmin(axis=1)
+        # A first threshold with room for the usual gap between the bound and the exact
+        # minimum; a pair whose exact minimum lands above it gets a second pass below.
+        slack = (SLACK_FACTOR / N) * (np.outer(GA.tv[0][rows], GB.tv[0]) + np.outer(GA.tv[1][rows], GB.tv[1])).ravel()
+        t = _threshold(M[pairs, dmin] + slack, tol)
+        p, d = np.nonzero(M < t[:, None])
+        wp, d0, d1 = _windows(np.concatenate([p, pairs]), np.concatenate([d, dmin]), N)
+        found.append((wp + lo * nb, d0, d1, M[wp, d0], M[wp, (d1 + 1) % N]))
+        thr[lo * nb:lo * nb + len(M)] = t
+        report(0.5 * len(M))
+    best = np.full(na * nb, np.inf)
+    swept = np.zeros(na * nb, dtype=bool)
+    _sweep_candidates(GA, TA, GB, TB, fa, fb, *(np.concatenate(x) for x in zip(*found)), best, swept, check_cancel,
+                      report, scratch)
+    # Second pass: the grid points between the first threshold and the one the exact
+    # minimum found calls for.
+    need = _threshold(best, tol)
+    fail = np.nonzero((need > thr) & ~swept)[0]
+    if len(fail):
+        M = _bound_pairs(GA, TB, fail // nb, fail % nb)
+        q, d = np.nonzero((M < need[fail, None]) & (M >= thr[fail, None]))
+        if len(q):
+            wq, d0, d1 = _windows(q, d, N)
+            _sweep_candidates(GA, TA, GB, TB, fa, fb, fail[wq], d0, d1, M[wq, d0], M[wq, (d1 + 1) % N], best, swept,
+                              check_cancel, lambda pairs: None, scratch)
+    return best.reshape(na, nb)
+
+
+def _sweep_candidates(GA, TA, GB, TB, fa, fb, wp, d0, d1, m0, m1, best, swept, check_cancel, report,
+                      scratch: Scratch):
+    """Lowers best (na nb,) to the exact minima of the windows (pair wp = a nb + b, cells
+    d0 .. d1, bound m0, m1 at both ends); a pair whose windows cover more than
+    FULL_SWEEP_FRACTION of the circle is swept whole instead (and flagged in ``swept``)."""
+    N, nb = GA.N, len(GB.count)
+    width = np.bincount(wp, d1 - d0 + 1, len(best))
+    whole = np.nonzero((width > FULL_SWEEP_FRACTION * N) & ~swept)[0]
+    keep = ~np.isin(wp, whole) & ~swept[wp]
+    wp, d0, d1, m0, m1 = wp[keep], d0[keep], d1[keep], m0[keep], m1[keep]
+    chunk = max(1, len(wp) // 8 + 1)
+    for lo in range(0, len(wp), chunk):
+        check_cancel()
+        s = slice(lo, lo + chunk)
+        hw = _sweep_windows(GA, TA, GB, TB, wp[s] // nb, wp[s] % nb, d0[s], d1[s], m0[s], m1[s], scratch)
+        np.minimum.at(best, wp[s], hw)
+        report(0.5 * len(best) * (min(lo + chunk, len(wp)) - lo) / len(wp))
+    if not len(wp):
+        report(0.5 * len(best))
+    if len(whole):
+        best[whole] = _full_sweeps(fa, fb, whole // nb, whole % nb, scratch)
+        swept[whole] = True
+
+
+def _threshold(h: np.ndarray, tol: float) -> np.ndarray:
+    """(k,) the level below which a grid point must be swept: (sqrt(h) - tol)^2, plus a
+    margin for the rounding of the bound (about 1e-13)."""
+    return np.maximum(np.sqrt(np.maximum(h, 0.0)) - tol, 0.0) ** 2 + 1e-11
+
+
 # ---------------------------------------------------------------- the matrices
 def _unequal_turning(fa: List[TurningFunction], fb: List[TurningFunction], rows: np.ndarray,
                      cols: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
     """(i (q,), j (q,)): the pairs of rows x cols whose polygons turn by different totals
-    (a self-intersecting outline), where phi is not periodic and the sweep does not apply."""
+    (a self-intersecting outline), where phi is not periodic and neither the sweep nor the
+    grid applies."""
     ta = np.array([fa[i].total for i in rows])
     tb = np.array([fb[j].total for j in cols])
     i, j = np.nonzero(np.abs(ta[:, None] - tb[None, :]) > 1e-9)
     return rows[i], cols[j]
+
+
+def _reference_pairs(fa, fb, rows, cols, mirrors, h):
+    """Overwrites h[k][i, j] for the pairs of rows x cols with unequal total turning by the
+    reference (every critical shift)."""
+    i, j = _unequal_turning(fa, fb, rows, cols)
+    for k, mir in enumerate(mirrors):
+        for a, b in zip(i, j):
+            A = mirrored_turning(fa[a]) if mir else fa[a]
+            h[k][a, b] = shift_objective(A, fb[b], critical_shifts(A, fb[b])).min()
 
 
 def _small_pairs(fa, fb, rows, cols, mirrors, h, check_cancel, report, scratch):
@@ -664,25 +1128,39 @@ def _small_pairs(fa, fb, rows, cols, mirrors, h, check_cancel, report, scratch):
         for k in range(len(mirrors)):
             h[k][cell] = hk[k]
         report(len(ta) * len(tb) * len(mirrors))
-    i, j = _unequal_turning(fa, fb, rows, cols)
-    for k, mir in enumerate(mirrors):
-        for a, b in zip(i, j):
-            A = mirrored_turning(fa[a]) if mir else fa[a]
-            h[k][a, b] = shift_objective(A, fb[b], critical_shifts(A, fb[b])).min()
+    _reference_pairs(fa, fb, rows, cols, mirrors, h)
 
 
-def _large_pairs(fa, fb, rows, cols, mirrors, h, samples, corners, check_cancel, report, scratch):
-    """Fills h[k][rows x cols] with the FFT estimate (see :func:`turning_distance_matrix`)."""
-    SB = Sampled.of([fb[j] for j in cols], samples, corners)
+def _grid_size(samples: int) -> int:
+    """The bounded grid's N: ``samples`` rounded up to a power of two (so a * N is exact)."""
+    return 1 << max(3, int(samples - 1).bit_length())
+
+
+def _large_pairs(fa, fb, rows, cols, mirrors, h, samples, corners, tolerance, check_cancel, report, scratch):
+    """Fills h[k][rows x cols]: within ``tolerance`` of the exact h (module doc), or the FFT
+    estimate when ``tolerance`` is None."""
+    fb_cols = [fb[j] for j in cols]
+    if tolerance is None:
+        SB = Sampled.of(fb_cols, samples, corners)
+    else:
+        GB = Grid.of(fb_cols, _grid_size(samples))
+        TB = Table.of(GB)
     for k, mir in enumerate(mirrors):
-        SA = Sampled.of([mirrored_turning(fa[i]) if mir else fa[i] for i in rows], samples, corners)
-        h[k][np.ix_(rows, cols)] = _grid_refined(SA, SB, samples, check_cancel, report, scratch)
+        fa_rows = [mirrored_turning(fa[i]) if mir else fa[i] for i in rows]
+        if tolerance is None:
+            SA = Sampled.of(fa_rows, samples, corners)
+            h[k][np.ix_(rows, cols)] = _grid_refined(SA, SB, samples, check_cancel, report, scratch)
+        else:
+            GA = Grid.of(fa_rows, GB.N)
+            h[k][np.ix_(rows, cols)] = _large_matrix(GA, Table.of(GA), GB, TB, fa_rows, fb_cols, float(tolerance),
+                                                     check_cancel, report, scratch)
+    _reference_pairs(fa, fb, rows, cols, mirrors, h)
 
 
 def turning_distance_matrices(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.ndarray],
                               mirrors: Sequence[bool] = (False, True), samples: int = 256,
                               refine_max_vertices: int = 16, large_corners: int = 6, progress=None,
-                              cancel=None) -> List[np.ndarray]:
+                              cancel=None, tolerance: Optional[float] = TOLERANCE) -> List[np.ndarray]:
     """[(na, nb) turning distances for each flag of ``mirrors``]: every polygon of
     ``polys_a`` (mirrored, x -> -x and order reversed, where the flag is set) against every
     polygon of ``polys_b``; see :func:`turning_distance_matrix`. Computing the direct and
@@ -694,18 +1172,21 @@ def turning_distance_matrices(polys_a: Sequence[np.ndarray], polys_b: Sequence[n
     na, nb = len(polys_a), len(polys_b)
     if na == 0 or nb == 0 or not mirrors:
         return [np.zeros((na, nb)) for _ in mirrors]
-    fa, fb = turning_functions(polys_a), turning_functions(polys_b)
+    # Straight vertices (resampled edges) change no distance and cost every method time.
+    fa = [merged_turning(tf) for tf in turning_functions(polys_a)]
+    fb = [merged_turning(tf) for tf in turning_functions(polys_b)]
     small_a = np.array([tf.n for tf in fa]) <= refine_max_vertices
     small_b = np.array([tf.n for tf in fb]) <= refine_max_vertices
     h = [np.empty((na, nb)) for _ in mirrors]
-    total, done, shown = na * nb * len(mirrors), 0, -1.0
+    total, done, shown = na * nb * len(mirrors), 0.0, -1.0
 
-    def report(pairs: int):
+    def report(pairs: float):
         nonlocal done, shown
         done += pairs
         # At most every 1%: a tile of the sweep is a few hundred pairs.
-        if progress is not None and (done / total >= shown + 0.01 or done == total):
-            shown = done / total
+        finished = done >= total - 1e-6 * total
+        if progress is not None and (done / total >= shown + 0.01 or finished) and shown < 1.0:
+            shown = 1.0 if finished else done / total
             progress(shown, "turning distances")
 
     def check_cancel():
@@ -719,31 +1200,34 @@ def turning_distance_matrices(polys_a: Sequence[np.ndarray], polys_b: Sequence[n
     # against the large B columns.
     for rows, cols in ((np.nonzero(~small_a)[0], np.arange(nb)), (np.nonzero(small_a)[0], np.nonzero(~small_b)[0])):
         if len(rows) and len(cols):
-            _large_pairs(fa, fb, rows, cols, mirrors, h, int(samples), max(1, int(large_corners)), check_cancel,
-                         report, scratch)
-    return [np.sqrt(x) for x in h]
+            _large_pairs(fa, fb, rows, cols, mirrors, h, int(samples), max(1, int(large_corners)), tolerance,
+                         check_cancel, report, scratch)
+    return [np.sqrt(np.maximum(x, 0.0)) for x in h]
 
 
 def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.ndarray], samples: int = 256,
                             mirror: bool = False, refine_max_vertices: int = 16, basins: int = 3,
                             window: float = 3.0, large_corners: int = 6, progress=None,
-                            cancel=None) -> np.ndarray:
+                            cancel=None, tolerance: Optional[float] = TOLERANCE) -> np.ndarray:
     """(na, nb) turning distances between every polygon of ``polys_a`` and of ``polys_b``.
 
-    mirror: compare each A polygon mirrored (x -> -x, order reversed) instead.
+    mirror: compare each A polygon mirrored (x -> -x, order reversed) instead. Straight
+    vertices are dropped first (they change no distance).
     Small pairs (both polygons with <= ``refine_max_vertices`` vertices, e.g. the coarse
     seam-corner polygons): exact, h at every critical shift by the sweep of the module doc
     (equal to :func:`turning_distance_exact` to rounding, about 1e-13).
-    Large pairs: the grid estimate on ``samples`` (N) uniform arc-length cells, lowered to
-    the exact value at the critical shifts of the ``large_corners`` sharpest vertices of
-    each polygon within a cell of the best grid shift when that is smaller (corners
-    aligning is where the objective has its sharpest minima, which the grid misses by up
-    to a cell). This is an estimate (see bench for its error), not a bound; it assumes
-    both polygons turn by the same total (2 pi for simple counter-clockwise boundaries),
-    which makes phi periodic. Small pairs that turn by different totals are evaluated at
-    every critical shift with the reference method instead.
+    Large pairs: with a ``tolerance`` (the default, 1e-3), at most that above the exact
+    distance and never below it (rounding aside): the bound on ``samples`` cells (rounded up
+    to a power of two) rules shifts out, exact sweeps cover the rest (module doc). With
+    ``tolerance=None``, the former estimate: the grid minimum on ``samples`` cells, lowered
+    to the exact value at the critical shifts of the ``large_corners`` sharpest vertices of
+    each polygon within a cell of the best grid shift when that is smaller (measured error
+    up to 1e-2, see bench; about 4x cheaper on real outlines).
+    Both assume the polygons of a pair turn by the same total (2 pi for simple counter-
+    clockwise boundaries), which makes phi periodic; pairs that turn by different totals are
+    evaluated at every critical shift with the reference method instead.
     basins, window: no longer used (the small pairs' former grid refinement); kept so
     existing calls stay valid.
     """
     return turning_distance_matrices(polys_a, polys_b, (mirror,), samples, refine_max_vertices, large_corners,
-                                     progress, cancel)[0]
+                                     progress, cancel, tolerance)[0]
