@@ -125,7 +125,7 @@ def convex_polygon(rng, n):
     return np.c_[rng.uniform(1.0, 2.0) * np.cos(ang), np.sin(ang)]
 
 
-def test_production_path_agrees_with_exact_within_1e3_on_random_polygons_up_to_100_vertices():
+def test_default_path_agrees_with_exact_within_1e3_on_random_polygons_up_to_100_vertices():
     # Jagged (star-shaped) and convex polygons of 17-100 vertices take the large-pair path
     # (the grid bound and exact local sweeps), a few of them against near copies of
     # themselves: every distance within 1e-3 of the reference and never below it.

@@ -23,11 +23,11 @@ from .turning import clean_polygon, turning_distance_matrices
 # whose coarse level fell back to the fine boundary (see _polygons).
 COARSE_SAMPLES = 256
 FINE_SAMPLES = 256
-# The large pairs' accuracy: None keeps the FFT estimate (measured on three real designs,
-# 2 x 90 000 pairs each: max error 1e-2, mean 1e-4 to 1e-3, see bench); 1e-3 guarantees
-# every large pair within 1e-3 of the exact distance (turning.py), but costs 2-6x the
-# estimate on real outlines (4.4-5.3 s for a 300 x 300 design with 60-200-vertex outlines,
-# 13 s with 100-260) and would break the 2 s budget of the whole matrix.
+# The large pairs' accuracy: None keeps the FFT estimate (measured on four real designs,
+# all 2 x 90 000 pairs each: max error 7e-3 to 1.3e-2, mean 4e-4 to 1.3e-3, see bench);
+# 1e-3 guarantees every large pair within 1e-3 of the exact distance (turning.py; measured
+# 3e-12), but the fine level then takes 4-6 s for 300 x 300 outlines of 60-200 vertices and
+# 18 s for 100-260 (the estimate: 0.6-0.8 s), far past the 2 s budget of the whole matrix.
 LARGE_TOLERANCE = None
 # Coarse polygons of real designs have up to ~20 corners: every pair with both polygons up
 # to this size is exact (all critical shifts, see turning.py). Measured on the coarse

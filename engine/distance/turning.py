@@ -53,7 +53,7 @@ Evaluations:
   convex hinges, each dipping below the chord by at most w / (2 N), and the events of cell
   [d / N, (d + 1) / N] lie on the diagonals d and d + 1. Hence over that cell
 
-      h >= min(M(d), M(d + 1)),  M = hN - (P(e - 1) / 2 + P(e) + P(e + 1) / 2) / N,
+      h >= min(M(d), M(d + 1)),  M(e) = hN(e) - (P(e - 1) / 2 + P(e) + P(e + 1) / 2) / N,
 
   and M for all shifts of many pairs is one inverse FFT of three spectrum products (the
   cell means; the cell sums of the positive exterior angles; of the negative ones, as
@@ -67,14 +67,17 @@ Evaluations:
 
   s fixed by the far end. Each swept value is h at a real shift and every shift left out
   has h >= (sqrt(h_best) - tol)^2, so 0 <= d_found - d_exact <= tol. A pair whose bound
-  leaves more than a quarter of the circle (very jagged polygons) is swept whole. Cost on
-  real outlines (60-260 vertices): 2-5 s for 300 x 300 pairs and both placements, about
-  4x the estimate's.
+  leaves more than a quarter of the circle (very jagged polygons) is swept whole.
+  Measured on four real designs, all 2 x 90 000 pairs each against the full sweep: max
+  error 3e-12 (the optimum is nearly always in the first windows); fine level 4-6 s for
+  300 x 300 outlines of 60-200 vertices, 18 s for 100-260, both placements: 6-25x the
+  estimate (the local sweeps, about 10 us per pair, dominate), which is why the segment
+  distance still uses the estimate (segment_distance.LARGE_TOLERANCE).
 - ``tolerance=None``: the former estimate on the same grid, both functions sampled (cell
   averages) and the circular cross-correlation for all N shifts from one FFT product; the
   grid optimum is then lowered to the exact value at the critical shifts of the sharpest
-  corners near it when that is smaller: not a bound (measured on the bundled and synthetic
-  designs: max error 1e-2, mean 1e-3 and 3e-4).
+  corners near it when that is smaller: not a bound (measured on the same pairs: max error
+  7e-3 to 1.3e-2, mean 4e-4 to 1.3e-3, 16-51% of the pairs off by more than 1e-3).
 """
 
 from __future__ import annotations
@@ -1222,7 +1225,7 @@ def turning_distance_matrix(polys_a: Sequence[np.ndarray], polys_b: Sequence[np.
     ``tolerance=None``, the former estimate: the grid minimum on ``samples`` cells, lowered
     to the exact value at the critical shifts of the ``large_corners`` sharpest vertices of
     each polygon within a cell of the best grid shift when that is smaller (measured error
-    up to 1e-2, see bench; about 4x cheaper on real outlines).
+    up to 1.3e-2, see bench; 6-25x cheaper on real outlines).
     Both assume the polygons of a pair turn by the same total (2 pi for simple counter-
     clockwise boundaries), which makes phi periodic; pairs that turn by different totals are
     evaluated at every critical shift with the reference method instead.
