@@ -574,6 +574,20 @@ class ExactTable:
         return np.maximum(out, 0.0)
 
 
+def _cell_means(st: "Stacked", mean: np.ndarray, N: int) -> np.ndarray:
+    """(k, N) mean over each of N equal arc-length cells of phi - mean(phi), phi = theta - tau s,
+    for the stacked turning functions (mean: (k,) their means of phi)."""
+    grid = np.arange(N + 1) / N
+    # theta is piecewise constant, so its antiderivative is piecewise linear: exact interp.
+    Ftheta = np.zeros_like(st.breaks)
+    np.cumsum(st.values * np.diff(st.breaks, axis=1), axis=1, out=Ftheta[:, 1:])
+    Fg = np.empty((len(st.count), N + 1))
+    for k, c in enumerate(st.count):
+        Fg[k] = np.interp(grid, st.breaks[k, :c + 1], Ftheta[k, :c + 1])
+    Fg -= 0.5 * st.total[:, None] * grid[None, :] ** 2
+    return np.diff(Fg, axis=1) * N - mean[:, None]
+
+
 @dataclass
 class Sampled:
     """Polygons ready for the FFT search.
@@ -592,17 +606,9 @@ class Sampled:
     @classmethod
     def of(cls, funcs: Sequence[TurningFunction], samples: int, corners: int) -> "Sampled":
         N = int(samples)
-        grid = np.arange(N + 1) / N
         st = Stacked.of(funcs)
         mean, var = st.moments()
-        # theta is piecewise constant, so its antiderivative is piecewise linear: exact interp.
-        Ftheta = np.zeros_like(st.breaks)
-        np.cumsum(st.values * np.diff(st.breaks, axis=1), axis=1, out=Ftheta[:, 1:])
-        Fg = np.empty((len(funcs), N + 1))
-        for k, c in enumerate(st.count):
-            Fg[k] = np.interp(grid, st.breaks[k, :c + 1], Ftheta[k, :c + 1])
-        Fg -= 0.5 * st.total[:, None] * grid[None, :] ** 2
-        cells = np.diff(Fg, axis=1) * N - mean[:, None]
+        cells = _cell_means(st, mean, N)
         merged = [merged_turning(tf) for tf in funcs]
         # Corners of the merged functions: a straight vertex is no corner (its events are
         # not minima of h), even when a polygon has fewer than ``corners`` real ones.
@@ -746,15 +752,7 @@ class Grid:
     def of(cls, funcs: Sequence[TurningFunction], N: int) -> "Grid":
         st = Stacked.of(funcs)
         mean, var = st.moments()
-        grid = np.arange(N + 1) / N
-        # theta is piecewise constant, so its antiderivative is piecewise linear: exact interp.
-        Ftheta = np.zeros_like(st.breaks)
-        np.cumsum(st.values * np.diff(st.breaks, axis=1), axis=1, out=Ftheta[:, 1:])
-        Fg = np.empty((len(funcs), N + 1))
-        for k, c in enumerate(st.count):
-            Fg[k] = np.interp(grid, st.breaks[k, :c + 1], Ftheta[k, :c + 1])
-        Fg -= 0.5 * st.total[:, None] * grid[None, :] ** 2
-        cells = np.diff(Fg, axis=1) * N - mean[:, None]
+        cells = _cell_means(st, mean, N)
         inside = np.arange(st.jumps.shape[1])[None, :] < st.count[:, None]
         pos, jump = st.breaks[:, :-1][inside], st.jumps[inside]
         cell = np.floor(pos * N).astype(np.int64)
