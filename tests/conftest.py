@@ -24,3 +24,14 @@ def shared_garments() -> Path:
 @pytest.fixture
 def samples_dir() -> Path:
     return SAMPLES
+
+
+@pytest.fixture(scope="module")
+def shared_window(qapp, tmp_path_factory, request):
+    """One main window per GUI test module: each window costs seconds under software
+    OpenGL. Each module's ``window`` fixture puts it into the state its tests start from."""
+    from reconfig_gui.testing import make_window_factory
+
+    factory, cleanup = make_window_factory(None, tmp_path_factory.mktemp(request.module.__name__))
+    yield factory()
+    cleanup()

@@ -14,20 +14,13 @@ from PySide6.QtWidgets import QApplication, QLineEdit, QMessageBox  # noqa: E402
 
 from reconfig_gui import engine_api  # noqa: E402
 from reconfig_gui.export_dialog import ExportDialog  # noqa: E402
-from reconfig_gui.testing import make_window_factory, tube_design  # noqa: E402
+from reconfig_gui.testing import tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 PT_PER_MM = 72.0 / 25.4
 
 if engine_api.exporter() is None:
     pytest.skip("the engine has no export yet", allow_module_level=True)
-
-
-@pytest.fixture(scope="module")
-def shared_window(qapp, tmp_path_factory):
-    factory, cleanup = make_window_factory(None, tmp_path_factory.mktemp("export"))
-    yield factory()
-    cleanup()
 
 
 @pytest.fixture

@@ -23,14 +23,6 @@ def make_window(qtbot, tmp_path):
     cleanup()
 
 
-@pytest.fixture(scope="module")
-def shared_window(qapp, tmp_path_factory):
-    # One window for the module: each window costs seconds under software OpenGL.
-    factory, cleanup = make_window_factory(None, tmp_path_factory.mktemp("review"))
-    yield factory()
-    cleanup()
-
-
 @pytest.fixture
 def window(shared_window, qtbot):
     w = shared_window

@@ -10,16 +10,9 @@ from PySide6.QtCore import QPoint, Qt  # noqa: E402
 from PySide6.QtWidgets import QApplication, QMenu, QMessageBox, QToolTip  # noqa: E402
 
 from reconfig_gui import engine_api, scene  # noqa: E402
-from reconfig_gui.testing import make_window_factory, non_background_share, tube_design  # noqa: E402
+from reconfig_gui.testing import non_background_share, tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
-
-
-@pytest.fixture(scope="module")
-def shared_window(qapp, tmp_path_factory):
-    factory, cleanup = make_window_factory(None, tmp_path_factory.mktemp("segments"))
-    yield factory()
-    cleanup()
 
 
 @pytest.fixture
