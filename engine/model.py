@@ -323,6 +323,7 @@ class Design:
     panels: List[Panel] = field(default_factory=list)
     distance: Optional[np.ndarray] = None  # (len(segments_a), len(segments_b)) segment distances D
     mirrored: Optional[np.ndarray] = None  # same shape, bool: the pair's distance was taken mirrored
+    mismatch: Optional[np.ndarray] = None  # same shape, float: grain-true pair mismatch (segment_misfit)
     stale: List[str] = field(default_factory=list)  # steps whose results predate a settings change
     ip: Optional[IPResult] = None
     metrics: Dict[str, Any] = field(default_factory=dict)

@@ -115,7 +115,7 @@ def decompose(design: Design, progress: Optional[ProgressFn] = None, cancel: Opt
                   f"{len(seg_a.segments)} + {len(seg_b.segments)} candidate segments")
     out = _copy(design, layout_a=layout_a, layout_b=layout_b, segments_a=list(seg_a.segments),
                 segments_b=list(seg_b.segments), matches=[], decisions=[], panels=[], distance=None,
-                mirrored=None, ip=None, metrics={}, assembly={}, stale=[])
+                mirrored=None, mismatch=None, ip=None, metrics={}, assembly={}, stale=[])
     out.timings_s = {k: v for k, v in design.timings_s.items() if k not in ("layout", "segments")}
     out.timings_s.update(timings)
     return out
@@ -179,11 +179,15 @@ def find_matches(design: Design, progress: Optional[ProgressFn] = None, cancel: 
             design.segments_a, design.segments_b, lam=s.lam, beta=s.beta, allow_mirror=s.allow_mirror,
             progress=SubProgress(progress, 0.0, 0.2, "distance: "), cancel=cancel)
         timings["distance"] = time.perf_counter() - t0
+    mismatch = design.mismatch
+    if mismatch is None or mismatch.shape != D.shape or D is not design.distance:
+        # only w_misfit > 0 reads it; kept with D so a re-solve does not rebuild it
+        mismatch = _pair_mismatch(design) if s.w_misfit else None
     check(cancel)
     t0 = time.perf_counter()
     result = solve_matching(
         design.segments_a, design.segments_b, design.layout_a.n_patches, design.layout_b.n_patches,
-        matching_cost(design, D), decisions=decisions, time_limit=s.time_limit, hint=design.matches or None,
+        matching_cost(design, D, mismatch), decisions=decisions, time_limit=s.time_limit, hint=design.matches or None,
         progress=SubProgress(progress, 0.2, 1.0, "matching: "), cancel=cancel)
     timings["ip"] = time.perf_counter() - t0
     # the matches report the segment distance D; the program's objective includes the misfits
@@ -198,12 +202,18 @@ def find_matches(design: Design, progress: Optional[ProgressFn] = None, cancel: 
     stale = [st for st in design.stale if st not in ("decompose", "match")]
     if len(panels) != len(result.matches) and "fit" not in stale and design.panels:
         stale.append("fit")
-    return _copy(design, distance=D, mirrored=mirrored, matches=list(result.matches), ip=result.ip,
+    return _copy(design, distance=D, mirrored=mirrored, mismatch=mismatch, matches=list(result.matches), ip=result.ip,
                  panels=panels, timings_s=timings, stale=stale,
                  metrics={}, assembly={})
 
 
-def matching_cost(design: Design, D: np.ndarray) -> np.ndarray:
+def _pair_mismatch(design: Design) -> np.ndarray:
+    from .segment_misfit import pair_mismatch
+
+    return pair_mismatch(design.segments_a, design.segments_b, design.settings.allow_mirror)
+
+
+def matching_cost(design: Design, D: np.ndarray, mismatch: Optional[np.ndarray] = None) -> np.ndarray:
     """(na, nb) what the matching program minimises:
 
         D_ab + w_misfit (f_a (m_a + x_ab) + f_b (m_b + x_ab))
@@ -215,7 +225,7 @@ def matching_cost(design: Design, D: np.ndarray) -> np.ndarray:
     (D_p), however the garments are split; D keeps the paper's preference for few,
     alike pairs. w_misfit = 0 is the paper's objective, D alone.
     """
-    from .segment_misfit import pair_mismatch, segment_misfits
+    from .segment_misfit import segment_misfits
 
     w = design.settings.w_misfit
     if not w:
@@ -224,7 +234,7 @@ def matching_cost(design: Design, D: np.ndarray) -> np.ndarray:
     fa = np.array([s.flattening.area_3d for s in sa]) / design.cut_garment("A").area()
     fb = np.array([s.flattening.area_3d for s in sb]) / design.cut_garment("B").area()
     ma, mb = segment_misfits(sa), segment_misfits(sb)
-    x = pair_mismatch(sa, sb, design.settings.allow_mirror)
+    x = _pair_mismatch(design) if mismatch is None else mismatch
     return D + w * ((fa * ma)[:, None] + (fb * mb)[None, :] + x * (fa[:, None] + fb[None, :]))
 
 
@@ -373,7 +383,7 @@ def add_hand_segment(design: Design, side: str, patches: Sequence[int]) -> Desig
                             "wrap around the body): add the enclosed patches or split the group") from None
     seg = with_misfits([Segment(id=len(segments), garment=side, patches=group, flattening=flat, hand_made=True)])[0]
     segments.append(seg)
-    changes = {f"segments_{side.lower()}": segments}
+    changes = {f"segments_{side.lower()}": segments, "mismatch": None}
     if design.distance is not None:
         s = design.settings
         if side == "A":
