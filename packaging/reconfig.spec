@@ -45,7 +45,7 @@ excludes = [f"PySide6.{m}" for m in QT_UNUSED] + [
     "vtkmodules.wx", "vtkmodules.qt", "vtkmodules.generate_pyi",
     "matplotlib.backends.backend_tkagg", "matplotlib.backends._backend_tk", "matplotlib.tests",
     "numpy.tests", "scipy.tests", "pandas.tests", "pytest", "pytest_qt", "pytestqt", "_pytest",
-    "sphinx", "docutils", "torch", "tensorflow", "numba", "sympy", "dask", "pyarrow",
+    "sphinx", "docutils", "torch", "tensorflow", "sympy", "dask", "pyarrow",
     "pymeshlab.tests", "pyvista.examples", "pyvista.demos", "pyvista.trame",
 ]
 
@@ -58,6 +58,10 @@ a = Analysis(
     hookspath=[os.path.join(SPECPATH, "hooks")],
     excludes=excludes,
     noarchive=False,
+    # numba keys its on-disk cache of compiled kernels on the source files: ship the
+    # engine's sources beside its bytecode (engine/jit.py puts the cache in the user's
+    # cache folder), or every start would compile them again (seconds).
+    module_collection_mode={"engine": "pyz+py"},
 )
 
 # Qt plug-ins that pull in QML/Quick, PDF and the embedded-Linux back ends, with the

@@ -3,6 +3,7 @@
 import numpy as np
 
 from engine.distance import distance_matrix, distance_matrix_with_mirror, scale_distance
+from engine.distance.turning import mirror_polygon
 from engine.model import Flattening, Segment
 
 L_SHAPE = np.array([[0, 0], [2, 0], [2, 1], [1, 1], [1, 3], [0, 3]], dtype=float)
@@ -58,3 +59,31 @@ def test_blend_of_levels_and_scale_penalty():
     coarse = distance_matrix(A, B, lam=1.0, beta=0.0)
     mid = distance_matrix(A, B, lam=0.5, beta=0.0)
     assert np.allclose(mid, 0.5 * (fine + coarse), atol=1e-9)
+
+
+def wavy_outline(rng, n):
+    """A lobed outline of n unevenly spaced, slightly noisy points (like a flattened
+    region's boundary at mesh resolution): the FFT estimate alone is off by more than 1e-3
+    on most pairs of these (measured: 72%, up to 1e-2)."""
+    t = np.sort(rng.uniform(0.0, 2 * np.pi, n))
+    r = 1.0 + sum(rng.uniform(-0.15, 0.15) * np.cos(k * t + rng.uniform(0, 2 * np.pi)) for k in range(2, 6))
+    r += 0.01 * rng.standard_normal(n)
+    return np.c_[rng.uniform(0.6, 1.4) * r * np.cos(t), r * np.sin(t)]
+
+
+def test_segment_distance_is_within_1e3_of_the_exact_turning_distance():
+    # The production path (both levels, both placements) on outlines of 40-120 points:
+    # D_shape within (1 - lam) 1e-3 + lam 1e-3 of the same blend of exact distances.
+    from engine.distance.turning import turning_distance_exact
+    rng = np.random.default_rng(5)
+    A = [segment(wavy_outline(rng, int(n)), k, "A", per_edge=1) for k, n in enumerate(rng.integers(40, 121, 5))]
+    B = [segment(wavy_outline(rng, int(n)), k, "B", per_edge=1) for k, n in enumerate(rng.integers(40, 121, 4))]
+    lam = 0.2
+    D, mirrored = distance_matrix_with_mirror(A, B, lam=lam, beta=0.0)
+    for i, a in enumerate(A):
+        for j, b in enumerate(B):
+            pa, pb = a.flattening.polygon, b.flattening.polygon
+            ca, cb = a.flattening.coarse_polygon, b.flattening.coarse_polygon
+            best = min((1 - lam) * turning_distance_exact(mirror_polygon(pa) if m else pa, pb)
+                       + lam * turning_distance_exact(mirror_polygon(ca) if m else ca, cb) for m in (False, True))
+            assert -1e-9 < D[i, j] - best <= 1e-3, (i, j, D[i, j], best)

@@ -201,3 +201,18 @@ def test_pairs_with_unequal_total_turning_fall_back_to_the_reference():
     for mirror in (False, True):
         exact = [[turning_distance_exact(mirror_polygon(a) if mirror else a, b) for b in B] for a in A]
         assert np.allclose(turning_distance_matrix(A, B, mirror=mirror), exact, atol=1e-6)  # sqrt of 1e-15 noise
+
+
+def test_candidate_windows_merge_close_cells_and_wrap_around():
+    from engine.distance.turning_kernels import candidate_windows
+    N = 16
+    M = np.ones((3, N))
+    M[0, [0, 15]] = 0.0         # points 0 and 15: cells 14, 15 and 15, 0 -> one window 14 .. 16
+    M[1, [4, 6, 11]] = 0.0      # cells 3-4 and 5-6 merge (gap 0); 10-11 apart
+    M[2, 9] = 0.5               # only between lo and hi
+    wp, d0, d1 = candidate_windows(M, np.array([-np.inf, -np.inf, 0.4]), np.array([0.1, 0.1, 0.6]),
+                                   np.array([-1, 4, -1]), 1)
+    assert list(zip(wp, d0, d1)) == [(0, 14, 16), (1, 3, 6), (1, 10, 11), (2, 8, 9)]
+    # The extra point alone makes a window; no candidate, no window.
+    wp, d0, d1 = candidate_windows(np.ones((2, N)), np.full(2, -np.inf), np.full(2, 0.1), np.array([7, -1]), 1)
+    assert list(zip(wp, d0, d1)) == [(0, 6, 7)]

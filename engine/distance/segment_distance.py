@@ -23,12 +23,11 @@ from .turning import clean_polygon, turning_distance_matrices
 # whose coarse level fell back to the fine boundary (see _polygons).
 COARSE_SAMPLES = 256
 FINE_SAMPLES = 256
-# The large pairs' accuracy: None keeps the FFT estimate (measured on four real designs,
-# all 2 x 90 000 pairs each: max error 7e-3 to 1.3e-2, mean 4e-4 to 1.3e-3, see bench);
-# 1e-3 guarantees every large pair within 1e-3 of the exact distance (turning.py; measured
-# 3e-12), but the fine level then takes 4-6 s for 300 x 300 outlines of 60-200 vertices and
-# 18 s for 100-260 (the estimate: 0.6-0.8 s), far past the 2 s budget of the whole matrix.
-LARGE_TOLERANCE = None
+# The large pairs' accuracy: every large pair within this of the exact distance
+# (turning.py's guaranteed fine level, its local sweeps compiled; measured max error
+# 2.2e-13 on four real designs). None would keep the FFT estimate: faster by 1-3 s, but
+# up to 1.3e-2 off (16-51% of the pairs by more than 1e-3).
+LARGE_TOLERANCE = 1e-3
 # Coarse polygons of real designs have up to ~20 corners: every pair with both polygons up
 # to this size is exact (all critical shifts, see turning.py). Measured on the coarse
 # pairs of three real designs and a synthetic one, 2 x 90 000 pairs each: max error 2.4e-13

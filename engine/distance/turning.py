@@ -69,10 +69,11 @@ Evaluations:
   has h >= (sqrt(h_best) - tol)^2, so 0 <= d_found - d_exact <= tol. A pair whose bound
   leaves more than a quarter of the circle (very jagged polygons) is swept whole.
   Measured on four real designs, all 2 x 90 000 pairs each against the full sweep: max
-  error 3e-12 (the optimum is nearly always in the first windows); fine level 4-6 s for
-  300 x 300 outlines of 60-200 vertices, 18 s for 100-260, both placements: 6-25x the
-  estimate (the local sweeps, about 10 us per pair, dominate), which is why the segment
-  distance still uses the estimate (segment_distance.LARGE_TOLERANCE).
+  error 3e-12 (the optimum is nearly always in the first windows). The windows (about
+  1.2 per pair, 5 cells wide, 105 events) are found and swept by compiled kernels
+  (turning_kernels.py, on every core): the fine level of a 300 x 300 design with outlines
+  of 30-140 vertices takes 1.9-3.7 s CPU, 2-3x the estimate; in numpy it took 4-6 s.
+  This is the segment distance's path (segment_distance.LARGE_TOLERANCE).
 - ``tolerance=None``: the former estimate on the same grid, both functions sampled (cell
   averages) and the circular cross-correlation for all N shifts from one FFT product; the
   grid optimum is then lowered to the exact value at the critical shifts of the sharpest
@@ -86,6 +87,9 @@ from dataclasses import dataclass
 from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
+import scipy.fft
+
+from .turning_kernels import candidate_windows, window_minima
 
 TWO_PI = 2.0 * np.pi
 
@@ -684,12 +688,12 @@ def _grid_refined(SA: Sampled, SB: Sampled, samples: int, check_cancel, report, 
 # The guarantee of the large pairs: the reported distance is at most this above the exact
 # one (never below it).
 TOLERANCE = 1e-3
+# The bound's inverse FFTs run on every core (scipy.fft threads): a third of the fine
+# level's time once its sweeps were compiled.
+FFT_WORKERS = -1
 # FFT blocks of about this many grid values (A rows x B columns x N); the product, the
 # bound and the candidate mask are reused from block to block.
 BOUND_BLOCK = 1 << 18
-# Windows are swept in groups of about this many slots (events padded to the longest window
-# of the group): the group's work arrays stay in the cache.
-WINDOW_SLOTS = 1 << 14
 # Candidate cells closer than this many cells are swept as one window (the cells between
 # cost less than a second window's vertex pass).
 WINDOW_GAP = 1
@@ -702,7 +706,6 @@ FULL_SWEEP_FRACTION = 0.25
 # outlines at N = 256 and 512: half this doubles the second passes (7% of the pairs), twice
 # it the swept cells, both about 15% slower.
 SLACK_FACTOR = 1.0 / 32.0
-U64_MAX = np.uint64(0xFFFFFFFFFFFFFFFF)
 
 
 def _ragged(counts: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
@@ -827,152 +830,13 @@ def _bound_block(X: Grid, Y: Table, rows: np.ndarray, scratch: Scratch) -> np.nd
         prod += tmp
     # The constant of the grid identity, through the zero frequency (irfft divides by N).
     prod[:, :, 0] += N * (X.base[rows, None] + Y.base[None, :] - X.total[rows, None] * Y.total[None, :] / (6.0 * N * N))
-    return np.fft.irfft(prod, n=N, axis=2, out=scratch.get("bound", (r, c, N)))
-
-
-def _window_minima(X: Grid, Y: Table, ix: np.ndarray, iy: np.ndarray, d0: np.ndarray, d1: np.ndarray,
-                   m0: np.ndarray, m1: np.ndarray, scratch: Scratch) -> np.ndarray:
-    """(q,) the exact minimum of h over each window: the shifts d0 / N .. (d1 + 1) / N
-    (d0 < N, d1 - d0 < N - 1) of X polygon ix against Y polygon iy; m0, m1: (q,) the bound
-    M at d0 and d1 + 1.
-
-    h at both ends comes from the grid identity (M, the Q and c terms of the vertices in
-    the end cells), h between from the sorted events of the window (module doc).
-    """
-    N, Q = X.N, len(ix)
-    D = 1.0 / N
-    W = d1 - d0 + 1
-    Wt = W * D
-    # Every X vertex i of a window (its cell alpha): the Y vertices of the cells
-    # alpha - d1 - 1 (diagonal e = W) .. alpha - d0 (e = 0), one contiguous extended range.
-    nx = X.count[ix]
-    first1 = np.cumsum(nx) - nx
-    T1 = int(nx.sum())
-    vi = np.arange(T1) + np.repeat(X.start[ix] - first1, nx)
-    c0 = X.cell[vi] + np.repeat(iy * Y.stride + 2 * N - d0, nx)
-    L0 = np.take(Y.look, c0, axis=0)          # (T1, 4): first of cell e = 0, first after it, Q terms
-    LW = np.take(Y.look, c0 - np.repeat(W, nx), axis=0)  # the same for the cell e = W
-    V = np.take(X.vert, vi, axis=1)           # (5, T1): pos, jump, frac, jplus, jminus
-    lo = LW[:, 0].astype(np.int64)
-    cnt = L0[:, 1].astype(np.int64) - lo
-    first2 = np.cumsum(cnt) - cnt
-    T2 = int(cnt.sum())
-    # Per X vertex, what its events need: (5, T1) shift of the window start, jump, frac,
-    # window width, slot of its first event; repeated to its events in one go.
-    K = np.add.reduceat(cnt, first1)          # events per window (every window has >= 3 vertices)
-    L = max(int(K.max()), 1)
-    firstq = np.cumsum(K) - K
-    P = np.empty((5, T1))
-    P[0] = V[0] - np.repeat(d0 * D, nx)
-    P[1:3] = V[1:3]
-    P[3] = np.repeat(Wt, nx)
-    P[4] = np.repeat(np.arange(Q) * L - firstq, nx)  # slot = this + the event's index
-    E = np.repeat(P, cnt, axis=1)             # (5, T2)
-    vj = np.arange(T2) + np.repeat(lo - first2, cnt)
-    Ye = np.take(Y.vert, vj, axis=1)          # (3, T2): arc length, jump, frac
-    u = E[0] - Ye[0]                          # t - t0
-    w = E[1] * Ye[1]
-    wm = np.minimum(E[2], Ye[2])
-    wm -= E[2] * Ye[2]
-    wm *= w
-    C = np.zeros(T2 + 1)
-    np.cumsum(wm, out=C[1:])
-    # Per X vertex: its share of Q and of the correction c at both ends (e = 0: the last
-    # entries of its range, from the first of cell e = 0; e = W: the first ones, up to
-    # the first after cell e = W).
-    start0 = first2 + (L0[:, 0].astype(np.int64) - lo)  # first event of cell e = 0
-    stopW = first2 + (LW[:, 1].astype(np.int64) - lo)   # past the last event of cell e = W
-    ends = np.empty((T1, 2))
-    ends[:, 0] = V[3] * L0[:, 2] + V[4] * L0[:, 3] - 2.0 * (C[first2 + cnt] - C[start0])
-    ends[:, 1] = V[3] * LW[:, 2] + V[4] * LW[:, 3] - 2.0 * (C[stopW] - C[first2])
-    sums = np.add.reduceat(ends, first1, axis=0)
-    h0 = m0 + D * sums[:, 0]
-    h1 = m1 + D * sums[:, 1]
-    best = np.minimum(h0, h1)
-    if T2 == 0:
-        return best
-    slot = E[4].astype(np.int64) + np.arange(T2)
-    return np.minimum(best, _sorted_sweep(u, w, E[3], slot, K, L, Wt, h0, h1, X.total[ix] * Y.total[iy], scratch))
-
-
-def _sorted_sweep(u, w, wt, slot, K, L, Wt, h0, h1, tau2, scratch: Scratch) -> np.ndarray:
-    """(q,) min of h at the events inside each window, from h at its ends.
-
-    u, w, wt: (T,) the events' shifts from their window's start, weights, and window
-    widths; slot: (T,) their places in the (q, L) rows of the windows (K (q,) each, L =
-    K.max()); Wt: (q,) window widths; h0, h1: (q,) exact h at both ends; tau2: (q,)
-    tauA tauB. With W_k, V_k the running sums of w and w u,
-        h(u_k) = h0 + s u_k - tau^2 u_k^2 + 2 (u_k W_k - V_k),
-    s fixed by h1. Events outside (0 <= u < Wt) and the padding sort last with w = 0, u = Wt.
-    """
-    Q = len(K)
-    inside = (u >= 0.0) & (u < wt)
-    # Sort key: the bits of u >= 0 (ordered like u; shifted past the sign, so -0.0 is 0),
-    # with the slot in the low bits (events closer than u 2^-(52 - bits) may swap: h moves
-    # by ~1e-15).
-    bits = max(1, (L - 1).bit_length())
-    mask = np.uint64((1 << bits) - 1)
-    keys = scratch.get("keys", (Q, L), np.uint64)
-    keys.fill(U64_MAX)
-    flat = keys.reshape(-1)
-    flat[slot] = np.where(inside, u.view(np.uint64) << np.uint64(1), U64_MAX)
-    keys &= ~mask
-    keys |= scratch.arange(L).view(np.uint64)[None, :]
-    keys.sort(axis=1)
-    order = (keys & mask).view(np.int64)
-    order += (np.arange(Q) * L)[:, None]
-    z = scratch.get("z", (Q, L), complex)
-    z[:] = Wt[:, None]
-    zf = z.reshape(-1)
-    zf.real[slot] = np.where(inside, u, wt)
-    zf.imag[slot] = w * inside
-    zs = np.take(zf, order)  # (Q, L): u + i w, sorted
-    us = zs.real.copy()
-    # One complex running sum gives W_k (real part) and V_k (imaginary part).
-    zs.real = zs.imag
-    zs.imag *= us
-    run = np.cumsum(zs.reshape(-1)).reshape(Q, L)
-    run[1:] -= run[:-1, -1:].copy()  # back to per-window sums (the chunk keeps them small)
-    Wk, Vk = run.real, run.imag
-    s = (h1 - h0 + tau2 * Wt * Wt - 2.0 * (Wt * Wk[:, -1] - Vk[:, -1])) / Wt
-    h = us * Wk
-    h -= Vk
-    h *= 2.0
-    us *= s[:, None] - tau2[:, None] * us
-    h += us
-    return h0 + h.min(axis=1)
-
-
-def _windows(pair: np.ndarray, point: np.ndarray, N: int, gap: int = WINDOW_GAP):
-    """Candidate grid points (pair (p,), d (p,)) -> windows (pair (q,), d0 (q,), d1 (q,)).
-
-    Point d bounds cells d - 1 and d (module doc); runs of cells closer than ``gap`` + 1
-    become one window, cyclically (d0 < N, d1 may pass N).
-    """
-    key = np.unique(np.concatenate([pair * N + point, pair * N + (point - 1) % N]))
-    pair, cell = key // N, key % N
-    new = np.ones(len(key), dtype=bool)
-    new[1:] = (pair[1:] != pair[:-1]) | (cell[1:] - cell[:-1] > gap + 1)
-    first = np.nonzero(new)[0]
-    last = np.append(first[1:], len(key)) - 1
-    wp, d0, d1 = pair[first], cell[first], cell[last]
-    # The first run of a pair continues its last across N when the gap is small.
-    head = np.ones(len(wp), dtype=bool)
-    head[1:] = wp[1:] != wp[:-1]
-    tail = np.ones(len(wp), dtype=bool)
-    tail[:-1] = wp[1:] != wp[:-1]
-    hi, ti = np.nonzero(head)[0], np.nonzero(tail)[0]
-    join = (hi != ti) & (d0[hi] + N - d1[ti] - 1 <= gap)
-    d1[ti[join]] = d1[hi[join]] + N
-    keep = np.ones(len(wp), dtype=bool)
-    keep[hi[join]] = False
-    return wp[keep], d0[keep], d1[keep]
+    return scipy.fft.irfft(prod, n=N, axis=2, overwrite_x=True, workers=FFT_WORKERS)
 
 
 def _sweep_windows(GA: Grid, TA: Table, GB: Grid, TB: Table, ia, ib, d0, d1, m0, m1, scratch: Scratch) -> np.ndarray:
     """(q,) exact minima of the windows (A polygon ia, B polygon ib, cells d0 .. d1, bound
     m0, m1 at both ends), each swept from its polygon with fewer vertices (h_AB(t) =
-    h_BA(-t)), in groups of similar size."""
+    h_BA(-t)): turning_kernels.window_minima."""
     N = GA.N
     out = np.empty(len(ia))
     flip = GA.count[ia] > GB.count[ib]
@@ -987,18 +851,11 @@ def _sweep_windows(GA: Grid, TA: Table, GB: Grid, TB: Table, ia, ib, d0, d1, m0,
         else:
             X, Y, ix, iy = GA, TB, ia[sel], ib[sel]
             e0, e1, n0, n1 = d0[sel], d1[sel], m0[sel], m1[sel]
-        # Group by estimated events per window, so the padding to the longest stays small.
-        est = X.count[ix] * Y.count[iy] * (e1 - e0 + 2) // N + 1
-        order = np.argsort(est, kind="stable")
-        est = est[order]
-        lo = 0
-        while lo < len(order):
-            hi = int(np.searchsorted(est, 1.25 * est[lo] + 4, side="right"))
-            hi = max(lo + 1, min(hi, lo + max(1, WINDOW_SLOTS // int(est[hi - 1]))))
-            g = sel[order[lo:hi]]
-            k = order[lo:hi]
-            out[g] = _window_minima(X, Y, ix[k], iy[k], e0[k], e1[k], n0[k], n1[k], scratch)
-            lo = hi
+        got = np.empty(len(sel))
+        window_minima(X.vert, X.cell, X.start, Y.vert, Y.look, Y.stride, N, ix.astype(np.int64),
+                      iy.astype(np.int64), e0.astype(np.int64), e1.astype(np.int64), n0, n1,
+                      X.total[ix] * Y.total[iy], got)
+        out[sel] = got
     return out
 
 
@@ -1018,7 +875,7 @@ def _bound_pairs(GA: Grid, TB: Table, ia: np.ndarray, ib: np.ndarray) -> np.ndar
     N = GA.N
     prod = GA.spec[0][ia] * TB.cspec[0][ib] + GA.spec[1][ia] * TB.cspec[1][ib] + GA.spec[2][ia] * TB.cspec[2][ib]
     prod[:, 0] += N * (GA.base[ia] + TB.base[ib] - GA.total[ia] * TB.total[ib] / (6.0 * N * N))
-    return np.fft.irfft(prod, n=N, axis=1)
+    return scipy.fft.irfft(prod, n=N, axis=1, overwrite_x=True, workers=FFT_WORKERS)
 
 
 def _large_matrix(GA: Grid, TA: Table, GB: Grid, TB: Table, fa, fb, tol: float, check_cancel, report,
@@ -1040,8 +897,7 @@ def _large_matrix(GA: Grid, TA: Table, GB: Grid, TB: Table, fa, fb, tol: float, 
         # minimum; a pair whose exact minimum lands above it gets a second pass below.
         slack = (SLACK_FACTOR / N) * (np.outer(GA.tv[0][rows], GB.tv[0]) + np.outer(GA.tv[1][rows], GB.tv[1])).ravel()
         t = _threshold(M[pairs, dmin] + slack, tol)
-        p, d = np.nonzero(M < t[:, None])
-        wp, d0, d1 = _windows(np.concatenate([p, pairs]), np.concatenate([d, dmin]), N)
+        wp, d0, d1 = candidate_windows(M, np.full(len(M), -np.inf), t, dmin, WINDOW_GAP)
         found.append((wp + lo * nb, d0, d1, M[wp, d0], M[wp, (d1 + 1) % N]))
         thr[lo * nb:lo * nb + len(M)] = t
         report(0.5 * len(M))
@@ -1055,9 +911,8 @@ def _large_matrix(GA: Grid, TA: Table, GB: Grid, TB: Table, fa, fb, tol: float, 
     fail = np.nonzero((need > thr) & ~swept)[0]
     if len(fail):
         M = _bound_pairs(GA, TB, fail // nb, fail % nb)
-        q, d = np.nonzero((M < need[fail, None]) & (M >= thr[fail, None]))
-        if len(q):
-            wq, d0, d1 = _windows(q, d, N)
+        wq, d0, d1 = candidate_windows(M, thr[fail], need[fail], np.full(len(fail), -1), WINDOW_GAP)
+        if len(wq):
             _sweep_candidates(GA, TA, GB, TB, fa, fb, fail[wq], d0, d1, M[wq, d0], M[wq, (d1 + 1) % N], best, swept,
                               check_cancel, lambda pairs: None, scratch)
     return best.reshape(na, nb)

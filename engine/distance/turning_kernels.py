@@ -1,0 +1,221 @@
+"""Compiled kernels of the turning distance (numba, see engine/jit.py).
+
+:func:`window_minima` is the exact local sweep of turning.py's guaranteed fine level: h
+at both ends of each window from the grid identity, and at every event inside from the
+sorted events. In numpy the same sweep needed ~15 temporaries per event and a padded sort
+(180 ns an event: 5 s for the 28 M events of the bundled design's 300 x 300 outlines);
+here one pass per window gathers its events into a small buffer and bucket-sorts only
+those (u is spread evenly over the window): 1.0 s, of which the sort is a quarter
+(np.argsort instead: 2.4 s).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import prange
+
+from ..jit import njit
+
+
+@njit
+def _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1, m0, m1, tau2, out, q0, q1):
+    """window_minima for the windows q0 .. q1 - 1, with its own work buffers."""
+    D = 1.0 / N
+    cap = 256
+    ub = np.empty(cap)
+    wb = np.empty(cap)
+    us = np.empty(cap)
+    ws = np.empty(cap)
+    bk = np.empty(cap, np.int64)
+    cnt = np.empty(cap + 1, np.int64)
+    for q in range(q0, q1):
+        W = d1[q] - d0[q] + 1
+        Wt = W * D
+        row = iy[q] * ystride + 2 * N - d0[q]
+        shift = d0[q] * D
+        a, b = xstart[ix[q]], xstart[ix[q] + 1]
+        # Every X vertex's Y range: the cells e = W (first) .. e = 0 (last), contiguous.
+        total = 0
+        for vi in range(a, b):
+            r0 = xcell[vi] + row
+            total += int(ylook[r0, 1]) - int(ylook[r0 - W, 0])
+        if total > cap:
+            cap = 2 * total
+            ub = np.empty(cap)
+            wb = np.empty(cap)
+            us = np.empty(cap)
+            ws = np.empty(cap)
+            bk = np.empty(cap, np.int64)
+            cnt = np.empty(cap + 1, np.int64)
+        s0 = 0.0
+        sW = 0.0
+        ne = 0
+        for vi in range(a, b):
+            r0 = xcell[vi] + row
+            rW = r0 - W
+            lo, hi = int(ylook[rW, 0]), int(ylook[r0, 1])
+            first0, stopW = int(ylook[r0, 0]), int(ylook[rW, 1])
+            pos = xvert[0, vi] - shift
+            J = xvert[1, vi]
+            fx = xvert[2, vi]
+            e0 = 0.0
+            eW = 0.0
+            for j in range(lo, hi):
+                w = J * yvert[1, j]
+                fy = yvert[2, j]
+                c = w * (min(fx, fy) - fx * fy)
+                if j >= first0:
+                    e0 += c
+                if j < stopW:
+                    eW += c
+                u = pos - yvert[0, j]
+                if u >= 0.0 and u < Wt:
+                    ub[ne] = u
+                    wb[ne] = w
+                    ne += 1
+            s0 += xvert[3, vi] * ylook[r0, 2] + xvert[4, vi] * ylook[r0, 3] - 2.0 * e0
+            sW += xvert[3, vi] * ylook[rW, 2] + xvert[4, vi] * ylook[rW, 3] - 2.0 * eW
+        h0 = m0[q] + D * s0
+        h1 = m1[q] + D * sW
+        best = min(h0, h1)
+        if ne:
+            t2 = tau2[q]
+            # Bucket sort (u is spread over [0, Wt)), then insertion sort of what is left.
+            scale = ne / Wt
+            cnt[:ne + 1] = 0
+            for k in range(ne):
+                c = int(ub[k] * scale)
+                if c >= ne:
+                    c = ne - 1
+                bk[k] = c
+                cnt[c + 1] += 1
+            for k in range(ne):
+                cnt[k + 1] += cnt[k]
+            for k in range(ne):
+                c = bk[k]
+                p = cnt[c]
+                cnt[c] = p + 1
+                us[p] = ub[k]
+                ws[p] = wb[k]
+            for k in range(1, ne):
+                u = us[k]
+                w = ws[k]
+                p = k - 1
+                while p >= 0 and us[p] > u:
+                    us[p + 1] = us[p]
+                    ws[p + 1] = ws[p]
+                    p -= 1
+                us[p + 1] = u
+                ws[p + 1] = w
+            wsum = 0.0
+            vsum = 0.0
+            for k in range(ne):
+                wsum += wb[k]
+                vsum += wb[k] * ub[k]
+            s = (h1 - h0 + t2 * Wt * Wt - 2.0 * (Wt * wsum - vsum)) / Wt
+            wk = 0.0
+            vk = 0.0
+            for k in range(ne):
+                u = us[k]
+                wk += ws[k]
+                vk += ws[k] * u
+                h = h0 + u * (s - t2 * u) + 2.0 * (u * wk - vk)
+                if h < best:
+                    best = h
+        out[q] = best
+
+
+WINDOW_CHUNK = 512  # windows per parallel task: buffers are allocated once per chunk
+
+
+@njit(parallel=True)
+def window_minima(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1, m0, m1, tau2, out):
+    """Writes out[q], the exact minimum of h over window q, for every q.
+
+    Window q: X polygon ix[q] against Y polygon iy[q] (a turning.Grid and a turning.Table:
+    xvert (5, V) pos, jump, frac, jplus, jminus; xcell (V,); xstart (kx + 1,); yvert (3, 3V')
+    arc length, jump, frac of the extended copies; ylook (ky S, 4), S = ystride), the
+    shifts d0[q] / N .. (d1[q] + 1) / N (d0 < N, d1 - d0 < N - 1); m0, m1: (q,) the bound
+    M at d0 and d1 + 1; tau2: (q,) tauX tauY. See turning.py's module doc for the identity.
+    """
+    n = ix.shape[0]
+    chunks = (n + WINDOW_CHUNK - 1) // WINDOW_CHUNK
+    for c in prange(chunks):
+        _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1, m0, m1, tau2, out,
+                      c * WINDOW_CHUNK, min(n, (c + 1) * WINDOW_CHUNK))
+
+
+@njit
+def _row_runs(M, k, low, high, e, gap, cell, r0, r1):
+    """The windows of row k (see candidate_windows) into r0, r1 (N // 2 + 2,); their count."""
+    N = M.shape[1]
+    any_ = False
+    prev = N - 1
+    for d in range(N):
+        m = M[k, d]
+        if (m < high and m >= low) or d == e:
+            cell[d] = True
+            cell[prev] = True
+            any_ = True
+        prev = d
+    if not any_:
+        return 0
+    n = 0
+    start = -1
+    last = -1
+    for c in range(N):
+        if not cell[c]:
+            continue
+        cell[c] = False
+        if start >= 0 and c - last <= gap + 1:
+            last = c
+            continue
+        if start >= 0:
+            r0[n] = start
+            r1[n] = last
+            n += 1
+        start = c
+        last = c
+    r0[n] = start
+    r1[n] = last
+    n += 1
+    # The first run continues the last one across N: one window, starting at the last.
+    if n > 1 and r0[0] + N - r1[n - 1] - 1 <= gap:
+        r1[n - 1] = r1[0] + N
+        for i in range(n - 1):
+            r0[i] = r0[i + 1]
+            r1[i] = r1[i + 1]
+        n -= 1
+    return n
+
+
+@njit
+def candidate_windows(M, lo, hi, extra, gap):
+    """The windows to sweep, from the bound M (p, N) of p pairs.
+
+    Grid point d of pair k is a candidate when lo[k] <= M[k, d] < hi[k], or d == extra[k]
+    (-1: none); point d bounds cells d - 1 and d. Runs of candidate cells closer than
+    ``gap`` + 1 become one window, cyclically (a pair's first run continues its last
+    across N when the gap between them is small: d0 < N, d1 may pass N).
+    Returns (pair (q,), d0 (q,), d1 (q,)) int64, by pair then d0. Two passes (count, then
+    fill): output arrays that grow inside the loop cost 10x in numba.
+    """
+    p, N = M.shape
+    cell = np.zeros(N, np.bool_)
+    r0 = np.empty(N // 2 + 2, np.int64)
+    r1 = np.empty(N // 2 + 2, np.int64)
+    total = 0
+    for k in range(p):
+        total += _row_runs(M, k, lo[k], hi[k], extra[k], gap, cell, r0, r1)
+    wp = np.empty(total, np.int64)
+    w0 = np.empty(total, np.int64)
+    w1 = np.empty(total, np.int64)
+    q = 0
+    for k in range(p):
+        n = _row_runs(M, k, lo[k], hi[k], extra[k], gap, cell, r0, r1)
+        for i in range(n):
+            wp[q] = k
+            w0[q] = r0[i]
+            w1[q] = r1[i]
+            q += 1
+    return wp, w0, w1
