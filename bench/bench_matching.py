@@ -65,18 +65,15 @@ def exact_fine(fa, fb, mirror=False):
     """(n, m) exact turning distances by the full sweep of every critical shift (the
     small-pair method, itself checked against turning_distance_exact to 2e-13), on the
     turning functions without their straight vertices: fast enough for 200-vertex outlines."""
-    from engine.distance.turning import (Vertices, merged_turning, mirrored_turning, sweep_block,
-                                         turning_functions)
+    from engine.distance.turning import full_sweep, merged_turning, mirrored_turning, turning_functions
 
     ta = [merged_turning(t) for t in turning_functions(fa)]
     ta = [mirrored_turning(t) for t in ta] if mirror else ta
     tb = [merged_turning(t) for t in turning_functions(fb)]
     out = np.empty((len(ta), len(tb)))
     for i, A in enumerate(ta):
-        VA = Vertices.of([A])
         for j, B in enumerate(tb):
-            VB = Vertices.of([B])
-            out[i, j] = sweep_block(VA.pos[None], VA.jump, VB.pos, VB.jump, VA.var[:, None] + VB.var[None, :])[0, 0, 0]
+            out[i, j] = full_sweep(A, B)
     return np.sqrt(np.maximum(out, 0.0))
 
 

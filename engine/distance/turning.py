@@ -37,6 +37,8 @@ Evaluations:
   so one sort and two running sums per pair give h at every critical shift: the exact
   optimum, in O(nm log nm) instead of the reference's O(n m^2). Mirroring A only moves
   its vertices to -a_i (the exterior angles stay), so both placements share the weights.
+  Compiled (turning_kernels.pair_sweeps: a bucket sort per pair, rows in parallel): the
+  coarse level of a 300 x 300 design, both placements, in about 0.1 s (numpy: 0.45 s).
 - :func:`turning_distance_matrix`, large pairs (the fine boundaries), within a tolerance
   (1e-3 by default): never below the exact distance, at most the tolerance above it (up to
   rounding, about 1e-13 in h). On N cells of width 1/N (N a power of two, so a * N is
@@ -89,7 +91,7 @@ from typing import List, Optional, Sequence, Tuple
 import numpy as np
 import scipy.fft
 
-from .turning_kernels import candidate_windows, window_minima
+from .turning_kernels import candidate_windows, pair_sweeps, window_minima
 
 TWO_PI = 2.0 * np.pi
 
@@ -381,10 +383,6 @@ def turning_distance_exact(P: np.ndarray, Q: np.ndarray) -> float:
 
 
 # ---------------------------------------------------------------- exact, batched (small pairs)
-# Events per tile (all placements): its work arrays (about 8 MB) are reused from
-# tile to tile. Measured on 300 x 300 coarse pairs, both placements: 2^17 and 2^18 equal,
-# 2^16 5% and 2^15 15% slower (per-call overhead).
-SWEEP_TILE = 1 << 17
 
 
 @dataclass
@@ -415,8 +413,8 @@ class Vertices:
 
 
 class Scratch:
-    """Work arrays reused from tile to tile (one per call, so threads never share one):
-    a fresh array of a few MB costs a page fault per 4 kB on every tile (measured: 40% of
+    """Work arrays reused from block to block (one per call, so threads never share one):
+    a fresh array of a few MB costs a page fault per 4 kB on every block (measured: 40% of
     the exact sweep's time)."""
 
     def __init__(self):
@@ -432,106 +430,15 @@ class Scratch:
             a = self._arrays[name] = np.empty(max(size, 1), dtype=dtype)
         return a[:size].reshape(shape)
 
-    def arange(self, size: int) -> np.ndarray:
-        """(size,) 0, 1, ..., size - 1."""
-        a = self._arrays.get("arange")
-        if a is None or a.size < size:
-            a = self._arrays["arange"] = np.arange(max(size, 1), dtype=np.int64)
-        return a[:size]
 
 
-def sweep_block(pos_a: np.ndarray, jump_a: np.ndarray, pos_b: np.ndarray, jump_b: np.ndarray, c0: np.ndarray,
-                scratch: Optional[Scratch] = None) -> np.ndarray:
-    """(M, ra, rb) exact min over t of h for every pair of a tile, from all its critical shifts.
-
-    pos_a: (M, ra, n) vertex arc lengths in [0, 1) of the A polygons, in M placements
-    (direct, mirrored) sharing jump_a: (ra, n) exterior angles; pos_b, jump_b: (rb, m)
-    the same for B; c0: (ra, rb) var(phiA) + var(phiB). Evaluates h_k of the module doc at
-    every event of every pair (one row of n m events per pair and placement): each value
-    is h at a real shift, so the minimum is achieved. Both polygons of a pair must turn by
-    the same total.
-    """
-    M, ra, n = pos_a.shape
-    rb, m = pos_b.shape
-    P, L = M * ra * rb, n * m
-    buf = scratch or Scratch()
-    # Events u = 1 + (a_i - b_j) mod 1 in [1, 2): a + (2 - b) lies in (1, 3), and
-    # subtracting 1 from [2, 3) is exact, so u < 2 always and its 52 mantissa bits order
-    # the events (t = u - 1 would need a clamp: t + 1 can round up to 2). Event (i, j) of a
-    # pair is column i m + j: A's values repeated, B's tiled, so the broadcasts run over
-    # whole rows (twice as fast as over (n, m) blocks).
-    u = buf.get("u", (P, L))
-    np.add(np.repeat(pos_a, m, axis=2)[:, :, None, :], np.tile(2.0 - pos_b, n)[None, None, :, :],
-           out=u.reshape(M, ra, rb, L))
-    wrap = buf.get("wrap", (P, L), bool)
-    np.greater_equal(u, 2.0, out=wrap)
-    np.subtract(u, wrap, out=u)
-    # Weights w = JA_i JB_j (doubled), the same in every placement.
-    w2 = buf.get("w2", (ra * rb, L))
-    np.multiply(np.repeat(jump_a, m, axis=1)[:, None, :], np.tile(2.0 * jump_b, n)[None, :, :],
-                out=w2.reshape(ra, rb, L))
-    tau2 = np.tile(np.multiply.outer(jump_a.sum(axis=1), jump_b.sum(axis=1)).reshape(-1), M)  # sum w = tauA tauB
-    s1 = 0.5 * np.einsum("pij,ij->pi", u.reshape(M, ra * rb, L), w2).reshape(-1)  # sum w u, in any order
-    # Sort key: the top mantissa bits of u above the event's index in the tile (np.sort
-    # of integer rows is several times faster than an argsort, and the index comes back
-    # in the low bits). Events closer than 2^-min(52, 64 - bits) may swap: h moves ~1e-14.
-    bits = max(1, (P * L - 1).bit_length())
-    key = buf.get("key", (P, L), np.uint64)
-    np.left_shift(u.view(np.uint64), np.uint64(12), out=key)  # drops the sign and exponent
-    key &= np.uint64(~((1 << bits) - 1) & 0xFFFFFFFFFFFFFFFF)
-    key |= buf.arange(P * L).reshape(P, L).view(np.uint64)
-    key.sort(axis=1)
-    idx = buf.get("idx", (P, L), np.int64)
-    np.bitwise_and(key.view(np.int64), (1 << bits) - 1, out=idx)
-    t = buf.get("t", (P, L))
-    np.take(u.reshape(-1), idx, out=t, mode="clip")
-    # Back to t in [0, 1): h_k holds for u too, but with 4x the cancellation.
-    t -= 1.0
-    s1 -= tau2
-    # One complex running sum gives both 2 W_k (real part, plus 2 S1 - tau^2 folded into
-    # its first term) and 2 V_k (imaginary part). "wrap" maps an index of any placement
-    # to its event in w2.
-    z = buf.get("z", (P, L), complex)
-    np.take(w2.reshape(-1), idx, out=z.real, mode="wrap")
-    np.multiply(z.real, t, out=z.imag)
-    s2 = 0.5 * np.einsum("ij,ij->i", z.imag, t)
-    z.real[:, 0] += 2.0 * s1 - tau2
-    np.cumsum(z, axis=1, out=z)
-    y = buf.get("y", (P, L))
-    np.multiply(t, -tau2[:, None], out=y)
-    y += z.real
-    y *= t
-    y -= z.imag
-    h = y.min(axis=1).reshape(M, ra, rb) + c0[None] + (s1 - s2 - tau2 / 6.0).reshape(M, ra, rb)
-    return np.maximum(h, 0.0)  # rounding can leave -1e-14 at a perfect match
-
-
-def size_classes(counts: np.ndarray, ratio: float = 1.15) -> List[np.ndarray]:
-    """Indices of ``counts`` (k,) in groups of similar count (largest <= ratio x smallest),
-    so a tile padded to its largest polygon wastes little."""
-    order = np.argsort(counts, kind="stable")
-    s = counts[order]
-    groups, lo = [], 0
-    while lo < len(s):
-        hi = max(lo + 1, int(np.searchsorted(s, s[lo] * ratio, side="right")))
-        groups.append(order[lo:hi])
-        lo = hi
-    return groups
-
-
-def _sweep_tiles(count_a: np.ndarray, count_b: np.ndarray, tile: int = SWEEP_TILE):
-    """Yields (rows, cols): index arrays into count_a and count_b, covering all pairs, in
-    tiles of about ``tile`` events padded to the tile's largest polygons."""
-    for ga in size_classes(count_a):
-        n = int(count_a[ga].max())
-        for gb in size_classes(count_b):
-            m = int(count_b[gb].max())
-            cols = max(1, min(len(gb), tile // (n * m)))
-            for c in range(0, len(gb), cols):
-                gc = gb[c:c + cols]
-                rows = max(1, tile // (n * m * len(gc)))
-                for r in range(0, len(ga), rows):
-                    yield ga[r:r + rows], gc
+def full_sweep(A: TurningFunction, B: TurningFunction) -> float:
+    """Exact min over t of h for one pair at all its critical shifts (both must turn by the
+    same total): turning_kernels.pair_sweeps on one pair."""
+    VA, VB = Vertices.of([A]), Vertices.of([B])
+    out = np.empty((1, 1, 1))
+    pair_sweeps(VA.pos[None], VA.jump, VA.count, VB.pos, VB.jump, VB.count, VA.var[:, None] + VB.var[None, :], out)
+    return float(out[0, 0, 0])
 
 
 # ---------------------------------------------------------------- large pairs: the FFT estimate
@@ -691,9 +598,10 @@ TOLERANCE = 1e-3
 # The bound's inverse FFTs run on every core (scipy.fft threads): a third of the fine
 # level's time once its sweeps were compiled.
 FFT_WORKERS = -1
-# FFT blocks of about this many grid values (A rows x B columns x N); the product, the
-# bound and the candidate mask are reused from block to block.
-BOUND_BLOCK = 1 << 18
+# FFT blocks of about this many grid values (A rows x B columns x N); the products are
+# reused from block to block. 2^20 (16 MB a block) rather than 2^18: a quarter of the
+# kernel calls, measured 10-15% less CPU on the fine level of the bundled design.
+BOUND_BLOCK = 1 << 20
 # Candidate cells closer than this many cells are swept as one window (the cells between
 # cost less than a second window's vertex pass).
 WINDOW_GAP = 1
@@ -862,12 +770,7 @@ def _sweep_windows(GA: Grid, TA: Table, GB: Grid, TB: Table, ia, ib, d0, d1, m0,
 def _full_sweeps(fa: List[TurningFunction], fb: List[TurningFunction], ia: np.ndarray, ib: np.ndarray,
                  scratch: Scratch) -> np.ndarray:
     """(q,) exact min of h of pairs (fa[ia], fb[ib]) at all their critical shifts."""
-    out = np.empty(len(ia))
-    for k, (a, b) in enumerate(zip(ia, ib)):
-        VA, VB = Vertices.of([fa[a]]), Vertices.of([fb[b]])
-        c0 = VA.var[:, None] + VB.var[None, :]
-        out[k] = sweep_block(VA.pos[None], VA.jump, VB.pos, VB.jump, c0, scratch)[0, 0, 0]
-    return out
+    return np.array([full_sweep(fa[a], fb[b]) for a, b in zip(ia, ib)])
 
 
 def _bound_pairs(GA: Grid, TB: Table, ia: np.ndarray, ib: np.ndarray) -> np.ndarray:
@@ -975,15 +878,13 @@ def _small_pairs(fa, fb, rows, cols, mirrors, h, check_cancel, report, scratch):
     exact h of every pair of the small polygons fa[rows], fb[cols]."""
     VA, VB = Vertices.of([fa[i] for i in rows]), Vertices.of([fb[j] for j in cols])
     pos_a = np.stack([VA.mirrored_pos() if mir else VA.pos for mir in mirrors])  # (M, len(rows), n)
-    for ta, tb in _sweep_tiles(VA.count, VB.count, SWEEP_TILE // len(mirrors)):
-        check_cancel()
-        n, m = int(VA.count[ta].max()), int(VB.count[tb].max())
-        c0 = VA.var[ta, None] + VB.var[None, tb]
-        hk = sweep_block(pos_a[:, ta, :n], VA.jump[ta, :n], VB.pos[tb, :m], VB.jump[tb, :m], c0, scratch)
-        cell = np.ix_(rows[ta], cols[tb])
-        for k in range(len(mirrors)):
-            h[k][cell] = hk[k]
-        report(len(ta) * len(tb) * len(mirrors))
+    check_cancel()
+    hk = np.empty((len(mirrors), len(rows), len(cols)))
+    pair_sweeps(pos_a, VA.jump, VA.count, VB.pos, VB.jump, VB.count, VA.var[:, None] + VB.var[None, :], hk)
+    cell = np.ix_(rows, cols)
+    for k in range(len(mirrors)):
+        h[k][cell] = hk[k]
+    report(len(rows) * len(cols) * len(mirrors))
     _reference_pairs(fa, fb, rows, cols, mirrors, h)
 
 
@@ -1039,7 +940,7 @@ def turning_distance_matrices(polys_a: Sequence[np.ndarray], polys_b: Sequence[n
     def report(pairs: float):
         nonlocal done, shown
         done += pairs
-        # At most every 1%: a tile of the sweep is a few hundred pairs.
+        # At most every 1%: a block of the bound is a few hundred pairs.
         finished = done >= total - 1e-6 * total
         if progress is not None and (done / total >= shown + 0.01 or finished) and shown < 1.0:
             shown = 1.0 if finished else done / total

@@ -198,7 +198,9 @@ def candidate_windows(M, lo, hi, extra, gap):
     ``gap`` + 1 become one window, cyclically (a pair's first run continues its last
     across N when the gap between them is small: d0 < N, d1 may pass N).
     Returns (pair (q,), d0 (q,), d1 (q,)) int64, by pair then d0. Two passes (count, then
-    fill): output arrays that grow inside the loop cost 10x in numba.
+    fill): output arrays that grow inside the loop cost 10x in numba. Serial: it is called
+    once per block of the bound, and a parallel region per call cost more than it saved
+    when the other core was busy (measured: 30 ms a call instead of 2).
     """
     p, N = M.shape
     cell = np.zeros(N, np.bool_)
@@ -219,3 +221,97 @@ def candidate_windows(M, lo, hi, extra, gap):
             w1[q] = r1[i]
             q += 1
     return wp, w0, w1
+
+
+@njit
+def _sorted_events(t, w, n, ts, ws, bk, cnt):
+    """ts, ws[:n] = t, w[:n] sorted by t in [0, 1): buckets, then insertion sort of the rest."""
+    cnt[:n + 1] = 0
+    for k in range(n):
+        c = int(t[k] * n)
+        if c >= n:
+            c = n - 1
+        bk[k] = c
+        cnt[c + 1] += 1
+    for k in range(n):
+        cnt[k + 1] += cnt[k]
+    for k in range(n):
+        c = bk[k]
+        p = cnt[c]
+        cnt[c] = p + 1
+        ts[p] = t[k]
+        ws[p] = w[k]
+    for k in range(1, n):
+        u = ts[k]
+        x = ws[k]
+        p = k - 1
+        while p >= 0 and ts[p] > u:
+            ts[p + 1] = ts[p]
+            ws[p + 1] = ws[p]
+            p -= 1
+        ts[p + 1] = u
+        ws[p + 1] = x
+
+
+@njit(parallel=True)
+def pair_sweeps(pos_a, jump_a, count_a, pos_b, jump_b, count_b, c0, out):
+    """out[k, i, j] = the exact min over t of h for A polygon i (in placement k) against B
+    polygon j, from all their critical shifts (turning.py's module doc: h_k at the sorted
+    events t = (a - b) mod 1, weights w = JA JB).
+
+    pos_a: (M, ra, n) vertex arc lengths of the A polygons in M placements sharing
+    jump_a: (ra, n); count_a: (ra,) vertices in use; pos_b, jump_b: (rb, m), count_b:
+    (rb,); c0: (ra, rb) var(phiA) + var(phiB). Both polygons of a pair must turn by the
+    same total. Rows of A in parallel.
+    """
+    M, ra, n = pos_a.shape
+    rb, m = pos_b.shape
+    L = n * m
+    for i in prange(ra):
+        t = np.empty(L)
+        w = np.empty(L)
+        ts = np.empty(L)
+        ws = np.empty(L)
+        bk = np.empty(L, np.int64)
+        cnt = np.empty(L + 1, np.int64)
+        na = count_a[i]
+        for k in range(M):
+            for j in range(rb):
+                nb = count_b[j]
+                e = 0
+                tau2 = 0.0
+                s1 = 0.0
+                s2 = 0.0
+                for a in range(na):
+                    pa = pos_a[k, i, a]
+                    ja = jump_a[i, a]
+                    for b in range(nb):
+                        x = pa - pos_b[j, b]
+                        if x < 0.0:
+                            x += 1.0
+                        if x >= 1.0:
+                            x -= 1.0
+                        y = ja * jump_b[j, b]
+                        t[e] = x
+                        w[e] = y
+                        tau2 += y
+                        s1 += y * x
+                        s2 += y * x * x
+                        e += 1
+                if e == 0:
+                    out[k, i, j] = max(c0[i, j], 0.0)
+                    continue
+                _sorted_events(t, w, e, ts, ws, bk, cnt)
+                const = c0[i, j] - tau2 / 6.0 - s2 + s1
+                slope = 2.0 * s1 - tau2
+                wk = 0.0
+                vk = 0.0
+                best = np.inf
+                for q in range(e):
+                    x = ts[q]
+                    wk += ws[q]
+                    vk += ws[q] * x
+                    h = const + x * (slope - tau2 * x) + 2.0 * (x * wk - vk)
+                    if h < best:
+                        best = h
+                out[k, i, j] = max(best, 0.0)
