@@ -38,3 +38,27 @@ def njit(func=None, **options):
             return numba.njit(cache=False, **options)(f)
 
     return build if func is None else build(func)
+
+
+def warm() -> float:
+    """Compiles (or loads from the cache) every kernel of the engine on tiny inputs;
+    returns the seconds it took. `make` runs it after installing, so the first design
+    does not wait for the compiler (about 10-20 s on this machine)."""
+    import time
+
+    import numpy as np
+
+    from .distance.turning import turning_distance_matrices
+
+    t0 = time.perf_counter()
+    rng = np.random.default_rng(0)
+    polys = []
+    for n in (6, 9, 40, 60):  # small pairs (the exact sweep) and large ones (bound + windows)
+        ang = np.sort(rng.uniform(0.0, 2.0 * np.pi, n))
+        polys.append(np.c_[np.cos(ang), np.sin(ang)] * rng.uniform(0.8, 1.2, (n, 1)))
+    turning_distance_matrices(polys, polys, (False, True))
+    return time.perf_counter() - t0
+
+
+if __name__ == "__main__":
+    print(f"engine kernels ready ({warm():.1f} s)")
