@@ -49,6 +49,9 @@ def warm() -> float:
     import numpy as np
 
     from .distance.turning import turning_distance_matrices
+    from .matching import enumeration
+    from .matching.program import build_program, relax
+    from .matching.synthetic import synthetic_instance
 
     t0 = time.perf_counter()
     rng = np.random.default_rng(0)
@@ -57,6 +60,9 @@ def warm() -> float:
         ang = np.sort(rng.uniform(0.0, 2.0 * np.pi, n))
         polys.append(np.c_[np.cos(ang), np.sin(ang)] * rng.uniform(0.8, 1.2, (n, 1)))
     turning_distance_matrices(polys, polys, (False, True))
+    sa, sb, D = synthetic_instance(8, 40, 4, seed=0)  # the enumeration's searches
+    prog = build_program(sa, sb, 8, 8, D)
+    enumeration.search(prog, relax(prog), None, time.perf_counter() + 30.0)
     return time.perf_counter() - t0
 
 

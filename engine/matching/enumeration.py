@@ -34,17 +34,37 @@ completed level's bound stands and solve.py goes on with HiGHS; with no cover fo
 all, complete() (a HEURISTIC) pairs two cheap partitions. Tolerances: reduced costs are
 clipped at 0 and pruning allows TOL (plus the clipped amount): "optimal" means within
 1e-6, as HiGHS's.
+
+Compiled (enumeration_kernels.py, numba): both depth-first searches visit ~10^6 nodes a
+re-solve, and in Python each node cost 3-10 us (4-5 s a re-solve); compiled, 0.1-0.6 us.
+The kernels are the Python recursions (_partitions_py, _cheapest_partner_py: the reference
+in tests, and the fallback past MAX_COMPILED_PATCHES free patches, the int64 masks' limit,
+or a cheapest_partner memo key past 63 bits) made iterative on explicit stacks in numpy
+arrays, with the same steps in the same order and the same floating point operations, so
+they find the same partitions, covers, sums and bounds bit for bit, and count the same
+nodes (one per visited state, as _Budget.tick). One kernel call searches a whole level's
+ranked partitions (partners_run: search()'s loop over them, with the root share bound),
+returning to Python only for a better cover (on_better). The partitions() memo is a typed
+dict (int64 -> float64) on _Oriented and persists across levels, as before. Budget: numba
+reads neither the clock nor the cancel flag, so the kernels are resumable: each call runs
+until its node count reaches a pause (CHUNK_NODES on, ~10 ms, and never past the first
+multiple of CHECK_EVERY beyond the node limit, where _Budget.tick would raise), keeps its
+stack in the caller's arrays, and _run looks at the node limit, deadline and cancel flag
+between calls (raising _OutOfBudget at most a chunk later than the Python search did on
+time or cancel, and at the same node on the node limit), then resumes it.
 """
 
 from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Callable, Dict, List, Optional, Sequence, Tuple
+from itertools import chain
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from . import enumeration_kernels as _k
 from .incumbent import _side_sets
 from .program import Program, Relaxation
 
@@ -59,12 +79,14 @@ GROWTH = 1.6  # largest factor between the reduced-cost gaps of two levels
 COUNT_GROWTH = 3.0
 MIN_GROWTH = 1.1
 FIRST_GAP = 0.01  # first level's gap, relative to the LP bound (the real designs' is 5-8%)
-# Depth-first nodes per call, both phases: ~25-60 s of Python (2-5 us a node); the time
-# share solve.py gives (ENUMERATION_SHARE) is what binds (4 M, before, stopped pants +
-# leggings and the bundled pair at ~10 s of their 15 s share, a few levels short).
+# Depth-first nodes per call, both phases: ~2-6 s compiled (0.1-0.6 us a node; it was
+# 25-60 s of Python at 2-5 us); the time share solve.py gives (ENUMERATION_SHARE) is what
+# binds (4 M, before, stopped pants + leggings and the bundled pair at ~10 s of their 15 s
+# share, a few levels short, in Python).
 NODE_LIMIT = 12_000_000
 SIDE_TRIAL_NODES = 20_000  # first node budget when trying which garment has fewer partitions
-CHECK_EVERY = 1024  # nodes between looks at the clock and the cancel flag
+CHECK_EVERY = 1024  # nodes between looks at the clock and the cancel flag (Python searches;
+# the compiled ones look every CHUNK_NODES, at the same multiples of CHECK_EVERY)
 # The completion heuristic (complete): share of the time kept for it when there is no
 # incumbent, partitions paired per segment count, nodes for each of its three searches.
 COMPLETION_RESERVE = 0.2
@@ -234,9 +256,15 @@ class _Oriented:
     n_o: int
     largest_o: int  # patches in the other garment's largest segment
     # partitions()'s bounds on completing a set of covered patches: valid at every level.
-    memo: Dict[int, float] = field(default_factory=dict)
+    # A numba typed dict (int64 -> float64) once the compiled search used it, else a dict.
+    memo: Any = field(default_factory=dict)
     # Per segment of this garment: its pairs sorted by excess (built on first use, see _pairs_of).
     pairs: Dict[int, "_Pairs"] = field(default_factory=dict)
+    # The compiled searches' lists (built on first use): _PatchLists of this garment's
+    # segments by patch (partitions), _PairLists of every segment's pairs (cheapest_partner).
+    patch_lists: Optional["_PatchLists"] = None
+    pair_lists: Optional["_PairLists"] = None
+    partner_memo: Any = None  # cheapest_partner's memo (typed dict), cleared by each search
 
 
 def _orient(red: ReducedProgram, side: str) -> _Oriented:
@@ -248,8 +276,10 @@ def _orient(red: ReducedProgram, side: str) -> _Oriented:
                      max((len(b) for b in bits_o), default=1))
 
 
-def partitions(o: _Oriented, gap: float, tol: float, budget: _Budget, anytime: bool = False) -> List[Partition]:
-    """Every exact cover of this garment's patches by its segments with sum r <= gap + tol.
+def _partitions_py(o: _Oriented, gap: float, tol: float, budget: _Budget,
+                   anytime: bool = False) -> List[Partition]:
+    """partitions() in Python (the reference, and the search past MAX_COMPILED_PATCHES):
+    every exact cover of this garment's patches by its segments with sum r <= gap + tol.
 
     Returns [(sum r, (local segment ids))]. Depth first on the lowest uncovered patch,
     segments in order of r. Raises _OutOfBudget, unless ``anytime``: then returns those
@@ -317,7 +347,8 @@ class _Pairs:
 
 
 def _pairs_of(o: _Oriented, a: int) -> _Pairs:
-    """Segment a's _Pairs, cached on ``o`` (a partition search touches a few hundred)."""
+    """Segment a's _Pairs, cached on ``o`` (a partition search touches a few hundred); the
+    Python search's (the compiled one reads _pair_lists, the same lists as arrays)."""
     got = o.pairs.get(a)
     if got is None:
         e = o.rc[a] - o.r[a]
@@ -336,9 +367,11 @@ def _pairs_of(o: _Oriented, a: int) -> _Pairs:
     return got
 
 
-def cheapest_partner(o: _Oriented, part: Sequence[int], base: float, limit: float, tol: float, budget: _Budget,
-                     anytime: bool = False) -> Tuple[Optional[Tuple[float, List[Tuple[int, int]]]], float]:
-    """The other garment's cheapest partition with its assignment to ``part``.
+def _cheapest_partner_py(o: _Oriented, part: Sequence[int], base: float, limit: float, tol: float,
+                         budget: _Budget, anytime: bool = False
+                         ) -> Tuple[Optional[Tuple[float, List[Tuple[int, int]]]], float]:
+    """cheapest_partner() in Python (the reference, and the search past MAX_COMPILED_PATCHES
+    or a memo key past 63 bits): the other garment's cheapest partition with its assignment to ``part``.
 
     part: k segments of this garment, base = sum of their r. Returns (found, bound):
     found = (reduced-cost sum, [(this, other)]) of the cheapest cover using exactly
@@ -442,6 +475,283 @@ def cheapest_partner(o: _Oriented, part: Sequence[int], base: float, limit: floa
     if best[1] is None:
         return None, base + low
     return (base + best[0], [(int(part[i]), int(b)) for i, b in best[1]]), base + low
+
+
+# ---- The compiled searches (enumeration_kernels.py) -----------------------------------
+# Same steps, order and arithmetic as _partitions_py and _cheapest_partner_py, so the same
+# results bit for bit; they run in chunks of nodes and the budget is looked at between
+# chunks (see _run).
+
+MAX_COMPILED_PATCHES = 62  # int64 masks: a garment with more free patches is searched in Python
+MAX_KEY_BITS = 63  # cheapest_partner's memo key cov | used << n_o must fit in an int64
+CHUNK_NODES = 64 * CHECK_EVERY  # nodes a kernel runs between two looks at the clock (~10 ms)
+OUT_ROWS = 4096  # partitions a kernel call buffers before handing them over
+USE_KERNELS = True  # False: the Python searches everywhere (tests compare both)
+
+
+def _copy_memo(memo):
+    """A copy of a partitions() memo (a dict or the compiled searches' typed dict)."""
+    return dict(memo) if isinstance(memo, dict) else _k.copy_memo(memo)
+
+
+def _typed_memo(memo):
+    """``memo`` as the typed dict the compiled search needs (the same object if it is one)."""
+    if not isinstance(memo, dict):
+        return memo
+    if not memo:
+        return _k.new_memo()
+    return _k.memo_from_arrays(np.fromiter(memo.keys(), np.int64, len(memo)),
+                               np.fromiter(memo.values(), np.float64, len(memo)))
+
+
+def _pause_at(budget: _Budget) -> int:
+    """The node count at which the next kernel call pauses: a multiple of CHECK_EVERY, at
+    most CHUNK_NODES on, and never past the one where _Budget.tick would find the node
+    limit exceeded (so that node limits stop the search exactly where Python's does)."""
+    u = budget.used
+    over = (max(int(budget.limit), u) // CHECK_EVERY + 1) * CHECK_EVERY
+    return min(over, (u // CHECK_EVERY + CHUNK_NODES // CHECK_EVERY) * CHECK_EVERY)
+
+
+def _run(kernel, args: tuple, ist: np.ndarray, budget: _Budget, drain=None, found=None) -> None:
+    """Runs ``kernel(*args)`` (its state in args, ``ist`` among them) to the end in chunks.
+
+    Between chunks, as _Budget.tick at a multiple of CHECK_EVERY: raises _OutOfBudget past
+    the node limit, the deadline or on cancel. ``drain`` takes a full output buffer,
+    ``found`` a better cover (partners_run). budget.used follows the kernel's count.
+    """
+    ist[_k.PAUSE_AT] = _pause_at(budget)
+    while True:
+        ist[_k.USED] = budget.used
+        status = kernel(*args)
+        budget.used = int(ist[_k.USED])
+        if status == _k.DONE or status == _k.STOP:
+            return
+        if status == _k.FULL:
+            drain()  # and on to the same pause
+        elif status == _k.FOUND:
+            found()
+        elif (budget.used > budget.limit or time.perf_counter() > budget.deadline
+              or (budget.cancel is not None and budget.cancel.is_set())):
+            raise _OutOfBudget
+        else:
+            ist[_k.PAUSE_AT] = _pause_at(budget)
+
+
+@dataclass
+class _PatchLists:
+    """partitions()'s by_patch lists as CSR arrays: by patch p, (r, mask, local id) of the
+    usable segments holding p in order of r at r[off[p]:off[p + 1]] etc."""
+
+    off: np.ndarray
+    r: np.ndarray
+    mask: np.ndarray
+    seg: np.ndarray
+
+
+def _patch_lists(o: _Oriented) -> _PatchLists:
+    got = o.patch_lists
+    if got is None:
+        r = np.asarray(o.r, dtype=np.float64)
+        masks = np.array(o.masks, dtype=np.int64).reshape(-1)
+        usable = np.array([i for i in range(len(o.masks)) if o.masks[i] and np.isfinite(o.r[i])], dtype=np.int64)
+        order = usable[np.argsort(r[usable], kind="stable")]  # as sorted(usable, key=r): stable
+        rank, p = np.nonzero((masks[order][:, None] >> np.arange(o.n)) & 1)
+        by = np.lexsort((rank, p))  # by patch, each in order of r
+        seg = order[rank[by]]
+        off = np.zeros(o.n + 1, dtype=np.int64)
+        np.cumsum(np.bincount(p, minlength=o.n), out=off[1:])
+        got = o.patch_lists = _PatchLists(off, np.ascontiguousarray(r[seg]), masks[seg], seg)
+    return got
+
+
+@dataclass
+class _PairLists:
+    """Every segment's _Pairs as CSR arrays. For segment a and patch p of the other
+    garment, (e, mask, b) of a's pairs holding p, cheapest first (as _Pairs.by_patch), at
+    e[off[a n_o + p]:off[a n_o + p + 1]] etc.; all of a's pairs, cheapest first (as
+    _Pairs.cheapest), at ch_e[ch_off[a]:ch_off[a + 1]]; share: (segments, n_o) as _Pairs.share."""
+
+    off: np.ndarray
+    e: np.ndarray
+    mask: np.ndarray
+    b: np.ndarray
+    ch_off: np.ndarray
+    ch_e: np.ndarray
+    ch_mask: np.ndarray
+    share: np.ndarray
+
+
+def _popcounts(masks: np.ndarray) -> np.ndarray:
+    """Set bits of each mask."""
+    return np.array([bin(int(m)).count("1") for m in masks], dtype=np.int64)
+
+
+def _pair_lists(o: _Oriented) -> _PairLists:
+    """The _PairLists of all segments at once (vectorised _pairs_of), cached on ``o``."""
+    got = o.pair_lists
+    if got is None:
+        s, n_o = o.rc.shape[0], o.n_o
+        e = o.rc - o.r[:, None]  # as _pairs_of, row by row
+        a, b = np.nonzero(np.isfinite(e))
+        ev = e[a, b]
+        order = np.lexsort((b, ev, a))  # by segment, then e, ties by b: _pairs_of's stable argsort
+        a, b, ev = a[order], b[order], ev[order]
+        masks_o = np.array(o.masks_o, dtype=np.int64).reshape(-1)
+        ch_off = np.zeros(s + 1, dtype=np.int64)
+        np.cumsum(np.bincount(a, minlength=s), out=ch_off[1:])
+        size = int(np.bincount(b, minlength=len(masks_o)) @ _popcounts(masks_o)) if len(b) else 0
+        off = np.empty(s * n_o + 1, dtype=np.int64)
+        out_e, out_m, out_b = np.empty(size), np.empty(size, dtype=np.int64), np.empty(size, dtype=np.int64)
+        share = np.full((s, n_o), np.inf)
+        _k.pair_lists_fill(a.astype(np.int64), b.astype(np.int64), np.ascontiguousarray(ev), masks_o, n_o, s,
+                           off, out_e, out_m, out_b, share)
+        got = o.pair_lists = _PairLists(off, out_e, out_m, out_b, ch_off, np.ascontiguousarray(ev), masks_o[b],
+                                        share)
+    return got
+
+
+def partitions(o: _Oriented, gap: float, tol: float, budget: _Budget, anytime: bool = False) -> List[Partition]:
+    """Every exact cover of this garment's patches by its segments with sum r <= gap + tol.
+
+    Returns [(sum r, (local segment ids))]. Depth first on the lowest uncovered patch,
+    segments in order of r, dead ends memoised in ``o.memo`` (valid at every level).
+    Raises _OutOfBudget, unless ``anytime``: then returns those found so far. Compiled
+    (enumeration_kernels.partitions_run) up to MAX_COMPILED_PATCHES patches, else
+    _partitions_py; the same results and node counts.
+    """
+    if not USE_KERNELS or o.n > MAX_COMPILED_PATCHES:
+        if not isinstance(o.memo, dict):  # the compiled search's typed dict
+            keys, values = _k.memo_to_arrays(o.memo)
+            o.memo = dict(zip(keys.tolist(), values.tolist()))
+        return _partitions_py(o, gap, tol, budget, anytime)
+    lists = _patch_lists(o)
+    o.memo = _typed_memo(o.memo)
+    n = o.n
+    fi = np.empty((n + 2, 3), dtype=np.int64)
+    ff = np.empty((n + 2, 2))
+    chosen = np.empty(n + 1, dtype=np.int64)
+    out_tot = np.empty(OUT_ROWS)
+    out_seg = np.empty(OUT_ROWS * max(n, 1) // 2 + n, dtype=np.int64)
+    out_end = np.empty(OUT_ROWS, dtype=np.int64)
+    ist = np.zeros(_k.IST_SIZE, dtype=np.int64)
+    ist[_k.MODE], ist[_k.USED] = -1, budget.used
+    fst = np.zeros(_k.FST_SIZE)
+    out: List[Partition] = []
+
+    def drain() -> None:
+        c = int(ist[_k.COUNT])
+        if c:
+            ends = out_end[:c].tolist()
+            segs = out_seg[:ends[-1]].tolist()
+            parts = map(tuple, map(segs.__getitem__, map(slice, [0] + ends[:-1], ends)))
+            out.extend(zip(out_tot[:c].tolist(), parts))
+            ist[_k.COUNT] = 0
+
+    args = (lists.off, lists.r, lists.mask, lists.seg, (1 << n) - 1, float(gap + tol), o.memo, fi, ff, chosen,
+            out_tot, out_seg, out_end, ist, fst)
+    try:
+        _run(_k.partitions_run, args, ist, budget, drain)
+    except _OutOfBudget:
+        if not anytime:
+            raise
+    drain()
+    return out
+
+
+class _Partners:
+    """The compiled search of a list of partitions' cheapest partners (partners_run): the
+    ranked loop of one level in search(), or one partition for cheapest_partner().
+
+    parts: [(r-sum, partition)] sorted; bounds: each one's ranking bound (at least its
+    r-sum); they are searched in order of (bound, r-sum, partition), as search()'s
+    sorted ranking. gap: the level; best_rc: the best cover's reduced-cost sum so far.
+    """
+
+    def __init__(self, o: _Oriented, parts: Sequence[Partition], bounds: Sequence[float], gap: float,
+                 tol: float, best_rc: float):
+        self.o, self.parts = o, parts
+        nq = len(parts)
+        bases_, parts_ = zip(*parts) if nq else ((), ())
+        bases = np.array(bases_, dtype=np.float64)
+        bounds = np.array(bounds, dtype=np.float64)
+        # parts is sorted: a stable sort by (bound, r-sum) orders ties by partition.
+        self.order = np.lexsort((bases, bounds))
+        lens = np.fromiter(map(len, parts_), dtype=np.int64, count=nq)
+        off = np.zeros(nq + 1, dtype=np.int64)
+        np.cumsum(lens, out=off[1:])
+        flat = np.fromiter(chain.from_iterable(parts_), dtype=np.int64, count=int(off[-1]))
+        k = max(1, int(lens.max(initial=1)))
+        lists = _pair_lists(o)
+        if o.partner_memo is None:
+            o.partner_memo = _k.new_memo()
+        self.lows = np.empty(nq)
+        self.best = np.empty((k, 2), dtype=np.int64)
+        self.ist = np.zeros(_k.IST_SIZE, dtype=np.int64)
+        self.fst = np.zeros(_k.FST_SIZE)
+        self.fst[_k.BEST_RC] = best_rc
+        self.args = (self.order, off, flat, bases, bounds, self.lows, float(gap), float(tol), lists.share,
+                     np.empty(max(1, o.n_o)), lists.off, lists.e, lists.mask, lists.b, lists.ch_off, lists.ch_e,
+                     lists.ch_mask, o.n_o, (1 << o.n_o) - 1, o.largest_o, o.partner_memo,
+                     np.empty((k + 2, _k.C_NI), dtype=np.int64), np.empty((k + 2, _k.C_NF)),
+                     np.empty((k + 2, k)), np.empty((k + 2, k), dtype=np.int64),
+                     np.empty((k + 2, 2), dtype=np.int64), self.best, self.ist, self.fst)
+
+    @staticmethod
+    def fits(o: _Oriented, k: int) -> bool:
+        """Whether the compiled search can take partitions of up to k segments on ``o``."""
+        return USE_KERNELS and o.n_o <= MAX_COMPILED_PATCHES and o.n_o + k <= MAX_KEY_BITS
+
+    def pairs(self, q: int) -> List[Tuple[int, int]]:
+        """The pairs of the cover in ``best`` (the q-th partition searched's), as (this, other)."""
+        part = self.parts[self.order[q]][1]
+        return [(int(part[i]), int(b)) for i, b in self.best[:len(part)].tolist()]
+
+    def run(self, budget: _Budget, on_found: Callable[[float, int], None]) -> None:
+        """Searches from the current partition on; on_found(value, q) on each better cover."""
+        def found() -> None:
+            value = float(self.fst[_k.VALUE])
+            on_found(value, int(self.ist[_k.Q]) - 1)
+            self.fst[_k.BEST_RC] = value
+        _run(_k.partners_run, self.args, self.ist, budget, found=found)
+
+    def done(self) -> List[Tuple[Tuple[int, ...], float]]:
+        """(partition, bound as cheapest_partner's) of those searched to the end, in order."""
+        parts, n = self.parts, int(self.ist[_k.Q])
+        return [(parts[c][1], low) for c, low in zip(self.order[:n].tolist(), self.lows[:n].tolist())]
+
+
+def cheapest_partner(o: _Oriented, part: Sequence[int], base: float, limit: float, tol: float, budget: _Budget,
+                     anytime: bool = False) -> Tuple[Optional[Tuple[float, List[Tuple[int, int]]]], float]:
+    """The other garment's cheapest partition with its assignment to ``part``.
+
+    part: k segments of this garment, base = sum of their r. Returns (found, bound):
+    found = (reduced-cost sum, [(this, other)]) of the cheapest cover using exactly
+    ``part`` on this side with sum <= limit + tol, or None; bound = a lower bound on the
+    reduced-cost sum of every cover using ``part`` (kept across levels). The search is
+    _cheapest_partner_py's (see there), compiled (enumeration_kernels.partner_run) when
+    the other garment has at most MAX_COMPILED_PATCHES patches and the memo key fits in
+    MAX_KEY_BITS; the same results and node counts. Raises _OutOfBudget, unless
+    ``anytime``: then the best cover found so far is returned, with the root share bound
+    (-inf from the search, as _cheapest_partner_py's).
+    """
+    part = tuple(part)
+    if not _Partners.fits(o, len(part)):
+        return _cheapest_partner_py(o, part, base, limit, tol, budget, anytime)
+    search = _Partners(o, [(base, part)], [-np.inf], limit, tol, np.inf)
+    got: List = []
+    try:
+        search.run(budget, lambda value, q: got.append((value, search.pairs(q))))
+    except _OutOfBudget:
+        if not anytime:
+            raise
+        fst = search.fst
+        if search.ist[_k.COUNT]:
+            got.append((base + float(fst[_k.BEST]), search.pairs(0)))
+        # The search stopped within its partner search (the only place it pauses): its bound
+        # is -inf and the root bound's stands.
+        return (got[0] if got else None), base + float(fst[_k.ROOT])
+    return (got[0] if got else None), search.done()[0][1]
 
 
 def _fewer_partitions(sides: Dict[str, _Oriented], gap: float, tol: float, budget: _Budget,
@@ -600,7 +910,7 @@ def search(prog: Program, lp: Relaxation, incumbent: Optional[np.ndarray], deadl
     sides = {s: _orient(red, s) for s in ("A", "B")}
     if learned is not None:
         for s_ in sides:
-            sides[s_].memo = dict(learned.memos[s_])  # copies: another search may hold the originals
+            sides[s_].memo = _copy_memo(learned.memos[s_])  # copies: another search may hold the originals
     finite = red.rc[np.isfinite(red.rc)]
     # No cover has a larger reduced-cost sum: a level this wide that finds nothing proves infeasibility.
     cap = min(red.n_a, red.n_b) * float(finite.max(initial=0.0)) + red.tol
@@ -657,15 +967,29 @@ def search(prog: Program, lp: Relaxation, incumbent: Optional[np.ndarray], deadl
             # Most promising first: by the best bound known on the partition's covers (an
             # earlier level's search, else its own r-sum), so that a good cover lowers the
             # limit for the rest early.
-            ranked = sorted((max(base, known.get((o.side, part), base)), base, part) for base, part in parts)
-            for low_bound, base, part in ranked:
-                limit = min(gap, best_rc)
-                if low_bound > limit + red.tol:
-                    break  # sorted: no later partition can do better
-                found, low = cheapest_partner(o, part, base, limit, red.tol, budget)
-                known[(o.side, part)] = max(known.get((o.side, part), -np.inf), low)
-                if found is not None and found[0] < best_rc - 1e-12:
-                    better(found[0], o, found[1])
+            if _Partners.fits(o, max((len(part) for _, part in parts), default=0)):
+                # The loop below, compiled (one kernel call for the whole level).
+                # (as max(base, known) and max(known, low) below, inlined: 10^5 partitions)
+                side, look = o.side, known.get
+                level = _Partners(o, parts, [v if (v := look((side, part), base)) > base else base
+                                             for base, part in parts], gap, red.tol, best_rc)
+                try:
+                    level.run(budget, lambda value, q: better(value, o, level.pairs(q)))
+                finally:
+                    for part, low in level.done():
+                        key = (side, part)
+                        old = look(key, -np.inf)
+                        known[key] = low if low > old else old
+            else:
+                ranked = sorted((max(base, known.get((o.side, part), base)), base, part) for base, part in parts)
+                for low_bound, base, part in ranked:
+                    limit = min(gap, best_rc)
+                    if low_bound > limit + red.tol:
+                        break  # sorted: no later partition can do better
+                    found, low = cheapest_partner(o, part, base, limit, red.tol, budget)
+                    known[(o.side, part)] = max(known.get((o.side, part), -np.inf), low)
+                    if found is not None and found[0] < best_rc - 1e-12:
+                        better(found[0], o, found[1])
         except _OutOfBudget:
             if cancel is not None and cancel.is_set():
                 return result("cancelled")
