@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 
 if getattr(sys, "frozen", False) and "NUMBA_CACHE_DIR" not in os.environ:
     # The frozen application's folder may be read-only: cache in the user's cache folder.
@@ -38,6 +39,37 @@ def njit(func=None, **options):
             return numba.njit(cache=False, **options)(f)
 
     return build if func is None else build(func)
+
+
+_POOL = None
+_POOL_LOCK = threading.Lock()
+THREADS = max(1, min(4, os.cpu_count() or 1))
+
+
+def in_parallel(n: int, run, min_part: int = 64) -> None:
+    """Calls run(lo, hi) over [0, n) in up to THREADS parts at once, in threads.
+
+    For kernels that release the GIL and write disjoint parts of their outputs. Threads
+    rather than numba's parallel=True: numba's thread pools are either not safe to enter
+    from two threads at once (workqueue: it aborts the process) or not safe across fork
+    (OpenMP), and the window runs engine work in worker threads while the segment
+    flattening forks processes.
+    """
+    global _POOL
+    parts = max(1, min(THREADS, n // min_part))
+    if parts == 1:
+        if n:
+            run(0, n)
+        return
+    with _POOL_LOCK:
+        if _POOL is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            _POOL = ThreadPoolExecutor(max_workers=THREADS, thread_name_prefix="engine-kernel")
+    bounds = [n * k // parts for k in range(parts + 1)]
+    futures = [_POOL.submit(run, lo, hi) for lo, hi in zip(bounds[:-1], bounds[1:])]
+    for f in futures:
+        f.result()
 
 
 def warm() -> float:

@@ -216,3 +216,25 @@ def test_candidate_windows_merge_close_cells_and_wrap_around():
     # The extra point alone makes a window; no candidate, no window.
     wp, d0, d1 = candidate_windows(np.ones((2, N)), np.full(2, -np.inf), np.full(2, 0.1), np.array([7, -1]), 1)
     assert list(zip(wp, d0, d1)) == [(0, 6, 7)]
+
+
+def test_two_threads_at_once_get_the_serial_results():
+    # The window runs engine work in worker threads; the kernels split their work over
+    # a shared thread pool: two matrices computed at once must equal one at a time.
+    import threading
+    rng = np.random.default_rng(23)
+    A = [random_polygon(rng, int(n)) for n in rng.integers(17, 80, 8)]
+    B = [random_polygon(rng, int(n)) for n in rng.integers(17, 80, 9)]
+    want = turning_distance_matrices(A, B, (False, True))
+    got = [None, None]
+
+    def work(k):
+        got[k] = turning_distance_matrices(A, B, (False, True))
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for g in got:
+        assert all(np.array_equal(x, y) for x, y in zip(g, want))

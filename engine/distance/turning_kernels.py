@@ -12,9 +12,8 @@ those (u is spread evenly over the window): 1.0 s, of which the sort is a quarte
 from __future__ import annotations
 
 import numpy as np
-from numba import prange
 
-from ..jit import njit
+from ..jit import in_parallel, njit
 
 
 @njit
@@ -125,10 +124,6 @@ def _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1
         out[q] = best
 
 
-WINDOW_CHUNK = 512  # windows per parallel task: buffers are allocated once per chunk
-
-
-@njit(parallel=True)
 def window_minima(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1, m0, m1, tau2, out):
     """Writes out[q], the exact minimum of h over window q, for every q.
 
@@ -138,11 +133,8 @@ def window_minima(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1
     shifts d0[q] / N .. (d1[q] + 1) / N (d0 < N, d1 - d0 < N - 1); m0, m1: (q,) the bound
     M at d0 and d1 + 1; tau2: (q,) tauX tauY. See turning.py's module doc for the identity.
     """
-    n = ix.shape[0]
-    chunks = (n + WINDOW_CHUNK - 1) // WINDOW_CHUNK
-    for c in prange(chunks):
-        _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1, m0, m1, tau2, out,
-                      c * WINDOW_CHUNK, min(n, (c + 1) * WINDOW_CHUNK))
+    in_parallel(len(ix), lambda q0, q1: _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1,
+                                                       m0, m1, tau2, out, q0, q1))
 
 
 @njit
@@ -253,7 +245,6 @@ def _sorted_events(t, w, n, ts, ws, bk, cnt):
         ws[p + 1] = x
 
 
-@njit(parallel=True)
 def pair_sweeps(pos_a, jump_a, count_a, pos_b, jump_b, count_b, c0, out):
     """out[k, i, j] = the exact min over t of h for A polygon i (in placement k) against B
     polygon j, from all their critical shifts (turning.py's module doc: h_k at the sorted
@@ -262,12 +253,19 @@ def pair_sweeps(pos_a, jump_a, count_a, pos_b, jump_b, count_b, c0, out):
     pos_a: (M, ra, n) vertex arc lengths of the A polygons in M placements sharing
     jump_a: (ra, n); count_a: (ra,) vertices in use; pos_b, jump_b: (rb, m), count_b:
     (rb,); c0: (ra, rb) var(phiA) + var(phiB). Both polygons of a pair must turn by the
-    same total. Rows of A in parallel.
+    same total. Rows of A in parallel (threads: the kernel releases the GIL).
     """
+    in_parallel(pos_a.shape[1], lambda i0, i1: _pair_rows(pos_a, jump_a, count_a, pos_b, jump_b, count_b, c0, out,
+                                                           i0, i1))
+
+
+@njit
+def _pair_rows(pos_a, jump_a, count_a, pos_b, jump_b, count_b, c0, out, i0, i1):
+    """pair_sweeps for the A rows i0 .. i1 - 1."""
     M, ra, n = pos_a.shape
     rb, m = pos_b.shape
     L = n * m
-    for i in prange(ra):
+    for i in range(i0, i1):
         t = np.empty(L)
         w = np.empty(L)
         ts = np.empty(L)
