@@ -91,7 +91,7 @@ from typing import List, Optional, Sequence, Tuple
 import numpy as np
 import scipy.fft
 
-from .turning_kernels import candidate_windows, pair_sweeps, window_minima
+from .turning_kernels import candidate_windows, pair_sweeps, spectrum_products, window_minima
 
 TWO_PI = 2.0 * np.pi
 
@@ -731,13 +731,9 @@ def _bound_block(X: Grid, Y: Table, rows: np.ndarray, scratch: Scratch) -> np.nd
     grid shift d / N: the minimum of h over a cell is at least min(M(d), M(d + 1))."""
     N, r, c = X.N, len(rows), Y.cspec.shape[1]
     prod = scratch.get("prod", (r, c, N // 2 + 1), complex)
-    tmp = scratch.get("tmp", (r, c, N // 2 + 1), complex)
-    np.multiply(X.spec[0][rows, None, :], Y.cspec[0][None], out=prod)
-    for s in (1, 2):
-        np.multiply(X.spec[s][rows, None, :], Y.cspec[s][None], out=tmp)
-        prod += tmp
     # The constant of the grid identity, through the zero frequency (irfft divides by N).
-    prod[:, :, 0] += N * (X.base[rows, None] + Y.base[None, :] - X.total[rows, None] * Y.total[None, :] / (6.0 * N * N))
+    const = N * (X.base[rows, None] + Y.base[None, :] - X.total[rows, None] * Y.total[None, :] / (6.0 * N * N))
+    spectrum_products(X.spec, Y.cspec, rows.astype(np.int64), const, prod)
     return scipy.fft.irfft(prod, n=N, axis=2, overwrite_x=True, workers=FFT_WORKERS)
 
 

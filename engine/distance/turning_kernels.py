@@ -182,6 +182,32 @@ def _row_runs(M, k, low, high, e, gap, cell, r0, r1):
 
 
 @njit
+def _count_runs(M, lo, hi, extra, gap, k0, k1, count):
+    """count[k + 1] = the number of windows of row k, for rows k0 .. k1 - 1."""
+    N = M.shape[1]
+    cell = np.zeros(N, np.bool_)
+    r0 = np.empty(N // 2 + 2, np.int64)
+    r1 = np.empty(N // 2 + 2, np.int64)
+    for k in range(k0, k1):
+        count[k + 1] = _row_runs(M, k, lo[k], hi[k], extra[k], gap, cell, r0, r1)
+
+
+@njit
+def _fill_runs(M, lo, hi, extra, gap, k0, k1, first, wp, w0, w1):
+    """The windows of rows k0 .. k1 - 1 into wp, w0, w1 from first[k] on."""
+    N = M.shape[1]
+    cell = np.zeros(N, np.bool_)
+    r0 = np.empty(N // 2 + 2, np.int64)
+    r1 = np.empty(N // 2 + 2, np.int64)
+    for k in range(k0, k1):
+        n = _row_runs(M, k, lo[k], hi[k], extra[k], gap, cell, r0, r1)
+        q = first[k]
+        for i in range(n):
+            wp[q + i] = k
+            w0[q + i] = r0[i]
+            w1[q + i] = r1[i]
+
+
 def candidate_windows(M, lo, hi, extra, gap):
     """The windows to sweep, from the bound M (p, N) of p pairs.
 
@@ -189,30 +215,41 @@ def candidate_windows(M, lo, hi, extra, gap):
     (-1: none); point d bounds cells d - 1 and d. Runs of candidate cells closer than
     ``gap`` + 1 become one window, cyclically (a pair's first run continues its last
     across N when the gap between them is small: d0 < N, d1 may pass N).
-    Returns (pair (q,), d0 (q,), d1 (q,)) int64, by pair then d0. Two passes (count, then
-    fill): output arrays that grow inside the loop cost 10x in numba. Serial: it is called
-    once per block of the bound, and a parallel region per call cost more than it saved
-    when the other core was busy (measured: 30 ms a call instead of 2).
+    Returns (pair (q,), d0 (q,), d1 (q,)) int64, by pair then d0. Two passes over row
+    ranges in threads, count then fill (output arrays that grow inside a loop cost 10x
+    in numba).
     """
-    p, N = M.shape
-    cell = np.zeros(N, np.bool_)
-    r0 = np.empty(N // 2 + 2, np.int64)
-    r1 = np.empty(N // 2 + 2, np.int64)
-    total = 0
-    for k in range(p):
-        total += _row_runs(M, k, lo[k], hi[k], extra[k], gap, cell, r0, r1)
-    wp = np.empty(total, np.int64)
-    w0 = np.empty(total, np.int64)
-    w1 = np.empty(total, np.int64)
-    q = 0
-    for k in range(p):
-        n = _row_runs(M, k, lo[k], hi[k], extra[k], gap, cell, r0, r1)
-        for i in range(n):
-            wp[q] = k
-            w0[q] = r0[i]
-            w1[q] = r1[i]
-            q += 1
+    p = M.shape[0]
+    count = np.zeros(p + 1, np.int64)
+    in_parallel(p, lambda k0, k1: _count_runs(M, lo, hi, extra, gap, k0, k1, count), min_part=256)
+    first = np.cumsum(count)
+    total = int(first[-1])
+    wp, w0, w1 = np.empty(total, np.int64), np.empty(total, np.int64), np.empty(total, np.int64)
+    in_parallel(p, lambda k0, k1: _fill_runs(M, lo, hi, extra, gap, k0, k1, first, wp, w0, w1), min_part=256)
     return wp, w0, w1
+
+
+@njit
+def _products(xs, ys, rows, const, out, r0, r1):
+    """out[i, j] = sum_s xs[s, rows[i]] * ys[s, j] (spectra), out[i, j, 0] += const[i, j],
+    for i in r0 .. r1 - 1."""
+    S, _, F = xs.shape
+    c = ys.shape[1]
+    for i in range(r0, r1):
+        a = rows[i]
+        for j in range(c):
+            for f in range(F):
+                v = xs[0, a, f] * ys[0, j, f]
+                for t in range(1, S):
+                    v += xs[t, a, f] * ys[t, j, f]
+                out[i, j, f] = v
+            out[i, j, 0] += const[i, j]
+
+
+def spectrum_products(xs, ys, rows, const, out):
+    """The bound's spectrum (turning._bound_block) for A polygons ``rows``: xs (3, ka, F),
+    ys (3, kb, F) complex, const (r, kb), out (r, kb, F); rows in threads."""
+    in_parallel(len(rows), lambda r0, r1: _products(xs, ys, rows, const, out, r0, r1), min_part=1)
 
 
 @njit
