@@ -25,8 +25,9 @@ COARSE_SAMPLES = 256
 FINE_SAMPLES = 256
 # The large pairs' accuracy: every large pair within this of the exact distance
 # (turning.py's guaranteed fine level, its local sweeps compiled; measured max error
-# 2.2e-13 on four real designs). None would keep the FFT estimate: faster by 1-3 s, but
-# up to 1.3e-2 off (16-51% of the pairs by more than 1e-3).
+# 2.2e-13 on four real designs; the whole 300 x 300 matrix in 1.6-1.9 s wall, 2.3-2.7 s
+# for outlines of twice the vertices). None would keep the FFT estimate: about 1 s
+# faster, but up to 1.3e-2 off (16-51% of the pairs by more than 1e-3).
 LARGE_TOLERANCE = 1e-3
 # Coarse polygons of real designs have up to ~20 corners: every pair with both polygons up
 # to this size is exact (all critical shifts, see turning.py). Measured on the coarse

@@ -73,8 +73,9 @@ Evaluations:
   Measured on four real designs, all 2 x 90 000 pairs each against the full sweep: max
   error 3e-12 (the optimum is nearly always in the first windows). The windows (about
   1.2 per pair, 5 cells wide, 105 events) are found and swept by compiled kernels
-  (turning_kernels.py, on every core): the fine level of a 300 x 300 design with outlines
-  of 30-140 vertices takes 1.9-3.7 s CPU, 2-3x the estimate; in numpy it took 4-6 s.
+  (turning_kernels.py, in threads): the fine level of a 300 x 300 design with outlines
+  of 30-140 vertices takes 1.3-1.6 s wall (2-2.5 s CPU), 160-vertex outlines 2.2 s; the
+  numpy sweeps took 4-6 s.
   This is the segment distance's path (segment_distance.LARGE_TOLERANCE).
 - ``tolerance=None``: the former estimate on the same grid, both functions sampled (cell
   averages) and the circular cross-correlation for all N shifts from one FFT product; the
