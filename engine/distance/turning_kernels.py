@@ -17,16 +17,19 @@ from ..jit import in_parallel, njit
 
 
 @njit
+def _event_buffers(cap):
+    """Work buffers for up to ``cap`` events: their t and w, as gathered and sorted, and
+    the bucket sort's bucket of each and counts."""
+    return (np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap, np.int64),
+            np.empty(cap + 1, np.int64))
+
+
+@njit
 def _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1, m0, m1, tau2, out, q0, q1):
     """window_minima for the windows q0 .. q1 - 1, with its own work buffers."""
     D = 1.0 / N
     cap = 256
-    ub = np.empty(cap)
-    wb = np.empty(cap)
-    us = np.empty(cap)
-    ws = np.empty(cap)
-    bk = np.empty(cap, np.int64)
-    cnt = np.empty(cap + 1, np.int64)
+    ub, wb, us, ws, bk, cnt = _event_buffers(cap)
     for q in range(q0, q1):
         W = d1[q] - d0[q] + 1
         Wt = W * D
@@ -40,12 +43,7 @@ def _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1
             total += int(ylook[r0, 1]) - int(ylook[r0 - W, 0])
         if total > cap:
             cap = 2 * total
-            ub = np.empty(cap)
-            wb = np.empty(cap)
-            us = np.empty(cap)
-            ws = np.empty(cap)
-            bk = np.empty(cap, np.int64)
-            cnt = np.empty(cap + 1, np.int64)
+            ub, wb, us, ws, bk, cnt = _event_buffers(cap)
         s0 = 0.0
         sW = 0.0
         ne = 0
@@ -79,48 +77,14 @@ def _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1
         best = min(h0, h1)
         if ne:
             t2 = tau2[q]
-            # Bucket sort (u is spread over [0, Wt)), then insertion sort of what is left.
-            scale = ne / Wt
-            cnt[:ne + 1] = 0
-            for k in range(ne):
-                c = int(ub[k] * scale)
-                if c >= ne:
-                    c = ne - 1
-                bk[k] = c
-                cnt[c + 1] += 1
-            for k in range(ne):
-                cnt[k + 1] += cnt[k]
-            for k in range(ne):
-                c = bk[k]
-                p = cnt[c]
-                cnt[c] = p + 1
-                us[p] = ub[k]
-                ws[p] = wb[k]
-            for k in range(1, ne):
-                u = us[k]
-                w = ws[k]
-                p = k - 1
-                while p >= 0 and us[p] > u:
-                    us[p + 1] = us[p]
-                    ws[p + 1] = ws[p]
-                    p -= 1
-                us[p + 1] = u
-                ws[p + 1] = w
+            _sorted_events(ub, wb, ne, Wt, us, ws, bk, cnt)  # u is spread over [0, Wt)
             wsum = 0.0
             vsum = 0.0
             for k in range(ne):
                 wsum += wb[k]
                 vsum += wb[k] * ub[k]
             s = (h1 - h0 + t2 * Wt * Wt - 2.0 * (Wt * wsum - vsum)) / Wt
-            wk = 0.0
-            vk = 0.0
-            for k in range(ne):
-                u = us[k]
-                wk += ws[k]
-                vk += ws[k] * u
-                h = h0 + u * (s - t2 * u) + 2.0 * (u * wk - vk)
-                if h < best:
-                    best = h
+            best = min(best, _lowest_at_events(us, ws, ne, h0, s, t2))
         out[q] = best
 
 
@@ -253,11 +217,30 @@ def spectrum_products(xs, ys, rows, const, out):
 
 
 @njit
-def _sorted_events(t, w, n, ts, ws, bk, cnt):
-    """ts, ws[:n] = t, w[:n] sorted by t in [0, 1): buckets, then insertion sort of the rest."""
+def _lowest_at_events(ts, ws, n, h0, s, t2):
+    """min over the sorted events k < n of h0 + t_k (s - t2 t_k) + 2 (t_k W_k - V_k), with
+    W_k, V_k the running sums of w and w t: h at every event (turning.py's module doc)."""
+    best = np.inf
+    wk = 0.0
+    vk = 0.0
+    for k in range(n):
+        t = ts[k]
+        wk += ws[k]
+        vk += ws[k] * t
+        h = h0 + t * (s - t2 * t) + 2.0 * (t * wk - vk)
+        if h < best:
+            best = h
+    return best
+
+
+@njit
+def _sorted_events(t, w, n, span, ts, ws, bk, cnt):
+    """ts, ws[:n] = t, w[:n] sorted by t in [0, span): n buckets (the events are spread
+    about evenly), then an insertion sort of what is left out of order."""
+    scale = n / span
     cnt[:n + 1] = 0
     for k in range(n):
-        c = int(t[k] * n)
+        c = int(t[k] * scale)
         if c >= n:
             c = n - 1
         bk[k] = c
@@ -303,12 +286,7 @@ def _pair_rows(pos_a, jump_a, count_a, pos_b, jump_b, count_b, c0, out, i0, i1):
     rb, m = pos_b.shape
     L = n * m
     for i in range(i0, i1):
-        t = np.empty(L)
-        w = np.empty(L)
-        ts = np.empty(L)
-        ws = np.empty(L)
-        bk = np.empty(L, np.int64)
-        cnt = np.empty(L + 1, np.int64)
+        t, w, ts, ws, bk, cnt = _event_buffers(L)
         na = count_a[i]
         for k in range(M):
             for j in range(rb):
@@ -336,17 +314,6 @@ def _pair_rows(pos_a, jump_a, count_a, pos_b, jump_b, count_b, c0, out, i0, i1):
                 if e == 0:
                     out[k, i, j] = max(c0[i, j], 0.0)
                     continue
-                _sorted_events(t, w, e, ts, ws, bk, cnt)
+                _sorted_events(t, w, e, 1.0, ts, ws, bk, cnt)
                 const = c0[i, j] - tau2 / 6.0 - s2 + s1
-                slope = 2.0 * s1 - tau2
-                wk = 0.0
-                vk = 0.0
-                best = np.inf
-                for q in range(e):
-                    x = ts[q]
-                    wk += ws[q]
-                    vk += ws[q] * x
-                    h = const + x * (slope - tau2 * x) + 2.0 * (x * wk - vk)
-                    if h < best:
-                        best = h
-                out[k, i, j] = max(best, 0.0)
+                out[k, i, j] = max(_lowest_at_events(ts, ws, e, const, 2.0 * s1 - tau2, tau2), 0.0)
