@@ -25,7 +25,7 @@ def _event_buffers(cap):
 
 
 @njit
-def _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1, m0, m1, tau2, out, q0, q1):
+def _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1, m0, m1, tau2, out, q0, q1, ymax):
     """window_minima for the windows q0 .. q1 - 1, with its own work buffers."""
     D = 1.0 / N
     cap = 256
@@ -36,11 +36,9 @@ def _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1
         row = iy[q] * ystride + 2 * N - d0[q]
         shift = d0[q] * D
         a, b = xstart[ix[q]], xstart[ix[q] + 1]
-        # Every X vertex's Y range: the cells e = W (first) .. e = 0 (last), contiguous.
-        total = 0
-        for vi in range(a, b):
-            r0 = xcell[vi] + row
-            total += int(ylook[r0, 1]) - int(ylook[r0 - W, 0])
+        # Every X vertex's Y range: the cells e = W (first) .. e = 0 (last), contiguous,
+        # holding each Y vertex at most once (W + 1 <= N): at most count_X count_Y events.
+        total = (b - a) * ymax
         if total > cap:
             cap = 2 * total
             ub, wb, us, ws, bk, cnt = _event_buffers(cap)
@@ -97,8 +95,10 @@ def window_minima(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1
     shifts d0[q] / N .. (d1[q] + 1) / N (d0 < N, d1 - d0 < N - 1); m0, m1: (q,) the bound
     M at d0 and d1 + 1; tau2: (q,) tauX tauY. See turning.py's module doc for the identity.
     """
+    rows = ylook.reshape(-1, ystride, 4)
+    ymax = max(1, int((rows[:, -1, 1] - rows[:, 0, 0]).max()) // 3)  # each Y vertex is there 3 times
     in_parallel(len(ix), lambda q0, q1: _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1,
-                                                       m0, m1, tau2, out, q0, q1))
+                                                       m0, m1, tau2, out, q0, q1, ymax))
 
 
 @njit
