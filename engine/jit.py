@@ -72,6 +72,20 @@ def in_parallel(n: int, run, min_part: int = 64) -> None:
         f.result()
 
 
+def kernels_cached() -> bool:
+    """Whether numba's cache holds the engine's kernels (compiled by an earlier run)."""
+    from pathlib import Path
+
+    if os.environ.get("NUMBA_CACHE_DIR"):  # then numba caches there only
+        roots = [Path(os.environ["NUMBA_CACHE_DIR"])]
+    else:  # beside the sources, or the user-wide folder when those are read-only
+        roots = [Path(__file__).resolve().parent, Path.home() / ".cache" / "numba"]
+    wanted = ("turning_kernels", "enumeration_kernels")
+    found = {w for root in roots if root.is_dir() for f in root.rglob("*.nbi") for w in wanted
+             if f.name.startswith(w + ".")}
+    return len(found) == len(wanted)
+
+
 def warm() -> float:
     """Compiles (or loads from the cache) every kernel of the engine on tiny inputs;
     returns the seconds it took. `make` runs it after installing, so the first design

@@ -25,7 +25,30 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--design", help="open a saved design instead of two meshes")
     p.add_argument("--selftest", action="store_true",
                    help="check the installation: run the steps on the bundled pair, exit 0 if all went well")
+    p.add_argument("--warm-kernels", action="store_true", help=argparse.SUPPRESS)
     return p
+
+
+def warm_kernels_in_background() -> None:
+    """Compile the engine's kernels in a separate process when they are not cached yet.
+
+    The first Find matches after an install would otherwise compile them in the window's
+    process (10-20 s), and the compiler holds the GIL: the window would freeze. A separate
+    process fills numba's disk cache while the designer opens garments and decomposes;
+    the window then loads the kernels from it.
+    """
+    import subprocess
+
+    from engine.jit import kernels_cached
+
+    if kernels_cached():
+        return
+    cmd = [sys.executable, "--warm-kernels"] if getattr(sys, "frozen", False) else [sys.executable, "-m", "engine.jit"]
+    try:
+        subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                         start_new_session=True)
+    except OSError:
+        pass  # the window compiles them itself on first use
 
 
 def initial_paths(args) -> dict:
@@ -51,6 +74,7 @@ def start(argv: Optional[List[str]] = None):
 
     window = MainWindow(units=args.units)
     window.show()
+    warm_kernels_in_background()
     if args.design:
         window.open_session(args.design)
     else:
@@ -63,6 +87,11 @@ def start(argv: Optional[List[str]] = None):
 
 def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.warm_kernels:  # the frozen app's own way of running engine.jit (see warm_kernels_in_background)
+        from engine.jit import warm
+
+        warm()
+        return 0
     if args.selftest:  # check the installation: run the steps on the bundled pair, then exit
         from .selftest import run_selftest
 
