@@ -105,5 +105,11 @@ def test_pdf_sheet_is_one_large_page_with_a_true_scale_square(tmp_path):
     # a few pieces go on A0
     small = export_design(make_small_design((4, 6, 5)), "pdf-sheet", tmp_path / "a0.pdf", ExportOptions())
     assert small.details["sheet"] == "a0"
-    w, h = page_size_mm(read(tmp_path / "a0.pdf").pages[0])
+    page = read(tmp_path / "a0.pdf").pages[0]
+    w, h = page_size_mm(page)
     assert abs(w - 841) < 0.1 and abs(h - 1189) < 0.1
+    # the pieces sit right under the title; the free room is left at the bottom, to cut off
+    from export_pdfcheck import PT_PER_MM, page_paths
+    ys = [pts[:, 1] / PT_PER_MM for pts, _, _ in page_paths(page) if len(pts) > 2]
+    top, bottom = max(y.max() for y in ys), min(y.min() for y in ys)
+    assert top > h - 60.0 and bottom > 100.0

@@ -70,15 +70,21 @@ def plan_sheet(drawings: List[PieceDrawing], options: ExportOptions) -> Tuple[La
 
 def draw_sheet(c: Canvas, lay: Layout, size: Tuple[float, float], at: Tuple[float, float], title: str,
                options: ExportOptions, names: Tuple[str, str] = ("", "")) -> None:
-    """One page of ``size`` mm with the layout at its lower-left and the check block at ``at``."""
+    """One page of ``size`` mm with the layout under the title, at the left, and the check
+    block at ``at`` (layout coordinates). On a sheet taller than the layout (A0) the free
+    room is left at the bottom, where the copy shop can cut it off, not between the title
+    and the pieces."""
     w, h = size
     c.setPageSize((w * MM_PT, h * MM_PT))
-    pm = PageMap(origin=(0.0, 0.0), offset=(SHEET_MARGIN, SHEET_MARGIN), sx=options.scale_x, sy=options.scale_y)
+    used = max(lay.height, at[1] + BLOCK[1])
+    lift = max(0.0, h - 2 * SHEET_MARGIN - TITLE_MM - used)
+    pm = PageMap(origin=(0.0, 0.0), offset=(SHEET_MARGIN, SHEET_MARGIN + lift), sx=options.scale_x,
+                 sy=options.scale_y)
     items: List[Item] = lay.items()
     x, y = at
     items += scale_check(x, y, ["scale check", f"sheet {w:.0f} x {h:.0f} mm"])
     items += legend(x, y + SQUARE_BOX[1] + 4.0, *names)
-    items.append(Text((0.0, h - 2 * SHEET_MARGIN - 8), title, 8.0, "text", "start", bold=True))
+    items.append(Text((0.0, h - 2 * SHEET_MARGIN - 8 - lift), title, 8.0, "text", "start", bold=True))
     draw_items(c, items, pm)
     c.showPage()
 
