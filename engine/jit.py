@@ -13,15 +13,10 @@ the compile cost (seconds) is paid once per install, not once per run.
 from __future__ import annotations
 
 import os
-import sys
 import threading
 
-if getattr(sys, "frozen", False) and "NUMBA_CACHE_DIR" not in os.environ:
-    # The frozen application's folder may be read-only: cache in the user's cache folder.
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    os.environ["NUMBA_CACHE_DIR"] = os.path.join(base, "reconfig", "numba")
-
-import numba  # noqa: E402  (after NUMBA_CACHE_DIR is set)
+from . import kernel_cache  # noqa: F401,E402  (sets NUMBA_CACHE_DIR for the frozen app first)
+import numba  # noqa: E402
 
 
 def njit(func=None, **options):
@@ -70,20 +65,6 @@ def in_parallel(n: int, run, min_part: int = 64) -> None:
     futures = [_POOL.submit(run, lo, hi) for lo, hi in zip(bounds[:-1], bounds[1:])]
     for f in futures:
         f.result()
-
-
-def kernels_cached() -> bool:
-    """Whether numba's cache holds the engine's kernels (compiled by an earlier run)."""
-    from pathlib import Path
-
-    if os.environ.get("NUMBA_CACHE_DIR"):  # then numba caches there only
-        roots = [Path(os.environ["NUMBA_CACHE_DIR"])]
-    else:  # beside the sources, or the user-wide folder when those are read-only
-        roots = [Path(__file__).resolve().parent, Path.home() / ".cache" / "numba"]
-    wanted = ("turning_kernels", "enumeration_kernels")
-    found = {w for root in roots if root.is_dir() for f in root.rglob("*.nbi") for w in wanted
-             if f.name.startswith(w + ".")}
-    return len(found) == len(wanted)
 
 
 def warm() -> float:

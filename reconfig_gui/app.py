@@ -39,7 +39,7 @@ def warm_kernels_in_background() -> None:
     """
     import subprocess
 
-    from engine.jit import kernels_cached
+    from engine.kernel_cache import kernels_cached
 
     if kernels_cached():
         return

@@ -21,7 +21,7 @@ def _run(code_or_module, cache, module=False):
 
 
 def test_warming_fills_the_cache_and_the_next_process_loads_it(tmp_path):
-    probe = "from engine.jit import kernels_cached; print(kernels_cached())"
+    probe = "from engine.kernel_cache import kernels_cached; print(kernels_cached())"
     assert _run(probe, tmp_path)[0].strip() == "False"
     _, cold = _run("engine.jit", tmp_path, module=True)
     assert _run(probe, tmp_path)[0].strip() == "True"
