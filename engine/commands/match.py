@@ -8,6 +8,7 @@ import time
 from typing import List, Tuple
 
 from ..errors import SettingsError
+from .pair_args import add_pair_arguments, load_pair, pair_settings
 
 _PAIR = re.compile(r"^\s*(\d+)\s*:\s*(\d+)\s*$")
 
@@ -22,24 +23,13 @@ def register(sub) -> None:
         "this decomposition: the same inputs and settings give the same ids, so a second run can "
         "--accept, --reject or --lock pairs of the first.",
     )
-    p.add_argument("garment_a", help="mesh of garment A (OBJ, PLY, OFF, STL, glTF)")
-    p.add_argument("garment_b", help="mesh of garment B")
+    add_pair_arguments(p)
     p.add_argument("-o", "--out", required=True, help="JSON file for the matches and the solver status")
-    p.add_argument("--patches-a", type=int, default=30, help="patches for garment A (default 30)")
-    p.add_argument("--patches-b", type=int, default=30, help="patches for garment B (default 30)")
     p.add_argument("--accept", action="append", default=[], metavar="I:J",
                    help="pair A segment I with B segment J in the solution (repeatable)")
     p.add_argument("--reject", action="append", default=[], metavar="I:J", help="never pair I with J (repeatable)")
     p.add_argument("--lock", action="append", default=[], metavar="I:J",
                    help="keep the pair I:J, its patches out of play for all others (repeatable)")
-    p.add_argument("--time-limit", type=float, default=60.0, help="integer program time limit, s (default 60)")
-    p.add_argument("--units", default="auto", choices=["auto", "mm", "cm", "m", "in"],
-                   help="units of both files (default: guessed from their size)")
-    p.add_argument("--units-b", default=None, choices=["auto", "mm", "cm", "m", "in"],
-                   help="units of garment B when they differ from --units")
-    p.add_argument("--segment-max", type=int, default=None, help="largest candidate segment, in patches (default 6)")
-    p.add_argument("--cap", type=int, default=None, help="candidate segments kept per garment (default 300)")
-    p.add_argument("--progress", action="store_true", help="show a progress bar per step")
     p.set_defaults(func=run)
 
 
@@ -56,21 +46,11 @@ def parse_pairs(values: List[str], flag: str) -> List[Tuple[int, int]]:
 
 def run(args) -> int:
     from ..jsonio import write_json_atomic
-    from ..mesh import load_garment
-    from ..model import ACCEPTED, LOCKED, REJECTED, Settings
+    from ..model import ACCEPTED, LOCKED, REJECTED
     from ..pipeline import decompose, find_matches, new_design, set_decision
     from ..terminal_progress import TerminalProgress
 
-    for name in ("patches_a", "patches_b"):
-        n = getattr(args, name)
-        if not 2 <= n <= 200:
-            raise SettingsError(f"--{name.replace('_', '-')} {n}: use 2 to 200 patches (20 to 60 is typical)")
-    if not args.time_limit > 0:
-        raise SettingsError(f"--time-limit {args.time_limit}: give a positive number of seconds")
-    if args.segment_max is not None and not 1 <= args.segment_max <= 8:
-        raise SettingsError(f"--segment-max {args.segment_max}: use 1 to 8 patches")
-    if args.cap is not None and args.cap < 1:
-        raise SettingsError(f"--cap {args.cap}: keep at least one candidate per garment")
+    settings = pair_settings(args)
     decisions = ([(a, b, ACCEPTED) for a, b in parse_pairs(args.accept, "--accept")]
                  + [(a, b, REJECTED) for a, b in parse_pairs(args.reject, "--reject")]
                  + [(a, b, LOCKED) for a, b in parse_pairs(args.lock, "--lock")])
@@ -80,13 +60,7 @@ def run(args) -> int:
             raise SettingsError(f"pair {a}:{b} is given as both {seen[(a, b)]} and {status}: give it once")
         seen[(a, b)] = status
 
-    ga = load_garment(args.garment_a, units=args.units)
-    gb = load_garment(args.garment_b, units=args.units_b or args.units)
-    settings = Settings(patches_a=args.patches_a, patches_b=args.patches_b, time_limit=args.time_limit)
-    if args.segment_max is not None:
-        settings.segment_max = args.segment_max
-    if args.cap is not None:
-        settings.candidate_cap = args.cap
+    ga, gb = load_pair(args)
     progress = TerminalProgress(bar=args.progress)
     t0 = time.perf_counter()
     try:
