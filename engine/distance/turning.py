@@ -759,7 +759,7 @@ def _sweep_windows(GA: Grid, TA: Table, GB: Grid, TB: Table, ia, ib, d0, d1, m0,
         got = np.empty(len(sel))
         window_minima(X.vert, X.cell, X.start, Y.vert, Y.look, Y.stride, N, ix.astype(np.int64),
                       iy.astype(np.int64), e0.astype(np.int64), e1.astype(np.int64), n0, n1,
-                      X.total[ix] * Y.total[iy], got)
+                      X.total[ix] * Y.total[iy], max(1, int(Y.count.max())), got)
         out[sel] = got
     return out
 

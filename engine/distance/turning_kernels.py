@@ -86,17 +86,16 @@ def _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1
         out[q] = best
 
 
-def window_minima(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1, m0, m1, tau2, out):
+def window_minima(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1, m0, m1, tau2, ymax, out):
     """Writes out[q], the exact minimum of h over window q, for every q.
 
     Window q: X polygon ix[q] against Y polygon iy[q] (a turning.Grid and a turning.Table:
     xvert (5, V) pos, jump, frac, jplus, jminus; xcell (V,); xstart (kx + 1,); yvert (3, 3V')
     arc length, jump, frac of the extended copies; ylook (ky S, 4), S = ystride), the
     shifts d0[q] / N .. (d1[q] + 1) / N (d0 < N, d1 - d0 < N - 1); m0, m1: (q,) the bound
-    M at d0 and d1 + 1; tau2: (q,) tauX tauY. See turning.py's module doc for the identity.
+    M at d0 and d1 + 1; tau2: (q,) tauX tauY; ymax: the most vertices of a Y polygon. See
+    turning.py's module doc for the identity.
     """
-    rows = ylook.reshape(-1, ystride, 4)
-    ymax = max(1, int((rows[:, -1, 1] - rows[:, 0, 0]).max()) // 3)  # each Y vertex is there 3 times
     in_parallel(len(ix), lambda q0, q1: _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1,
                                                        m0, m1, tau2, out, q0, q1, ymax))
 
