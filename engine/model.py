@@ -285,11 +285,17 @@ class Settings:
     # 5 and below lets the real pairs' R_A drop under 0.95 (bench/RESULTS.md)
     w_misfit: float = 7.0
     time_limit: float = 60.0  # integer program, seconds
-    # weight of the gap term in panel fitting (per unit area ratio). 5, not 10: at 10 the
-    # gap swamped the shape terms and panels grew to 1.5-2.5x their regions; 5 against the
-    # oversize term (engine.panels.energy.EXCESS_WEIGHT = 1) trades coverage (R_A) for
-    # fit (D_p) about evenly on the test pairs (see bench/bench_panels.py)
+    # weight of the gap term in panel fitting (per unit area ratio) for a region of average
+    # size; larger regions weigh more, smaller less (panels/gap_weights.py). 5, not 10: at
+    # 10 the gap swamped the shape terms and panels grew to 1.5-2.5x their regions; 5
+    # against the oversize term (engine.panels.energy.EXCESS_WEIGHT = 1) trades coverage
+    # (R_A) for fit (D_p) about evenly on the test pairs (see bench/bench_panels.py)
     w_gap: float = 5.0
+    # most mean oversize of the panels over their regions, D_p - 1 (panels/oversize.py):
+    # above it, panels are refitted leaner where that costs the least coverage. 0.10: the
+    # fabric a tailor can fold in as seam allowance on average; 1 or more: no limit in
+    # practice (a panel twice its region)
+    max_oversize: float = 0.10
     min_edge: float = 0.03  # shortest panel edge, metres
     fit_iterations: int = 300  # Nelder-Mead iterations per panel fitting run
     # extra jittered restarts per corner count (4 and 5); 0: the fit starts from the best

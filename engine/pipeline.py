@@ -41,7 +41,7 @@ STEP_SETTINGS = {
     "decompose": ("patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric", "smooth_seams",
                   "segment_min", "segment_max", "candidate_cap", "max_distortion", "max_compression"),
     "match": ("lam", "beta", "allow_mirror", "time_limit", "w_misfit"),
-    "fit": ("w_gap", "min_edge"),
+    "fit": ("w_gap", "max_oversize", "min_edge"),
 }
 
 
@@ -243,6 +243,43 @@ def _pairs(design: Design) -> List[Tuple[Segment, Segment]]:
     return [(design.segments_a[m.a], design.segments_b[m.b]) for m in design.matches]
 
 
+def _gap_weights(design: Design, pairs: List[Tuple[Segment, Segment]]) -> List[Tuple[float, float]]:
+    """Each pair's two gap weights (panels/gap_weights.py), from its regions' shares of
+    their garments' 3D areas."""
+    from .panels.gap_weights import region_gap_weights
+
+    area_a, area_b = design.cut_garment("A").area(), design.cut_garment("B").area()
+    shares = np.array([(a.flattening.area_3d / area_a, b.flattening.area_3d / area_b) for a, b in pairs])
+    return [(float(wa), float(wb)) for wa, wb in region_gap_weights(shares, design.settings.w_gap)]
+
+
+def _within_oversize(design: Design, pairs, panels: List[Panel], weights, keep: Dict[int, Panel], processes: int,
+                     progress: ProgressFn, cancel) -> List[Panel]:
+    """The panels, some refitted leaner where their mean oversize (D_p - 1) is above
+    Settings.max_oversize (panels/oversize.py)."""
+    from .panels import fit_panels as fit_all
+    from .panels.batch import assign_labels
+    from .panels.oversize import LEAN_FACTOR, choose_lean, panel_shares
+
+    area_a, area_b = design.cut_garment("A").area(), design.cut_garment("B").area()
+
+    def shares(ps):
+        return [panel_shares(p, a, b, area_a, area_b, len(ps)) for p, (a, b) in zip(ps, pairs)]
+
+    limit = 1.0 + design.settings.max_oversize
+    full = shares(panels)
+    if sum(s.oversize for s in full) <= limit or len(keep) == len(panels):
+        return panels
+    starts = [p.placement_a.apply(p.corners) for p in panels]
+    lean_weights = [(LEAN_FACTOR * wa, LEAN_FACTOR * wb) for wa, wb in weights]
+    lean = fit_all(pairs, design.settings, locked=keep, processes=processes, gap_weights=lean_weights,
+                   starts=starts, progress=progress, cancel=cancel)
+    use = choose_lean(full, shares(lean), limit)
+    out = [lp if u else p for p, lp, u in zip(panels, lean, use)]
+    assign_labels(out)
+    return out
+
+
 def fit_panels(design: Design, progress: Optional[ProgressFn] = None, cancel: Optional[CancelFlag] = None,
                processes: int = 2) -> Design:
     """Fit one shared panel per matched pair, then the assembly plans and the measures.
@@ -261,8 +298,12 @@ def fit_panels(design: Design, progress: Optional[ProgressFn] = None, cancel: Op
         if p is not None and (p.locked or p.edited or m.status == LOCKED):
             keep[i] = p
     t0 = time.perf_counter()
-    panels = fit_all(_pairs(design), design.settings, locked=keep, processes=processes,
-                     progress=SubProgress(progress, 0.0, 0.8, "panels: "), cancel=cancel)
+    pairs = _pairs(design)
+    weights = _gap_weights(design, pairs)
+    panels = fit_all(pairs, design.settings, locked=keep, processes=processes, gap_weights=weights,
+                     progress=SubProgress(progress, 0.0, 0.6, "panels: "), cancel=cancel)
+    panels = _within_oversize(design, pairs, panels, weights, keep, processes,
+                              SubProgress(progress, 0.6, 0.8, "leaner panels: "), cancel)
     timings = dict(design.timings_s)
     timings["fit"] = time.perf_counter() - t0
     out = _copy(design, panels=list(panels), timings_s=timings, stale=[st for st in design.stale if st != "fit"])
@@ -308,11 +349,12 @@ def set_panel_corners(design: Design, panel_id: int, corners: np.ndarray) -> Des
     from .panels import fit_panel
 
     corners = np.asarray(corners, dtype=float)
+    weights = _gap_weights(design, [(design.segments_a[p.seg_a], design.segments_b[p.seg_b]) for p in design.panels])
     panels = []
-    for p in design.panels:
+    for p, w in zip(design.panels, weights):
         if p.id == panel_id:
             placed = fit_panel(design.segments_a[p.seg_a], design.segments_b[p.seg_b], design.settings,
-                               panel_id=p.id, label=p.label, fixed_corners=corners)
+                               panel_id=p.id, label=p.label, fixed_corners=corners, gap_weights=w)
             p = dataclasses.replace(placed, edited=True, locked=p.locked)
         panels.append(p)
     return evaluate(_copy(design, panels=panels))
@@ -322,11 +364,12 @@ def refit_panel(design: Design, panel_id: int) -> Design:
     """Return a hand-edited panel to the optimiser."""
     from .panels import fit_panel
 
+    weights = _gap_weights(design, [(design.segments_a[p.seg_a], design.segments_b[p.seg_b]) for p in design.panels])
     panels = []
-    for p in design.panels:
+    for p, w in zip(design.panels, weights):
         if p.id == panel_id:
             fitted = fit_panel(design.segments_a[p.seg_a], design.segments_b[p.seg_b], design.settings,
-                               panel_id=p.id, label=p.label)
+                               panel_id=p.id, label=p.label, gap_weights=w)
             p = dataclasses.replace(fitted, edited=False, locked=False)
         panels.append(p)
     return evaluate(_copy(design, panels=panels))

@@ -38,6 +38,8 @@ SPECS = {
                  "Weight of how far each region is from a simple 4/5-sided panel; 0 = the paper's cost."),
     "time_limit": ("Time limit (s)", float, 1.0, 3600.0, 5.0, 0, "Integer program time limit."),
     "w_gap": ("w_g (gap weight)", float, 0.0, 1000.0, 1.0, 2, "Weight of the gap term in panel fitting."),
+    "max_oversize": ("Most oversize (mean)", float, 0.0, 5.0, 0.01, 2,
+                     "Most that panels may exceed their regions on average (D_p - 1); above it they are refitted leaner."),
     "min_edge": ("Shortest edge (m)", float, 0.0, 1.0, 0.005, 3, "Shortest panel edge."),
     "seam_allowance": ("Seam allowance (m)", float, 0.0, 0.1, 0.001, 3, "Added around each panel in exports."),
 }

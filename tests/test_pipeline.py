@@ -123,3 +123,17 @@ def test_evaluate_keeps_its_reconstructions_for_the_same_design_only(decomposed)
     changed = dataclasses.replace(d, panels=d.panels[:-1])
     assert P.reconstruct(changed, "A") is not first
     assert len(np.unique(P.reconstruct(changed, "A").face_panel)) < len(np.unique(first.face_panel))
+
+
+def test_panels_are_refitted_leaner_only_above_the_oversize_limit(matched):
+    free = P.fit_panels(P.with_settings(matched, dataclasses.replace(matched.settings, max_oversize=10.0)))
+    d_p = free.metrics["D_p"]
+    assert d_p > 1.0
+    # a limit the free fit meets changes nothing
+    loose = P.fit_panels(P.with_settings(matched, dataclasses.replace(matched.settings, max_oversize=d_p - 1 + 0.01)))
+    assert all(np.array_equal(p.corners, q.corners) for p, q in zip(free.panels, loose.panels))
+    # a limit it misses: leaner panels, less oversize, at most a little less coverage
+    tight = P.fit_panels(P.with_settings(matched, dataclasses.replace(matched.settings, max_oversize=0.0)))
+    assert tight.metrics["D_p"] < d_p - 0.01
+    assert tight.metrics["R_A"] <= free.metrics["R_A"] + 1e-3
+    assert sorted(p.label for p in tight.panels) == sorted(p.label for p in free.panels)

@@ -29,13 +29,15 @@ from .shape import signed_area
 
 
 def _fit_job(args) -> Panel:
-    seg_a, seg_b, settings, panel_id, fixed = args
-    return fit_panel(seg_a, seg_b, settings, panel_id=panel_id, fixed_corners=fixed)
+    seg_a, seg_b, settings, panel_id, fixed, weights, start = args
+    return fit_panel(seg_a, seg_b, settings, panel_id=panel_id, fixed_corners=fixed, gap_weights=weights,
+                     start=start)
 
 
-def _job(i: int, pair, settings: Settings, locked: Dict[int, Panel]):
+def _job(i: int, pair, settings: Settings, locked: Dict[int, Panel], weights, starts):
     fixed = locked[i].corners if i in locked else None
-    return (pair[0], pair[1], settings, i, fixed)
+    return (pair[0], pair[1], settings, i, fixed, None if weights is None else weights[i],
+            None if starts is None else starts[i])
 
 
 def _keep_flags(panel: Panel, old: Optional[Panel]) -> Panel:
@@ -53,14 +55,16 @@ def assign_labels(panels: List[Panel]) -> None:
 
 def fit_panels(pairs: List[Tuple[Segment, Segment]], settings: Settings,
                locked: Optional[Dict[int, Panel]] = None, processes: int = 2,
-               progress=None, cancel=None) -> List[Panel]:
+               progress=None, cancel=None, gap_weights=None, starts=None) -> List[Panel]:
     """One panel per (segment of A, segment of B) pair; panel id = index in ``pairs``.
 
     locked: panel id -> a panel the designer locked or drew; its corners are kept and
     only placed again on its two segments; its locked / edited flags are kept as given.
+    gap_weights: per pair (w_A, w_B) (fit_panel), or None for settings.w_gap.
+    starts: per pair warm-start corners in A's flattening frame (fit_panel), or None.
     """
     locked = dict(locked or {})
-    jobs = [_job(i, pair, settings, locked) for i, pair in enumerate(pairs)]
+    jobs = [_job(i, pair, settings, locked, gap_weights, starts) for i, pair in enumerate(pairs)]
     results: Dict[int, Panel] = {}
     total = max(len(jobs), 1)
 

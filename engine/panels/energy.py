@@ -117,14 +117,16 @@ class EnergyTerms:
         return {k: float(v) for k, v in asdict(self).items()}
 
 
-def combine(e_a: float, e_b: float, g_a: float, g_b: float, penalty: float, w_gap: float,
+def combine(e_a: float, e_b: float, g_a: float, g_b: float, penalty: float, w_gap,
             x_a: float = 0.0, x_b: float = 0.0, w_excess: Optional[float] = None) -> EnergyTerms:
+    """w_gap: one weight for both gaps, or (w_a, w_b), one per region."""
     w_excess = EXCESS_WEIGHT if w_excess is None else w_excess
+    w_a, w_b = (w_gap, w_gap) if np.isscalar(w_gap) else w_gap
     shape = e_a + e_b
     balance = abs(e_a - e_b)
     gap = g_a + g_b
     excess = x_a + x_b
-    return EnergyTerms(shape + balance + w_gap * gap + w_excess * excess + penalty, shape, balance, gap,
+    return EnergyTerms(shape + balance + w_a * g_a + w_b * g_b + w_excess * excess + penalty, shape, balance, gap,
                        e_a, e_b, g_a, g_b, penalty, excess, x_a, x_b)
 
 
@@ -136,8 +138,9 @@ class PanelEnergy:
     """Callable energy of a flat corner vector (2k,) for Nelder-Mead."""
 
     def __init__(self, target_a: Target, target_b: Target, settings: Settings,
-                 w_excess: Optional[float] = None):
+                 w_excess: Optional[float] = None, gap_weights=None):
         self.a, self.b, self.settings = target_a, target_b, settings
+        self.gap_weights = settings.w_gap if gap_weights is None else tuple(gap_weights)
         self.w_excess = EXCESS_WEIGHT if w_excess is None else w_excess
         self._geoms = np.array([target_a.geom, target_b.geom], dtype=object)
         self._areas = np.array([target_a.area, target_b.area])
@@ -162,7 +165,7 @@ class PanelEnergy:
             return _invalid(pen + 1.0e3)
         g = (self._areas - inter) / self._areas
         x = np.maximum(area - inter, 0.0) / self._areas
-        return combine(e_a, e_b, float(g[0]), float(g[1]), pen, self.settings.w_gap,
+        return combine(e_a, e_b, float(g[0]), float(g[1]), pen, self.gap_weights,
                        float(x[0]), float(x[1]), self.w_excess)
 
     def __call__(self, x: np.ndarray) -> float:

@@ -191,14 +191,49 @@ def pair_seed(seg_a: Segment, seg_b: Segment) -> int:
     return zlib.crc32(f"{seg_a.garment}{seg_a.id}-{seg_b.garment}{seg_b.id}".encode())
 
 
+def _search(energy: PanelEnergy, ta: Target, tb: Target, size: float, rng, restarts: int, maxiter: int,
+            deadline: Optional[float], info: dict):
+    """The 4-gon, and the 5-gon where the 4-gon is poor, from the best candidate starts
+    (module doc, steps 2-3); returns (corners (k, 2), energy) and notes both energies
+    in ``info``."""
+    start4 = _best_start(energy, initial_panels(ta, tb, 4))
+    if start4 is None:
+        start4 = oriented_box(ta.fine, tb.fine)
+    # a first, shorter 4-gon run: enough to judge it (poor_fit) and to seed the 5-gon;
+    # the 4-gon is run to convergence only if it is the one kept
+    best = _optimise(energy, start4, size, rng, restarts, max(maxiter // 2, 1), deadline, polish=False)
+    if best[1] >= GOOD_ENOUGH and poor_fit(energy.terms(best[0])) and (deadline is None or time.monotonic() < deadline):
+        # a 5th corner only where the 4-gon is poor: grown from the fitted 4-gon, or
+        # the paper's split box, whichever starts lower
+        start5 = _best_start(energy, five_gon_starts(energy, best[0]) + initial_panels(ta, tb, 5))
+        c, f = _optimise(energy, start5, size, rng, restarts, maxiter, deadline)
+        info["energy_5"] = f
+        # the 5-gon must beat the 4-gon (a 5-gon can always mimic one): against the
+        # short run first, against the finished 4-gon only when that is close
+        four = best if f < best[1] - 0.05 * abs(best[1]) else _finish(energy, best, size, maxiter)
+        if f >= four[1] - PREFER_SIMPLER:  # the 4-gon stays
+            best = four
+        else:
+            info["energy_4"] = four[1]
+            best = (c, f)
+    else:
+        best = _finish(energy, best, size, maxiter)
+    return best
+
+
 def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int = 0, label: str = "1",
               fixed_corners: Optional[np.ndarray] = None, restarts: Optional[int] = None,
-              maxiter: Optional[int] = None, time_budget: Optional[float] = None) -> Panel:
+              maxiter: Optional[int] = None, time_budget: Optional[float] = None,
+              gap_weights=None, start: Optional[np.ndarray] = None) -> Panel:
     """A panel for the pair (seg_a of A, seg_b of B), with its placement on both.
 
     fixed_corners: (k, 2) corners drawn by the designer: kept as they are, only placed.
     restarts, maxiter: default to settings.fit_restarts / settings.fit_iterations.
+    gap_weights: (w_A, w_B), the gap weight of each region (panels/gap_weights.py);
+    settings.w_gap for both when None.
     time_budget: seconds after which no further jittered restart is started.
+    start: (k, 2) corners in seg_a's flattening frame (a panel fitted before, as placed
+    on seg_a): a warm start; the fit only descends from it, keeping its corner count.
     """
     t0, c0 = time.monotonic(), time.process_time()
     restarts = settings.fit_restarts if restarts is None else restarts
@@ -218,32 +253,15 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
                                 settings.allow_mirror).placement
         ta = Target.of(fine_a, coarse_a)
         tb = Target.of(applied_ccw(b_to_a, fine_b), applied_ccw(b_to_a, coarse_b))
-        energy = PanelEnergy(ta, tb, settings)
+        energy = PanelEnergy(ta, tb, settings, gap_weights=gap_weights)
         size = float(np.sqrt(max(ta.area, tb.area)))
         rng = np.random.default_rng(pair_seed(seg_a, seg_b))
         deadline = None if time_budget is None else t0 + time_budget
-        start4 = _best_start(energy, initial_panels(ta, tb, 4))
-        if start4 is None:
-            start4 = oriented_box(fine_a, tb.fine)
-        # a first, shorter 4-gon run: enough to judge it (poor_fit) and to seed the 5-gon;
-        # the 4-gon is run to convergence only if it is the one kept
-        best = _optimise(energy, start4, size, rng, restarts, max(maxiter // 2, 1), deadline, polish=False)
-        if best[1] >= GOOD_ENOUGH and poor_fit(energy.terms(best[0])) and (deadline is None or time.monotonic() < deadline):
-            # a 5th corner only where the 4-gon is poor: grown from the fitted 4-gon, or
-            # the paper's split box, whichever starts lower
-            start5 = _best_start(energy, five_gon_starts(energy, best[0]) + initial_panels(ta, tb, 5))
-            c, f = _optimise(energy, start5, size, rng, restarts, maxiter, deadline)
-            info["energy_5"] = f
-            # the 5-gon must beat the 4-gon (a 5-gon can always mimic one): against the
-            # short run first, against the finished 4-gon only when that is close
-            four = best if f < best[1] - 0.05 * abs(best[1]) else _finish(energy, best, size, maxiter)
-            if f >= four[1] - PREFER_SIMPLER:  # the 4-gon stays
-                best = four
-            else:
-                info["energy_4"] = four[1]
-                best = (c, f)
+        if start is not None:
+            x, f = _descend(energy, ensure_ccw(np.asarray(start, float)).ravel(), size, maxiter)
+            best = (x.reshape(-1, 2), f)
         else:
-            best = _finish(energy, best, size, maxiter)
+            best = _search(energy, ta, tb, size, rng, restarts, maxiter, deadline, info)
         info.setdefault("energy_4", best[1] if len(best[0]) == 4 else np.nan)
         info["evaluations"] = float(energy.evaluations)
         in_a = canonical_order(best[0])
@@ -255,7 +273,7 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
 
     pl_a, gap_a, exc_a = place_panel(corners, seg_a, settings.allow_mirror, frame_a)
     pl_b, gap_b, exc_b = place_panel(corners, seg_b, settings.allow_mirror, frame_b)
-    terms = panel_terms(corners, pl_a, pl_b, fine_a, coarse_a, fine_b, coarse_b, settings)
+    terms = panel_terms(corners, pl_a, pl_b, fine_a, coarse_a, fine_b, coarse_b, settings, gap_weights)
     terms.update(info)
     terms["time_s"] = time.monotonic() - t0
     terms["cpu_s"] = time.process_time() - c0
@@ -265,12 +283,12 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
 
 
 def panel_terms(corners, pl_a: Placement, pl_b: Placement, fine_a, coarse_a, fine_b, coarse_b,
-                settings: Settings) -> dict:
+                settings: Settings, gap_weights=None) -> dict:
     """Energy terms of a panel as actually placed on each segment (turning distance is
     rotation invariant, but a mirrored placement compares the mirrored outline)."""
     ta, tb = Target.of(fine_a, coarse_a), Target.of(fine_b, coarse_b)
     on_a, on_b = applied_ccw(pl_a, corners), applied_ccw(pl_b, corners)
     pen = validity_penalty(np.asarray(corners, float), settings.min_edge)
     return combine(ta.distance(on_a, settings), tb.distance(on_b, settings),
-                   ta.gap_ratio(on_a), tb.gap_ratio(on_b), pen, settings.w_gap,
+                   ta.gap_ratio(on_a), tb.gap_ratio(on_b), pen, settings.w_gap if gap_weights is None else gap_weights,
                    ta.excess_ratio(on_a), tb.excess_ratio(on_b)).as_dict()
