@@ -38,6 +38,7 @@ def njit(func=None, **options):
 
 _POOL = None
 _POOL_LOCK = threading.Lock()
+_PREFIX = "engine-kernel"
 THREADS = max(1, min(4, os.cpu_count() or 1))
 
 
@@ -60,11 +61,28 @@ def in_parallel(n: int, run, min_part: int = 64) -> None:
         if _POOL is None:
             from concurrent.futures import ThreadPoolExecutor
 
-            _POOL = ThreadPoolExecutor(max_workers=THREADS, thread_name_prefix="engine-kernel")
+            _POOL = ThreadPoolExecutor(max_workers=THREADS, thread_name_prefix=_PREFIX)
     bounds = [n * k // parts for k in range(parts + 1)]
     futures = [_POOL.submit(run, lo, hi) for lo, hi in zip(bounds[:-1], bounds[1:])]
     for f in futures:
         f.result()
+
+
+def sole_thread() -> bool:
+    """True when the caller is the process's only Python thread once the idle kernel pool
+    is stopped, so it may fork (a forked child gets only the forking thread, and a pool
+    whose threads did not come along would hang its first in_parallel). The pool is
+    stopped only when no other thread exists that could be using it; the next
+    in_parallel starts a new one (a millisecond)."""
+    global _POOL
+    with _POOL_LOCK:
+        me = threading.current_thread()
+        if any(t is not me and not t.name.startswith(_PREFIX) for t in threading.enumerate()):
+            return False
+        if _POOL is not None:
+            _POOL.shutdown(wait=True)
+            _POOL = None
+        return threading.active_count() == 1
 
 
 def warm() -> float:

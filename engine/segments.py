@@ -129,10 +129,12 @@ class _Flattener:
         self.workers = 1
 
     def _start_pool(self) -> None:
+        from .jit import sole_thread
+
         self.parallel = False  # one attempt only
         try:
             methods = multiprocessing.get_all_start_methods()
-            if "fork" in methods and threading.current_thread() is threading.main_thread() and threading.active_count() == 1:
+            if "fork" in methods and threading.current_thread() is threading.main_thread() and sole_thread():
                 ctx = multiprocessing.get_context("fork")  # one thread: forking is safe and instant
             elif "forkserver" in methods:
                 # Called from a worker thread (the GUI): never fork a threaded process.

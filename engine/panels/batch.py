@@ -1,7 +1,8 @@
 """Fit the panels of every matched pair, in parallel when there are several.
 
 Pairs are independent, so they go to a ProcessPoolExecutor. Start method: 'fork' when
-the caller is single-threaded (a script or the command line: fast, nothing re-imported),
+the caller is single-threaded once the engine's idle kernel threads are stopped
+(jit.sole_thread: a script or the command line; fast, nothing re-imported),
 'spawn' when other threads run (the application: forking a process with Qt or BLAS
 threads can deadlock the child). Spawn re-imports the main module in each worker, so an
 application entry script must keep its start-up under ``if __name__ == "__main__"``.
@@ -15,7 +16,6 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import multiprocessing as mp
-import threading
 from concurrent.futures.process import BrokenProcessPool
 from typing import Dict, List, Optional, Tuple
 
@@ -93,7 +93,9 @@ def fit_panels(pairs: List[Tuple[Segment, Segment]], settings: Settings,
 
 
 def _fit_parallel(jobs, processes, results, report, cancel) -> None:
-    method = "fork" if threading.active_count() == 1 and "fork" in mp.get_all_start_methods() else "spawn"
+    from ..jit import sole_thread
+
+    method = "fork" if "fork" in mp.get_all_start_methods() and sole_thread() else "spawn"
     ctx = mp.get_context(method)
     pool = cf.ProcessPoolExecutor(max_workers=min(processes, len(jobs)), mp_context=ctx)
     try:
