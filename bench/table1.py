@@ -74,6 +74,8 @@ def main() -> int:
     ap.add_argument("--patches", type=int, default=30)
     ap.add_argument("--time-limit", type=float, default=60.0)
     ap.add_argument("--only", default=None, help="run only pairs whose name contains this")
+    ap.add_argument("--out", default=str(ROOT / "bench" / "RESULTS.md"),
+                    help="where to write the tables (not written with --only)")
     args = ap.parse_args()
     ours = [HEADER]
     notes = []
@@ -104,7 +106,7 @@ def main() -> int:
     print()
     print(text)
     if not args.only:
-        (ROOT / "bench" / "RESULTS.md").write_text(text, encoding="utf-8")
+        Path(args.out).write_text(text, encoding="utf-8")
     return 0
 
 

@@ -215,4 +215,3 @@ def test_the_memo_carries_over_between_the_compiled_and_python_searches(monkeypa
         b1, b2 = _budget(), _budget()
         assert en.partitions(o, gap, red.tol, b1) == en._partitions_py(ref, gap, red.tol, b2)
         assert b1.used == b2.used
-    assert en._copy_memo(o.memo) is not o.memo

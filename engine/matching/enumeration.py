@@ -172,57 +172,6 @@ def reduced_program(prog: Program, lp: Relaxation) -> ReducedProgram:
                           seg_a, seg_b, cost, np.asarray(prog.free_a).copy(), np.asarray(prog.free_b).copy())
 
 
-@dataclass
-class _Learned:
-    """What a search proved, for the next one (a re-solve after a rejection).
-
-    Any row duals y that are dual feasible give exact reduced costs: every cover costs
-    sum y + its reduced costs. Dropping columns (a rejected pair) keeps the previous
-    LP's duals feasible, so the re-solve can search in the previous reduced costs (its
-    own LP bound is at most REUSE_MAX_LOSS better), and then everything the previous
-    search proved still holds, since the re-solve's covers are some of the previous
-    ones at the same reduced-cost sums: the levels proven (``proven``), each partition's
-    bound on its covers (``known``) and the partition searches' memos (r can only
-    rise). Reused only when the free patches, the segments and the costs of the
-    remaining pairs are the same and every remaining pair was a column before.
-
-    Off in solve.py: measured on the real re-solves (one rejection) it saved no nodes
-    (skirt + leggings 2.57 M vs 2.54 M fresh, the bundled pair 0.64 M vs 0.52 M) and on
-    pants + leggings its first level did not finish in 2.8 M nodes where the fresh search
-    proved in 2.0 M: the last level dominates and must be searched again anyway.
-    """
-
-    red: ReducedProgram
-    memos: Dict[str, Dict[int, float]]
-    known: Dict[Tuple[str, Tuple[int, ...]], float]
-    proven: float
-    counts: List[Tuple[str, float, int]]
-
-
-REUSE_MAX_LOSS = 1e-4  # relative LP bound a re-solve gives up to reuse the previous search
-_learned: Optional[_Learned] = None  # the last search's (one entry: a re-solve follows its solve)
-
-
-def _reusable(red: ReducedProgram, lp: Relaxation) -> Optional[Tuple[_Learned, ReducedProgram]]:
-    """The previous search's learning and ``red`` in its reduced costs, if valid (see _Learned)."""
-    got = _learned
-    if got is None:
-        return None
-    old = got.red
-    if not (np.array_equal(old.free_a, red.free_a) and np.array_equal(old.free_b, red.free_b)
-            and np.array_equal(old.seg_a, red.seg_a) and np.array_equal(old.seg_b, red.seg_b)
-            and old.masks_a == red.masks_a and old.masks_b == red.masks_b):
-        return None
-    here = np.isfinite(red.rc)
-    if not np.all(np.isfinite(old.rc[here])) or not np.array_equal(old.cost[here], red.cost[here]):
-        return None
-    if not np.isfinite(lp.dual) or lp.dual - old.S > REUSE_MAX_LOSS * max(1.0, abs(lp.dual)):
-        return None
-    rc = np.where(here, old.rc, np.inf)
-    return got, ReducedProgram(old.S, rc, red.col, red.masks_a, red.masks_b, red.n_a, red.n_b, old.tol,
-                               red.seg_a, red.seg_b, red.cost, red.free_a, red.free_b)
-
-
 def _bits(mask: int) -> List[int]:
     out, p = [], 0
     while mask:
@@ -487,11 +436,6 @@ MAX_KEY_BITS = 63  # cheapest_partner's memo key cov | used << n_o must fit in a
 CHUNK_NODES = 64 * CHECK_EVERY  # nodes a kernel runs between two looks at the clock (~10 ms)
 OUT_ROWS = 4096  # partitions a kernel call buffers before handing them over
 USE_KERNELS = True  # False: the Python searches everywhere (tests compare both)
-
-
-def _copy_memo(memo):
-    """A copy of a partitions() memo (a dict or the compiled searches' typed dict)."""
-    return dict(memo) if isinstance(memo, dict) else _k.copy_memo(memo)
 
 
 def _typed_memo(memo):
@@ -885,38 +829,26 @@ def _growth(counts: List[Tuple[str, float, int]]) -> float:
 
 def search(prog: Program, lp: Relaxation, incumbent: Optional[np.ndarray], deadline: float, cancel=None,
            on_better: Optional[Callable[[np.ndarray, float], None]] = None,
-           on_bound: Optional[Callable[[float], None]] = None, node_limit: int = NODE_LIMIT,
-           reuse: bool = False) -> EnumerationResult:
+           on_bound: Optional[Callable[[float], None]] = None, node_limit: int = NODE_LIMIT) -> EnumerationResult:
     """Prove ``incumbent`` (column indices, or None) optimal or find the optimum; see module doc.
 
     on_better(chosen, cost) on each better cover; on_bound(bound) after each level.
-    reuse: start from what the previous search (with reuse) proved when that is still
-    valid for ``prog`` (see _Learned: a re-solve after a rejection), and keep what this
-    one proves for the next.
     Costs are without the fixed pairs' (as prog.cost). Without an incumbent the levels
     stop COMPLETION_RESERVE of the time early, for the completion heuristic (complete)
     if they found no cover.
     """
     red = reduced_program(prog, lp)
-    learned = None
-    if reuse:
-        got = _reusable(red, lp)
-        if got is not None:
-            learned, red = got
     start = time.perf_counter()
     best = None if incumbent is None else np.asarray(incumbent, dtype=np.int64)
     reserve = COMPLETION_RESERVE * max(0.0, deadline - start) if best is None else 0.0
     budget = _Budget(node_limit, deadline - reserve, cancel)
     sides = {s: _orient(red, s) for s in ("A", "B")}
-    if learned is not None:
-        for s_ in sides:
-            sides[s_].memo = _copy_memo(learned.memos[s_])  # copies: another search may hold the originals
     finite = red.rc[np.isfinite(red.rc)]
     # No cover has a larger reduced-cost sum: a level this wide that finds nothing proves infeasibility.
     cap = min(red.n_a, red.n_b) * float(finite.max(initial=0.0)) + red.tol
     if best is None:
         best_rc = np.inf
-    else:  # in red's reduced costs (the previous search's when reused)
+    else:
         best_rc = float(red.rc[np.isin(red.col, best)].sum())
     top = min(cap, best_rc)
     gap = min(top, max(FIRST_GAP * abs(red.S), 1e-3))
@@ -927,23 +859,8 @@ def search(prog: Program, lp: Relaxation, incumbent: Optional[np.ndarray], deadl
     last = None  # (garment, partitions) of the last completed level
     levels = 0
     counts: List[Tuple[str, float, int]] = []  # (garment, gap, partitions) per completed level
-    if learned is not None:
-        known, proven, counts = dict(learned.known), learned.proven, list(learned.counts)
-        if np.isfinite(proven):
-            # A small first step: the rejection usually costs little, and too wide a
-            # level may not finish at all (measured on the bundled pair: 5 M nodes for
-            # one level at x1.2 vs 4.7 M for the whole search without reuse).
-            gap = min(top, max(gap, proven * MIN_GROWTH))
-            if on_bound is not None:
-                on_bound(red.S + proven - red.tol)
 
     def result(status: str) -> EnumerationResult:
-        global _learned
-        if reuse and status != "infeasible":
-            done = proven
-            if status == "optimal":  # every cover sums to at least best_rc (less 1e-12)
-                done = max(proven, best_rc - red.tol)
-            _learned = _Learned(red, {s_: sides[s_].memo for s_ in sides}, known, done, counts)
         chosen = None if status == "infeasible" else best
         if status == "optimal":
             return EnumerationResult(status, best, float(prog.cost[best].sum()), levels, budget.used)

@@ -61,14 +61,6 @@ def new_memo():
 
 
 @njit
-def copy_memo(memo):
-    out = Dict.empty(key_type=types.int64, value_type=types.float64)
-    for key, value in memo.items():
-        out[key] = value
-    return out
-
-
-@njit
 def memo_from_arrays(keys, values):
     out = Dict.empty(key_type=types.int64, value_type=types.float64)
     for q in range(keys.shape[0]):
