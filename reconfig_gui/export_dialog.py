@@ -19,8 +19,8 @@ from PySide6.QtWidgets import (QCheckBox, QComboBox, QDialog, QDialogButtonBox, 
                                QLineEdit, QPushButton, QVBoxLayout, QWidget)
 
 from engine.errors import ReconfigError
+from engine.export import ExportOptions
 
-from . import engine_api
 from .error_dialog import show_error
 from .workers import TaskRunner
 
@@ -248,7 +248,7 @@ class ExportDialog(QDialog):
 
     def options(self, paper: Optional[str] = None):
         """The ExportOptions the fields describe (not validated)."""
-        return engine_api.export_options(
+        return ExportOptions(
             paper=paper or self.paper_text(), landscape=self.orientation.currentIndex() == 1,
             margin_mm=self.margin.value(), overlap_mm=self.overlap.value(),
             seam_allowance_m=self.seam.value() / 100.0, fabric_width_mm=self.fabric_width.value() * 10.0,

@@ -19,11 +19,13 @@ from PySide6.QtGui import QAction, QActionGroup, QCursor, QKeySequence
 from PySide6.QtWidgets import (QDockWidget, QFileDialog, QLabel, QMainWindow, QMenu, QMessageBox, QProgressBar,
                                QPushButton, QSplitter, QTabWidget, QToolTip, QUndoView, QWidget)
 
+from engine import pipeline
 from engine.errors import ReconfigError
+from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
 from engine.progress import check
 
-from . import engine_api, scene, session, steps, undo
+from . import scene, session, steps, undo
 from .document import Document
 from .error_dialog import show_error
 from .export_dialog import ExportDialog, output_paths
@@ -345,7 +347,7 @@ class MainWindow(QMainWindow):
                          f"read in {g.units} (area {g.area():.3f} m²)")
         if self.garments["A"] is not None and self.garments["B"] is not None:
             settings = self.document.design.settings if self.document.design else self.settings
-            design = engine_api.new_design(self.garments["A"], self.garments["B"], settings)
+            design = pipeline.new_design(self.garments["A"], self.garments["B"], settings)
             if self.document.design is None:
                 self.document.reset(design)  # nothing to save yet: the meshes are on disk
             else:
@@ -355,13 +357,12 @@ class MainWindow(QMainWindow):
 
     # ------------------------------------------------------------------ steps
     def step_enabled(self, step: str) -> bool:
-        return (not self.runner.busy() and engine_api.has(steps.ENGINE_FUNCTION[step])
-                and steps.can_run(self.document.design, step))
+        return not self.runner.busy() and steps.can_run(self.document.design, step)
 
     def run_step(self, step: str) -> None:
         if not self.step_enabled(step):
             return
-        fn = engine_api.pipeline(steps.ENGINE_FUNCTION[step])
+        fn = steps.ENGINE_FUNCTION[step]
         design = self.document.design
         title = steps.TITLES[step]
 
@@ -379,14 +380,12 @@ class MainWindow(QMainWindow):
         """Wrap a worker job that returns a design so that the worker also rebuilds both
         garments from its panels: the reconstruction view then never computes on the GUI
         thread. The cache is filled on the GUI thread, when the result arrives."""
-        rebuild = engine_api.pipeline("reconstruct")
-
         def run(progress, cancel):
             new = job(progress, cancel)
             recon = {}
-            if rebuild is not None and isinstance(new, Design) and new.panels:
+            if isinstance(new, Design) and new.panels:
                 progress(None, "rebuilding both garments from the panels")
-                recon = {(id(new), side): rebuild(new, side) for side in ("A", "B")}
+                recon = {(id(new), side): pipeline.reconstruct(new, side) for side in ("A", "B")}
             return new, recon
 
         return run
@@ -451,9 +450,7 @@ class MainWindow(QMainWindow):
             self.settings = dataclasses.replace(self.settings, **{name: value})
             return
         new_settings = dataclasses.replace(design.settings, **{name: value})
-        with_settings = engine_api.pipeline("with_settings")
-        new = (with_settings(design, new_settings) if with_settings is not None
-               else dataclasses.replace(design, settings=new_settings))
+        new = pipeline.with_settings(design, new_settings)
         label = name.replace("_", " ")
         undo.push(self.document, new, f"Set {label} = {value}", merge_key=name)
 
@@ -476,23 +473,22 @@ class MainWindow(QMainWindow):
 
     def _on_corners_edited(self, panel_id: int, corners) -> None:
         design = self.document.design
-        fn = engine_api.pipeline("set_panel_corners")
-        if design is None or fn is None or self.runner.busy():
+        if design is None or self.runner.busy():
             self._refresh()  # put the drawn corners back where the design has them
             return
         label = next((p.label for p in design.panels if p.id == panel_id), str(panel_id))
         self.runner.run(f"Edit panel {label}",
-                        self._with_reconstructions(lambda progress, cancel: fn(design, panel_id, corners)),
+                        self._with_reconstructions(
+                            lambda progress, cancel: pipeline.set_panel_corners(design, panel_id, corners)),
                         self._unwrap(lambda new: undo.push(self.document, new, f"Move corners of panel {label}")))
 
     def _on_refit(self, panel_id: int) -> None:
         design = self.document.design
-        fn = engine_api.pipeline("refit_panel")
-        if design is None or fn is None or self.runner.busy():
+        if design is None or self.runner.busy():
             return
         label = next((p.label for p in design.panels if p.id == panel_id), str(panel_id))
         self.runner.run(f"Refit panel {label}",
-                        self._with_reconstructions(lambda progress, cancel: fn(design, panel_id)),
+                        self._with_reconstructions(lambda progress, cancel: pipeline.refit_panel(design, panel_id)),
                         self._unwrap(lambda new: undo.push(self.document, new, f"Refit panel {label}")))
 
     def _on_face_picked(self, side: str, face: int, key: int) -> None:
@@ -577,9 +573,8 @@ class MainWindow(QMainWindow):
     def make_candidate_segment(self) -> None:
         """Add the selected patches as one candidate segment (engine in a worker; undoable)."""
         design = self.document.design
-        fn = engine_api.pipeline("add_hand_segment")
         side, patches = self.selected_patches()
-        if design is None or fn is None or self.runner.busy():
+        if design is None or self.runner.busy():
             return
         if not patches:
             show_error(self, "No patches selected",
@@ -589,7 +584,7 @@ class MainWindow(QMainWindow):
 
         def job(progress, cancel):
             progress(None, f"flattening patches {', '.join(map(str, patches))} of garment {side}")
-            return fn(design, side, patches)
+            return pipeline.add_hand_segment(design, side, patches)
 
         def done(new: Design) -> None:
             segs = scene.segments(new, side)
@@ -769,10 +764,10 @@ class MainWindow(QMainWindow):
     # ------------------------------------------------------------------ export
     def ask_export(self) -> None:
         design = self.document.design
-        if engine_api.exporter() is None or design is None or not design.panels:
+        if design is None or not design.panels:
             return
         folder = str(self.qsettings.value("export/folder", "") or "")
-        dialog = ExportDialog(engine_api.export_formats(), folder, self, design=design)
+        dialog = ExportDialog(FORMATS, folder, self, design=design)
         self.export_dialog = dialog
         paper = str(self.qsettings.value("export/paper", "a4") or "a4")
         if dialog.paper.findData(paper) >= 0:
@@ -788,13 +783,12 @@ class MainWindow(QMainWindow):
     def export(self, folder: str, formats: List[str], paper: str = "a4", options=None) -> None:
         """Write the chosen formats into ``folder`` in a worker, then log the files.
         ``options``: an engine ExportOptions (the dialog's); default: ``paper`` only."""
-        fn = engine_api.exporter()
         design = self.document.design
-        if fn is None or design is None or self.runner.busy():
+        if design is None or self.runner.busy():
             return
         name = Path(self.document.path()).stem.replace(".json", "") if self.document.path() else "reconfig"
         paths = output_paths(folder, name, formats)
-        options = options if options is not None else engine_api.export_options(paper=paper)
+        options = options if options is not None else ExportOptions(paper=paper)
         if not paths:
             self.statusBar().showMessage("Nothing to export: no format chosen.", 5000)
             return
@@ -806,7 +800,7 @@ class MainWindow(QMainWindow):
             for i, (fmt, path) in enumerate(paths.items()):
                 check(cancel)
                 progress(i / len(paths), f"writing {Path(path).name}")
-                results.append(fn(design, fmt, path, options))
+                results.append(export_design(design, fmt, path, options))
             progress(1.0, "done")
             return results
 
@@ -830,7 +824,7 @@ class MainWindow(QMainWindow):
         self.settings_panel.show_settings(design.settings if design else self.settings)
         self.settings_panel.show_stale(stale)
         self.match_table.set_design(design, self.rows, stale=bool(stale & {steps.DECOMPOSE, steps.MATCH}))
-        self.panel_canvas.show_design(design, self.rows, editable=engine_api.has("set_panel_corners"))
+        self.panel_canvas.show_design(design, self.rows)
         self.metrics_panel.show_design(design)
         if stale:
             names = ", ".join(steps.TITLES[s] for s in steps.ORDER if s in stale)
@@ -906,16 +900,12 @@ class MainWindow(QMainWindow):
         self.act_open_session.setEnabled(not busy)
         for step, act in self.act_step.items():
             act.setEnabled(self.step_enabled(step))
-            missing = not engine_api.has(steps.ENGINE_FUNCTION[step])
             stale = step in steps.stale(design)
             act.setText(steps.TITLES[step] + (" (out of date)" if stale else ""))
-            act.setToolTip("The engine has no " + steps.ENGINE_FUNCTION[step] + " yet" if missing
-                           else act.statusTip())
-        self.act_export.setEnabled(not busy and design is not None and bool(design.panels)
-                                   and engine_api.exporter() is not None)
+            act.setToolTip(act.statusTip())
+        self.act_export.setEnabled(not busy and design is not None and bool(design.panels))
         self.act_cancel.setEnabled(busy)
-        self.act_make_segment.setEnabled(not busy and design is not None and engine_api.has("add_hand_segment")
-                                         and any(self.patch_selection.values()))
+        self.act_make_segment.setEnabled(not busy and design is not None and any(self.patch_selection.values()))
         self.act_clear_selection.setEnabled(any(self.patch_selection.values()))
         self.act_save.setEnabled(design is not None and not busy)
         self.act_save_as.setEnabled(design is not None and not busy)

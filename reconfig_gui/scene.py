@@ -13,9 +13,10 @@ from typing import List, Optional, Tuple
 
 import numpy as np
 
-from engine.model import PROPOSED, REJECTED, Design, Match
+from engine import pipeline
+from engine.model import PROPOSED, REJECTED, Design
 
-from . import colors, engine_api
+from . import colors
 
 INPUT, PATCHES, SEGMENTS, RECONSTRUCTION = "input", "patches", "segments", "reconstruction"
 MODES = (INPUT, PATCHES, SEGMENTS, RECONSTRUCTION)
@@ -99,13 +100,12 @@ def mesh_for(design: Design, side: str, mode: str, table: List[Row], cache: Opti
     """
     g = garment(design, side)
     if mode == RECONSTRUCTION:
-        fn = engine_api.pipeline("reconstruct")
-        if fn is None or not design.panels:
+        if not design.panels:
             raise LookupError("no reconstruction: fit the panels first")
         key = (id(design), side)
         rec = cache.get(key) if cache is not None else None
         if rec is None:
-            rec = fn(design, side)
+            rec = pipeline.reconstruct(design, side)
             if cache is not None:
                 cache[key] = rec
         if hasattr(rec, "face_panel"):
@@ -143,22 +143,11 @@ def available_modes(design: Optional[Design]) -> List[str]:
         out.append(PATCHES)
     if design.matches or design.decisions:
         out.append(SEGMENTS)
-    if design.panels and engine_api.has("reconstruct"):
+    if design.panels:
         out.append(RECONSTRUCTION)
     return out
 
 
 def with_decision(design: Design, a: int, b: int, status: str) -> Design:
-    """The design with the decision on (a, b) recorded; the engine's own function when
-    it has one (it may validate), else the same thing on the dataclass."""
-    fn = engine_api.pipeline("set_decision")
-    if fn is not None:
-        return fn(design, a, b, status)
-    import dataclasses
-
-    distance = next((m.distance for m in list(design.matches) + list(design.decisions)
-                     if (m.a, m.b) == (a, b)), 0.0)
-    decisions = [d for d in design.decisions if (d.a, d.b) != (a, b)]
-    if status != PROPOSED:
-        decisions.append(Match(a, b, distance, status))
-    return dataclasses.replace(design, decisions=decisions)
+    """The design with the decision on (a, b) recorded (the engine validates it)."""
+    return pipeline.set_decision(design, a, b, status)

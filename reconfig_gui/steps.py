@@ -8,13 +8,15 @@ from __future__ import annotations
 
 from typing import Dict, Optional
 
+from engine import pipeline
 from engine.model import Design
 from engine.pipeline import STEP_SETTINGS
 
 DECOMPOSE, MATCH, FIT = "decompose", "match", "fit"
 ORDER = (DECOMPOSE, MATCH, FIT)
 TITLES = {DECOMPOSE: "Decompose", MATCH: "Find matches", FIT: "Fit panels"}
-ENGINE_FUNCTION = {DECOMPOSE: "decompose", MATCH: "find_matches", FIT: "fit_panels"}
+# The engine function that runs each step: fn(design, progress=..., cancel=...) -> Design.
+ENGINE_FUNCTION = {DECOMPOSE: pipeline.decompose, MATCH: pipeline.find_matches, FIT: pipeline.fit_panels}
 
 FIELDS: Dict[str, tuple] = {step: STEP_SETTINGS[step] for step in ORDER}
 

@@ -12,15 +12,12 @@ from PySide6.QtCore import Qt, QTimer  # noqa: E402
 from PySide6.QtPrintSupport import QPrinter  # noqa: E402
 from PySide6.QtWidgets import QApplication, QLineEdit, QMessageBox  # noqa: E402
 
-from reconfig_gui import engine_api  # noqa: E402
+from engine.export import FORMATS, ExportOptions  # noqa: E402
 from reconfig_gui.export_dialog import ExportDialog  # noqa: E402
 from reconfig_gui.testing import tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 PT_PER_MM = 72.0 / 25.4
-
-if engine_api.exporter() is None:
-    pytest.skip("the engine has no export yet", allow_module_level=True)
 
 
 @pytest.fixture
@@ -146,7 +143,7 @@ def test_export_errors_are_plain_messages(window, qtbot, tmp_path):
     # bad options are caught before any file is written
     failures.clear()
     with qtbot.waitSignal(w.runner.finished, timeout=60000):
-        w.export(str(tmp_path), ["svg"], options=engine_api.export_options(scale_x=1.5))
+        w.export(str(tmp_path), ["svg"], options=ExportOptions(scale_x=1.5))
     assert failures and "correction factor" in failures[0]
     assert not (tmp_path / "reconfig.svg").exists()
     for b in QApplication.topLevelWidgets():
@@ -161,7 +158,7 @@ def test_print_at_true_scale_to_a_pdf_file(window, qtbot, tmp_path, paper, size_
     from reconfig_gui.print_pages import setup_printer
 
     w = window
-    d = ExportDialog(engine_api.export_formats(), str(tmp_path), w, design=w.document.design)
+    d = ExportDialog(FORMATS, str(tmp_path), w, design=w.document.design)
     try:
         d.show()
         d.set_paper(paper)
@@ -197,7 +194,7 @@ def test_print_button_goes_through_the_print_dialog(window, qtbot, tmp_path):
     from PySide6.QtPrintSupport import QPrintDialog
 
     w = window
-    d = ExportDialog(engine_api.export_formats(), str(tmp_path), w, design=w.document.design)
+    d = ExportDialog(FORMATS, str(tmp_path), w, design=w.document.design)
     out = tmp_path / "from-dialog.pdf"
     seen = {}
 

@@ -10,7 +10,7 @@ from PySide6.QtCore import QPoint, Qt  # noqa: E402
 from PySide6.QtWidgets import QMessageBox, QPushButton  # noqa: E402
 
 from engine.model import ACCEPTED, REJECTED  # noqa: E402
-from reconfig_gui import engine_api, scene  # noqa: E402
+from reconfig_gui import scene  # noqa: E402
 from reconfig_gui.testing import make_window_factory, non_background_share, tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
@@ -39,9 +39,9 @@ def test_actions_follow_the_design(make_window):
         assert not w.act_step[step].isEnabled()
     assert not w.act_export.isEnabled() and not w.act_save.isEnabled()
     w.document.reset(tube_design())
-    assert w.act_step["match"].isEnabled() == engine_api.has("find_matches")
-    assert w.act_step["fit"].isEnabled() == engine_api.has("fit_panels")
-    assert w.act_export.isEnabled() == (engine_api.exporter() is not None)
+    assert w.act_step["match"].isEnabled()
+    assert w.act_step["fit"].isEnabled()
+    assert w.act_export.isEnabled()
     assert w.act_save.isEnabled()
 
 
@@ -127,8 +127,7 @@ def test_panel_canvas_draws_panels_and_drags_a_corner(window, qtbot):
                     for y in range(0, img.height(), 4)])
     assert (np.abs(arr - arr[0, 0]) > 20).mean() > 0.03, "panel canvas looks blank"
     item = canvas.items_by_panel[0]
-    if not item.handles:
-        pytest.skip("the engine has no set_panel_corners: corners are not editable")
+    assert item.handles  # corners are editable: the engine has set_panel_corners
     handle = item.handles[2]
     start = canvas.mapFromScene(handle.scenePos())
     before = w.document.design
@@ -141,12 +140,12 @@ def test_panel_canvas_draws_panels_and_drags_a_corner(window, qtbot):
     assert w.document.design.panels[0].edited
     assert not np.allclose(w.document.design.panels[0].corners, before.panels[0].corners)
     edited = w.document.design
-    if engine_api.has("refit_panel"):  # the canvas's context menu: back to the optimiser
-        with qtbot.waitSignal(w.runner.finished, timeout=30000):
-            canvas.refit_requested.emit(0)
-        assert not w.document.design.panels[0].edited, w.log.toPlainText()
-        w.act_undo.trigger()
-        assert w.document.design is edited
+    # the canvas's context menu: back to the optimiser
+    with qtbot.waitSignal(w.runner.finished, timeout=30000):
+        canvas.refit_requested.emit(0)
+    assert not w.document.design.panels[0].edited, w.log.toPlainText()
+    w.act_undo.trigger()
+    assert w.document.design is edited
     w.act_undo.trigger()
     assert w.document.design is before
 
@@ -181,13 +180,11 @@ def test_metrics_and_sessions(make_window, qtbot, tmp_path, monkeypatch):
 
 def test_reconstruction_mode_and_export(window, qtbot, tmp_path):
     w = window
-    if scene.RECONSTRUCTION in scene.available_modes(w.document.design):
-        w.set_mode(scene.RECONSTRUCTION)
-        assert w.mode == scene.RECONSTRUCTION, w.log.toPlainText()
-        for side in "AB":
-            assert non_background_share(w.views[side].screenshot()) > 0.03
-    if engine_api.exporter() is None:
-        pytest.skip("the engine has no export yet")
+    assert scene.RECONSTRUCTION in scene.available_modes(w.document.design)
+    w.set_mode(scene.RECONSTRUCTION)
+    assert w.mode == scene.RECONSTRUCTION, w.log.toPlainText()
+    for side in "AB":
+        assert non_background_share(w.views[side].screenshot()) > 0.03
     assert w.act_export.isEnabled()
     errors = []
     w.runner.failed.connect(lambda t, m, d: errors.append(m))

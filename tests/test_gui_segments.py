@@ -9,7 +9,7 @@ pytest.importorskip("pyvistaqt")
 from PySide6.QtCore import QPoint, Qt  # noqa: E402
 from PySide6.QtWidgets import QApplication, QMenu, QMessageBox, QToolTip  # noqa: E402
 
-from reconfig_gui import engine_api, scene  # noqa: E402
+from reconfig_gui import scene  # noqa: E402
 from reconfig_gui.testing import non_background_share, tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
@@ -76,8 +76,6 @@ def test_hover_names_match_area_and_distance(window, qtbot):
 
 def test_shift_click_patches_and_make_a_candidate_segment(window, qtbot):
     w = window
-    if not engine_api.has("add_hand_segment"):
-        pytest.skip("the engine has no add_hand_segment")
     w.set_mode(scene.PATCHES)
     assert not w.act_make_segment.isEnabled()  # nothing selected yet
     click_face(qtbot, w, "A", front_face_of_patch(w, "A", 0))
@@ -126,8 +124,6 @@ def test_shift_click_patches_and_make_a_candidate_segment(window, qtbot):
 
 def test_patches_that_do_not_touch_give_a_clear_message(window, qtbot):
     w = window
-    if not engine_api.has("add_hand_segment"):
-        pytest.skip("the engine has no add_hand_segment")
     w.set_mode(scene.PATCHES)
     # patch 0 (upper band, first quarter) and 5 (lower band, second quarter) meet at a corner only
     click_face(qtbot, w, "B", front_face_of_patch(w, "B", 0))

@@ -7,7 +7,7 @@ pytest.importorskip("pyvistaqt")
 
 from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
 
-from reconfig_gui import app as app_module, engine_api  # noqa: E402
+from reconfig_gui import app as app_module  # noqa: E402
 from reconfig_gui.recent import recent_files  # noqa: E402
 from reconfig_gui.testing import make_window_factory, non_background_share, write_test_garments  # noqa: E402
 
@@ -38,7 +38,7 @@ def test_window_shows_both_garments_reports_bad_files_and_closes_cleanly(make_wi
     assert w.document.design is not None
     assert not w.document.is_dirty()  # nothing to save yet: the meshes are on disk
     assert {str(p.resolve()) for p in garments.values()} <= set(recent_files(w.qsettings))
-    assert w.act_step["decompose"].isEnabled() == engine_api.has("decompose")
+    assert w.act_step["decompose"].isEnabled()
     assert not w.act_step["fit"].isEnabled()
     assert not w.act_export.isEnabled()
 

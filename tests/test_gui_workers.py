@@ -13,7 +13,6 @@ from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
 
 from engine.errors import SettingsError  # noqa: E402
 from engine.progress import check  # noqa: E402
-from reconfig_gui import engine_api  # noqa: E402
 from reconfig_gui.testing import make_window_factory, write_test_garments  # noqa: E402
 
 pytestmark = pytest.mark.gui
@@ -67,17 +66,14 @@ def test_cancel_returns_to_previous_state(window, qtbot):
     w = window
     before, index = w.document.design, w.document.undo_stack.index()
     with qtbot.waitSignal(w.runner.cancelled, timeout=20000):
-        if engine_api.has("decompose"):
-            w.run_step("decompose")  # the real step, cancelled at its next check
-        else:
-            w.run_task("Busy job", busy_job(30.0))
+        w.run_step("decompose")  # the real step, cancelled at its next check
         qtbot.waitUntil(lambda: w.cancel_button.isVisible())
         qtbot.mouseClick(w.cancel_button, Qt.MouseButton.LeftButton)
     qtbot.waitUntil(lambda: not w.runner.busy())
     assert w.document.design is before
     assert w.document.undo_stack.index() == index
     assert not w.progress_bar.isVisible() and not w.cancel_button.isVisible()
-    assert w.act_step["decompose"].isEnabled() == engine_api.has("decompose")
+    assert w.act_step["decompose"].isEnabled()
     assert "cancelled" in w.log.toPlainText()
 
 
