@@ -62,6 +62,24 @@ def test_settings_change_marks_later_steps_stale_and_undoes(window, qtbot):
     assert editor.value() == pytest.approx(0.2)
 
 
+def test_every_step_setting_has_an_editor_in_its_group_and_the_oversize_limit_marks_fit_stale(window, qtbot):
+    from engine.pipeline import STEP_SETTINGS
+
+    w = window
+    for step, fields in STEP_SETTINGS.items():
+        box = w.settings_panel.groups[step]
+        for name in fields:
+            editor = w.settings_panel.editors[name]
+            assert box.isAncestorOf(editor), f"{name} is not in the {step} group"
+    editor = w.settings_panel.editors["max_oversize"]
+    assert editor.value() == pytest.approx(w.document.design.settings.max_oversize)
+    editor.setValue(0.05)
+    assert w.document.design.settings.max_oversize == pytest.approx(0.05)
+    assert w.document.design.stale == ["fit"]
+    w.act_undo.trigger()
+    assert w.document.design.settings.max_oversize == pytest.approx(0.10)
+
+
 def test_modes_colour_both_views_and_click_selects_the_match(window, qtbot):
     w = window
     w.set_mode(scene.PATCHES)
