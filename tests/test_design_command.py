@@ -79,3 +79,8 @@ def test_impossible_settings_exit_2(tmp_path, capsys):
                "--patches-a", "1"])
     assert rc == 2
     assert "patches" in capsys.readouterr().err
+    rc = main(["design", str(SAMPLES / "skirt.obj"), str(SAMPLES / "crop_top.obj"), "-o", str(tmp_path / "o"),
+               "--max-oversize", "-0.1"])
+    assert rc == 2
+    assert "--max-oversize" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()

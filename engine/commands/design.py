@@ -25,6 +25,8 @@ def register(sub) -> None:
     p.add_argument("--scale-to-match", action="store_true",
                    help="scale garment B to garment A's surface area when they differ")
     p.add_argument("--no-mirror", action="store_true", help="the fabric has a face side: never cut a panel face down")
+    p.add_argument("--max-oversize", type=float, default=None,
+                   help="most that the panels may exceed their regions on average, as a share (D_p - 1; default 0.10)")
     p.set_defaults(func=run)
 
 
@@ -36,6 +38,10 @@ def run(args) -> int:
     from ..terminal_progress import TerminalProgress
 
     settings = pair_settings(args, allow_mirror=not args.no_mirror)
+    if args.max_oversize is not None:
+        if not 0.0 <= args.max_oversize <= 5.0:
+            raise SettingsError(f"--max-oversize {args.max_oversize}: give a share from 0 to 5 (0.10 = 10%)")
+        settings.max_oversize = args.max_oversize
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise SettingsError(f"{out}: exists and is not a folder; give a folder for the results")
