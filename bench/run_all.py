@@ -2,7 +2,7 @@
 
     .venv/bin/python bench/run_all.py [--quick]
 
---quick skips the slowest (Table 1 on all pairs).
+--quick skips the slowest (Table 1 on all pairs, and its sweep over patch counts).
 """
 
 import subprocess
@@ -11,14 +11,14 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ORDER = ["bench_mesh_import.py", "bench_layout.py", "bench_segments.py", "bench_matching.py", "bench_panels.py",
-         "table1.py"]
+         "table1.py", "patch_sweep.py"]
 
 
 def main() -> int:
     quick = "--quick" in sys.argv[1:]
     failed = []
     for name in ORDER:
-        if quick and name == "table1.py":
+        if quick and name in ("table1.py", "patch_sweep.py"):
             continue
         path = HERE / name
         if not path.exists():
