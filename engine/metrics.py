@@ -81,15 +81,23 @@ def _segments(design: Design, side: str) -> Dict[int, Segment]:
     return {s.id: s for s in (design.segments_a if side == "A" else design.segments_b)}
 
 
+def covered_area(panel: Panel, segment: Segment, side: str) -> float:
+    """3D area of ``segment`` (the panel's region in garment ``side``) that the placed
+    panel covers: R_A's part of one region (see the module docstring)."""
+    placement = panel.placement_a if side == "A" else panel.placement_b
+    poly = segment.flattening.polygon
+    inter, _, _ = cover_areas(np.asarray(panel.corners, float), placement, poly)
+    return segment.flattening.area_3d * inter / Polygon(poly).area
+
+
+def area_ratio(panel: Panel, segment: Segment) -> float:
+    """area(panel) / area3d(region): D_p's term of one panel and region."""
+    return abs(signed_area(np.asarray(panel.corners, float))) / segment.flattening.area_3d
+
+
 def reusable_area_ratio(garment: Garment, segments: Dict[int, Segment], panels: List[Panel], side: str) -> float:
     """Share of one garment's 3D area covered by its panels (see the module docstring)."""
-    covered = 0.0
-    for p in panels:
-        seg = segments[p.seg_a if side == "A" else p.seg_b]
-        placement = p.placement_a if side == "A" else p.placement_b
-        poly = seg.flattening.polygon
-        inter, _, _ = cover_areas(np.asarray(p.corners, float), placement, poly)
-        covered += seg.flattening.area_3d * inter / Polygon(poly).area
+    covered = sum(covered_area(p, segments[p.seg_a if side == "A" else p.seg_b], side) for p in panels)
     return covered / garment.area()
 
 
@@ -97,8 +105,7 @@ def panel_distortion(design: Design) -> float:
     ratios = []
     sa, sb = _segments(design, "A"), _segments(design, "B")
     for p in design.panels:
-        area = abs(signed_area(np.asarray(p.corners, float)))
-        ratios += [area / sa[p.seg_a].flattening.area_3d, area / sb[p.seg_b].flattening.area_3d]
+        ratios += [area_ratio(p, sa[p.seg_a]), area_ratio(p, sb[p.seg_b])]
     return float(np.mean(ratios)) if ratios else float("nan")
 
 

@@ -243,25 +243,36 @@ def _pairs(design: Design) -> List[Tuple[Segment, Segment]]:
     return [(design.segments_a[m.a], design.segments_b[m.b]) for m in design.matches]
 
 
-def _gap_weights(design: Design, pairs: List[Tuple[Segment, Segment]]) -> List[Tuple[float, float]]:
+def _panel_pairs(design: Design) -> List[Tuple[Segment, Segment]]:
+    """(segment of A, segment of B) of each of the design's panels."""
+    return [(design.segments_a[p.seg_a], design.segments_b[p.seg_b]) for p in design.panels]
+
+
+def _garment_areas(design: Design) -> Tuple[float, float]:
+    """3D areas of both garments as their layouts cut them (what R_A divides by)."""
+    return design.cut_garment("A").area(), design.cut_garment("B").area()
+
+
+def _gap_weights(design: Design, pairs: List[Tuple[Segment, Segment]],
+                 areas: Tuple[float, float]) -> List[Tuple[float, float]]:
     """Each pair's two gap weights (panels/gap_weights.py), from its regions' shares of
-    their garments' 3D areas."""
+    their garments' 3D areas ``areas``."""
     from .panels.gap_weights import region_gap_weights
 
-    area_a, area_b = design.cut_garment("A").area(), design.cut_garment("B").area()
+    area_a, area_b = areas
     shares = np.array([(a.flattening.area_3d / area_a, b.flattening.area_3d / area_b) for a, b in pairs])
     return [(float(wa), float(wb)) for wa, wb in region_gap_weights(shares, design.settings.w_gap)]
 
 
-def _within_oversize(design: Design, pairs, panels: List[Panel], weights, keep: Dict[int, Panel], processes: int,
-                     progress: ProgressFn, cancel) -> List[Panel]:
+def _within_oversize(design: Design, pairs, panels: List[Panel], weights, areas: Tuple[float, float],
+                     keep: Dict[int, Panel], processes: int, progress: ProgressFn, cancel) -> List[Panel]:
     """The panels, some refitted leaner where their mean oversize (D_p - 1) is above
     Settings.max_oversize (panels/oversize.py)."""
     from .panels import fit_panels as fit_all
     from .panels.batch import assign_labels
     from .panels.oversize import LEAN_FACTOR, choose_lean, panel_shares
 
-    area_a, area_b = design.cut_garment("A").area(), design.cut_garment("B").area()
+    area_a, area_b = areas
 
     def shares(ps):
         return [panel_shares(p, a, b, area_a, area_b, len(ps)) for p, (a, b) in zip(ps, pairs)]
@@ -298,11 +309,11 @@ def fit_panels(design: Design, progress: Optional[ProgressFn] = None, cancel: Op
         if p is not None and (p.locked or p.edited or m.status == LOCKED):
             keep[i] = p
     t0 = time.perf_counter()
-    pairs = _pairs(design)
-    weights = _gap_weights(design, pairs)
+    pairs, areas = _pairs(design), _garment_areas(design)
+    weights = _gap_weights(design, pairs, areas)
     panels = fit_all(pairs, design.settings, locked=keep, processes=processes, gap_weights=weights,
                      progress=SubProgress(progress, 0.0, 0.6, "panels: "), cancel=cancel)
-    panels = _within_oversize(design, pairs, panels, weights, keep, processes,
+    panels = _within_oversize(design, pairs, panels, weights, areas, keep, processes,
                               SubProgress(progress, 0.6, 0.8, "leaner panels: "), cancel)
     timings = dict(design.timings_s)
     timings["fit"] = time.perf_counter() - t0
@@ -349,7 +360,7 @@ def set_panel_corners(design: Design, panel_id: int, corners: np.ndarray) -> Des
     from .panels import fit_panel
 
     corners = np.asarray(corners, dtype=float)
-    weights = _gap_weights(design, [(design.segments_a[p.seg_a], design.segments_b[p.seg_b]) for p in design.panels])
+    weights = _gap_weights(design, _panel_pairs(design), _garment_areas(design))
     panels = []
     for p, w in zip(design.panels, weights):
         if p.id == panel_id:
@@ -364,7 +375,7 @@ def refit_panel(design: Design, panel_id: int) -> Design:
     """Return a hand-edited panel to the optimiser."""
     from .panels import fit_panel
 
-    weights = _gap_weights(design, [(design.segments_a[p.seg_a], design.segments_b[p.seg_b]) for p in design.panels])
+    weights = _gap_weights(design, _panel_pairs(design), _garment_areas(design))
     panels = []
     for p, w in zip(design.panels, weights):
         if p.id == panel_id:

@@ -145,12 +145,16 @@ def _row_runs(M, k, low, high, e, gap, cell, r0, r1):
 
 
 @njit
+def _run_buffers(N):
+    """_row_runs' work buffers for a bound of N shifts: the candidate cells, and the runs'
+    starts and ends (at most N / 2 + 1 runs)."""
+    return np.zeros(N, np.bool_), np.empty(N // 2 + 2, np.int64), np.empty(N // 2 + 2, np.int64)
+
+
+@njit
 def _count_runs(M, lo, hi, extra, gap, k0, k1, count):
     """count[k + 1] = the number of windows of row k, for rows k0 .. k1 - 1."""
-    N = M.shape[1]
-    cell = np.zeros(N, np.bool_)
-    r0 = np.empty(N // 2 + 2, np.int64)
-    r1 = np.empty(N // 2 + 2, np.int64)
+    cell, r0, r1 = _run_buffers(M.shape[1])
     for k in range(k0, k1):
         count[k + 1] = _row_runs(M, k, lo[k], hi[k], extra[k], gap, cell, r0, r1)
 
@@ -158,10 +162,7 @@ def _count_runs(M, lo, hi, extra, gap, k0, k1, count):
 @njit
 def _fill_runs(M, lo, hi, extra, gap, k0, k1, first, wp, w0, w1):
     """The windows of rows k0 .. k1 - 1 into wp, w0, w1 from first[k] on."""
-    N = M.shape[1]
-    cell = np.zeros(N, np.bool_)
-    r0 = np.empty(N // 2 + 2, np.int64)
-    r1 = np.empty(N // 2 + 2, np.int64)
+    cell, r0, r1 = _run_buffers(M.shape[1])
     for k in range(k0, k1):
         n = _row_runs(M, k, lo[k], hi[k], extra[k], gap, cell, r0, r1)
         q = first[k]

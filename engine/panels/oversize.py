@@ -20,11 +20,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import List, Sequence
 
-import numpy as np
-from shapely.geometry import Polygon
-
+from ..metrics import area_ratio, covered_area
 from ..model import Panel, Segment
-from .shape import signed_area
 
 # Gap weights of the lean pass, as a share of the first pass's (w_gap 5 -> 2.5).
 LEAN_FACTOR = 0.5
@@ -47,13 +44,8 @@ def panel_shares(panel: Panel, seg_a: Segment, seg_b: Segment, area_a: float, ar
                  n: int) -> PanelShares:
     """The parts of R_A and D_p (metrics.py) that ``panel`` contributes, of n panels, on
     garments of 3D areas area_a and area_b."""
-    area = abs(signed_area(np.asarray(panel.corners, float)))
-    cover = 0.0
-    for seg, gap, total in ((seg_a, panel.gap_a, area_a), (seg_b, panel.gap_b, area_b)):
-        flat = Polygon(seg.flattening.polygon).area
-        cover += 0.5 * seg.flattening.area_3d * max(flat - gap, 0.0) / flat / total
-    ratio = area / seg_a.flattening.area_3d + area / seg_b.flattening.area_3d
-    return PanelShares(cover, ratio / (2 * n))
+    cover = 0.5 * (covered_area(panel, seg_a, "A") / area_a + covered_area(panel, seg_b, "B") / area_b)
+    return PanelShares(cover, (area_ratio(panel, seg_a) + area_ratio(panel, seg_b)) / (2 * n))
 
 
 def choose_lean(full: Sequence[PanelShares], lean: Sequence[PanelShares], limit: float) -> List[bool]:
