@@ -79,7 +79,8 @@ def _decode(value: Any, hint: Any) -> Any:
             return tuple(_decode(v, args[0]) for v in value)
         return tuple(_decode(v, a) for v, a in zip(value, args))
     if origin in (dict, typing.Dict) and args:
-        return {k: _decode(v, args[1]) for k, v in value.items()}
+        key = int if args[0] is int else (lambda k: k)  # JSON keys are strings
+        return {key(k): _decode(v, args[1]) for k, v in value.items()}
     if isinstance(value, dict):
         return {k: _decode(v, Any) for k, v in value.items()}
     if isinstance(value, list) and hint is Any:

@@ -215,9 +215,35 @@ class Panel:
 
 
 @dataclass
+class SewingLine:
+    """Garment ``garment``'s sewing line on panel ``panel`` (engine.sewing.lines).
+
+    The boundary of the panel as placed on its region, intersected with the region (the
+    panel grown by a reach inside the seam allowance, so the line follows the garment's
+    own boundary a little way past the panel's edge), taken back into panel coordinates.
+    points: (n, 2) float64 metres, panel coordinates, counter-clockwise, not closed.
+    tags: (n,) int64 for the line's edge i -> i+1: the panel sewn on across it in this
+    garment, or FREE_EDGE (hem, waist, neckline, or garment no panel covers).
+    off: (n,) float64 metres: how far the garment's own seam line lies beyond this point
+    (0 where the line is the garment's line; > 0 where the fabric does not reach it).
+    vertex: (n,) int64 the garment vertex of the region boundary nearest each point (for
+    pairing the two sides of a seam and naming its ends).
+    """
+
+    garment: str
+    panel: int
+    points: np.ndarray
+    tags: np.ndarray
+    off: np.ndarray
+    vertex: np.ndarray
+
+
+@dataclass
 class SeamStretch:
-    """A stretch of one panel's boundary: arc length in metres from the panel's corner 0,
-    going counter-clockwise in panel coordinates; ``end < start`` wraps past corner 0."""
+    """A stretch of one panel's sewing line of the seam's garment: arc length in metres
+    from the line's point 0, counter-clockwise in panel coordinates; ``end < start`` wraps
+    past point 0. A panel without a sewing line (an old design) uses its outline, from
+    corner 0."""
 
     panel: int
     start: float
@@ -226,37 +252,55 @@ class SeamStretch:
 
 @dataclass
 class SewnSeam:
-    """In one garment, a stretch of one panel sewn to a stretch of another panel."""
+    """In one garment, a stretch of one panel's sewing line sewn to a stretch of another's."""
 
     garment: str  # "A" or "B"
     label: str  # printed on both pieces, e.g. "A3"
     first: SeamStretch
     second: SeamStretch
-    length_first: float  # metres, along the panel boundary
+    length_first: float  # metres, along the sewing lines
     length_second: float
     length_3d: float  # the seam's length on the garment
     mismatch: float  # |length_first - length_second| / max(...): what the tailor must ease
+    # True when first.start meets second.start; False (the usual, two pieces face to face)
+    # when first.start meets second.end
+    aligned: bool = False
+    ends: Tuple[str, str] = ("", "")  # junction names at first.start and first.end ("A-J3")
+    # most the garment's own seam line lies beyond the sewing line on either side, metres
+    # (the fabric does not reach that far; 0 when both lines are the garment's)
+    gap: float = 0.0
+    # largest distance between the two sides when both are put back on the garment in 3D
+    # (engine.sewing.meet), metres; None until checked
+    meet_3d: Optional[float] = None
 
 
 @dataclass
 class Notch:
-    """A passmark on a panel's sewing line at a seam end, for one garment."""
+    """A passmark on a panel's sewing line, for one garment: at both ends of every seam
+    and about every 10 cm along it, at equal shares of the two sides' lengths."""
 
     garment: str
     panel: int
-    position: float  # arc length along the panel boundary, as in SeamStretch
+    position: float  # arc length along the panel's sewing line, as in SeamStretch
     label: str
+    end: bool = True  # a seam end (False: along the seam)
 
 
 @dataclass
 class AssemblyPlan:
-    """How the shared panels make one garment: their regions, seams and notches."""
+    """How the shared panels make one garment: their regions, sewing lines, seams and notches."""
 
     garment: str
     regions: Dict[int, int] = field(default_factory=dict)  # panel id -> segment id
     seams: List[SewnSeam] = field(default_factory=list)
     notches: List[Notch] = field(default_factory=list)
     worst_mismatch: float = 0.0
+    lines: List[SewingLine] = field(default_factory=list)  # one per panel
+    # junction name -> the panels meeting there ("A-J3": [1, 4, 6]); a seam ends at one
+    junctions: Dict[str, List[int]] = field(default_factory=dict)
+
+    def line(self, panel: int) -> Optional[SewingLine]:
+        return next((ln for ln in self.lines if ln.panel == panel), None)
 
 
 @dataclass

@@ -1,8 +1,14 @@
+"""Assembly plans on a flat sheet cut in two, whose regions are exact rectangles: the
+sewing lines, seams, junctions, notches and the 3D meeting check have known answers."""
+
 import numpy as np
 import pytest
+from shapely.geometry import LineString, Polygon
 
-from engine.assembly import assembly_plan, boundary_arclength, panel_stretch
+from engine.assembly import assembly_plan
 from engine.model import Design, Panel, Placement
+from engine.sewing.lines import arc_lengths, point_at
+from engine.sewing.meet import to_garment
 from test_panels_meshes import split_sheet
 
 W, H = 0.4, 0.6
@@ -21,45 +27,65 @@ def _design(height_right=H):
     return Design(g, g, segments_a=segs, segments_b=segs_b, panels=[left_panel, right_panel])
 
 
-def _same_arc(got, want, perimeter=2 * (W / 2 + H)):
-    d = (np.asarray(got) - np.asarray(want) + perimeter / 2) % perimeter - perimeter / 2
-    return np.allclose(d, 0.0, atol=1e-9)
-
-
-def test_arclength_projection():
-    s = boundary_arclength(HALF, np.array([[0.1, -0.01], [0.21, 0.3], [0.0, 0.6]]))
-    assert np.allclose(s, [0.1, 0.5, 1.0])
-    st, length = panel_stretch(HALF, np.array([[0.2, 0.0], [0.2, 0.3], [0.2, 0.6]]), 5)
-    assert (st.panel, st.start, st.end, length) == (5, pytest.approx(0.2), pytest.approx(0.8), pytest.approx(0.6))
-    back, length = panel_stretch(HALF, np.array([[0.2, 0.6], [0.2, 0.0]]), 5)
-    assert back.start == pytest.approx(0.2) and length == pytest.approx(0.6)
-
-
 @pytest.mark.parametrize("side", ["A", "B"])
-def test_seam_of_a_split_sheet_has_the_3d_length_on_both_panels(side):
-    plan = assembly_plan(_design(), side)
+def test_exact_regions_give_sewing_lines_on_the_outline_and_no_mismatch(side):
+    design = _design()
+    plan = assembly_plan(design, side)
     assert plan.garment == side and plan.regions == {0: 0, 1: 1}
+    for p in design.panels:
+        line = plan.line(p.id)
+        outline = LineString(np.vstack([p.corners, p.corners[:1]]))
+        assert max(outline.distance(Polygon(line.points).exterior.interpolate(t, normalized=True))
+                   for t in np.linspace(0, 1, 50)) < 1e-9
+        assert arc_lengths(line.points)[-1] == pytest.approx(2 * (W / 2 + H))
+        assert np.all(line.off < 1e-9)
     assert len(plan.seams) == 1  # the hem, sides and top are free edges, not seams
     seam = plan.seams[0]
     assert seam.label == f"{side}1"
     assert seam.length_3d == pytest.approx(H)
     assert seam.length_first == pytest.approx(H) and seam.length_second == pytest.approx(H)
     assert seam.mismatch == pytest.approx(0.0, abs=1e-9) and plan.worst_mismatch == pytest.approx(0.0, abs=1e-9)
-    # the seam is the panels' inner edges: x = W/2 of the left piece, x = 0 of the right
-    # one, except where garment B has them turned over
-    inner_left, inner_right = (0.2, 0.8), (1.0, 0.0)  # perimeter 1.6: the right one wraps
-    first = (seam.first.start, seam.first.end)
-    second = (seam.second.start, seam.second.end)
-    if side == "B":
-        inner_left, inner_right = inner_right, inner_left
-    assert _same_arc(first, inner_left) and _same_arc(second, inner_right)
-    assert len(plan.notches) == 4 and {n.label for n in plan.notches} == {seam.label}
-    assert {n.panel for n in plan.notches} == {0, 1}
+    assert seam.gap == pytest.approx(0.0, abs=1e-9) and seam.meet_3d == pytest.approx(0.0, abs=1e-6)
+    # the seam ends where the cut meets the hem and the top: two named junctions
+    assert seam.ends[0] != seam.ends[1] and set(seam.ends) == set(plan.junctions)
+    assert all(plan.junctions[j] == [0, 1] for j in seam.ends)
 
 
-def test_mismatch_is_reported():
-    plan = assembly_plan(_design(height_right=0.5), "A")
+@pytest.mark.parametrize("side", ["A", "B"])
+def test_notches_sit_at_equal_arc_length_and_meet_on_the_garment(side):
+    design = _design()
+    plan = assembly_plan(design, side)
     seam = plan.seams[0]
-    assert seam.length_second == pytest.approx(0.5)
-    assert seam.mismatch == pytest.approx(0.1 / 0.6)
-    assert plan.worst_mismatch == pytest.approx(seam.mismatch)
+    segs = design.segments_a if side == "A" else design.segments_b
+    by_panel = {}
+    for n in plan.notches:
+        assert n.label == seam.label
+        by_panel.setdefault(n.panel, []).append(n)
+    assert set(by_panel) == {0, 1}
+    # both ends and every 10 cm along the 60 cm seam
+    assert [len(v) for v in by_panel.values()] == [7, 7]
+    assert sum(n.end for n in by_panel[0]) == 2
+    pts = {}
+    for pid, notches in by_panel.items():
+        p = design.panels[pid]
+        placement = p.placement_a if side == "A" else p.placement_b
+        xy = np.array([point_at(plan.line(pid).points, n.position)[0] for n in notches])
+        pts[pid] = to_garment(xy, placement, segs[pid], design.garment_a.vertices)
+    # the k-th notch of one side lands on the garment where the k-th of the other does
+    assert np.allclose(pts[0], pts[1], atol=1e-9)
+    steps = np.linalg.norm(np.diff(pts[0], axis=0), axis=1)
+    assert np.allclose(steps, 0.1)
+
+
+def test_a_short_panel_shows_as_mismatch_gap_and_a_seam_that_does_not_meet():
+    design = _design(height_right=0.5)
+    plan = assembly_plan(design, "A")
+    seam = plan.seams[0]
+    assert seam.length_first == pytest.approx(H)
+    # the right piece reaches half the 1 cm allowance past its 50 cm edge, then its line
+    # cuts across to the seam: shorter than the left one's 60 cm by about 4.6 cm
+    assert 0.5 < seam.length_second < 0.56
+    assert seam.mismatch > 0.05 and plan.worst_mismatch == pytest.approx(seam.mismatch)
+    # the garment's line is 9.5 cm beyond the top of the line, more where the seam end moved
+    assert 0.095 - 1e-3 < seam.gap < 0.12
+    assert seam.meet_3d > 0.05
