@@ -325,6 +325,7 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     """Assembly plans and the paper's measures for the design's current panels."""
     from .assembly import assembly_plan
     from .metrics import compute_metrics
+    from .sewing.measures import seam_measures
 
     progress = progress or no_progress
     t0 = time.perf_counter()
@@ -333,6 +334,7 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     out = _copy(design)
     out.assembly = {side: assembly_plan(out, side) for side in ("A", "B")}
     out.metrics = compute_metrics(out, recon)
+    out.metrics["seams"] = {side: seam_measures(out.assembly[side]) for side in ("A", "B")}
     out.timings_s["reconstruct"] = time.perf_counter() - t0
     # Kept on this design object only (not a field: never saved, never copied to a
     # changed design), so reconstruct(out, side) does not rebuild what was just built.

@@ -31,7 +31,7 @@ def test_svg_is_real_size_in_mm(tmp_path):
     assert abs(vb[2] - result.page_size_mm[0]) < 1e-3
     group = root.find("s:g[@id='piece-7']", NS)
     cut = _points(group.find("s:polygon[@class='cut']", NS))
-    sew = _points(group.find("s:polygon[@class='sew']", NS))
+    sew = _points(group.find("s:polygon[@class='sew_A']", NS))  # the fixture has no regions: lines = outline
     assert np.allclose(np.ptp(cut, axis=0), [640, 220], atol=1e-3)
     assert np.allclose(np.ptp(sew, axis=0), [620, 200], atol=1e-3)
     labels = {g.get("id") for g in root.findall("s:g", NS)}

@@ -37,7 +37,7 @@ def test_every_notch_crosses_the_cut_edge_and_is_labelled_on_both_pieces():
             assert LineString(n.line).crosses(cut) or LineString(n.line).intersects(cut)
             assert Polygon(d.cut).contains(LineString(n.line).interpolate(0.1, normalized=True))
         roles = {it.role for it in d.items if isinstance(it, Line)}
-        assert "cut" in roles and "sew" in roles and "grain" in roles
+        assert {"cut", "sew_A", "sew_B", "grain"} <= roles  # both garments' sewing lines
     for g in ("A", "B"):
         for seam in design.assembly[g].seams:
             for pid in (seam.first.panel, seam.second.panel):

@@ -1,7 +1,9 @@
 """The assembly sheets: for each garment, a picture of it front and back with the panel
 labels (when a reconstruction is given) and the seam list in the tailor's terms: "sew 3
 edge b to 5 edge d", with the seam lengths and the easing a tailor must do (seams whose
-two sides differ by more than 3% are flagged)."""
+two sides differ by more than 3% and 1 cm are flagged, with the reason). Seam ends are
+the named junctions ("A-J3") where the seam meets another or a hem.
+"""
 
 from __future__ import annotations
 
@@ -15,6 +17,8 @@ from reportlab.pdfgen.canvas import Canvas
 
 from ..errors import ReconfigError
 from ..model import Design, SeamStretch
+from ..sewing.lines import outline_line, point_at
+from ..sewing.seams import EASE_LENGTH
 from .edges import edge_letter, edge_lengths, edges_of_stretch
 from .options import ExportOptions, ExportResult, Reconstruction
 from .render import render_garment
@@ -28,43 +32,72 @@ def _natural(label: str):
     return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", label)]
 
 
-def stretch_text(design: Design, st: SeamStretch) -> str:
+def _outline_position(poly: np.ndarray, pt: np.ndarray) -> float:
+    """Arc length from corner 0 of the outline point nearest ``pt``."""
+    a, b = poly, np.roll(poly, -1, axis=0)
+    e = b - a
+    lens = np.linalg.norm(e, axis=1)
+    t = np.clip(((pt - a) * e).sum(axis=1) / np.maximum(lens ** 2, 1e-30), 0.0, 1.0)
+    d = np.linalg.norm(a + t[:, None] * e - pt, axis=1)
+    k = int(np.argmin(d))
+    return float(lens[:k].sum() + t[k] * lens[k])
+
+
+def stretch_text(design: Design, st: SeamStretch, garment: str = "A") -> str:
     """'3 edge b', '3 edges b-c', or '7 edge a (from 0.0 to 34.0 cm along it)' for part
-    of an edge (measured on the sewing line from the edge's first corner)."""
+    of an edge: the panel edges the garment's sewing line runs beside along the stretch
+    (measured on the panel's edge from its first corner)."""
     panel = next(p for p in design.panels if p.id == st.panel)
     poly = np.asarray(panel.corners, float)
-    edges = edges_of_stretch(poly, st.start, st.end, tol=0.002)
+    plan = design.assembly.get(garment)
+    line = plan.line(panel.id) if plan is not None else None
+    pts = np.asarray((line or outline_line(panel, garment)).points, float)
+    start = _outline_position(poly, point_at(pts, st.start)[0])
+    end = _outline_position(poly, point_at(pts, st.end)[0])
+    edges = edges_of_stretch(poly, start, end, tol=0.002)
     lens = edge_lengths(poly)
     if len(edges) == 1:
         i = edges[0]
         e0 = float(lens[:i].sum())
-        a, b = (st.start - e0) % lens.sum(), (st.end - e0) % lens.sum()
-        b = lens[i] if b < 1e-6 else b
-        if a < 0.002 and b > lens[i] - 0.002:
+        a, b = (start - e0) % lens.sum(), (end - e0) % lens.sum()
+        b = lens[i] if b < 1e-6 or b > lens[i] + 0.002 else min(b, lens[i])
+        a = 0.0 if a > lens[i] + 0.002 else a
+        if a < 0.01 and b > lens[i] - 0.01:
             return f"{panel.label} edge {edge_letter(i)}"
         return f"{panel.label} edge {edge_letter(i)} (from {a * 100:.1f} to {b * 100:.1f} cm along it)"
     letters = [edge_letter(i) for i in edges]
-    return f"{panel.label} edges {letters[0]}-{letters[-1]}" if len(letters) > 1 else f"{panel.label} (no edge)"
+    return f"{panel.label} edges {letters[0]}-{letters[-1]}" if len(letters) > 1 else f"{panel.label}"
+
+
+def _flag_reason(design: Design, s, garment: str) -> str:
+    lab = {p.id: p.label for p in design.panels}
+    longer, shorter = (s.first, s.second) if s.length_first >= s.length_second else (s.second, s.first)
+    extra = abs(s.length_first - s.length_second) * 100
+    why = (f"the fabric stops up to {s.gap * 100:.1f} cm short of garment {garment}'s seam line"
+           if s.gap > 0.005 else "the two regions' edges differ in length")
+    return f"{lab[longer.panel]} is {extra:.1f} cm longer, ease it into {lab[shorter.panel]} ({why})"
 
 
 def seam_rows(design: Design, garment: str, flag: float) -> List[Tuple[str, str, str, bool]]:
-    """(label, instruction, lengths text, flagged) per seam, in label order."""
+    """(label, instruction, lengths text, flagged) per seam, in label order. A seam is
+    flagged when its sides differ by more than ``flag`` and by more than 1 cm: less is
+    eased in as a tailor always does."""
     plan = design.assembly.get(garment)
     if plan is None:
         return []
     rows = []
     for s in sorted(plan.seams, key=lambda s: _natural(s.label)):
-        text = f"sew {stretch_text(design, s.first)} to {stretch_text(design, s.second)}, matching notches {s.label}"
+        ends = f" from {s.ends[0]} to {s.ends[1]}" if all(s.ends) else ""
+        text = (f"sew {stretch_text(design, s.first, garment)} to {stretch_text(design, s.second, garment)}{ends}, "
+                f"matching notches {s.label}")
         mm = f"{s.length_first * 100:.1f} / {s.length_second * 100:.1f} cm"
-        ease = s.mismatch
-        if ease > flag:
-            longer, shorter = (s.first, s.second) if s.length_first >= s.length_second else (s.second, s.first)
-            lab = {p.id: p.label for p in design.panels}
-            extra = abs(s.length_first - s.length_second) * 100
-            mm += f"  EASE {ease * 100:.1f}%: {lab[longer.panel]} is {extra:.1f} cm longer, ease it into {lab[shorter.panel]}"
+        diff = abs(s.length_first - s.length_second)
+        flagged = diff > max(flag * max(s.length_first, s.length_second), EASE_LENGTH)
+        if flagged:
+            mm += f"  EASE {s.mismatch * 100:.1f}%: {_flag_reason(design, s, garment)}"
         else:
-            mm += f"  ({ease * 100:.1f}%)"
-        rows.append((s.label, text, mm, ease > flag))
+            mm += f"  ({s.mismatch * 100:.1f}%)"
+        rows.append((s.label, text, mm, flagged))
     return rows
 
 
@@ -93,7 +126,8 @@ def _garment_page(c: Canvas, design: Design, garment: str, options: ExportOption
     c.setFillColorRGB(0, 0, 0)
     c.setFont("Helvetica", 9)
     c.drawString(M * MM_PT, (H - M - 12) * MM_PT,
-                 f"Sew right sides together on the sewing line, matching the {garment} notches of each seam.")
+                 f"Sew right sides together on garment {garment}'s sewing line ({'dashed' if garment == 'A' else 'dotted'}), "
+                 f"matching the {garment} notches of each seam.")
     mirrored = [p.label for p in design.panels if (p.placement_a if garment == "A" else p.placement_b).mirror]
     y = H - M - 17
     if mirrored:

@@ -119,12 +119,13 @@ def trim_line(kind: str, at: float, lo: float, hi: float, other: int) -> List[It
 
 
 def legend(x: float, y: float, name_a: str = "", name_b: str = "") -> List[Item]:
-    """What the lines and colours mean; lower-left at (x, y), 5 rows of 6 mm."""
+    """What the lines and colours mean; lower-left at (x, y), LEGEND_ROWS rows of 6 mm."""
     rows = [
         ("cut", "cut line (seam allowance included)"),
-        ("sew", "sewing line"),
-        ("notch_A", f"A notch: garment A ({name_a or 'A'})"),
-        ("notch_B", f"B notch: garment B ({name_b or 'B'})"),
+        ("sew_A", f"sewing line of garment A ({name_a or 'A'})"),
+        ("sew_B", f"sewing line of garment B ({name_b or 'B'})"),
+        ("notch_A", f"A notch (straight): garment A"),
+        ("notch_B", f"B notch (V): garment B"),
         ("notch_AB", "black notch: both garments"),
         ("grain", "grainline: parallel to the selvage"),
     ]
@@ -132,6 +133,6 @@ def legend(x: float, y: float, name_a: str = "", name_b: str = "") -> List[Item]
     for i, (role, text) in enumerate(rows):
         yy = y + (len(rows) - 1 - i) * 6.0
         items.append(Line(np.array([[x, yy + 1.2], [x + 14, yy + 1.2]]), role))
-        tr = f"text_{role[-1]}" if role in ("notch_A", "notch_B") else "text"
+        tr = f"text_{role[-1]}" if role in ("notch_A", "notch_B", "sew_A", "sew_B") else "text"
         items.append(Text((x + 17, yy), text, 3.5, tr, "start"))
     return items

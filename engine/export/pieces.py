@@ -1,5 +1,8 @@
-"""One pattern piece per panel, as the tailor cuts it: cut line, sewing line, grainline,
-label and cut instruction, edge letters, and the notches of garment A and garment B.
+"""One pattern piece per panel, as the tailor cuts it: cut line, garment A's and garment
+B's sewing lines (engine.sewing.lines: each garment's own seam line mapped onto the
+panel), grainline, label and cut instruction, edge letters of the panel's outline, and
+the notches of both garments on their own lines, told apart by colour and by shape (A:
+one straight cut, B: a V) so they read on a black-and-white print.
 
 Piece coordinates are millimetres with the grainline along +y and the origin at the
 lower-left corner of the cut line's bounding box, so every writer can place a piece by
@@ -9,14 +12,15 @@ translation (and a 180 degree turn or a mirror in the marker).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import List, Optional, Tuple
+from typing import Dict, List, Optional, Tuple
 
 import numpy as np
-from shapely.geometry import Polygon
+from shapely.geometry import LineString, Polygon
 from shapely.ops import polylabel
 
 from ..model import Design, Panel
-from .edges import edge_letter, edge_lengths, outward_normals, point_and_normal
+from ..sewing.lines import REACH_SHARE, arc_lengths, outline_line, point_at
+from .edges import edge_letter, edge_lengths, outward_normals
 from .options import ExportOptions
 from .scene import Fill, Item, Line, Text, text_width_mm
 
@@ -36,12 +40,15 @@ class NotchMark:
     position: float = 0.0  # mm of arc length from corner 0, counter-clockwise
     direction: int = 0  # +1 the seam runs on counter-clockwise from here, -1 it ends here, 0 inside
     shared: bool = False  # garment A and garment B both have a passmark here
+    strokes: List[np.ndarray] = field(default_factory=list)  # (2, 2) mm each: the cut(s) across the edge
 
 
 @dataclass
 class PieceDrawing:
-    """sewing: (k, 2) mm, the panel itself; cut: (n, 2) mm, sewing line + seam allowance,
-    mitred; both counter-clockwise. ``items`` is the drawing in piece coordinates."""
+    """sewing: (k, 2) mm, the panel itself (its outline: edge letters and layout use it);
+    cut: (n, 2) mm, the panel grown by the seam allowance, mitred, and grown further where
+    a garment's sewing line needs it; lines: garment -> (n, 2) mm that garment's sewing
+    line; all counter-clockwise. ``items`` is the drawing in piece coordinates."""
 
     panel_id: int
     label: str
@@ -51,6 +58,7 @@ class PieceDrawing:
     mirrored_for: List[str]
     notches: List[NotchMark]
     items: List[Item] = field(default_factory=list)
+    lines: Dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def size(self) -> Tuple[float, float]:
@@ -77,6 +85,41 @@ def cut_polygon(sewing: np.ndarray, sa_mm: float) -> np.ndarray:
     if not ring.is_ccw:
         ring = ring.reverse() if hasattr(ring, "reverse") else type(ring)(list(ring.coords)[::-1])
     return np.asarray(ring.coords)[:-1]
+
+
+def cut_around(sewing: np.ndarray, lines: List[np.ndarray], sa_mm: float) -> np.ndarray:
+    """The cut line: the panel grown by the allowance, and, where a garment's sewing line
+    runs past the panel's edge by more than the engine's reach (a smaller allowance at
+    export than at design time), grown so every line keeps at least the rest of it."""
+    cut = cut_polygon(sewing, sa_mm)
+    keep = (1.0 - REACH_SHARE) * sa_mm
+    grown = Polygon(cut)
+    for ln in lines:
+        if len(ln) >= 3 and keep > 0 and not grown.buffer(1e-6).contains(Polygon(ln).buffer(keep)):
+            grown = grown.union(Polygon(ln).buffer(keep, join_style="mitre", mitre_limit=5.0))
+    if grown.geom_type != "Polygon":
+        grown = max(grown.geoms, key=lambda g: g.area)
+    if grown.equals(Polygon(cut)):
+        return cut
+    ring = orient_ccw(np.asarray(grown.simplify(0.2).exterior.coords)[:-1])
+    return ring
+
+
+def orient_ccw(ring: np.ndarray) -> np.ndarray:
+    x, y = ring[:, 0], ring[:, 1]
+    area = 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    return ring if area > 0 else ring[::-1].copy()
+
+
+def sewing_lines_mm(panel: Panel, design: Design) -> Dict[str, np.ndarray]:
+    """Garment -> (n, 2) mm that garment's sewing line on the panel (its outline when the
+    plan has no lines: an old design)."""
+    out = {}
+    for g in ("A", "B"):
+        plan = design.assembly.get(g)
+        line = plan.line(panel.id) if plan is not None else None
+        out[g] = np.asarray((line or outline_line(panel, g)).points, float) * 1000.0
+    return out
 
 
 def cut_instruction(panel: Panel, design: Design, options: ExportOptions) -> Tuple[List[str], List[str]]:
@@ -109,14 +152,53 @@ def _stretch_direction(plan, label: str, panel_id: int, pos: float, per: float) 
     return 0
 
 
-def _notches(panel: Panel, design: Design, sewing: np.ndarray, sa: float) -> List[NotchMark]:
+def _normal_at(line: np.ndarray, s_mm: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(point, outward normal, tangent) at arc length s_mm of a CCW line; at a corner of
+    the line the normal is the bisector of its two edges' normals."""
+    p, t = point_at(line, s_mm)
+    cum = arc_lengths(line)
+    k = int(np.argmin(np.abs(cum[:-1] - (s_mm % cum[-1]))))
+    if abs(cum[k] - s_mm % cum[-1]) < 0.3:
+        _, t_prev = point_at(line, (cum[k] - 0.5) % cum[-1])
+        _, t_next = point_at(line, cum[k] + 0.5)
+        t = t_prev + t_next
+        t = t / max(np.linalg.norm(t), 1e-12)
+    return p, np.array([t[1], -t[0]]), t
+
+
+def _to_cut(cut: Polygon, p: np.ndarray, nrm: np.ndarray, sa: float) -> np.ndarray:
+    """Where the ray from p along nrm leaves the cut line."""
+    ray = LineString([p, p + nrm * (4 * sa + 50.0)])
+    hit = ray.intersection(cut.exterior)
+    pts = [np.array(g.coords[0]) for g in getattr(hit, "geoms", [hit]) if not g.is_empty]
+    return min(pts, key=lambda q: np.linalg.norm(q - p)) if pts else p + nrm * sa
+
+
+def notch_mark(garment: str, p: np.ndarray, nrm: np.ndarray, t: np.ndarray, cut: Polygon, sa: float):
+    """The mark's strokes ((2, 2) mm each): across the cut edge (A: one straight cut, B: a
+    V of two) and a short tick across the sewing line itself."""
+    c = _to_cut(cut, p, nrm, sa)
+    inner = c - nrm * min(NOTCH_IN_MM, max(np.linalg.norm(c - p), 1.0))
+    outer = c + nrm * NOTCH_OUT_MM
+    if garment == "A":
+        strokes = [np.array([inner, outer])]
+    else:
+        strokes = [np.array([inner, outer + t * 2.5]), np.array([inner, outer - t * 2.5])]
+    tick = np.array([p - nrm * 2.0, p + nrm * 2.0])
+    return strokes, tick
+
+
+def _notches(panel: Panel, design: Design, lines: Dict[str, np.ndarray], cut: np.ndarray,
+             sa: float) -> Tuple[List[NotchMark], List[Item]]:
     out: List[NotchMark] = []
-    per_m = float(edge_lengths(np.asarray(panel.corners, float)).sum())
-    edge_normal = outward_normals(sewing)
+    ticks: List[Item] = []
+    cut_poly = Polygon(cut)
     for garment in ("A", "B"):
         plan = design.assembly.get(garment)
         if plan is None:
             continue
+        line = lines[garment]
+        per_m = float(arc_lengths(line)[-1]) / 1000.0
         seen = set()
         for n in plan.notches:
             if n.panel != panel.id:
@@ -126,20 +208,17 @@ def _notches(panel: Panel, design: Design, sewing: np.ndarray, sa: float) -> Lis
                 continue
             seen.add(key)
             s_mm = n.position * 1000.0
-            p, nrm, _, _ = point_and_normal(sewing, s_mm, corner_tol=0.5)
-            # distance along nrm from the sewing line to the cut line: sa / cos(angle to
-            # the edge normal), which is the mitre's distance at a corner
-            cosang = max(float(np.max(edge_normal @ nrm)), 0.2)
-            d_cut = sa / cosang
-            a = p + nrm * max(d_cut - NOTCH_IN_MM, 0.0)
-            b = p + nrm * (d_cut + NOTCH_OUT_MM)
+            p, nrm, t = _normal_at(line, s_mm)
+            strokes, tick = notch_mark(garment, p, nrm, t, cut_poly, sa)
             label = n.label if n.label.upper().startswith(garment) else f"{garment}{n.label}"
             direction = _stretch_direction(plan, n.label, panel.id, n.position, per_m)
-            out.append(NotchMark(garment, label, p, np.array([a, b]), s_mm, direction))
+            mark = NotchMark(garment, label, p, strokes[0], s_mm, direction, strokes=strokes)
+            out.append(mark)
+            ticks.append(Line(tick, f"tick_{garment}"))
     # A and B passmarks at one place are one cut: drawn once, in black (role notch_AB)
     for m in out:
         m.shared = any(o.garment != m.garment and np.linalg.norm(o.at - m.at) < 1.0 for o in out)
-    return out
+    return out, ticks
 
 
 def _label_point(sewing: np.ndarray) -> np.ndarray:
@@ -213,7 +292,6 @@ def _decorations(drawing: PieceDrawing, sa: float) -> List[Item]:
         items.append(Text((float(p[0]), float(p[1] - 2.0)), f"({edge_letter(i)})", 6.0, "edge", "middle"))
     # notch labels sit inside the seam they belong to, a little along it from the notch,
     # so at a corner each label is beside its own edge; A first, B further along
-    per = float(lens.sum())
     room = Polygon(sew).buffer(-1.5)
     boxes: List[Tuple[float, float, float, float]] = []
     for n in sorted(drawing.notches, key=lambda m: m.garment):
@@ -222,8 +300,9 @@ def _decorations(drawing: PieceDrawing, sa: float) -> List[Item]:
         along = 12.0 if n.direction else 5.0
         depth = 3.0 + w / 2
         p = None
+        line = drawing.lines.get(n.garment, sew)
         for _ in range(12):
-            q, nrm, _, _ = point_and_normal(sew, (n.position + sign * along) % per, corner_tol=0.0)
+            q, nrm, _ = _normal_at(line, n.position + sign * along)
             p = q - nrm * depth
             b = (p[0] - w / 2, p[1] - h / 2, p[0] + w / 2, p[1] + h / 2)
             inside = room.contains(Polygon([(b[0], b[1]), (b[2], b[1]), (b[2], b[3]), (b[0], b[3])]))
@@ -242,19 +321,23 @@ def _decorations(drawing: PieceDrawing, sa: float) -> List[Item]:
 def piece_drawing(panel: Panel, design: Design, options: ExportOptions) -> PieceDrawing:
     sa = seam_allowance_mm(design, options)
     sewing = np.asarray(panel.corners, float) * 1000.0
-    cut = cut_polygon(sewing, sa)
+    lines = sewing_lines_mm(panel, design)
+    cut = cut_around(sewing, list(lines.values()), sa)
     origin = cut.min(axis=0)
     sewing, cut = sewing - origin, cut - origin
+    lines = {g: ln - origin for g, ln in lines.items()}
     instruction, mirrored = cut_instruction(panel, design, options)
-    notches = _notches(panel, design, sewing, sa)
-    d = PieceDrawing(panel.id, panel.label, sewing, cut, instruction, mirrored, notches)
-    d.items = [Line(cut, "cut", closed=True), Line(sewing, "sew", closed=True)]
+    notches, ticks = _notches(panel, design, lines, cut, sa)
+    d = PieceDrawing(panel.id, panel.label, sewing, cut, instruction, mirrored, notches, lines=lines)
+    d.items = [Line(cut, "cut", closed=True)] + [Line(ln, f"sew_{g}", closed=True) for g, ln in lines.items()]
     drawn: List[np.ndarray] = []
     for n in notches:
         if any(np.linalg.norm(n.at - q) < 1.0 for q in drawn):  # one cut per place
             continue
         drawn.append(n.at)
-        d.items.append(Line(n.line, "notch_AB" if n.shared else f"notch_{n.garment}"))
+        role = "notch_AB" if n.shared else f"notch_{n.garment}"
+        d.items += [Line(st, role) for st in n.strokes]
+    d.items += ticks
     d.items += _decorations(d, sa)
     return d
 

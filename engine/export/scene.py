@@ -29,9 +29,16 @@ class Style:
 STYLES = {
     "cut": Style((0, 0, 0), 0.5, None, "1"),
     "sew": Style((0.35, 0.35, 0.35), 0.25, (3.0, 1.5), "14"),
+    # each garment's own sewing line: dashed blue for A, dotted orange for B, so the two
+    # read apart on a black-and-white print too
+    "sew_A": Style(COLOUR_A, 0.35, (4.0, 1.5), "14"),
+    "sew_B": Style(COLOUR_B, 0.35, (0.8, 1.2), "14"),
     "notch_A": Style(COLOUR_A, 0.45, None, "4"),
     "notch_B": Style(COLOUR_B, 0.45, None, "4"),
     "notch_AB": Style((0, 0, 0), 0.45, None, "4"),  # one passmark both garments use
+    # a notch's tick across its garment's sewing line (an internal line, not a cut)
+    "tick_A": Style(COLOUR_A, 0.35, None, "8"),
+    "tick_B": Style(COLOUR_B, 0.35, None, "8"),
     "grain": Style((0, 0, 0), 0.35, None, "7"),
     "text": Style((0, 0, 0), 0.0, None, "15"),
     "text_A": Style(COLOUR_A, 0.0, None, "15"),

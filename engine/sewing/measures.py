@@ -1,0 +1,49 @@
+"""The seam figures of a design, per garment (report.json's metrics.seams).
+
+- count: sewn seams;
+- within: share of seams whose two sides differ by at most 3% or 1 cm, whichever is
+  larger (what a tailor eases without thinking about it);
+- median / worst: the mismatch |l1 - l2| / max(l1, l2), and worst_cm the largest
+  difference in cm;
+- gap p95 / worst (mm): how far the garment's own seam line lies beyond the sewing line
+  on the fabric, over all points of all seams (0 where the fabric reaches it); gaps: the
+  seams where it is more than GAP_LISTED, with their size;
+- not_meeting: seams whose two sides, put back on the garment, come apart by more than
+  engine.sewing.meet.MEET_TOLERANCE, with the distance.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Dict
+
+import numpy as np
+
+from ..model import AssemblyPlan
+from .meet import MEET_TOLERANCE
+from .seams import within_ease
+
+GAP_LISTED = 0.005  # metres
+
+
+def seam_measures(plan: AssemblyPlan) -> Dict[str, Any]:
+    seams = plan.seams
+    if not seams:
+        return {"count": 0}
+    mis = np.array([s.mismatch for s in seams])
+    diff = np.array([abs(s.length_first - s.length_second) for s in seams])
+    offs = [np.asarray(ln.off)[np.asarray(ln.tags) >= 0] for ln in plan.lines]
+    offs = np.concatenate([o for o in offs if len(o)] or [np.zeros(1)])
+    apart = {s.label: round(float(s.meet_3d) * 1000, 1) for s in seams
+             if s.meet_3d is not None and s.meet_3d > MEET_TOLERANCE}
+    return {
+        "count": len(seams),
+        "within": float(np.mean([within_ease(s.length_first, s.length_second) for s in seams])),
+        "median_mismatch": float(np.median(mis)),
+        "worst_mismatch": float(mis.max()),
+        "worst_cm": float(diff.max() * 100),
+        "gap_p95_mm": float(np.percentile(offs, 95) * 1000),
+        "gap_worst_mm": float(offs.max() * 1000),
+        "gaps": {s.label: round(s.gap * 1000, 1) for s in seams if s.gap > GAP_LISTED},
+        "not_meeting": apart,
+        "meeting": float(1.0 - len(apart) / len(seams)),
+    }
