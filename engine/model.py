@@ -340,6 +340,10 @@ class Settings:
     # fabric a tailor can fold in as seam allowance on average; 1 or more: no limit in
     # practice (a panel twice its region)
     max_oversize: float = 0.10
+    # weight of E_reach in panel fitting (panels/energy.py): the regions' seam edges that
+    # lie beyond the sewing line's reach outside the panel, so each garment's seams can
+    # be sewn on its own lines; 0 = the paper's energy
+    w_reach: float = 0.5
     min_edge: float = 0.03  # shortest panel edge, metres
     fit_iterations: int = 300  # Nelder-Mead iterations per panel fitting run
     # extra jittered restarts per corner count (4 and 5); 0: the fit starts from the best

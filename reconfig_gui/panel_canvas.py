@@ -1,5 +1,7 @@
-"""The shared panels in 2D: each panel, the outlines of its segment in A and in B as
-placed on it, its label and grainline. Drag a corner to edit a panel.
+"""The shared panels in 2D: each panel, garment A's and garment B's sewing lines on it
+(engine.sewing.lines; the regions' outlines as placed when the design has no assembly
+plans yet), its label and grainline. Hovering a seam's stretch shows its two lengths and
+lights up the panel it is sewn to. Drag a corner to edit a panel.
 
 Scene units are millimetres with y pointing down (Qt); panel coordinates are metres
 with v up (the grainline), hence :func:`to_scene`.
@@ -77,6 +79,56 @@ class CornerHandle(QGraphicsEllipseItem):
             self.canvas.corner_released(self.panel_item)
 
 
+def stretch_points(points: np.ndarray, start: float, length: float, step: float = 0.005) -> np.ndarray:
+    """(n, 2) scene points along a closed line (metres, panel coordinates) from arc
+    length ``start`` for ``length``."""
+    from engine.sewing.lines import point_at
+
+    n = max(2, int(np.ceil(length / step)) + 1)
+    return to_scene(np.array([point_at(points, start + f * length)[0] for f in np.linspace(0.0, 1.0, n)]))
+
+
+class SeamItem(QGraphicsPathItem):
+    """A seam's stretch on one panel: invisible until hovered, then drawn bold, with the
+    panel it is sewn to lit up on the canvas."""
+
+    def __init__(self, panel_item: "PanelItem", side: str, label: str, other: int, pts: np.ndarray):
+        path = QPainterPath(QPointF(*pts[0]))
+        for x, y in pts[1:]:
+            path.lineTo(QPointF(float(x), float(y)))
+        super().__init__(path, panel_item)
+        self.panel_item, self.side, self.label, self.other = panel_item, side, label, other
+        self.colour = colors.SIDE_A if side == "A" else colors.SIDE_B
+        self._pen(False)
+        self.setAcceptHoverEvents(True)
+        self.setZValue(4)
+        self.setData(0, f"seam_{label}")
+
+    def _pen(self, on: bool) -> None:
+        c = QColor(self.colour)
+        c.setAlpha(255 if on else 1)  # nearly transparent: hoverable, not seen
+        pen = QPen(c, 6.0 if on else 8.0)
+        pen.setCosmetic(True)
+        self.setPen(pen)
+
+    def shape(self):
+        from PySide6.QtGui import QPainterPathStroker
+
+        stroker = QPainterPathStroker()
+        stroker.setWidth(max(6.0, 8.0 / max(self.panel_item.canvas.transform().m11(), 1e-6)))
+        return stroker.createStroke(self.path())
+
+    def hoverEnterEvent(self, event):
+        self._pen(True)
+        self.panel_item.canvas.seam_hovered.emit(self.side, self.label, self.panel_item.panel.id, self.other)
+        super().hoverEnterEvent(event)
+
+    def hoverLeaveEvent(self, event):
+        self._pen(False)
+        self.panel_item.canvas.seam_hovered.emit(self.side, "", self.panel_item.panel.id, self.other)
+        super().hoverLeaveEvent(event)
+
+
 class PanelItem(QGraphicsPathItem):
     """One panel at an offset in the scene, with its outlines, label and grainline."""
 
@@ -89,10 +141,15 @@ class PanelItem(QGraphicsPathItem):
         edge = colors.hex_color(colors.categorical(row)) if row >= 0 else "#555555"
         self.body.setPen(QPen(QColor(edge), 2.5))
         self.body.setZValue(0)
+        self.canvas = canvas
         for side, placement, seg_id, color in (("A", panel.placement_a, panel.seg_a, colors.SIDE_A),
                                                ("B", panel.placement_b, panel.seg_b, colors.SIDE_B)):
             segs = scene.segments(design, side)
-            if 0 <= seg_id < len(segs):
+            plan = design.assembly.get(side)
+            line = plan.line(panel.id) if plan is not None else None
+            if line is not None:
+                self._sewing_line(design, side, line, color)
+            elif 0 <= seg_id < len(segs):
                 outline = to_scene(outline_on_panel(placement, segs[seg_id].flattening.polygon))
                 item = QGraphicsPolygonItem(_polygon(outline), self)
                 pen = QPen(QColor(color), 1.5, Qt.PenStyle.DashLine)
@@ -128,6 +185,29 @@ class PanelItem(QGraphicsPathItem):
         if editable:
             self.handles = [CornerHandle(canvas, self, i, QPointF(*p)) for i, p in enumerate(pts)]
 
+    def _sewing_line(self, design: Design, side: str, line, color: str) -> None:
+        """Garment ``side``'s sewing line (A dashed, B dotted, as printed) and one hover
+        item per seam stretch on it."""
+        pts = to_scene(line.points)
+        item = QGraphicsPolygonItem(_polygon(pts), self)
+        pen = QPen(QColor(color), 1.5, Qt.PenStyle.DashLine if side == "A" else Qt.PenStyle.DotLine)
+        pen.setCosmetic(True)
+        item.setPen(pen)
+        item.setZValue(1)
+        item.setData(0, f"sewing_{side}")
+        labels = {p.id: p.label for p in design.panels}
+        for seam in design.assembly[side].seams:
+            for st, other, mine, theirs in ((seam.first, seam.second, seam.length_first, seam.length_second),
+                                            (seam.second, seam.first, seam.length_second, seam.length_first)):
+                if st.panel != self.panel.id:
+                    continue
+                stretch = SeamItem(self, side, seam.label, other.panel, stretch_points(line.points, st.start, mine))
+                stretch.setToolTip(
+                    f"Seam {seam.label} of garment {side}: sewn to panel {labels.get(other.panel, other.panel)}\n"
+                    f"this side {mine * 100:.1f} cm, the other {theirs * 100:.1f} cm "
+                    f"({seam.mismatch * 100:.1f}% to ease)"
+                    + (f"\nthe fabric stops {seam.gap * 100:.1f} cm short of the seam line" if seam.gap > 0.005 else ""))
+
     def update_outline(self) -> None:
         self.body.setPolygon(QPolygonF([h.pos() for h in self.handles]))
 
@@ -142,10 +222,13 @@ class PanelItem(QGraphicsPathItem):
 
 
 class PanelCanvas(QGraphicsView):
-    """Signals: corners_edited(panel_id, corners (k, 2) metres)."""
+    """Signals: corners_edited(panel_id, corners (k, 2) metres); seam_hovered(garment,
+    seam label ("" on leaving), panel id, the panel it is sewn to)."""
 
     corners_edited = Signal(int, object)
     refit_requested = Signal(int)
+    # (garment, seam label or "" when the pointer left it, this panel id, the other panel id)
+    seam_hovered = Signal(str, str, int, int)
 
     def __init__(self, parent: Optional[QWidget] = None):
         super().__init__(parent)
@@ -157,7 +240,15 @@ class PanelCanvas(QGraphicsView):
         self.items_by_panel: Dict[int, PanelItem] = {}
         self.editable = True
         self._empty_text = None
+        self.seam_hovered.connect(self._light_partner)
         self.show_design(None, [])
+
+    def _light_partner(self, side: str, label: str, panel_id: int, other: int) -> None:
+        """While a seam is hovered, the two panels it joins are drawn bold."""
+        for pid in (panel_id, other):
+            item = self.items_by_panel.get(pid)
+            if item is not None:
+                item.set_highlight(bool(label))
 
     def show_design(self, design: Optional[Design], table: List[scene.Row], editable: bool = True) -> None:
         s = self.scene()

@@ -1,6 +1,6 @@
 """The panel fitting energy: the paper's Eq. (7)-(11), an oversize term, validity penalties.
 
-    E = E_shape + E_balance + w_g E_gap + w_x E_excess + penalty
+    E = E_shape + E_balance + w_g E_gap + w_x E_excess + w_r E_reach + penalty
     E_shape = e_A + e_B,  e_X = D(p, s_X)
     D(p, s) = (1 - lam) turn(p, fine s) + lam turn(p, coarse s) + beta |log(area p / area s)|
     E_balance = |e_A - e_B|
@@ -38,9 +38,29 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from ..model import Settings
+from ..model import FREE_EDGE, Flattening, Settings
 from .shape import ENERGY_TOLERANCE, TURN_TOLERANCE, signed_area, simplified, validity_penalty
 from .turning import TurningSet, TurningTarget, step_function
+
+# share of the seam allowance a sewing line may reach past the panel (engine.sewing.lines
+# imports it from here: the fit and the lines must agree on it)
+REACH_SHARE = 0.5
+SEAM_STEP = 0.01  # metres between the seam points of E_reach
+
+
+def seam_points(fl: Flattening) -> np.ndarray:
+    """(m, 2) points every SEAM_STEP or closer along the flattening's boundary edges that
+    are sewn to a neighbour patch outside it (boundary_tags != FREE_EDGE)."""
+    pts = np.asarray(fl.uv, float)[fl.boundary]
+    nxt = np.roll(pts, -1, axis=0)
+    out = []
+    for a, b, t in zip(pts, nxt, np.asarray(fl.boundary_tags)):
+        if t == FREE_EDGE:
+            continue
+        n = max(1, int(np.ceil(np.linalg.norm(b - a) / SEAM_STEP)))
+        out.append(a + np.linspace(0.0, 1.0, n, endpoint=False)[:, None] * (b - a))
+    return np.vstack(out) if out else np.zeros((0, 2))
+
 
 # Weight of the excess (oversize) area ratio; see the module docstring. Below the gap
 # weight on purpose (a gap stretches the fabric, an excess is folded in as seam
@@ -63,9 +83,10 @@ class Target:
     geom: object
     area: float
     outline: np.ndarray = None
+    seam_points: Optional[np.ndarray] = None  # (m, 2) points of the edges sewn to a neighbour
 
     @classmethod
-    def of(cls, fine: np.ndarray, coarse: np.ndarray) -> "Target":
+    def of(cls, fine: np.ndarray, coarse: np.ndarray, seam_points: Optional[np.ndarray] = None) -> "Target":
         """Targets use the outline simplified far below cutting precision (see shape.py)."""
         outline = simplified(fine, ENERGY_TOLERANCE)
         g = Polygon(outline)
@@ -74,7 +95,7 @@ class Target:
         shapely.prepare(g)
         turn_fine = TurningTarget.of(simplified(fine, TURN_TOLERANCE))
         return cls(fine, coarse, turn_fine, TurningTarget.of(simplified(coarse, TURN_TOLERANCE)), g,
-                   float(g.area), outline)
+                   float(g.area), outline, seam_points)
 
     def distance(self, poly: np.ndarray, settings: Settings, step=None, area=None) -> float:
         """D(poly, this segment), exact; ``step`` = step_function(poly) and ``area`` its
@@ -98,6 +119,30 @@ class Target:
         return float(max(abs(signed_area(poly)) - self.intersection_area(poly), 0.0) / self.area)
 
 
+def outside_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """(m,) distance of each of (m, 2) points outside the (k, 2) polygon, 0 inside."""
+    a = poly
+    e = np.roll(poly, -1, axis=0) - a
+    d = points[:, None, :] - a[None]
+    t = np.clip(np.einsum("mkd,kd->mk", d, e) / np.maximum((e ** 2).sum(axis=1), 1e-30), 0.0, 1.0)
+    dist = np.linalg.norm(d - t[..., None] * e[None], axis=-1).min(axis=1)
+    # crossing number for inside
+    y = points[:, 1][:, None]
+    ay, by = a[:, 1][None], (a + e)[:, 1][None]
+    cross = (ay > y) != (by > y)
+    xint = a[:, 0][None] + (y - ay) / np.where(by - ay == 0, 1e-30, by - ay) * e[:, 0][None]
+    inside = (cross & (points[:, 0][:, None] < xint)).sum(axis=1) % 2 == 1
+    return np.where(inside, 0.0, dist)
+
+
+def reach_ratio(points: Optional[np.ndarray], poly: np.ndarray, reach: float) -> float:
+    """Mean, over a region's seam points, of how far beyond ``reach`` outside the panel
+    they lie, in units of the reach (E_reach's R)."""
+    if points is None or len(points) == 0 or reach <= 0:
+        return 0.0
+    return float(np.maximum(outside_distance(points, poly) - reach, 0.0).mean() / reach)
+
+
 @dataclass
 class EnergyTerms:
     total: float
@@ -112,13 +157,15 @@ class EnergyTerms:
     excess: float = 0.0  # E_excess (sum of the two excess area ratios)
     excess_ratio_a: float = 0.0
     excess_ratio_b: float = 0.0
+    reach: float = 0.0  # E_reach (sum over the two regions)
 
     def as_dict(self) -> Dict[str, float]:
         return {k: float(v) for k, v in asdict(self).items()}
 
 
 def combine(e_a: float, e_b: float, g_a: float, g_b: float, penalty: float, w_gap,
-            x_a: float = 0.0, x_b: float = 0.0, w_excess: Optional[float] = None) -> EnergyTerms:
+            x_a: float = 0.0, x_b: float = 0.0, w_excess: Optional[float] = None,
+            reach: float = 0.0, w_reach: float = 0.0) -> EnergyTerms:
     """w_gap: one weight for both gaps, or (w_a, w_b), one per region."""
     w_excess = EXCESS_WEIGHT if w_excess is None else w_excess
     w_a, w_b = (w_gap, w_gap) if np.isscalar(w_gap) else w_gap
@@ -126,8 +173,8 @@ def combine(e_a: float, e_b: float, g_a: float, g_b: float, penalty: float, w_ga
     balance = abs(e_a - e_b)
     gap = g_a + g_b
     excess = x_a + x_b
-    return EnergyTerms(shape + balance + w_a * g_a + w_b * g_b + w_excess * excess + penalty, shape, balance, gap,
-                       e_a, e_b, g_a, g_b, penalty, excess, x_a, x_b)
+    return EnergyTerms(shape + balance + w_a * g_a + w_b * g_b + w_excess * excess + w_reach * reach + penalty,
+                       shape, balance, gap, e_a, e_b, g_a, g_b, penalty, excess, x_a, x_b, reach)
 
 
 def _invalid(pen: float) -> EnergyTerms:
@@ -142,6 +189,8 @@ class PanelEnergy:
         self.a, self.b, self.settings = target_a, target_b, settings
         self.gap_weights = settings.w_gap if gap_weights is None else tuple(gap_weights)
         self.w_excess = EXCESS_WEIGHT if w_excess is None else w_excess
+        self.reach = REACH_SHARE * settings.seam_allowance
+        self.w_reach = settings.w_reach
         self._geoms = np.array([target_a.geom, target_b.geom], dtype=object)
         self._areas = np.array([target_a.area, target_b.area])
         self._turn = TurningSet([target_a.fine_turn, target_a.coarse_turn, target_b.fine_turn, target_b.coarse_turn])
@@ -165,8 +214,11 @@ class PanelEnergy:
             return _invalid(pen + 1.0e3)
         g = (self._areas - inter) / self._areas
         x = np.maximum(area - inter, 0.0) / self._areas
+        r = 0.0
+        if self.w_reach > 0:
+            r = reach_ratio(self.a.seam_points, p, self.reach) + reach_ratio(self.b.seam_points, p, self.reach)
         return combine(e_a, e_b, float(g[0]), float(g[1]), pen, self.gap_weights,
-                       float(x[0]), float(x[1]), self.w_excess)
+                       float(x[0]), float(x[1]), self.w_excess, r, self.w_reach)
 
     def __call__(self, x: np.ndarray) -> float:
         self.evaluations += 1

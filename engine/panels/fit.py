@@ -31,8 +31,8 @@ from scipy.optimize import minimize
 from shapely.geometry import Polygon
 
 from ..model import Panel, Placement, Segment, Settings
-from .energy import PanelEnergy, Target, combine
-from .place import align_on_grain, place_panel
+from .energy import REACH_SHARE, PanelEnergy, Target, combine, reach_ratio, seam_points
+from .place import align_on_grain, cover_areas, place_panel, seam_aware
 from .rigid import applied_ccw, compose, inverse, translation
 from .shape import FIT_TOLERANCE, canonical_order, ensure_ccw, simplified, validity_penalty
 
@@ -251,8 +251,8 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
         # B's flattening coords -> A's frame
         b_to_a = align_on_grain(simplified(fine_b, FIT_TOLERANCE), simplified(fine_a, FIT_TOLERANCE),
                                 settings.allow_mirror).placement
-        ta = Target.of(fine_a, coarse_a)
-        tb = Target.of(applied_ccw(b_to_a, fine_b), applied_ccw(b_to_a, coarse_b))
+        ta = Target.of(fine_a, coarse_a, seam_points(fa))
+        tb = Target.of(applied_ccw(b_to_a, fine_b), applied_ccw(b_to_a, coarse_b), b_to_a.apply(seam_points(fb)))
         energy = PanelEnergy(ta, tb, settings, gap_weights=gap_weights)
         size = float(np.sqrt(max(ta.area, tb.area)))
         rng = np.random.default_rng(pair_seed(seg_a, seg_b))
@@ -271,9 +271,12 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
         frame_b = (compose(inverse(b_to_a), frame_a[0]),)
         edited = False
 
-    pl_a, gap_a, exc_a = place_panel(corners, seg_a, settings.allow_mirror, frame_a)
-    pl_b, gap_b, exc_b = place_panel(corners, seg_b, settings.allow_mirror, frame_b)
-    terms = panel_terms(corners, pl_a, pl_b, fine_a, coarse_a, fine_b, coarse_b, settings, gap_weights)
+    pl_a = _place(corners, seg_a, settings, frame_a, gap_weights, 0)
+    pl_b = _place(corners, seg_b, settings, frame_b, gap_weights, 1)
+    _, gap_a, exc_a = cover_areas(corners, pl_a, fa.polygon)
+    _, gap_b, exc_b = cover_areas(corners, pl_b, fb.polygon)
+    terms = panel_terms(corners, pl_a, pl_b, fine_a, coarse_a, fine_b, coarse_b, settings, gap_weights,
+                        (seam_points(fa), seam_points(fb)))
     terms.update(info)
     terms["time_s"] = time.monotonic() - t0
     terms["cpu_s"] = time.process_time() - c0
@@ -282,13 +285,23 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
                  gap_a=gap_a, gap_b=gap_b, excess_a=exc_a, excess_b=exc_b, edited=edited)
 
 
+def _place(corners, seg: Segment, settings: Settings, frame, gap_weights, side: int) -> Placement:
+    """The best-overlap placement (place.py), then nudged to reach the seams."""
+    pl, _, _ = place_panel(corners, seg, settings.allow_mirror, frame)
+    w_gap = settings.w_gap if gap_weights is None else gap_weights[side]
+    return seam_aware(corners, seg, pl, w_gap, settings.w_reach, REACH_SHARE * settings.seam_allowance)
+
+
 def panel_terms(corners, pl_a: Placement, pl_b: Placement, fine_a, coarse_a, fine_b, coarse_b,
-                settings: Settings, gap_weights=None) -> dict:
+                settings: Settings, gap_weights=None, seams=(None, None)) -> dict:
     """Energy terms of a panel as actually placed on each segment (turning distance is
-    rotation invariant, but a mirrored placement compares the mirrored outline)."""
+    rotation invariant, but a mirrored placement compares the mirrored outline);
+    ``seams``: each segment's seam points (energy.seam_points), for E_reach."""
     ta, tb = Target.of(fine_a, coarse_a), Target.of(fine_b, coarse_b)
     on_a, on_b = applied_ccw(pl_a, corners), applied_ccw(pl_b, corners)
     pen = validity_penalty(np.asarray(corners, float), settings.min_edge)
+    reach = REACH_SHARE * settings.seam_allowance
+    r = reach_ratio(seams[0], on_a, reach) + reach_ratio(seams[1], on_b, reach)
     return combine(ta.distance(on_a, settings), tb.distance(on_b, settings),
                    ta.gap_ratio(on_a), tb.gap_ratio(on_b), pen, settings.w_gap if gap_weights is None else gap_weights,
-                   ta.excess_ratio(on_a), tb.excess_ratio(on_b)).as_dict()
+                   ta.excess_ratio(on_a), tb.excess_ratio(on_b), None, r, settings.w_reach).as_dict()

@@ -47,6 +47,52 @@ def cover_areas(corners: np.ndarray, placement: Placement, target: np.ndarray) -
     return inter, max(float(tg.area - inter), 0.0), max(float(pg.area - inter), 0.0)
 
 
+def seam_aware(corners: np.ndarray, segment: Segment, placement: Placement, w_gap: float, w_reach: float,
+               reach: float, maxiter: int = 120) -> Placement:
+    """Nudge a placement (angle within the grain window it is in, translation) so the
+    panel reaches more of the region's seam edges: minimises w_gap * uncovered share +
+    w_reach * E_reach's R (panels/energy.py). The panel's shape, and so D_p, is unchanged;
+    a placement that maximises overlap can leave a long seam just out of reach while a
+    shift of a few millimetres brings it in. Returns the better of the two."""
+    from scipy.optimize import minimize
+
+    from .energy import reach_ratio, seam_points
+
+    pts = seam_points(segment.flattening)
+    if w_reach <= 0 or len(pts) == 0:
+        return placement
+    target = Polygon(segment.flattening.polygon)
+    if not target.is_valid:
+        target = shapely.make_valid(target)
+    area = max(target.area, 1e-12)
+    corners = np.asarray(corners, float)
+    base = min(GRAIN_WINDOWS, key=lambda b: abs((placement.angle - b + np.pi) % (2 * np.pi) - np.pi))
+    scale = float(np.sqrt(area))
+
+    def placed(x) -> Placement:
+        return Placement(placement.mirror, placement.angle + x[0],
+                         (placement.translation[0] + x[1] * scale, placement.translation[1] + x[2] * scale))
+
+    def cost(x) -> float:
+        off = abs((placement.angle + x[0] - base + np.pi) % (2 * np.pi) - np.pi) - GRAIN_TOLERANCE
+        pl = placed(x)
+        poly = pl.apply(corners)
+        if pl.mirror:
+            poly = poly[::-1]
+        try:
+            inter = float(Polygon(poly).intersection(target).area)
+        except shapely.errors.GEOSException:
+            return np.inf
+        return w_gap * (1.0 - inter / area) + w_reach * reach_ratio(pts, poly, reach) + 10.0 * max(off, 0.0)
+
+    simplex = np.array([[0, 0, 0], [np.radians(2), 0, 0], [0, 0.02, 0], [0, 0, 0.02]], dtype=float)
+    res = minimize(cost, np.zeros(3), method="Nelder-Mead",
+                   options=dict(initial_simplex=simplex, maxiter=maxiter, xatol=1e-4, fatol=1e-5))
+    out = placed(res.x)
+    within = abs((out.angle - base + np.pi) % (2 * np.pi) - np.pi) <= GRAIN_TOLERANCE
+    return out if within and res.fun < cost(np.zeros(3)) else placement
+
+
 def place_panel(corners: np.ndarray, segment: Segment, allow_mirror: bool = True,
                 initial: Sequence[Placement] = ()) -> Tuple[Placement, float, float]:
     """Place a (k, 2) panel on ``segment``'s flattening to cover as much of it as possible.

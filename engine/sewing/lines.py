@@ -30,11 +30,12 @@ from shapely.geometry import Polygon
 from shapely.geometry.polygon import orient
 
 from ..model import FREE_EDGE, Design, Panel, Placement, Segment, SewingLine
+from ..panels.energy import REACH_SHARE
 from ..panels.rigid import inverse
 
-# share of the seam allowance a sewing line may run past the panel's edge: the other
-# half is left as the narrowest allowance anywhere on the piece
-REACH_SHARE = 0.5
+# REACH_SHARE (panels.energy): the share of the seam allowance a sewing line may run
+# past the panel's edge; the other half is left as the narrowest allowance anywhere on
+# the piece. The panel fit's E_reach uses the same reach.
 # clipped stretches (the line on the panel's offset edge) are sampled this finely, so
 # the gap to the garment's line is known along them, not only at their corners
 CLIP_STEP = 0.005
@@ -109,14 +110,23 @@ def _insert_junctions(ring: np.ndarray, param: np.ndarray, per: float, cuts: np.
     return np.array(pts), np.array(prm)
 
 
-def _resample_clipped(ring: np.ndarray, param: np.ndarray, on: np.ndarray, per: float):
+def _edges_on(ring: np.ndarray, rpts: np.ndarray, cum: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """(points on the region's boundary (n,), edges i -> i+1 along it (n,)): an edge is
+    on the boundary when both its ends and its middle are (a chord across a bay of the
+    region has both ends on it but not its middle)."""
+    on = _project(ring, rpts, cum)[1] < ON_LINE
+    mids = 0.5 * (ring + np.roll(ring, -1, axis=0))
+    return on, on & np.roll(on, -1) & (_project(mids, rpts, cum)[1] < ON_LINE)
+
+
+def _resample_clipped(ring: np.ndarray, param: np.ndarray, on: np.ndarray, edge_on: np.ndarray, per: float):
     """Split the line's clipped edges (not on the region's boundary) into CLIP_STEP pieces."""
     pts, prm, ons = [], [], []
     n = len(ring)
     for i in range(n):
         j = (i + 1) % n
         pts.append(ring[i]), prm.append(param[i]), ons.append(on[i])
-        if on[i] and on[j]:
+        if edge_on[i]:
             continue
         seg_len = float(np.linalg.norm(ring[j] - ring[i]))
         k = int(seg_len // CLIP_STEP)
@@ -164,16 +174,13 @@ def sewing_line(seg: Segment, panel: Panel, placement: Placement, panel_of_patch
     if inter is None or inter.area <= 0:
         return None
     ring = np.asarray(inter.exterior.coords)[:-1]
-    param, dist = _project(ring, rpts, cum)
-    on = dist < ON_LINE
-    mids = 0.5 * (ring + np.roll(ring, -1, axis=0))
-    edge_on = on & np.roll(on, -1) & (_project(mids, rpts, cum)[1] < ON_LINE)
+    param = _project(ring, rpts, cum)[0]
+    on, edge_on = _edges_on(ring, rpts, cum)
     if edge_on.any() and not edge_on.all():
         _spread_clipped(ring, param, edge_on, per)
     cuts = cum[:-1][rtags != np.roll(rtags, 1)]
     ring, param = _insert_junctions(ring, param, per, cuts)
-    dist = _project(ring, rpts, cum)[1]
-    ring, param, on = _resample_clipped(ring, param, dist < ON_LINE, per)
+    ring, param, on = _resample_clipped(ring, param, *_edges_on(ring, rpts, cum), per)
     # how far the garment's line is from the point of the line standing in for it
     off = np.where(on, 0.0, np.linalg.norm(ring - _at_param(rpts, cum, param), axis=1))
     # tag of each line edge: the region's edge at the param of its middle

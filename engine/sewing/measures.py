@@ -3,8 +3,9 @@
 - count: sewn seams;
 - within: share of seams whose two sides differ by at most 3% or 1 cm, whichever is
   larger (what a tailor eases without thinking about it);
-- median / worst: the mismatch |l1 - l2| / max(l1, l2), and worst_cm the largest
-  difference in cm;
+- median / worst: the mismatch |l1 - l2| / max(l1, l2) (worst over seams of at least
+  SHORT_SEAM: on a 1 cm seam 3 mm is 30% and nothing to a tailor), and worst_cm the
+  largest difference in cm over all seams;
 - gap p95 / worst (mm): how far the garment's own seam line lies beyond the sewing line
   on the fabric, over all points of all seams (0 where the fabric reaches it); gaps: the
   seams where it is more than GAP_LISTED, with their size;
@@ -23,6 +24,7 @@ from .meet import MEET_TOLERANCE
 from .seams import within_ease
 
 GAP_LISTED = 0.005  # metres
+SHORT_SEAM = 0.10  # metres
 
 
 def seam_measures(plan: AssemblyPlan) -> Dict[str, Any]:
@@ -39,7 +41,8 @@ def seam_measures(plan: AssemblyPlan) -> Dict[str, Any]:
         "count": len(seams),
         "within": float(np.mean([within_ease(s.length_first, s.length_second) for s in seams])),
         "median_mismatch": float(np.median(mis)),
-        "worst_mismatch": float(mis.max()),
+        "worst_mismatch": float(max((s.mismatch for s in seams
+                                     if max(s.length_first, s.length_second) >= SHORT_SEAM), default=0.0)),
         "worst_cm": float(diff.max() * 100),
         "gap_p95_mm": float(np.percentile(offs, 95) * 1000),
         "gap_worst_mm": float(offs.max() * 1000),

@@ -2,10 +2,12 @@
 
 Each side's stretch of sewing line is put back on the garment: panel coordinates ->
 its placement on the region's flattening -> the flattening's triangle under it -> the
-same barycentric point on the garment in 3D. The two sides are compared at equal shares
-of their lengths; a seam meets when both ends and every point in between are within
-MEET_TOLERANCE. Where a line runs on the panel's edge instead of the garment's own line
-(the fabric does not reach it) the two sides come apart by about that gap.
+same barycentric point on the garment in 3D. A seam meets when its two ends land within
+MEET_TOLERANCE of each other and every point of each side within MEET_TOLERANCE of the
+other side (the two curves' Hausdorff distance): whatever the two sides differ in
+length is eased in between the notches, so points at equal shares need not coincide.
+Where a line runs on the panel's edge instead of the garment's own line (the fabric does
+not reach it) the two sides come apart by about that gap.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from ..model import Design, Placement, Segment, SewingLine, SewnSeam
 from .lines import point_at
 
 MEET_TOLERANCE = 0.005  # metres
-SAMPLES = 21
+SAMPLES = 41
 
 
 def to_garment(points: np.ndarray, placement: Placement, seg: Segment, vertices: np.ndarray) -> np.ndarray:
@@ -63,5 +65,14 @@ def seam_gaps_3d(design: Design, side: str, seams, lines: Dict[int, SewingLine])
             placement = p.placement_a if side == "A" else p.placement_b
             seg = segs[p.seg_a if side == "A" else p.seg_b]
             pts.append(to_garment(_side_points(seam, first, lines[st.panel], shares), placement, seg, vertices))
-        out[seam.label] = float(np.linalg.norm(pts[0] - pts[1], axis=1).max())
+        ends = max(float(np.linalg.norm(pts[0][0] - pts[1][0])), float(np.linalg.norm(pts[0][-1] - pts[1][-1])))
+        out[seam.label] = max(ends, _curve_distance(pts[0], pts[1]), _curve_distance(pts[1], pts[0]))
     return out
+
+
+def _curve_distance(p: np.ndarray, q: np.ndarray) -> float:
+    """Largest distance from a point of polyline p (n, 3) to polyline q (m, 3)."""
+    a, e = q[:-1], np.diff(q, axis=0)
+    d = p[:, None, :] - a[None]
+    t = np.clip(np.einsum("nkd,kd->nk", d, e) / np.maximum((e ** 2).sum(axis=1), 1e-30), 0.0, 1.0)
+    return float(np.linalg.norm(d - t[..., None] * e[None], axis=-1).min(axis=1).max())
