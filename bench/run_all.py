@@ -11,14 +11,14 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ORDER = ["bench_mesh_import.py", "bench_layout.py", "bench_segments.py", "bench_matching.py", "bench_panels.py",
-         "table1.py", "patch_sweep.py"]
+         "table1.py", "bench_seams.py", "patch_sweep.py"]
 
 
 def main() -> int:
     quick = "--quick" in sys.argv[1:]
     failed = []
     for name in ORDER:
-        if quick and name in ("table1.py", "patch_sweep.py"):
+        if quick and name in ("table1.py", "bench_seams.py", "patch_sweep.py"):
             continue
         path = HERE / name
         if not path.exists():
