@@ -79,3 +79,23 @@ def test_tiled_pdf_rasterised_shows_both_sewing_lines_at_true_scale(tmp_path):
     # garment B's line is 10 cm wide, A's (the panel's outline) 20 cm: true to 0.5 mm
     assert widths["B"] and any(abs(w - 100.0) <= 0.5 for w in widths["B"]), widths["B"]
     assert widths["A"] and any(abs(w - 200.0) <= 0.5 for w in widths["A"]), widths["A"]
+
+
+def test_dxf_puts_both_sewing_lines_on_layer_14_told_apart_by_linetype_and_name(tmp_path):
+    import ezdxf
+
+    path = tmp_path / "p.dxf"
+    export_design(_design(), "dxf", path, ExportOptions())
+    blk = ezdxf.readfile(str(path)).blocks["1"]
+    lines = [e for e in blk if e.dxf.layer == "14"]
+    by_type = {e.dxf.linetype: e for e in lines}
+    assert set(by_type) == {"DASHED", "DOT"}
+
+    def extent(e):
+        pts = np.array([tuple(v.dxf.location)[:2] for v in e.vertices])
+        return np.ptp(pts, axis=0)
+
+    assert np.allclose(extent(by_type["DASHED"]), [200, 600], atol=1e-6)  # garment A's
+    assert np.allclose(extent(by_type["DOT"]), [100, 400], atol=1e-6)  # garment B's
+    names = {e.dxf.text for e in blk if e.dxftype() == "TEXT" and e.dxf.layer == "15"}
+    assert {"SEW LINE A", "SEW LINE B"} <= names
