@@ -149,6 +149,7 @@ class MainWindow(QMainWindow):
         self.panel_canvas = PanelCanvas()
         self.panel_canvas.corners_edited.connect(self._on_corners_edited)
         self.panel_canvas.refit_requested.connect(self._on_refit)
+        self.panel_canvas.seam_hovered.connect(self._on_seam_hovered)
         self.log = LogView()
         self.bottom_tabs = QTabWidget()
         self.bottom_tabs.setDocumentMode(True)
@@ -662,6 +663,21 @@ class MainWindow(QMainWindow):
             self.views[other].follow_camera(self.views[side])
         finally:
             self._syncing_cameras = False
+
+    def _on_seam_hovered(self, side: str, label: str, panel_id: int, other: int) -> None:
+        """A seam hovered on the canvas lights up the two panels it joins in that
+        garment's view; leaving it gives the view back the selected match."""
+        view = self.views.get(side)
+        design = self.document.design
+        if view is None or design is None:
+            return
+        if not label:
+            view.highlight(None if self._selected_row < 0 else [self._selected_row])
+            return
+        rows = scene.panel_rows(design, self.rows)
+        ids = [p.id for p in design.panels]
+        keys = [int(rows[ids.index(pid)]) for pid in (panel_id, other) if pid in ids and rows[ids.index(pid)] >= 0]
+        view.highlight(keys or None)
 
     def _on_row_selected(self, row: int) -> None:
         self._selected_row = row

@@ -58,3 +58,15 @@ def test_canvas_draws_both_sewing_lines_and_a_hovered_seam_lights_its_partner(sh
     qtbot.mouseMove(canvas.viewport(), pos)
     qtbot.waitUntil(lambda: any(a[1] == "A1" for a in got), timeout=3000)
     assert canvas.items_by_panel[1].body.pen().widthF() > 4
+
+
+def test_hovering_a_seam_lights_its_two_panels_in_that_garments_view(shared_window, qtbot):
+    w = shared_window
+    qtbot.waitUntil(lambda: not w.runner.busy())
+    w.document.reset(_sheet_design())
+    w.match_table.select_row(-1)
+    rows = scene.panel_rows(w.document.design, w.rows)
+    w.panel_canvas.seam_hovered.emit("B", "B1", 0, 1)
+    assert w.views["B"].highlighted() == {int(r) for r in rows}
+    w.panel_canvas.seam_hovered.emit("B", "", 0, 1)
+    assert not w.views["B"].highlighted()
