@@ -12,12 +12,13 @@ from typing import List, Optional, Tuple
 
 import numpy as np
 from reportlab.lib.units import mm as MM_PT
-from reportlab.lib.utils import ImageReader
+from reportlab.lib.utils import ImageReader, simpleSplit
 from reportlab.pdfgen.canvas import Canvas
 
 from ..errors import ReconfigError
 from ..model import Design, SeamStretch
 from ..sewing.lines import outline_line, point_at
+from ..sewing.meet import MEET_TOLERANCE
 from ..sewing.seams import EASE_LENGTH
 from .edges import edge_letter, edge_lengths, edges_of_stretch
 from .options import ExportOptions, ExportResult, Reconstruction
@@ -97,6 +98,11 @@ def seam_rows(design: Design, garment: str, flag: float) -> List[Tuple[str, str,
             mm += f"  EASE {s.mismatch * 100:.1f}%: {_flag_reason(design, s, garment)}"
         else:
             mm += f"  ({s.mismatch * 100:.1f}%)"
+        if s.meet_3d is not None and s.meet_3d > MEET_TOLERANCE:
+            flagged = True
+            mm += f"; sides {s.meet_3d * 1000:.0f} mm apart on the garment"
+            if s.gap > 0.005:
+                mm += f" (the fabric stops {s.gap * 1000:.0f} mm short of the seam line: stretch it to meet)"
         rows.append((s.label, text, mm, flagged))
     return rows
 
@@ -166,10 +172,13 @@ def _garment_page(c: Canvas, design: Design, garment: str, options: ExportOption
         c.setFont("Helvetica", 9)
         c.drawString((M + 12) * MM_PT, y * MM_PT, text)
         c.setFillColorRGB(*((0.8, 0, 0) if flagged else (0.3, 0.3, 0.3)))
-        c.setFont("Helvetica-Bold" if flagged else "Helvetica", 8.5)
-        c.drawString((M + 12) * MM_PT, (y - 4) * MM_PT, lengths)
+        font = "Helvetica-Bold" if flagged else "Helvetica"
+        c.setFont(font, 8.5)
+        wrapped = simpleSplit(lengths, font, 8.5, (W - 2 * M - 12) * MM_PT)
+        for k, part in enumerate(wrapped):
+            c.drawString((M + 12) * MM_PT, (y - 4 - 3.6 * k) * MM_PT, part)
         c.setFillColorRGB(0, 0, 0)
-        y -= 10
+        y -= 10 + 3.6 * (len(wrapped) - 1)
     c.showPage()
 
 
