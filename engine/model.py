@@ -349,7 +349,11 @@ class Settings:
     # extra jittered restarts per corner count (4 and 5); 0: the fit starts from the best
     # of several candidate panels instead, which is as good and several times faster
     fit_restarts: int = 0
-    seam_allowance: float = 0.01  # metres, for exports
+    seam_allowance: float = 0.01  # metres, added around every piece
+    # how far past the panel's edge (beyond half the allowance) a piece may be extended so
+    # each garment's sewing line stays on the garment's own seam line; the cut line bulges
+    # there (engine/sewing/lines.py). 0 = the paper's simple panels, gaps listed instead
+    seam_extension: float = 0.0
 
 
 @dataclass

@@ -36,12 +36,12 @@ from .progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
 
 # Later steps made stale by an earlier one, in order.
 STEPS = ("decompose", "match", "fit")
-# The settings each step reads (the others, like seam_allowance, only the exports read).
+# The settings each step reads (the seam allowance sets how far the sewing lines reach).
 STEP_SETTINGS = {
     "decompose": ("patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric", "smooth_seams",
                   "segment_min", "segment_max", "candidate_cap", "max_distortion", "max_compression"),
     "match": ("lam", "beta", "allow_mirror", "time_limit", "w_misfit"),
-    "fit": ("w_gap", "max_oversize", "min_edge"),
+    "fit": ("w_gap", "max_oversize", "min_edge", "w_reach", "seam_allowance", "seam_extension"),
 }
 
 
@@ -327,6 +327,7 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     """Assembly plans and the paper's measures for the design's current panels."""
     from .assembly import assembly_plan
     from .metrics import compute_metrics
+    from .panels.energy import REACH_SHARE
     from .sewing.measures import seam_measures
 
     progress = progress or no_progress
@@ -336,7 +337,8 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     out = _copy(design)
     out.assembly = {side: assembly_plan(out, side) for side in ("A", "B")}
     out.metrics = compute_metrics(out, recon)
-    out.metrics["seams"] = {side: seam_measures(out.assembly[side]) for side in ("A", "B")}
+    base = REACH_SHARE * out.settings.seam_allowance
+    out.metrics["seams"] = {side: seam_measures(out.assembly[side], out.panels, base) for side in ("A", "B")}
     out.timings_s["reconstruct"] = time.perf_counter() - t0
     # Kept on this design object only (not a field: never saved, never copied to a
     # changed design), so reconstruct(out, side) does not rebuild what was just built.

@@ -19,7 +19,8 @@ from shapely.geometry import LineString, Polygon
 from shapely.ops import polylabel
 
 from ..model import Design, Panel
-from ..sewing.lines import REACH_SHARE, arc_lengths, outline_line, point_at
+from ..panels.energy import REACH_SHARE
+from ..sewing.lines import arc_lengths, outline_line, point_at
 from .edges import edge_letter, edge_lengths, outward_normals
 from .options import ExportOptions
 from .scene import Fill, Item, Line, Text, text_width_mm

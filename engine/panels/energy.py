@@ -48,6 +48,13 @@ REACH_SHARE = 0.5
 SEAM_STEP = 0.01  # metres between the seam points of E_reach
 
 
+def line_reach(settings: Settings) -> float:
+    """How far past the panel's edge a sewing line may follow its garment's seam line:
+    half the seam allowance, plus the extension the designer allows (the piece's cut line
+    then bulges there)."""
+    return REACH_SHARE * float(settings.seam_allowance) + max(float(settings.seam_extension), 0.0)
+
+
 def seam_points(fl: Flattening) -> np.ndarray:
     """(m, 2) points every SEAM_STEP or closer along the flattening's boundary edges that
     are sewn to a neighbour patch outside it (boundary_tags != FREE_EDGE)."""
@@ -189,7 +196,7 @@ class PanelEnergy:
         self.a, self.b, self.settings = target_a, target_b, settings
         self.gap_weights = settings.w_gap if gap_weights is None else tuple(gap_weights)
         self.w_excess = EXCESS_WEIGHT if w_excess is None else w_excess
-        self.reach = REACH_SHARE * settings.seam_allowance
+        self.reach = line_reach(settings)
         self.w_reach = settings.w_reach
         self._geoms = np.array([target_a.geom, target_b.geom], dtype=object)
         self._areas = np.array([target_a.area, target_b.area])

@@ -10,9 +10,10 @@ the region's flattening, taken back into panel coordinates:
 - where the panel covers the region, the line is the region's boundary (the garment's
   own seam line, on the smooth cut lines the layout made);
 - where the region pokes out past the panel, the line follows the region's boundary as
-  long as it stays within ``reach`` of the panel's edge (REACH_SHARE of the seam
-  allowance: the tailor still has half the allowance there), and runs on that offset of
-  the panel's edge beyond it. There the fabric does not reach the garment's line: the
+  long as it stays within ``reach`` of the panel's edge (half the seam allowance, so
+  the tailor still has the other half there, plus Settings.seam_extension, by which
+  the piece's cut line then bulges), and runs on that offset of the panel's edge beyond
+  it. There the fabric does not reach the garment's line: the
   distance is kept per point (``off``) and the seams list it as a gap.
 
 Every point also knows where it sits on the region's boundary, so its edges carry the
@@ -30,12 +31,12 @@ from shapely.geometry import Polygon
 from shapely.geometry.polygon import orient
 
 from ..model import FREE_EDGE, Design, Panel, Placement, Segment, SewingLine
-from ..panels.energy import REACH_SHARE
+from ..panels.energy import line_reach
 from ..panels.rigid import inverse
 
-# REACH_SHARE (panels.energy): the share of the seam allowance a sewing line may run
-# past the panel's edge; the other half is left as the narrowest allowance anywhere on
-# the piece. The panel fit's E_reach uses the same reach.
+# How far a line may run past the panel's edge is panels.energy.line_reach: half the seam
+# allowance (the other half is the narrowest allowance anywhere on the piece), plus the
+# designer's Settings.seam_extension; the panel fit's E_reach uses the same reach.
 # clipped stretches (the line on the panel's offset edge) are sampled this finely, so
 # the gap to the garment's line is known along them, not only at their corners
 CLIP_STEP = 0.005
@@ -43,7 +44,7 @@ ON_LINE = 1e-7  # metres: a point this close to the region's boundary lies on it
 
 
 def reach_of(design: Design) -> float:
-    return REACH_SHARE * float(design.settings.seam_allowance)
+    return line_reach(design.settings)
 
 
 def _project(pts: np.ndarray, ring: np.ndarray, cum: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:

@@ -9,6 +9,9 @@
 - gap p95 / worst (mm): how far the garment's own seam line lies beyond the sewing line
   on the fabric, over all points of all seams (0 where the fabric reaches it); gaps: the
   seams where it is more than GAP_LISTED, with their size;
+- extension: the area of the garment's sewing lines beyond the panels grown by half the
+  allowance, as a share of the panels' area: the fabric Settings.seam_extension adds to
+  the pieces for this garment (0 without it);
 - not_meeting: seams whose two sides, put back on the garment, come apart by more than
   engine.sewing.meet.MEET_TOLERANCE, with the distance.
 """
@@ -27,10 +30,31 @@ GAP_LISTED = 0.005  # metres
 SHORT_SEAM = 0.10  # metres
 
 
-def seam_measures(plan: AssemblyPlan) -> Dict[str, Any]:
+def extension_share(plan: AssemblyPlan, panels, base_reach: float) -> float:
+    """Area of the plan's sewing lines outside their panels grown by ``base_reach``, over
+    the panels' area."""
+    from shapely.geometry import Polygon
+
+    corners = {p.id: np.asarray(p.corners, float) for p in panels}
+    extra = total = 0.0
+    for ln in plan.lines:
+        if ln.panel not in corners or len(ln.points) < 3:
+            continue
+        panel = Polygon(corners[ln.panel])
+        total += panel.area
+        line = Polygon(ln.points)
+        if not line.is_valid:
+            line = line.buffer(0)
+        extra += line.difference(panel.buffer(base_reach + 1e-6, join_style="mitre", mitre_limit=5.0)).area
+    return float(extra / total) if total > 0 else 0.0
+
+
+def seam_measures(plan: AssemblyPlan, panels=(), base_reach: float = 0.0) -> Dict[str, Any]:
+    """The figures of the module doc for one garment; ``panels`` and ``base_reach`` (half
+    the seam allowance) for the extension share."""
     seams = plan.seams
     if not seams:
-        return {"count": 0}
+        return {"count": 0, "extension": 0.0}
     mis = np.array([s.mismatch for s in seams])
     diff = np.array([abs(s.length_first - s.length_second) for s in seams])
     offs = [np.asarray(ln.off)[np.asarray(ln.tags) >= 0] for ln in plan.lines]
@@ -49,4 +73,5 @@ def seam_measures(plan: AssemblyPlan) -> Dict[str, Any]:
         "gaps": {s.label: round(s.gap * 1000, 1) for s in seams if s.gap > GAP_LISTED},
         "not_meeting": apart,
         "meeting": float(1.0 - len(apart) / len(seams)),
+        "extension": extension_share(plan, panels, base_reach) if panels else 0.0,
     }
