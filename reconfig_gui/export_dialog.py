@@ -163,6 +163,9 @@ class ExportDialog(QDialog):
         self.overlap = _spin(0, 30, 10, 1, 1, " mm", "overlap")
         self.seam = _spin(0, 5, seam_cm, 0.1, 2, " cm", "seamAllowance")
         self.fabric_width = _spin(20, 300, 150, 5, 0, " cm", "fabricWidth")
+        self.marker_seconds = _spin(0, 600, 20, 5, 0, " s", "markerSeconds")
+        self.marker_seconds.setToolTip("How long the marker's nester (sparrow) may search for a shorter lay; "
+                                       "0 s: the instant bottom-left fill")
         self.scale_x = _spin(0.8, 1.2, 1.0, 0.001, 3, "", "scaleX")
         self.scale_y = _spin(0.8, 1.2, 1.0, 0.001, 3, "", "scaleY")
         for s in (self.scale_x, self.scale_y):
@@ -179,6 +182,7 @@ class ExportDialog(QDialog):
         form.addRow("Glue overlap", self.overlap)
         form.addRow("Seam allowance", self.seam)
         form.addRow("Fabric width (marker)", self.fabric_width)
+        form.addRow("Nesting time (marker)", self.marker_seconds)
         form.addRow("Printer correction", scales)
         self.folder = QLineEdit(folder or str(Path.home()))
         browse = QPushButton("Browse…")
@@ -252,7 +256,7 @@ class ExportDialog(QDialog):
             paper=paper or self.paper_text(), landscape=self.orientation.currentIndex() == 1,
             margin_mm=self.margin.value(), overlap_mm=self.overlap.value(),
             seam_allowance_m=self.seam.value() / 100.0, fabric_width_mm=self.fabric_width.value() * 10.0,
-            scale_x=self.scale_x.value(), scale_y=self.scale_y.value())
+            marker_seconds=self.marker_seconds.value(), scale_x=self.scale_x.value(), scale_y=self.scale_y.value())
 
     def set_paper(self, key: str) -> None:
         self.paper.setCurrentIndex(self.paper.findData(key))

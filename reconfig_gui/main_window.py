@@ -23,7 +23,7 @@ from engine import pipeline
 from engine.errors import ReconfigError
 from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
-from engine.progress import check
+from engine.progress import SubProgress, check
 
 from . import scene, session, steps, undo
 from .document import Document
@@ -800,7 +800,9 @@ class MainWindow(QMainWindow):
             for i, (fmt, path) in enumerate(paths.items()):
                 check(cancel)
                 progress(i / len(paths), f"writing {Path(path).name}")
-                results.append(export_design(design, fmt, path, options))
+                # the marker nests for options.marker_seconds: its progress and cancel pass through
+                part = SubProgress(progress, i / len(paths), (i + 1) / len(paths), f"{Path(path).name}: ")
+                results.append(export_design(design, fmt, path, options, progress=part, cancel=cancel))
             progress(1.0, "done")
             return results
 

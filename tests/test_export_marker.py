@@ -43,16 +43,17 @@ def _same_shape(a, b):
 def test_marker_no_overlap_within_width_grain_kept(tmp_path, allow_mirror):
     design, width, gap = make_design(), 1500.0, 10.0
     result = export_design(design, "marker", tmp_path / "m.svg",
-                           ExportOptions(fabric_width_mm=width, marker_gap_mm=gap, allow_mirror=allow_mirror))
+                           ExportOptions(fabric_width_mm=width, marker_gap_mm=gap, allow_mirror=allow_mirror,
+                                         marker_seconds=2))
     pdf, svg = result.paths
     assert pdf.endswith(".pdf") and svg.endswith(".svg")
     polys, grains = _svg_pieces(svg, result.fabric_length_mm)
     originals = [d.cut for d in piece_drawings(design, ExportOptions())]
     assert len(polys) == len(originals)
     shapes = [Polygon(p) for p in polys]
-    for i in range(len(shapes)):
-        assert polys[i][:, 0].min() >= -1e-6 and polys[i][:, 0].max() <= width + 1e-6
-        assert polys[i][:, 1].min() >= -1e-6 and polys[i][:, 1].max() <= result.fabric_length_mm + 1e-6
+    for i in range(len(shapes)):  # the SVG keeps 3 decimals of a mm
+        assert polys[i][:, 0].min() >= -1e-3 and polys[i][:, 0].max() <= width + 1e-3
+        assert polys[i][:, 1].min() >= -1e-3 and polys[i][:, 1].max() <= result.fabric_length_mm + 1e-3
         for j in range(i):
             assert shapes[i].distance(shapes[j]) >= gap - 0.01
     # each laid piece is its template as drawn or turned 180 degrees (mirrored only if allowed)

@@ -102,6 +102,7 @@ def test_dialog_previews_pages_and_exports_with_its_options(window, qtbot, tmp_p
         d.scale_x.setValue(1.02)
         d.seam.setValue(1.5)
         d.fabric_width.setValue(120)
+        d.marker_seconds.setValue(1)  # the marker's nester: a second is enough here
         for f, c in d.checks.items():
             c.setChecked(f in ("pdf-tiled", "marker"))
         d.folder.setText(str(tmp_path))

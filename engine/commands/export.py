@@ -38,6 +38,8 @@ def register(subparsers) -> None:
     p.add_argument("--fabric-width", type=float, default=150.0, metavar="CM", help="marker fabric width")
     p.add_argument("--gap", type=float, default=1.0, metavar="CM", help="marker gap between pieces")
     p.add_argument("--no-mirror", action="store_true", help="marker: the fabric has a face side, never flip pieces")
+    p.add_argument("--marker-seconds", type=float, default=20.0, metavar="S",
+                   help="marker: seconds the nester (sparrow) may take; 0 for the instant bottom-left fill")
     p.add_argument("--sheet", default="auto", help="pdf-sheet: auto, a0, roll610, roll914, roll1067")
     p.add_argument("--dxf-version", default="R12", choices=["R12", "R2000"])
     p.add_argument("--scale-x", type=float, default=1.0, metavar="F", help="printer correction across")
@@ -54,7 +56,8 @@ def run(args) -> int:
         paper=args.paper, landscape=args.landscape, margin_mm=args.margin,
         seam_allowance_m=None if args.seam_allowance is None else args.seam_allowance / 100.0,
         fabric=args.fabric, fabric_width_mm=args.fabric_width * 10.0, marker_gap_mm=args.gap * 10.0,
-        allow_mirror=False if args.no_mirror else None, sheet=args.sheet, dxf_version=args.dxf_version,
+        allow_mirror=False if args.no_mirror else None, marker_seconds=args.marker_seconds,
+        sheet=args.sheet, dxf_version=args.dxf_version,
         scale_x=args.scale_x, scale_y=args.scale_y, title=args.title,
     )
     result = export_design(design, args.format, args.output, options)

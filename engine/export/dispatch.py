@@ -8,7 +8,7 @@ from typing import Callable, Dict, Optional
 
 from ..errors import ReconfigError
 from ..model import Design
-from ..progress import CancelFlag, ProgressFn, check, no_progress
+from ..progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
 from .options import ExportOptions, ExportResult
 
 
@@ -37,15 +37,17 @@ def _assembly(d, p, o):
     return export_assembly(d, p, o)
 
 
-def _marker(d, p, o):
+def _marker(d, p, o, progress=None, cancel=None):
     from .marker import export_marker
-    return export_marker(d, p, o)
+    return export_marker(d, p, o, progress, cancel)
 
 
 FORMATS: Dict[str, Callable[[Design, str, ExportOptions], ExportResult]] = {
     "pdf-tiled": _tiled, "pdf-sheet": _sheet, "svg": _svg, "dxf": _dxf,
     "assembly": _assembly, "marker": _marker,
 }
+# formats that take long enough to report progress and watch cancel themselves
+LONG_FORMATS = {"marker"}
 
 
 def export_design(design: Design, fmt: str, path: str | os.PathLike, options: Optional[ExportOptions] = None,
@@ -72,7 +74,10 @@ def export_design(design: Design, fmt: str, path: str | os.PathLike, options: Op
         fd, target = tempfile.mkstemp(prefix=".export-", suffix=os.path.splitext(path)[1], dir=folder)
         os.close(fd)
     try:
-        result = FORMATS[fmt](design, target, options)
+        if fmt in LONG_FORMATS:
+            result = FORMATS[fmt](design, target, options, progress=SubProgress(report, 0.0, 0.99), cancel=cancel)
+        else:
+            result = FORMATS[fmt](design, target, options)
         check(cancel)
         if target != path:
             umask = os.umask(0)  # mkstemp made it private (0600); an export is a document

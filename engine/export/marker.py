@@ -1,18 +1,20 @@
 """The marker: every piece laid on a fabric of a given width, as the tailor lays the
 templates before cutting, with the fabric length used and the utilisation.
 
-Nesting is bottom-left fill on the cut-line polygons: pieces, largest first, each go to
-the lowest position (then leftmost) where they keep ``gap`` from every piece already laid,
-checked exactly with shapely. Pieces turn only by 0 or 180 degrees, so grainlines stay
-parallel to the selvage; they are mirrored (template face down) only when the fabric has
-no face side. Fabric: x across the width [0, W], y along the length from its cut end.
+The export nests with sparrow (marker_sparrow.py) for ``options.marker_seconds``, and
+keeps :func:`nest`, bottom-left fill, as the instant preview and the fallback: pieces,
+largest first, each go to the lowest position (then leftmost) where they keep ``gap`` from
+every piece already laid, checked exactly with shapely. Pieces turn only by 0 or 180
+degrees, so grainlines stay parallel to the selvage; they are mirrored (template face
+down) only when the fabric has no face side. Fabric: x across the width [0, W], y along
+the length from its cut end.
 """
 
 from __future__ import annotations
 
 import os
 from dataclasses import dataclass
-from typing import List, Tuple
+from typing import List, Optional, Tuple
 
 import numpy as np
 import shapely
@@ -23,6 +25,7 @@ from shapely.ops import unary_union
 
 from ..errors import ReconfigError
 from ..model import Design
+from ..progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
 from .layout import PlacedPiece
 from .options import ExportOptions, ExportResult
 from .pdf_draw import PageMap, draw_items
@@ -38,6 +41,7 @@ class Marker:
     width: float  # mm, the fabric width
     length: float  # mm of fabric used
     gap: float
+    method: str = ""  # how it was nested, for the summary ("" when not said)
 
     @property
     def piece_area(self) -> float:
@@ -185,7 +189,7 @@ def _summary(marker: Marker) -> List[str]:
         f"Fabric {marker.width / 10:.0f} cm wide: {marker.length / 10:.1f} cm used "
         f"({marker.length / 1000:.2f} m), utilisation {marker.utilisation * 100:.1f}%",
         f"{len(marker.pieces)} pieces, gap {marker.gap / 10:g} cm; grainlines parallel to the selvage "
-        "(the long edges).",
+        "(the long edges)." + (f" Nested by {marker.method}." if marker.method else ""),
     ]
 
 
@@ -228,13 +232,58 @@ def write_marker_svg(marker: Marker, path: str) -> None:
         fh.write(svg_document(items, marker.width + 2 * pad, marker.length + 2 * pad + 40))
 
 
-def export_marker(design: Design, path: str, options: ExportOptions) -> ExportResult:
+def bottom_left_marker(drawings: List[PieceDrawing], width: float, gap: float, allow_mirror: bool) -> Marker:
+    """The best of bottom-left fill's three piece orders on a finer grid than paper
+    layouts get (fabric costs money, computing little): a second or so."""
+    best = min((nest(drawings, width, gap, allow_mirror, res=2.5, order_by=o) for o in ORDERS),
+               key=lambda m: m.length)
+    best.method = "bottom-left fill"
+    return best
+
+
+def best_marker(drawings: List[PieceDrawing], width: float, gap: float, allow_mirror: bool, seconds: float,
+                progress: Optional[ProgressFn] = None, cancel: Optional[CancelFlag] = None,
+                seed: Optional[int] = 0, workers: Optional[int] = None) -> Tuple[Marker, List[str], dict]:
+    """sparrow's marker for ``seconds`` (0: skip it), or bottom-left fill's when sparrow
+    fails, fails the check, or comes out longer (it may mirror, sparrow cannot).
+
+    Returns (marker, notes for the user, details: both lengths and which was kept).
+    """
+    from .marker_sparrow import SparrowFailed, nest_sparrow
+
+    report = progress or no_progress
+    report(0.0, "bottom-left fill")
+    blf = bottom_left_marker(drawings, width, gap, allow_mirror)
+    details = {"bottom_left_length_mm": blf.length, "sparrow_length_mm": None, "marker_seconds": seconds}
+    if seconds <= 0:
+        return blf, [], dict(details, nester="bottom-left fill")
+    check(cancel)
+    try:
+        sp = nest_sparrow(drawings, width, gap, seconds, seed=seed, workers=workers,
+                          progress=SubProgress(report, 0.05, 1.0), cancel=cancel)
+    except SparrowFailed as exc:
+        note = f"marker: {exc}; used bottom-left fill instead"
+        return blf, [note], dict(details, nester="bottom-left fill", sparrow_error=str(exc))
+    sp.method = f"sparrow ({seconds:g} s)"
+    details["sparrow_length_mm"] = sp.length
+    if sp.length <= blf.length:
+        return sp, [], dict(details, nester="sparrow")
+    return blf, [f"marker: sparrow's {sp.length / 10:.1f} cm was longer than bottom-left fill's "
+                 f"{blf.length / 10:.1f} cm in {seconds:g} s; kept bottom-left fill (give it more time)"], \
+        dict(details, nester="bottom-left fill")
+
+
+def export_marker(design: Design, path: str, options: ExportOptions, progress: Optional[ProgressFn] = None,
+                  cancel: Optional[CancelFlag] = None) -> ExportResult:
+    """Nest the design's cut-line pieces (:func:`best_marker`) and write the marker's PDF
+    map and real-size SVG. ``progress`` and ``cancel`` as in engine.progress."""
+    report = progress or no_progress
     drawings = piece_drawings(design, options)
     allow_mirror = design.settings.allow_mirror if options.allow_mirror is None else options.allow_mirror
-    # a finer search grid than paper layouts get, and the best of three piece orders:
-    # fabric costs money, computing little
-    marker = min((nest(drawings, options.fabric_width_mm, options.marker_gap_mm, allow_mirror, res=2.5, order_by=o)
-                  for o in ORDERS), key=lambda m: m.length)
+    marker, notes, info = best_marker(drawings, options.fabric_width_mm, options.marker_gap_mm, allow_mirror,
+                                      options.marker_seconds, SubProgress(report, 0.0, 0.95), cancel)
+    check(cancel)
+    report(0.95, "writing the marker")
     stem, ext = os.path.splitext(str(path))
     ext = ext.lower()
     pdf_path, svg_path = (str(path), stem + ".svg") if ext != ".svg" else (stem + ".pdf", str(path))
@@ -242,6 +291,7 @@ def export_marker(design: Design, path: str, options: ExportOptions) -> ExportRe
     write_marker_svg(marker, svg_path)
     return ExportResult(
         "marker", [pdf_path, svg_path], pages=1, fabric_length_mm=marker.length, utilisation=marker.utilisation,
+        notes=notes,
         details={"placements": [(p.drawing.label, p.x, p.y, p.rotate180, p.mirror) for p in marker.pieces],
-                 "width_mm": marker.width, "allow_mirror": allow_mirror},
+                 "width_mm": marker.width, "allow_mirror": allow_mirror, **info},
     )

@@ -52,6 +52,7 @@ class ExportOptions:
     fabric: str = "main fabric"
     fabric_width_mm: float = 1500.0
     marker_gap_mm: float = 10.0
+    marker_seconds: float = 20.0  # sparrow's nesting time for the marker; 0: bottom-left fill only (instant)
     allow_mirror: Optional[bool] = None  # None: design.settings.allow_mirror
     scale_x: float = 1.0  # printer correction: multiply everything drawn along x
     scale_y: float = 1.0
@@ -84,6 +85,8 @@ class ExportOptions:
             raise SettingsError(f"seam allowance {self.seam_allowance_m * 100:g} cm: use 0 to 5 cm.")
         if self.fabric_width_mm < 200:
             raise SettingsError(f"fabric width {self.fabric_width_mm / 10:g} cm is too narrow (rolls are 60-180 cm).")
+        if not (0.0 <= self.marker_seconds <= 3600.0):
+            raise SettingsError(f"marker time {self.marker_seconds:g} s: use 0 (instant bottom-left fill) to 3600 s.")
         if self.dxf_version not in ("R12", "R2000"):
             raise SettingsError(f"DXF version {self.dxf_version}: use R12 or R2000.")
 
