@@ -70,10 +70,17 @@ def _turned_180(degrees: float) -> bool:
     raise SparrowFailed(f"sparrow turned a piece by {degrees:g} degrees (only 0 and 180 keep the grain)")
 
 
+def _ring(points: np.ndarray) -> List[Tuple[float, float]]:
+    """(n, 2) -> sparrow's outline: repeated points dropped (sparrow panics on a
+    duplicate vertex), the ring left open (sparrow closes it)."""
+    keep = np.linalg.norm(points - np.roll(points, 1, axis=0), axis=1) > 1e-6
+    return [(float(x), float(y)) for x, y in points[keep]]
+
+
 def _instance(drawings: List[PieceDrawing], width: float, gap: float):
     import spyrrow
 
-    items = [spyrrow.Item(str(i), [tuple(map(float, p)) for p in to_sparrow_frame(d.cut)], demand=1,
+    items = [spyrrow.Item(str(i), _ring(to_sparrow_frame(d.cut)), demand=1,
                           allowed_orientations=[0.0, 180.0])
              for i, d in enumerate(drawings)]
     return spyrrow.StripPackingInstance("marker", strip_height=float(width + 2 * gap), items=items)
@@ -196,8 +203,9 @@ def nest_sparrow(drawings: List[PieceDrawing], width: float, gap: float, seconds
     check(cancel)
     thread, box = _solve_in_thread(instance, config, queue)
     _wait(thread, queue, budget, gap, report, cancel)
-    if "error" in box:
-        raise SparrowFailed(f"sparrow failed: {type(box['error']).__name__}: {box['error']}")
+    if "error" in box:  # a panic's text carries a backtrace: its first line says what
+        first = (str(box["error"]).strip().splitlines() or [""])[0]
+        raise SparrowFailed(f"sparrow failed ({type(box['error']).__name__}: {first})")
     pieces = _placed(drawings, box["solution"], width, gap)
     # sparrow may leave slack before the first piece: start the marker at the cut end
     y0 = min(p.y for p in pieces)
