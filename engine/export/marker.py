@@ -136,7 +136,9 @@ def nest(drawings: List[PieceDrawing], width: float, gap: float, allow_mirror: b
         pp = PlacedPiece(d, float(x), float(y), rot, mir)
         placed.append(pp)
         length = max(length, y + d.size[1])
-        g = Polygon(pp.cut_polygon()).buffer(gap - 1e-6, quad_segs=4)
+        # the buffer's round corners are chords inside the true circle (up to 2% of the
+        # gap short at quad_segs 4): grow by gap / cos(pi / 16) so every point of it is >= gap out
+        g = Polygon(pp.cut_polygon()).buffer(gap / np.cos(np.pi / 16) - 1e-6, quad_segs=4)
         grown.append(np.asarray(g.exterior.coords))
         occupied = g if occupied is None else unary_union([occupied, g])
         shapely.prepare(occupied)
