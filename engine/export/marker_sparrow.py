@@ -197,7 +197,8 @@ def nest_sparrow(drawings: List[PieceDrawing], width: float, gap: float, seconds
     report = progress or no_progress
     budget = max(1, int(np.ceil(seconds)))
     instance = _instance(drawings, width, gap)
-    config = spyrrow.StripPackingConfig(early_termination=True, min_items_separation=float(gap),
+    separation = float(gap) if gap > 0 else None  # no gap: sparrow's default, pieces may touch
+    config = spyrrow.StripPackingConfig(early_termination=True, min_items_separation=separation,
                                         total_computation_time=budget, num_workers=workers, seed=seed)
     queue = spyrrow.ProgressQueue()
     check(cancel)
