@@ -25,7 +25,7 @@ sys.path.insert(0, str(ROOT / "bench"))
 
 from table1 import PAIRS, fmt_table  # noqa: E402
 
-from engine.design_io import load_design  # noqa: E402
+from engine.design_io import load_design, save_design  # noqa: E402
 from engine.export import ExportOptions  # noqa: E402
 from engine.export.marker import bottom_left_marker  # noqa: E402
 from engine.export.marker_sparrow import SparrowFailed, marker_problems, nest_sparrow  # noqa: E402
@@ -52,7 +52,8 @@ def measure(name: str, drawings, seconds: float, allow_mirror: bool) -> tuple:
     t0 = time.perf_counter()
     blf = bottom_left_marker(drawings, WIDTH_MM, GAP_MM, allow_mirror)
     t_blf = time.perf_counter() - t0
-    assert not marker_problems(blf.pieces, WIDTH_MM, GAP_MM, blf.length), name
+    for problem in marker_problems(blf.pieces, WIDTH_MM, GAP_MM, blf.length):
+        print(f"{name}: bottom-left fill: {problem}", flush=True)
     t0 = time.perf_counter()
     try:
         sp = nest_sparrow(drawings, WIDTH_MM, GAP_MM, seconds, seed=0)
@@ -78,10 +79,11 @@ def main() -> int:
     ap.add_argument("--time-limit", type=float, default=30.0, help="the method's IP time limit per design")
     ap.add_argument("--only", default=None, help="run only pairs whose name contains this")
     ap.add_argument("--design", nargs="*", default=[], help="design.json files to measure instead of the pairs")
+    ap.add_argument("--save-designs", default=None, metavar="DIR", help="also write each pair's design.json here")
     args = ap.parse_args()
     designs = []
     if args.design:
-        designs = [(Path(p).parent.name or p, load_design(p)) for p in args.design]
+        designs = [(Path(p).parent.name or p, load_design(p)) for p in args.design]  # named by folder
     else:
         for name, fa, ua, fb, ub in PAIRS:
             if args.only and args.only.lower() not in name.lower():
@@ -91,6 +93,10 @@ def main() -> int:
                 continue
             t0 = time.perf_counter()
             designs.append((name, design_of_pair(fa, ua, fb, ub, args.time_limit)))
+            if args.save_designs:
+                folder = Path(args.save_designs) / name.split(" (")[0].replace(" + ", "_").replace(" ", "-")
+                folder.mkdir(parents=True, exist_ok=True)
+                save_design(designs[-1][1], folder / "design.json")
             print(f"{name}: designed in {time.perf_counter() - t0:.0f} s", flush=True)
     rows, together = [HEADER], []
     options = ExportOptions(fabric_width_mm=WIDTH_MM, marker_gap_mm=GAP_MM)

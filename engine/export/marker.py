@@ -123,9 +123,9 @@ def nest(drawings: List[PieceDrawing], width: float, gap: float, allow_mirror: b
                 if best is not None and (max(y + h, length), y, x) >= best[0]:
                     break
                 cand = shapely.transform(shape_poly, lambda c: c + (x, y))
-                if occupied is not None and occupied.intersects(cand):
+                if _too_close(occupied, cand, gap):
                     continue
-                x, y = _slide(shape_poly, x, y, occupied, width - w)
+                x, y = _slide(shape_poly, x, y, occupied, width - w, gap)
                 key = (max(y + h, length), y, x)
                 if best is None or key < best[0]:
                     best = (key, x, y, rot, mir)
@@ -136,16 +136,22 @@ def nest(drawings: List[PieceDrawing], width: float, gap: float, allow_mirror: b
         pp = PlacedPiece(d, float(x), float(y), rot, mir)
         placed.append(pp)
         length = max(length, y + d.size[1])
-        # the buffer's round corners are chords inside the true circle (up to 2% of the
-        # gap short at quad_segs 4): grow by gap / cos(pi / 16) so every point of it is >= gap out
-        g = Polygon(pp.cut_polygon()).buffer(gap / np.cos(np.pi / 16) - 1e-6, quad_segs=4)
-        grown.append(np.asarray(g.exterior.coords))
-        occupied = g if occupied is None else unary_union([occupied, g])
+        cut = Polygon(pp.cut_polygon())
+        grown.append(np.asarray(cut.buffer(gap, quad_segs=4).exterior.coords))  # for the raster only
+        # the exact test is on the cut lines themselves: a buffer's round corners are chords
+        # inside the true circle (GEOS rounds their count, up to 4% of the gap short)
+        occupied = cut if occupied is None else unary_union([occupied, cut])
         shapely.prepare(occupied)
     return Marker(placed, width, length, gap)
 
 
-def _slide(shape: Polygon, x: float, y: float, occupied, x_max: float) -> Tuple[float, float]:
+def _too_close(occupied, cand: Polygon, gap: float) -> bool:
+    """True when ``cand`` comes nearer than ``gap`` to the pieces laid (``occupied``, their
+    prepared union; None before the first), exactly."""
+    return occupied is not None and bool(shapely.dwithin(occupied, cand, gap - 1e-6))
+
+
+def _slide(shape: Polygon, x: float, y: float, occupied, x_max: float, gap: float) -> Tuple[float, float]:
     """Move a free position down, then left, in shrinking steps while it stays free."""
     for axis in (1, 0):
         step = RASTER_MM
@@ -155,7 +161,7 @@ def _slide(shape: Polygon, x: float, y: float, occupied, x_max: float) -> Tuple[
                 step /= 2
                 continue
             cand = shapely.transform(shape, lambda c: c + (nx, ny))
-            if occupied is None or not occupied.intersects(cand):
+            if not _too_close(occupied, cand, gap):
                 x, y = nx, ny
             else:
                 step /= 2
