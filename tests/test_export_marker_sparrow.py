@@ -157,3 +157,13 @@ def test_cli_marker_seconds_reaches_the_marker(tmp_path):
     assert main(["export", str(design), "-f", "marker", "-o", str(out), "--marker-seconds", "-1"]) == 2
     with pytest.raises(SettingsError, match="marker time"):
         ExportOptions(marker_seconds=7200).validate()
+
+
+def test_the_note_says_whether_more_time_could_help():
+    from engine.export.marker import Marker, _longer_note
+
+    tall, short = _piece(0, [(0, 0), (300, 0), (300, 500), (0, 500)]), _piece(1, [(0, 0), (300, 0), (150, 200)])
+    at_longest = Marker([PlacedPiece(tall, 0, 0), PlacedPiece(short, 310, 0)], WIDTH, 500.0, GAP)
+    stacked = Marker([PlacedPiece(tall, 0, 0), PlacedPiece(short, 0, 510)], WIDTH, 710.0, GAP)
+    assert "already reaches the longest piece" in _longer_note(stacked, at_longest, 1)
+    assert "more time" in _longer_note(Marker(stacked.pieces, WIDTH, 720.0, GAP), stacked, 1)

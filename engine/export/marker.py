@@ -240,13 +240,29 @@ def write_marker_svg(marker: Marker, path: str) -> None:
         fh.write(svg_document(items, marker.width + 2 * pad, marker.length + 2 * pad + 40))
 
 
-def bottom_left_marker(drawings: List[PieceDrawing], width: float, gap: float, allow_mirror: bool) -> Marker:
+def bottom_left_marker(drawings: List[PieceDrawing], width: float, gap: float, allow_mirror: bool,
+                       progress: Optional[ProgressFn] = None, cancel: Optional[CancelFlag] = None) -> Marker:
     """The best of bottom-left fill's three piece orders on a finer grid than paper
-    layouts get (fabric costs money, computing little): a second or so."""
-    best = min((nest(drawings, width, gap, allow_mirror, res=2.5, order_by=o) for o in ORDERS),
-               key=lambda m: m.length)
+    layouts get (fabric costs money, computing little): about a second for 10 pieces,
+    15 s for 40."""
+    report = progress or no_progress
+    markers = []
+    for i, order in enumerate(ORDERS):
+        check(cancel)
+        report(i / len(ORDERS), f"bottom-left fill, pieces by {order}")
+        markers.append(nest(drawings, width, gap, allow_mirror, res=2.5, order_by=order))
+    best = min(markers, key=lambda m: m.length)
     best.method = "bottom-left fill"
     return best
+
+
+def _longer_note(sp: Marker, blf: Marker, seconds: float) -> str:
+    """Why sparrow's marker was not kept, and whether more time could help."""
+    longest = max(p.drawing.size[1] for p in blf.pieces)
+    why = ("bottom-left fill already reaches the longest piece" if blf.length <= longest + 1.0
+           else "give it more time (--marker-seconds)")
+    return (f"marker: sparrow's {sp.length / 10:.1f} cm in {seconds:g} s was longer than bottom-left fill's "
+            f"{blf.length / 10:.1f} cm; kept bottom-left fill ({why})")
 
 
 def best_marker(drawings: List[PieceDrawing], width: float, gap: float, allow_mirror: bool, seconds: float,
@@ -260,15 +276,14 @@ def best_marker(drawings: List[PieceDrawing], width: float, gap: float, allow_mi
     from .marker_sparrow import SparrowFailed, nest_sparrow
 
     report = progress or no_progress
-    report(0.0, "bottom-left fill")
-    blf = bottom_left_marker(drawings, width, gap, allow_mirror)
+    blf = bottom_left_marker(drawings, width, gap, allow_mirror, SubProgress(report, 0.0, 0.1), cancel)
     details = {"bottom_left_length_mm": blf.length, "sparrow_length_mm": None, "marker_seconds": seconds}
     if seconds <= 0:
         return blf, [], dict(details, nester="bottom-left fill")
     check(cancel)
     try:
         sp = nest_sparrow(drawings, width, gap, seconds, seed=seed, workers=workers,
-                          progress=SubProgress(report, 0.05, 1.0), cancel=cancel)
+                          progress=SubProgress(report, 0.1, 1.0), cancel=cancel)
     except SparrowFailed as exc:
         note = f"marker: {exc}; used bottom-left fill instead"
         return blf, [note], dict(details, nester="bottom-left fill", sparrow_error=str(exc))
@@ -276,9 +291,7 @@ def best_marker(drawings: List[PieceDrawing], width: float, gap: float, allow_mi
     details["sparrow_length_mm"] = sp.length
     if sp.length <= blf.length:
         return sp, [], dict(details, nester="sparrow")
-    return blf, [f"marker: sparrow's {sp.length / 10:.1f} cm was longer than bottom-left fill's "
-                 f"{blf.length / 10:.1f} cm in {seconds:g} s; kept bottom-left fill (give it more time)"], \
-        dict(details, nester="bottom-left fill")
+    return blf, [_longer_note(sp, blf, seconds)], dict(details, nester="bottom-left fill")
 
 
 def export_marker(design: Design, path: str, options: ExportOptions, progress: Optional[ProgressFn] = None,
