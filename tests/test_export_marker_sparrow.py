@@ -167,3 +167,25 @@ def test_the_note_says_whether_more_time_could_help():
     stacked = Marker([PlacedPiece(tall, 0, 0), PlacedPiece(short, 0, 510)], WIDTH, 710.0, GAP)
     assert "already reaches the longest piece" in _longer_note(stacked, at_longest, 1)
     assert "more time" in _longer_note(Marker(stacked.pieces, WIDTH, 720.0, GAP), stacked, 1)
+
+
+def test_export_reports_nesting_progress_and_a_cancel_while_nesting_writes_nothing(tmp_path):
+    from engine.export import export_design
+    from export_fixtures import make_design
+
+    token, seen = CancelToken(), []
+
+    def progress(fraction, message):
+        seen.append((fraction, message))
+        if "nesting the marker" in message:  # cancel once sparrow is at work
+            token.set()
+
+    t0 = time.monotonic()
+    with pytest.raises(Cancelled):
+        export_design(make_design(), "marker", tmp_path / "m.pdf", ExportOptions(marker_seconds=5),
+                      progress=progress, cancel=token)
+    assert time.monotonic() - t0 < 15  # bottom-left fill's three orders, then at most a poll of sparrow
+    assert list(tmp_path.iterdir()) == []
+    messages = [m for _, m in seen]
+    assert any("bottom-left fill" in m for m in messages) and "nesting the marker" in messages[-1]
+    assert [f for f, _ in seen] == sorted(f for f, _ in seen)

@@ -17,7 +17,8 @@ The solver runs in native code for its whole time budget. It releases the GIL, s
 in a worker thread while this thread reports progress (elapsed time, and the best length
 sparrow has reported so far) and watches the cancel flag. sparrow has no way to be stopped:
 on cancel we stop waiting and raise at once, and the abandoned solver finishes its budget
-in its (daemon) thread, using CPU until then, its result discarded.
+in its thread, using CPU until then, its result discarded (and a program exiting
+meanwhile waits for it).
 """
 
 from __future__ import annotations
@@ -140,7 +141,12 @@ def marker_problems(pieces: List[PlacedPiece], width: float, gap: float, length:
 
 
 def _solve_in_thread(instance, config, queue) -> Tuple[threading.Thread, dict]:
-    """Start ``instance.solve`` in a daemon thread; the dict gets 'solution' or 'error'."""
+    """Start ``instance.solve`` in a thread; the dict gets 'solution' or 'error'.
+
+    Not a daemon: a daemon thread still inside sparrow when the interpreter exits is
+    unwound through Rust frames and the process aborts ("FATAL: exception not
+    rethrown"). So a program that exits right after a cancel waits for the abandoned
+    solver to finish its budget."""
     box: dict = {}
 
     def run() -> None:
@@ -149,7 +155,7 @@ def _solve_in_thread(instance, config, queue) -> Tuple[threading.Thread, dict]:
         except BaseException as exc:  # noqa: BLE001 - a Rust panic is a BaseException (pyo3 PanicException)
             box["error"] = exc
 
-    t = threading.Thread(target=run, name="sparrow", daemon=True)
+    t = threading.Thread(target=run, name="sparrow", daemon=False)
     t.start()
     return t, box
 
