@@ -145,6 +145,7 @@ def test_best_marker_uses_sparrow_when_shorter_and_zero_seconds_is_instant():
     t0 = time.monotonic()
     quick, _, info0 = best_marker(drawings, WIDTH, GAP, True, seconds=0)
     assert info0["nester"] == "bottom-left fill" and info0["sparrow_length_mm"] is None
+    assert quick.method == "bottom-left fill" and quick.length == info0["bottom_left_length_mm"]
     assert time.monotonic() - t0 < 10
 
 
