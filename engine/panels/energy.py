@@ -48,6 +48,13 @@ REACH_SHARE = 0.5
 SEAM_STEP = 0.01  # metres between the seam points of E_reach
 
 
+def fit_reach(settings: Settings) -> float:
+    """The reach E_reach asks the panel to give every seam point: half the seam allowance.
+    The extension (line_reach) is left for what the fit could not reach, so it stays
+    small."""
+    return REACH_SHARE * float(settings.seam_allowance)
+
+
 def line_reach(settings: Settings) -> float:
     """How far past the panel's edge a sewing line may follow its garment's seam line:
     half the seam allowance, plus the extension the designer allows (the piece's cut line
@@ -196,7 +203,7 @@ class PanelEnergy:
         self.a, self.b, self.settings = target_a, target_b, settings
         self.gap_weights = settings.w_gap if gap_weights is None else tuple(gap_weights)
         self.w_excess = EXCESS_WEIGHT if w_excess is None else w_excess
-        self.reach = line_reach(settings)
+        self.reach = fit_reach(settings)
         self.w_reach = settings.w_reach
         self._geoms = np.array([target_a.geom, target_b.geom], dtype=object)
         self._areas = np.array([target_a.area, target_b.area])

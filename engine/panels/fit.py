@@ -31,7 +31,7 @@ from scipy.optimize import minimize
 from shapely.geometry import Polygon
 
 from ..model import Panel, Placement, Segment, Settings
-from .energy import PanelEnergy, Target, combine, line_reach, reach_ratio, seam_points
+from .energy import PanelEnergy, Target, combine, fit_reach, reach_ratio, seam_points
 from .place import align_on_grain, cover_areas, place_panel, seam_aware
 from .rigid import applied_ccw, compose, inverse, translation
 from .shape import FIT_TOLERANCE, canonical_order, ensure_ccw, simplified, validity_penalty
@@ -289,7 +289,7 @@ def _place(corners, seg: Segment, settings: Settings, frame, gap_weights, side: 
     """The best-overlap placement (place.py), then nudged to reach the seams."""
     pl, _, _ = place_panel(corners, seg, settings.allow_mirror, frame)
     w_gap = settings.w_gap if gap_weights is None else gap_weights[side]
-    return seam_aware(corners, seg, pl, w_gap, settings.w_reach, line_reach(settings))
+    return seam_aware(corners, seg, pl, w_gap, settings.w_reach, fit_reach(settings))
 
 
 def panel_terms(corners, pl_a: Placement, pl_b: Placement, fine_a, coarse_a, fine_b, coarse_b,
@@ -300,7 +300,7 @@ def panel_terms(corners, pl_a: Placement, pl_b: Placement, fine_a, coarse_a, fin
     ta, tb = Target.of(fine_a, coarse_a), Target.of(fine_b, coarse_b)
     on_a, on_b = applied_ccw(pl_a, corners), applied_ccw(pl_b, corners)
     pen = validity_penalty(np.asarray(corners, float), settings.min_edge)
-    reach = line_reach(settings)
+    reach = fit_reach(settings)
     r = reach_ratio(seams[0], on_a, reach) + reach_ratio(seams[1], on_b, reach)
     return combine(ta.distance(on_a, settings), tb.distance(on_b, settings),
                    ta.gap_ratio(on_a), tb.gap_ratio(on_b), pen, settings.w_gap if gap_weights is None else gap_weights,

@@ -36,7 +36,8 @@ from ..panels.rigid import inverse
 
 # How far a line may run past the panel's edge is panels.energy.line_reach: half the seam
 # allowance (the other half is the narrowest allowance anywhere on the piece), plus the
-# designer's Settings.seam_extension; the panel fit's E_reach uses the same reach.
+# designer's Settings.seam_extension; the panel fit's E_reach asks for the half allowance
+# only (panels.energy.fit_reach), so the extension covers what the fit could not reach.
 # clipped stretches (the line on the panel's offset edge) are sampled this finely, so
 # the gap to the garment's line is known along them, not only at their corners
 CLIP_STEP = 0.005
