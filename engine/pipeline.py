@@ -283,8 +283,9 @@ def _within_oversize(design: Design, pairs, panels: List[Panel], weights, areas:
         return panels
     starts = [p.placement_a.apply(p.corners) for p in panels]
     lean_weights = [(LEAN_FACTOR * wa, LEAN_FACTOR * wb) for wa, wb in weights]
-    # the seam-reach weight leans with the gap weights: both buy coverage with fabric
-    lean_settings = dataclasses.replace(design.settings, w_reach=LEAN_FACTOR * design.settings.w_reach)
+    # the lean fit drops the seam-reach term: it buys coverage with fabric, as the gap
+    # weights do, and the sewing lines' extension (Settings.seam_extension) takes over
+    lean_settings = dataclasses.replace(design.settings, w_reach=0.0)
     lean = fit_all(pairs, lean_settings, locked=keep, processes=processes, gap_weights=lean_weights,
                    starts=starts, progress=progress, cancel=cancel)
     use = choose_lean(full, shares(lean), limit)
