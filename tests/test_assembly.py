@@ -79,6 +79,7 @@ def test_notches_sit_at_equal_arc_length_and_meet_on_the_garment(side):
 
 def test_a_short_panel_shows_as_mismatch_gap_and_a_seam_that_does_not_meet():
     design = _design(height_right=0.5)
+    design.settings.seam_extension = 0.0  # the paper's simple panels: no piece reaches further
     plan = assembly_plan(design, "A")
     seam = plan.seams[0]
     assert seam.length_first == pytest.approx(H)
@@ -89,3 +90,22 @@ def test_a_short_panel_shows_as_mismatch_gap_and_a_seam_that_does_not_meet():
     # the garment's line is 9.5 cm beyond the top of the line, more where the seam end moved
     assert 0.095 - 1e-3 < seam.gap < 0.12
     assert seam.meet_3d > 0.05
+
+
+def test_an_extension_lets_the_short_panel_reach_the_seam_line_and_the_cut_line_follows():
+    from engine.export import ExportOptions
+    from engine.export.pieces import piece_drawings
+
+    design = _design(height_right=0.5)
+    design.settings.seam_extension = 0.1  # 10 cm: past the 5 cm the region pokes out
+    design.assembly = {g: assembly_plan(design, g) for g in ("A", "B")}
+    seam = design.assembly["A"].seams[0]
+    assert seam.length_second == pytest.approx(H) and seam.mismatch == pytest.approx(0.0, abs=1e-9)
+    assert seam.gap == pytest.approx(0.0, abs=1e-9) and seam.meet_3d == pytest.approx(0.0, abs=1e-6)
+    right = [p for p in piece_drawings(design, ExportOptions()) if p.panel_id == 1][0]
+    # the cut line bulges to keep half the 1 cm allowance beyond both garments' lines
+    for line in right.lines.values():
+        assert Polygon(right.cut).buffer(1e-6).contains(Polygon(line).buffer(4.99))
+    # garment A needs 10 cm more at the top of the 50 cm piece, B (it is upside down there)
+    # 10 cm more at the bottom; half the allowance beyond each
+    assert np.ptp(right.cut[:, 1]) == pytest.approx(500 + 2 * 100 + 2 * 5, abs=0.5)
