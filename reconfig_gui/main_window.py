@@ -261,6 +261,12 @@ class MainWindow(QMainWindow):
         m.addSeparator()
         m.addAction(self.act_make_segment)
         m.addAction(self.act_clear_selection)
+        m.addSeparator()
+        # The review keys (A, R, L, Delete) live on the table's actions; on the window too,
+        # so they act wherever the focus is in it (a click in a 3D view takes the focus).
+        for act in self.match_table.actions.values():
+            self.addAction(act)
+            m.addAction(act)
         m = self.menuBar().addMenu("&Run")
         for act in self.act_step.values():
             m.addAction(act)

@@ -101,10 +101,15 @@ class MatchTable(QWidget):
         self.actions = {}
         buttons = QHBoxLayout()
         for status, text, key in ACTIONS:
-            act = QAction(text, self)
+            act = QAction(f"{text} selected match" if status != PROPOSED else "Clear decision", self)
             act.setShortcut(QKeySequence(key))
-            # Keys act only while the table has focus, so "A" typed elsewhere stays a letter.
-            act.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+            # Window-wide: the designer clicks a region in a 3D view and presses A at once
+            # (the README's workflow), so the keys must not need the table's focus. Text
+            # fields still get their letters: line edits and spin boxes claim printable
+            # keys before shortcuts (ShortcutOverride). The window adds these actions to
+            # itself too, so they also work while the table's dock floats elsewhere.
+            act.setShortcutContext(Qt.ShortcutContext.WindowShortcut)
+            act.setObjectName(f"review_{status}")
             act.triggered.connect(lambda _=False, s=status: self.request(s))
             self.addAction(act)
             self.actions[status] = act

@@ -236,3 +236,44 @@ def test_patch_views_show_the_layouts_smoothed_cut_not_the_input_vertices(window
     w.set_mode(scene.PATCHES)
     np.testing.assert_allclose(np.asarray(w.views["A"]._mesh.points), cut)
     np.testing.assert_allclose(np.asarray(w.views["B"]._mesh.points), d.garment_b.vertices)
+
+
+def _click_region(qtbot, view, keys, row):
+    """Click the middle of ``row``'s region (its faces facing the camera) in ``view``."""
+    faces = np.flatnonzero(keys == row)
+    centers = np.array([view.face_center(f) for f in faces])
+    middle = np.median(centers[centers[:, 2] > 0], axis=0)
+    face = faces[np.argmin(np.linalg.norm(centers - middle, axis=1))]
+    x, y = view.project(view.face_center(face))
+    widget = view.plotter
+    qtbot.mouseClick(widget, Qt.MouseButton.LeftButton, pos=QPoint(x, widget.height() - y))
+
+
+def test_review_keys_work_window_wide_right_after_a_click_in_a_3d_view(window, qtbot):
+    from PySide6.QtWidgets import QApplication
+
+    w = window
+    w.activateWindow()  # window shortcuts need the active window, as a designer's is
+    qtbot.waitUntil(lambda: QApplication.activeWindow() is w, timeout=5000)
+    w.set_mode(scene.SEGMENTS)
+    d = w.document.design
+    view = w.views["A"]
+    _click_region(qtbot, view, scene.face_rows(d, "A", w.rows), 0)
+    qtbot.waitUntil(lambda: w.match_table.selected_rows() == [0], timeout=3000)
+    focus = QApplication.focusWidget()
+    assert not w.match_table.isAncestorOf(focus)  # the table does not have the focus
+    qtbot.keyClick(focus, Qt.Key.Key_A)
+    assert w.rows[0].status == ACCEPTED
+    # R and L from the window itself, on a row picked in view B.
+    _click_region(qtbot, w.views["B"], scene.face_rows(w.document.design, "B", w.rows), 1)
+    qtbot.waitUntil(lambda: w.match_table.selected_rows() == [1], timeout=3000)
+    qtbot.keyClick(QApplication.focusWidget(), Qt.Key.Key_L)
+    assert w.rows[1].status == "locked"
+    qtbot.keyClick(w, Qt.Key.Key_R)
+    assert w.rows[1].status == REJECTED
+    # Typing into a setting still types: the letter is the spin box's, not a decision.
+    editor = w.settings_panel.editors["patches_a"]
+    editor.setFocus()
+    before = w.document.design
+    qtbot.keyClick(editor, Qt.Key.Key_A)
+    assert w.document.design is before
