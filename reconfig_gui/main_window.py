@@ -63,6 +63,7 @@ class MainWindow(QMainWindow):
         self._closing = False
         self.task_text = ""
         self._recon_cache: dict = {}
+        self._pair_colors: Dict[tuple, int] = {}  # (seg_a, seg_b) -> colour, see scene.with_stable_colors
         self.ask_before_close = True
         # The designer's patch selection (shift-click in Patches mode): one garment at a time.
         self.patch_selection: Dict[str, set] = {"A": set(), "B": set()}
@@ -673,7 +674,14 @@ class MainWindow(QMainWindow):
         self._selected_row = row
         for view in self.views.values():
             view.highlight(None if row < 0 else [row])
-        self.panel_canvas.highlight_row(self.document.design, self.rows, row)
+        self.panel_canvas.highlight_row(self.document.design, scene.by_color(self.rows), self._canvas_row())
+
+    def _canvas_row(self) -> int:
+        """The selected row as the panel canvas numbers rows: by colour (scene.by_color),
+        since the canvas colours a panel by its row number."""
+        if not 0 <= self._selected_row < len(self.rows):
+            return -1
+        return scene.color_id(self.rows[self._selected_row], self._selected_row)
 
     def set_mode(self, mode: str) -> None:
         if mode not in scene.available_modes(self.document.design):
@@ -825,12 +833,15 @@ class MainWindow(QMainWindow):
         design = self.document.design
         if design is not None:
             self.garments = {"A": design.garment_a, "B": design.garment_b}
-        self.rows = scene.rows(design)
+        self.rows = scene.with_stable_colors(scene.rows(design), self._pair_colors)
         stale = steps.stale(design)
         self.settings_panel.show_settings(design.settings if design else self.settings)
         self.settings_panel.show_stale(stale)
         self.match_table.set_design(design, self.rows, stale=bool(stale & {steps.DECOMPOSE, steps.MATCH}))
-        self.panel_canvas.show_design(design, self.rows)
+        chosen = self.match_table.selected_rows()  # the table keeps the selected pairs
+        self._selected_row = chosen[0] if chosen else -1
+        self.panel_canvas.show_design(design, scene.by_color(self.rows))
+        self.panel_canvas.highlight_row(design, scene.by_color(self.rows), self._canvas_row())
         self.metrics_panel.show_design(design)
         if stale:
             names = ", ".join(steps.TITLES[s] for s in steps.ORDER if s in stale)

@@ -63,7 +63,7 @@ class MatchTableModel(QAbstractTableModel):
                       r.status + ("" if r.in_solution else " (not in solution)"))
             return str(values[c])
         if role == Qt.ItemDataRole.DecorationRole and c == 0:
-            return QColor(colors.hex_color(colors.categorical(index.row())))
+            return QColor(colors.hex_color(colors.categorical(scene.color_id(r, index.row()))))
         if role == Qt.ItemDataRole.BackgroundRole:
             return QBrush(QColor(colors.STATUS.get(r.status, "#ffffff")))
         if role == Qt.ItemDataRole.ForegroundRole and self.stale:
@@ -136,12 +136,16 @@ class MatchTable(QWidget):
         return super().eventFilter(obj, event)
 
     def set_design(self, design: Optional[Design], table: List[scene.Row], stale: bool = False) -> None:
-        keep = self.selected_rows()
+        # The selection follows the pairs, not the row numbers: after a re-solve the same
+        # pair may sit on another row (and a vanished pair is no longer selected).
+        keep = {(self.model.row(i).a, self.model.row(i).b) for i in self.selected_rows()}
         self.view.selectionModel().blockSignals(True)
         self.model.set_design(design, table, stale)
-        for r in keep:
-            if r < len(table):
-                self._select(r, QItemSelectionModel.SelectionFlag.Select)
+        chosen = [i for i, r in enumerate(table) if (r.a, r.b) in keep]
+        for i in chosen:
+            self._select(i, QItemSelectionModel.SelectionFlag.Select)
+        if chosen:
+            self.view.setCurrentIndex(self.model.index(chosen[0], 0))
         self.view.selectionModel().blockSignals(False)
         if not table:
             self.header.setText("No matches yet: run Find matches.")

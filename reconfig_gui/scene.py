@@ -2,14 +2,15 @@
 so it can be tested on its own.
 
 "Rows" are the matches the designer reviews: the current solution plus any decided
-pair that is not in it (a rejected pair, for instance). A row's index is its colour
-everywhere: in both viewports, the table and the panel canvas.
+pair that is not in it (a rejected pair, for instance). A row's index is its key in the
+views (what a click picks); its ``color`` is the pair's colour everywhere (both viewports,
+the table, the panel canvas), kept by :func:`with_stable_colors` across re-solves.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import List, Optional, Tuple
+from dataclasses import dataclass, replace
+from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -31,6 +32,51 @@ class Row:
     distance: float
     status: str
     in_solution: bool
+    color: int = -1  # colour id (colors.categorical); -1: the row's index
+
+
+def color_id(row: Row, index: int) -> int:
+    return row.color if row.color >= 0 else index
+
+
+def with_stable_colors(table: List[Row], known: Dict[tuple, int]) -> List[Row]:
+    """The rows with a colour each: a pair (a, b) seen before keeps its colour, a new pair
+    gets the smallest colour no other row has. ``known`` (pair -> colour) is updated; it
+    keeps pairs that left the table, so undoing a re-solve brings their colours back.
+    Why: after every Find matches the designer must still recognise the regions they
+    already looked at; colours by row order changed whenever the order did."""
+    chosen: Dict[int, int] = {}
+    used = set()
+    for i, r in enumerate(table):
+        c = known.get((r.a, r.b))
+        if c is not None and c not in used:  # two rows never share a colour
+            chosen[i] = c
+            used.add(c)
+    free = (c for c in range(len(table) + len(used) + 1) if c not in used)
+    for i in range(len(table)):
+        if i not in chosen:
+            chosen[i] = next(free)
+    out = [replace(r, color=chosen[i]) for i, r in enumerate(table)]
+    known.update({(r.a, r.b): r.color for r in out})
+    return out
+
+
+def color_ids(table: List[Row], keys: np.ndarray) -> np.ndarray:
+    """Per-face colour ids for per-face row keys (-1 stays -1)."""
+    keys = np.asarray(keys, dtype=np.int64)
+    lookup = np.array([color_id(r, i) for i, r in enumerate(table)] + [-1], dtype=np.int64)
+    return lookup[np.where((keys >= 0) & (keys < len(table)), keys, len(table))]
+
+
+def by_color(table: List[Row]) -> List[Row]:
+    """The rows placed at their colour ids (unused ids hold rows of no pair), for views
+    that colour a row by its index (the panel canvas)."""
+    if not table:
+        return []
+    slots = [Row(-1, -1, float("nan"), PROPOSED, False)] * (max(color_id(r, i) for i, r in enumerate(table)) + 1)
+    for i, r in enumerate(table):
+        slots[color_id(r, i)] = r
+    return slots
 
 
 def rows(design: Optional[Design]) -> List[Row]:
@@ -117,12 +163,12 @@ def mesh_for(design: Design, side: str, mode: str, table: List[Row], cache: Opti
         valid = (face_panel >= 0) & (face_panel < len(by_panel))
         keys = np.full(len(face_panel), -1, dtype=np.int64)
         keys[valid] = by_panel[face_panel[valid]]
-        return np.asarray(vertices), np.asarray(faces), colors.categorical_array(keys), keys
+        return np.asarray(vertices), np.asarray(faces), colors.categorical_array(color_ids(table, keys)), keys
     keys = face_rows(design, side, table)
     if mode == PATCHES and layout(design, side) is not None:
         rgb = colors.categorical_array(layout(design, side).face_patch)
     elif mode == SEGMENTS:
-        rgb = colors.categorical_array(keys)
+        rgb = colors.categorical_array(color_ids(table, keys))
     else:
         rgb = input_mesh(g)[2]
     return g.vertices, g.faces, rgb, keys

@@ -277,3 +277,59 @@ def test_review_keys_work_window_wide_right_after_a_click_in_a_3d_view(window, q
     before = w.document.design
     qtbot.keyClick(editor, Qt.Key.Key_A)
     assert w.document.design is before
+
+
+def _colours(w):
+    """{(a, b): colour of the pair's swatch in the table} and {(a, b): its colour in view A}."""
+    table = w.match_table.model
+    swatch = {(r.a, r.b): table.data(table.index(i, 0), Qt.ItemDataRole.DecorationRole).name()
+              for i, r in enumerate(w.rows)}
+    d = w.document.design
+    keys = scene.face_rows(d, "A", w.rows)
+    _, _, rgb, _ = scene.mesh_for(d, "A", scene.SEGMENTS, w.rows)
+    in_view = {(r.a, r.b): tuple(rgb[keys == i][0]) for i, r in enumerate(w.rows) if (keys == i).any()}
+    return swatch, in_view
+
+
+def test_match_colours_and_the_selection_follow_the_pairs_across_find_matches(window, qtbot):
+    import dataclasses
+
+    from engine.model import Match
+
+    w = window
+    w.set_mode(scene.SEGMENTS)
+    w.match_table.select_row(2)
+    before_swatch, before_view = _colours(w)
+    assert len(set(before_swatch.values())) == len(before_swatch)
+    # A re-solve as Find matches returns it: the same pairs in another order, one pair
+    # gone (0, 0) and a new one (6, 6).
+    d = w.document.design
+    new_matches = [Match(m.a, m.b, m.distance) for m in reversed(d.matches) if m.a != 0] + [Match(6, 6, 0.2)]
+    from reconfig_gui import undo
+
+    undo.push(w.document, dataclasses.replace(d, matches=new_matches, panels=[]), "Find matches")
+    after_swatch, after_view = _colours(w)
+    for pair in set(before_swatch) & set(after_swatch):
+        assert after_swatch[pair] == before_swatch[pair], pair
+        if pair in before_view and pair in after_view:
+            assert after_view[pair] == before_view[pair], pair
+    survivors = {before_swatch[p] for p in after_swatch if p in before_swatch}
+    assert after_swatch[(6, 6)] not in survivors  # a new pair gets a colour not in use
+    assert len(set(after_swatch.values())) == len(after_swatch)
+    # The selection stayed on pair (2, 2), now on another row, in the table and the views.
+    row = next(i for i, r in enumerate(w.rows) if (r.a, r.b) == (2, 2))
+    assert row != 2 and w.match_table.selected_rows() == [row]
+    assert w.views["A"].highlighted() == {row}
+    # A key now acts on the pair that is selected.
+    w.match_table.request(ACCEPTED)
+    assert any((m.a, m.b, m.status) == (2, 2, ACCEPTED) for m in w.document.design.decisions)
+    # Undo back to the first solution: every pair has its first colour again.
+    w.act_undo.trigger()
+    w.act_undo.trigger()
+    assert _colours(w)[0] == before_swatch
+    # A real Find matches on the design keeps the colours of the pairs it keeps.
+    with qtbot.waitSignal(w.runner.finished, timeout=60000):
+        w.run_step("match")
+    solved_swatch, _ = _colours(w)
+    kept = set(solved_swatch) & set(before_swatch)
+    assert all(solved_swatch[p] == before_swatch[p] for p in kept)
