@@ -26,6 +26,7 @@ from engine.model import Design, Garment, Settings
 from engine.progress import check
 
 from . import scene, session, steps, undo
+from . import units as units_module
 from .document import Document
 from .error_dialog import show_error
 from .export_dialog import ExportDialog, output_paths
@@ -51,7 +52,9 @@ class MainWindow(QMainWindow):
         super().__init__()
         self.setObjectName("MainWindow")
         self.qsettings = qsettings if qsettings is not None else QSettings()
-        self.units = units
+        self.units = units  # how garment files without units are read
+        # How the window shows lengths and areas (the engine keeps metres).
+        self.display_units = units_module.load(self.qsettings)
         self.document = Document(self)
         self.runner = TaskRunner(self)
         self.garments: Dict[str, Optional[Garment]] = {"A": None, "B": None}
@@ -130,10 +133,10 @@ class MainWindow(QMainWindow):
     def _build_docks(self) -> None:
         L, R, B = (Qt.DockWidgetArea.LeftDockWidgetArea, Qt.DockWidgetArea.RightDockWidgetArea,
                    Qt.DockWidgetArea.BottomDockWidgetArea)
-        self.settings_panel = SettingsPanel()
+        self.settings_panel = SettingsPanel(units=self.display_units)
         self.settings_panel.setting_changed.connect(self._on_setting_changed)
         self.settings_dock = self._dock("Settings", "settingsDock", self.settings_panel, L)
-        self.match_table = MatchTable()
+        self.match_table = MatchTable(units=self.display_units)
         self.match_table.row_selected.connect(self._on_row_selected)
         self.match_table.decision_requested.connect(self._on_decision)
         self.matches_dock = self._dock("Matches", "matchesDock", self.match_table, R)
@@ -241,6 +244,15 @@ class MainWindow(QMainWindow):
             self.mode_group.addAction(act)
             self.act_mode[mode] = act
         self.act_mode[scene.INPUT].setChecked(True)
+        self.units_group = QActionGroup(self)
+        self.act_units = {}
+        for name, u in units_module.UNITS.items():
+            act = self._action(u.title, lambda _=False, n=name: self.set_display_units(n), None,
+                               f"Show lengths in {u.title.lower()} and areas in {u.area_name}", f"units_{name}")
+            act.setCheckable(True)
+            act.setChecked(name == self.display_units.name)
+            self.units_group.addAction(act)
+            self.act_units[name] = act
 
     def _build_menus_and_toolbars(self) -> None:
         m = self.menuBar().addMenu("&File")
@@ -279,6 +291,10 @@ class MainWindow(QMainWindow):
         m.addSeparator()
         m.addAction(self.act_reset_camera)
         m.addAction(self.act_link_cameras)
+        m.addSeparator()
+        units_menu = m.addMenu("Lengths in")
+        for act in self.act_units.values():
+            units_menu.addAction(act)
         m.addSeparator()
         for dock in (self.settings_dock, self.matches_dock, self.metrics_dock, self.panels_dock):
             m.addAction(dock.toggleViewAction())
@@ -351,7 +367,7 @@ class MainWindow(QMainWindow):
             self.garments[side] = g
             add_recent(self.qsettings, g.source or g.name)
             self.log.log(f"garment {side}: {g.name}, {len(g.vertices)} vertices, {g.n_faces} faces, "
-                         f"read in {g.units} (area {g.area():.3f} m²)")
+                         f"read in {g.units} (area {self.display_units.area_text(g.area())})")
         if self.garments["A"] is not None and self.garments["B"] is not None:
             settings = self.document.design.settings if self.document.design else self.settings
             design = pipeline.new_design(self.garments["A"], self.garments["B"], settings)
@@ -599,7 +615,7 @@ class MainWindow(QMainWindow):
             what = "added" if len(segs) > before else "already a candidate; marked hand-made"
             undo.push(self.document, new, f"Make segment {side}{seg.id} from patches {patches}")
             self.log.log(f"hand-made segment {side}{seg.id} {what} (garment {side}, patches {patches}, "
-                         f"area {seg.area * 1e4:.0f} cm²); run Find matches to use it")
+                         f"area {self.display_units.area_text(seg.area)}); run Find matches to use it")
             self.statusBar().showMessage(f"Segment {side}{seg.id} {what}: run Find matches to use it.", 8000)
             self.clear_patch_selection()
 
@@ -629,14 +645,14 @@ class MainWindow(QMainWindow):
         if patch >= 0 and self.mode == scene.PATCHES:
             lay = scene.layout(design, side)
             area = float(g.face_areas()[lay.face_patch == patch].sum())
-            parts.append(f"patch {patch}: {_area_text(area)}")
+            parts.append(f"patch {patch}: area {self.display_units.area_text(area)}")
         if design is not None and 0 <= key < len(self.rows):
             r = self.rows[key]
             seg_id = r.a if side == "A" else r.b
             segs = scene.segments(design, side)
             area = segs[seg_id].area if 0 <= seg_id < len(segs) else float("nan")
             parts.append(f"match {key + 1} (A{r.a}–B{r.b}, {r.status}): segment {side}{seg_id}, "
-                         f"{_area_text(area)}, D = {r.distance:.3f}")
+                         f"area {self.display_units.area_text(area)}, shape difference {r.distance:.3f}")
         elif design is not None and self.mode != scene.INPUT:
             parts.append("not in any match")
         if len(parts) == 1:
@@ -682,6 +698,15 @@ class MainWindow(QMainWindow):
         if not 0 <= self._selected_row < len(self.rows):
             return -1
         return scene.color_id(self.rows[self._selected_row], self._selected_row)
+
+    def set_display_units(self, name: str) -> None:
+        """Show lengths in ``name`` (cm, mm, in) everywhere, and remember it."""
+        self.display_units = units_module.get(name)
+        units_module.save(self.qsettings, self.display_units)
+        self.act_units[self.display_units.name].setChecked(True)
+        self.settings_panel.set_units(self.display_units)
+        self.match_table.set_units(self.display_units)
+        self._refresh()
 
     def set_mode(self, mode: str) -> None:
         if mode not in scene.available_modes(self.document.design):
@@ -842,7 +867,7 @@ class MainWindow(QMainWindow):
         self._selected_row = chosen[0] if chosen else -1
         self.panel_canvas.show_design(design, scene.by_color(self.rows))
         self.panel_canvas.highlight_row(design, scene.by_color(self.rows), self._canvas_row())
-        self.metrics_panel.show_design(design)
+        self.metrics_panel.show_design(design, self.display_units)
         if stale:
             names = ", ".join(steps.TITLES[s] for s in steps.ORDER if s in stale)
             self.stale_label.setText(f"Out of date (settings changed): {names}")
@@ -963,9 +988,3 @@ class MainWindow(QMainWindow):
             view.close_view()
         super().closeEvent(event)
 
-
-def _area_text(area_m2: float) -> str:
-    """An area for the designer: cm² below a tenth of a square metre, else m²."""
-    if not np.isfinite(area_m2):
-        return "area ?"
-    return f"area {area_m2 * 1e4:.0f} cm²" if area_m2 < 0.1 else f"area {area_m2:.3f} m²"

@@ -13,8 +13,31 @@ from PySide6.QtWidgets import (QAbstractItemView, QHBoxLayout, QHeaderView, QLab
 from engine.model import ACCEPTED, LOCKED, PROPOSED, REJECTED, Design
 
 from . import colors, scene
+from . import units as units_module
 
-COLUMNS = ("A seg", "B seg", "A patches", "B patches", "D", "Area A (m²)", "Area B (m²)", "Status")
+# Status first: it is what the designer reviews, and it must show without scrolling
+# sideways in a narrow dock. Areas are in the window's unit (the header says which).
+STATUS, REGION_A, REGION_B, DIFFERENCE, AREA_A, AREA_B, PATCHES_A, PATCHES_B = range(8)
+COLUMN_TIPS = (
+    "Your decision on this match: proposed (by Find matches), accepted, rejected or locked. "
+    "Keys: A accept, R reject, L lock, Delete clear.",
+    "The region of garment A (its number in the views' hover text).",
+    "The region of garment B.",
+    "How different the two regions' shapes are: 0 is the same shape; the smaller, the "
+    "better one panel fits both (the paper's D).",
+    "Surface area of the region of garment A.",
+    "Surface area of the region of garment B.",
+    "How many patches the region of garment A is made of.",
+    "How many patches the region of garment B is made of.",
+)
+
+
+def column_titles(units: units_module.Units) -> tuple:
+    a = units.area_name
+    return ("Status", "A region", "B region", "Shape diff.", f"Area A ({a})", f"Area B ({a})", "A patches", "B patches")
+
+
+COLUMNS = column_titles(units_module.get(units_module.DEFAULT))
 ACTIONS = ((ACCEPTED, "Accept", "A"), (REJECTED, "Reject", "R"), (LOCKED, "Lock", "L"), (PROPOSED, "Clear", "Delete"))
 
 
@@ -24,6 +47,13 @@ class MatchTableModel(QAbstractTableModel):
         self._design: Optional[Design] = None
         self._rows: List[scene.Row] = []
         self.stale = False
+        self.units = units_module.get(units_module.DEFAULT)
+
+    def set_units(self, units: units_module.Units) -> None:
+        self.units = units
+        self.headerDataChanged.emit(Qt.Orientation.Horizontal, 0, len(COLUMNS) - 1)
+        if self._rows:
+            self.dataChanged.emit(self.index(0, 0), self.index(len(self._rows) - 1, len(COLUMNS) - 1))
 
     def set_design(self, design: Optional[Design], table: List[scene.Row], stale: bool = False) -> None:
         self.beginResetModel()
@@ -41,7 +71,9 @@ class MatchTableModel(QAbstractTableModel):
 
     def headerData(self, section, orientation, role=Qt.ItemDataRole.DisplayRole):
         if role == Qt.ItemDataRole.DisplayRole and orientation == Qt.Orientation.Horizontal:
-            return COLUMNS[section]
+            return column_titles(self.units)[section]
+        if role == Qt.ItemDataRole.ToolTipRole and orientation == Qt.Orientation.Horizontal:
+            return COLUMN_TIPS[section]
         if role == Qt.ItemDataRole.DisplayRole and orientation == Qt.Orientation.Vertical:
             return str(section + 1)
         return None
@@ -56,19 +88,22 @@ class MatchTableModel(QAbstractTableModel):
         r, c = self._rows[index.row()], index.column()
         if role == Qt.ItemDataRole.DisplayRole:
             sa, sb = self._segment("A", r.a), self._segment("B", r.b)
-            values = (r.a, r.b,
-                      len(sa.patches) if sa else "?", len(sb.patches) if sb else "?",
+            u = self.units
+            values = (r.status + ("" if r.in_solution else " (not in solution)"), r.a, r.b,
                       f"{r.distance:.3f}",
-                      f"{sa.area:.4f}" if sa else "?", f"{sb.area:.4f}" if sb else "?",
-                      r.status + ("" if r.in_solution else " (not in solution)"))
+                      f"{u.area(sa.area):,.{u.area_decimals}f}" if sa else "?",
+                      f"{u.area(sb.area):,.{u.area_decimals}f}" if sb else "?",
+                      len(sa.patches) if sa else "?", len(sb.patches) if sb else "?")
             return str(values[c])
-        if role == Qt.ItemDataRole.DecorationRole and c == 0:
+        if role == Qt.ItemDataRole.ToolTipRole:
+            return COLUMN_TIPS[c]
+        if role == Qt.ItemDataRole.DecorationRole and c == STATUS:
             return QColor(colors.hex_color(colors.categorical(scene.color_id(r, index.row()))))
         if role == Qt.ItemDataRole.BackgroundRole:
             return QBrush(QColor(colors.STATUS.get(r.status, "#ffffff")))
         if role == Qt.ItemDataRole.ForegroundRole and self.stale:
             return QBrush(QColor("#8a8a8a"))  # out of date: still readable, visibly older
-        if role == Qt.ItemDataRole.TextAlignmentRole and c < 7:
+        if role == Qt.ItemDataRole.TextAlignmentRole and c != STATUS:
             return int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
         return None
 
@@ -79,9 +114,11 @@ class MatchTable(QWidget):
     row_selected = Signal(int)
     decision_requested = Signal(list, str)
 
-    def __init__(self, parent: Optional[QWidget] = None):
+    def __init__(self, parent: Optional[QWidget] = None, units: Optional[units_module.Units] = None):
         super().__init__(parent)
         self.model = MatchTableModel(self)
+        if units is not None:
+            self.model.units = units
         self.view = QTableView()
         self.view.setObjectName("matchTable")
         self.view.setModel(self.model)
@@ -89,6 +126,9 @@ class MatchTable(QWidget):
         self.view.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
         self.view.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
         self.view.horizontalHeader().setStretchLastSection(True)
+        # Rows as tall as their text: a dock of a small screen then shows several matches.
+        self.view.verticalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Fixed)
+        self.view.verticalHeader().setDefaultSectionSize(self.view.fontMetrics().height() + 6)
         self.view.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
         self.view.customContextMenuRequested.connect(self._context_menu)
         self.view.selectionModel().selectionChanged.connect(self._selection_changed)
@@ -157,6 +197,9 @@ class MatchTable(QWidget):
             self.header.setText(text)
             self.header.setStyleSheet("color: #a05a00;" if stale else "")
         self._update_enabled()
+
+    def set_units(self, units: units_module.Units) -> None:
+        self.model.set_units(units)
 
     def _select(self, row: int, flag) -> None:
         index = self.model.index(row, 0)

@@ -1,20 +1,55 @@
-"""The design's measures (panels, R_A, E_rec, D_p...) and step timings."""
+"""The design's measures and step timings, named for what they mean to a designer.
+
+The engine reports the paper's measures by their symbols (R_A, D_p, E_rec); the panel
+shows "Fabric reused 95.4%" and keeps the symbol and its definition for the tooltip.
+"""
 
 from __future__ import annotations
 
+import math
 from typing import Optional
 
 from PySide6.QtWidgets import QHeaderView, QTableWidget, QTableWidgetItem, QWidget
 
 from engine.model import Design
 
-# Known measures first, with readable names; anything else the engine reports follows.
-KNOWN = (
-    ("n_panels", "Panels"),
-    ("R_A", "R_A (area reused)"),
-    ("E_rec", "E_rec (reconstruction error)"),
-    ("D_p", "D_p (panel distortion)"),
+from . import units as units_module
+
+
+def _percent(share: float, decimals: int = 1) -> str:
+    return f"{100 * share:.{decimals}f}%" if math.isfinite(share) else "?"
+
+
+# engine key: (label, how to show the value given units, tooltip with the paper's symbol)
+MEASURES = (
+    ("R_A", "Fabric reused", lambda v, u: _percent(v),
+     "How much of both garments' surface the shared panels cover: the fabric a garment "
+     "passes on to the other. Higher is better. (The paper's R_A, reusable area ratio.)"),
+    ("R_A_a", "Fabric reused, garment A", lambda v, u: _percent(v), "R_A of garment A alone."),
+    ("R_A_b", "Fabric reused, garment B", lambda v, u: _percent(v), "R_A of garment B alone."),
+    ("D_p", "Panel excess", lambda v, u: _percent(v - 1, 0),
+     "How much larger the panels are than the regions they cover, on average; the excess is "
+     "folded in as seam allowance. Lower is better. (The paper's D_p, panel distortion, is "
+     "1 + this excess.)"),
+    ("E_rec", "Reconstruction error", lambda v, u: f"{_percent(v, 2)} of the garment's size",
+     "How far the garments sewn from the panels are from the originals, on average, as a share "
+     "of the garment's size (its bounding-box diagonal). Lower is better. (The paper's E_rec.)"),
+    ("E_rec_worn", "Reconstruction error, as worn", lambda v, u: f"{_percent(v, 2)} of the garment's size",
+     "The same, with each panel's excess folded in as it is when worn (E_rec_worn)."),
+    ("R_D", "Area difference of the garments", lambda v, u: _percent(v),
+     "How different the two garments' surface areas are, relative to the larger (the paper's R_D)."),
+    ("area_a", "Area of garment A", lambda v, u: u.area_text(v), "Surface area of garment A."),
+    ("area_b", "Area of garment B", lambda v, u: u.area_text(v), "Surface area of garment B."),
+    ("patches_a", "Patches in A", lambda v, u: str(v), "How many patches garment A was cut into."),
+    ("patches_b", "Patches in B", lambda v, u: str(v), "How many patches garment B was cut into."),
+    ("segments_a", "Candidate regions in A", lambda v, u: str(v), "Regions of garment A that were compared."),
+    ("segments_b", "Candidate regions in B", lambda v, u: str(v), "Regions of garment B that were compared."),
 )
+# Shown elsewhere or not for reading: the panel count (its own row), per-panel details,
+# the per-garment reconstruction errors (the mean says it).
+HIDDEN = {"n_panels", "panels", "per_panel", "E_rec_a", "E_rec_b", "E_rec_worn_a", "E_rec_worn_b"}
+STEP_NAMES = {"layout": "Decompose", "decompose": "Decompose", "ip": "Find matches", "match": "Find matches",
+              "fit": "Fit panels", "panels": "Fit panels"}
 
 
 def _fmt(value) -> str:
@@ -25,22 +60,30 @@ def _fmt(value) -> str:
     return str(value)
 
 
-def metric_rows(design: Optional[Design]) -> list:
-    """[(label, text)] for a design."""
+def metric_rows(design: Optional[Design], units: Optional[units_module.Units] = None) -> list:
+    """[(label, text, tooltip)] for a design."""
     if design is None:
         return []
-    out = [("Panels", str(len(design.panels)))]
+    u = units or units_module.get(units_module.DEFAULT)
+    out = [("Panels", str(len(design.panels)), "How many shared panels the design has.")]
     metrics = dict(design.metrics or {})
-    metrics.pop("n_panels", None)
-    for key, label in KNOWN[1:]:
+    for key, label, show, tip in MEASURES:
         if key in metrics:
-            out.append((label, _fmt(metrics.pop(key))))
-    out += [(str(k), _fmt(v)) for k, v in sorted(metrics.items())]
+            value = metrics.pop(key)
+            try:
+                text = show(float(value), u) if key not in ("patches_a", "patches_b", "segments_a",
+                                                             "segments_b") else show(value, u)
+            except (TypeError, ValueError):
+                text = _fmt(value)
+            out.append((label, text, tip))
+    out += [(str(k), _fmt(v), "") for k, v in sorted(metrics.items()) if k not in HIDDEN]
     if design.ip is not None:
         ip = design.ip
-        out.append(("Integer program", f"{ip.status}, objective {_fmt(ip.objective)}, gap {_fmt(ip.gap)}"))
+        out.append(("Match search", f"{ip.status}, objective {_fmt(ip.objective)}, gap {_fmt(ip.gap)}",
+                    "How Find matches ended: optimal means no better set of matches exists for "
+                    "these settings; the gap is how far from proven best it stopped."))
     for step, seconds in (design.timings_s or {}).items():
-        out.append((f"Time: {step}", f"{seconds:.2f} s"))
+        out.append((f"Time: {STEP_NAMES.get(step, step)}", f"{seconds:.2f} s", "How long the step took."))
     return out
 
 
@@ -51,14 +94,20 @@ class MetricsPanel(QTableWidget):
         self.horizontalHeader().setSectionResizeMode(0, QHeaderView.ResizeMode.ResizeToContents)
         self.horizontalHeader().setStretchLastSection(True)
         self.verticalHeader().hide()
+        self.verticalHeader().setDefaultSectionSize(self.fontMetrics().height() + 6)
         self.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
 
-    def show_design(self, design: Optional[Design]) -> None:
-        data = metric_rows(design)
+    def show_design(self, design: Optional[Design], units: Optional[units_module.Units] = None) -> None:
+        data = metric_rows(design, units)
         self.setRowCount(len(data))
-        for i, (label, text) in enumerate(data):
-            self.setItem(i, 0, QTableWidgetItem(label))
-            self.setItem(i, 1, QTableWidgetItem(text))
+        for i, (label, text, tip) in enumerate(data):
+            for j, value in enumerate((label, text)):
+                item = QTableWidgetItem(value)
+                item.setToolTip(tip)  # on the name and the value alike
+                self.setItem(i, j, item)
 
     def values(self) -> dict:
         return {self.item(i, 0).text(): self.item(i, 1).text() for i in range(self.rowCount())}
+
+    def tooltips(self) -> dict:
+        return {self.item(i, 0).text(): self.item(i, 0).toolTip() for i in range(self.rowCount())}

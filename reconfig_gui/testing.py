@@ -170,4 +170,4 @@ def tube_design(rings: int = 8, around: int = 24, bands: int = 2, sectors: int =
     return Design(garment_a=ga, garment_b=gb, settings=Settings(patches_a=bands * sectors, patches_b=bands * sectors),
                   layout_a=la, layout_b=lb, segments_a=sa, segments_b=sb, matches=matches, panels=panels,
                   ip=IPResult(status="optimal", objective=0.42, bound=0.42, gap=0.0, time_s=0.3),
-                  metrics={"R_A": 0.81, "E_rec": 0.012, "D_p": 0.034}, timings_s={"layout": 1.2, "ip": 0.3})
+                  metrics={"R_A": 0.81, "E_rec": 0.012, "D_p": 1.034}, timings_s={"layout": 1.2, "ip": 0.3})

@@ -71,9 +71,8 @@ def test_every_step_setting_has_an_editor_in_its_group_and_the_oversize_limit_ma
         for name in fields:
             editor = w.settings_panel.editors[name]
             assert box.isAncestorOf(editor), f"{name} is not in the {step} group"
-    editor = w.settings_panel.editors["max_oversize"]
-    assert editor.value() == pytest.approx(w.document.design.settings.max_oversize)
-    editor.setValue(0.05)
+    assert w.settings_panel.value("max_oversize") == pytest.approx(w.document.design.settings.max_oversize)
+    w.settings_panel.set_value("max_oversize", 0.05)
     assert w.document.design.settings.max_oversize == pytest.approx(0.05)
     assert w.document.design.stale == ["fit"]
     w.act_undo.trigger()
@@ -121,7 +120,7 @@ def test_decisions_from_keys_and_buttons_are_undoable(window, qtbot):
     table.view.setFocus()
     qtbot.keyClick(table.view, Qt.Key.Key_A)
     assert (0, 0, ACCEPTED) in {(m.a, m.b, m.status) for m in w.document.design.decisions}
-    assert "accepted" in table.model.data(table.model.index(0, 7))
+    assert "accepted" in table.model.data(table.model.index(0, 0))
     table.select_row(1)
     qtbot.mouseClick(table.findChild(QPushButton, f"button_{REJECTED}"), Qt.MouseButton.LeftButton)
     assert (1, 1, REJECTED) in {(m.a, m.b, m.status) for m in w.document.design.decisions}
@@ -172,7 +171,12 @@ def test_metrics_and_sessions(make_window, qtbot, tmp_path, monkeypatch):
     w = make_window()  # its own window: this test closes it
     w.document.reset(tube_design())
     values = w.metrics_panel.values()
-    assert values["Panels"] == "6" and "R_A (area reused)" in values
+    assert values["Panels"] == "6"
+    # Named for what they mean, the paper's symbol in the tooltip.
+    assert values["Fabric reused"] == "81.0%" and values["Panel excess"] == "3%"
+    assert values["Reconstruction error"].startswith("1.20%")
+    tips = w.metrics_panel.tooltips()
+    assert "R_A" in tips["Fabric reused"] and "D_p" in tips["Panel excess"] and "E_rec" in tips["Reconstruction error"]
     w.settings_panel.editors["beta"].setValue(2.0)
     assert w.document.is_dirty() and "*" in w.windowTitle()
     assert w.autosaver.save_now() and w.autosaver.has_recovery()
@@ -333,3 +337,43 @@ def test_match_colours_and_the_selection_follow_the_pairs_across_find_matches(wi
     solved_swatch, _ = _colours(w)
     kept = set(solved_swatch) & set(before_swatch)
     assert all(solved_swatch[p] == before_swatch[p] for p in kept)
+
+
+def test_lengths_in_the_designers_unit_areas_in_its_square_and_plain_words(window, qtbot):
+    from PySide6.QtCore import Qt as _Qt
+
+    from reconfig_gui import settings_dock
+
+    w = window
+    panel, table = w.settings_panel, w.match_table.model
+    assert w.display_units.name == "cm"  # the default
+    # Seam allowance: metres in the design, centimetres on screen, both ways.
+    assert panel.labels["seam_allowance"].text() == "Seam allowance (cm)"
+    assert panel.labels["min_edge"].text() == "Shortest panel edge (cm)"
+    assert panel.editors["seam_allowance"].value() == pytest.approx(100 * w.document.design.settings.seam_allowance)
+    panel.editors["seam_allowance"].setValue(1.5)
+    assert w.document.design.settings.seam_allowance == pytest.approx(0.015)
+    # Shares in percent.
+    assert panel.labels["max_oversize"].text().endswith("(%)")
+    assert panel.editors["max_oversize"].value() == pytest.approx(100 * w.document.design.settings.max_oversize)
+    # Areas in cm², the header says so.
+    seg = w.document.design.segments_a[w.rows[0].a]
+    from reconfig_gui.match_table import AREA_A
+
+    assert "cm²" in table.headerData(AREA_A, _Qt.Orientation.Horizontal)
+    assert table.data(table.index(0, AREA_A)) == f"{seg.area * 1e4:,.0f}"
+    # The designer's choice: millimetres, kept for the next window.
+    w.act_units["mm"].trigger()
+    assert panel.labels["seam_allowance"].text() == "Seam allowance (mm)"
+    assert panel.editors["seam_allowance"].value() == pytest.approx(15.0)
+    assert "mm²" in table.headerData(AREA_A, _Qt.Orientation.Horizontal)
+    assert w.qsettings.value("units/length") == "mm"
+    assert "mm²" in w.describe_face("A", int(w.document.design.segments_a[0].flattening.faces[0]), 0)
+    w.act_units["cm"].trigger()
+    assert w.document.design.settings.seam_allowance == pytest.approx(0.015)  # unchanged by the switch
+    # Every setting explains itself on its label as on its box, in a designer's words.
+    for name, label in panel.labels.items():
+        assert label.toolTip() and label.toolTip() == panel.editors[name].toolTip(), name
+        for jargon in ("turning distance", "paper's cost", "A2D", "log(", "Nelder"):
+            assert jargon not in label.toolTip(), (name, jargon)
+    assert all("(m)" not in settings_dock.SPECS[n][0] for n in settings_dock.SPECS)
