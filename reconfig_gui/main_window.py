@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Dict, List, Optional
 
 import numpy as np
-from PySide6.QtCore import QPoint, QSettings, Qt
+from PySide6.QtCore import QPoint, QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QActionGroup, QCursor, QKeySequence
 from PySide6.QtWidgets import (QDockWidget, QFileDialog, QLabel, QMainWindow, QMenu, QMessageBox, QProgressBar,
                                QPushButton, QSplitter, QTabWidget, QToolTip, QUndoView, QWidget)
@@ -25,7 +25,7 @@ from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
 from engine.progress import check
 
-from . import scene, session, steps, undo
+from . import layout, scene, session, steps, undo
 from . import units as units_module
 from .document import Document
 from .error_dialog import show_error
@@ -84,6 +84,8 @@ class MainWindow(QMainWindow):
         self._build_status_bar()
         self._build_actions()
         self._build_menus_and_toolbars()
+        layout.set_minimum_sizes(self)
+        layout.reset(self)
         self.autosaver = session.Autosaver(lambda: self.document.design, self.document.is_dirty,
                                            recovery_dir, autosave_ms, self)
         self.autosaver.saved.connect(lambda p: self.statusBar().showMessage(f"Autosaved to {p}", 3000))
@@ -159,7 +161,6 @@ class MainWindow(QMainWindow):
         self.bottom_tabs.addTab(self.panel_canvas, "Panels")
         self.bottom_tabs.addTab(self.log, "Log")
         self.panels_dock = self._dock("Panels and log", "panelsDock", self.bottom_tabs, B)
-        self.resizeDocks([self.panels_dock], [330], Qt.Orientation.Vertical)
 
     def show_tab(self, widget: QWidget) -> None:
         """Bring the review tab holding ``widget`` (panel canvas, log, metrics, history) forward."""
@@ -230,6 +231,8 @@ class MainWindow(QMainWindow):
         self.act_link_cameras = self._action("Link cameras", self._link_cameras_toggled, "Ctrl+L",
                                              "Turn and zoom both garments together", "linkCameras")
         self.act_link_cameras.setCheckable(True)
+        self.act_reset_layout = self._action("Reset layout", lambda: layout.reset(self), None,
+                                             "Put every panel back in its place at its default size", "resetLayout")
         self.act_make_segment = self._action(
             "Make candidate segment", self.make_candidate_segment, "Ctrl+G",
             "Add the selected patches (shift-click in Patches mode) as one candidate segment", "makeSegment")
@@ -298,7 +301,15 @@ class MainWindow(QMainWindow):
         m.addSeparator()
         for dock in (self.settings_dock, self.matches_dock, self.metrics_dock, self.panels_dock):
             m.addAction(dock.toggleViewAction())
+        m.addAction(self.act_reset_layout)
 
+        # Short toolbar words (the menus keep the full ones) so that at 1280 px wide both
+        # toolbars fit and nothing hides behind the overflow chevron.
+        for act, short in ((self.act_open["A"], "Open A"), (self.act_open["B"], "Open B"),
+                           (self.act_make_segment, "Make segment"), (self.act_export, "Export"),
+                           (self.act_mode[scene.INPUT], "Input"), (self.act_mode[scene.SEGMENTS], "Segments"),
+                           *((a, steps.TITLES[s]) for s, a in self.act_step.items())):
+            act.setIconText(short)
         tb = self.steps_toolbar = self.addToolBar("Steps")
         tb.setObjectName("stepsToolbar")
         tb.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
@@ -314,7 +325,7 @@ class MainWindow(QMainWindow):
         tb.addSeparator()
         tb.addAction(self.act_undo)
         tb.addAction(self.act_redo)
-        tb = self.addToolBar("View")
+        tb = self.view_toolbar = self.addToolBar("View")
         tb.setObjectName("viewToolbar")
         tb.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
         for act in self.act_mode.values():
@@ -970,6 +981,13 @@ class MainWindow(QMainWindow):
         name = Path(self.document.path()).name if self.document.path() else "untitled"
         dirty = "*" if self.document.is_dirty() and self.document.design is not None else ""
         self.setWindowTitle(f"{name}{dirty} — reconfig")
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        old, new = event.oldSize(), event.size()
+        if old.isValid() and (new.width() > old.width() or new.height() > old.height()):
+            # After Qt has laid the window out at its new size (it gives the views all the room).
+            QTimer.singleShot(0, lambda: layout.grow(self))
 
     # ------------------------------------------------------------------ closing
     def closeEvent(self, event) -> None:

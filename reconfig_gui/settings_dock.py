@@ -98,8 +98,9 @@ class SettingsPanel(QWidget):
             box = QGroupBox(title)
             box.setObjectName(f"settings_{step or 'export'}")
             form = QFormLayout(box)
-            # Long labels wrap rather than push the values out of a narrow dock.
-            form.setRowWrapPolicy(QFormLayout.RowWrapPolicy.WrapLongRows)
+            # Label and value side by side always; the dock's minimum width (see
+            # minimum_width) keeps both in sight.
+            form.setRowWrapPolicy(QFormLayout.RowWrapPolicy.DontWrapRows)
             for name, spec in SPECS.items():
                 if steps.step_of_field(name) == step:
                     editor = self._editor(name, spec)
@@ -125,8 +126,16 @@ class SettingsPanel(QWidget):
         self.set_units(self.units)
 
     def minimum_width(self) -> int:
-        """Wide enough for every label and its value side by side, plus the scroll bar."""
-        return self.inner.minimumSizeHint().width() + self.scroll.verticalScrollBar().sizeHint().width() + 4
+        """Wide enough for every label and its value side by side, plus the scroll bar:
+        only right once the panel is shown (before, the hint is half the real width),
+        hence :meth:`showEvent`."""
+        return (self.inner.minimumSizeHint().width() + self.scroll.verticalScrollBar().sizeHint().width()
+                + 2 * self.scroll.frameWidth() + 2)
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        # The dock then keeps at least this width: a narrower one cut the values off.
+        self.setMinimumWidth(self.minimum_width())
 
     def _factor(self, name: str) -> float:
         if name in LENGTHS:
@@ -158,6 +167,8 @@ class SettingsPanel(QWidget):
                 w.blockSignals(False)
         if self._settings is not None:
             self.show_settings(self._settings)
+        if self.isVisible():  # new labels, maybe wider ones
+            self.setMinimumWidth(self.minimum_width())
 
     def _editor(self, name: str, spec) -> QWidget:
         label, kind, lo, hi, step, decimals, tip = spec
