@@ -36,7 +36,8 @@ from .match_table import MatchTable
 from .metrics_panel import MetricsPanel
 from .open_dialog import ask_garment_file
 from .panel_canvas import PanelCanvas
-from .recent import add_recent, recent_files
+from .help_menu import HelpMenu
+from .recent import DESIGNS, add_recent, last_folder, recent_files, remember_folder
 from .settings_dock import SettingsPanel
 from .viewport import GarmentView
 from .workers import TaskRunner
@@ -205,9 +206,10 @@ class MainWindow(QMainWindow):
 
     def _build_actions(self) -> None:
         self.act_open = {s: self._action(f"Open garment {s}…", lambda _=False, s=s: self.ask_open_garment(s),
-                                         "Ctrl+O" if s == "A" else "Ctrl+Shift+O",
+                                         f"Ctrl+Shift+{s}",
                                          f"Open the mesh of garment {s}", f"open{s}") for s in SIDES}
-        self.act_open_session = self._action("Open design…", self.ask_open_session, None,
+        # Ctrl+O, the usual key for opening one's work, opens a design; garments have their own.
+        self.act_open_session = self._action("Open design…", self.ask_open_session, QKeySequence.StandardKey.Open,
                                              "Open a saved design (session)", "openSession")
         self.act_save = self._action("Save design", self.save_session, QKeySequence.StandardKey.Save,
                                      "Save the design", "save")
@@ -265,7 +267,11 @@ class MainWindow(QMainWindow):
         for s in SIDES:
             self.recent_menu[s].aboutToShow.connect(lambda s=s: self._fill_recent(s))
         m.addSeparator()
-        for act in (self.act_open_session, self.act_save, self.act_save_as):
+        m.addAction(self.act_open_session)
+        self.recent_designs_menu = m.addMenu("Open recent design")
+        self.recent_designs_menu.setObjectName("recentDesigns")
+        self.recent_designs_menu.aboutToShow.connect(self._fill_recent_designs)
+        for act in (self.act_save, self.act_save_as):
             m.addAction(act)
         m.addSeparator()
         m.addAction(self.act_export)
@@ -310,6 +316,7 @@ class MainWindow(QMainWindow):
                            (self.act_mode[scene.INPUT], "Input"), (self.act_mode[scene.SEGMENTS], "Segments"),
                            *((a, steps.TITLES[s]) for s, a in self.act_step.items())):
             act.setIconText(short)
+        self.help_menu = HelpMenu(self)
         tb = self.steps_toolbar = self.addToolBar("Steps")
         tb.setObjectName("stepsToolbar")
         tb.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
@@ -333,10 +340,21 @@ class MainWindow(QMainWindow):
 
     # ------------------------------------------------------------------ garments
     def ask_open_garment(self, side: str) -> None:
-        folder = str(Path(recent_files(self.qsettings)[0]).parent) if recent_files(self.qsettings) else ""
+        recent = recent_files(self.qsettings)
+        folder = last_folder(self.qsettings, "garments", str(Path(recent[0]).parent) if recent else "")
         chosen = ask_garment_file(self, side, folder, self.units)
         if chosen:
+            remember_folder(self.qsettings, "garments", chosen[0])
             self.open_garments({side: chosen[0]}, chosen[1])
+
+    def _fill_recent_designs(self) -> None:
+        menu = self.recent_designs_menu
+        menu.clear()
+        files = recent_files(self.qsettings, DESIGNS)
+        if not files:
+            menu.addAction("(none)").setEnabled(False)
+        for path in files:
+            menu.addAction(Path(path).name, lambda p=path: self.confirm_discard() and self.open_session(p)).setToolTip(path)
 
     def _fill_recent(self, side: str) -> None:
         menu = self.recent_menu[side]
@@ -739,7 +757,8 @@ class MainWindow(QMainWindow):
     def ask_open_session(self) -> None:
         if not self.confirm_discard():
             return
-        path, _ = QFileDialog.getOpenFileName(self, "Open design", "", session.FILE_FILTER)
+        path, _ = QFileDialog.getOpenFileName(self, "Open design", last_folder(self.qsettings, "designs"),
+                                              session.FILE_FILTER)
         if path:
             self.open_session(path)
 
@@ -755,6 +774,8 @@ class MainWindow(QMainWindow):
         self.garments = {"A": design.garment_a, "B": design.garment_b}
         self.document.reset(design, path)
         self.log.log(f"opened {path}")
+        add_recent(self.qsettings, path, DESIGNS)
+        remember_folder(self.qsettings, "designs", path)
         return True
 
     def save_session(self) -> bool:
@@ -765,7 +786,8 @@ class MainWindow(QMainWindow):
     def save_session_as(self) -> bool:
         if self.document.design is None:
             return False
-        path, _ = QFileDialog.getSaveFileName(self, "Save design", "design.json", session.FILE_FILTER)
+        start = str(Path(last_folder(self.qsettings, "designs")) / "design.json")
+        path, _ = QFileDialog.getSaveFileName(self, "Save design", start, session.FILE_FILTER)
         return bool(path) and self.save_session_to(path)
 
     def save_session_to(self, path: str) -> bool:
@@ -778,6 +800,8 @@ class MainWindow(QMainWindow):
         self.document.mark_clean()
         self.autosaver.discard()
         self.log.log(f"saved {path}")
+        add_recent(self.qsettings, path, DESIGNS)
+        remember_folder(self.qsettings, "designs", path)
         return True
 
     def offer_recovery(self) -> None:

@@ -24,3 +24,18 @@ def add_recent(settings: QSettings, path: str, key: str = "recent/garments") -> 
     items = items[:MAX_RECENT]
     settings.setValue(key, items)
     return items
+
+
+DESIGNS = "recent/designs"  # saved designs, for File > Open recent design
+
+
+def last_folder(settings: QSettings, kind: str, fallback: str = "") -> str:
+    """The folder the designer last used for ``kind`` ("designs", "garments") files, so
+    a dialog starts there and not in the program's folder."""
+    folder = str(settings.value(f"folders/{kind}", "") or "")
+    return folder if folder and Path(folder).is_dir() else fallback
+
+
+def remember_folder(settings: QSettings, kind: str, path: str) -> None:
+    p = Path(path)
+    settings.setValue(f"folders/{kind}", str((p if p.is_dir() else p.parent).resolve()))
