@@ -25,7 +25,7 @@ from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
 from engine.progress import check
 
-from . import layout, scene, session, steps, undo
+from . import layout, messages, scene, session, steps, undo
 from . import units as units_module
 from .document import Document
 from .error_dialog import show_error
@@ -39,6 +39,7 @@ from .panel_canvas import PanelCanvas
 from .help_menu import HelpMenu
 from .recent import DESIGNS, add_recent, last_folder, recent_files, remember_folder
 from .settings_dock import SettingsPanel
+from .status_notes import StatusNotes
 from .viewport import GarmentView
 from .workers import TaskRunner
 
@@ -89,7 +90,8 @@ class MainWindow(QMainWindow):
         layout.reset(self)
         self.autosaver = session.Autosaver(lambda: self.document.design, self.document.is_dirty,
                                            recovery_dir, autosave_ms, self)
-        self.autosaver.saved.connect(lambda p: self.statusBar().showMessage(f"Autosaved to {p}", 3000))
+        # Its own small label: the autosave must not overwrite a confirmation (status_notes).
+        self.autosaver.saved.connect(self.notes.autosaved)
         self.autosaver.failed.connect(self.log.log)
 
         self.document.changed.connect(self._refresh)
@@ -179,19 +181,26 @@ class MainWindow(QMainWindow):
         self.stale_label.setObjectName("staleLabel")
         self.stale_label.setStyleSheet("background: #ffd98a; color: #5a3a00; padding: 1px 6px;")
         self.stale_label.hide()
-        # The step's message is drawn inside the progress bar: changing a QLabel's text
-        # re-lays out the window, which with OpenGL viewports costs a frame per report.
+        # The step's message in a label of fixed size beside the bar (drawn inside the bar,
+        # it overlapped the bar's own percentage and was cut off). Fixed size: changing its
+        # text then does not re-lay out the window, which with OpenGL viewports costs a
+        # frame per report. Long messages are elided; the whole one is in the tooltip.
+        self.progress_label = QLabel()
+        self.progress_label.setObjectName("progressLabel")
+        self.progress_label.setFixedSize(300, bar.fontMetrics().height() + 4)
         self.progress_bar = QProgressBar()
         self.progress_bar.setObjectName("progressBar")
-        self.progress_bar.setFixedWidth(420)
+        self.progress_bar.setFixedWidth(120)
         self.progress_bar.setRange(0, 1000)
         self.progress_bar.setTextVisible(True)
+        self.progress_bar.setFormat("%p%")
         self.cancel_button = QPushButton("Cancel")
         self.cancel_button.setObjectName("cancelButton")
         self.cancel_button.clicked.connect(self.cancel_task)
-        for w in (self.stale_label, self.progress_bar, self.cancel_button):
+        self.notes = StatusNotes(bar, self)
+        for w in (self.stale_label, self.progress_label, self.progress_bar, self.cancel_button):
             bar.addPermanentWidget(w)
-        for w in (self.progress_bar, self.cancel_button):
+        for w in (self.progress_label, self.progress_bar, self.cancel_button):
             w.hide()
 
     def _action(self, text: str, slot, shortcut=None, tip: str = "", name: str = "") -> QAction:
@@ -381,10 +390,8 @@ class MainWindow(QMainWindow):
                 try:
                     out[side] = load_garment(path, units)
                 except ReconfigError as exc:
-                    # The engine's message names the problem; make sure it names the file too.
-                    text = str(exc)
-                    name = Path(path).name
-                    raise type(exc)(text if name in text else f"{name}: {text}") from exc
+                    # Which garment, which file, and the engine's reason in plain words.
+                    raise type(exc)(messages.garment_not_read(side, path, str(exc))) from exc
             return out
 
         names = " and ".join(Path(p).name for p in paths.values())
@@ -461,12 +468,13 @@ class MainWindow(QMainWindow):
 
     def _task_started(self, title: str) -> None:
         self.log.log(f"{title}…")
+        self.notes.clear_notice()  # the designer moved on; and the bar needs the room
         self._set_task_text(title)
         # Determinate from the start: the busy animation repaints the window non-stop,
         # and with OpenGL viewports every repaint composes the whole window.
         self.progress_bar.setRange(0, 1000)
         self.progress_bar.setValue(0)
-        for w in (self.progress_bar, self.cancel_button):
+        for w in (self.progress_label, self.progress_bar, self.cancel_button):
             w.show()
         self._update_actions()
 
@@ -478,12 +486,13 @@ class MainWindow(QMainWindow):
 
     def _set_task_text(self, text: str) -> None:
         self.task_text = text
-        room = self.progress_bar.width() - 50
-        shown = self.progress_bar.fontMetrics().elidedText(text, Qt.TextElideMode.ElideRight, room)
-        self.progress_bar.setFormat(shown.replace("%", "%%") + "  %p%")
+        label = self.progress_label
+        room = label.width() - label.contentsMargins().left() - label.contentsMargins().right() - 4
+        label.setText(label.fontMetrics().elidedText(text, Qt.TextElideMode.ElideRight, room))
+        label.setToolTip(text)
 
     def _task_finished(self, title: str) -> None:
-        for w in (self.progress_bar, self.cancel_button):
+        for w in (self.progress_label, self.progress_bar, self.cancel_button):
             w.hide()
         self._update_actions()
 
@@ -800,6 +809,7 @@ class MainWindow(QMainWindow):
         self.document.mark_clean()
         self.autosaver.discard()
         self.log.log(f"saved {path}")
+        self.notes.confirm(f"Saved {path}")
         add_recent(self.qsettings, path, DESIGNS)
         remember_folder(self.qsettings, "designs", path)
         return True
@@ -884,7 +894,7 @@ class MainWindow(QMainWindow):
                 notes = "; ".join(getattr(r, "notes", []) or [])
                 pages = f", {r.pages} page(s)" if getattr(r, "pages", 0) else ""
                 self.log.log(f"exported {getattr(r, 'fmt', '?')}: {files}{pages}" + (f" ({notes})" if notes else ""))
-            self.statusBar().showMessage(f"Exported {len(results)} file(s) to {folder}", 8000)
+            self.notes.confirm(f"Exported {len(results)} file(s) to {folder}")
 
         self.runner.run("Export", job, done)
 

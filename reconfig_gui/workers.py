@@ -18,6 +18,8 @@ from superqt.utils import create_worker
 from engine.errors import Cancelled, ReconfigError
 from engine.progress import CancelToken
 
+from . import messages
+
 # At most one progress report per this many seconds reaches the GUI thread.
 PROGRESS_INTERVAL_S = 0.25
 
@@ -104,9 +106,9 @@ class TaskRunner(QObject):
             return
         details = "".join(traceback.format_exception(exc))
         if isinstance(exc, ReconfigError):
-            message = str(exc)  # written by the engine for the designer to read
+            message = messages.plain(str(exc))  # the engine's words, less any Python names
         else:
-            message = f"{self._title} failed: {exc.__class__.__name__}: {exc}"
+            message = messages.unexpected(self._title, exc)
         self.failed.emit(self._title, message, details)
 
     def _finished(self) -> None:

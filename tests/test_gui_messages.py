@@ -1,0 +1,95 @@
+"""Messages a designer reads: reading errors in plain words naming the garment and the
+file, confirmations that the autosave and hovering do not overwrite, and progress text
+that fits beside its bar."""
+
+import threading
+
+import pytest
+
+pytest.importorskip("pyvistaqt")
+
+from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
+
+from reconfig_gui import messages, scene  # noqa: E402
+from reconfig_gui.testing import tube_design  # noqa: E402
+
+pytestmark = pytest.mark.gui
+
+
+@pytest.fixture
+def window(shared_window, qtbot):
+    w = shared_window
+    qtbot.waitUntil(lambda: not w.runner.busy())
+    w.set_mode(scene.INPUT)
+    w.document.reset(tube_design())
+    w.notes.clear_notice()
+    return w
+
+
+def test_plain_messages_drop_python_names():
+    assert messages.plain("x.obj: cannot be read (ValueError: string or file could not be read)") == \
+        "x.obj: cannot be read (string or file could not be read)"
+    assert messages.plain("numpy.linalg.LinAlgError: singular matrix") == "singular matrix"
+    assert messages.plain("Seam allowance: 2 cm is too wide") == "Seam allowance: 2 cm is too wide"
+
+
+def test_a_bad_garment_file_is_explained_without_python_names(window, qtbot, tmp_path):
+    w = window
+    bad = tmp_path / "broken_skirt.obj"
+    bad.write_text("v 1 2\nv x y z\nf 1 2 3\n")  # what a truncated export looks like
+    with qtbot.waitSignal(w.runner.failed, timeout=30000):
+        w.open_garments({"A": str(bad)})
+    box = next(b for b in QApplication.topLevelWidgets() if isinstance(b, QMessageBox) and b.isVisible())
+    text = box.text()
+    box.close()
+    assert text.startswith("Could not read garment A from broken_skirt.obj: the file is not a valid OBJ mesh ("), text
+    assert "Error" not in text and "Traceback" not in text, text
+    assert "ValueError" in box.detailedText()  # the technical report is still there on request
+
+
+def test_confirmations_stay_visible_through_autosave_and_hover(window, qtbot, tmp_path):
+    w = window
+    with qtbot.waitSignal(w.runner.finished, timeout=60000):
+        w.export(str(tmp_path / "out"), ["svg"])
+    notice = w.notes.notice
+    assert notice.isVisible() and w.notes.full_notice.startswith("Exported 1 file(s) to")
+    # An autosave and a hover over a garment come next: the confirmation stays.
+    w.settings_panel.set_value("beta", 2.5)
+    assert w.autosaver.save_now()
+    assert w.notes.autosave.isVisible() and w.notes.autosave.text().startswith("Autosaved")
+    faces = scene.face_rows(w.document.design, "A", w.rows)
+    w._on_face_hovered("A", int((faces == 0).nonzero()[0][0]), 0)
+    assert w.statusBar().currentMessage().startswith("Garment A")
+    assert notice.isVisible() and w.notes.full_notice.startswith("Exported")
+    # Saving confirms the same way.
+    path = tmp_path / "saved.json"
+    assert w.save_session_to(str(path))
+    assert w.notes.full_notice == f"Saved {path}" == notice.toolTip()
+
+
+def test_progress_text_fits_beside_its_bar(window, qtbot):
+    w = window
+    release = threading.Event()
+    long = "rebuilding both garments from the panels, " * 6
+
+    def job(progress, cancel):
+        progress(0.4, long)
+        release.wait(20)
+        return None
+
+    w.run_task("A step with a long message", job)
+    label, bar = w.progress_label, w.progress_bar
+    try:
+        qtbot.waitUntil(lambda: label.toolTip().endswith(long), timeout=10000)
+        qtbot.waitUntil(lambda: bar.value() == 400, timeout=5000)
+        assert label.isVisible() and bar.isVisible()
+        # The text fits its label (elided, whole in the tooltip) and does not cover the bar.
+        assert label.fontMetrics().horizontalAdvance(label.text()) <= label.contentsRect().width()
+        assert label.text().endswith("…") and label.text().startswith("A step with a long message: rebuilding")
+        assert not label.geometry().intersects(bar.geometry())
+        assert bar.text() == "40%"  # the bar shows its percentage only
+        assert w.statusBar().rect().contains(label.geometry()) and w.statusBar().rect().contains(bar.geometry())
+    finally:
+        release.set()
+    qtbot.waitUntil(lambda: not w.runner.busy(), timeout=10000)
+    assert not label.isVisible() and not bar.isVisible()
