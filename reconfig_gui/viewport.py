@@ -15,7 +15,7 @@ import pyvista as pv
 import vtk
 from pyvistaqt import QtInteractor
 from PySide6.QtCore import QPoint, Qt, QTimer, Signal
-from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
 
 from . import colors
 
@@ -42,6 +42,10 @@ class GarmentView(QWidget):
         self._title = QLabel(title)
         self._title.setAlignment(Qt.AlignmentFlag.AlignCenter)
         self._title.setStyleSheet("font-weight: bold; padding: 2px;")
+        # The title must not set the view's minimum width: two long garment names made
+        # the window wider than a 1280 px screen. It is elided to the view's width instead.
+        self._title.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
+        self._full_title = title
         # auto_update=False: no 5 fps render timer; we render when something changes.
         self.plotter = QtInteractor(self, auto_update=False)
         self.plotter.set_background(colors.BACKGROUND)
@@ -79,10 +83,20 @@ class GarmentView(QWidget):
 
     # -- content -------------------------------------------------------------------
     def set_title(self, text: str) -> None:
-        self._title.setText(text)
+        self._full_title = text
+        self._title.setToolTip(text)
+        self._elide_title()
+
+    def _elide_title(self) -> None:
+        room = max(self.width() - 8, 20)
+        self._title.setText(self._title.fontMetrics().elidedText(self._full_title, Qt.TextElideMode.ElideMiddle, room))
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        self._elide_title()
 
     def title(self) -> str:
-        return self._title.text()
+        return self._full_title
 
     def has_mesh(self) -> bool:
         return self._mesh is not None

@@ -68,6 +68,12 @@ def _check_readable(w):
 def test_the_window_is_usable_at_1280_by_800_and_keeps_its_docks_when_resized(make_window, qtbot):
     w = make_window()
     w.document.reset(tube_design())
+    w.set_mode("segments")  # the longest view titles: "A: tube_skirt — Matched segments (384 faces)"
+    QTest.qWait(100)
+    # Nothing (docks' minimums, long garment names in the view titles) makes the window
+    # wider or taller than the screen it is made for.
+    assert w.minimumSizeHint().width() <= 1280 and w.minimumSizeHint().height() <= 800
+    assert w.minimumSize().width() <= 1280
     _resize(w, 1280, 800)
     w.grab().save(str(SHOTS / "reconfig_1280x800.png"))
     _check_readable(w)

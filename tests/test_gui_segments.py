@@ -64,7 +64,7 @@ def test_hover_names_match_area_and_distance(window, qtbot):
     row = w.rows[1]
     seg = w.document.design.segments_a[row.a]
     assert "match 2" in text and f"segment A{row.a}" in text
-    assert f"D = {row.distance:.3f}" in text
+    assert f"shape difference {row.distance:.3f}" in text
     assert f"{seg.area * 1e4:.0f} cm²" in text
     # in Patches mode the patch and its own area come first
     w.set_mode(scene.PATCHES)
