@@ -25,7 +25,7 @@ from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
 from engine.progress import check
 
-from . import layout, messages, scene, session, steps, undo
+from . import history, layout, messages, scene, session, steps, undo
 from . import units as units_module
 from .document import Document
 from .error_dialog import show_error
@@ -771,7 +771,7 @@ class MainWindow(QMainWindow):
         if path:
             self.open_session(path)
 
-    def open_session(self, path: str) -> bool:
+    def open_session(self, path: str, offer_history: bool = True) -> bool:
         if self.runner.busy():
             self.statusBar().showMessage(f"Wait for '{self.runner.title()}' to finish or cancel it.", 5000)
             return False
@@ -782,10 +782,47 @@ class MainWindow(QMainWindow):
             return False
         self.garments = {"A": design.garment_a, "B": design.garment_b}
         self.document.reset(design, path)
+        self.undo_view.setEmptyLabel("(opened)")
         self.log.log(f"opened {path}")
         add_recent(self.qsettings, path, DESIGNS)
         remember_folder(self.qsettings, "designs", path)
+        steps_kept = history.count(path)
+        if offer_history and steps_kept:
+            answer = QMessageBox.question(
+                self, "Restore the undo history?",
+                f"This design was saved with its last {steps_kept} step(s) of undo history.\n"
+                "Restore them, so that Undo can go back through them?",
+                QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No)
+            if answer == QMessageBox.StandardButton.Yes:
+                self.restore_history(path)
         return True
+
+    def restore_history(self, path: str) -> int:
+        """Rebuild the undo stack from the history saved beside ``path`` (history.py);
+        the open design stays the current one. Returns the number of steps restored."""
+        try:
+            saved = history.load(path)
+        except (OSError, ValueError, ReconfigError) as exc:
+            self.log.log(f"undo history of {path} not restored: {messages.plain(str(exc))}")
+            return 0
+        if not saved:
+            return 0
+        current = self.document.design
+        stack = self.document.undo_stack
+        stack.clear()
+        # One redraw at the end, not one per step pushed.
+        self.document.blockSignals(True)
+        try:
+            for i, (text, before) in enumerate(saved):
+                after = saved[i + 1][1] if i + 1 < len(saved) else current
+                stack.push(undo.DesignCommand(self.document, after, text, old=before))
+        finally:
+            self.document.blockSignals(False)
+        stack.setClean()
+        self.undo_view.setEmptyLabel("(oldest step kept)")
+        self.document.changed.emit()
+        self.log.log(f"restored {len(saved)} undo step(s) saved with {path}")
+        return len(saved)
 
     def save_session(self) -> bool:
         if not self.document.path():
@@ -803,8 +840,12 @@ class MainWindow(QMainWindow):
         try:
             session.save_session(self.document.design, path)
         except (OSError, ValueError, ReconfigError) as exc:
-            show_error(self, "Cannot save the design", f"{path}: {exc}", traceback.format_exc())
+            show_error(self, "Cannot save the design", f"{path}: {messages.plain(str(exc))}", traceback.format_exc())
             return False
+        try:  # the undo history beside it, for the next time it is opened
+            history.save(path, history.steps_of(self.document.undo_stack))
+        except (OSError, ValueError, ReconfigError) as exc:
+            self.log.log(f"the undo history was not saved with {path}: {messages.plain(str(exc))}")
         self.document.set_path(path)
         self.document.mark_clean()
         self.autosaver.discard()

@@ -17,10 +17,13 @@ MERGE_SETTING = 1
 class DesignCommand(QUndoCommand):
     """Replace the document's design with ``new``; undo puts the previous one back."""
 
-    def __init__(self, document: Document, new: Optional[Design], text: str, merge_key: Optional[str] = None):
+    def __init__(self, document: Document, new: Optional[Design], text: str, merge_key: Optional[str] = None,
+                 old: Optional[Design] = None):
         super().__init__(text)
         self._doc = document
-        self._old = document.design
+        # ``old``: the design before the step when it is not the open one (a history
+        # read back from disk, see history.py).
+        self._old = document.design if old is None else old
         self._new = new
         self._merge_key = merge_key
 

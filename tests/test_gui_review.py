@@ -185,8 +185,13 @@ def test_metrics_and_sessions(make_window, qtbot, tmp_path, monkeypatch):
     assert not w.document.is_dirty() and "*" not in w.windowTitle()
     assert not w.autosaver.has_recovery()
     w.document.reset(tube_design(n_matches=2))
+    # The design was saved with one step of history (the beta edit): the window offers it.
+    offered = []
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: offered.append(a[1]) or QMessageBox.StandardButton.No)
     assert w.open_session(str(path))
+    assert offered == ["Restore the undo history?"]
     assert w.document.design.settings.beta == 2.0 and len(w.rows) == 6
+    assert not w.document.undo_stack.canUndo()  # declined: nothing to undo
     # Closing over unsaved work asks; Cancel keeps the window open.
     w.settings_panel.editors["beta"].setValue(3.0)
     asked = []
@@ -377,3 +382,41 @@ def test_lengths_in_the_designers_unit_areas_in_its_square_and_plain_words(windo
         for jargon in ("turning distance", "paper's cost", "A2D", "log(", "Nelder"):
             assert jargon not in label.toolTip(), (name, jargon)
     assert all("(m)" not in settings_dock.SPECS[n][0] for n in settings_dock.SPECS)
+
+
+def test_the_undo_history_is_saved_with_the_design_and_offered_after_reopening(make_window, qtbot, tmp_path,
+                                                                               monkeypatch):
+    from reconfig_gui import history
+
+    w = make_window()
+    w.document.reset(tube_design())
+    first = w.document.design
+    w.settings_panel.editors["beta"].setValue(2.0)
+    w.match_table.select_row(1)
+    w.match_table.request(REJECTED)
+    path = tmp_path / "skirt-top.json"
+    assert w.save_session_to(str(path))
+    assert history.folder_for(str(path)).is_dir() and history.count(str(path)) == 2
+    w.document.reset(tube_design(n_matches=2))
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Yes)
+    assert w.open_session(str(path))
+    # The History tab lists the steps of the last session; undo walks back through them.
+    names = [w.undo_view.model().data(w.undo_view.model().index(i, 0)) for i in range(w.undo_view.model().rowCount())]
+    assert names[1:] == ["Set beta = 2.0", "Reject A1–B1"], names
+    assert not w.document.is_dirty()  # as saved
+    assert (1, 1, REJECTED) in {(m.a, m.b, m.status) for m in w.document.design.decisions}
+    w.act_undo.trigger()
+    assert not w.document.design.decisions and w.document.design.settings.beta == 2.0
+    w.act_undo.trigger()
+    assert w.document.design.settings.beta == first.settings.beta
+    assert w.document.is_dirty()
+    w.act_redo.trigger()
+    w.act_redo.trigger()
+    assert not w.document.is_dirty()
+    # A design file written again elsewhere (here: by hand) has lost its history: not offered.
+    from engine.design_io import save_design
+
+    save_design(tube_design(n_matches=3), path)
+    assert history.count(str(path)) == 0
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: pytest.fail("offered a stale history"))
+    assert w.open_session(str(path)) and len(w.rows) == 3 and not w.document.undo_stack.canUndo()

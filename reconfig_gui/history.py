@@ -1,0 +1,99 @@
+"""The undo history, kept beside a saved design so it can be offered after reopening.
+
+A design file holds one design. Its history is the designs before each undoable step,
+written to a folder next to it (``skirt.json`` -> ``skirt.history/``): an index with
+each step's name and the file of the design before it, plus a fingerprint of the saved
+design file so a history is offered only with the very file it was saved with (a design
+written again by the command line or another program has lost its history). Only the
+last MAX_STEPS steps are kept: each is a whole design, garments included.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+from pathlib import Path
+from typing import List, Optional, Tuple
+
+from engine.design_io import load_design, save_design
+from engine.model import Design
+
+MAX_STEPS = 10
+INDEX = "index.json"
+VERSION = 1
+
+
+def folder_for(design_path: str) -> Path:
+    p = Path(design_path)
+    name = p.name[: -len(".json")] if p.name.endswith(".json") else p.name
+    return p.with_name(name + ".history")
+
+
+def _fingerprint(path: str) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def steps_of(stack) -> List[Tuple[str, Design]]:
+    """(step name, design before it) for the done steps of a QUndoStack of DesignCommands,
+    oldest first, the last MAX_STEPS only."""
+    out = []
+    for i in range(stack.index()):
+        cmd = stack.command(i)
+        before = getattr(cmd, "_old", None)
+        if isinstance(before, Design):
+            out.append((cmd.text(), before))
+    return out[-MAX_STEPS:]
+
+
+def save(design_path: str, steps: List[Tuple[str, Design]]) -> Path:
+    """Write ``steps`` beside the (already written) design file; no steps: remove the folder."""
+    folder = folder_for(design_path)
+    if not steps:
+        shutil.rmtree(folder, ignore_errors=True)
+        return folder
+    tmp = folder.with_name(folder.name + ".tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir(parents=True)
+    entries = []
+    for i, (text, before) in enumerate(steps):
+        name = f"{i:03d}.json"
+        save_design(before, tmp / name)
+        entries.append({"text": text, "before": name})
+    index = {"version": VERSION, "design": Path(design_path).name, "fingerprint": _fingerprint(design_path),
+             "steps": entries}
+    (tmp / INDEX).write_text(json.dumps(index, indent=1))
+    # Swap in whole: a crash while writing leaves the previous history, not half of one.
+    old = folder.with_name(folder.name + ".old")
+    shutil.rmtree(old, ignore_errors=True)
+    if folder.exists():
+        os.replace(folder, old)
+    os.replace(tmp, folder)
+    shutil.rmtree(old, ignore_errors=True)
+    return folder
+
+
+def count(design_path: str) -> int:
+    """How many steps a history beside ``design_path`` offers (0: none, or not for this file)."""
+    index = _index(design_path)
+    return len(index["steps"]) if index else 0
+
+
+def _index(design_path: str) -> Optional[dict]:
+    try:
+        index = json.loads((folder_for(design_path) / INDEX).read_text())
+        if index.get("version") != VERSION or index.get("fingerprint") != _fingerprint(design_path):
+            return None
+        return index
+    except (OSError, ValueError, AttributeError):
+        return None
+
+
+def load(design_path: str) -> List[Tuple[str, Design]]:
+    """The steps saved with this design file, oldest first ([] when none or stale)."""
+    index = _index(design_path)
+    if not index:
+        return []
+    folder = folder_for(design_path)
+    return [(e["text"], load_design(folder / e["before"])) for e in index["steps"]]
