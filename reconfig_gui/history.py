@@ -4,8 +4,12 @@ A design file holds one design. Its history is the designs before each undoable 
 written to a folder next to it (``skirt.json`` -> ``skirt.history/``): an index with
 each step's name and the file of the design before it, plus a fingerprint of the saved
 design file so a history is offered only with the very file it was saved with (a design
-written again by the command line or another program has lost its history). Only the
-last MAX_STEPS steps are kept: each is a whole design, garments included.
+written again by the command line or another program has lost its history).
+
+Each step is a whole design, garments included (about 17 MB and 1.4 s to write for the
+bundled pair), so only the last MAX_STEPS are kept, and a design already written by an
+earlier save is linked into the new history instead of written again: a save writes
+only the steps made since the last one.
 """
 
 from __future__ import annotations
@@ -15,12 +19,15 @@ import json
 import os
 import shutil
 from pathlib import Path
-from typing import List, Optional, Tuple
+from typing import Dict, List, Optional, Tuple
 
 from engine.design_io import load_design, save_design
 from engine.model import Design
 
-MAX_STEPS = 10
+MAX_STEPS = 5
+# id(design) -> (the design, the file it was last written to). The design is held so
+# that its id is not reused by another object while the entry exists.
+_written: Dict[int, Tuple[Design, Path]] = {}
 INDEX = "index.json"
 VERSION = 1
 
@@ -59,7 +66,7 @@ def save(design_path: str, steps: List[Tuple[str, Design]]) -> Path:
     entries = []
     for i, (text, before) in enumerate(steps):
         name = f"{i:03d}.json"
-        save_design(before, tmp / name)
+        _write_or_link(before, tmp / name)
         entries.append({"text": text, "before": name})
     index = {"version": VERSION, "design": Path(design_path).name, "fingerprint": _fingerprint(design_path),
              "steps": entries}
@@ -71,7 +78,21 @@ def save(design_path: str, steps: List[Tuple[str, Design]]) -> Path:
         os.replace(folder, old)
     os.replace(tmp, folder)
     shutil.rmtree(old, ignore_errors=True)
+    _written.clear()  # the files of earlier histories are gone or superseded
+    for entry, (_, before) in zip(entries, steps):
+        _written[id(before)] = (before, folder / entry["before"])
     return folder
+
+
+def _write_or_link(design: Design, target: Path) -> None:
+    known = _written.get(id(design))
+    if known is not None and known[0] is design and known[1].is_file():
+        try:
+            os.link(known[1], target)  # the old folder is removed afterwards: the link keeps the data
+            return
+        except OSError:
+            pass  # another file system: write it again
+    save_design(design, target)
 
 
 def count(design_path: str) -> int:

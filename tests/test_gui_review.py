@@ -420,3 +420,31 @@ def test_the_undo_history_is_saved_with_the_design_and_offered_after_reopening(m
     assert history.count(str(path)) == 0
     monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: pytest.fail("offered a stale history"))
     assert w.open_session(str(path)) and len(w.rows) == 3 and not w.document.undo_stack.canUndo()
+
+
+def test_a_second_save_writes_only_the_new_steps_of_the_history(tmp_path, monkeypatch):
+    from reconfig_gui import history
+
+    designs = [tube_design(n_matches=k) for k in (1, 2, 3)]
+    path = tmp_path / "d.json"
+    from engine.design_io import save_design
+
+    save_design(designs[2], path)
+    history.save(str(path), [("one", designs[0])])
+    written = []
+    real = history.save_design
+    monkeypatch.setattr(history, "save_design", lambda d, p: written.append(d) or real(d, p))
+    save_design(designs[2], path)
+    history.save(str(path), [("one", designs[0]), ("two", designs[1])])
+    assert written == [designs[1]]  # the first step was linked, not written again
+    assert [len(d.matches) for _, d in history.load(str(path))] == [1, 2]
+    # Only the last MAX_STEPS of a long session are kept (a real undo stack of the window's commands).
+    from reconfig_gui import undo
+    from reconfig_gui.document import Document
+
+    doc = Document()
+    doc.reset(designs[0])
+    for i in range(history.MAX_STEPS + 3):
+        undo.push(doc, tube_design(n_matches=1 + i % 5), f"step {i}")
+    names = [t for t, _ in history.steps_of(doc.undo_stack)]
+    assert names == [f"step {i}" for i in range(3, history.MAX_STEPS + 3)]
