@@ -64,6 +64,24 @@ def reset(w) -> None:
                   Qt.Orientation.Vertical)
 
 
+# When the window shrinks so far that the 3D views keep less than this share of its width,
+# the docks give back what they hold beyond their default share.
+VIEWS_MIN_SHARE = 0.4
+
+
+def shrink(w) -> None:
+    """After the window shrank: if the views are squeezed, docks wider or taller than
+    their default share come back to it (a layout made on a big screen, shown on a laptop)."""
+    central = w.centralWidget()
+    if central is None or central.width() >= VIEWS_MIN_SHARE * w.width():
+        return
+    size = _sizes(w)
+    wide = [(d, size[k]) for d, k in ((w.settings_dock, "settings"), (w.matches_dock, "review"))
+            if d.isVisible() and not d.isFloating() and d.width() > size[k]]
+    if wide:
+        w.resizeDocks([d for d, _ in wide], [s for _, s in wide], Qt.Orientation.Horizontal)
+
+
 def grow(w) -> None:
     """After the window grew: docks smaller than their default share grow to it; docks
     the designer made bigger stay as they are."""

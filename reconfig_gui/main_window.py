@@ -108,8 +108,8 @@ class MainWindow(QMainWindow):
         if geometry is not None:
             self.restoreGeometry(geometry)
         state = self.qsettings.value("window/state")
-        if state is not None:
-            self.restoreState(state)
+        # A saved layout is the designer's; without one, lay out once shown (showEvent).
+        self._layout_pending = state is None or not self.restoreState(state)
         self._refresh()
 
     # ------------------------------------------------------------------ building
@@ -891,7 +891,8 @@ class MainWindow(QMainWindow):
         design = self.document.design
         if design is None or not design.panels:
             return
-        folder = str(self.qsettings.value("export/folder", "") or "")
+        # The last export folder; before any export, the designs' folder (not the program's).
+        folder = str(self.qsettings.value("export/folder", "") or "") or last_folder(self.qsettings, "designs")
         dialog = ExportDialog(FORMATS, folder, self, design=design)
         self.export_dialog = dialog
         paper = str(self.qsettings.value("export/paper", "a4") or "a4")
@@ -1060,9 +1061,18 @@ class MainWindow(QMainWindow):
     def resizeEvent(self, event) -> None:
         super().resizeEvent(event)
         old, new = event.oldSize(), event.size()
+        # After Qt has laid the window out at its new size (it gives or takes the views' room only).
         if old.isValid() and (new.width() > old.width() or new.height() > old.height()):
-            # After Qt has laid the window out at its new size (it gives the views all the room).
             QTimer.singleShot(0, lambda: layout.grow(self))
+        elif old.isValid() and new.width() < old.width():
+            QTimer.singleShot(0, lambda: layout.shrink(self))
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        if self._layout_pending:
+            # The first layout at the size the window is shown at, not the one it was built at.
+            self._layout_pending = False
+            QTimer.singleShot(0, lambda: layout.reset(self))
 
     # ------------------------------------------------------------------ closing
     def closeEvent(self, event) -> None:

@@ -89,7 +89,7 @@ class GarmentView(QWidget):
 
     def _elide_title(self) -> None:
         room = max(self.width() - 8, 20)
-        self._title.setText(self._title.fontMetrics().elidedText(self._full_title, Qt.TextElideMode.ElideMiddle, room))
+        self._title.setText(self._title.fontMetrics().elidedText(self._full_title, Qt.TextElideMode.ElideRight, room))
 
     def resizeEvent(self, event) -> None:
         super().resizeEvent(event)
