@@ -77,12 +77,16 @@ def test_the_window_is_usable_at_1280_by_800_and_keeps_its_docks_when_resized(ma
     _resize(w, 1280, 800)
     w.grab().save(str(SHOTS / "reconfig_1280x800.png"))
     _check_readable(w)
+    # Laid out at the size it was shown at: the 3D views keep a good share.
+    assert w.centralWidget().width() >= 0.4 * w.width()
     # Larger, then small again: the docks are still there and readable.
     _resize(w, 1800, 1100)
     # The docks take their share of the new room (layout.grow), not the views alone.
     qtbot.waitUntil(lambda: w.settings_dock.width() >= 360 and w.matches_dock.width() >= 0.28 * 1800, timeout=5000)
     _check_readable(w)
     _resize(w, 1280, 800)
+    # Small again: the docks that grew give the views their share back (layout.shrink).
+    qtbot.waitUntil(lambda: w.centralWidget().width() >= 0.4 * w.width(), timeout=5000)
     _check_readable(w)
     # Squeeze the review column, then grow the window: it gets its share back.
     w.resizeDocks([w.matches_dock], [w.matches_dock.minimumWidth()], Qt.Orientation.Horizontal)
