@@ -121,7 +121,7 @@ class ExportDialog(QDialog):
     preview_ready = Signal(object)
     printed = Signal(int)
 
-    def __init__(self, formats, folder: str = "", parent: Optional[QWidget] = None, design=None):
+    def __init__(self, formats, folder: str = "", parent: Optional[QWidget] = None, design=None, units=None):
         super().__init__(parent)
         self.setObjectName("exportDialog")
         self.setWindowTitle("Export templates")
@@ -132,7 +132,13 @@ class ExportDialog(QDialog):
         self._pending_print = None
         self.last_error = ""
         self.checks: Dict[str, QCheckBox] = {}
-        seam_cm = 100 * float(getattr(getattr(design, "settings", None), "seam_allowance", 0.01) or 0.0)
+        seam_m = float(getattr(getattr(design, "settings", None), "seam_allowance", 0.01) or 0.0)
+        # The seam allowance and the fabric width in the window's length unit (the settings
+        # show the same seam allowance); paper sizes and margins stay in mm, as printers say.
+        from . import units as units_module
+
+        self.units = u = units or units_module.get(units_module.DEFAULT)
+        fine = {"cm": 2, "mm": 1, "in": 3}.get(u.name, 2)
 
         # formats
         fmt_box = QGroupBox("Formats")
@@ -161,8 +167,9 @@ class ExportDialog(QDialog):
         self.orientation.addItems(["Portrait", "Landscape"])
         self.margin = _spin(0, 50, 10, 1, 1, " mm", "margin")
         self.overlap = _spin(0, 30, 10, 1, 1, " mm", "overlap")
-        self.seam = _spin(0, 5, seam_cm, 0.1, 2, " cm", "seamAllowance")
-        self.fabric_width = _spin(20, 300, 150, 5, 0, " cm", "fabricWidth")
+        self.seam = _spin(0, u.length(0.05), u.length(seam_m), u.length(0.001), fine, f" {u.name}", "seamAllowance")
+        self.fabric_width = _spin(u.length(0.2), u.length(3.0), u.length(1.5), u.length(0.05), max(fine - 2, 0),
+                                  f" {u.name}", "fabricWidth")
         self.scale_x = _spin(0.8, 1.2, 1.0, 0.001, 3, "", "scaleX")
         self.scale_y = _spin(0.8, 1.2, 1.0, 0.001, 3, "", "scaleY")
         for s in (self.scale_x, self.scale_y):
@@ -251,7 +258,8 @@ class ExportDialog(QDialog):
         return ExportOptions(
             paper=paper or self.paper_text(), landscape=self.orientation.currentIndex() == 1,
             margin_mm=self.margin.value(), overlap_mm=self.overlap.value(),
-            seam_allowance_m=self.seam.value() / 100.0, fabric_width_mm=self.fabric_width.value() * 10.0,
+            seam_allowance_m=self.units.to_metres(self.seam.value()),
+            fabric_width_mm=1000.0 * self.units.to_metres(self.fabric_width.value()),
             scale_x=self.scale_x.value(), scale_y=self.scale_y.value())
 
     def set_paper(self, key: str) -> None:

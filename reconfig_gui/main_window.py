@@ -893,7 +893,7 @@ class MainWindow(QMainWindow):
             return
         # The last export folder; before any export, the designs' folder (not the program's).
         folder = str(self.qsettings.value("export/folder", "") or "") or last_folder(self.qsettings, "designs")
-        dialog = ExportDialog(FORMATS, folder, self, design=design)
+        dialog = ExportDialog(FORMATS, folder, self, design=design, units=self.display_units)
         self.export_dialog = dialog
         paper = str(self.qsettings.value("export/paper", "a4") or "a4")
         if dialog.paper.findData(paper) >= 0:

@@ -374,6 +374,18 @@ def test_lengths_in_the_designers_unit_areas_in_its_square_and_plain_words(windo
     assert "mm²" in table.headerData(AREA_A, _Qt.Orientation.Horizontal)
     assert w.qsettings.value("units/length") == "mm"
     assert "mm²" in w.describe_face("A", int(w.document.design.segments_a[0].flattening.faces[0]), 0)
+    # The export dialog speaks the same unit for the same seam allowance.
+    from engine.export import FORMATS
+    from reconfig_gui.export_dialog import ExportDialog
+
+    dialog = ExportDialog(FORMATS, "", w, design=w.document.design, units=w.display_units)
+    try:
+        assert dialog.seam.suffix() == " mm" and dialog.seam.value() == pytest.approx(15.0)
+        dialog.seam.setValue(12.0)
+        assert dialog.options().seam_allowance_m == pytest.approx(0.012)
+        assert dialog.fabric_width.suffix() == " mm" and dialog.options().fabric_width_mm == pytest.approx(1500.0)
+    finally:
+        dialog.done(0)
     w.act_units["cm"].trigger()
     assert w.document.design.settings.seam_allowance == pytest.approx(0.015)  # unchanged by the switch
     # Every setting explains itself on its label as on its box, in a designer's words.
