@@ -31,10 +31,10 @@ MEASURES = (
      "How much larger the panels are than the regions they cover, on average; the excess is "
      "folded in as seam allowance. Lower is better. (The paper's D_p, panel distortion, is "
      "1 + this excess.)"),
-    ("E_rec", "Reconstruction error", lambda v, u: f"{_percent(v, 2)} of the garment's size",
+    ("E_rec", "Reconstruction error", lambda v, u: f"{_percent(v, 2)} of size",
      "How far the garments sewn from the panels are from the originals, on average, as a share "
      "of the garment's size (its bounding-box diagonal). Lower is better. (The paper's E_rec.)"),
-    ("E_rec_worn", "Reconstruction error, as worn", lambda v, u: f"{_percent(v, 2)} of the garment's size",
+    ("E_rec_worn", "Reconstruction error, as worn", lambda v, u: f"{_percent(v, 2)} of size",
      "The same, with each panel's excess folded in as it is when worn (E_rec_worn)."),
     ("R_D", "Area difference of the garments", lambda v, u: _percent(v),
      "How different the two garments' surface areas are, relative to the larger (the paper's R_D)."),
@@ -48,8 +48,10 @@ MEASURES = (
 # Shown elsewhere or not for reading: the panel count (its own row), per-panel details,
 # the per-garment reconstruction errors (the mean says it).
 HIDDEN = {"n_panels", "panels", "per_panel", "E_rec_a", "E_rec_b", "E_rec_worn_a", "E_rec_worn_b"}
-STEP_NAMES = {"layout": "Decompose", "decompose": "Decompose", "ip": "Find matches", "match": "Find matches",
-              "fit": "Fit panels", "panels": "Fit panels"}
+STEP_NAMES = {"layout": "Decompose", "decompose": "Decompose", "segments": "Candidate regions",
+              "distance": "Comparing shapes", "ip": "Find matches", "match": "Find matches",
+              "fit": "Fit panels", "panels": "Fit panels", "reconstruct": "Rebuilding the garments",
+              "total": "All steps"}
 
 
 def _fmt(value) -> str:
