@@ -18,10 +18,14 @@ import hashlib
 import json
 import os
 import shutil
+import threading
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
+from PySide6.QtCore import QObject, Signal
+
 from engine.design_io import load_design, save_design
+from engine.errors import ReconfigError
 from engine.model import Design
 
 MAX_STEPS = 5
@@ -118,3 +122,35 @@ def load(design_path: str) -> List[Tuple[str, Design]]:
         return []
     folder = folder_for(design_path)
     return [(e["text"], load_design(folder / e["before"])) for e in index["steps"]]
+
+
+class BackgroundWriter(QObject):
+    """Writes histories in a thread of its own: a step of a real design takes a second or
+    more to write, and Save must not freeze the window for them. Designs are immutable,
+    so the thread reads them safely; one history is written at a time (a lock), and
+    :meth:`wait` lets an Open or the window's close finish a pending one first."""
+
+    failed = Signal(str)  # a message for the log, delivered on the GUI thread
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self._lock = threading.Lock()
+        self._threads: List[threading.Thread] = []
+
+    def submit(self, design_path: str, steps: List[Tuple[str, Design]]) -> None:
+        def run():
+            with self._lock:
+                try:
+                    save(design_path, steps)
+                except (OSError, ValueError, ReconfigError) as exc:
+                    self.failed.emit(f"the undo history was not saved with {design_path}: {exc}")
+
+        self._threads = [t for t in self._threads if t.is_alive()]
+        thread = threading.Thread(target=run, name="reconfig-history", daemon=True)
+        self._threads.append(thread)
+        thread.start()
+
+    def wait(self, timeout_s: float = 120.0) -> None:
+        for thread in list(self._threads):
+            thread.join(timeout_s)
+        self._threads = [t for t in self._threads if t.is_alive()]

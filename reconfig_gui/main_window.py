@@ -93,6 +93,8 @@ class MainWindow(QMainWindow):
         # Its own small label: the autosave must not overwrite a confirmation (status_notes).
         self.autosaver.saved.connect(self.notes.autosaved)
         self.autosaver.failed.connect(self.log.log)
+        self.history_writer = history.BackgroundWriter(self)
+        self.history_writer.failed.connect(lambda text: self.log.log(messages.plain(text)))
 
         self.document.changed.connect(self._refresh)
         self.document.undo_stack.cleanChanged.connect(self._update_title)
@@ -775,10 +777,11 @@ class MainWindow(QMainWindow):
         if self.runner.busy():
             self.statusBar().showMessage(f"Wait for '{self.runner.title()}' to finish or cancel it.", 5000)
             return False
+        self.history_writer.wait()  # a history still being written may be this design's
         try:
             design = session.open_session(path)
         except ReconfigError as exc:
-            show_error(self, "Cannot open the design", str(exc), traceback.format_exc())
+            show_error(self, "Cannot open the design", messages.plain(str(exc)), traceback.format_exc())
             return False
         self.garments = {"A": design.garment_a, "B": design.garment_b}
         self.document.reset(design, path)
@@ -800,11 +803,17 @@ class MainWindow(QMainWindow):
     def restore_history(self, path: str) -> int:
         """Rebuild the undo stack from the history saved beside ``path`` (history.py);
         the open design stays the current one. Returns the number of steps restored."""
+        from PySide6.QtWidgets import QApplication
+
+        QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)  # a second or so per step of a real design
         try:
+            self.history_writer.wait()
             saved = history.load(path)
         except (OSError, ValueError, ReconfigError) as exc:
             self.log.log(f"undo history of {path} not restored: {messages.plain(str(exc))}")
             return 0
+        finally:
+            QApplication.restoreOverrideCursor()
         if not saved:
             return 0
         current = self.document.design
@@ -842,10 +851,8 @@ class MainWindow(QMainWindow):
         except (OSError, ValueError, ReconfigError) as exc:
             show_error(self, "Cannot save the design", f"{path}: {messages.plain(str(exc))}", traceback.format_exc())
             return False
-        try:  # the undo history beside it, for the next time it is opened
-            history.save(path, history.steps_of(self.document.undo_stack))
-        except (OSError, ValueError, ReconfigError) as exc:
-            self.log.log(f"the undo history was not saved with {path}: {messages.plain(str(exc))}")
+        # The undo history beside it, for the next time it is opened (in the background).
+        self.history_writer.submit(path, history.steps_of(self.document.undo_stack))
         self.document.set_path(path)
         self.document.mark_clean()
         self.autosaver.discard()
@@ -1081,6 +1088,7 @@ class MainWindow(QMainWindow):
             return
         self._closing = True
         self.runner.shutdown()
+        self.history_writer.wait()  # a history being written is finished, not cut off
         self.autosaver.stop()
         self.autosaver.discard()  # a clean exit: nothing to recover next time
         self.qsettings.setValue("window/geometry", self.saveGeometry())

@@ -408,6 +408,7 @@ def test_the_undo_history_is_saved_with_the_design_and_offered_after_reopening(m
     w.match_table.request(REJECTED)
     path = tmp_path / "skirt-top.json"
     assert w.save_session_to(str(path))
+    w.history_writer.wait()  # written in the background
     assert history.folder_for(str(path)).is_dir() and history.count(str(path)) == 2
     w.document.reset(tube_design(n_matches=2))
     monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Yes)
