@@ -170,6 +170,9 @@ class ExportDialog(QDialog):
         self.seam = _spin(0, u.length(0.05), u.length(seam_m), u.length(0.001), fine, f" {u.name}", "seamAllowance")
         self.fabric_width = _spin(u.length(0.2), u.length(3.0), u.length(1.5), u.length(0.05), max(fine - 2, 0),
                                   f" {u.name}", "fabricWidth")
+        self.marker_seconds = _spin(0, 600, 20, 5, 0, " s", "markerSeconds")
+        self.marker_seconds.setToolTip("How long the marker's nester (sparrow) may search for a shorter lay; "
+                                       "0 s: the instant bottom-left fill")
         self.scale_x = _spin(0.8, 1.2, 1.0, 0.001, 3, "", "scaleX")
         self.scale_y = _spin(0.8, 1.2, 1.0, 0.001, 3, "", "scaleY")
         for s in (self.scale_x, self.scale_y):
@@ -186,6 +189,7 @@ class ExportDialog(QDialog):
         form.addRow("Glue overlap", self.overlap)
         form.addRow("Seam allowance", self.seam)
         form.addRow("Fabric width (marker)", self.fabric_width)
+        form.addRow("Nesting time (marker)", self.marker_seconds)
         form.addRow("Printer correction", scales)
         self.folder = QLineEdit(folder or str(Path.home()))
         browse = QPushButton("Browse…")
@@ -260,7 +264,7 @@ class ExportDialog(QDialog):
             margin_mm=self.margin.value(), overlap_mm=self.overlap.value(),
             seam_allowance_m=self.units.to_metres(self.seam.value()),
             fabric_width_mm=1000.0 * self.units.to_metres(self.fabric_width.value()),
-            scale_x=self.scale_x.value(), scale_y=self.scale_y.value())
+            marker_seconds=self.marker_seconds.value(), scale_x=self.scale_x.value(), scale_y=self.scale_y.value())
 
     def set_paper(self, key: str) -> None:
         self.paper.setCurrentIndex(self.paper.findData(key))

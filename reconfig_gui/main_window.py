@@ -23,7 +23,7 @@ from engine import pipeline
 from engine.errors import ReconfigError
 from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
-from engine.progress import check
+from engine.progress import SubProgress, check
 
 from . import history, layout, messages, scene, session, steps, undo
 from . import units as units_module
@@ -160,6 +160,7 @@ class MainWindow(QMainWindow):
         self.panel_canvas = PanelCanvas()
         self.panel_canvas.corners_edited.connect(self._on_corners_edited)
         self.panel_canvas.refit_requested.connect(self._on_refit)
+        self.panel_canvas.seam_hovered.connect(self._on_seam_hovered)
         self.log = LogView()
         self.bottom_tabs = QTabWidget()
         self.bottom_tabs.setDocumentMode(True)
@@ -726,6 +727,21 @@ class MainWindow(QMainWindow):
         finally:
             self._syncing_cameras = False
 
+    def _on_seam_hovered(self, side: str, label: str, panel_id: int, other: int) -> None:
+        """A seam hovered on the canvas lights up the two panels it joins in that
+        garment's view; leaving it gives the view back the selected match."""
+        view = self.views.get(side)
+        design = self.document.design
+        if view is None or design is None:
+            return
+        if not label:
+            view.highlight(None if self._selected_row < 0 else [self._selected_row])
+            return
+        rows = scene.panel_rows(design, self.rows)
+        ids = [p.id for p in design.panels]
+        keys = [int(rows[ids.index(pid)]) for pid in (panel_id, other) if pid in ids and rows[ids.index(pid)] >= 0]
+        view.highlight(keys or None)
+
     def _on_row_selected(self, row: int) -> None:
         self._selected_row = row
         for view in self.views.values():
@@ -933,7 +949,9 @@ class MainWindow(QMainWindow):
             for i, (fmt, path) in enumerate(paths.items()):
                 check(cancel)
                 progress(i / len(paths), f"writing {Path(path).name}")
-                results.append(export_design(design, fmt, path, options))
+                # the marker nests for options.marker_seconds: its progress and cancel pass through
+                part = SubProgress(progress, i / len(paths), (i + 1) / len(paths), f"{Path(path).name}: ")
+                results.append(export_design(design, fmt, path, options, progress=part, cancel=cancel))
             progress(1.0, "done")
             return results
 

@@ -70,14 +70,22 @@ SPECS = {
     "max_oversize": ("Most panel excess", float, 0.0, 5.0, 0.01, 2,
                      "How much larger than their regions the panels may be, on average; above it "
                      "the panels are made leaner. The excess is folded in as seam allowance."),
+    "w_reach": ("Weight of seam lines", float, 0.0, 100.0, 0.1, 2,
+                "How strongly panels are fitted so that each garment's seams can be sewn along its "
+                "own seam lines. 0: seam lines are not considered."),
+    "seam_extension": ("Seam line extension", float, 0.0, 0.1, 0.001, 3,
+                       "How far a piece may reach past its panel's edge so that each garment's sewing "
+                       "line stays on that garment's own seam line; the cut line bulges there. "
+                       "0: simple panels, with the gaps listed instead."),
     "min_edge": ("Shortest panel edge", float, 0.0, 1.0, 0.005, 3,
                  "Panel edges shorter than this are merged away, so every edge can be sewn."),
     "seam_allowance": ("Seam allowance", float, 0.0, 0.1, 0.001, 3,
-                       "Added around each panel in the exported cutting templates."),
+                       "Added around each piece, beyond its sewing line: in the cutting templates, "
+                       "and Fit panels takes it into account."),
 }
 # How a setting is shown: lengths in the window's unit, shares in percent (the engine
 # keeps metres and plain shares).
-LENGTHS = {"min_edge", "seam_allowance"}
+LENGTHS = {"min_edge", "seam_allowance", "seam_extension"}
 PERCENTS = {"max_stretch", "stretch_share", "max_distortion", "max_compression", "max_oversize"}
 GROUPS = ((steps.DECOMPOSE, "Decompose"), (steps.MATCH, "Find matches"), (steps.FIT, "Fit panels"), (None, "Export"))
 
@@ -95,6 +103,8 @@ class SettingsPanel(QWidget):
         inner = QWidget()
         column = QVBoxLayout(inner)
         for step, title in GROUPS:
+            if not any(steps.step_of_field(name) == step for name in SPECS):
+                continue  # e.g. Export, once the fit reads the seam allowance too
             box = QGroupBox(title)
             box.setObjectName(f"settings_{step or 'export'}")
             form = QFormLayout(box)
