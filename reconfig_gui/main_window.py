@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Dict, List, Optional
 
 import numpy as np
-from PySide6.QtCore import QPoint, QSettings, Qt
+from PySide6.QtCore import QPoint, QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QActionGroup, QCursor, QKeySequence
 from PySide6.QtWidgets import (QDockWidget, QFileDialog, QLabel, QMainWindow, QMenu, QMessageBox, QProgressBar,
                                QPushButton, QSplitter, QTabWidget, QToolTip, QUndoView, QWidget)
@@ -25,7 +25,8 @@ from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
 from engine.progress import SubProgress, check
 
-from . import scene, session, steps, undo
+from . import history, layout, messages, scene, session, steps, undo
+from . import units as units_module
 from .document import Document
 from .error_dialog import show_error
 from .export_dialog import ExportDialog, output_paths
@@ -35,8 +36,10 @@ from .match_table import MatchTable
 from .metrics_panel import MetricsPanel
 from .open_dialog import ask_garment_file
 from .panel_canvas import PanelCanvas
-from .recent import add_recent, recent_files
+from .help_menu import HelpMenu
+from .recent import DESIGNS, add_recent, last_folder, recent_files, remember_folder
 from .settings_dock import SettingsPanel
+from .status_notes import StatusNotes
 from .viewport import GarmentView
 from .workers import TaskRunner
 
@@ -51,7 +54,9 @@ class MainWindow(QMainWindow):
         super().__init__()
         self.setObjectName("MainWindow")
         self.qsettings = qsettings if qsettings is not None else QSettings()
-        self.units = units
+        self.units = units  # how garment files without units are read
+        # How the window shows lengths and areas (the engine keeps metres).
+        self.display_units = units_module.load(self.qsettings)
         self.document = Document(self)
         self.runner = TaskRunner(self)
         self.garments: Dict[str, Optional[Garment]] = {"A": None, "B": None}
@@ -63,6 +68,7 @@ class MainWindow(QMainWindow):
         self._closing = False
         self.task_text = ""
         self._recon_cache: dict = {}
+        self._pair_colors: Dict[tuple, int] = {}  # (seg_a, seg_b) -> colour, see scene.with_stable_colors
         self.ask_before_close = True
         # The designer's patch selection (shift-click in Patches mode): one garment at a time.
         self.patch_selection: Dict[str, set] = {"A": set(), "B": set()}
@@ -80,10 +86,15 @@ class MainWindow(QMainWindow):
         self._build_status_bar()
         self._build_actions()
         self._build_menus_and_toolbars()
+        layout.set_minimum_sizes(self)
+        layout.reset(self)
         self.autosaver = session.Autosaver(lambda: self.document.design, self.document.is_dirty,
                                            recovery_dir, autosave_ms, self)
-        self.autosaver.saved.connect(lambda p: self.statusBar().showMessage(f"Autosaved to {p}", 3000))
+        # Its own small label: the autosave must not overwrite a confirmation (status_notes).
+        self.autosaver.saved.connect(self.notes.autosaved)
         self.autosaver.failed.connect(self.log.log)
+        self.history_writer = history.BackgroundWriter(self)
+        self.history_writer.failed.connect(lambda text: self.log.log(messages.plain(text)))
 
         self.document.changed.connect(self._refresh)
         self.document.undo_stack.cleanChanged.connect(self._update_title)
@@ -99,8 +110,8 @@ class MainWindow(QMainWindow):
         if geometry is not None:
             self.restoreGeometry(geometry)
         state = self.qsettings.value("window/state")
-        if state is not None:
-            self.restoreState(state)
+        # A saved layout is the designer's; without one, lay out once shown (showEvent).
+        self._layout_pending = state is None or not self.restoreState(state)
         self._refresh()
 
     # ------------------------------------------------------------------ building
@@ -129,10 +140,10 @@ class MainWindow(QMainWindow):
     def _build_docks(self) -> None:
         L, R, B = (Qt.DockWidgetArea.LeftDockWidgetArea, Qt.DockWidgetArea.RightDockWidgetArea,
                    Qt.DockWidgetArea.BottomDockWidgetArea)
-        self.settings_panel = SettingsPanel()
+        self.settings_panel = SettingsPanel(units=self.display_units)
         self.settings_panel.setting_changed.connect(self._on_setting_changed)
         self.settings_dock = self._dock("Settings", "settingsDock", self.settings_panel, L)
-        self.match_table = MatchTable()
+        self.match_table = MatchTable(units=self.display_units)
         self.match_table.row_selected.connect(self._on_row_selected)
         self.match_table.decision_requested.connect(self._on_decision)
         self.matches_dock = self._dock("Matches", "matchesDock", self.match_table, R)
@@ -156,7 +167,6 @@ class MainWindow(QMainWindow):
         self.bottom_tabs.addTab(self.panel_canvas, "Panels")
         self.bottom_tabs.addTab(self.log, "Log")
         self.panels_dock = self._dock("Panels and log", "panelsDock", self.bottom_tabs, B)
-        self.resizeDocks([self.panels_dock], [330], Qt.Orientation.Vertical)
 
     def show_tab(self, widget: QWidget) -> None:
         """Bring the review tab holding ``widget`` (panel canvas, log, metrics, history) forward."""
@@ -174,19 +184,26 @@ class MainWindow(QMainWindow):
         self.stale_label.setObjectName("staleLabel")
         self.stale_label.setStyleSheet("background: #ffd98a; color: #5a3a00; padding: 1px 6px;")
         self.stale_label.hide()
-        # The step's message is drawn inside the progress bar: changing a QLabel's text
-        # re-lays out the window, which with OpenGL viewports costs a frame per report.
+        # The step's message in a label of fixed size beside the bar (drawn inside the bar,
+        # it overlapped the bar's own percentage and was cut off). Fixed size: changing its
+        # text then does not re-lay out the window, which with OpenGL viewports costs a
+        # frame per report. Long messages are elided; the whole one is in the tooltip.
+        self.progress_label = QLabel()
+        self.progress_label.setObjectName("progressLabel")
+        self.progress_label.setFixedSize(300, bar.fontMetrics().height() + 4)
         self.progress_bar = QProgressBar()
         self.progress_bar.setObjectName("progressBar")
-        self.progress_bar.setFixedWidth(420)
+        self.progress_bar.setFixedWidth(120)
         self.progress_bar.setRange(0, 1000)
         self.progress_bar.setTextVisible(True)
+        self.progress_bar.setFormat("%p%")
         self.cancel_button = QPushButton("Cancel")
         self.cancel_button.setObjectName("cancelButton")
         self.cancel_button.clicked.connect(self.cancel_task)
-        for w in (self.stale_label, self.progress_bar, self.cancel_button):
+        self.notes = StatusNotes(bar, self)
+        for w in (self.stale_label, self.progress_label, self.progress_bar, self.cancel_button):
             bar.addPermanentWidget(w)
-        for w in (self.progress_bar, self.cancel_button):
+        for w in (self.progress_label, self.progress_bar, self.cancel_button):
             w.hide()
 
     def _action(self, text: str, slot, shortcut=None, tip: str = "", name: str = "") -> QAction:
@@ -201,9 +218,10 @@ class MainWindow(QMainWindow):
 
     def _build_actions(self) -> None:
         self.act_open = {s: self._action(f"Open garment {s}…", lambda _=False, s=s: self.ask_open_garment(s),
-                                         "Ctrl+O" if s == "A" else "Ctrl+Shift+O",
+                                         f"Ctrl+Shift+{s}",
                                          f"Open the mesh of garment {s}", f"open{s}") for s in SIDES}
-        self.act_open_session = self._action("Open design…", self.ask_open_session, None,
+        # Ctrl+O, the usual key for opening one's work, opens a design; garments have their own.
+        self.act_open_session = self._action("Open design…", self.ask_open_session, QKeySequence.StandardKey.Open,
                                              "Open a saved design (session)", "openSession")
         self.act_save = self._action("Save design", self.save_session, QKeySequence.StandardKey.Save,
                                      "Save the design", "save")
@@ -227,6 +245,8 @@ class MainWindow(QMainWindow):
         self.act_link_cameras = self._action("Link cameras", self._link_cameras_toggled, "Ctrl+L",
                                              "Turn and zoom both garments together", "linkCameras")
         self.act_link_cameras.setCheckable(True)
+        self.act_reset_layout = self._action("Reset layout", lambda: layout.reset(self), None,
+                                             "Put every panel back in its place at its default size", "resetLayout")
         self.act_make_segment = self._action(
             "Make candidate segment", self.make_candidate_segment, "Ctrl+G",
             "Add the selected patches (shift-click in Patches mode) as one candidate segment", "makeSegment")
@@ -241,6 +261,15 @@ class MainWindow(QMainWindow):
             self.mode_group.addAction(act)
             self.act_mode[mode] = act
         self.act_mode[scene.INPUT].setChecked(True)
+        self.units_group = QActionGroup(self)
+        self.act_units = {}
+        for name, u in units_module.UNITS.items():
+            act = self._action(u.title, lambda _=False, n=name: self.set_display_units(n), None,
+                               f"Show lengths in {u.title.lower()} and areas in {u.area_name}", f"units_{name}")
+            act.setCheckable(True)
+            act.setChecked(name == self.display_units.name)
+            self.units_group.addAction(act)
+            self.act_units[name] = act
 
     def _build_menus_and_toolbars(self) -> None:
         m = self.menuBar().addMenu("&File")
@@ -250,7 +279,11 @@ class MainWindow(QMainWindow):
         for s in SIDES:
             self.recent_menu[s].aboutToShow.connect(lambda s=s: self._fill_recent(s))
         m.addSeparator()
-        for act in (self.act_open_session, self.act_save, self.act_save_as):
+        m.addAction(self.act_open_session)
+        self.recent_designs_menu = m.addMenu("Open recent design")
+        self.recent_designs_menu.setObjectName("recentDesigns")
+        self.recent_designs_menu.aboutToShow.connect(self._fill_recent_designs)
+        for act in (self.act_save, self.act_save_as):
             m.addAction(act)
         m.addSeparator()
         m.addAction(self.act_export)
@@ -262,6 +295,12 @@ class MainWindow(QMainWindow):
         m.addSeparator()
         m.addAction(self.act_make_segment)
         m.addAction(self.act_clear_selection)
+        m.addSeparator()
+        # The review keys (A, R, L, Delete) live on the table's actions; on the window too,
+        # so they act wherever the focus is in it (a click in a 3D view takes the focus).
+        for act in self.match_table.actions.values():
+            self.addAction(act)
+            m.addAction(act)
         m = self.menuBar().addMenu("&Run")
         for act in self.act_step.values():
             m.addAction(act)
@@ -274,9 +313,22 @@ class MainWindow(QMainWindow):
         m.addAction(self.act_reset_camera)
         m.addAction(self.act_link_cameras)
         m.addSeparator()
+        units_menu = m.addMenu("Lengths in")
+        for act in self.act_units.values():
+            units_menu.addAction(act)
+        m.addSeparator()
         for dock in (self.settings_dock, self.matches_dock, self.metrics_dock, self.panels_dock):
             m.addAction(dock.toggleViewAction())
+        m.addAction(self.act_reset_layout)
 
+        # Short toolbar words (the menus keep the full ones) so that at 1280 px wide both
+        # toolbars fit and nothing hides behind the overflow chevron.
+        for act, short in ((self.act_open["A"], "Open A"), (self.act_open["B"], "Open B"),
+                           (self.act_make_segment, "Make segment"), (self.act_export, "Export"),
+                           (self.act_mode[scene.INPUT], "Input"), (self.act_mode[scene.SEGMENTS], "Segments"),
+                           *((a, steps.TITLES[s]) for s, a in self.act_step.items())):
+            act.setIconText(short)
+        self.help_menu = HelpMenu(self)
         tb = self.steps_toolbar = self.addToolBar("Steps")
         tb.setObjectName("stepsToolbar")
         tb.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
@@ -292,7 +344,7 @@ class MainWindow(QMainWindow):
         tb.addSeparator()
         tb.addAction(self.act_undo)
         tb.addAction(self.act_redo)
-        tb = self.addToolBar("View")
+        tb = self.view_toolbar = self.addToolBar("View")
         tb.setObjectName("viewToolbar")
         tb.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
         for act in self.act_mode.values():
@@ -300,10 +352,21 @@ class MainWindow(QMainWindow):
 
     # ------------------------------------------------------------------ garments
     def ask_open_garment(self, side: str) -> None:
-        folder = str(Path(recent_files(self.qsettings)[0]).parent) if recent_files(self.qsettings) else ""
+        recent = recent_files(self.qsettings)
+        folder = last_folder(self.qsettings, "garments", str(Path(recent[0]).parent) if recent else "")
         chosen = ask_garment_file(self, side, folder, self.units)
         if chosen:
+            remember_folder(self.qsettings, "garments", chosen[0])
             self.open_garments({side: chosen[0]}, chosen[1])
+
+    def _fill_recent_designs(self) -> None:
+        menu = self.recent_designs_menu
+        menu.clear()
+        files = recent_files(self.qsettings, DESIGNS)
+        if not files:
+            menu.addAction("(none)").setEnabled(False)
+        for path in files:
+            menu.addAction(Path(path).name, lambda p=path: self.confirm_discard() and self.open_session(p)).setToolTip(path)
 
     def _fill_recent(self, side: str) -> None:
         menu = self.recent_menu[side]
@@ -330,10 +393,8 @@ class MainWindow(QMainWindow):
                 try:
                     out[side] = load_garment(path, units)
                 except ReconfigError as exc:
-                    # The engine's message names the problem; make sure it names the file too.
-                    text = str(exc)
-                    name = Path(path).name
-                    raise type(exc)(text if name in text else f"{name}: {text}") from exc
+                    # Which garment, which file, and the engine's reason in plain words.
+                    raise type(exc)(messages.garment_not_read(side, path, str(exc))) from exc
             return out
 
         names = " and ".join(Path(p).name for p in paths.values())
@@ -345,7 +406,7 @@ class MainWindow(QMainWindow):
             self.garments[side] = g
             add_recent(self.qsettings, g.source or g.name)
             self.log.log(f"garment {side}: {g.name}, {len(g.vertices)} vertices, {g.n_faces} faces, "
-                         f"read in {g.units} (area {g.area():.3f} m²)")
+                         f"read in {g.units} (area {self.display_units.area_text(g.area())})")
         if self.garments["A"] is not None and self.garments["B"] is not None:
             settings = self.document.design.settings if self.document.design else self.settings
             design = pipeline.new_design(self.garments["A"], self.garments["B"], settings)
@@ -410,12 +471,13 @@ class MainWindow(QMainWindow):
 
     def _task_started(self, title: str) -> None:
         self.log.log(f"{title}…")
+        self.notes.clear_notice()  # the designer moved on; and the bar needs the room
         self._set_task_text(title)
         # Determinate from the start: the busy animation repaints the window non-stop,
         # and with OpenGL viewports every repaint composes the whole window.
         self.progress_bar.setRange(0, 1000)
         self.progress_bar.setValue(0)
-        for w in (self.progress_bar, self.cancel_button):
+        for w in (self.progress_label, self.progress_bar, self.cancel_button):
             w.show()
         self._update_actions()
 
@@ -427,12 +489,13 @@ class MainWindow(QMainWindow):
 
     def _set_task_text(self, text: str) -> None:
         self.task_text = text
-        room = self.progress_bar.width() - 50
-        shown = self.progress_bar.fontMetrics().elidedText(text, Qt.TextElideMode.ElideRight, room)
-        self.progress_bar.setFormat(shown.replace("%", "%%") + "  %p%")
+        label = self.progress_label
+        room = label.width() - label.contentsMargins().left() - label.contentsMargins().right() - 4
+        label.setText(label.fontMetrics().elidedText(text, Qt.TextElideMode.ElideRight, room))
+        label.setToolTip(text)
 
     def _task_finished(self, title: str) -> None:
-        for w in (self.progress_bar, self.cancel_button):
+        for w in (self.progress_label, self.progress_bar, self.cancel_button):
             w.hide()
         self._update_actions()
 
@@ -593,7 +656,7 @@ class MainWindow(QMainWindow):
             what = "added" if len(segs) > before else "already a candidate; marked hand-made"
             undo.push(self.document, new, f"Make segment {side}{seg.id} from patches {patches}")
             self.log.log(f"hand-made segment {side}{seg.id} {what} (garment {side}, patches {patches}, "
-                         f"area {seg.area * 1e4:.0f} cm²); run Find matches to use it")
+                         f"area {self.display_units.area_text(seg.area)}); run Find matches to use it")
             self.statusBar().showMessage(f"Segment {side}{seg.id} {what}: run Find matches to use it.", 8000)
             self.clear_patch_selection()
 
@@ -623,14 +686,14 @@ class MainWindow(QMainWindow):
         if patch >= 0 and self.mode == scene.PATCHES:
             lay = scene.layout(design, side)
             area = float(g.face_areas()[lay.face_patch == patch].sum())
-            parts.append(f"patch {patch}: {_area_text(area)}")
+            parts.append(f"patch {patch}: area {self.display_units.area_text(area)}")
         if design is not None and 0 <= key < len(self.rows):
             r = self.rows[key]
             seg_id = r.a if side == "A" else r.b
             segs = scene.segments(design, side)
             area = segs[seg_id].area if 0 <= seg_id < len(segs) else float("nan")
             parts.append(f"match {key + 1} (A{r.a}–B{r.b}, {r.status}): segment {side}{seg_id}, "
-                         f"{_area_text(area)}, D = {r.distance:.3f}")
+                         f"area {self.display_units.area_text(area)}, shape difference {r.distance:.3f}")
         elif design is not None and self.mode != scene.INPUT:
             parts.append("not in any match")
         if len(parts) == 1:
@@ -683,7 +746,23 @@ class MainWindow(QMainWindow):
         self._selected_row = row
         for view in self.views.values():
             view.highlight(None if row < 0 else [row])
-        self.panel_canvas.highlight_row(self.document.design, self.rows, row)
+        self.panel_canvas.highlight_row(self.document.design, scene.by_color(self.rows), self._canvas_row())
+
+    def _canvas_row(self) -> int:
+        """The selected row as the panel canvas numbers rows: by colour (scene.by_color),
+        since the canvas colours a panel by its row number."""
+        if not 0 <= self._selected_row < len(self.rows):
+            return -1
+        return scene.color_id(self.rows[self._selected_row], self._selected_row)
+
+    def set_display_units(self, name: str) -> None:
+        """Show lengths in ``name`` (cm, mm, in) everywhere, and remember it."""
+        self.display_units = units_module.get(name)
+        units_module.save(self.qsettings, self.display_units)
+        self.act_units[self.display_units.name].setChecked(True)
+        self.settings_panel.set_units(self.display_units)
+        self.match_table.set_units(self.display_units)
+        self._refresh()
 
     def set_mode(self, mode: str) -> None:
         if mode not in scene.available_modes(self.document.design):
@@ -705,23 +784,70 @@ class MainWindow(QMainWindow):
     def ask_open_session(self) -> None:
         if not self.confirm_discard():
             return
-        path, _ = QFileDialog.getOpenFileName(self, "Open design", "", session.FILE_FILTER)
+        path, _ = QFileDialog.getOpenFileName(self, "Open design", last_folder(self.qsettings, "designs"),
+                                              session.FILE_FILTER)
         if path:
             self.open_session(path)
 
-    def open_session(self, path: str) -> bool:
+    def open_session(self, path: str, offer_history: bool = True) -> bool:
         if self.runner.busy():
             self.statusBar().showMessage(f"Wait for '{self.runner.title()}' to finish or cancel it.", 5000)
             return False
+        self.history_writer.wait()  # a history still being written may be this design's
         try:
             design = session.open_session(path)
         except ReconfigError as exc:
-            show_error(self, "Cannot open the design", str(exc), traceback.format_exc())
+            show_error(self, "Cannot open the design", messages.plain(str(exc)), traceback.format_exc())
             return False
         self.garments = {"A": design.garment_a, "B": design.garment_b}
         self.document.reset(design, path)
+        self.undo_view.setEmptyLabel("(opened)")
         self.log.log(f"opened {path}")
+        add_recent(self.qsettings, path, DESIGNS)
+        remember_folder(self.qsettings, "designs", path)
+        steps_kept = history.count(path)
+        if offer_history and steps_kept:
+            answer = QMessageBox.question(
+                self, "Restore the undo history?",
+                f"This design was saved with its last {steps_kept} step(s) of undo history.\n"
+                "Restore them, so that Undo can go back through them?",
+                QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No)
+            if answer == QMessageBox.StandardButton.Yes:
+                self.restore_history(path)
         return True
+
+    def restore_history(self, path: str) -> int:
+        """Rebuild the undo stack from the history saved beside ``path`` (history.py);
+        the open design stays the current one. Returns the number of steps restored."""
+        from PySide6.QtWidgets import QApplication
+
+        QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)  # a second or so per step of a real design
+        try:
+            self.history_writer.wait()
+            saved = history.load(path)
+        except (OSError, ValueError, ReconfigError) as exc:
+            self.log.log(f"undo history of {path} not restored: {messages.plain(str(exc))}")
+            return 0
+        finally:
+            QApplication.restoreOverrideCursor()
+        if not saved:
+            return 0
+        current = self.document.design
+        stack = self.document.undo_stack
+        stack.clear()
+        # One redraw at the end, not one per step pushed.
+        self.document.blockSignals(True)
+        try:
+            for i, (text, before) in enumerate(saved):
+                after = saved[i + 1][1] if i + 1 < len(saved) else current
+                stack.push(undo.DesignCommand(self.document, after, text, old=before))
+        finally:
+            self.document.blockSignals(False)
+        stack.setClean()
+        self.undo_view.setEmptyLabel("(oldest step kept)")
+        self.document.changed.emit()
+        self.log.log(f"restored {len(saved)} undo step(s) saved with {path}")
+        return len(saved)
 
     def save_session(self) -> bool:
         if not self.document.path():
@@ -731,19 +857,25 @@ class MainWindow(QMainWindow):
     def save_session_as(self) -> bool:
         if self.document.design is None:
             return False
-        path, _ = QFileDialog.getSaveFileName(self, "Save design", "design.json", session.FILE_FILTER)
+        start = str(Path(last_folder(self.qsettings, "designs")) / "design.json")
+        path, _ = QFileDialog.getSaveFileName(self, "Save design", start, session.FILE_FILTER)
         return bool(path) and self.save_session_to(path)
 
     def save_session_to(self, path: str) -> bool:
         try:
             session.save_session(self.document.design, path)
         except (OSError, ValueError, ReconfigError) as exc:
-            show_error(self, "Cannot save the design", f"{path}: {exc}", traceback.format_exc())
+            show_error(self, "Cannot save the design", f"{path}: {messages.plain(str(exc))}", traceback.format_exc())
             return False
+        # The undo history beside it, for the next time it is opened (in the background).
+        self.history_writer.submit(path, history.steps_of(self.document.undo_stack))
         self.document.set_path(path)
         self.document.mark_clean()
         self.autosaver.discard()
         self.log.log(f"saved {path}")
+        self.notes.confirm(f"Saved {path}")
+        add_recent(self.qsettings, path, DESIGNS)
+        remember_folder(self.qsettings, "designs", path)
         return True
 
     def offer_recovery(self) -> None:
@@ -782,8 +914,9 @@ class MainWindow(QMainWindow):
         design = self.document.design
         if design is None or not design.panels:
             return
-        folder = str(self.qsettings.value("export/folder", "") or "")
-        dialog = ExportDialog(FORMATS, folder, self, design=design)
+        # The last export folder; before any export, the designs' folder (not the program's).
+        folder = str(self.qsettings.value("export/folder", "") or "") or last_folder(self.qsettings, "designs")
+        dialog = ExportDialog(FORMATS, folder, self, design=design, units=self.display_units)
         self.export_dialog = dialog
         paper = str(self.qsettings.value("export/paper", "a4") or "a4")
         if dialog.paper.findData(paper) >= 0:
@@ -828,7 +961,7 @@ class MainWindow(QMainWindow):
                 notes = "; ".join(getattr(r, "notes", []) or [])
                 pages = f", {r.pages} page(s)" if getattr(r, "pages", 0) else ""
                 self.log.log(f"exported {getattr(r, 'fmt', '?')}: {files}{pages}" + (f" ({notes})" if notes else ""))
-            self.statusBar().showMessage(f"Exported {len(results)} file(s) to {folder}", 8000)
+            self.notes.confirm(f"Exported {len(results)} file(s) to {folder}")
 
         self.runner.run("Export", job, done)
 
@@ -837,13 +970,16 @@ class MainWindow(QMainWindow):
         design = self.document.design
         if design is not None:
             self.garments = {"A": design.garment_a, "B": design.garment_b}
-        self.rows = scene.rows(design)
+        self.rows = scene.with_stable_colors(scene.rows(design), self._pair_colors)
         stale = steps.stale(design)
         self.settings_panel.show_settings(design.settings if design else self.settings)
         self.settings_panel.show_stale(stale)
         self.match_table.set_design(design, self.rows, stale=bool(stale & {steps.DECOMPOSE, steps.MATCH}))
-        self.panel_canvas.show_design(design, self.rows)
-        self.metrics_panel.show_design(design)
+        chosen = self.match_table.selected_rows()  # the table keeps the selected pairs
+        self._selected_row = chosen[0] if chosen else -1
+        self.panel_canvas.show_design(design, scene.by_color(self.rows))
+        self.panel_canvas.highlight_row(design, scene.by_color(self.rows), self._canvas_row())
+        self.metrics_panel.show_design(design, self.display_units)
         if stale:
             names = ", ".join(steps.TITLES[s] for s in steps.ORDER if s in stale)
             self.stale_label.setText(f"Out of date (settings changed): {names}")
@@ -947,6 +1083,22 @@ class MainWindow(QMainWindow):
         dirty = "*" if self.document.is_dirty() and self.document.design is not None else ""
         self.setWindowTitle(f"{name}{dirty} — reconfig")
 
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        old, new = event.oldSize(), event.size()
+        # After Qt has laid the window out at its new size (it gives or takes the views' room only).
+        if old.isValid() and (new.width() > old.width() or new.height() > old.height()):
+            QTimer.singleShot(0, lambda: layout.grow(self))
+        elif old.isValid() and new.width() < old.width():
+            QTimer.singleShot(0, lambda: layout.shrink(self))
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        if self._layout_pending:
+            # The first layout at the size the window is shown at, not the one it was built at.
+            self._layout_pending = False
+            QTimer.singleShot(0, lambda: layout.reset(self))
+
     # ------------------------------------------------------------------ closing
     def closeEvent(self, event) -> None:
         if not self._closing and not self.confirm_discard():
@@ -954,6 +1106,7 @@ class MainWindow(QMainWindow):
             return
         self._closing = True
         self.runner.shutdown()
+        self.history_writer.wait()  # a history being written is finished, not cut off
         self.autosaver.stop()
         self.autosaver.discard()  # a clean exit: nothing to recover next time
         self.qsettings.setValue("window/geometry", self.saveGeometry())
@@ -964,9 +1117,3 @@ class MainWindow(QMainWindow):
             view.close_view()
         super().closeEvent(event)
 
-
-def _area_text(area_m2: float) -> str:
-    """An area for the designer: cm² below a tenth of a square metre, else m²."""
-    if not np.isfinite(area_m2):
-        return "area ?"
-    return f"area {area_m2 * 1e4:.0f} cm²" if area_m2 < 0.1 else f"area {area_m2:.3f} m²"
