@@ -78,6 +78,7 @@ def metric_rows(design: Optional[Design], units: Optional[units_module.Units] = 
             except (TypeError, ValueError):
                 text = _fmt(value)
             out.append((label, text, tip))
+    out += seam_rows(metrics.pop("seams", None), u)
     out += [(str(k), _fmt(v), "") for k, v in sorted(metrics.items()) if k not in HIDDEN]
     if design.ip is not None:
         ip = design.ip
@@ -86,6 +87,32 @@ def metric_rows(design: Optional[Design], units: Optional[units_module.Units] = 
                     "these settings; the gap is how far from proven best it stopped."))
     for step, seconds in (design.timings_s or {}).items():
         out.append((f"Time: {STEP_NAMES.get(step, step)}", f"{seconds:.2f} s", "How long the step took."))
+    return out
+
+
+def seam_rows(seams: Optional[dict], u) -> list:
+    """The tailor's figures per garment (engine/sewing/measures.py), in plain words."""
+    out = []
+    for g, s in sorted((seams or {}).items()):
+        if not isinstance(s, dict) or not s.get("count"):
+            continue
+        n, ok = int(s["count"]), int(round(s["within"] * s["count"]))
+        out.append((f"Seams that match, garment {g}", f"{ok} of {n}; worst {_percent(s['worst_mismatch'], 0)}",
+                    "Seams whose two sides, measured along garment " + g + "'s sewing lines, differ by at most "
+                    "3% or 1 cm (what a tailor eases in); the worst is the largest difference of a seam of "
+                    "10 cm or more."))
+        gaps = s.get("gaps") or {}
+        out.append((f"Seams the fabric does not reach, {g}",
+                     "none" if not gaps else f"{len(gaps)}, up to {u.length_text(max(gaps.values()) / 1000.0)}",
+                     "Seams where garment " + g + "'s own seam line lies beyond the cut piece's sewing line: "
+                     "the tailor stretches the fabric there, or the garment shows a small gap."))
+        apart = s.get("not_meeting") or {}
+        out.append((f"Seams that do not meet, {g}", "none" if not apart else ", ".join(sorted(apart)),
+                    "Seams whose two sides, put back on garment " + g + ", come apart by more than 5 mm."))
+        if s.get("extension"):
+            out.append((f"Pieces extended for {g}", f"{_percent(s['extension'])} more fabric",
+                        "Where a region reaches past its panel, the piece is extended (at most the seam line "
+                        "extension setting) so garment " + g + " is sewn on its own seam line."))
     return out
 
 

@@ -70,3 +70,18 @@ def test_hovering_a_seam_lights_its_two_panels_in_that_garments_view(shared_wind
     assert w.views["B"].highlighted() == {int(r) for r in rows}
     w.panel_canvas.seam_hovered.emit("B", "", 0, 1)
     assert not w.views["B"].highlighted()
+
+
+def test_metrics_panel_shows_the_seam_figures_in_plain_words(shared_window, qtbot):
+    from engine.sewing.measures import seam_measures
+
+    w = shared_window
+    qtbot.waitUntil(lambda: not w.runner.busy())
+    d = _sheet_design()
+    d.metrics = {"R_A": 1.0, "D_p": 1.0, "seams": {g: seam_measures(d.assembly[g], d.panels, 0.005) for g in "AB"}}
+    w.document.reset(d)
+    values = w.metrics_panel.values()
+    assert values["Seams that match, garment A"] == "1 of 1; worst 0%"
+    assert values["Seams the fabric does not reach, B"] == "none"
+    assert values["Seams that do not meet, A"] == "none"
+    assert "seams" not in values  # no raw dictionary dump
