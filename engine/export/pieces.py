@@ -29,7 +29,8 @@ LABEL_MM = 20.0
 TEXT_MM = 6.0
 SMALL_MM = 3.5
 NOTCH_IN_MM = 6.0  # how far a notch cuts into the seam allowance from the cut edge
-NOTCH_OUT_MM = 3.0  # and how far it sticks out past the cut edge, to be seen
+NOTCH_OUT_MM = 3.0
+CLOSE_MM = 15.0  # nicks narrower than twice this are filled where a piece is extended  # and how far it sticks out past the cut edge, to be seen
 
 
 @dataclass
@@ -95,15 +96,19 @@ def cut_around(sewing: np.ndarray, lines: List[np.ndarray], sa_mm: float) -> np.
     cut = cut_polygon(sewing, sa_mm)
     keep = (1.0 - REACH_SHARE) * sa_mm
     grown = Polygon(cut)
+    extended = False
     for ln in lines:
         if len(ln) >= 3 and keep > 0 and not grown.buffer(1e-6).contains(Polygon(ln).buffer(keep)):
-            grown = grown.union(Polygon(ln).buffer(keep, join_style="mitre", mitre_limit=5.0))
+            grown = grown.union(Polygon(ln).buffer(keep, quad_segs=8))
+            extended = True
+    if not extended:
+        return cut
+    # a closing (grow, then shrink by as much) fills the nicks where a bulge meets the
+    # straight cut, so the shears run along smooth curves; convex corners stay sharp
+    grown = grown.buffer(CLOSE_MM, quad_segs=8).buffer(-CLOSE_MM, quad_segs=8)
     if grown.geom_type != "Polygon":
         grown = max(grown.geoms, key=lambda g: g.area)
-    if grown.equals(Polygon(cut)):
-        return cut
-    ring = orient_ccw(np.asarray(grown.simplify(0.2).exterior.coords)[:-1])
-    return ring
+    return orient_ccw(np.asarray(grown.simplify(0.2).exterior.coords)[:-1])
 
 
 def orient_ccw(ring: np.ndarray) -> np.ndarray:
