@@ -108,7 +108,7 @@ def cut_around(sewing: np.ndarray, lines: List[np.ndarray], sa_mm: float) -> np.
     grown = grown.buffer(CLOSE_MM, quad_segs=8).buffer(-CLOSE_MM, quad_segs=8)
     if grown.geom_type != "Polygon":
         grown = max(grown.geoms, key=lambda g: g.area)
-    return orient_ccw(np.asarray(grown.simplify(0.2).exterior.coords)[:-1])
+    return orient_ccw(np.asarray(grown.simplify(0.05).exterior.coords)[:-1])
 
 
 def orient_ccw(ring: np.ndarray) -> np.ndarray:
