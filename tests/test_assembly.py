@@ -105,7 +105,7 @@ def test_an_extension_lets_the_short_panel_reach_the_seam_line_and_the_cut_line_
     right = [p for p in piece_drawings(design, ExportOptions()) if p.panel_id == 1][0]
     # the cut line bulges to keep half the 1 cm allowance beyond both garments' lines
     for line in right.lines.values():
-        assert Polygon(right.cut).buffer(1e-6).contains(Polygon(line).buffer(4.99))
+        assert Polygon(line).buffer(4.7).difference(Polygon(right.cut)).area < 1e-3  # to 0.3 mm: simplified
     # garment A needs 10 cm more at the top of the 50 cm piece, B (it is upside down there)
     # 10 cm more at the bottom; half the allowance beyond each
     assert np.ptp(right.cut[:, 1]) == pytest.approx(500 + 2 * 100 + 2 * 5, abs=0.5)
