@@ -24,6 +24,7 @@ from .align import align_polygons
 from .shape import FIT_TOLERANCE, simplified
 
 GRAIN_TOLERANCE = np.radians(15.0)
+MAX_COVER_LOSS = 0.002  # share of a region's area the seam-aware nudge may uncover
 GRAIN_WINDOWS = (0.0, np.pi)
 
 
@@ -73,6 +74,9 @@ def seam_aware(corners: np.ndarray, segment: Segment, placement: Placement, w_ga
         return Placement(placement.mirror, placement.angle + x[0],
                          (placement.translation[0] + x[1] * scale, placement.translation[1] + x[2] * scale))
 
+    first = placement.apply(corners)
+    inter0 = float(Polygon(first[::-1] if placement.mirror else first).intersection(target).area)
+
     def cost(x) -> float:
         off = abs((placement.angle + x[0] - base + np.pi) % (2 * np.pi) - np.pi) - GRAIN_TOLERANCE
         pl = placed(x)
@@ -83,7 +87,9 @@ def seam_aware(corners: np.ndarray, segment: Segment, placement: Placement, w_ga
             inter = float(Polygon(poly).intersection(target).area)
         except shapely.errors.GEOSException:
             return np.inf
-        return w_gap * (1.0 - inter / area) + w_reach * reach_ratio(pts, poly, reach) + 10.0 * max(off, 0.0)
+        lost = max(inter0 - inter, 0.0) / area  # coverage is R_A: give up at most MAX_COVER_LOSS of it
+        return (w_gap * (1.0 - inter / area) + w_reach * reach_ratio(pts, poly, reach) + 10.0 * max(off, 0.0)
+                + 1e3 * max(lost - MAX_COVER_LOSS, 0.0))
 
     simplex = np.array([[0, 0, 0], [np.radians(2), 0, 0], [0, 0.02, 0], [0, 0, 0.02]], dtype=float)
     res = minimize(cost, np.zeros(3), method="Nelder-Mead",
