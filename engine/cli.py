@@ -3,7 +3,7 @@
 Each command lives in a module of :mod:`engine.commands` that defines
 ``register(subparsers)``; the module's parser sets ``func(args) -> int``. Errors meant
 for the user (:class:`engine.errors.ReconfigError`) are printed as one message and exit
-with status 2, never as a traceback.
+with status 2, never as a traceback; so are OS errors (a file that cannot be written).
 """
 
 from __future__ import annotations
@@ -49,6 +49,13 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except ReconfigError as exc:
         print(f"reconfig: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        # Outputs are checked before the work (engine.output_paths); this is the disk
+        # filling up or a folder vanishing meanwhile: still one line, never a traceback.
+        from .output_paths import os_error_message
+
+        print(f"reconfig: {os_error_message(exc)}", file=sys.stderr)
         return 2
 
 

@@ -31,3 +31,8 @@ class FileFormatError(ReconfigError):
 
 class Cancelled(ReconfigError):
     """The user cancelled a long step. Raised from inside the step, caught by the caller."""
+
+
+class OutputError(ReconfigError):
+    """An output path that cannot be written (no such folder, a file where a folder is
+    expected, a read-only or special file system). Checked before any work is done."""

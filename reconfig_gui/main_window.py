@@ -20,9 +20,10 @@ from PySide6.QtWidgets import (QDockWidget, QFileDialog, QLabel, QMainWindow, QM
                                QPushButton, QSplitter, QTabWidget, QToolTip, QUndoView, QWidget)
 
 from engine import pipeline
-from engine.errors import ReconfigError
+from engine.errors import OutputError, ReconfigError
 from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
+from engine.output_paths import check_output_file, check_output_folder
 from engine.progress import check
 
 from . import scene, session, steps, undo
@@ -720,6 +721,11 @@ class MainWindow(QMainWindow):
 
     def save_session_to(self, path: str) -> bool:
         try:
+            check_output_file(path, "the design")
+        except OutputError as exc:  # the message names the path and what to do
+            show_error(self, "Cannot save the design", str(exc))
+            return False
+        try:
             session.save_session(self.document.design, path)
         except (OSError, ValueError, ReconfigError) as exc:
             show_error(self, "Cannot save the design", f"{path}: {exc}", traceback.format_exc())
@@ -791,6 +797,13 @@ class MainWindow(QMainWindow):
         options = options if options is not None else ExportOptions(paper=paper)
         if not paths:
             self.statusBar().showMessage("Nothing to export: no format chosen.", 5000)
+            return
+        try:  # before the worker starts: a bad folder is told at once, not as a failed job
+            check_output_folder(folder, "the export folder")
+            for path in paths.values():
+                check_output_file(path, "the export")
+        except OutputError as exc:
+            show_error(self, "Cannot export", str(exc))
             return
 
         def job(progress, cancel):

@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 from ..errors import SettingsError
+from ..output_paths import check_output_folder
 from .pair_args import add_pair_arguments, load_pair, pair_settings
 
 
@@ -42,9 +43,7 @@ def run(args) -> int:
         if not 0.0 <= args.max_oversize <= 5.0:
             raise SettingsError(f"--max-oversize {args.max_oversize}: give a share from 0 to 5 (0.10 = 10%)")
         settings.max_oversize = args.max_oversize
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise SettingsError(f"{out}: exists and is not a folder; give a folder for the results")
+    out = check_output_folder(args.out, "the results folder")
     ga, gb = load_pair(args)
     cmp_ = compare_areas(ga, gb)
     if cmp_.warning:

@@ -48,7 +48,10 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     from ..export import ExportOptions, export_design
+    from ..output_paths import check_output_file
 
+    # the export writes no folders: its folder must exist
+    check_output_file(args.output, f"the {args.format} file", make_folders=False)
     design = load_design(args.design)
     options = ExportOptions(
         paper=args.paper, landscape=args.landscape, margin_mm=args.margin,

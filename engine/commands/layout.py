@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 
 from ..errors import SettingsError
+from ..output_paths import check_output_file
 
 
 def register(sub) -> None:
@@ -41,6 +42,10 @@ def run(args) -> int:
         if not 0 < args.max_stretch < 1:
             raise SettingsError(f"--max-stretch {args.max_stretch}: give a fraction between 0 and 1, e.g. 0.05")
         settings.max_stretch = args.max_stretch
+    if args.out:
+        check_output_file(args.out, "the layout file")
+    if args.png:
+        check_output_file(args.png, "the picture", make_folders=False)
     garment = load_garment(args.mesh, units=args.units)
     t0 = time.perf_counter()
     layout = compute_layout(garment, args.patches, settings, progress=TerminalProgress(bar=args.progress) if args.progress else None)

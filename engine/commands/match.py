@@ -8,6 +8,7 @@ import time
 from typing import List, Tuple
 
 from ..errors import SettingsError
+from ..output_paths import check_output_file
 from .pair_args import add_pair_arguments, load_pair, pair_settings
 
 _PAIR = re.compile(r"^\s*(\d+)\s*:\s*(\d+)\s*$")
@@ -60,6 +61,7 @@ def run(args) -> int:
             raise SettingsError(f"pair {a}:{b} is given as both {seen[(a, b)]} and {status}: give it once")
         seen[(a, b)] = status
 
+    check_output_file(args.out, "the matches file")
     ga, gb = load_pair(args)
     progress = TerminalProgress(bar=args.progress)
     t0 = time.perf_counter()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from ..output_paths import check_output_file
 from ..samples import GARMENT_TYPES, BodyMeasurements, make_garment, write_obj
 
 
@@ -22,6 +23,7 @@ def _make(args: argparse.Namespace) -> int:
         waist=args.waist if args.waist is not None else defaults.waist,
         hip=args.hip if args.hip is not None else defaults.hip,
     )
+    check_output_file(args.output, "the OBJ file", make_folders=False)
     style = {"length": args.length, "flare": args.flare, "sleeve_length": args.sleeve_length}
     g = make_garment(args.type, body, target_faces=args.faces, **style)
     write_obj(g, args.output)

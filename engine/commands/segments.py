@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 
 from ..errors import SettingsError
+from ..output_paths import check_output_file
 
 
 def register(sub) -> None:
@@ -55,6 +56,8 @@ def run(args) -> int:
         if not args.max_distortion > 0:
             raise SettingsError(f"--max-distortion {args.max_distortion}: give a positive number, e.g. 0.08")
         settings.max_distortion = args.max_distortion
+    if args.out:
+        check_output_file(args.out, "the segments file")
     garment = load_garment(args.mesh, units=args.units)
     bar = TerminalProgress(bar=args.progress) if args.progress else None
     t0 = time.perf_counter()
