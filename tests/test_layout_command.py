@@ -37,7 +37,7 @@ def test_layout_command_writes_json_and_png(tmp_path, capsys):
 
 def test_layout_command_too_many_patches_exits_2(tmp_path, capsys):
     mesh = tmp_path / "tube.obj"
-    write_cylinder_obj(mesh, 12, 4)
+    write_cylinder_obj(mesh, 20, 8)  # 320 faces: a usable mesh, too coarse for 40 patches of 20 faces
     rc = main(["layout", str(mesh), "--patches", "40", "--units", "m"])
     assert rc == 2
     assert "too few for 40 patches" in capsys.readouterr().err

@@ -9,6 +9,7 @@ import trimesh
 
 from engine.errors import GarmentError
 from engine.mesh import inspect_mesh, load_garment
+from engine.mesh.validate import MIN_FACES
 
 
 def write_obj(path, vertices, faces):
@@ -115,7 +116,7 @@ def test_non_manifold_edge(tmp_path):
 
 
 def test_non_manifold_fin_on_sheet_is_repaired(tmp_path):
-    v, f = grid(n=10)
+    v, f = grid(n=12)
     a, b = f[40][0], f[40][1]
     p = write_obj(tmp_path / "sheet_fin.obj", np.vstack([v, [[0.2, 0.2, 0.3]]]), np.vstack([f, [[a, b, len(v)]]]))
     assert inspect_mesh(p).non_manifold_edges == 1
@@ -135,7 +136,7 @@ def test_bow_tie_vertex_is_non_manifold(tmp_path):
 
 
 def test_absurd_size(tmp_path):
-    v, f = grid(size=5000.0)  # 5 km in m, 50 m in cm, 5 m in mm, 127 m in inches
+    v, f = grid(n=12, size=5000.0)  # 5 km in m, 50 m in cm, 5 m in mm, 127 m in inches
     p = write_obj(tmp_path / "huge.obj", v, f)
     refused(p, "not that of a garment", "units")
     g = load_garment(p, units="mm")  # explicit units are obeyed
@@ -150,7 +151,7 @@ def test_unknown_units(tmp_path):
 
 
 def test_degenerate_and_duplicate_faces_are_removed(tmp_path):
-    v, f = grid()
+    v, f = grid(n=12)
     bad = np.vstack([f, f[:3], [[0, 0, 1]], [[0, 1, 2]]])  # 3 duplicates, 1 repeated index, 1 flat
     p = write_obj(tmp_path / "dirty.obj", v, bad)
     r = inspect_mesh(p)
@@ -167,3 +168,18 @@ def test_face_index_out_of_range(tmp_path):
         "0 0 0\n0.5 0 0\n0 0.5 0\n3 0 1 99\n"
     )
     refused(p, "not in the file", "damaged")
+
+
+@pytest.mark.parametrize("n", [2, 6])
+def test_too_few_faces_is_refused_with_the_minimum(tmp_path, n):
+    v, f = grid(n=n)  # 2 and 50 faces: fewer than the ten patches of 20 faces the method needs
+    p = write_obj(tmp_path / f"coarse{n}.obj", v, f)
+    r = inspect_mesh(p)
+    assert not r.usable and r.faces == len(f)
+    refused(p, f"only {len(f)} faces", f"at least {MIN_FACES} faces", "Remesh")
+
+
+def test_one_triangle_is_refused(tmp_path):
+    p = write_obj(tmp_path / "one.obj", [[0, 0, 0], [0.5, 0, 0], [0, 0.5, 0]], [[0, 1, 2]])
+    assert not inspect_mesh(p).usable
+    refused(p, "only 1 face;")

@@ -18,6 +18,7 @@ from typing import Any, Dict, Optional
 import numpy as np
 
 from ..errors import SettingsError
+from ..mesh.validate import MIN_FACES_PER_PATCH  # one definition: the loader refuses meshes too coarse for ten patches
 from ..model import Garment, PatchLayout, Settings
 from ..progress import SubProgress, check, no_progress
 from .boundaries import cut_costs, repair_pieces, smooth_boundaries, straighten_seams
@@ -34,7 +35,6 @@ from .seam_smoothing import smooth_seams
 from .seams import seams_from_labels
 from .symmetry import mirror_agreement, mirror_map, symmetric_labels
 
-MIN_FACES_PER_PATCH = 20
 COUNT_TOLERANCE = 0.15  # the patch count may end within 15% of the request
 STATS_LIMITS = (0.025, 0.05)
 

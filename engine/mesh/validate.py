@@ -19,6 +19,12 @@ from .read import RawMesh, clean_faces, read_mesh, weld_vertices
 from .units import UNIT_SCALES, choose_units
 
 NEEDLE_WARN_SHARE = 0.05
+# The method cuts a garment into patches of at least MIN_FACES_PER_PATCH faces
+# (engine.layout.layout) and needs about ten of them before two garments can share
+# panels; below that nothing downstream can work, so the mesh is refused here.
+MIN_FACES_PER_PATCH = 20
+MIN_PATCHES = 10
+MIN_FACES = MIN_FACES_PER_PATCH * MIN_PATCHES
 FEW_FACES = 500
 MANY_FACES = 300_000
 
@@ -265,7 +271,14 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
             f"{100 * q.needle_share:.0f}% of the triangles are needles (an angle under {NEEDLE_ANGLE_DEG:g} deg); "
             "flattening will be less accurate. Load it with repair and a target edge length to remesh it."
         )
-    if len(faces) < FEW_FACES:
+    if len(faces) < MIN_FACES:
+        r.problems.append(
+            f"has only {len(faces)} face{'' if len(faces) == 1 else 's'}; the method cuts a garment into patches of at least "
+            f"{MIN_FACES_PER_PATCH} faces each (20 to 60 patches), so it needs at least {MIN_FACES} faces "
+            f"({20 * MIN_FACES_PER_PATCH} for 20 patches). Remesh it finer (MeshLab: Remeshing > "
+            "Isotropic Explicit Remeshing) or export it from the CAD tool at a finer resolution."
+        )
+    elif len(faces) < FEW_FACES:
         r.warnings.append(f"only {len(faces)} faces: too coarse for fine patches; remesh it with a target edge length.")
     elif len(faces) > MANY_FACES:
         r.warnings.append(f"{len(faces)} faces: the method will be slow; remesh it to fewer faces (target faces).")
