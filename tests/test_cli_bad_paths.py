@@ -1,0 +1,155 @@
+"""A corpus of bad inputs and bad output paths, each run as a real ``reconfig`` process
+(``python -m engine``): exit status 2, one line on stderr naming the problem, never a
+traceback. Bad outputs are refused before any work: the runs ask for ``--progress`` and
+stderr holds nothing but the message, so no step ever started.
+
+Paths that fail for root too (the tests run as root, who passes every permission bit):
+under /dev/null (not a folder), /proc (takes no new files) and /sys (read-only)."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, SAMPLES
+from test_mesh_bad_inputs import grid, write_obj
+
+SKIRT, TOP = str(SAMPLES / "skirt.obj"), str(SAMPLES / "crop_top.obj")
+SMALL = ["--patches-a", "8", "--patches-b", "8", "--segment-max", "3", "--cap", "40", "--time-limit", "10"]
+
+
+def reconfig(*args, cwd=None):
+    """Run ``python -m engine *args`` with this checkout's engine; (status, stdout, stderr)."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    p = subprocess.run([sys.executable, "-m", "engine", *map(str, args)], capture_output=True, text=True,
+                       env=env, cwd=cwd, timeout=120)
+    return p.returncode, p.stdout, p.stderr
+
+
+def refused(*args, names=()):
+    """Assert a clean refusal: status 2, stderr exactly one 'reconfig: ...' line that
+    names every one of ``names``, no traceback. Returns the message."""
+    rc, out, err = reconfig(*args)
+    assert "Traceback" not in err, err
+    assert rc == 2, (rc, out, err)
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("reconfig: "), err
+    for name in names:
+        assert str(name) in lines[0], (name, lines[0])
+    return lines[0]
+
+
+# --- bad inputs ------------------------------------------------------------------------
+
+
+@pytest.fixture
+def bad_meshes(tmp_path):
+    """name -> path of a garment file that cannot be used."""
+    garbage = tmp_path / "garbage.obj"
+    garbage.write_bytes(np.random.default_rng(1).integers(0, 256, 3000, dtype=np.uint8).tobytes())
+    v, f = grid(n=12)
+    return {
+        "missing": tmp_path / "missing.obj",
+        "garbage": garbage,
+        "folder": tmp_path,
+        "one_triangle": write_obj(tmp_path / "one.obj", [[0, 0, 0], [0.5, 0, 0], [0, 0.5, 0]], [[0, 1, 2]]),
+        # a fin: three triangles on one edge, on a sheet big enough to pass the face count
+        "non_manifold": write_obj(tmp_path / "fin.obj", np.vstack([v, [[0.2, 0.2, 0.3]]]),
+                                  np.vstack([f, [[f[40][0], f[40][1], len(v)]]])),
+    }
+
+
+# what the message must say about each (any one of the alternatives)
+PROBLEM = {"missing": ("no such file",), "garbage": ("damaged", "no vertices"), "folder": ("not a file",),
+           "one_triangle": ("only 1 face",), "non_manifold": ("not manifold",)}
+
+
+@pytest.mark.parametrize("kind", sorted(PROBLEM))
+def test_inspect_refuses_a_bad_mesh(bad_meshes, kind):
+    path = bad_meshes[kind]
+    msg = refused("inspect", path, names=[path.name])
+    assert any(why in msg for why in PROBLEM[kind]), msg
+
+
+@pytest.mark.parametrize("kind", ["missing", "one_triangle", "non_manifold"])
+def test_design_refuses_a_bad_mesh_before_the_first_step(bad_meshes, tmp_path, kind):
+    out = tmp_path / "out"
+    msg = refused("design", bad_meshes[kind], TOP, "-o", out, "--progress", *SMALL, names=[bad_meshes[kind].name])
+    assert any(why in msg for why in PROBLEM[kind]), msg
+    assert not out.exists()  # nothing made for a design that never started
+
+
+def test_layout_and_segments_refuse_a_garbage_mesh(bad_meshes):
+    refused("layout", bad_meshes["garbage"], "--patches", "8", names=["garbage.obj"])
+    refused("segments", bad_meshes["one_triangle"], "--patches", "8", names=["one.obj", "only 1 face"])
+
+
+def test_export_refuses_a_damaged_design_file(tmp_path):
+    bad = tmp_path / "design.json"
+    bad.write_text("{ not json")
+    refused("export", bad, "-f", "svg", "-o", tmp_path / "p.svg", names=["design.json", "damaged"])
+    assert not (tmp_path / "p.svg").exists()
+
+
+# --- bad output paths ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("out, why", [
+    ("/dev/null/x", "/dev/null is not a folder"),
+    ("/proc/reconfig-out", "files cannot be made in /proc"),
+    ("/sys/reconfig-out", "files cannot be made in /sys"),
+])
+def test_design_refuses_an_unwritable_folder_before_computing(out, why):
+    msg = refused("design", SKIRT, TOP, "-o", out, "--progress", *SMALL, names=[out])
+    assert why in msg
+
+
+def test_design_refuses_a_file_as_its_folder(tmp_path):
+    f = tmp_path / "taken"
+    f.write_text("mine")
+    refused("design", SKIRT, TOP, "-o", f, "--progress", *SMALL, names=[f, "not a folder"])
+    assert f.read_text() == "mine"
+
+
+@pytest.fixture
+def design_file(tmp_path):
+    from engine.design_io import save_design
+    from export_fixtures import make_small_design
+
+    path = tmp_path / "design.json"
+    save_design(make_small_design(), path)
+    return path
+
+
+@pytest.mark.parametrize("out, why", [
+    ("/proc/x.pdf", "files cannot be made in /proc"),
+    ("/dev/null/x.pdf", "/dev/null is not a folder"),
+    ("/nonexistent-folder/x.pdf", "does not exist"),
+])
+def test_export_refuses_an_unwritable_file(design_file, out, why):
+    assert why in refused("export", design_file, "-f", "pdf-tiled", "-o", out, names=[out])
+
+
+def test_export_refuses_a_folder_as_its_file(design_file, tmp_path):
+    refused("export", design_file, "-f", "svg", "-o", tmp_path, names=[tmp_path, "is a folder"])
+
+
+def test_match_layout_segments_and_samples_refuse_bad_outputs_before_computing(tmp_path):
+    refused("match", SKIRT, TOP, "-o", "/proc/m.json", "--progress", *SMALL, names=["/proc/m.json"])
+    refused("layout", SKIRT, "--patches", "8", "-o", "/dev/null/l.json", "--progress", names=["/dev/null/l.json"])
+    refused("layout", SKIRT, "--patches", "8", "--png", "/proc/l.png", "--progress", names=["/proc/l.png"])
+    refused("segments", SKIRT, "--patches", "8", "-o", tmp_path, "--progress", names=[tmp_path, "is a folder"])
+    refused("samples", "make", "crop_top", "-o", "/sys/top.obj", names=["/sys/top.obj"])
+    refused("samples", "make", "crop_top", "-o", tmp_path, names=[tmp_path, "is a folder"])
+
+
+def test_a_good_output_path_is_left_as_it_was(tmp_path):
+    # the check makes and removes a probe file: the folder is empty afterwards
+    from engine.output_paths import check_output_file, check_output_folder
+
+    check_output_file(tmp_path / "a.json")
+    check_output_folder(tmp_path / "new" / "deeper")
+    assert list(tmp_path.iterdir()) == []
