@@ -24,7 +24,8 @@ def _make(args: argparse.Namespace) -> int:
         hip=args.hip if args.hip is not None else defaults.hip,
     )
     check_output_file(args.output, "the OBJ file", make_folders=False)
-    style = {"length": args.length, "flare": args.flare, "sleeve_length": args.sleeve_length}
+    style = {"length": args.length, "flare": args.flare, "sleeve_length": args.sleeve_length,
+             "pleat_depth": args.pleat_depth}
     g = make_garment(args.type, body, target_faces=args.faces, **style)
     write_obj(g, args.output)
     print(f"{args.output}: {args.type}, {len(g.vertices)} vertices, {g.n_faces} faces, {g.area():.3f} m^2")
@@ -44,5 +45,7 @@ def register(subparsers) -> None:
     mp.add_argument("--length", type=float, help="garment length in metres (skirts/pants from the waist, tops from the neck)")
     mp.add_argument("--flare", type=float, help="hem widening as a fraction of the fitted girth (0 = straight)")
     mp.add_argument("--sleeve-length", dest="sleeve_length", type=float, help="sleeve length from the shoulder, metres")
+    mp.add_argument("--pleat-depth", dest="pleat_depth", type=float,
+                    help="pleated_skirt: how far each fold stands out, metres (0 to 0.12)")
     mp.add_argument("--faces", type=int, default=5000, help="target triangle count, 2500-9000 (default 5000)")
     mp.set_defaults(func=_make)

@@ -9,7 +9,7 @@ from ..errors import SettingsError
 from ..model import Garment
 from .body import BodyMeasurements
 from .bottoms import bottoms
-from .skirts import skirt
+from .skirts import pleated_skirt, skirt
 from .spec import GarmentSpec
 from .surface import garment_surface
 from .tops import top
@@ -39,6 +39,9 @@ def _top(ease: float, neck_ease: float, scoop: float, sleeved: bool) -> Callable
 GARMENT_TYPES: Dict[str, GarmentType] = {
     "straight_skirt": GarmentType(skirt, 2, {"length": 0.58, "flare": 0.08}, "knee-length straight skirt"),
     "long_skirt": GarmentType(skirt, 2, {"length": 0.92, "flare": 0.6}, "ankle-length A-line skirt"),
+    "pleated_skirt": GarmentType(
+        pleated_skirt, 2, {"length": 0.6, "flare": 0.1, "pleat_depth": 0.05}, "knee-length skirt with deep knife pleats"
+    ),
     "crop_top": GarmentType(_top(0.03, 0.12, 0.05, False), 4, {"length": 0.34, "flare": 0.05}, "sleeveless top ending above the waist"),
     "short_sleeve_shirt": GarmentType(
         _top(0.08, 0.10, 0.06, True), 4, {"length": 0.66, "flare": 0.05, "sleeve_length": 0.22}, "hip-length shirt with short sleeves"

@@ -47,6 +47,10 @@ class ProfileTube:
         rho = np.sqrt(((p[:, 0] - cx) / a) ** 2 + ((p[:, 2] - cz) / b) ** 2 + below**2 + above**2)
         return (rho - 1.0) * np.sqrt(a * b)
 
+    def at(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """cx, cz, a, b (each (n,)) of the sections at heights y (n,), clamped to the tube's span."""
+        return tuple(self._interp(np.clip(y, self._lo, self._hi)).T)
+
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """(3,), (3,) corners of a box holding the solid."""
         y = np.linspace(self._lo, self._hi, 200)
