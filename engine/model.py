@@ -273,6 +273,10 @@ class Settings:
     segment_min: int = 1
     segment_max: int = 6
     candidate_cap: int = 300
+    # most multi-patch groups the candidate search flattens (engine.segments), the work
+    # budget of step 2; 0: segments.BUDGET_PER_SLOT x candidate_cap. Groups that fail the
+    # limits are replaced by the next ones only until it is spent.
+    segment_budget: int = 0
     max_distortion: float = 0.08  # area-weighted mean |log(A2D/A3D)| of a kept segment
     max_compression: float = -0.12  # worst per-face stretch of a kept segment
     lam: float = 0.2  # weight of the coarse (corner) turning distance

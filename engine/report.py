@@ -11,6 +11,7 @@ from .model import Design
 METRIC_KEYS = ("panels", "patches_a", "patches_b", "segments_a", "segments_b", "R_D", "R_A", "E_rec", "D_p")
 TIMING_KEYS = ("layout", "segments", "distance", "ip", "fit", "reconstruct", "total")
 IP_KEYS = ("status", "objective", "bound", "gap")
+DIAGNOSTIC_KEYS = ("segments_a", "segments_b")
 
 
 def _clean(v: Any) -> Any:
@@ -20,11 +21,12 @@ def _clean(v: Any) -> Any:
 
 
 def design_report(design: Design) -> Dict[str, Dict[str, Any]]:
-    """The report's three sections, each with exactly its documented keys.
+    """The report's sections, each with exactly its documented keys.
 
     metrics: panels, patches_a/b (patch counts), segments_a/b (candidate counts), R_D, R_A,
     E_rec, D_p (see engine.metrics); timings_s: seconds per step; ip: the matching
-    program's status, objective, best bound and relative gap.
+    program's status, objective, best bound and relative gap; diagnostics: see
+    :func:`diagnostics`.
     """
     m = design.metrics
     metrics = {
@@ -44,4 +46,15 @@ def design_report(design: Design) -> Dict[str, Dict[str, Any]]:
         "bound": _clean(ip.bound) if ip else None,
         "gap": _clean(ip.gap) if ip else None,
     }
-    return {"metrics": metrics, "timings_s": timings, "ip": ip_section}
+    return {"metrics": metrics, "timings_s": timings, "ip": ip_section, "diagnostics": diagnostics(design)}
+
+
+def diagnostics(design: Design) -> Dict[str, Any]:
+    """Explanations of what went short, per garment: segments_a / segments_b is None, or
+    the candidate search's shortfall (engine.segments.shortfall: few multi-patch
+    candidates, which patches' groups failed and why, and a ``message`` saying what to try)."""
+    out = {}
+    for key, layout in (("segments_a", design.layout_a), ("segments_b", design.layout_b)):
+        stats = (layout.stats or {}).get("segments", {}) if layout is not None else {}
+        out[key] = stats.get("shortfall")
+    return out

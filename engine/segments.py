@@ -20,6 +20,11 @@ FLATTEN_FACTOR times the slots are chosen; they are flattened in priority order 
 each size has its share passing the limits, and groups that fail leave room to the next.
 When there are more than GROUP_BUDGET connected groups of up to ``segment_max`` patches,
 the largest size is lowered and the stats say so.
+
+The search is bounded: at most ``segment_budget`` multi-patch groups are flattened
+(default BUDGET_PER_SLOT x candidate_cap), and progress counts against that bound. When
+the garment yields few multi-patch candidates, stats["shortfall"] says which patches'
+groups failed, why (overlap, compression, distortion, not a disk) and what to try.
 """
 
 from __future__ import annotations
@@ -57,6 +62,14 @@ POOL_MIN_SECONDS = 6.0  # estimated serial work below which a process pool costs
 WORKERS = 2
 WATCHDOG_S = 90.0  # a pool with no chunk done for this long is given up for serial work
 CHUNK = 8
+# Default work budget (Settings.segment_budget = 0): multi-patch groups flattened per
+# candidate slot of the cap. The bundled and shared garments flatten 1.4 per free slot
+# and stop, so 3 leaves them room for rejects; a pleated skirt whose groups nearly all
+# fail (fold-backs overlap) used to flatten its whole pool, 13,000+ groups in 380 s.
+BUDGET_PER_SLOT = 3
+# Fewer multi-patch candidates than this share of the free slots is a shortfall, which
+# the stats explain (which patches' groups fail, why, and what to try).
+FEW_SHARE = 0.5
 # Groups flattened per round, the same with or without a pool so results do not depend on
 # it: big enough to keep two workers busy, small enough to stop soon after the cap is met.
 BATCH = 64
@@ -75,7 +88,9 @@ class SegmentSet:
     cap), max_size (the largest group size used; max_size_asked is settings.segment_max),
     counted (connected groups up to that size), coverage ({size: [min, mean]} over patches
     of the kept candidates of that size containing the patch), time_s, workers (1 or 2
-    processes), notes (for the user).
+    processes), notes (for the user), budget (most multi-patch groups flattened),
+    budget_spent (the search stopped on it), shortfall (None, or the explanation of few
+    multi-patch candidates: see :func:`shortfall`).
     """
 
     segments: List[Segment] = field(default_factory=list)
@@ -349,6 +364,75 @@ def _select(table: GroupTable, adjacency, eligible: np.ndarray, sizes: Tuple[int
     return chosen
 
 
+def search_budget(settings: Settings) -> int:
+    """Most multi-patch groups the search flattens: ``settings.segment_budget``, or
+    BUDGET_PER_SLOT x candidate_cap when it is 0."""
+    b = int(settings.segment_budget)
+    if b < 0:
+        raise SettingsError(f"segment_budget = {b}: give a number of patch groups, or 0 for "
+                            f"{BUDGET_PER_SLOT} x the candidate cap")
+    return b or BUDGET_PER_SLOT * int(settings.candidate_cap)
+
+
+def failure(fl: Optional[Flattening], settings: Settings) -> str:
+    """Why a flattened group is dropped ("not_disk", "overlap", "distortion",
+    "compression"), checked in that order, or "" when it passes the limits."""
+    if fl is None:
+        return "not_disk"
+    if fl.overlapping:
+        return "overlap"
+    if fl.distortion > settings.max_distortion:
+        return "distortion"
+    if fl.compression < settings.max_compression:
+        return "compression"
+    return ""
+
+
+_ADVICE = {
+    "overlap": "their flattenings overlap themselves, as where the surface folds back on itself (pleats, "
+               "folds, gathers): try more patches so that a patch holds one side of a fold, or a smaller "
+               "largest group (segment_max 2 or 3)",
+    "compression": "some faces must shrink more than the compression limit: try a lower limit "
+                   "(max_compression, e.g. {lower:.2f}) or more patches",
+    "distortion": "they stretch more than the distortion limit: try a higher limit (max_distortion, e.g. "
+                  "{higher:.2f}) or more patches",
+    "not_disk": "they are not disks (a group closes around an opening or holds a hole): try more patches",
+}
+
+
+def shortfall(failed: Dict[Group, str], kept: int, room: int, n_patches: int, settings: Settings,
+              flattened: int, budget_spent: bool, budget: int) -> Optional[Dict[str, Any]]:
+    """The explanation of a garment that yields few multi-patch candidates (fewer than
+    FEW_SHARE of the room), or None: counts of the dropped groups by reason, the
+    patches whose groups failed most (worst first, with their counts by reason), and a
+    message saying what to try. failed: multi-patch group -> reason (see :func:`failure`);
+    flattened: multi-patch groups flattened."""
+    if room <= 0 or kept >= FEW_SHARE * room:
+        return None
+    by_reason = {k: 0 for k in ("overlap", "compression", "distortion", "not_disk")}
+    per_patch = np.zeros((n_patches, len(by_reason)), dtype=np.int64)
+    col = {k: i for i, k in enumerate(by_reason)}
+    for g, why in failed.items():
+        by_reason[why] += 1
+        per_patch[list(g), col[why]] += 1
+    worst = [int(p) for p in np.argsort(-per_patch.sum(axis=1), kind="stable")[:8] if per_patch[p].sum() > 0]
+    patches = [{"patch": p, **{k: int(per_patch[p, col[k]]) for k in by_reason}} for p in worst]
+    main = max(by_reason, key=lambda k: by_reason[k]) if failed else None
+    total = sum(by_reason.values())
+    parts = ", ".join(f"{by_reason[k]} {k.replace('_', ' ')}" for k in by_reason if by_reason[k])
+    msg = (f"only {kept} multi-patch candidates for {room} free slots, so the design will have about one "
+           f"panel per patch: {total} of the {flattened} multi-patch groups flattened failed the limits "
+           f"({parts or 'none'})")
+    if main:
+        advice = _ADVICE[main].format(lower=settings.max_compression - 0.08, higher=settings.max_distortion + 0.04)
+        msg += (f"; most failed on {main.replace('_', ' ')}: {advice}. The groups of patches "
+                f"{', '.join(map(str, worst[:5]))} failed most")
+    if budget_spent:
+        msg += f". The search stopped at its budget of {budget} groups (segment_budget): a larger one may find more"
+    return {"kept": kept, "room": room, "flattened": flattened, "failed": by_reason, "patches": patches,
+            "cause": main, "budget_spent": budget_spent, "message": msg + "."}
+
+
 def coverage(segments: Iterable[Segment], n_patches: int) -> Dict[int, Tuple[int, float]]:
     """(min, mean) over patches of the number of candidates of each size containing it."""
     counts: Dict[int, np.ndarray] = {}
@@ -400,12 +484,23 @@ def enumerate_segments(
     report(0.0, "choosing patch groups spread over the garment")
     chosen = _select(table, adjacency, eligible, (min_size, max_size), flatten_slots, cancel)
     planned = _quotas(room, {s: len(rows) for s, rows in chosen.items()})
-    expected = n + len(hand) + sum(planned.values())
+    budget = search_budget(settings)
+    # the real bound on flattenings: every patch, the hand-made groups, the budget (or
+    # the pool, when it is smaller)
+    bound = n + len(hand) + min(budget, int(eligible.sum()))
     done_count = [0]
+    found = [0]  # multi-patch groups passing the limits so far
+    shown = [0.0]
 
     def done(k: int) -> None:
+        # Work against the bound, or candidates found against the room, whichever is
+        # further: both only grow, so the bar never goes back, and it reaches the end
+        # whether the search stops on its goal or on its budget.
         done_count[0] += k
-        report(min(0.99, done_count[0] / max(expected, 1)), f"flattened {done_count[0]} of at most {expected} patch groups")
+        shown[0] = max(shown[0], min(0.99, max(done_count[0] / max(bound, 1),
+                                               min(found[0], room) / room if room else 0.0)))
+        report(shown[0], f"flattened {done_count[0]} of at most {bound} patch groups, "
+                         f"{found[0]} of {room} candidates found")
 
     flattener = _Flattener(garment, face_patch, ITERATIONS, False)
     results: Dict[Group, Optional[Flattening]] = {}
@@ -445,6 +540,8 @@ def enumerate_segments(
             queue[s] = list(chosen[s]) + sorted(rest, key=lambda r: (score[r], r))
         head = {s: 0 for s in chosen}
         passed = {s: 0 for s in chosen}
+        spent = 0  # multi-patch groups flattened, against the budget
+        stopped = False  # the search stopped on its budget, not its goal
         while True:
             check(cancel)
             # a size whose groups run out before its share passes gives the rest away
@@ -452,17 +549,26 @@ def enumerate_segments(
             want = {s: min(room_quota[s] - passed[s], len(queue[s]) - head[s]) for s in chosen}
             if not any(w > 0 for w in want.values()):
                 break
+            if spent >= budget:
+                stopped = True
+                notes.append(
+                    f"the candidate search stopped at its budget of {budget} flattened patch groups "
+                    f"(segment_budget) with {sum(passed.values())} of {room} candidates found"
+                )
+                break
             batch: List[Group] = []
-            while len(batch) < BATCH and any(w > 0 for w in want.values()):
+            while len(batch) < min(BATCH, budget - spent) and any(w > 0 for w in want.values()):
                 for s in sorted(want):  # round robin over the sizes
-                    if want[s] > 0 and len(batch) < BATCH:
+                    if want[s] > 0 and len(batch) < min(BATCH, budget - spent):
                         batch.append(table.groups[queue[s][head[s]]])
                         head[s] += 1
                         want[s] -= 1
             flatten(batch)
+            spent += len(batch)
             for g in batch:
                 if passes(results[g]):
                     passed[len(g)] += 1
+            found[0] = sum(passed.values())
     finally:
         flattener.close()
 
@@ -509,19 +615,15 @@ def enumerate_segments(
     # Keep, per size, the first passing groups in priority order up to the size's share of
     # the room; room a size cannot use goes to the others' next passing groups.
     passing: List[Group] = []
+    failed: Dict[Group, str] = {}  # multi-patch group -> why it was dropped
     for r in (r for sz in sorted(queue) for r in queue[sz][: head[sz]]):
         g = table.groups[r]
         if g in fixed:
             continue
-        fl = results[g]
-        if fl is None:
-            stats["dropped_not_disk"] += 1
-        elif fl.overlapping:
-            stats["dropped_overlap"] += 1
-        elif fl.distortion > settings.max_distortion:
-            stats["dropped_distortion"] += 1
-        elif fl.compression < settings.max_compression:
-            stats["dropped_compression"] += 1
+        why = failure(results[g], settings)
+        if why:
+            stats[f"dropped_{why}"] += 1
+            failed[g] = why
         else:
             passing.append(g)
     room = max(0, int(settings.candidate_cap) - len(singles) - len(handed))
@@ -533,6 +635,9 @@ def enumerate_segments(
             keep.append(g)
             used[len(g)] += 1
     stats["dropped_cap"] = len(passing) - len(keep)
+    stats["budget"] = budget
+    stats["budget_spent"] = stopped
+    stats["shortfall"] = shortfall(failed, len(keep), room, n, settings, spent, stopped, budget)
     keep.sort(key=lambda g: (results[g].distortion, len(g), g))
 
     segments: List[Segment] = []

@@ -7,6 +7,7 @@ from typing import Optional
 from PySide6.QtWidgets import QHeaderView, QTableWidget, QTableWidgetItem, QWidget
 
 from engine.model import Design
+from engine.report import diagnostics
 
 # Known measures first, with readable names; anything else the engine reports follows.
 KNOWN = (
@@ -41,6 +42,10 @@ def metric_rows(design: Optional[Design]) -> list:
         out.append(("Integer program", f"{ip.status}, objective {_fmt(ip.objective)}, gap {_fmt(ip.gap)}"))
     for step, seconds in (design.timings_s or {}).items():
         out.append((f"Time: {step}", f"{seconds:.2f} s"))
+    # a garment that gave few candidates: say why and what to try, where the measures are
+    for key, why in diagnostics(design).items():
+        if why:
+            out.append((f"Few candidates ({key[-1].upper()})", why["message"]))
     return out
 
 
@@ -58,7 +63,9 @@ class MetricsPanel(QTableWidget):
         self.setRowCount(len(data))
         for i, (label, text) in enumerate(data):
             self.setItem(i, 0, QTableWidgetItem(label))
-            self.setItem(i, 1, QTableWidgetItem(text))
+            item = QTableWidgetItem(text)
+            item.setToolTip(text)  # the shortfall explanations are longer than the column
+            self.setItem(i, 1, item)
 
     def values(self) -> dict:
         return {self.item(i, 0).text(): self.item(i, 1).text() for i in range(self.rowCount())}

@@ -8,7 +8,7 @@ import pytest
 from engine.cli import main
 from engine.design_io import design_to_dict, load_design
 from engine.jsonio import to_jsonable
-from engine.report import IP_KEYS, METRIC_KEYS, TIMING_KEYS
+from engine.report import DIAGNOSTIC_KEYS, IP_KEYS, METRIC_KEYS, TIMING_KEYS
 
 SMALL = ["--patches-a", "8", "--patches-b", "8", "--segment-max", "3", "--cap", "40", "--time-limit", "10"]
 
@@ -36,7 +36,8 @@ def test_design_writes_all_four_files(design_out):
 
 def test_report_has_exactly_the_documented_keys(design_out):
     rep = json.loads((design_out / "report.json").read_text())
-    assert set(rep) == {"metrics", "timings_s", "ip"}
+    assert set(rep) == {"metrics", "timings_s", "ip", "diagnostics"}
+    assert set(rep["diagnostics"]) == set(DIAGNOSTIC_KEYS)
     assert set(rep["metrics"]) == set(METRIC_KEYS)
     assert set(rep["timings_s"]) == set(TIMING_KEYS)
     assert set(rep["ip"]) == set(IP_KEYS)

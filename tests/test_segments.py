@@ -267,3 +267,71 @@ def test_partitions_are_disjoint_and_deterministic():
         assert len(patches) == len(set(patches))  # disjoint (the rest are single patches)
         assert len(patches) >= 12
         assert all(t.size[r] >= 3 for r in rows[:2])
+
+
+def _counting_flattener(monkeypatch):
+    """Count the real flattenings of a serial enumeration: [number of calls so far]."""
+    import engine.segments as S
+
+    calls = [0]
+    real = S.flatten_faces
+
+    def counted(*args, **kw):
+        calls[0] += 1
+        return real(*args, **kw)
+
+    monkeypatch.setattr(S, "flatten_faces", counted)
+    return calls
+
+
+def test_search_stops_at_its_budget_and_progress_tells_the_truth(monkeypatch):
+    # A curled sheet under a distortion limit almost nothing passes: without a budget the
+    # search would flatten every group of the pool looking for replacements.
+    g, layout = grid_garment(cells=4, bend=3.0)
+    settings = Settings(segment_max=4, candidate_cap=60, max_distortion=1e-4, max_compression=-1.0, segment_budget=25)
+    calls = _counting_flattener(monkeypatch)
+    seen = []
+    res = enumerate_segments(g, layout, settings, parallel=False, progress=lambda f, m: seen.append((f, m)))
+    assert calls[0] == 16 + 25  # every patch, then exactly the budget
+    assert res.stats["flattened"] == 41 and res.stats["budget"] == 25 and res.stats["budget_spent"]
+    assert any("budget of 25" in n for n in res.stats["notes"])
+    fractions = [f for f, _ in seen]
+    assert fractions == sorted(fractions) and fractions[-1] == 1.0
+    counts = [m for _, m in seen if m.startswith("flattened ")]
+    assert counts and all("of at most 41 patch groups" in m for m in counts)  # the real bound
+    # few candidates: the stats explain which patches' groups failed, why, what to try
+    why = res.stats["shortfall"]
+    assert why["cause"] == "distortion" and why["failed"]["distortion"] == 25 - why["kept"]
+    assert why["patches"] and all(0 <= p["patch"] < 16 for p in why["patches"])
+    assert "max_distortion" in why["message"] and "budget of 25" in why["message"]
+
+
+def test_default_budget_is_a_multiple_of_the_cap_and_unreached_on_a_flat_sheet(monkeypatch):
+    from engine.segments import BUDGET_PER_SLOT, search_budget
+
+    assert search_budget(Settings(candidate_cap=100)) == BUDGET_PER_SLOT * 100
+    assert search_budget(Settings(candidate_cap=100, segment_budget=7)) == 7
+    with pytest.raises(SettingsError, match="segment_budget"):
+        search_budget(Settings(segment_budget=-1))
+    g, layout = grid_garment(cells=3)
+    res = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=30), parallel=False)
+    assert not res.stats["budget_spent"] and res.stats["shortfall"] is None
+
+
+def test_pleated_skirt_search_stays_within_budget_and_says_why(monkeypatch, samples_dir):
+    from engine.layout import compute_layout
+    from engine.mesh import load_garment
+
+    g = load_garment(samples_dir / "pleated_skirt.obj")
+    layout = compute_layout(g, 20, Settings())
+    calls = _counting_flattener(monkeypatch)
+    settings = Settings(segment_max=4, candidate_cap=120, segment_budget=150)
+    res = enumerate_segments(g, layout, settings, parallel=False)
+    n = layout.n_patches
+    assert calls[0] <= n + 150 and res.stats["flattened"] == calls[0]
+    why = res.stats["shortfall"]
+    assert why is not None and why["kept"] < 0.5 * why["room"]
+    # the folds are what fails: the flattenings overlap, or faces shrink past the limit
+    assert why["cause"] in ("overlap", "compression")
+    assert why["failed"]["overlap"] + why["failed"]["compression"] > 0.8 * sum(why["failed"].values())
+    assert why["cause"] in why["message"] and "try" in why["message"]

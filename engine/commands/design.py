@@ -84,5 +84,8 @@ def run(args) -> int:
     gap = "n/a (no bound)" if ip["gap"] is None else f"{ip['gap']:.4f}"
     print(f"IP {ip['status']} objective {ip['objective']:.4f} gap {gap}")
     print("times (s): " + "  ".join(f"{k} {v:.1f}" for k, v in t.items()))
+    for key, why in rep["diagnostics"].items():
+        if why:
+            print(f"note: garment {key[-1].upper()} has few candidates: {why['message']}")
     print(f"written to {out}/: design.json report.json panels.svg preview.png")
     return 0

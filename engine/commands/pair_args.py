@@ -18,6 +18,8 @@ def add_pair_arguments(p) -> None:
     p.add_argument("--units-b", default=None, choices=UNITS, help="units of garment B when they differ from --units")
     p.add_argument("--segment-max", type=int, default=None, help="largest candidate segment, in patches (default 6)")
     p.add_argument("--cap", type=int, default=None, help="candidate segments kept per garment (default 300)")
+    p.add_argument("--segment-budget", type=int, default=None,
+                   help="most patch groups flattened per garment in the candidate search (default 3 x the cap)")
     p.add_argument("--progress", action="store_true", help="show a progress bar per step")
 
 
@@ -35,11 +37,15 @@ def pair_settings(args, **extra):
         raise SettingsError(f"--segment-max {args.segment_max}: use 1 to 8 patches")
     if args.cap is not None and args.cap < 1:
         raise SettingsError(f"--cap {args.cap}: keep at least one candidate per garment")
+    if args.segment_budget is not None and args.segment_budget < 1:
+        raise SettingsError(f"--segment-budget {args.segment_budget}: flatten at least 1 patch group per garment")
     settings = Settings(patches_a=args.patches_a, patches_b=args.patches_b, time_limit=args.time_limit, **extra)
     if args.segment_max is not None:
         settings.segment_max = args.segment_max
     if args.cap is not None:
         settings.candidate_cap = args.cap
+    if args.segment_budget is not None:
+        settings.segment_budget = args.segment_budget
     return settings
 
 

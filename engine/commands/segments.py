@@ -20,6 +20,8 @@ def register(sub) -> None:
     p.add_argument("--patches", type=int, default=30, help="requested patch count (default 30)")
     p.add_argument("--max-size", type=int, default=None, help="largest group of patches (default 6)")
     p.add_argument("--cap", type=int, default=None, help="most candidates kept (default 300)")
+    p.add_argument("--budget", type=int, default=None,
+                   help="most patch groups flattened in the search (default 3 x the cap)")
     p.add_argument("--max-distortion", type=float, default=None, help="area distortion limit (default 0.08)")
     p.add_argument("--units", default="auto", choices=["auto", "mm", "cm", "m", "in"],
                    help="units of the file (default: guessed from its size)")
@@ -52,6 +54,10 @@ def run(args) -> int:
         if args.cap < 1:
             raise SettingsError(f"--cap {args.cap}: keep at least 1 candidate (the paper keeps 300)")
         settings.candidate_cap = args.cap
+    if args.budget is not None:
+        if args.budget < 1:
+            raise SettingsError(f"--budget {args.budget}: flatten at least 1 patch group (default 3 x the cap)")
+        settings.segment_budget = args.budget
     if args.max_distortion is not None:
         if not args.max_distortion > 0:
             raise SettingsError(f"--max-distortion {args.max_distortion}: give a positive number, e.g. 0.08")
@@ -74,8 +80,12 @@ def run(args) -> int:
     print(f"kept {s['kept']} (by size: " + ", ".join(f"{k}: {v}" for k, v in sorted(sizes.items())) + ")")
     print(f"dropped: not a disk {s['dropped_not_disk']}, distortion {s['dropped_distortion']}, "
           f"compression {s['dropped_compression']}, overlap {s['dropped_overlap']}, over the cap {s['dropped_cap']}")
+    print(f"search: {s['flattened']} groups flattened, budget {s['budget']} multi-patch groups"
+          + (" (spent: the search stopped on it)" if s["budget_spent"] else ""))
     for note in s["notes"]:
         print(f"note: {note}")
+    if s["shortfall"]:
+        print(f"few candidates: {s['shortfall']['message']}")
     print(f"time: {s['time_s']:.2f} s on {s['workers']} process(es)")
     if args.out:
         write_json_atomic(args.out, {"garment": garment.name, "source": garment.source, "layout": to_jsonable(layout),
