@@ -236,3 +236,17 @@ def test_patch_views_show_the_layouts_smoothed_cut_not_the_input_vertices(window
     w.set_mode(scene.PATCHES)
     np.testing.assert_allclose(np.asarray(w.views["A"]._mesh.points), cut)
     np.testing.assert_allclose(np.asarray(w.views["B"]._mesh.points), d.garment_b.vertices)
+
+
+def test_save_and_export_refuse_unwritable_paths_at_once(window, monkeypatch):
+    # The dialogs' paths are checked before anything is written or a worker starts.
+    import reconfig_gui.main_window as mw
+
+    shown = []
+    monkeypatch.setattr(mw, "show_error", lambda parent, title, message, details="": shown.append((title, message)))
+    w = window
+    assert not w.save_session_to("/proc/design.json")
+    assert shown[-1][0] == "Cannot save the design" and "/proc" in shown[-1][1]
+    w.export("/dev/null/patterns", ["svg"])
+    assert not w.runner.busy()
+    assert shown[-1][0] == "Cannot export" and "/dev/null is not a folder" in shown[-1][1]
