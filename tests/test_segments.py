@@ -304,6 +304,7 @@ def test_search_stops_at_its_budget_and_progress_tells_the_truth(monkeypatch):
     assert why["cause"] == "distortion" and why["failed"]["distortion"] == 25 - why["kept"]
     assert why["patches"] and all(0 <= p["patch"] < 16 for p in why["patches"])
     assert "max_distortion" in why["message"] and "budget of 25" in why["message"]
+    assert why["limit_faces"] == 0 and "sharp folds" not in why["message"]  # a smooth sheet has none
 
 
 def test_default_budget_is_a_multiple_of_the_cap_and_unreached_on_a_flat_sheet(monkeypatch):
@@ -335,3 +336,5 @@ def test_pleated_skirt_search_stays_within_budget_and_says_why(monkeypatch, samp
     assert why["cause"] in ("overlap", "compression")
     assert why["failed"]["overlap"] + why["failed"]["compression"] > 0.8 * sum(why["failed"].values())
     assert why["cause"] in why["message"] and "try" in why["message"]
+    # and the faces that break those worst-face limits are the ones on the sharp folds
+    assert why["limit_faces_on_sharp_folds"] > 0.5 * why["limit_faces"] and "sharp folds" in why["message"]
