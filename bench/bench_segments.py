@@ -1,7 +1,7 @@
 """Candidate segments on real garments: groups enumerated and kept, coverage, time, and
 their effect on the matching.
 
-Usage: .venv/bin/python bench/bench_segments.py [--patches 30] [--serial] [names...]
+Usage: .venv/bin/python bench/bench_segments.py [--patches 30] [--serial] [names or paths...]
        .venv/bin/python bench/bench_segments.py --match [A B] [--design CACHED.json]
            [--units-a cm --units-b m] [--time-limit 30]
 The first form prints, per garment, the groups counted/flattened/kept, the kept candidates
@@ -40,7 +40,8 @@ def load(name: str) -> Garment:
     try:
         from engine.mesh import load_garment  # type: ignore
 
-        return load_garment(str(GARMENTS / name))
+        # a path (e.g. resources/samples/pleated_skirt.obj), else a shared garment's name
+        return load_garment(name if Path(name).is_file() else str(GARMENTS / name))
     except ImportError:
         import trimesh
 
@@ -122,8 +123,12 @@ def main() -> None:
               f"{s['kept']:5d} {s['dropped_distortion']:6d} {s['dropped_compression']:6d} {s['dropped_overlap']:6d} {s['dropped_cap']:6d} "
               f"{s['max_size']:4d} {s['workers']:3d} {s['time_s']:7.2f}")
         print("    " + size_line(res.segments, layout.n_patches))
+        print(f"    search: {s['flattened']} groups flattened ({s['flattened'] - layout.n_patches} multi-patch), "
+              f"budget {s['budget']}" + (", spent" if s["budget_spent"] else ", not reached"))
         for note in s["notes"]:
             print("    note:", note)
+        if s.get("shortfall"):
+            print("    few candidates:", s["shortfall"]["message"])
         check_flattenings(g, layout, res.segments)
 
 
