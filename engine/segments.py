@@ -63,9 +63,10 @@ WORKERS = 2
 WATCHDOG_S = 90.0  # a pool with no chunk done for this long is given up for serial work
 CHUNK = 8
 # Default work budget (Settings.segment_budget = 0): multi-patch groups flattened per
-# candidate slot of the cap. The bundled and shared garments flatten 1.4 per free slot
-# and stop, so 3 leaves them room for rejects; a pleated skirt whose groups nearly all
-# fail (fold-backs overlap) used to flatten its whole pool, 13,000+ groups in 380 s.
+# candidate slot of the cap. At 30 patches and the cap of 300 the bundled and shared
+# garments flatten 270-390 multi-patch groups and stop (bench_segments.py), far from the
+# 900 of 3 x 300, so their results are unchanged; the pleated skirt, whose groups nearly
+# all fail on its sharp folds, used to flatten its whole pool, 13,351 groups in 381 s.
 BUDGET_PER_SLOT = 3
 # Fewer multi-patch candidates than this share of the free slots is a shortfall, which
 # the stats explain (which patches' groups fail, why, and what to try).
