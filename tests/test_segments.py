@@ -338,3 +338,22 @@ def test_pleated_skirt_search_stays_within_budget_and_says_why(monkeypatch, samp
     assert why["cause"] in why["message"] and "try" in why["message"]
     # and the faces that break those worst-face limits are the ones on the sharp folds
     assert why["limit_faces_on_sharp_folds"] > 0.5 * why["limit_faces"] and "sharp folds" in why["message"]
+
+
+def test_the_shortfall_reaches_the_report_and_the_windows_measures():
+    from engine.model import Design
+    from engine.report import design_report
+
+    g, layout = grid_garment(cells=4, bend=3.0)
+    res = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=40, max_distortion=1e-4,
+                                                 max_compression=-1.0), parallel=False)
+    layout.stats["segments"] = dict(res.stats)  # as pipeline.decompose stores them
+    plain = PatchLayout(face_patch=layout.face_patch, n_patches=16, stats={"segments": {"shortfall": None}})
+    design = Design(garment_a=g, garment_b=g, layout_a=layout, layout_b=plain)
+    diag = design_report(design)["diagnostics"]
+    assert diag["segments_a"]["message"] == res.stats["shortfall"]["message"] and diag["segments_b"] is None
+    pytest.importorskip("PySide6")
+    from reconfig_gui.metrics_panel import metric_rows
+
+    rows = dict(metric_rows(design))
+    assert rows["Few candidates (A)"] == res.stats["shortfall"]["message"] and "Few candidates (B)" not in rows
