@@ -402,16 +402,20 @@ _ADVICE = {
 }
 
 
-def sharp_fold_faces(garment: Garment, edges: GarmentEdges, angle_deg: float = SHARP_FOLD_DEG) -> np.ndarray:
-    """(m,) bool: faces with an edge whose dihedral angle exceeds ``angle_deg`` (the
-    normals of its two faces differ by more), i.e. faces on a sharp fold of the mesh."""
+def sharp_fold_edges(garment: Garment, edges: GarmentEdges, angle_deg: float = SHARP_FOLD_DEG) -> np.ndarray:
+    """(s, 2) int64: the two faces of every interior edge whose dihedral angle exceeds
+    ``angle_deg`` (their normals differ by more): the sharp folds of the mesh."""
     t = np.asarray(garment.vertices, dtype=float)[np.asarray(garment.faces)]
     n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
     n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
     ef = edges.edge_faces[(edges.edge_faces >= 0).all(axis=1)]
-    sharp = (n[ef[:, 0]] * n[ef[:, 1]]).sum(axis=1) < np.cos(np.radians(angle_deg))
-    out = np.zeros(len(t), dtype=bool)
-    out[ef[sharp].reshape(-1)] = True
+    return ef[(n[ef[:, 0]] * n[ef[:, 1]]).sum(axis=1) < np.cos(np.radians(angle_deg))]
+
+
+def sharp_fold_faces(garment: Garment, edges: GarmentEdges, angle_deg: float = SHARP_FOLD_DEG) -> np.ndarray:
+    """(m,) bool: faces on a sharp fold (an edge of :func:`sharp_fold_edges`)."""
+    out = np.zeros(garment.n_faces, dtype=bool)
+    out[sharp_fold_edges(garment, edges, angle_deg).reshape(-1)] = True
     return out
 
 
