@@ -14,6 +14,7 @@ from PySide6.QtWidgets import (QCheckBox, QDoubleSpinBox, QFormLayout, QGroupBox
                                QSpinBox, QVBoxLayout, QWidget)
 
 from engine.model import Settings
+from engine.segments import BUDGET_PER_SLOT
 
 from . import steps
 
@@ -30,7 +31,7 @@ SPECS = {
     "segment_max": ("Segment max patches", int, 1, 50, 1, 0, "Largest candidate segment, in patches."),
     "candidate_cap": ("Candidate cap", int, 10, 100000, 10, 0, "Most candidate segments kept per garment."),
     "segment_budget": ("Search budget (groups)", int, 0, 1000000, 100, 0,
-                       "Most patch groups flattened while looking for candidates; 0 = 3 x the candidate cap."),
+                       f"Most patch groups flattened while looking for candidates; 0 = {BUDGET_PER_SLOT} x the candidate cap."),
     "max_distortion": ("Max distortion", float, 0.0, 1.0, 0.01, 3, "Area-weighted mean |log(A2D/A3D)| of a kept segment."),
     "max_compression": ("Max compression", float, -1.0, 0.0, 0.01, 3, "Worst per-face stretch of a kept segment (negative)."),
     "lam": ("λ (coarse shape weight)", float, 0.0, 10.0, 0.05, 3, "Weight of the corner turning distance."),
