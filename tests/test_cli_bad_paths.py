@@ -107,6 +107,11 @@ def test_design_refuses_an_unwritable_folder_before_computing(out, why):
     assert why in msg
 
 
+def test_design_refuses_a_folder_where_a_result_file_goes(tmp_path):
+    (tmp_path / "report.json").mkdir()
+    refused("design", SKIRT, TOP, "-o", tmp_path, "--progress", *SMALL, names=[tmp_path / "report.json", "is a folder"])
+
+
 def test_design_refuses_a_file_as_its_folder(tmp_path):
     f = tmp_path / "taken"
     f.write_text("mine")

@@ -9,8 +9,10 @@ import time
 from pathlib import Path
 
 from ..errors import SettingsError
-from ..output_paths import check_output_folder
+from ..output_paths import check_output_file, check_output_folder
 from .pair_args import add_pair_arguments, load_pair, pair_settings
+
+RESULT_FILES = ("design.json", "report.json", "panels.svg", "preview.png")
 
 
 def register(sub) -> None:
@@ -44,6 +46,9 @@ def run(args) -> int:
             raise SettingsError(f"--max-oversize {args.max_oversize}: give a share from 0 to 5 (0.10 = 10%)")
         settings.max_oversize = args.max_oversize
     out = check_output_folder(args.out, "the results folder")
+    for name in RESULT_FILES:  # a folder (or read-only file) where a result goes would fail at the end
+        if (out / name).exists():
+            check_output_file(out / name, "a result file")
     ga, gb = load_pair(args)
     cmp_ = compare_areas(ga, gb)
     if cmp_.warning:
@@ -73,7 +78,7 @@ def run(args) -> int:
         export_design(design, "svg", tmp / "panels.svg", ExportOptions())
         render_preview(design, {s: reconstruct(design, s, fold_excess=True) for s in ("A", "B")},
                        tmp / "preview.png")
-        for f in ("design.json", "report.json", "panels.svg", "preview.png"):
+        for f in RESULT_FILES:
             (tmp / f).replace(out / f)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
