@@ -9,7 +9,6 @@ under /dev/null (not a folder), /proc (takes no new files) and /sys (read-only).
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
