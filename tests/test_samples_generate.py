@@ -107,3 +107,31 @@ def test_bad_faces_and_cli_error_exit(tmp_path, capsys):
         make_garment("vest", target_faces=100)
     assert main(["samples", "make", "ballgown", "-o", str(tmp_path / "x.obj")]) == 2
     assert "unknown garment type" in capsys.readouterr().err
+
+
+def _angular_reversals(garment, height_above_hem: float) -> int:
+    """How often the horizontal section's outline turns back around the axis (a knife
+    pleat folding over itself turns back twice)."""
+    import trimesh
+
+    mesh = trimesh.Trimesh(garment.vertices, garment.faces, process=False)
+    y = garment.vertices[:, 1].min() + height_above_hem
+    outline = max(mesh.section(plane_origin=[0, y, 0], plane_normal=[0, 1, 0]).discrete, key=len)
+    step = np.diff(np.unwrap(np.arctan2(outline[:, 2], outline[:, 0])))
+    sign = np.sign(step[np.abs(step) > 1e-4])
+    return int((np.diff(sign) != 0).sum())
+
+
+def test_pleated_skirt_folds_back_on_itself_and_its_depth_is_a_setting(samples_dir):
+    from engine.samples.skirts import PLEAT_COUNT
+
+    pleated = read_obj(samples_dir / "pleated_skirt.obj")
+    assert pleated.faces.max() < len(pleated.vertices) and boundary_loops(pleated.faces) == 2
+    assert n_components(pleated.faces) == 1 and directed_edges_unique(pleated.faces)
+    assert _angular_reversals(pleated, 0.15) == 2 * PLEAT_COUNT
+    flat = make_garment("pleated_skirt", target_faces=3000, pleat_depth=0.0)
+    assert _angular_reversals(flat, 0.15) == 0
+    # the folds take fabric: far more of it than the same skirt without pleats
+    assert pleated.area() > 1.5 * flat.area()
+    with pytest.raises(SettingsError, match="pleat_depth"):
+        make_garment("pleated_skirt", pleat_depth=0.5)
