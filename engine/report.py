@@ -21,12 +21,11 @@ def _clean(v: Any) -> Any:
 
 
 def design_report(design: Design) -> Dict[str, Dict[str, Any]]:
-    """The report's sections, each with exactly its documented keys.
+    """The report's sections, each with exactly its documented keys (diagnostics: see :func:`diagnostics`).
 
     metrics: panels, patches_a/b (patch counts), segments_a/b (candidate counts), R_D, R_A,
     E_rec, D_p (see engine.metrics); timings_s: seconds per step; ip: the matching
-    program's status, objective, best bound and relative gap; diagnostics: see
-    :func:`diagnostics`.
+    program's status, objective, best bound and relative gap.
     """
     m = design.metrics
     metrics = {
