@@ -23,7 +23,6 @@ from engine import pipeline
 from engine.errors import OutputError, ReconfigError
 from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
-from engine.output_paths import check_output_file, check_output_folder
 from engine.progress import check
 
 from . import scene, session, steps, undo
@@ -720,6 +719,8 @@ class MainWindow(QMainWindow):
         return bool(path) and self.save_session_to(path)
 
     def save_session_to(self, path: str) -> bool:
+        from engine.output_paths import check_output_file
+
         try:
             check_output_file(path, "the design")
         except OutputError as exc:  # the message names the path and what to do
@@ -798,6 +799,8 @@ class MainWindow(QMainWindow):
         if not paths:
             self.statusBar().showMessage("Nothing to export: no format chosen.", 5000)
             return
+        from engine.output_paths import check_output_file, check_output_folder
+
         try:  # before the worker starts: a bad folder is told at once, not as a failed job
             check_output_folder(folder, "the export folder")
             for path in paths.values():
