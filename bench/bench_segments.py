@@ -124,7 +124,8 @@ def main() -> None:
               f"{s['max_size']:4d} {s['workers']:3d} {s['time_s']:7.2f}")
         print("    " + size_line(res.segments, layout.n_patches))
         print(f"    search: {s['flattened']} groups flattened ({s['flattened'] - layout.n_patches} multi-patch), "
-              f"budget {s['budget']}" + (", spent" if s["budget_spent"] else ", not reached"))
+              f"budget {s['budget']}" + (", spent" if s["budget_spent"] else ", not reached")
+              + (", stopped on the time limit" if s.get("time_limit_hit") else ""))
         for note in s["notes"]:
             print("    note:", note)
         if s.get("shortfall"):

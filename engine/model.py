@@ -277,6 +277,10 @@ class Settings:
     # budget of step 2; 0: segments.BUDGET_PER_SLOT x candidate_cap. Groups that fail the
     # limits are replaced by the next ones only until it is spent.
     segment_budget: int = 0
+    # seconds the same search may take after the single patches (0: no limit): a bound for
+    # very large meshes, where 900 groups take minutes; the bundled and shared garments'
+    # whole step takes 9-40 s, so at 120 their results never depend on the machine's speed
+    segment_time_limit: float = 120.0
     max_distortion: float = 0.08  # area-weighted mean |log(A2D/A3D)| of a kept segment
     max_compression: float = -0.12  # worst per-face stretch of a kept segment
     lam: float = 0.2  # weight of the coarse (corner) turning distance

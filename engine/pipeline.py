@@ -39,7 +39,7 @@ STEPS = ("decompose", "match", "fit")
 # The settings each step reads (the others, like seam_allowance, only the exports read).
 STEP_SETTINGS = {
     "decompose": ("patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric", "smooth_seams",
-                  "segment_min", "segment_max", "candidate_cap", "segment_budget", "max_distortion",
+                  "segment_min", "segment_max", "candidate_cap", "segment_budget", "segment_time_limit", "max_distortion",
                   "max_compression"),
     "match": ("lam", "beta", "allow_mirror", "time_limit", "w_misfit"),
     "fit": ("w_gap", "max_oversize", "min_edge"),

@@ -22,7 +22,8 @@ When there are more than GROUP_BUDGET connected groups of up to ``segment_max`` 
 the largest size is lowered and the stats say so.
 
 The search is bounded: at most ``segment_budget`` multi-patch groups are flattened
-(default BUDGET_PER_SLOT x candidate_cap), and progress counts against that bound. When
+(default BUDGET_PER_SLOT x candidate_cap), for at most ``segment_time_limit`` seconds
+(checked between batches), and progress counts against those bounds. When
 the garment yields few multi-patch candidates, stats["shortfall"] says which patches'
 groups failed, why (overlap, compression, distortion, not a disk) and what to try.
 """
@@ -90,7 +91,8 @@ class SegmentSet:
     counted (connected groups up to that size), coverage ({size: [min, mean]} over patches
     of the kept candidates of that size containing the patch), time_s, workers (1 or 2
     processes), notes (for the user), budget (most multi-patch groups flattened),
-    budget_spent (the search stopped on it), shortfall (None, or the explanation of few
+    budget_spent (the search stopped on it), time_limit_hit (it stopped on
+    segment_time_limit), shortfall (None, or the explanation of few
     multi-patch candidates: see :func:`shortfall`).
     """
 
@@ -375,6 +377,20 @@ def search_budget(settings: Settings) -> int:
     return b or BUDGET_PER_SLOT * int(settings.candidate_cap)
 
 
+_BOUNDS = {"budget": "budget of {budget} flattened patch groups (segment_budget)",
+           "time": "time limit of {s.segment_time_limit:g} s (segment_time_limit)"}
+
+
+def _bound_reached(spent: int, budget: int, elapsed: float, settings: Settings) -> str:
+    """"budget" when ``spent`` groups use the budget up, "time" when ``elapsed`` seconds of
+    search pass settings.segment_time_limit (when set), else ""."""
+    if spent >= budget:
+        return "budget"
+    if settings.segment_time_limit > 0 and elapsed >= settings.segment_time_limit:
+        return "time"
+    return ""
+
+
 def failure(fl: Optional[Flattening], settings: Settings) -> str:
     """Why a flattened group is dropped ("not_disk", "overlap", "distortion",
     "compression"), checked in that order, or "" when it passes the limits."""
@@ -437,13 +453,14 @@ def _typical(values: List[float], step: float, down: bool) -> float:
 
 def shortfall(failed: Dict[Group, str], results: Dict[Group, Optional[Flattening]], sharp: np.ndarray,
               kept: int, room: int, n_patches: int, settings: Settings, flattened: int,
-              budget_spent: bool, budget: int) -> Optional[Dict[str, Any]]:
+              stopped: str, budget: int) -> Optional[Dict[str, Any]]:
     """The explanation of a garment that yields few multi-patch candidates (fewer than
     FEW_SHARE of the room), or None.
 
     failed: multi-patch group -> reason (see :func:`failure`); results: their
     flattenings; sharp: (m,) bool faces on sharp folds (:func:`sharp_fold_faces`);
-    flattened: multi-patch groups flattened. Returns counts of the dropped groups by
+    flattened: multi-patch groups flattened; stopped: "budget" or "time" when the search
+    stopped on that bound, else "". Returns counts of the dropped groups by
     reason, the patches whose groups failed most (worst first, with counts by reason),
     the faces that broke the worst-face limits and how many lie on sharp folds, and a
     message saying what to try.
@@ -482,11 +499,11 @@ def shortfall(failed: Dict[Group, str], results: Dict[Group, Optional[Flattening
                 f"much lie on sharp folds (dihedral over {SHARP_FOLD_DEG:g} deg; {100 * sharp.mean():.0f}% of "
                 "the garment's faces): these limits judge the worst face, so a few faces on each fold fail a "
                 "whole group: try the limit above, or round the folds of the mesh over a few faces")
-    if budget_spent:
-        msg += f". The search stopped at its budget of {budget} groups (segment_budget): a larger one may find more"
+    if stopped:
+        msg += f". The search stopped at its {_BOUNDS[stopped].format(budget=budget, s=settings)}: a larger one may find more"
     return {"kept": kept, "room": room, "flattened": flattened, "failed": by_reason, "patches": patches,
             "cause": main, "limit_faces": len(culprits), "limit_faces_on_sharp_folds": on_folds,
-            "budget_spent": budget_spent, "message": msg + "."}
+            "budget_spent": stopped == "budget", "time_limit_hit": stopped == "time", "message": msg + "."}
 
 
 def coverage(segments: Iterable[Segment], n_patches: int) -> Dict[int, Tuple[int, float]]:
@@ -547,13 +564,16 @@ def enumerate_segments(
     done_count = [0]
     found = [0]  # multi-patch groups passing the limits so far
     shown = [0.0]
+    t_search = [None]  # when the multi-patch search started
 
     def done(k: int) -> None:
-        # Work against the bound, or candidates found against the room, whichever is
-        # further: both only grow, so the bar never goes back, and it reaches the end
+        # Work against the bound, time against the time limit, or candidates found
+        # against the room, whichever is furthest: each only grows, so the bar never goes back, and it reaches the end
         # whether the search stops on its goal or on its budget.
         done_count[0] += k
-        shown[0] = max(shown[0], min(0.99, max(done_count[0] / max(bound, 1),
+        limit = settings.segment_time_limit
+        timed = (time.perf_counter() - t_search[0]) / limit if t_search[0] is not None and limit > 0 else 0.0
+        shown[0] = max(shown[0], min(0.99, max(done_count[0] / max(bound, 1), timed,
                                                min(found[0], room) / room if room else 0.0)))
         report(shown[0], f"flattened {done_count[0]} of at most {bound} patch groups, "
                          f"{found[0]} of {room} candidates found")
@@ -597,7 +617,8 @@ def enumerate_segments(
         head = {s: 0 for s in chosen}
         passed = {s: 0 for s in chosen}
         spent = 0  # multi-patch groups flattened, against the budget
-        stopped = False  # the search stopped on its budget, not its goal
+        stopped = ""  # "budget" or "time" when the search stopped on a bound, not its goal
+        t_search[0] = time.perf_counter()
         while True:
             check(cancel)
             # a size whose groups run out before its share passes gives the rest away
@@ -605,12 +626,10 @@ def enumerate_segments(
             want = {s: min(room_quota[s] - passed[s], len(queue[s]) - head[s]) for s in chosen}
             if not any(w > 0 for w in want.values()):
                 break
-            if spent >= budget:
-                stopped = True
-                notes.append(
-                    f"the candidate search stopped at its budget of {budget} flattened patch groups "
-                    f"(segment_budget) with {sum(passed.values())} of {room} candidates found"
-                )
+            stopped = _bound_reached(spent, budget, time.perf_counter() - t_search[0], settings)
+            if stopped:
+                notes.append(f"the candidate search stopped at its {_BOUNDS[stopped].format(budget=budget, s=settings)} "
+                             f"with {sum(passed.values())} of {room} candidates found")
                 break
             batch: List[Group] = []
             while len(batch) < min(BATCH, budget - spent) and any(w > 0 for w in want.values()):
@@ -692,7 +711,8 @@ def enumerate_segments(
             used[len(g)] += 1
     stats["dropped_cap"] = len(passing) - len(keep)
     stats["budget"] = budget
-    stats["budget_spent"] = stopped
+    stats["budget_spent"] = stopped == "budget"
+    stats["time_limit_hit"] = stopped == "time"
     sharp = sharp_fold_faces(garment, edges) if failed else np.zeros(garment.n_faces, dtype=bool)
     stats["shortfall"] = shortfall(failed, results, sharp, len(keep), room, n, settings, spent, stopped, budget)
     keep.sort(key=lambda g: (results[g].distortion, len(g), g))

@@ -32,6 +32,8 @@ SPECS = {
     "candidate_cap": ("Candidate cap", int, 10, 100000, 10, 0, "Most candidate segments kept per garment."),
     "segment_budget": ("Search budget (groups)", int, 0, 1000000, 100, 0,
                        f"Most patch groups flattened while looking for candidates; 0 = {BUDGET_PER_SLOT} x the candidate cap."),
+    "segment_time_limit": ("Search time limit (s)", float, 0.0, 3600.0, 10.0, 0,
+                           "Most seconds the candidate search of one garment may take after its single patches; 0 = none."),
     "max_distortion": ("Max distortion", float, 0.0, 1.0, 0.01, 3, "Area-weighted mean |log(A2D/A3D)| of a kept segment."),
     "max_compression": ("Max compression", float, -1.0, 0.0, 0.01, 3, "Worst per-face stretch of a kept segment (negative)."),
     "lam": ("λ (coarse shape weight)", float, 0.0, 10.0, 0.05, 3, "Weight of the corner turning distance."),

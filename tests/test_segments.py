@@ -357,3 +357,15 @@ def test_the_shortfall_reaches_the_report_and_the_windows_measures():
 
     rows = dict(metric_rows(design))
     assert rows["Few candidates (A)"] == res.stats["shortfall"]["message"] and "Few candidates (B)" not in rows
+
+
+def test_search_stops_on_its_time_limit_and_says_so(monkeypatch):
+    # A limit every search has passed by its first batch: no multi-patch group is
+    # flattened (counted, not timed), and the stats and the explanation say why.
+    g, layout = grid_garment(cells=4, bend=3.0)
+    settings = Settings(segment_max=3, candidate_cap=40, max_distortion=1e-4, max_compression=-1.0,
+                        segment_time_limit=1e-9)
+    calls = _counting_flattener(monkeypatch)
+    res = enumerate_segments(g, layout, settings, parallel=False)
+    assert calls[0] == 16 and res.stats["time_limit_hit"] and not res.stats["budget_spent"]
+    assert "time limit of 1e-09 s (segment_time_limit)" in res.stats["shortfall"]["message"]

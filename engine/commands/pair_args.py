@@ -20,6 +20,8 @@ def add_pair_arguments(p) -> None:
     p.add_argument("--cap", type=int, default=None, help="candidate segments kept per garment (default 300)")
     p.add_argument("--segment-budget", type=int, default=None,
                    help="most patch groups flattened per garment in the candidate search (default 3 x the cap)")
+    p.add_argument("--segment-time", type=float, default=None, metavar="S",
+                   help="most seconds of candidate search per garment after its single patches (default 120; 0 = none)")
     p.add_argument("--progress", action="store_true", help="show a progress bar per step")
 
 
@@ -39,6 +41,8 @@ def pair_settings(args, **extra):
         raise SettingsError(f"--cap {args.cap}: keep at least one candidate per garment")
     if args.segment_budget is not None and args.segment_budget < 1:
         raise SettingsError(f"--segment-budget {args.segment_budget}: flatten at least 1 patch group per garment")
+    if args.segment_time is not None and not args.segment_time >= 0:
+        raise SettingsError(f"--segment-time {args.segment_time}: give seconds, or 0 for no limit")
     settings = Settings(patches_a=args.patches_a, patches_b=args.patches_b, time_limit=args.time_limit, **extra)
     if args.segment_max is not None:
         settings.segment_max = args.segment_max
@@ -46,6 +50,8 @@ def pair_settings(args, **extra):
         settings.candidate_cap = args.cap
     if args.segment_budget is not None:
         settings.segment_budget = args.segment_budget
+    if args.segment_time is not None:
+        settings.segment_time_limit = args.segment_time
     return settings
 
 

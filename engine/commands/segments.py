@@ -22,6 +22,8 @@ def register(sub) -> None:
     p.add_argument("--cap", type=int, default=None, help="most candidates kept (default 300)")
     p.add_argument("--budget", type=int, default=None,
                    help="most patch groups flattened in the search (default 3 x the cap)")
+    p.add_argument("--search-time", type=float, default=None, metavar="S",
+                   help="most seconds of search after the single patches (default 120; 0 = no limit)")
     p.add_argument("--max-distortion", type=float, default=None, help="area distortion limit (default 0.08)")
     p.add_argument("--units", default="auto", choices=["auto", "mm", "cm", "m", "in"],
                    help="units of the file (default: guessed from its size)")
@@ -58,6 +60,10 @@ def run(args) -> int:
         if args.budget < 1:
             raise SettingsError(f"--budget {args.budget}: flatten at least 1 patch group (default 3 x the cap)")
         settings.segment_budget = args.budget
+    if args.search_time is not None:
+        if not args.search_time >= 0:
+            raise SettingsError(f"--search-time {args.search_time}: give seconds, or 0 for no limit")
+        settings.segment_time_limit = args.search_time
     if args.max_distortion is not None:
         if not args.max_distortion > 0:
             raise SettingsError(f"--max-distortion {args.max_distortion}: give a positive number, e.g. 0.08")
@@ -81,7 +87,8 @@ def run(args) -> int:
     print(f"dropped: not a disk {s['dropped_not_disk']}, distortion {s['dropped_distortion']}, "
           f"compression {s['dropped_compression']}, overlap {s['dropped_overlap']}, over the cap {s['dropped_cap']}")
     print(f"search: {s['flattened']} groups flattened, budget {s['budget']} multi-patch groups"
-          + (" (spent: the search stopped on it)" if s["budget_spent"] else ""))
+          + (" (spent: the search stopped on it)" if s["budget_spent"] else "")
+          + (f"; stopped on its time limit of {settings.segment_time_limit:g} s" if s["time_limit_hit"] else ""))
     for note in s["notes"]:
         print(f"note: {note}")
     if s["shortfall"]:
