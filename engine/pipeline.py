@@ -36,13 +36,13 @@ from .progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
 
 # Later steps made stale by an earlier one, in order.
 STEPS = ("decompose", "match", "fit")
-# The settings each step reads (the others, like seam_allowance, only the exports read).
+# The settings each step reads (the seam allowance sets how far the sewing lines reach).
 STEP_SETTINGS = {
     "decompose": ("patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric", "smooth_seams",
                   "segment_min", "segment_max", "candidate_cap", "segment_budget", "segment_time_limit", "max_distortion",
                   "max_compression"),
     "match": ("lam", "beta", "allow_mirror", "time_limit", "w_misfit"),
-    "fit": ("w_gap", "max_oversize", "min_edge"),
+    "fit": ("w_gap", "max_oversize", "min_edge", "w_reach", "seam_allowance", "seam_extension"),
 }
 
 
@@ -284,7 +284,10 @@ def _within_oversize(design: Design, pairs, panels: List[Panel], weights, areas:
         return panels
     starts = [p.placement_a.apply(p.corners) for p in panels]
     lean_weights = [(LEAN_FACTOR * wa, LEAN_FACTOR * wb) for wa, wb in weights]
-    lean = fit_all(pairs, design.settings, locked=keep, processes=processes, gap_weights=lean_weights,
+    # the lean fit drops the seam-reach term: it buys coverage with fabric, as the gap
+    # weights do, and the sewing lines' extension (Settings.seam_extension) takes over
+    lean_settings = dataclasses.replace(design.settings, w_reach=0.0)
+    lean = fit_all(pairs, lean_settings, locked=keep, processes=processes, gap_weights=lean_weights,
                    starts=starts, progress=progress, cancel=cancel)
     use = choose_lean(full, shares(lean), limit)
     out = [lp if u else p for p, lp, u in zip(panels, lean, use)]
@@ -326,6 +329,8 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     """Assembly plans and the paper's measures for the design's current panels."""
     from .assembly import assembly_plan
     from .metrics import compute_metrics
+    from .panels.energy import REACH_SHARE
+    from .sewing.measures import seam_measures
 
     progress = progress or no_progress
     t0 = time.perf_counter()
@@ -334,6 +339,8 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     out = _copy(design)
     out.assembly = {side: assembly_plan(out, side) for side in ("A", "B")}
     out.metrics = compute_metrics(out, recon)
+    base = REACH_SHARE * out.settings.seam_allowance
+    out.metrics["seams"] = {side: seam_measures(out.assembly[side], out.panels, base) for side in ("A", "B")}
     out.timings_s["reconstruct"] = time.perf_counter() - t0
     # Kept on this design object only (not a field: never saved, never copied to a
     # changed design), so reconstruct(out, side) does not rebuild what was just built.

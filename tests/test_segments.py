@@ -355,7 +355,7 @@ def test_the_shortfall_reaches_the_report_and_the_windows_measures():
     pytest.importorskip("PySide6")
     from reconfig_gui.metrics_panel import metric_rows
 
-    rows = dict(metric_rows(design))
+    rows = {label: text for label, text, _tip in metric_rows(design)}
     assert rows["Few candidates (A)"] == res.stats["shortfall"]["message"] and "Few candidates (B)" not in rows
 
 
