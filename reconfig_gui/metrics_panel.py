@@ -12,6 +12,7 @@ from typing import Optional
 from PySide6.QtWidgets import QHeaderView, QTableWidget, QTableWidgetItem, QWidget
 
 from engine.model import Design
+from engine.report import diagnostics
 
 from . import units as units_module
 
@@ -87,6 +88,10 @@ def metric_rows(design: Optional[Design], units: Optional[units_module.Units] = 
                     "these settings; the gap is how far from proven best it stopped."))
     for step, seconds in (design.timings_s or {}).items():
         out.append((f"Time: {STEP_NAMES.get(step, step)}", f"{seconds:.2f} s", "How long the step took."))
+    # a garment that gave few candidates: say why and what to try, where the measures are
+    for key, why in diagnostics(design).items():
+        if why:
+            out.append((f"Few candidates ({key[-1].upper()})", why["message"], why["message"]))
     return out
 
 

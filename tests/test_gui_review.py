@@ -461,3 +461,17 @@ def test_a_second_save_writes_only_the_new_steps_of_the_history(tmp_path, monkey
         undo.push(doc, tube_design(n_matches=1 + i % 5), f"step {i}")
     names = [t for t, _ in history.steps_of(doc.undo_stack)]
     assert names == [f"step {i}" for i in range(3, history.MAX_STEPS + 3)]
+
+
+def test_save_and_export_refuse_unwritable_paths_at_once(window, monkeypatch):
+    # The dialogs' paths are checked before anything is written or a worker starts.
+    import reconfig_gui.main_window as mw
+
+    shown = []
+    monkeypatch.setattr(mw, "show_error", lambda parent, title, message, details="": shown.append((title, message)))
+    w = window
+    assert not w.save_session_to("/proc/design.json")
+    assert shown[-1][0] == "Cannot save the design" and "/proc" in shown[-1][1]
+    w.export("/dev/null/patterns", ["svg"])
+    assert not w.runner.busy()
+    assert shown[-1][0] == "Cannot export" and "/dev/null is not a folder" in shown[-1][1]
