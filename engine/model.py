@@ -350,8 +350,10 @@ class Settings:
     max_oversize: float = 0.10
     # weight of E_reach in panel fitting (panels/energy.py): the regions' seam edges that
     # lie beyond the sewing line's reach outside the panel, so each garment's seams can
-    # be sewn on its own lines; 0 = the paper's energy
-    w_reach: float = 0.5
+    # be sewn on its own lines; 0 = the paper's energy. 0.25: on the four test pairs the
+    # seams improve and R_A and D_p stay within 0.95 / 1.10; at 0.5 the oversize pass
+    # has to lean the shirts' panels and their R_A drops to 0.948 (bench/bench_seams.py)
+    w_reach: float = 0.25
     min_edge: float = 0.03  # shortest panel edge, metres
     fit_iterations: int = 300  # Nelder-Mead iterations per panel fitting run
     # extra jittered restarts per corner count (4 and 5); 0: the fit starts from the best
