@@ -128,21 +128,22 @@ def test_dialog_previews_pages_and_exports_with_its_options(window, qtbot, tmp_p
     assert w.qsettings.value("export/paper") == "letter"
 
 
-def test_export_errors_are_plain_messages(window, qtbot, tmp_path):
+def test_export_errors_are_plain_messages(window, qtbot, tmp_path, monkeypatch):
+    import reconfig_gui.main_window as mw
+
     w = window
     blocker = tmp_path / "not-a-folder"
     blocker.write_text("a file where the folder should be")
+    shown = []
+    monkeypatch.setattr(mw, "show_error", lambda parent, title, message, details="": shown.append((title, message)))
+    # a file where the folder should be: told at once, before any worker starts
+    w.export(str(blocker / "out"), ["svg"])
+    assert not w.runner.busy()
+    assert shown and shown[-1][0] == "Cannot export" and "not-a-folder" in shown[-1][1], shown
+    assert "Error" not in shown[-1][1]  # no Python exception names
+    # bad options are caught by the job before any file is written
     failures = []
     w.runner.failed.connect(lambda t, m, d: failures.append(m))
-    with qtbot.waitSignal(w.runner.finished, timeout=60000):
-        w.export(str(blocker / "out"), ["svg"])
-    assert failures, w.log.toPlainText()
-    boxes = [b for b in QApplication.topLevelWidgets() if isinstance(b, QMessageBox) and b.isVisible()]
-    assert any("Export failed" in b.windowTitle() for b in boxes)
-    for b in boxes:
-        b.close()
-    # bad options are caught before any file is written
-    failures.clear()
     with qtbot.waitSignal(w.runner.finished, timeout=60000):
         w.export(str(tmp_path), ["svg"], options=ExportOptions(scale_x=1.5))
     assert failures and "correction factor" in failures[0]
