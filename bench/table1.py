@@ -67,6 +67,20 @@ def run_pair(name, fa, ua, fb, ub, patches, time_limit):
             f"{len(sa['not_meeting'])}/{sa['count']} / {len(sb['not_meeting'])}/{sb['count']}"), rep["ip"]
 
 
+def write_section(path: Path, text: str) -> None:
+    """Replace the file's section that starts with ``text``'s first line (up to the next
+    top-level heading), keeping the other benchmarks' sections; append it if missing."""
+    head = text.splitlines()[0]
+    old = path.read_text(encoding="utf-8") if path.exists() else ""
+    if head not in old:
+        path.write_text((old.rstrip() + "\n\n" if old else "") + text, encoding="utf-8")
+        return
+    start = old.index(head)
+    nxt = old.find("\n# ", start + len(head))
+    rest = old[nxt + 1:] if nxt >= 0 else ""
+    path.write_text(old[:start] + text.rstrip() + "\n" + ("\n" + rest if rest else ""), encoding="utf-8")
+
+
 def fmt_table(rows):
     rows = [tuple(str(c) for c in r) for r in rows]
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
@@ -112,7 +126,7 @@ def main() -> int:
     print()
     print(text)
     if not args.only:
-        Path(args.out).write_text(text, encoding="utf-8")
+        write_section(Path(args.out), text)
     return 0
 
 
