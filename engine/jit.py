@@ -108,6 +108,10 @@ def warm() -> float:
     sa, sb, D = synthetic_instance(8, 40, 4, seed=0)  # the enumeration's searches
     prog = build_program(sa, sb, 8, 8, D)
     enumeration.search(prog, relax(prog), None, time.perf_counter() + 30.0)
+    from .panels.energy import reach_ratio  # E_reach's kernel
+
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    reach_ratio(square * 1.5 - 0.25, square, 0.1)
     return time.perf_counter() - t0
 
 

@@ -133,28 +133,15 @@ class Target:
         return float(max(abs(signed_area(poly)) - self.intersection_area(poly), 0.0) / self.area)
 
 
-def outside_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
-    """(m,) distance of each of (m, 2) points outside the (k, 2) polygon, 0 inside."""
-    a = poly
-    e = np.roll(poly, -1, axis=0) - a
-    d = points[:, None, :] - a[None]
-    t = np.clip(np.einsum("mkd,kd->mk", d, e) / np.maximum((e ** 2).sum(axis=1), 1e-30), 0.0, 1.0)
-    dist = np.linalg.norm(d - t[..., None] * e[None], axis=-1).min(axis=1)
-    # crossing number for inside
-    y = points[:, 1][:, None]
-    ay, by = a[:, 1][None], (a + e)[:, 1][None]
-    cross = (ay > y) != (by > y)
-    xint = a[:, 0][None] + (y - ay) / np.where(by - ay == 0, 1e-30, by - ay) * e[:, 0][None]
-    inside = (cross & (points[:, 0][:, None] < xint)).sum(axis=1) % 2 == 1
-    return np.where(inside, 0.0, dist)
-
-
 def reach_ratio(points: Optional[np.ndarray], poly: np.ndarray, reach: float) -> float:
     """Mean, over a region's seam points, of how far beyond ``reach`` outside the panel
     they lie, in units of the reach (E_reach's R)."""
     if points is None or len(points) == 0 or reach <= 0:
         return 0.0
-    return float(np.maximum(outside_distance(points, poly) - reach, 0.0).mean() / reach)
+    from .reach_kernel import beyond_reach_sum
+
+    pts = np.ascontiguousarray(points, dtype=np.float64)
+    return float(beyond_reach_sum(pts, np.ascontiguousarray(poly, dtype=np.float64), float(reach)) / (len(pts) * reach))
 
 
 @dataclass
