@@ -47,6 +47,9 @@ HEADER = ("pair", "patches", "segs", "panels", "R_D", "R_A", "E_rec", "D_p", "T_
 # the seam figures (engine/sewing/measures.py), A / B: share of seams within 3% or 1 cm,
 # worst mismatch of seams of 10 cm or more, seams whose sides do not meet in 3D
 SEAM_HEADER = ("seams ok A/B", "worst A/B", "not meeting A/B")
+# what changing form takes (engine/reconfiguration/measures.py): share of seam length sewn
+# once, connectors (count, total length) and connector actions from A to B
+RECONF_HEADER = ("permanent", "connectors", "connector m", "steps A->B")
 
 
 def run_pair(name, fa, ua, fb, ub, patches, time_limit):
@@ -60,11 +63,14 @@ def run_pair(name, fa, ua, fb, ub, patches, time_limit):
     rep = design_report(d)
     m, t = rep["metrics"], rep["timings_s"]
     sa, sb = m["seams"]["A"], m["seams"]["B"]
+    rc = m["reconfiguration"]
     return (name, f"{m['patches_a']}+{m['patches_b']}", f"{m['segments_a']}+{m['segments_b']}", m["panels"],
             f"{m['R_D']:.3f}", f"{m['R_A']:.3f}", f"{m['E_rec']:.4f}", f"{m['D_p']:.3f}",
             f"{t['ip']:.1f}", f"{t['fit']:.1f}", f"{t['total']:.1f}",
             f"{sa['within']:.0%} / {sb['within']:.0%}", f"{sa['worst_mismatch']:.0%} / {sb['worst_mismatch']:.0%}",
-            f"{len(sa['not_meeting'])}/{sa['count']} / {len(sb['not_meeting'])}/{sb['count']}"), rep["ip"]
+            f"{len(sa['not_meeting'])}/{sa['count']} / {len(sb['not_meeting'])}/{sb['count']}",
+            f"{rc['permanent_share']:.0%}", rc["connector_count"], f"{rc['connector_length']:.2f}",
+            rc["steps_a_to_b"]), rep["ip"]
 
 
 def fmt_table(rows):
@@ -83,7 +89,7 @@ def main() -> int:
     ap.add_argument("--out", default=str(ROOT / "bench" / "RESULTS.md"),
                     help="where to write the tables (not written with --only)")
     args = ap.parse_args()
-    ours = [HEADER + SEAM_HEADER]
+    ours = [HEADER + SEAM_HEADER + RECONF_HEADER]
     notes = []
     for name, fa, ua, fb, ub in PAIRS:
         if args.only and args.only.lower() not in name.lower():

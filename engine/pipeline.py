@@ -329,6 +329,7 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     from .assembly import assembly_plan
     from .metrics import compute_metrics
     from .panels.energy import REACH_SHARE
+    from .reconfiguration.measures import reconfiguration_measures
     from .sewing.measures import seam_measures
 
     progress = progress or no_progress
@@ -340,6 +341,7 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     out.metrics = compute_metrics(out, recon)
     base = REACH_SHARE * out.settings.seam_allowance
     out.metrics["seams"] = {side: seam_measures(out.assembly[side], out.panels, base) for side in ("A", "B")}
+    out.metrics["reconfiguration"] = reconfiguration_measures(out)
     out.timings_s["reconstruct"] = time.perf_counter() - t0
     # Kept on this design object only (not a field: never saved, never copied to a
     # changed design), so reconstruct(out, side) does not rebuild what was just built.

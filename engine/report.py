@@ -8,7 +8,7 @@ from typing import Any, Dict
 
 from .model import Design
 
-METRIC_KEYS = ("panels", "patches_a", "patches_b", "segments_a", "segments_b", "R_D", "R_A", "E_rec", "D_p", "seams")
+METRIC_KEYS = ("panels", "patches_a", "patches_b", "segments_a", "segments_b", "R_D", "R_A", "E_rec", "D_p", "seams", "reconfiguration")
 TIMING_KEYS = ("layout", "segments", "distance", "ip", "fit", "reconstruct", "total")
 IP_KEYS = ("status", "objective", "bound", "gap")
 
@@ -24,7 +24,8 @@ def design_report(design: Design) -> Dict[str, Dict[str, Any]]:
 
     metrics: panels, patches_a/b (patch counts), segments_a/b (candidate counts), R_D, R_A,
     E_rec, D_p (see engine.metrics), seams: {"A": ..., "B": ...} the seam figures of each
-    garment (engine.sewing.measures); timings_s: seconds per step; ip: the matching
+    garment (engine.sewing.measures), reconfiguration: permanent share, connectors
+    and steps from A to B (engine.reconfiguration.measures); timings_s: seconds per step; ip: the matching
     program's status, objective, best bound and relative gap.
     """
     m = design.metrics
@@ -38,6 +39,7 @@ def design_report(design: Design) -> Dict[str, Dict[str, Any]]:
     for k in ("R_D", "R_A", "E_rec", "D_p"):
         metrics[k] = _clean(float(m[k])) if m.get(k) is not None else None
     metrics["seams"] = m.get("seams")
+    metrics["reconfiguration"] = m.get("reconfiguration")
     timings = {k: _clean(float(design.timings_s.get(k, 0.0))) for k in TIMING_KEYS}
     ip = design.ip
     ip_section = {
