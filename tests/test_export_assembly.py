@@ -15,7 +15,7 @@ def test_sheet_per_garment_with_seam_list_and_flags(tmp_path):
     path = tmp_path / "a.pdf"
     result = export_design(make_design(), "assembly", path, ExportOptions(reconstruction=reconstruction))
     pages = read(path).pages
-    assert len(pages) == 2
+    assert len(pages) == 3  # A, B and the connectors' bill of materials
     a, b = pages[0].extract_text(), pages[1].extract_text()
     assert "Garment A: skirt" in a and "Garment B: crop top" in b
     assert "sew 1 edge b to 3 edge d" in a and "sew 1 edge b to 2 edge d" in b
@@ -25,7 +25,8 @@ def test_sheet_per_garment_with_seam_list_and_flags(tmp_path):
     assert result.details["flagged"]["A"] == ["A4", "A7", "A9", "A11"]
     assert "(0.1%)" in a
     assert "Face down in this garment (mirrored): 3." in b and "mirrored" not in a
-    assert all(len(p.images) == 1 for p in pages)
+    assert all(len(p.images) == 1 for p in pages[:2])
+    assert "Connectors - bill of materials" in pages[2].extract_text()
 
 
 def test_without_reconstruction_the_sheet_has_the_seams_and_no_picture(tmp_path):

@@ -182,6 +182,50 @@ def _garment_page(c: Canvas, design: Design, garment: str, options: ExportOption
     c.showPage()
 
 
+def _bill_page(c: Canvas, design: Design) -> int:
+    """The connectors' bill of materials and where each one goes; returns the count of
+    connectors listed (0: none, no page drawn)."""
+    from ..reconfiguration.plan import reconfiguration_plan
+    from .bill import buy_rows, connector_rows, summary
+
+    if not all(g in design.assembly for g in ("A", "B")):
+        return 0
+    plan = reconfiguration_plan(design)
+    W, H = PAGE
+    c.setPageSize((W * MM_PT, H * MM_PT))
+    c.setFont("Helvetica-Bold", 16)
+    c.drawString(M * MM_PT, (H - M - 6) * MM_PT, "Connectors - bill of materials")
+    c.setFont("Helvetica", 9)
+    c.drawString(M * MM_PT, (H - M - 12) * MM_PT, summary(plan) + ".")
+    y = H - M - 22
+    c.setFont("Helvetica-Bold", 10)
+    c.drawString(M * MM_PT, y * MM_PT, "Buy")
+    y -= 6
+    c.setFont("Helvetica", 9)
+    for what, qty in buy_rows(plan) or [("nothing: every seam is sewn for both garments", "")]:
+        c.drawString((M + 4) * MM_PT, y * MM_PT, what)
+        c.drawRightString((W - M) * MM_PT, y * MM_PT, qty)
+        y -= 5
+    y -= 4
+    c.setFont("Helvetica-Bold", 10)
+    c.drawString(M * MM_PT, y * MM_PT, "Where they go (halves at equal length from the seam's first notch on both pieces)")
+    y -= 6
+    for row in connector_rows(design, plan):
+        if y < M + 6:
+            c.showPage()
+            c.setPageSize((W * MM_PT, H * MM_PT))
+            y = H - M - 6
+        c.setFillColorRGB(*(COLOUR_A if row.startswith("A") else COLOUR_B))
+        c.setFont("Helvetica", 8.5)
+        for k, part in enumerate(simpleSplit(row, "Helvetica", 8.5, (W - 2 * M - 4) * MM_PT)):
+            c.drawString((M + 4) * MM_PT, (y - 3.6 * k) * MM_PT, part)
+            y -= 3.6 if k else 0
+        y -= 5
+    c.setFillColorRGB(0, 0, 0)
+    c.showPage()
+    return len(plan.connectors)
+
+
 def export_assembly(design: Design, path: str, options: ExportOptions) -> ExportResult:
     if not design.assembly:
         raise ReconfigError("the design has no assembly plans yet: compute them before exporting assembly sheets.")
@@ -189,7 +233,8 @@ def export_assembly(design: Design, path: str, options: ExportOptions) -> Export
     garments = [g for g in ("A", "B") if g in design.assembly]
     for g in garments:
         _garment_page(c, design, g, options)
+    connectors = _bill_page(c, design)
     pages = c.getPageNumber() - 1
     c.save()
     flagged = {g: [r[0] for r in seam_rows(design, g, options.ease_flag) if r[3]] for g in garments}
-    return ExportResult("assembly", [str(path)], pages=pages, page_size_mm=PAGE, details={"flagged": flagged})
+    return ExportResult("assembly", [str(path)], pages=pages, page_size_mm=PAGE, details={"flagged": flagged, "connectors": connectors})

@@ -21,6 +21,7 @@ from shapely.ops import polylabel
 from ..model import Design, Panel
 from ..panels.energy import REACH_SHARE
 from ..sewing.lines import arc_lengths, outline_line, point_at
+from .connector_marks import connector_items
 from .edges import edge_letter, edge_lengths, outward_normals
 from .options import ExportOptions
 from .scene import Fill, Item, Line, Text, text_width_mm
@@ -344,6 +345,7 @@ def piece_drawing(panel: Panel, design: Design, options: ExportOptions) -> Piece
         role = "notch_AB" if n.shared else f"notch_{n.garment}"
         d.items += [Line(st, role) for st in n.strokes]
     d.items += ticks
+    d.items += connector_items(panel, design, lines)
     d.items += _decorations(d, sa)
     return d
 

@@ -39,6 +39,16 @@ STYLES = {
     # a notch's tick across its garment's sewing line (an internal line, not a cut)
     "tick_A": Style(COLOUR_A, 0.35, None, "8"),
     "tick_B": Style(COLOUR_B, 0.35, None, "8"),
+    # connectors (engine/export/connector_marks.py): internal lines, AAMA layer 8, named
+    # by a text beside them; the zipper's tape edge long-dashed, stops and snaps solid
+    "zip_A": Style(COLOUR_A, 0.45, (6.0, 2.0), "8"),
+    "zip_B": Style(COLOUR_B, 0.45, (6.0, 2.0), "8"),
+    "stop_A": Style(COLOUR_A, 0.6, None, "8"),
+    "stop_B": Style(COLOUR_B, 0.6, None, "8"),
+    "snap_A": Style(COLOUR_A, 0.35, None, "8"),
+    "snap_B": Style(COLOUR_B, 0.35, None, "8"),
+    "conn_A": Style(COLOUR_A, 0.0, None, "8"),
+    "conn_B": Style(COLOUR_B, 0.0, None, "8"),
     "grain": Style((0, 0, 0), 0.35, None, "7"),
     "text": Style((0, 0, 0), 0.0, None, "15"),
     "text_A": Style(COLOUR_A, 0.0, None, "15"),

@@ -1,0 +1,53 @@
+"""The connectors' bill of materials and placement list in the tailor's words, for the
+assembly sheets and the reconfiguration guide (engine.reconfiguration)."""
+
+from __future__ import annotations
+
+from typing import Dict, List, Tuple
+
+from ..model import Design
+from ..reconfiguration.connectors import SNAP_TAPE, ZIPPER
+from ..reconfiguration.plan import ReconfigurationPlan
+
+
+def _cm(key: str) -> int:
+    return int(key.split()[0])
+
+
+def buy_rows(plan: ReconfigurationPlan) -> List[Tuple[str, str]]:
+    """(what to buy, how many) rows: zippers by stock length, snap tape by length, snaps
+    and hooks by pairs; empty when nothing switches."""
+    rows: List[Tuple[str, str]] = []
+    for kind, row in sorted(plan.bill.items()):
+        buy: Dict[str, object] = row["buy"]
+        if kind == ZIPPER:
+            for key in sorted(buy, key=_cm):
+                rows.append((f"separating zipper, {key}", f"{buy[key]}"))
+        elif kind == SNAP_TAPE:
+            rows.append((f"snap tape, {row['pieces']} snap pairs at the table's pitch", f"{buy['tape m'] * 100:.0f} cm"))
+        else:
+            rows.append((f"{kind}", f"{buy['pairs']} pairs"))
+    return rows
+
+
+def connector_rows(design: Design, plan: ReconfigurationPlan) -> List[str]:
+    """One line per connector: seam, type, length, the two pieces and halves."""
+    lab = {p.id: p.label for p in design.panels}
+    out = []
+    for c in plan.connectors:
+        if c.type == ZIPPER:
+            size = f"{c.stock * 100:.0f} cm zipper" + (
+                f" shortened to {c.length * 100:.1f} cm" if c.stock - c.length > 0.002 else "")
+        else:
+            size = f"{c.count} {c.type} pairs over {c.length * 100:.1f} cm"
+        sides = " and ".join(f"{lab[h.panel]} ({h.part})" for h in c.halves)
+        note = f"; {c.note}" if c.note else ""
+        out.append(f"{c.seam}: {size}, on pieces {sides}{note}")
+    return out
+
+
+def summary(plan: ReconfigurationPlan) -> str:
+    m = plan.classes.seams.values()
+    perm = sum(1 for c in m if c.kind == "permanent" and c.garment == "A")
+    return (f"{perm} seam(s) sewn once for both garments; {len(plan.connectors)} connectors; "
+            f"{len(plan.a_to_b)} steps from A to B, {len(plan.b_to_a)} back")
