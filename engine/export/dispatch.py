@@ -37,6 +37,11 @@ def _assembly(d, p, o):
     return export_assembly(d, p, o)
 
 
+def _guide(d, p, o):
+    from .guide_pdf import export_guide
+    return export_guide(d, p, o)
+
+
 def _marker(d, p, o, progress=None, cancel=None):
     from .marker import export_marker
     return export_marker(d, p, o, progress, cancel)
@@ -44,7 +49,7 @@ def _marker(d, p, o, progress=None, cancel=None):
 
 FORMATS: Dict[str, Callable[[Design, str, ExportOptions], ExportResult]] = {
     "pdf-tiled": _tiled, "pdf-sheet": _sheet, "svg": _svg, "dxf": _dxf,
-    "assembly": _assembly, "marker": _marker,
+    "assembly": _assembly, "marker": _marker, "guide": _guide,
 }
 # formats that take long enough to report progress and watch cancel themselves
 LONG_FORMATS = {"marker"}

@@ -28,6 +28,32 @@ def _font(size: int):
         return ImageFont.load_default()
 
 
+def view_bounds(vertices: np.ndarray, back: bool) -> Tuple[float, float, float, float]:
+    """(x0, y0, x1, y1) of the vertices (n, 3) as one view sees them."""
+    v = np.asarray(vertices, float)
+    x = v[:, 0] * (-1.0 if back else 1.0)
+    return float(x.min()), float(v[:, 1].min()), float(x.max()), float(v[:, 1].max())
+
+
+def to_pixels(points: np.ndarray, back: bool, size: Tuple[int, int],
+              bounds: Tuple[float, float, float, float]) -> np.ndarray:
+    """(n, 3) garment points -> (n, 2) pixel positions in a view of ``size`` (w, h) framing
+    ``bounds`` (what render_view draws, so marks can be drawn over its picture)."""
+    p = np.asarray(points, float)
+    w, h = size
+    x0, y0, x1, y1 = bounds
+    k = 0.9 * min(w / max(x1 - x0, 1e-9), h / max(y1 - y0, 1e-9))
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    x = p[:, 0] * (-1.0 if back else 1.0)
+    return np.column_stack([(x - cx) * k + w / 2, h / 2 - (p[:, 1] - cy) * k])
+
+
+def garment_span(vertices: np.ndarray) -> Tuple[float, float, float, float]:
+    """The bounds render_garment frames both views with (so front and back match)."""
+    v = np.asarray(vertices, float)
+    return (min(v[:, 0].min(), -v[:, 0].max()), v[:, 1].min(), max(v[:, 0].max(), -v[:, 0].min()), v[:, 1].max())
+
+
 def render_view(vertices: np.ndarray, faces: np.ndarray, face_panel: np.ndarray, back: bool,
                 colours: Dict[int, Tuple[int, int, int]], labels: Dict[int, str],
                 size: Tuple[int, int], bounds: Optional[Tuple[float, float, float, float]] = None) -> Image.Image:
@@ -38,13 +64,9 @@ def render_view(vertices: np.ndarray, faces: np.ndarray, face_panel: np.ndarray,
     f = np.asarray(faces, int)
     fp = np.asarray(face_panel, int)
     sx = -1.0 if back else 1.0
-    xy = np.column_stack([v[:, 0] * sx, v[:, 1]])
     depth = v[:, 2] * (-1.0 if back else 1.0)  # larger = nearer the viewer
     w, h = size
-    x0, y0, x1, y1 = bounds or (xy[:, 0].min(), xy[:, 1].min(), xy[:, 0].max(), xy[:, 1].max())
-    k = 0.9 * min(w / max(x1 - x0, 1e-9), h / max(y1 - y0, 1e-9))
-    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
-    px = np.column_stack([(xy[:, 0] - cx) * k + w / 2, h / 2 - (xy[:, 1] - cy) * k])
+    px = to_pixels(v, back, size, bounds or view_bounds(v, back))
     tri = v[f]
     n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
@@ -84,7 +106,7 @@ def render_garment(vertices, faces, face_panel, labels: Dict[int, str], size: Tu
     ids = sorted(labels)
     colours = colours or {pid: panel_colour(i) for i, pid in enumerate(ids)}
     v = np.asarray(vertices, float)
-    span = (min(v[:, 0].min(), -v[:, 0].max()), v[:, 1].min(), max(v[:, 0].max(), -v[:, 0].min()), v[:, 1].max())
+    span = garment_span(v)
     w, h = size
     out = Image.new("RGB", (2 * w, h + 40), "white")
     font = _font(24)
