@@ -26,10 +26,10 @@ from .workers import TaskRunner
 
 # File name ending of each engine export format.
 SUFFIX = {"pdf-tiled": "-tiled.pdf", "pdf-sheet": "-sheet.pdf", "svg": ".svg", "dxf": ".dxf",
-          "assembly": "-assembly.pdf", "marker": "-marker.pdf"}
+          "assembly": "-assembly.pdf", "marker": "-marker.pdf", "guide": "-guide.pdf"}
 LABELS = {"pdf-tiled": "PDF, tiled on home-printer pages", "pdf-sheet": "PDF, one large sheet",
           "svg": "SVG", "dxf": "DXF (AAMA layers)", "assembly": "Assembly instructions (PDF)",
-          "marker": "Fabric marker (PDF)"}
+          "marker": "Fabric marker (PDF)", "guide": "Reconfiguration guide, A to B and back (PDF)"}
 PAPERS = ("a4", "letter", "a3", "a0")
 PAPER_TITLES = {"a4": "A4 (210 × 297 mm)", "letter": "Letter (8.5 × 11 in)", "a3": "A3 (297 × 420 mm)",
                 "a0": "A0 (841 × 1189 mm)", "custom": "Custom…"}

@@ -79,6 +79,7 @@ def metric_rows(design: Optional[Design], units: Optional[units_module.Units] = 
                 text = _fmt(value)
             out.append((label, text, tip))
     out += seam_rows(metrics.pop("seams", None), u)
+    out += connector_rows(metrics.pop("reconfiguration", None), u)
     out += [(str(k), _fmt(v), "") for k, v in sorted(metrics.items()) if k not in HIDDEN]
     if design.ip is not None:
         ip = design.ip
@@ -113,6 +114,29 @@ def seam_rows(seams: Optional[dict], u) -> list:
             out.append((f"Pieces extended for {g}", f"{_percent(s['extension'])} more fabric",
                         "Where a region reaches past its panel, the piece is extended (at most the seam line "
                         "extension setting) so garment " + g + " is sewn on its own seam line."))
+    return out
+
+
+def connector_rows(rec: Optional[dict], u) -> list:
+    """What changing form takes (engine/reconfiguration/measures.py), in plain words."""
+    if not isinstance(rec, dict):
+        return []
+    out = [("Seams sewn once", f"{_percent(rec.get('permanent_share', 0.0), 0)} of the seam length",
+            "Seams that join the same two pieces along the same edges in both garments: sewn once, "
+            "never opened. The rest open and close with connectors.")]
+    kinds = rec.get("connectors") or {}
+    if not kinds:
+        out.append(("Connectors", "none", "Every seam is sewn for both garments."))
+    for kind, row in sorted(kinds.items()):
+        n = int(row.get("connectors", 0))
+        pieces = int(row.get("pieces", 0))
+        extra = f", {pieces} pairs" if kind != "separating zipper" else ""
+        out.append((f"Connectors: {kind}", f"{n}, {u.length_text(float(row.get('length', 0.0)))} in all{extra}",
+                    "Openable connectors on the seams that differ between the garments (the bill of "
+                    "materials is on the assembly sheets and in the reconfiguration guide)."))
+    out.append(("Steps from A to B", f"{rec.get('steps_a_to_b', 0)} (open, then close)",
+                "Connectors to open on garment A, then to close for garment B; the same back. "
+                "Export the reconfiguration guide for the steps with pictures."))
     return out
 
 
