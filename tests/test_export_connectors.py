@@ -103,3 +103,12 @@ def test_the_assembly_sheets_carry_a_bill_of_materials_that_adds_up(tmp_path):
                     for c in plan.connectors}
     for c in plan.connectors:
         assert re.search(rf"^{c.seam}: ", text, re.M)
+
+
+def test_the_tiled_cover_says_which_connectors_to_buy(tmp_path):
+    path = tmp_path / "t.pdf"
+    export_design(make_design(), "pdf-tiled", path, ExportOptions())
+    cover = " ".join(read(path).pages[0].extract_text().split())
+    assert "Connectors to buy:" in cover
+    counts = {int(cm): int(n) for cm, n in re.findall(r"separating zipper, (\d+) cm x (\d+)", cover)}
+    assert counts == {20: 6, 30: 4, 35: 4, 60: 6} and sum(counts.values()) == 20

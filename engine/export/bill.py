@@ -51,3 +51,16 @@ def summary(plan: ReconfigurationPlan) -> str:
     perm = sum(1 for c in m if c.kind == "permanent" and c.garment == "A")
     return (f"{perm} seam(s) sewn once for both garments; {len(plan.connectors)} connectors; "
             f"{len(plan.a_to_b)} steps from A to B, {len(plan.b_to_a)} back")
+
+
+def bill_line(design: Design) -> str:
+    """The bill of materials in one line, for a cover page; "" without both plans."""
+    if not all(g in design.assembly for g in ("A", "B")):
+        return ""
+    from ..reconfiguration.plan import reconfiguration_plan
+
+    rows = buy_rows(reconfiguration_plan(design))
+    if not rows:
+        return "Connectors: none, every seam is sewn for both garments."
+    return "Connectors to buy: " + "; ".join(f"{what} x {qty}" for what, qty in rows) + \
+        " (where they go: the assembly sheets)."

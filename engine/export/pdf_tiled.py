@@ -13,10 +13,12 @@ from typing import Optional, List, Tuple
 
 import numpy as np
 from reportlab.lib.units import mm as MM_PT
+from reportlab.lib.utils import simpleSplit
 from reportlab.pdfgen.canvas import Canvas
 from shapely.geometry import Point, box
 
 from ..model import Design
+from .bill import bill_line
 from .furniture import SQUARE_BOX, alignment_triangle, free_spot, glue_strip, legend, scale_check, trim_line
 from .layout import GAP_MM, Layout, shelf_layout
 from .options import ExportOptions, ExportResult
@@ -132,6 +134,7 @@ def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid:
         "Trim each page along its dashed line, lay it over the grey glue strip of its neighbour,",
         "match the numbered triangles, and tape or glue.",
     ]
+    lines += [t for t in simpleSplit(bill_line(design), "Helvetica", 3.6 * MM_PT, (W - 2 * m) * MM_PT) if t]
     y = H - m - 16
     for t in lines:
         items.append(Text((m, y), t, 3.6, "text", "start"))
