@@ -18,6 +18,10 @@ UNMATCHED = (0.80, 0.80, 0.80)
 HIGHLIGHT_DIM = 0.65  # how far faces outside the selection fade towards white
 OUTLINE = (0.10, 0.10, 0.12)  # the boundary of hand-made segments in the 3D views
 SELECTION_OUTLINE = (1.0, 1.0, 1.0)  # the boundary of the designer's patch selection
+# View > Seams: sewn once / connector: seams sewn for both garments (thin, dark) and the
+# seams that open and close (thick, red), so they read apart on any panel colour
+SEAM_PERMANENT = (0.15, 0.15, 0.18)
+SEAM_CONNECTOR = (0.80, 0.05, 0.05)
 
 # Panel canvas: the two garments' segment outlines.
 SIDE_A = "#d1495b"

@@ -245,6 +245,10 @@ class MainWindow(QMainWindow):
         self.act_link_cameras = self._action("Link cameras", self._link_cameras_toggled, "Ctrl+L",
                                              "Turn and zoom both garments together", "linkCameras")
         self.act_link_cameras.setCheckable(True)
+        self.act_seams = self._action("Seams: sewn once / connector", self._show_connector_seams, None,
+                                      "Draw the seams sewn for both garments thin and dark, the ones that "
+                                      "open and close (connectors) thick and red", "showConnectorSeams")
+        self.act_seams.setCheckable(True)
         self.act_reset_layout = self._action("Reset layout", lambda: layout.reset(self), None,
                                              "Put every panel back in its place at its default size", "resetLayout")
         self.act_make_segment = self._action(
@@ -312,6 +316,7 @@ class MainWindow(QMainWindow):
         m.addSeparator()
         m.addAction(self.act_reset_camera)
         m.addAction(self.act_link_cameras)
+        m.addAction(self.act_seams)
         m.addSeparator()
         units_menu = m.addMenu("Lengths in")
         for act in self.act_units.values():
@@ -990,8 +995,21 @@ class MainWindow(QMainWindow):
             self.mode = scene.INPUT
             self.act_mode[scene.INPUT].setChecked(True)
         self._draw_views()
+        self._show_connector_seams()
         self._update_actions()
         self._update_title()
+
+    def _show_connector_seams(self, *_) -> None:
+        """View > Seams: each garment's seams on its view, sewn once or with a connector
+        (engine/reconfiguration); nothing when off or before the panels are fitted."""
+        from .connector_seams import connector_seam_paths
+
+        design = self.document.design
+        on = self.act_seams.isChecked()
+        paths = connector_seam_paths(design) if on and design is not None else {}
+        for side, view in self.views.items():
+            if view.has_mesh() and (paths.get(side) or view.seam_paths()):
+                view.set_seam_paths(paths.get(side, []))
 
     def _draw_views(self) -> None:
         design = self.document.design

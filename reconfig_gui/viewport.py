@@ -219,6 +219,23 @@ class GarmentView(QWidget):
                 self.plotter.add_mesh(lines, color=colour, line_width=width, name=name, pickable=False,
                                       reset_camera=False, render=False)
 
+    def set_seam_paths(self, paths) -> None:
+        """Draw seams on the garment: [(label, kind, (k, 3) points)], kind "permanent"
+        (thin, dark) or "connector" (thick, red); [] removes them."""
+        self._seam_paths = list(paths)
+        for kind, colour, width in (("permanent", colors.SEAM_PERMANENT, 3), ("connector", colors.SEAM_CONNECTOR, 6)):
+            name = f"seams_{kind}"
+            self.plotter.remove_actor(name, render=False)
+            lines = [pv.lines_from_points(np.asarray(p, float)) for _, k, p in self._seam_paths if k == kind and len(p) > 1]
+            if lines:
+                mesh = lines[0].merge(lines[1:]) if len(lines) > 1 else lines[0]
+                self.plotter.add_mesh(mesh, color=colour, line_width=width, name=name, pickable=False,
+                                      reset_camera=False, render=False)
+        self.plotter.render()
+
+    def seam_paths(self) -> list:
+        return list(getattr(self, "_seam_paths", []))
+
     # -- picking -------------------------------------------------------------------
     def _event_xy(self):
         return tuple(self.plotter.iren.interactor.GetEventPosition())

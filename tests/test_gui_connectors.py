@@ -52,3 +52,34 @@ def test_the_export_dialog_offers_and_writes_the_guide(shared_window, qtbot, tmp
     written = list(tmp_path.glob("*-guide.pdf"))
     assert len(written) == 1
     assert "Step 1 of 2: open the 60 cm separating zipper of seam A1" in read(written[0]).pages[1].extract_text()
+
+
+def test_view_seams_draws_sewn_once_and_connector_seams_apart(shared_window, qtbot):
+    import numpy as np
+
+    from engine.model import Match
+    from test_reconfiguration import _sheet_switching as switching
+
+    w = shared_window
+    qtbot.waitUntil(lambda: not w.runner.busy())
+    d = switching()
+    d.matches = [Match(0, 0, 0.1), Match(1, 1, 0.1)]
+    w.document.reset(d)
+    w.act_seams.setChecked(True)
+    w._show_connector_seams()
+    for side in "AB":
+        paths = w.views[side].seam_paths()
+        assert [(label, kind) for label, kind, _ in paths] == [(f"{side}1", "connector")]
+        pts = paths[0][2]
+        # the seam is the sheet's cut, x = 20 cm, from the hem to the top
+        assert np.allclose(pts[:, 0], 0.2, atol=1e-6) and np.ptp(pts[:, 1]) == pytest.approx(0.6, abs=1e-6)
+        assert w.views[side].plotter.actors.get("seams_connector") is not None
+        assert w.views[side].plotter.actors.get("seams_permanent") is None
+    same = _sheet_same_in_both()
+    same.matches = [Match(0, 0, 0.1), Match(1, 1, 0.1)]
+    w.document.reset(same)
+    assert [k for _, k, _ in w.views["A"].seam_paths()] == ["permanent"]
+    assert w.views["A"].plotter.actors.get("seams_connector") is None
+    w.act_seams.setChecked(False)
+    w._show_connector_seams()
+    assert w.views["A"].seam_paths() == [] and w.views["A"].plotter.actors.get("seams_permanent") is None

@@ -23,7 +23,7 @@ from reportlab.pdfgen.canvas import Canvas
 from ..errors import ReconfigError
 from ..model import Design
 from ..reconfiguration.connectors import HOOK, ZIPPER, Connector
-from ..reconfiguration.geometry import at_arc, line_points
+from ..reconfiguration.on_garment import half_on_garment, half_on_panel
 from ..reconfiguration.plan import ReconfigurationPlan, reconfiguration_plan
 from ..reconfiguration.steps import OPEN, Step
 from .bill import buy_rows, summary
@@ -37,28 +37,6 @@ VIEW = (400, 430)  # pixels of one view (front or back) of a step's picture
 OPEN_RGB = (200, 0, 0)
 CLOSE_RGB = (0, 130, 60)
 MARK_PX = 7
-
-
-def half_on_panel(design: Design, conn: Connector, k: int, n: int = 40) -> np.ndarray:
-    """(n, 2) panel coordinates of half ``k`` of ``conn``, from its matching end."""
-    half = conn.halves[k]
-    panel = next(p for p in design.panels if p.id == half.panel)
-    pts = line_points(design, design.assembly[conn.garment], panel)
-    return at_arc(pts, half.start + half.direction * np.linspace(0.0, conn.length, n))
-
-
-def half_on_garment(design: Design, conn: Connector, k: int) -> Optional[np.ndarray]:
-    """(n, 3) the half put back on its garment, or None without the garment's regions."""
-    from ..sewing.meet import to_garment
-
-    g = conn.garment
-    segs = design.segments_a if g == "A" else design.segments_b
-    panel = next(p for p in design.panels if p.id == conn.halves[k].panel)
-    sid = panel.seg_a if g == "A" else panel.seg_b
-    if not 0 <= sid < len(segs):
-        return None
-    placement = panel.placement_a if g == "A" else panel.placement_b
-    return to_garment(half_on_panel(design, conn, k), placement, segs[sid], design.cut_garment(g).vertices)
 
 
 def _mark(draw: ImageDraw.ImageDraw, px: np.ndarray, action: str) -> None:
