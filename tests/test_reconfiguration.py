@@ -202,3 +202,19 @@ def test_the_table_decides_the_connector_and_another_table_changes_it():
     assert strict.connectors[0].count == int(np.ceil((H - 0.02) / 0.04)) + 1
     bill = bill_of_materials(strict.connectors)[SNAP_TAPE]
     assert bill["pieces"] == 2 * strict.connectors[0].count and bill["buy"]["tape m"] == pytest.approx(1.2)
+
+
+def test_evaluate_puts_the_figures_in_report_json():
+    import json
+
+    from engine.pipeline import evaluate
+    from engine.report import design_report
+
+    rec = design_report(evaluate(_design()))["metrics"]["reconfiguration"]
+    rec = json.loads(json.dumps(rec))  # plain JSON, as report.json holds it
+    assert rec["permanent_share"] == 0.0 and rec["connector_count"] == 2 and rec["steps_a_to_b"] == 2
+    assert rec["connectors"]["separating zipper"]["buy"] == {"60 cm": 2}
+    assert rec["connector_length"] == pytest.approx(2 * H)
+    # the sheet's outline: both long edges of both panels finished for a connector, the rest hem
+    assert rec["boundary"]["finished"] == pytest.approx(4 * H, abs=0.02)
+    assert sum(rec["boundary"].values()) == pytest.approx(2 * 2 * (W / 2 + H))
