@@ -81,6 +81,11 @@ def test_a_seam_moved_to_other_edges_switches_and_leaves_finished_edges():
 
 
 def test_the_seven_panels_share_one_seam_and_switch_the_rest():
+    from engine.reconfiguration.measures import neighbours_kept
+
+    # A and B sew 17 different pairs of panels, 5 of them in both (1-3, 2-4, 5-6, 6-7, 5-7),
+    # but only 2-4 along the same edges
+    assert neighbours_kept(make_design()) == pytest.approx(5 / 17)
     plan = reconfiguration_plan(make_design())
     kinds = {k: c.kind for k, c in plan.classes.seams.items()}
     # A3 and B2 both sew 2 edge b to 4 edge d
@@ -215,6 +220,7 @@ def test_evaluate_puts_the_figures_in_report_json():
     assert rec["permanent_share"] == 0.0 and rec["connector_count"] == 2 and rec["steps_a_to_b"] == 2
     assert rec["connectors"]["separating zipper"]["buy"] == {"60 cm": 2}
     assert rec["connector_length"] == pytest.approx(2 * H)
+    assert rec["neighbours_kept"] == 1.0  # the two panels are sewn together in both, on other edges
     # the sheet's outline: both long edges of both panels finished for a connector, the rest hem
     assert rec["boundary"]["finished"] == pytest.approx(4 * H, abs=0.02)
     assert sum(rec["boundary"].values()) == pytest.approx(2 * 2 * (W / 2 + H))

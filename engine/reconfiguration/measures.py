@@ -6,7 +6,10 @@
   hooks; 1 per zipper) and what to buy;
 - connector_count / connector_length: over all types;
 - steps_a_to_b / steps_b_to_a: connector actions (open these, close those);
-- boundary: metres of panel outline of each kind (permanent, switching, finished, hem).
+- boundary: metres of panel outline of each kind (permanent, switching, finished, hem);
+- neighbours_kept: panel pairs sewn together in both garments (along any stretches) over
+  the pairs sewn in either: how far a fit aligning their shared edges could go towards
+  permanent seams (the "prefer easy reconfiguration" lever).
 """
 
 from __future__ import annotations
@@ -16,6 +19,13 @@ from typing import Any, Dict
 from ..model import Design
 from .classify import KINDS, PERMANENT
 from .plan import ReconfigurationPlan, reconfiguration_plan
+
+
+def neighbours_kept(design: Design) -> float:
+    """Share of the panel pairs sewn together in either garment that are sewn together in both."""
+    pairs = {g: {frozenset((s.first.panel, s.second.panel)) for s in design.assembly[g].seams} for g in ("A", "B")}
+    either = pairs["A"] | pairs["B"]
+    return float(len(pairs["A"] & pairs["B"]) / len(either)) if either else 1.0
 
 
 def plan_measures(plan: ReconfigurationPlan) -> Dict[str, Any]:
@@ -37,4 +47,6 @@ def plan_measures(plan: ReconfigurationPlan) -> Dict[str, Any]:
 
 def reconfiguration_measures(design: Design) -> Dict[str, Any]:
     """The figures of the module doc for a design with both assembly plans."""
-    return plan_measures(reconfiguration_plan(design))
+    out = plan_measures(reconfiguration_plan(design))
+    out["neighbours_kept"] = neighbours_kept(design)
+    return out
