@@ -112,3 +112,37 @@ def test_the_tiled_cover_says_which_connectors_to_buy(tmp_path):
     assert "Connectors to buy:" in cover
     counts = {int(cm): int(n) for cm, n in re.findall(r"separating zipper, (\d+) cm x (\d+)", cover)}
     assert counts == {20: 6, 30: 4, 35: 4, 60: 6} and sum(counts.values()) == 20
+
+
+def test_rasterised_the_zipper_tape_lies_at_true_scale(tmp_path):
+    """At 50 dpi on the printed sheet: garment B's zipper tape edge (orange, dashed) runs
+    15 mm inside B's sewing line (orange, dotted), as long as the 60 cm seam."""
+    import subprocess
+
+    from PIL import Image
+
+    from engine.export.connector_marks import TAPE_MM
+    from engine.export.scene import COLOUR_B
+    from export_pdfcheck import need_pdftoppm
+
+    path = tmp_path / "s.pdf"
+    export_design(_sheet_switching(), "pdf-sheet", path, ExportOptions())
+    dpi = 50
+    subprocess.run([need_pdftoppm(), "-r", str(dpi), "-png", "-singlefile", str(path), str(tmp_path / "r")],
+                   check=True, capture_output=True)
+    img = np.asarray(Image.open(tmp_path / "r.png").convert("RGB")).astype(int)
+    orange = np.abs(img - np.array(COLOUR_B) * 255).max(axis=-1) <= 60
+    px_mm = 25.4 / dpi
+    seam_px = H * 1000 / px_mm
+    cols = np.flatnonzero(orange.sum(axis=0) > 0.3 * seam_px)  # long vertical orange lines
+    bands = np.split(cols, np.flatnonzero(np.diff(cols) > 2) + 1)
+    centres = [b.mean() * px_mm for b in bands]
+    # on each piece one B line runs beside its tape edge: pairs of bands 15 mm apart
+    apart = [(i, j) for i in range(len(bands)) for j in range(i + 1, len(bands))
+             if abs(abs(centres[j] - centres[i]) - (TAPE_MM + 3.0)) < 1.0]
+    assert len(apart) == 2
+    for i, j in apart:
+        for b in (bands[i], bands[j]):
+            rows = np.flatnonzero(orange[:, b].any(axis=1))
+            # the tape spans the seam; the sewing line the panel's long edge (the seam too)
+            assert abs(np.ptp(rows) * px_mm - H * 1000) < 3.0
