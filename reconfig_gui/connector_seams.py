@@ -1,5 +1,7 @@
 """The seams of both garments on their 3D views, sewn once or opening with a connector
-(View > Seams), from the engine's classification (engine/reconfiguration)."""
+(View > Seams), from the engine's classification (engine/reconfiguration). They are put
+back on each garment's target shape (its cut mesh), so in Reconstruction mode they lie on
+the target, within the reconstruction error of the rebuilt surface."""
 
 from __future__ import annotations
 

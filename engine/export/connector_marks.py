@@ -11,7 +11,7 @@ Roles zip_/stop_/snap_/conn_ + garment (engine.export.scene.STYLES; DXF layer 8)
 
 from __future__ import annotations
 
-from typing import Dict, List
+from typing import Dict, List, Optional
 
 import numpy as np
 
@@ -81,7 +81,7 @@ def half_items(conn: Connector, k: int, line_mm: np.ndarray) -> List[Item]:
 
 
 def connector_items(panel: Panel, design: Design, lines_mm: Dict[str, np.ndarray],
-                    plan: ReconfigurationPlan = None) -> List[Item]:
+                    plan: Optional[ReconfigurationPlan] = None) -> List[Item]:
     """Every connector half on ``panel``, drawn on the lines (garment -> (n, 2) mm, the
     piece's coordinates); nothing when the design has no plans for both garments."""
     if not all(g in design.assembly for g in ("A", "B")):
