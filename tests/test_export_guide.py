@@ -90,3 +90,15 @@ def test_the_command_line_writes_the_guide(tmp_path, capsys):
     assert main(["export", str(design), "--format", "guide", "-o", str(out)]) == 0
     assert out.stat().st_size > 500 and "wrote" in capsys.readouterr().out
     assert OPEN in read(out).pages[1].extract_text()
+
+
+def test_each_connector_type_is_named_in_the_tailors_words():
+    from engine.export.guide_pdf import step_text
+    from engine.reconfiguration.connectors import ConnectorTable, SNAP_TAPE
+
+    d = _sheet_switching()
+    plan = reconfiguration_plan(d, ConnectorTable(zipper_min=0.7))
+    conn = plan.connectors[0]
+    assert conn.type == SNAP_TAPE
+    text = step_text(d, plan.a_to_b[0], conn, 1, 2)
+    assert text == f"Step 1 of 2: open the snap tape ({conn.count} snaps) of seam A1 between pieces 1 and 2 (60 cm)."

@@ -22,7 +22,7 @@ from reportlab.pdfgen.canvas import Canvas
 
 from ..errors import ReconfigError
 from ..model import Design
-from ..reconfiguration.connectors import HOOK, ZIPPER, Connector
+from ..reconfiguration.connectors import HOOK, SNAP_TAPE, ZIPPER, Connector
 from ..reconfiguration.on_garment import half_on_garment, half_on_panel
 from ..reconfiguration.plan import ReconfigurationPlan, reconfiguration_plan
 from ..reconfiguration.steps import OPEN, Step
@@ -133,8 +133,8 @@ class Pictures:
 def step_text(design: Design, step: Step, conn: Connector, n: int, total: int) -> str:
     lab = {p.id: p.label for p in design.panels}
     a, b = (lab[h.panel] for h in conn.halves)
-    what = {ZIPPER: f"the {conn.stock * 100:.0f} cm separating zipper", HOOK: "the hook and eye"}.get(
-        conn.type, f"the {conn.count} {conn.type}")
+    what = {ZIPPER: f"the {conn.stock * 100:.0f} cm separating zipper", HOOK: "the hook and eye",
+            SNAP_TAPE: f"the snap tape ({conn.count} snaps)"}.get(conn.type, f"the {conn.count} {conn.type}")
     if step.action == OPEN:
         how = f"open {what} of seam {conn.seam} between pieces {a} and {b} ({conn.length * 100:.0f} cm)"
     else:
