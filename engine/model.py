@@ -41,6 +41,9 @@ class Garment:
     source: str = ""
     units: str = "m"
     scale: float = 1.0
+    # faces of the file when the method works on a remeshed copy of it (a mesh above
+    # engine.mesh.validate.WORKING_FACES); 0: these are the file's own faces
+    source_faces: int = 0
 
     @property
     def n_faces(self) -> int:

@@ -1064,7 +1064,8 @@ class MainWindow(QMainWindow):
             self._shown[side] = (identity, mode)
             if self._selected_row >= 0 and self._selected_row < len(self.rows):
                 view.highlight([self._selected_row])
-            view.set_title(f"{side}: {g.name} — {scene.MODE_TITLES[mode]} ({g.n_faces} faces)")
+            view.set_title(f"{side}: {g.name} — {scene.MODE_TITLES[mode]} ({g.n_faces} faces"
+                           + (f", remeshed from {g.source_faces}" if getattr(g, "source_faces", 0) else "") + ")")
         # A selection belongs to the patches it was made on: a new decomposition drops it.
         for side in SIDES:
             if self.patch_selection[side] and (design is None or scene.layout(design, side)

@@ -12,7 +12,7 @@ from ..progress import check, no_progress
 from .orient import orient_faces
 from .read import read_mesh
 from .repair import repair_mesh
-from .validate import MeshReport, check_raw, check_surface
+from .validate import WORKING_FACES, MeshReport, check_raw, check_surface
 
 
 def load_garment(
@@ -24,6 +24,7 @@ def load_garment(
     progress=None,
     cancel=None,
     target_faces: Optional[int] = None,
+    working_faces: Optional[int] = WORKING_FACES,
 ) -> Garment:
     """Read a garment file into a :class:`Garment` in metres, y-up, consistently oriented.
 
@@ -31,7 +32,8 @@ def load_garment(
     ``target_faces`` is given). Raises GarmentError naming the file, the problem and what
     to do when the file cannot be used.
     """
-    garment, _ = load_garment_with_report(path, units, repair, target_edge, name, progress, cancel, target_faces)
+    garment, _ = load_garment_with_report(path, units, repair, target_edge, name, progress, cancel, target_faces,
+                                          working_faces)
     return garment
 
 
@@ -44,8 +46,13 @@ def load_garment_with_report(
     progress=None,
     cancel=None,
     target_faces: Optional[int] = None,
+    working_faces: Optional[int] = WORKING_FACES,
 ) -> tuple[Garment, MeshReport]:
-    """As :func:`load_garment`, also returning the report (warnings) of what was loaded."""
+    """As :func:`load_garment`, also returning the report (warnings) of what was loaded.
+
+    A usable mesh with more than ``working_faces`` faces (None: no limit) is remeshed to
+    about that many, as repair would with ``target_faces``; Garment.source_faces keeps
+    the file's count so the window and the report can say so."""
     progress = progress or no_progress
     progress(0.0, f"reading {Path(path).name}")
     raw = read_mesh(path)
@@ -55,7 +62,11 @@ def load_garment_with_report(
     report = checked.report
     check(cancel)
     remesh = target_edge is not None or target_faces is not None
-    if remesh and not repair:
+    source_faces = 0
+    if (not repair and working_faces is not None and report.faces > working_faces and report.usable):
+        progress(0.35, f"{report.faces} faces: remeshing a working copy of about {working_faces}")
+        repair, target_faces, remesh, source_faces = True, int(working_faces), True, report.faces
+    elif remesh and not repair:
         raise GarmentError(
             f"{raw.path}: a target edge length or face count only applies when repairing; "
             "load it with repair to remesh it."
@@ -74,10 +85,16 @@ def load_garment_with_report(
         # What was read stays (counts, units, removed faces); the surface is checked anew.
         repaired = replace(report, repaired=True, problems=[], flipped_faces=0, orientable=True,
                            warnings=[w for w in report.warnings if "units" in w or w.startswith("removed")])
-        repaired.warnings.append(
-            f"repair{' and remeshing' if remesh else ''} changed {report.vertices} vertices / {report.faces} faces "
-            f"to {len(v)} / {len(f)}."
-        )
+        if source_faces:
+            repaired.warnings.append(
+                f"{source_faces} faces: more than the method needs, so it works on a copy remeshed to {len(f)} "
+                f"faces ({len(v)} vertices), the surface kept within half an edge length of the file's."
+            )
+        else:
+            repaired.warnings.append(
+                f"repair{' and remeshing' if remesh else ''} changed {report.vertices} vertices / {report.faces} "
+                f"faces to {len(v)} / {len(f)}."
+            )
         check_surface(repaired, v, f)
         o = orient_faces(v, f)
         repaired.flipped_faces, repaired.orientable = o.flipped, o.orientable
@@ -97,5 +114,6 @@ def load_garment_with_report(
         source=str(raw.path),
         units=report.units,
         scale=report.scale,
+        source_faces=source_faces,
     )
     return garment, report

@@ -27,6 +27,10 @@ MIN_PATCHES = 10
 MIN_FACES = MIN_FACES_PER_PATCH * MIN_PATCHES
 FEW_FACES = 500
 MANY_FACES = 300_000
+# The method's working resolution: a garment with more faces (a CAD export) is worked on as
+# a copy remeshed to about this many (engine.mesh.load), which keeps the patches and the
+# flattenings accurate and every step bounded: the layout alone took 43 s at 120k faces.
+WORKING_FACES = 20_000
 
 
 @dataclass
@@ -282,3 +286,6 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
         r.warnings.append(f"only {len(faces)} faces: too coarse for fine patches; remesh it with a target edge length.")
     elif len(faces) > MANY_FACES:
         r.warnings.append(f"{len(faces)} faces: the method will be slow; remesh it to fewer faces (target faces).")
+    if len(faces) > WORKING_FACES:
+        r.warnings.append(f"{len(faces)} faces: more than the method needs; it works on a copy remeshed to about "
+                          f"{WORKING_FACES} faces (the surface kept within half an edge length of the original).")
