@@ -12,7 +12,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ORDER = ["bench_mesh_import.py", "bench_layout.py", "bench_segments.py", "bench_matching.py", "bench_panels.py",
-         "table1.py", "bench_seams.py", "patch_sweep.py", "bench_marker.py"]
+         "bench_large_mesh.py", "table1.py", "bench_seams.py", "patch_sweep.py", "bench_marker.py"]
 
 
 def main() -> int:
