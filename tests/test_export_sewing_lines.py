@@ -6,7 +6,6 @@ from __future__ import annotations
 import subprocess
 
 import numpy as np
-import pytest
 from shapely.geometry import Polygon
 
 from engine.assembly import assembly_plan

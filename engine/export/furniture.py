@@ -124,8 +124,8 @@ def legend(x: float, y: float, name_a: str = "", name_b: str = "") -> List[Item]
         ("cut", "cut line (seam allowance included)"),
         ("sew_A", f"sewing line of garment A ({name_a or 'A'})"),
         ("sew_B", f"sewing line of garment B ({name_b or 'B'})"),
-        ("notch_A", f"A notch (straight): garment A"),
-        ("notch_B", f"B notch (V): garment B"),
+        ("notch_A", "A notch (straight): garment A"),
+        ("notch_B", "B notch (V): garment B"),
         ("notch_AB", "black notch: both garments"),
         ("grain", "grainline: parallel to the selvage"),
     ]

@@ -12,7 +12,7 @@ placement; a design without its garments' regions gets the pieces laid flat inst
 
 from __future__ import annotations
 
-from typing import Dict, List, Optional, Tuple
+from typing import Dict, List, Tuple
 
 import numpy as np
 from PIL import Image, ImageDraw
