@@ -85,3 +85,17 @@ def test_impossible_settings_exit_2(tmp_path, capsys):
     assert rc == 2
     assert "--max-oversize" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
+
+
+def test_report_seam_figures_agree_with_the_assembly_plans(design_out):
+    from engine.sewing.seams import within_ease
+
+    rep = json.loads((design_out / "report.json").read_text())
+    design = load_design(design_out / "design.json")
+    for g in ("A", "B"):
+        s, plan = rep["metrics"]["seams"][g], design.assembly[g]
+        assert s["count"] == len(plan.seams) > 0
+        ok = [within_ease(x.length_first, x.length_second) for x in plan.seams]
+        assert s["within"] == pytest.approx(sum(ok) / len(ok))
+        assert set(s["not_meeting"]) == {x.label for x in plan.seams if x.meet_3d > 0.005}
+        assert len(plan.lines) == len(design.panels)

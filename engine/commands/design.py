@@ -86,6 +86,12 @@ def run(args) -> int:
     m, t, ip = rep["metrics"], rep["timings_s"], rep["ip"]
     print(f"panels {m['panels']}  patches {m['patches_a']}+{m['patches_b']}  segments {m['segments_a']}+{m['segments_b']}")
     print(f"R_D {m['R_D']:.3f}  R_A {m['R_A']:.3f}  E_rec {m['E_rec']:.4f}  D_p {m['D_p']:.3f}")
+    for g, s in sorted((m.get("seams") or {}).items()):
+        if s.get("count"):
+            apart = s.get("not_meeting") or {}
+            print(f"seams {g}: {round(s['within'] * s['count'])} of {s['count']} within 3% or 1 cm, worst "
+                  f"{s['worst_mismatch']:.0%}; {len(apart)} not meeting on the garment"
+                  + (f" ({', '.join(sorted(apart))})" if apart else ""))
     gap = "n/a (no bound)" if ip["gap"] is None else f"{ip['gap']:.4f}"
     print(f"IP {ip['status']} objective {ip['objective']:.4f} gap {gap}")
     print("times (s): " + "  ".join(f"{k} {v:.1f}" for k, v in t.items()))
