@@ -37,10 +37,22 @@ def test_page_size_and_orientation(tmp_path, paper, landscape, size):
         assert abs(w - size[0]) < 0.05 and abs(h - size[1]) < 0.05
 
 
+def _pattern_pages(path, result):
+    """The PDF's pattern pages (after the cover and the scale check page, if any)."""
+    first = 1 if result.details["scale_page"] is None else 2
+    return read(path).pages[first:]
+
+
 def test_every_pattern_page_has_both_test_squares_at_true_size(tiled):
-    path, _ = tiled
+    path, result = tiled
     pages = read(path).pages
-    for page in pages[1:]:
+    # pages whose pattern leaves no room have theirs on the scale check page (PDF page 2)
+    crowded = result.details["crowded"]
+    checked = [pages[1]] if crowded else []
+    checked += [p for t, p in zip(result.details["grid"].printed, _pattern_pages(path, result))
+                if t.number not in crowded]
+    assert len(checked) > 1
+    for page in checked:
         ten = squares(page, 100.0)
         four = squares(page, 101.6)
         assert any(abs(w - 100.0) < 0.1 and abs(h - 100.0) < 0.1 for w, h in ten), ten
@@ -64,18 +76,20 @@ def test_page_count_matches_the_grid_and_labels_pair_up(tiled):
     path, result = tiled
     reader = read(path)
     printed = result.details["printed"]
-    assert len(reader.pages) == 1 + printed == result.pages
+    extra = 0 if result.details["scale_page"] is None else 1
+    assert len(reader.pages) == 1 + extra + printed == result.pages
     cover = reader.pages[0].extract_text()
-    assert "PDF pages 2-" in cover and f"pages 1-{printed}" in cover
+    assert f"PDF pages {2 + extra}-{1 + extra + printed}" in cover and f"pages 1-{printed}" in cover
     seen = set()
-    for n, page in enumerate(reader.pages[1:], start=1):
+    for n, page in enumerate(_pattern_pages(path, result), start=1):
         text = page.extract_text()
         assert f"page {n} of {printed}" in text
         m = re.search(r"row (\d+), column (\d+)", text)
         assert m, text[:200]
         seen.add((int(m.group(1)), int(m.group(2))))
-        assert "10 cm" in text and "4 in" in text and "print at 100% / actual size" in text
-        assert "no fit to page" in text
+        if n not in result.details["crowded"]:
+            assert "10 cm" in text and "4 in" in text and "print at 100% / actual size" in text
+            assert "no fit to page" in text
     assert len(seen) == printed  # no two pages claim the same place
 
 
@@ -86,7 +100,7 @@ def test_alignment_triangles_are_1cm_by_half_cm_and_pair_up(tiled):
     m = options.margin_mm
     marks = {}  # (layout x, y) of each triangle -> pages it is on
     numbers = {}  # number printed beside a triangle -> its layout positions
-    for t, page in zip(grid.printed, read(path).pages[1:]):
+    for t, page in zip(grid.printed, _pattern_pages(path, result)):
         found = 0
         for tri in triangles(page):
             if sorted(np.round(np.ptp(tri, axis=0), 2)) == [5.0, 10.0]:
@@ -113,7 +127,7 @@ def test_empty_pages_are_skipped_and_not_numbered(tmp_path):
     result = export_design(design, "pdf-tiled", path, options)
     d = result.details
     assert d["skipped"] >= 1
-    assert len(read(path).pages) == 1 + d["printed"]
+    assert len(read(path).pages) == 1 + (d["scale_page"] is not None) + d["printed"]
     assert d["printed"] + d["skipped"] == d["rows"] * d["cols"]
     numbers = [n for _, _, n in d["tiles"] if n is not None]
     assert numbers == list(range(1, len(numbers) + 1))
@@ -152,7 +166,7 @@ def test_pieces_are_whole_when_the_pages_are_put_together(tmp_path, tiled):
     sheet_pdf = tmp_path / "sheet.pdf"
     gx0, gy0, gw, gh = _single_sheet(sheet_pdf, lay, grid)
     sheet = rasterise(sheet_pdf, dpi, tmp_path)[0] < 200
-    pages = rasterise(path, dpi, tmp_path)[1:]
+    pages = rasterise(path, dpi, tmp_path)[1 if result.details["scale_page"] is None else 2:]
     stitched = np.zeros_like(sheet)
     m = options.margin_mm
     for t, img in zip(grid.printed, pages):

@@ -40,24 +40,44 @@ def scale_check(x: float, y: float, lines: List[str]) -> List[Item]:
     return items
 
 
-def free_spot(region, items: List[Item], keep_out, size: Tuple[float, float], res: float = 2.0) -> Tuple[float, float]:
+def page_name(x: float, y: float, lines: List[str]) -> List[Item]:
+    """The page's name without a scale check (lower-left at (x, y)): for a page whose
+    scale check is on a page of its own."""
+    return [Text((x + 2.0, y + 3.0 + 6.0 * (len(lines) - 1 - i)), t, 4.5, "text", "start", bold=(i == 0))
+            for i, t in enumerate(lines)]
+
+
+def free_spot(region, items: List[Item], keep_out, size: Tuple[float, float], res: float = 2.0,
+              solid=()) -> Tuple[float, float]:
     """Lower-left of a ``size`` box inside ``region`` (shapely box) that crosses the least
     ink of ``items`` (no ink at all when the page has room), never the ``keep_out`` boxes;
-    lower-left spots win ties. Works on a ``res`` mm raster with a summed-area table."""
+    lower-left spots win ties. See :func:`free_spot_ink`."""
+    x, y, _ = free_spot_ink(region, items, keep_out, size, res, solid)
+    return x, y
+
+
+def free_spot_ink(region, items: List[Item], keep_out, size: Tuple[float, float], res: float = 2.0,
+                  solid=()) -> Tuple[float, float, int]:
+    """(x, y, ink pixels under the box) of the best ``size`` box inside ``region``: least
+    ink of ``items`` first, then least of the ``solid`` polygons (the pieces' paper: a box
+    off the pieces reads as page furniture, one inside a piece only when nothing else
+    fits), then nearest the lower-left corner; never on the ``keep_out`` boxes. Ink is
+    rasterised at ``res`` mm and summed with a summed-area table; ink 0 means the box
+    touches no line, fill or text."""
     from PIL import Image, ImageDraw
 
     x0, y0, x1, y1 = region.bounds
     nx, ny = int((x1 - x0) / res) + 1, int((y1 - y0) / res) + 1
-    img = Image.new("L", (nx, ny), 0)
-    dr = ImageDraw.Draw(img)
 
     def px(p):
         p = np.asarray(p, float).reshape(-1, 2)
         return [((x - x0) / res, (y1 - y) / res) for x, y in p]
 
+    img = Image.new("L", (nx, ny), 0)
+    dr = ImageDraw.Draw(img)
     for it in items:
         if isinstance(it, Text):
-            w = text_width_mm(it.text, it.size_mm)
+            w = text_width_mm(it.text, it.size_mm) * (1.1 if it.bold else 1.0)
             a = it.pos[0] - (w / 2 if it.anchor == "middle" else w if it.anchor == "end" else 0)
             dr.rectangle(px([[a - 1, it.pos[1] + it.size_mm + 1], [a + w + 1, it.pos[1] - 1.5]]), fill=1)
         elif isinstance(it, Fill):
@@ -66,24 +86,36 @@ def free_spot(region, items: List[Item], keep_out, size: Tuple[float, float], re
             pts = px(it.points)
             if it.closed:
                 pts = pts + pts[:1]
-            dr.line(pts, fill=1, width=3)
+            # about 3 mm either side of the line: furniture keeps a visible gap from the pattern
+            dr.line(pts, fill=1, width=int(2 * np.ceil(3.0 / res) + 1))
     ink = np.asarray(img, dtype=np.int64)
+    paper = Image.new("L", (nx, ny), 0)
+    dp = ImageDraw.Draw(paper)
+    for poly in solid:
+        dp.polygon(px(poly), fill=1)
+    inside = np.asarray(paper, dtype=np.int64)
+    blocked = np.zeros_like(ink)
     for g in keep_out:  # strips the page's neighbours glue on: never there
         bx0, by0, bx1, by1 = g.bounds
-        ink[max(int((y1 - by1) / res), 0):int((y1 - by0) / res) + 1,
-            max(int((bx0 - x0) / res), 0):int((bx1 - x0) / res) + 1] += 10 ** 6
-    sat = np.zeros((ny + 1, nx + 1), dtype=np.int64)
-    sat[1:, 1:] = ink.cumsum(0).cumsum(1)
+        blocked[max(int((y1 - by1) / res), 0):int((y1 - by0) / res) + 1,
+                max(int((bx0 - x0) / res), 0):int((bx1 - x0) / res) + 1] = 1
     bw, bh = int(np.ceil(size[0] / res)), int(np.ceil(size[1] / res))
     if bw >= nx or bh >= ny:
-        return float(x0), float(y0)
-    # box with top-left pixel (i, j) covers rows i..i+bh-1, cols j..j+bw-1
-    tot = sat[bh:, bw:] - sat[:-bh, bw:] - sat[bh:, :-bw] + sat[:-bh, :-bw]
+        return float(x0), float(y0), int(ink.sum()) + 1
+
+    def window_sums(a):
+        # box with top-left pixel (i, j) covers rows i..i+bh-1, cols j..j+bw-1
+        sat = np.zeros((ny + 1, nx + 1), dtype=np.int64)
+        sat[1:, 1:] = a.cumsum(0).cumsum(1)
+        return sat[bh:, bw:] - sat[:-bh, bw:] - sat[bh:, :-bw] + sat[:-bh, :-bw]
+
+    tot, under_paper, bad = window_sums(ink), window_sums(inside), window_sums(blocked)
     i_idx, j_idx = np.indices(tot.shape)
-    # lowest ink first; then nearest the lower-left corner
-    score = tot * 10 ** 6 + (tot.shape[0] - 1 - i_idx) + j_idx
+    corner = (tot.shape[0] - 1 - i_idx) + j_idx  # < 10**4 on any paper at 2 mm
+    score = ((bad > 0) * 10 ** 15 + tot * 10 ** 9 + under_paper * 10 ** 4 + corner)
     i, j = np.unravel_index(int(np.argmin(score)), tot.shape)
-    return float(x0 + j * res), float(y1 - (i + bh) * res)
+    left = int(tot[i, j]) + (10 ** 6 if bad[i, j] else 0)
+    return float(x0 + j * res), float(y1 - (i + bh) * res), left
 
 
 def alignment_triangle(kind: str, at: float, mid: float, number: int) -> List[Item]:

@@ -17,7 +17,8 @@ from reportlab.pdfgen.canvas import Canvas
 from shapely.geometry import Point, box
 
 from ..model import Design
-from .furniture import SQUARE_BOX, alignment_triangle, free_spot, glue_strip, legend, scale_check, trim_line
+from .furniture import (SQUARE_BOX, alignment_triangle, free_spot_ink, glue_strip, legend, page_name,
+                        scale_check, trim_line)
 from .layout import GAP_MM, Layout, shelf_layout
 from .options import ExportOptions, ExportResult
 from .pdf_draw import PageMap, clip_rect, draw_items, visible
@@ -88,15 +89,54 @@ def _continued_labels(t, grid: TileGrid, lay: Layout, avoid) -> List[Item]:
     return out
 
 
+NAME_BOX = (75.0, 22.0)  # (w, h) of the page's name and the pointer to the scale check page
+
+
+def _keep_out(grid: TileGrid, t) -> List:
+    """The strips along the page's joins (glue strips, trim margins): furniture never goes
+    there, a neighbouring page covers or cuts it away."""
+    out = []
+    for j, _side in joins_of(grid, t):
+        lo, hi = (t.y0, t.y1) if j.kind == "v" else (t.x0, t.x1)
+        if j.kind == "v":
+            out.append(box(j.at - 1, lo, j.at + grid.overlap + 1, hi))
+        else:
+            out.append(box(lo, j.at - grid.overlap - 1, hi, j.at + 1))
+    return out
+
+
+def _paper(lay: Optional[Layout]) -> List[np.ndarray]:
+    return [p.cut_polygon() for p in lay.pieces] if lay is not None else []
+
+
+def square_spot(grid: TileGrid, t, items: List[Item], lay: Optional[Layout] = None) -> Tuple[float, float, int]:
+    """(x, y, ink) of the scale-check block on page ``t``: off the pieces when the page has
+    room, inside a piece's blank paper next, and ``ink`` > 0 when it would cross a line,
+    a fill or a text of the pattern (then it belongs on a page of its own)."""
+    region = box(t.x0 + 1, t.y0 + 1, t.x1 - 1, t.y1 - 1)
+    return free_spot_ink(region, visible(items, t.x0, t.y0, t.x1, t.y1), _keep_out(grid, t), SQUARE_BOX,
+                         solid=_paper(lay))
+
+
+def pages_without_room(grid: TileGrid, items: List[Item], lay: Optional[Layout] = None) -> List[int]:
+    """Numbers of the printed pages whose scale check cannot be placed without covering
+    the pattern."""
+    return [t.number for t in grid.printed if square_spot(grid, t, items, lay)[2] > 0]
+
+
 def page_items(grid: TileGrid, t, items: List[Item], total: int,
-               lay: Optional[Layout] = None) -> Tuple[List[Item], List[Item]]:
+               lay: Optional[Layout] = None, check_page: Optional[int] = None) -> Tuple[List[Item], List[Item]]:
     """(items under the pieces, items over them) for printed tile ``t``: glue strips under
     the pieces; trim lines, alignment triangles, "continued" labels (when the layout
     ``lay`` is given) and the scale check over them. Also used by the application's
-    Print, so printed and exported pages carry the same marks."""
+    Print, so printed and exported pages carry the same marks.
+
+    A page with no room for the scale check (every spot would cover a line or a text of
+    the pattern) carries, when ``check_page`` (the PDF page number of the scale check
+    page) is given, only its name and a pointer to that page, where no ink is; without
+    ``check_page`` the square goes where it covers least."""
     under: List[Item] = []
     over: List[Item] = []
-    keep_out = []
     for j, side in joins_of(grid, t):
         lo, hi = (t.y0, t.y1) if j.kind == "v" else (t.x0, t.x1)
         if side in ("right", "bottom"):
@@ -104,30 +144,40 @@ def page_items(grid: TileGrid, t, items: List[Item], total: int,
         else:
             over += trim_line(j.kind, j.at, lo, hi, j.first.number)
         over += alignment_triangle(j.kind, j.at, j.mid, j.number)
-        if j.kind == "v":
-            keep_out.append(box(j.at - 1, lo, j.at + grid.overlap + 1, hi))
-        else:
-            keep_out.append(box(lo, j.at - grid.overlap - 1, hi, j.at + 1))
     text = [f"row {t.row + 1}, column {t.col + 1}", f"page {t.number} of {total}"]
-    region = box(t.x0 + 1, t.y0 + 1, t.x1 - 1, t.y1 - 1)
-    spot = free_spot(region, visible(items, t.x0, t.y0, t.x1, t.y1), keep_out, SQUARE_BOX)
+    x, y, ink = square_spot(grid, t, items, lay)
+    if ink > 0 and check_page is not None:
+        region = box(t.x0 + 1, t.y0 + 1, t.x1 - 1, t.y1 - 1)
+        nx, ny, name_ink = free_spot_ink(region, visible(items, t.x0, t.y0, t.x1, t.y1) + over,
+                                         _keep_out(grid, t), NAME_BOX, solid=_paper(lay))
+        taken = box(nx, ny, nx + NAME_BOX[0], ny + NAME_BOX[1])
+        if lay is not None:
+            over += _continued_labels(t, grid, lay, taken)
+        if name_ink == 0:  # else the copy in the top margin names the page
+            over += page_name(nx, ny, text + [f"scale check: PDF page {check_page}"])
+        return under, over
     if lay is not None:
-        over += _continued_labels(t, grid, lay, box(spot[0], spot[1], spot[0] + SQUARE_BOX[0], spot[1] + SQUARE_BOX[1]))
-    over += scale_check(spot[0], spot[1], text)
+        over += _continued_labels(t, grid, lay, box(x, y, x + SQUARE_BOX[0], y + SQUARE_BOX[1]))
+    over += scale_check(x, y, text)
     return under, over
 
 
-def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid: TileGrid, drawings) -> None:
+def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid: TileGrid, drawings,
+           check_page: Optional[int] = None) -> None:
     W, H = options.paper_size_mm()
     m = options.margin_mm
     items: List[Item] = []
     total = len(grid.printed)
     title = options.title or f"{design.garment_a.name or 'A'} / {design.garment_b.name or 'B'}"
     items.append(Text((m, H - m - 8), f"Reconfigurable garment pattern: {title}", 7.0, "text", "start", bold=True))
+    first = 2 if check_page is None else check_page + 1
+    extra = "" if check_page is None else f", the scale check on PDF page {check_page}"
     lines = [
         f"{len(drawings)} pieces, {total} pattern pages on {options.paper.upper()}"
-        f"{' landscape' if options.landscape else ''} (this cover + pages 1-{total}: PDF pages 2-{total + 1}).",
-        "Print every page at 100% / actual size, no fit to page. Check the 10 cm square on each page.",
+        f"{' landscape' if options.landscape else ''} (this cover{extra}"
+        f" + pages 1-{total}: PDF pages {first}-{total + first - 1}).",
+        "Print every page at 100% / actual size, no fit to page. Check the 10 cm square on each page"
+        + (" (or on the scale check page)." if check_page else "."),
         "Skipped pages (grey on the map) are empty and are not printed.",
         "Trim each page along its dashed line, lay it over the grey glue strip of its neighbour,",
         "match the numbered triangles, and tape or glue.",
@@ -190,18 +240,46 @@ def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid:
     draw_items(c, items, PageMap(offset=(0, 0)))
 
 
+def _scale_page(c: Canvas, options: ExportOptions, pages: List[int], total: int) -> None:
+    """A page of its own with the scale check, for the pattern pages that have no room
+    for it (their pattern fills every spot the square would fit)."""
+    W, H = options.paper_size_mm()
+    m = options.margin_mm
+    listed = ", ".join(str(n) for n in pages)
+    items: List[Item] = [
+        Text((m, H - m - 8), "Scale check", 7.0, "text", "start", bold=True),
+        Text((m, H - m - 16), f"For pattern pages {listed} of {total}: their pattern leaves no room", 3.6, "text", "start"),
+        Text((m, H - m - 21.2), "for the square. Print this page with the same settings and measure it.", 3.6, "text", "start"),
+    ]
+    # the same scale correction as the pattern pages: the square checks the printer
+    fx, fy = options.scale_x, options.scale_y
+    block = scale_check(0.0, 0.0, ["scale check", f"for pages {listed}"])
+    x0 = (W / fx - SQUARE_BOX[0]) / 2
+    y0 = (H / fy - SQUARE_BOX[1]) / 2
+    draw_items(c, items, PageMap(offset=(0, 0)))
+    draw_items(c, block, PageMap(origin=(-x0, -y0), offset=(0, 0), sx=fx, sy=fy))
+
+
 def render_tiled(c: Canvas, design: Design, options: ExportOptions, drawings, lay: Layout, grid: TileGrid) -> int:
+    """Draws the cover, the scale check page when some pattern page has no room for the
+    square, and the pattern pages; returns the number of PDF pages."""
     W, H = options.paper_size_mm()
     c.setPageSize((W * MM_PT, H * MM_PT))
-    _cover(c, design, options, lay, grid, drawings)
-    c.showPage()
     items = lay.items()
     total = len(grid.printed)
+    crowded = pages_without_room(grid, items, lay)
+    check_page = 2 if crowded else None
+    _cover(c, design, options, lay, grid, drawings, check_page)
+    c.showPage()
+    if crowded:
+        c.setPageSize((W * MM_PT, H * MM_PT))
+        _scale_page(c, options, crowded, total)
+        c.showPage()
     for t in grid.printed:
         c.setPageSize((W * MM_PT, H * MM_PT))
         pm = PageMap(origin=(t.x0, t.y0), offset=(options.margin_mm, options.margin_mm),
                      sx=options.scale_x, sy=options.scale_y)
-        under, over = page_items(grid, t, items, total, lay)
+        under, over = page_items(grid, t, items, total, lay, check_page)
         c.saveState()
         clip_rect(c, pm, t.x0, t.y0, t.x1, t.y1)
         draw_items(c, under, pm)
@@ -215,7 +293,7 @@ def render_tiled(c: Canvas, design: Design, options: ExportOptions, drawings, la
         c.drawString(options.margin_mm * MM_PT, (H - options.margin_mm + 3) * MM_PT,
                      f"page {t.number} of {total} - row {t.row + 1}, column {t.col + 1}")
         c.showPage()
-    return 1 + total
+    return 1 + (1 if crowded else 0) + total
 
 
 def export_pdf_tiled(design: Design, path: str, options: ExportOptions) -> ExportResult:
@@ -225,10 +303,13 @@ def export_pdf_tiled(design: Design, path: str, options: ExportOptions) -> Expor
     c.setTitle(options.title or "reconfig pattern")
     pages = render_tiled(c, design, options, drawings, lay, grid)
     c.save()
+    crowded = pages_without_room(grid, lay.items(), lay)
     return ExportResult(
         "pdf-tiled", [str(path)], pages=pages, page_size_mm=options.paper_size_mm(),
         details={"rows": grid.rows, "cols": grid.cols, "printed": len(grid.printed),
                  "skipped": grid.rows * grid.cols - len(grid.printed),
                  "tiles": [(t.row, t.col, t.number) for t in grid.tiles],
-                 "layout": lay, "grid": grid},
+                 "layout": lay, "grid": grid,
+                 # PDF page of the scale check page (None: every page has its own square)
+                 "scale_page": 2 if crowded else None, "crowded": crowded},
     )
