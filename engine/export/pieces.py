@@ -255,6 +255,39 @@ def _grain_arrow(x: float, y0: float, y1: float) -> List[Item]:
     ]
 
 
+def _label_fits(p: np.ndarray, w: float, h: float, room: Polygon, boxes) -> Tuple[bool, bool]:
+    """(the label box centred at p lies inside ``room``, it comes closer than a gap to one of
+    the ``boxes`` already placed)."""
+    b = (p[0] - w / 2, p[1] - h / 2, p[0] + w / 2, p[1] + h / 2)
+    inside = room.contains(Polygon([(b[0], b[1]), (b[2], b[1]), (b[2], b[3]), (b[0], b[3])]))
+    clash = any(b[0] < o[2] + 2 and o[0] < b[2] + 2 and b[1] < o[3] + 0.8 and o[1] < b[3] + 0.8 for o in boxes)
+    return inside, clash
+
+
+def _free_label_spot(line: np.ndarray, s_mm: float, w: float, h: float, room: Polygon, boxes,
+                     fallback: np.ndarray) -> np.ndarray:
+    """The label place nearest the notch at arc length ``s_mm`` of ``line`` (along it either
+    way, and deeper into the piece) that overlaps no placed label: inside ``room`` if any
+    such place exists, else the nearest clash-free one."""
+    best_in = best_out = None
+    for along in np.arange(0.0, 60.0, 3.0):
+        for sign in (1, -1):
+            for depth in np.arange(3.0 + w / 2, 40.0, 2.0):
+                q, nrm, _ = _normal_at(line, s_mm + sign * along)
+                p = q - nrm * depth
+                inside, clash = _label_fits(p, w, h, room, boxes)
+                if clash:
+                    continue
+                cost = along + depth
+                if inside and (best_in is None or cost < best_in[0]):
+                    best_in = (cost, p)
+                elif not inside and (best_out is None or cost < best_out[0]):
+                    best_out = (cost, p)
+        if best_in is not None:
+            return best_in[1]
+    return best_out[1] if best_out is not None else fallback
+
+
 def _decorations(drawing: PieceDrawing, sa: float) -> List[Item]:
     """Label block, grainline, edge letters and notch labels, placed inside the sewing line."""
     sew = drawing.sewing
@@ -310,15 +343,15 @@ def _decorations(drawing: PieceDrawing, sa: float) -> List[Item]:
         for _ in range(12):
             q, nrm, _ = _normal_at(line, n.position + sign * along)
             p = q - nrm * depth
-            b = (p[0] - w / 2, p[1] - h / 2, p[0] + w / 2, p[1] + h / 2)
-            inside = room.contains(Polygon([(b[0], b[1]), (b[2], b[1]), (b[2], b[3]), (b[0], b[3])]))
-            clash = any(b[0] < o[2] + 2 and o[0] < b[2] + 2 and b[1] < o[3] + 0.8 and o[1] < b[3] + 0.8 for o in boxes)
+            inside, clash = _label_fits(p, w, h, room, boxes)
             if inside and not clash:
                 break
             if inside:
                 along += 4.0
             else:
                 depth += 1.5
+        if clash:  # crowded corner: the nearest free place, so labels never overlap
+            p = _free_label_spot(line, n.position, w, h, room, boxes, p)
         boxes.append((p[0] - w / 2, p[1] - h / 2, p[0] + w / 2, p[1] + h / 2))
         items.append(Text((float(p[0]), float(p[1] - h * 0.35)), n.label, SMALL_MM, f"text_{n.garment}", "middle", bold=True))
     return items
