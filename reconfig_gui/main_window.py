@@ -25,7 +25,7 @@ from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
 from engine.progress import SubProgress, check
 
-from . import history, layout, messages, scene, session, steps, undo
+from . import camera_scale, history, layout, messages, scene, session, steps, undo
 from . import units as units_module
 from .document import Document
 from .error_dialog import show_error
@@ -245,6 +245,11 @@ class MainWindow(QMainWindow):
         self.act_link_cameras = self._action("Link cameras", self._link_cameras_toggled, "Ctrl+L",
                                              "Turn and zoom both garments together", "linkCameras")
         self.act_link_cameras.setCheckable(True)
+        self.act_fit_each = self._action("Fit each view", self._fit_each_toggled, None,
+                                         "Zoom each garment to fill its own view (off: both at one scale, "
+                                         "so their sizes compare)", "fitEachView")
+        self.act_fit_each.setCheckable(True)
+        self.act_fit_each.setChecked(str(self.qsettings.value("view/fit_each", "false")).lower() == "true")
         self.act_reset_layout = self._action("Reset layout", lambda: layout.reset(self), None,
                                              "Put every panel back in its place at its default size", "resetLayout")
         self.act_make_segment = self._action(
@@ -312,6 +317,7 @@ class MainWindow(QMainWindow):
         m.addSeparator()
         m.addAction(self.act_reset_camera)
         m.addAction(self.act_link_cameras)
+        m.addAction(self.act_fit_each)
         m.addSeparator()
         units_menu = m.addMenu("Lengths in")
         for act in self.act_units.values():
@@ -671,6 +677,7 @@ class MainWindow(QMainWindow):
         menu.addSeparator()
         menu.addAction(self.act_reset_camera)
         menu.addAction(self.act_link_cameras)
+        menu.addAction(self.act_fit_each)
         self.context_menu = menu
         menu.popup(global_pos)
 
@@ -772,13 +779,22 @@ class MainWindow(QMainWindow):
         self._draw_views()
 
     def reset_cameras(self) -> None:
+        """Front views; both garments at one scale unless View > Fit each view is on."""
         self._syncing_cameras = True
         try:
             for view in self.views.values():
-                view.reset_camera()
+                if view.has_mesh():
+                    view.reset_camera()
+            if not self.act_fit_each.isChecked():
+                camera_scale.match_scale(list(self.views.values()))
+            for view in self.views.values():
                 view.plotter.render()
         finally:
             self._syncing_cameras = False
+
+    def _fit_each_toggled(self, on: bool) -> None:
+        self.qsettings.setValue("view/fit_each", "true" if on else "false")
+        self.reset_cameras()
 
     # ------------------------------------------------------------------ sessions
     def ask_open_session(self) -> None:
@@ -1001,6 +1017,7 @@ class MainWindow(QMainWindow):
         for k in keys[:-12]:
             if k[0] != id(design):
                 del self._recon_cache[k]
+        refit = False  # a new garment in a view: both cameras are fitted again, at one scale
         for side, view in self.views.items():
             g = self.garments[side]
             if g is None:
@@ -1024,13 +1041,17 @@ class MainWindow(QMainWindow):
             identity = (id(g), id(design) if mode == scene.RECONSTRUCTION else None, len(faces), id(verts))
             previous = self._shown.get(side)
             if previous is None or previous[0] != identity or not view.has_mesh():
-                view.show_mesh(verts, faces, rgb, keys, reset_camera=previous is None or previous[0][0] != id(g))
+                new_garment = previous is None or previous[0][0] != id(g)
+                view.show_mesh(verts, faces, rgb, keys, reset_camera=new_garment)
+                refit = refit or new_garment
             else:
                 view.set_colors(rgb, keys)
             self._shown[side] = (identity, mode)
             if self._selected_row >= 0 and self._selected_row < len(self.rows):
                 view.highlight([self._selected_row])
             view.set_title(f"{side}: {g.name} — {scene.MODE_TITLES[mode]} ({g.n_faces} faces)")
+        if refit:
+            self.reset_cameras()
         # A selection belongs to the patches it was made on: a new decomposition drops it.
         for side in SIDES:
             if self.patch_selection[side] and (design is None or scene.layout(design, side)
