@@ -161,6 +161,8 @@ class MainWindow(QMainWindow):
         self.panel_canvas.corners_edited.connect(self._on_corners_edited)
         self.panel_canvas.refit_requested.connect(self._on_refit)
         self.panel_canvas.seam_hovered.connect(self._on_seam_hovered)
+        self.panel_canvas.panel_clicked.connect(self._on_panel_clicked)
+        self.panel_canvas.set_units(self.display_units)
         self.log = LogView()
         self.bottom_tabs = QTabWidget()
         self.bottom_tabs.setDocumentMode(True)
@@ -749,6 +751,20 @@ class MainWindow(QMainWindow):
         keys = [int(rows[ids.index(pid)]) for pid in (panel_id, other) if pid in ids and rows[ids.index(pid)] >= 0]
         view.highlight(keys or None)
 
+    def _on_panel_clicked(self, panel_id: int) -> None:
+        """A panel clicked on the canvas selects its match: in the table, and through
+        the table's selection in both views and on the canvas."""
+        design = self.document.design
+        if design is None:
+            return
+        ids = [p.id for p in design.panels]
+        if panel_id not in ids:
+            return
+        row = int(scene.panel_rows(design, self.rows)[ids.index(panel_id)])
+        self.match_table.select_row(row)
+        if row < 0:
+            self.statusBar().showMessage("This panel's match is no longer in the table.", 5000)
+
     def _on_row_selected(self, row: int) -> None:
         self._selected_row = row
         for view in self.views.values():
@@ -769,6 +785,7 @@ class MainWindow(QMainWindow):
         self.act_units[self.display_units.name].setChecked(True)
         self.settings_panel.set_units(self.display_units)
         self.match_table.set_units(self.display_units)
+        self.panel_canvas.set_units(self.display_units)
         self._refresh()
 
     def set_mode(self, mode: str) -> None:

@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Dict, List, Optional
 
 import numpy as np
-from PySide6.QtCore import QPointF, Qt, Signal
+from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPen, QPolygonF
 from PySide6.QtWidgets import (QGraphicsEllipseItem, QGraphicsItem, QGraphicsPathItem, QGraphicsPolygonItem,
                                QGraphicsScene, QGraphicsSimpleTextItem, QGraphicsView, QMenu, QWidget)
@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (QGraphicsEllipseItem, QGraphicsItem, QGraphicsPat
 from engine.model import Design, Panel, Placement
 
 from . import colors, scene
+from . import units as units_module
 
 MM = 1000.0  # scene units per metre
 GAP_MM = 80.0  # space between panels
@@ -46,6 +47,52 @@ def outline_on_panel(placement: Placement, polygon: np.ndarray) -> np.ndarray:
 
 def _polygon(points: np.ndarray) -> QPolygonF:
     return QPolygonF([QPointF(float(x), float(y)) for x, y in points])
+
+
+def panel_fill(row: int) -> QColor:
+    """The panel's match colour, light enough that the sewing lines read over it (the
+    views draw the match in this colour at full strength)."""
+    if row < 0:
+        return QColor(colors.PANEL_FILL)
+    c = QColor(colors.hex_color(colors.categorical(row)))
+    c.setAlpha(110)
+    return c
+
+
+def panel_summary(design: Design, panel: Panel, units) -> str:
+    """What hovering a panel tells: its area, how it covers each garment's region, and the
+    seams sewn to it in each garment, in the window's units."""
+    from shapely.geometry import Polygon
+
+    lines = [f"Panel {panel.label}: region A{panel.seg_a} of garment A, B{panel.seg_b} of garment B"
+             + (" (corners edited by hand)" if panel.edited else ""),
+             f"area {units.area_text(Polygon(panel.corners).area)}"]
+    for side, gap, excess in (("A", panel.gap_a, panel.excess_a), ("B", panel.gap_b, panel.excess_b)):
+        lines.append(f"garment {side}: region left uncovered {units.area_text(gap)}, "
+                     f"panel beyond the region {units.area_text(excess)}")
+    labels = {p.id: p.label for p in design.panels}
+    for side in ("A", "B"):
+        plan = design.assembly.get(side)
+        if plan is None:
+            continue
+        seams = []
+        for seam in plan.seams:
+            for st, other in ((seam.first, seam.second), (seam.second, seam.first)):
+                if st.panel == panel.id:
+                    seams.append(f"{seam.label} to panel {labels.get(other.panel, other.panel)}")
+        lines.append(f"seams in {side}: " + (", ".join(seams) if seams else "none"))
+    return "\n".join(lines)
+
+
+def nice_length(metres: float) -> float:
+    """The largest 1, 2 or 5 times a power of ten not above ``metres``."""
+    if metres <= 0:
+        return 0.0
+    e = 10 ** np.floor(np.log10(metres))
+    for k in (5, 2, 1):
+        if k * e <= metres:
+            return float(k * e)
+    return float(e)
 
 
 class CornerHandle(QGraphicsEllipseItem):
@@ -137,7 +184,8 @@ class PanelItem(QGraphicsPathItem):
         self.panel = panel
         pts = to_scene(panel.corners)
         self.body = QGraphicsPolygonItem(_polygon(pts), self)
-        self.body.setBrush(QBrush(QColor(colors.PANEL_FILL)))
+        self.row = row
+        self.body.setBrush(QBrush(panel_fill(row)))
         edge = colors.hex_color(colors.categorical(row)) if row >= 0 else "#555555"
         self.body.setPen(QPen(QColor(edge), 2.5))
         self.body.setZValue(0)
@@ -174,10 +222,7 @@ class PanelItem(QGraphicsPathItem):
         grain.setZValue(2)
         # Short on the canvas (labels keep their size when zoomed out); the rest in the tooltip.
         label = QGraphicsSimpleTextItem(panel.label + ("*" if panel.edited else ""), self)
-        self.body.setToolTip(f"Panel {panel.label}: segment A{panel.seg_a} of A, B{panel.seg_b} of B"
-                             + (", corners edited by hand" if panel.edited else "")
-                             + f"\ngap A {panel.gap_a:.4f} m², B {panel.gap_b:.4f} m²; "
-                             f"excess A {panel.excess_a:.4f} m², B {panel.excess_b:.4f} m²")
+        self.body.setToolTip(panel_summary(design, panel, canvas.units))
         label.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
         label.setPos(QPointF(lo[0], hi[1] + 8))
         label.setZValue(3)
@@ -222,11 +267,16 @@ class PanelItem(QGraphicsPathItem):
 
 
 class PanelCanvas(QGraphicsView):
-    """Signals: corners_edited(panel_id, corners (k, 2) metres); seam_hovered(garment,
-    seam label ("" on leaving), panel id, the panel it is sewn to)."""
+    """Signals: corners_edited(panel_id, corners (k, 2) metres); panel_clicked(panel id);
+    seam_hovered(garment, seam label ("" on leaving), panel id, the panel it is sewn to).
+
+    Each panel keeps its place on the canvas while its pair of regions (seg_a, seg_b)
+    survives edits and re-solves; new pairs go below. A legend (what A, B and the fill
+    mean) and a scale bar stay in the view's lower corners whatever the zoom."""
 
     corners_edited = Signal(int, object)
     refit_requested = Signal(int)
+    panel_clicked = Signal(int)  # a click (no drag) on a panel: its id
     # (garment, seam label or "" when the pointer left it, this panel id, the other panel id)
     seam_hovered = Signal(str, str, int, int)
 
@@ -237,9 +287,20 @@ class PanelCanvas(QGraphicsView):
         self.setDragMode(QGraphicsView.DragMode.ScrollHandDrag)  # drag the background to pan
         self.setTransformationAnchor(QGraphicsView.ViewportAnchor.AnchorUnderMouse)
         self.setBackgroundBrush(QBrush(QColor("#fbfbf8")))
+        # the legend and scale bar are painted over the scene: repaint whole frames so
+        # scrolling never drags a stale copy of them along
+        self.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.FullViewportUpdate)
+        self.setAlignment(Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignTop)
         self.items_by_panel: Dict[int, PanelItem] = {}
         self.editable = True
         self._empty_text = None
+        self.units = units_module.get(units_module.DEFAULT)
+        self.names = ("A", "B")
+        # (seg_a, seg_b) -> scene position of that pair's panel, and the garments they
+        # belong to (other garments: everything is laid out afresh)
+        self._places: Dict[tuple, QPointF] = {}
+        self._places_for = None
+        self._press = None
         self.seam_hovered.connect(self._light_partner)
         self.show_design(None, [])
 
@@ -256,29 +317,55 @@ class PanelCanvas(QGraphicsView):
         self.items_by_panel = {}
         self.editable = editable
         if design is None or not design.panels:
+            self.setSceneRect(QRectF())  # back to the items' extent
             text = s.addSimpleText("No panels yet: run Fit panels.")
             text.setBrush(QBrush(QColor("#777777")))
             self.resetTransform()  # a message, not geometry: show it at its own size
             self.centerOn(text)
             return
         by_row = scene.panel_rows(design, table)
+        self.names = (design.garment_a.name or "A", design.garment_b.name or "B")
         items = []
         for panel, row in zip(design.panels, by_row):
             item = PanelItem(self, design, panel, int(row), editable)
             s.addItem(item)
             self.items_by_panel[panel.id] = item
             items.append(item)
-        self._arrange(items)
+        self._place(design, items)
         self.fit_all()
 
+    def _place(self, design: Design, items: List["PanelItem"]) -> None:
+        """Panels whose pair was shown before go back to their place (unless the panel
+        grew into a neighbour); the others are laid out in rows below."""
+        owner = (id(design.garment_a), id(design.garment_b))
+        if owner != self._places_for:
+            self._places, self._places_for = {}, owner
+        kept, new = [], []
+        taken = []
+        for it in items:
+            pos = self._places.get((it.panel.seg_a, it.panel.seg_b))
+            if pos is not None:
+                it.setPos(pos)
+                rect = it.mapRectToScene(it.childrenBoundingRect())
+                if not any(rect.intersects(o) for o in taken):
+                    taken.append(rect)
+                    kept.append(it)
+                    continue
+            new.append(it)
+        top = max((r.bottom() for r in taken), default=None)
+        self._arrange(new, 0.0 if top is None else top + GAP_MM * 1.5)
+        for it in items:
+            self._places[(it.panel.seg_a, it.panel.seg_b)] = it.pos()
+
     @staticmethod
-    def _arrange(items: List["PanelItem"]) -> None:
-        """Lay the panels out in rows (about twice as many columns as rows, to suit a
-        wide dock), each row as tall as its tallest panel."""
+    def _arrange(items: List["PanelItem"], y: float = 0.0) -> None:
+        """Lay the panels out in rows from scene height ``y`` down (about twice as many
+        columns as rows, to suit a wide dock), each row as tall as its tallest panel."""
+        if not items:
+            return
         # Tallest first, so panels of a size share a row and small ones are not dwarfed.
         items = sorted(items, key=lambda it: -it.childrenBoundingRect().height())
         cols = max(1, int(np.ceil(np.sqrt(2 * len(items)))))
-        y = 0.0
         for start in range(0, len(items), cols):
             row = items[start:start + cols]
             boxes = [it.childrenBoundingRect() for it in row]
@@ -297,6 +384,96 @@ class PanelCanvas(QGraphicsView):
             if item is not None:
                 item.set_highlight(row >= 0 and int(r) == row)
 
+    def set_units(self, units) -> None:
+        """Lengths and areas in the window's unit (hover text and the scale bar)."""
+        self.units = units
+        self.viewport().update()
+
+    # -- clicks: a press and release on one panel without a drag selects its match
+    def mousePressEvent(self, event):
+        item = self.panel_at(event.position().toPoint())
+        on_handle = isinstance(self.itemAt(event.position().toPoint()), CornerHandle)
+        self._press = (event.position(), item) if (item is not None and not on_handle
+                                                    and event.button() == Qt.MouseButton.LeftButton) else None
+        super().mousePressEvent(event)
+
+    def mouseReleaseEvent(self, event):
+        super().mouseReleaseEvent(event)
+        press, self._press = self._press, None
+        if press is None or event.button() != Qt.MouseButton.LeftButton:
+            return
+        moved = (event.position() - press[0]).manhattanLength()
+        if moved <= 4 and self.panel_at(event.position().toPoint()) is press[1]:
+            self.panel_clicked.emit(press[1].panel.id)
+
+    # -- legend and scale bar, drawn over the scene in view pixels
+    def scale_bar(self) -> tuple:
+        """(length in metres, length in pixels, its text) of the scale bar at this zoom:
+        a round length about a sixth of the view wide."""
+        px_per_m = self.transform().m11() * MM
+        if px_per_m <= 0 or not self.items_by_panel:
+            return 0.0, 0.0, ""
+        want = self.units.to_metres(nice_length(self.units.length(self.viewport().width() / 6 / px_per_m)))
+        text = f"{self.units.length(want):g} {self.units.name}"
+        return want, want * px_per_m, text
+
+    LEGEND_PX = 8  # margin of the legend and the scale bar from the view's edges
+
+    def legend_rows(self) -> List[tuple]:
+        """(pen colour or None for the fill swatch, pen style, text) of each legend entry."""
+        return [(colors.SIDE_A, Qt.PenStyle.DashLine, f"A: {self.names[0]}"),
+                (colors.SIDE_B, Qt.PenStyle.DotLine, f"B: {self.names[1]}"),
+                (None, None, "fill: match colour")]
+
+    def legend_height(self) -> int:
+        return self.fontMetrics().height() + 8
+
+    def drawForeground(self, painter: QPainter, rect) -> None:
+        if not self.items_by_panel:
+            return
+        painter.save()
+        painter.resetTransform()  # view pixels from here on
+        m = self.LEGEND_PX
+        vh = self.viewport().height()
+        fm = painter.fontMetrics()
+        entries = self.legend_rows()
+        # one line along the bottom: a sewing line sample (or a swatch) and its words
+        width = sum(28 + fm.horizontalAdvance(t) + 12 for _, _, t in entries) + 4
+        h = self.legend_height()
+        top = vh - m - h
+        painter.setPen(QPen(QColor("#bbbbbb"), 1))
+        painter.setBrush(QBrush(QColor(255, 255, 255, 225)))
+        painter.drawRect(m, top, width, h)
+        x = m + 6
+        y = top + h / 2
+        for colour, style, text in entries:
+            if colour is None:
+                edge = QColor(colors.hex_color(colors.categorical(0)))
+                painter.setPen(QPen(edge, 1.5))
+                painter.setBrush(QBrush(panel_fill(0)))
+                painter.drawRect(x, int(y - 5), 20, 10)
+            else:
+                painter.setPen(QPen(QColor(colour), 2, style))
+                painter.drawLine(x, int(y), x + 20, int(y))
+            painter.setPen(QPen(QColor("#222222")))
+            painter.drawText(x + 26, int(y + fm.ascent() / 2 - 1), text)
+            x += 28 + fm.horizontalAdvance(text) + 12
+        metres, px, text = self.scale_bar()
+        if px > 0:
+            x1 = self.viewport().width() - m - 4
+            x0 = x1 - px
+            y = vh - m - 6
+            painter.setPen(QPen(QColor("#222222"), 2))
+            painter.drawLine(int(round(x0)), y, int(round(x1)), y)
+            painter.drawLine(int(round(x0)), y - 5, int(round(x0)), y + 1)
+            painter.drawLine(int(round(x1)), y - 5, int(round(x1)), y + 1)
+            painter.drawText(int(round((x0 + x1) / 2 - fm.horizontalAdvance(text) / 2)), y - 6, text)
+        painter.restore()
+
+    def scrollContentsBy(self, dx: int, dy: int) -> None:
+        super().scrollContentsBy(dx, dy)
+        self.viewport().update()  # the overlay is fixed to the view, not to the scene
+
     def corner_released(self, item: PanelItem) -> None:
         self.corners_edited.emit(item.panel.id, item.corners())
 
@@ -304,6 +481,18 @@ class PanelCanvas(QGraphicsView):
         rect = self.scene().itemsBoundingRect()
         if rect.isValid() and not rect.isEmpty():
             self.fitInView(rect.adjusted(-20, -20, 20, 20), Qt.AspectRatioMode.KeepAspectRatio)
+            if self.items_by_panel:
+                # room below the panels for the legend and the scale bar, so they cover
+                # none; the panel labels keep their pixel size, so their height is added
+                # in pixels too (twice: the second fit starts from the first's zoom)
+                below = self.legend_height() + 2 * self.LEGEND_PX + self.fontMetrics().height() + 4
+                for _ in range(2):
+                    k = max(self.transform().m11(), 1e-9)
+                    room = rect.adjusted(-20, -20, 20, 20 + below / k)
+                    # the scene is the panels and that room; top-aligned, so when the
+                    # width sets the zoom the spare height is below, where the legend is
+                    self.setSceneRect(room)
+                    self.fitInView(room, Qt.AspectRatioMode.KeepAspectRatio)
 
     def panel_at(self, pos) -> Optional[PanelItem]:
         item = self.itemAt(pos)
@@ -324,6 +513,7 @@ class PanelCanvas(QGraphicsView):
     def wheelEvent(self, event):
         factor = 1.2 if event.angleDelta().y() > 0 else 1 / 1.2
         self.scale(factor, factor)
+        self.viewport().update()
 
     def keyPressEvent(self, event):
         if event.key() == Qt.Key.Key_F:
