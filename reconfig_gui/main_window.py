@@ -75,6 +75,7 @@ class MainWindow(QMainWindow):
         self._selection_layouts: Dict[str, object] = {"A": None, "B": None}
         self.hover_text = ""
         self._syncing_cameras = False
+        self.view_errors = {"A": "", "B": ""}  # why a view could not show its mode ("" if it could)
         self.context_menu: Optional[QMenu] = None
         self.export_dialog: Optional[ExportDialog] = None
 
@@ -251,6 +252,11 @@ class MainWindow(QMainWindow):
                                          "Zoom each garment to fill its own view (off: both at one scale, "
                                          "so their sizes compare)", "fitEachView")
         self.act_fit_each.setCheckable(True)
+        self.act_full_excess = self._action("Whole panels in the reconstruction", self._full_excess_toggled, None,
+                                            "Show each panel whole, its excess past the region included "
+                                            "(off: the garment as worn, the excess folded in)", "fullExcess")
+        self.act_full_excess.setCheckable(True)
+        self.act_full_excess.setChecked(str(self.qsettings.value("view/full_excess", "false")).lower() == "true")
         self.act_fit_each.setChecked(str(self.qsettings.value("view/fit_each", "false")).lower() == "true")
         self.act_reset_layout = self._action("Reset layout", lambda: layout.reset(self), None,
                                              "Put every panel back in its place at its default size", "resetLayout")
@@ -320,6 +326,7 @@ class MainWindow(QMainWindow):
         m.addAction(self.act_reset_camera)
         m.addAction(self.act_link_cameras)
         m.addAction(self.act_fit_each)
+        m.addAction(self.act_full_excess)
         m.addSeparator()
         units_menu = m.addMenu("Lengths in")
         for act in self.act_units.values():
@@ -795,6 +802,25 @@ class MainWindow(QMainWindow):
         self.act_mode[mode].setChecked(True)
         self._draw_views()
 
+    def _show_reconstruction_extras(self, side: str, view, design, mode: str, full: bool) -> None:
+        """In the reconstruction view: the input garment as a ghost (gaps in red) and each
+        panel's number on it; in the other views neither."""
+        if mode != scene.RECONSTRUCTION or design is None:
+            if view.has_ghost() or view.labels():
+                view.set_ghost(None)
+                view.set_labels(None)
+                view.plotter.render()
+            return
+        gv, gf, grgb, labels = scene.reconstruction_extras(design, side, self._recon_cache, full)
+        view.set_ghost(gv, gf, grgb)
+        view.set_labels(labels)
+        view.plotter.render()
+
+    def _full_excess_toggled(self, on: bool) -> None:
+        self.qsettings.setValue("view/full_excess", "true" if on else "false")
+        if self.mode == scene.RECONSTRUCTION:
+            self._draw_views()
+
     def reset_cameras(self) -> None:
         """Front views; both garments at one scale unless View > Fit each view is on."""
         self._syncing_cameras = True
@@ -1043,15 +1069,21 @@ class MainWindow(QMainWindow):
                 view.set_title(f"Garment {side}: none (File > Open garment {side})")
                 continue
             mode = self.mode
+            full = self.act_full_excess.isChecked()
+            failed = ""
             try:
                 if design is None:
                     verts, faces, rgb, keys = scene.input_mesh(g)
                 else:
-                    verts, faces, rgb, keys = scene.mesh_for(design, side, mode, self.rows, self._recon_cache)
-            except Exception as exc:  # a failed reconstruction must not blank the window
-                self.log.log(f"garment {side}: cannot show {scene.MODE_TITLES[mode].lower()} ({exc})")
+                    verts, faces, rgb, keys = scene.mesh_for(design, side, mode, self.rows, self._recon_cache,
+                                                             full_excess=full)
+            except Exception as exc:  # a failed reconstruction must not blank the window...
+                failed = messages.plain(str(exc)) or type(exc).__name__
+                self.log.log(f"garment {side}: cannot show {scene.MODE_TITLES[mode].lower()} ({failed})")
                 mode = scene.INPUT
                 verts, faces, rgb, keys = scene.input_mesh(g)
+            # ...nor pass for one: the title and the status bar say it failed
+            self.view_errors[side] = failed
             # Same mesh as last time: recolour only; another mesh (another garment, a
             # reconstruction of another design, or the layout's smoothed cut of the input
             # after Decompose, whose vertices differ): rebuild, reframe for a new garment.
@@ -1066,7 +1098,15 @@ class MainWindow(QMainWindow):
             self._shown[side] = (identity, mode)
             if self._selected_row >= 0 and self._selected_row < len(self.rows):
                 view.highlight([self._selected_row])
-            view.set_title(f"{side}: {g.name} — {scene.MODE_TITLES[mode]} ({g.n_faces} faces)")
+            self._show_reconstruction_extras(side, view, design, mode, full)
+            if failed:
+                view.set_title(f"{side}: {g.name} — {scene.MODE_TITLES[self.mode]} failed, showing the input")
+                self.statusBar().showMessage(f"Reconstruction of garment {side} failed: {failed}")
+            else:
+                what = scene.MODE_TITLES[mode]
+                if mode == scene.RECONSTRUCTION:
+                    what += ", whole panels" if full else ", as worn"
+                view.set_title(f"{side}: {g.name} — {what} ({g.n_faces} faces)")
         if refit:
             self.reset_cameras()
         # A selection belongs to the patches it was made on: a new decomposition drops it.

@@ -137,33 +137,65 @@ def panel_rows(design: Design, table: List[Row]) -> np.ndarray:
     return np.array([index.get((p.seg_a, p.seg_b), -1) for p in design.panels], dtype=np.int64)
 
 
-def mesh_for(design: Design, side: str, mode: str, table: List[Row], cache: Optional[dict] = None) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def reconstruction(design: Design, side: str, cache: Optional[dict] = None, full_excess: bool = False):
+    """The garment ``side`` rebuilt from the panels: as worn (each panel clipped to its
+    region, the excess folded in) or, ``full_excess``, whole panels (as E_rec measures
+    them). Errors are the engine's: the caller shows them."""
+    if not design.panels:
+        raise LookupError("no reconstruction: fit the panels first")
+    key = (id(design), side, bool(full_excess))
+    rec = cache.get(key) if cache is not None else None
+    if rec is None:
+        rec = pipeline.reconstruct(design, side, fold_excess=not full_excess)
+        if cache is not None:
+            cache[key] = rec
+    if hasattr(rec, "face_panel"):
+        return np.asarray(rec.vertices), np.asarray(rec.faces), np.asarray(rec.face_panel, dtype=np.int64)
+    vertices, faces, face_panel = rec
+    return np.asarray(vertices), np.asarray(faces), np.asarray(face_panel, dtype=np.int64)
+
+
+def reconstruction_extras(design: Design, side: str, cache: Optional[dict] = None, full_excess: bool = False):
+    """(ghost vertices, ghost faces, ghost rgb (gaps in red), [(panel label, point)]) for
+    the reconstruction view of garment ``side``."""
+    from . import reconstruction_view as rv
+
+    vertices, faces, face_panel = reconstruction(design, side, cache, full_excess)
+    g = garment(design, side)
+    reach = 1.5 * max(float(design.settings.seam_allowance), 0.01)
+    worn = reconstruction(design, side, cache, False)[0] if full_excess else vertices
+    gaps = rv.gap_faces(g.vertices, g.faces, worn, reach)
+    labels = rv.panel_labels(vertices, faces, face_panel, {p.id: p.label for p in design.panels})
+    return g.vertices, g.faces, rv.ghost_rgb(gaps), labels
+
+
+def mesh_for(design: Design, side: str, mode: str, table: List[Row], cache: Optional[dict] = None,
+             full_excess: bool = False) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(vertices, faces, face_rgb uint8, face_keys) for one viewport in one mode.
 
     face_keys is the row index of each face whatever the mode, so a click selects a
     match even while patches are shown. ``cache`` keeps reconstructions, keyed by
-    (id(design), side), since rebuilding one takes a while.
+    (id(design), side, full_excess), since rebuilding one takes a while. The
+    reconstruction is the garment as worn unless ``full_excess``; its vertices are
+    lifted off the garment (reconstruction_view.layered) so nothing flickers.
     """
+    from . import reconstruction_view as rv
+
     g = garment(design, side)
     if mode == RECONSTRUCTION:
-        if not design.panels:
-            raise LookupError("no reconstruction: fit the panels first")
-        key = (id(design), side)
-        rec = cache.get(key) if cache is not None else None
-        if rec is None:
-            rec = pipeline.reconstruct(design, side)
-            if cache is not None:
-                cache[key] = rec
-        if hasattr(rec, "face_panel"):
-            vertices, faces, face_panel = rec.vertices, rec.faces, rec.face_panel
-        else:
-            vertices, faces, face_panel = rec
+        vertices, faces, face_panel = reconstruction(design, side, cache, full_excess)
         by_panel = panel_rows(design, table)
-        face_panel = np.asarray(face_panel, dtype=np.int64)
-        valid = (face_panel >= 0) & (face_panel < len(by_panel))
+        ids = {p.id: i for i, p in enumerate(design.panels)}
+        index = np.array([ids.get(int(p), -1) for p in face_panel], dtype=np.int64)
         keys = np.full(len(face_panel), -1, dtype=np.int64)
-        keys[valid] = by_panel[face_panel[valid]]
-        return np.asarray(vertices), np.asarray(faces), colors.categorical_array(color_ids(table, keys)), keys
+        keys[index >= 0] = by_panel[index[index >= 0]]
+        lkey = (id(design), side, bool(full_excess), "lifted")
+        lifted = cache.get(lkey) if cache is not None else None
+        if lifted is None:  # one array per design: the window recolours it instead of rebuilding
+            lifted = rv.layered(vertices, faces, face_panel, full_excess)
+            if cache is not None:
+                cache[lkey] = lifted
+        return lifted, faces, colors.categorical_array(color_ids(table, keys)), keys
     keys = face_rows(design, side, table)
     if mode == PATCHES and layout(design, side) is not None:
         rgb = colors.categorical_array(layout(design, side).face_patch)

@@ -161,7 +161,55 @@ class GarmentView(QWidget):
     def outlines(self) -> list:
         return list(self._outlines)
 
+    # -- reconstruction extras: the input as a ghost, panel numbers -----------------
+    def set_ghost(self, vertices=None, faces=None, face_rgb=None, opacity: float = 0.22) -> None:
+        """A faint, unpickable copy of a mesh behind the main one (None: no ghost). Its
+        depth is pushed back (polygon offset) so where it coincides with the main mesh
+        the main mesh always wins: no flicker."""
+        self.plotter.remove_actor("ghost", render=False)
+        self._ghost = None
+        if vertices is None:
+            return
+        mesh = pv.PolyData.from_regular_faces(np.asarray(vertices, float), np.asarray(faces, np.int64))
+        mesh.cell_data["rgb"] = np.asarray(face_rgb, np.uint8)
+        actor = self.plotter.add_mesh(mesh, scalars="rgb", rgb=True, name="ghost", opacity=opacity,
+                                      pickable=False, reset_camera=False, render=False, smooth_shading=False)
+        mapper = actor.GetMapper()
+        mapper.SetResolveCoincidentTopologyToPolygonOffset()
+        mapper.SetRelativeCoincidentTopologyPolygonOffsetParameters(4.0, 8.0)
+        self._ghost = mesh
+
+    def set_labels(self, labels=None) -> None:
+        """[(text, (x, y, z))] drawn at their points, hidden where the garment covers
+        them (None or []: no labels)."""
+        self.plotter.remove_actor("labels-labels", render=False)  # pyvista adds "-labels"
+        self._labels = list(labels or [])
+        if not self._labels:
+            return
+        pts = np.array([p for _, p in self._labels], float)
+        self.plotter.add_point_labels(pts, [t for t, _ in self._labels], name="labels", font_size=14, bold=True,
+                                      text_color="#111111", shape_color="#ffffff", shape_opacity=0.75,
+                                      show_points=False, always_visible=False, pickable=False,
+                                      reset_camera=False, render=False, margin=2)
+
+    def labels(self) -> list:
+        return list(getattr(self, "_labels", []))
+
+    def has_ghost(self) -> bool:
+        return getattr(self, "_ghost", None) is not None
+
+    def set_layers(self, mesh: bool = True, ghost: bool = True, labels: bool = True) -> None:
+        """Show or hide the main mesh, the ghost and the labels (the tests compare what
+        each covers on screen). Renders."""
+        actors = self.plotter.renderer.actors
+        for name, on in (("garment", mesh), ("ghost", ghost), ("labels-labels", labels)):
+            if name in actors:
+                actors[name].SetVisibility(bool(on))
+        self.plotter.render()
+
     def clear(self) -> None:
+        self._ghost = None
+        self._labels = []
         self.plotter.clear()
         self._mesh = self._base_rgb = self._keys = None
         self._marked = None
