@@ -462,7 +462,9 @@ class MainWindow(QMainWindow):
             recon = {}
             if isinstance(new, Design) and new.panels:
                 progress(None, "rebuilding both garments from the panels")
-                recon = {(id(new), side): pipeline.reconstruct(new, side) for side in ("A", "B")}
+                # as the view shows it by default (scene.reconstruction's key): as worn
+                recon = {(id(new), side, False): pipeline.reconstruct(new, side, fold_excess=True)
+                         for side in ("A", "B")}
             return new, recon
 
         return run
