@@ -320,7 +320,8 @@ class ExportDialog(QDialog):
         w, h = plan.paper_mm
         self.summary.setText(f"{printed} printed page(s) of {w:.0f} × {h:.0f} mm in a {plan.rows} × {plan.cols} "
                              f"grid ({plan.rows * plan.cols - printed} empty, skipped); {len(plan.pieces)} piece(s). "
-                             "Every page carries a 10 cm test square.")
+                             "Each page carries a 10 cm test square where the pattern leaves room; "
+                             "pages without room point to a scale check page of its own.")
         self.preview_ready.emit(plan)
 
     def _preview_failed(self, title: str, message: str, details: str) -> None:

@@ -318,11 +318,13 @@ class PanelCanvas(QGraphicsView):
         self.editable = editable
         if design is None or not design.panels:
             self.setSceneRect(QRectF())  # back to the items' extent
+            self.setAlignment(Qt.AlignmentFlag.AlignCenter)  # the message in the middle
             text = s.addSimpleText("No panels yet: run Fit panels.")
             text.setBrush(QBrush(QColor("#777777")))
             self.resetTransform()  # a message, not geometry: show it at its own size
             self.centerOn(text)
             return
+        self.setAlignment(Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignTop)
         by_row = scene.panel_rows(design, table)
         self.names = (design.garment_a.name or "A", design.garment_b.name or "B")
         items = []

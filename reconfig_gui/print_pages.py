@@ -56,11 +56,30 @@ def plan_layout(design: Design, options: ExportOptions):
     return plan_pages(drawings, options)
 
 
-def page_items(grid, t, items, total: int) -> Tuple[list, list]:
+def page_items(grid, t, items, total: int, lay=None, check_ref: Optional[str] = None) -> Tuple[list, list]:
     """(under, over) furniture of printed tile ``t``, exactly as on the PDF's pages."""
     from engine.export.pdf_tiled import page_items as engine_page_items
 
-    return engine_page_items(grid, t, items, total)
+    return engine_page_items(grid, t, items, total, lay, check_ref)
+
+
+def scale_page(options: ExportOptions, pages: List[int], total: int) -> PrintPage:
+    """The scale check page (number 0) for the pattern pages without room for it, in
+    the layout millimetres paint_pages maps to paper: its text at the paper's top left,
+    the squares in the middle of the sheet, corrected like the pattern pages."""
+    from engine.export.furniture import SQUARE_BOX
+    from engine.export.pdf_tiled import scale_page_items
+    from engine.export.scene import transform, translation
+
+    W, H = options.paper_size_mm()
+    m, sx, sy = options.margin_mm, options.scale_x, options.scale_y
+    text, block = scale_page_items(options, pages, total)
+    # paint_pages draws layout (x, y) at paper ((x - 0) * sx + m, (y - 0) * sy + m)
+    text = [dataclasses.replace(t, pos=((t.pos[0] - m) / sx, (t.pos[1] - m) / sy)) for t in text]
+    bx = ((W - SQUARE_BOX[0] * sx) / 2 - m) / sx
+    by = ((H - SQUARE_BOX[1] * sy) / 2 - m) / sy
+    items = text + transform(block, translation(bx, by))
+    return PrintPage(0, -1, -1, (0.0, 0.0, (W - 2 * m) / sx, (H - 2 * m) / sy), items)
 
 
 def plan_print(design: Design, options: ExportOptions, with_items: bool = True) -> PrintPlan:
@@ -68,13 +87,20 @@ def plan_print(design: Design, options: ExportOptions, with_items: bool = True) 
     in a worker. ``with_items=False`` skips the page furniture (enough for a preview)."""
     from engine.export.pdf_draw import visible
 
+    from engine.export.pdf_tiled import pages_without_room
+
     lay, grid = plan_layout(design, options)
     items = lay.items() if with_items else []
     total = len(grid.printed)
     pages = []
     if with_items:
+        # as in the PDF: pages whose pattern leaves no room for the scale check point to
+        # a scale check page of its own, printed first
+        crowded = pages_without_room(grid, items, lay)
+        if crowded:
+            pages.append(scale_page(options, crowded, total))
         for t in grid.printed:
-            under, over = page_items(grid, t, items, total)
+            under, over = page_items(grid, t, items, total, lay, "the first printed sheet" if crowded else None)
             pages.append(PrintPage(t.number, t.row, t.col, (t.x0, t.y0, t.x1, t.y1),
                                    under + visible(items, t.x0, t.y0, t.x1, t.y1) + over))
     from shapely.geometry import Polygon
@@ -204,8 +230,10 @@ def paint_pages(printer, plan: PrintPlan, progress=None) -> int:
             font.setPixelSize(max(1, int(round(2.5 * k))))
             painter.setFont(font)
             painter.setPen(QColor(77, 77, 77))
+            total = sum(1 for p in plan.pages if p.number > 0)
             painter.drawText(QPointF(m * k, (m - 3) * k),
-                             f"page {page.number} of {len(plan.pages)} - row {page.row + 1}, column {page.col + 1}")
+                             "scale check page" if page.number == 0 else
+                             f"page {page.number} of {total} - row {page.row + 1}, column {page.col + 1}")
     finally:
         painter.end()
     return len(plan.pages)

@@ -165,7 +165,11 @@ def test_print_at_true_scale_to_a_pdf_file(window, qtbot, tmp_path, paper, size_
         d.set_paper(paper)
         d.scale_x.setValue(scale_x)
         qtbot.waitUntil(lambda: d.plan is not None and d.plan.paper_mm == pytest.approx(size_mm), timeout=60000)
-        expected_pages = sum(1 for t in d.plan.tiles if t[3] is not None)
+        from reconfig_gui.print_pages import plan_print
+
+        # the printed tiles, and the scale check page first when some tile has no room
+        full = plan_print(w.document.design, d.options())
+        expected_pages = sum(1 for t in d.plan.tiles if t[3] is not None) + (full.pages[0].number == 0)
         printer = QPrinter(QPrinter.PrinterMode.HighResolution)
         printer.setOutputFormat(QPrinter.OutputFormat.PdfFormat)
         out = tmp_path / f"printed-{paper}.pdf"
@@ -178,7 +182,10 @@ def test_print_at_true_scale_to_a_pdf_file(window, qtbot, tmp_path, paper, size_
         d.reject()
     reader = PdfReader(str(out))
     assert len(reader.pages) == expected_pages
-    for page in reader.pages[:3]:
+    with_square = [p for p, planned in zip(reader.pages, full.pages)
+                   if planned.number == 0 or any(getattr(it, "role", "") == "test" for it in planned.items)]
+    assert with_square
+    for page in with_square[:3]:
         assert float(page.mediabox.width) / PT_PER_MM == pytest.approx(size_mm[0], abs=0.5)
         assert float(page.mediabox.height) / PT_PER_MM == pytest.approx(size_mm[1], abs=0.5)
         quads = stroked_quads_mm(page)

@@ -125,16 +125,16 @@ def pages_without_room(grid: TileGrid, items: List[Item], lay: Optional[Layout] 
 
 
 def page_items(grid: TileGrid, t, items: List[Item], total: int,
-               lay: Optional[Layout] = None, check_page: Optional[int] = None) -> Tuple[List[Item], List[Item]]:
+               lay: Optional[Layout] = None, check_ref: Optional[str] = None) -> Tuple[List[Item], List[Item]]:
     """(items under the pieces, items over them) for printed tile ``t``: glue strips under
     the pieces; trim lines, alignment triangles, "continued" labels (when the layout
     ``lay`` is given) and the scale check over them. Also used by the application's
     Print, so printed and exported pages carry the same marks.
 
     A page with no room for the scale check (every spot would cover a line or a text of
-    the pattern) carries, when ``check_page`` (the PDF page number of the scale check
-    page) is given, only its name and a pointer to that page, where no ink is; without
-    ``check_page`` the square goes where it covers least."""
+    the pattern) carries, when ``check_ref`` (where the scale check page is: "PDF page
+    2") is given, only its name and a pointer to that page, where no ink is; without
+    ``check_ref`` the square goes where it covers least."""
     under: List[Item] = []
     over: List[Item] = []
     for j, side in joins_of(grid, t):
@@ -146,7 +146,7 @@ def page_items(grid: TileGrid, t, items: List[Item], total: int,
         over += alignment_triangle(j.kind, j.at, j.mid, j.number)
     text = [f"row {t.row + 1}, column {t.col + 1}", f"page {t.number} of {total}"]
     x, y, ink = square_spot(grid, t, items, lay)
-    if ink > 0 and check_page is not None:
+    if ink > 0 and check_ref is not None:
         region = box(t.x0 + 1, t.y0 + 1, t.x1 - 1, t.y1 - 1)
         nx, ny, name_ink = free_spot_ink(region, visible(items, t.x0, t.y0, t.x1, t.y1) + over,
                                          _keep_out(grid, t), NAME_BOX, solid=_paper(lay))
@@ -154,7 +154,7 @@ def page_items(grid: TileGrid, t, items: List[Item], total: int,
         if lay is not None:
             over += _continued_labels(t, grid, lay, taken)
         if name_ink == 0:  # else the copy in the top margin names the page
-            over += page_name(nx, ny, text + [f"scale check: PDF page {check_page}"])
+            over += page_name(nx, ny, text + [f"scale check: {check_ref}"])
         return under, over
     if lay is not None:
         over += _continued_labels(t, grid, lay, box(x, y, x + SQUARE_BOX[0], y + SQUARE_BOX[1]))
@@ -240,20 +240,28 @@ def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid:
     draw_items(c, items, PageMap(offset=(0, 0)))
 
 
-def _scale_page(c: Canvas, options: ExportOptions, pages: List[int], total: int) -> None:
-    """A page of its own with the scale check, for the pattern pages that have no room
-    for it (their pattern fills every spot the square would fit)."""
+def scale_page_items(options: ExportOptions, pages: List[int], total: int) -> Tuple[List[Item], List[Item]]:
+    """(text in page mm, the scale check block in layout mm with its lower-left at the
+    origin) of the scale check page for the pattern pages ``pages``."""
     W, H = options.paper_size_mm()
     m = options.margin_mm
     listed = ", ".join(str(n) for n in pages)
-    items: List[Item] = [
+    text: List[Item] = [
         Text((m, H - m - 8), "Scale check", 7.0, "text", "start", bold=True),
         Text((m, H - m - 16), f"For pattern pages {listed} of {total}: their pattern leaves no room", 3.6, "text", "start"),
         Text((m, H - m - 21.2), "for the square. Print this page with the same settings and measure it.", 3.6, "text", "start"),
     ]
+    # the list can be long: it is in the text above, the block only refers to it
+    return text, scale_check(0.0, 0.0, ["scale check", "for the pages listed above"])
+
+
+def _scale_page(c: Canvas, options: ExportOptions, pages: List[int], total: int) -> None:
+    """A page of its own with the scale check, for the pattern pages that have no room
+    for it (their pattern fills every spot the square would fit)."""
+    W, H = options.paper_size_mm()
+    items, block = scale_page_items(options, pages, total)
     # the same scale correction as the pattern pages: the square checks the printer
     fx, fy = options.scale_x, options.scale_y
-    block = scale_check(0.0, 0.0, ["scale check", f"for pages {listed}"])
     x0 = (W / fx - SQUARE_BOX[0]) / 2
     y0 = (H / fy - SQUARE_BOX[1]) / 2
     draw_items(c, items, PageMap(offset=(0, 0)))
@@ -279,7 +287,7 @@ def render_tiled(c: Canvas, design: Design, options: ExportOptions, drawings, la
         c.setPageSize((W * MM_PT, H * MM_PT))
         pm = PageMap(origin=(t.x0, t.y0), offset=(options.margin_mm, options.margin_mm),
                      sx=options.scale_x, sy=options.scale_y)
-        under, over = page_items(grid, t, items, total, lay, check_page)
+        under, over = page_items(grid, t, items, total, lay, f"PDF page {check_page}" if crowded else None)
         c.saveState()
         clip_rect(c, pm, t.x0, t.y0, t.x1, t.y1)
         draw_items(c, under, pm)
