@@ -245,12 +245,15 @@ def scale_page_items(options: ExportOptions, pages: List[int], total: int) -> Tu
     origin) of the scale check page for the pattern pages ``pages``."""
     W, H = options.paper_size_mm()
     m = options.margin_mm
+    import textwrap
+
     listed = ", ".join(str(n) for n in pages)
-    text: List[Item] = [
-        Text((m, H - m - 8), "Scale check", 7.0, "text", "start", bold=True),
-        Text((m, H - m - 16), f"For pattern pages {listed} of {total}: their pattern leaves no room", 3.6, "text", "start"),
-        Text((m, H - m - 21.2), "for the square. Print this page with the same settings and measure it.", 3.6, "text", "start"),
-    ]
+    width = max(30, int((W - 2 * m) / (0.55 * 3.6)))  # characters per line at 3.6 mm
+    words = (f"For pattern pages {listed} of {total}: their pattern leaves no room for the square. "
+             "Print this page with the same settings and measure it.")
+    text: List[Item] = [Text((m, H - m - 8), "Scale check", 7.0, "text", "start", bold=True)]
+    for i, line in enumerate(textwrap.wrap(words, width)):
+        text.append(Text((m, H - m - 16 - 5.2 * i), line, 3.6, "text", "start"))
     # the list can be long: it is in the text above, the block only refers to it
     return text, scale_check(0.0, 0.0, ["scale check", "for the pages listed above"])
 
