@@ -1,19 +1,22 @@
 """The tiled PDF's page furniture keeps off the pattern: every page is rasterised and the
-scale check (10 cm and 4 in squares with the page's name) never covers a pixel of piece
-ink; a page with no room points to a scale check page of its own."""
+scale check (10 cm and 4 in squares with the page's name) and the "piece N, continued"
+labels never cover a pixel of piece ink; a page with no room points to a scale check
+page of its own."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 from reportlab.lib.units import mm as MM_PT
+from reportlab.pdfbase.pdfmetrics import stringWidth
 from reportlab.pdfgen.canvas import Canvas
 
 from engine.export import ExportOptions, export_design
 from engine.export.furniture import SQUARE_BOX
 from engine.export.pdf_draw import PageMap, clip_rect, draw_items, visible
 from export_fixtures import make_design
-from export_pdfcheck import PT_PER_MM, page_paths, rasterise, read
+from engine.export.scene import text_width_mm
+from export_pdfcheck import PT_PER_MM, page_paths, page_texts, rasterise, read
 
 DPI = 40
 PX = DPI / 25.4
@@ -64,9 +67,23 @@ def test_scale_check_never_covers_piece_ink(tmp_path, paper, landscape):
     assert len(full_pages) == len(pages)
     H = options.paper_size_mm()[1]
     with_square = 0
+    continued = 0
     for t, page, ink, full in zip(grid.printed, pages[first:], ink_pages, full_pages[first:]):
         dark = ink < 200
         assert dark.sum() > 0, f"page {t.number} has no pattern ink: the check would see nothing"
+        # "piece N, continued" and the big N above it are furniture too: on blank paper
+        for text, x, y in page_texts(page):
+            if not text.endswith(", continued"):
+                continue
+            continued += 1
+            label = text.split()[1].rstrip(",")
+            half = max(text_width_mm(text, 3.5), text_width_mm(label, 10.0) * 1.1) / 2
+            # the run starts at its real left edge: its centre from Helvetica's real width
+            cx = x + stringWidth(text, "Helvetica", 3.5 * MM_PT) / MM_PT / 2
+            r0, r1 = int((H - (y + 16.0)) * PX), int(np.ceil((H - (y - 1.0)) * PX))
+            c0, c1 = int((cx - half) * PX), int(np.ceil((cx + half) * PX))
+            under = dark[max(r0, 0):r1, max(c0, 0):c1]
+            assert under.sum() == 0, f"page {t.number}: {text!r} covers {under.sum()} px of the pattern"
         found = _outer_squares(page)
         if t.number in crowded:
             assert not found, f"page {t.number} has no room, yet a square is printed on it"
@@ -82,7 +99,7 @@ def test_scale_check_never_covers_piece_ink(tmp_path, paper, landscape):
         assert block_ink.sum() == 0, f"page {t.number}: the scale check covers {block_ink.sum()} px of the pattern"
         # and the rasterised page does show the square there (the test looks where it is)
         assert (full[max(r0, 0):r1, max(c0, 0):c1] < 200).sum() > 200
-    assert with_square > 0
+    assert with_square > 0 and continued > 0
     if crowded:
         # the scale check page carries the squares, at true size
         assert len(_outer_squares(pages[1])) == 1

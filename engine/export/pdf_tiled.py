@@ -70,10 +70,10 @@ def _continued_labels(t, grid: TileGrid, lay: Layout, avoid) -> List[Item]:
     """The piece's name on every page that shows a good part of it but not its label, so
     no loose page is a mystery while the tailor puts them together."""
     from shapely.geometry import Polygon
-    from shapely.ops import polylabel
 
     out: List[Item] = []
     core = grid.core(t)
+    ink = None  # the page's pattern ink, computed when a label needs it
     for p in lay.pieces:
         sew = Polygon(p.drawing.sewing @ p.matrix()[:2, :2].T + p.matrix()[:2, 2])
         label_at = [it.pos for it in p.items() if isinstance(it, Text) and it.text == p.drawing.label and it.bold]
@@ -83,10 +83,63 @@ def _continued_labels(t, grid: TileGrid, lay: Layout, avoid) -> List[Item]:
         if part.is_empty or part.area < 2000.0:
             continue
         biggest = max(getattr(part, "geoms", [part]), key=lambda g: g.area)
-        c = polylabel(biggest, tolerance=2.0)
-        out.append(Text((c.x, c.y), f"{p.drawing.label}", 10.0, "edge", "middle", bold=True))
-        out.append(Text((c.x, c.y - 5.0), f"piece {p.drawing.label}, continued", 3.5, "edge", "middle"))
+        if ink is None:
+            ink = _ink_shape(visible(lay.items(), t.x0, t.y0, t.x1, t.y1))
+        at = _clear_point(biggest, ink, p.drawing.label)
+        if at is None:  # no blank spot: the page's name in the margin still says where it is
+            continue
+        out.append(Text(at, f"{p.drawing.label}", 10.0, "edge", "middle", bold=True))
+        out.append(Text((at[0], at[1] - 5.0), f"piece {p.drawing.label}, continued", 3.5, "edge", "middle"))
     return out
+
+
+def _ink_shape(items: List[Item]):
+    """The pattern's ink on a page as one shapely shape: lines grown by 1.5 mm, fills,
+    and text boxes (Helvetica estimate), so labels added later can keep clear of it."""
+    from shapely.geometry import LineString, Polygon
+    from shapely.ops import unary_union
+
+    from .scene import text_width_mm
+
+    parts = []
+    for it in items:
+        if isinstance(it, Text):
+            w = text_width_mm(it.text, it.size_mm) * (1.1 if it.bold else 1.0)
+            a = it.pos[0] - (w / 2 if it.anchor == "middle" else w if it.anchor == "end" else 0.0)
+            parts.append(box(a - 1, it.pos[1] - 1.5, a + w + 1, it.pos[1] + it.size_mm + 1))
+        elif isinstance(it, Fill):
+            parts.append(Polygon(it.points).buffer(1.0))
+        else:
+            pts = [tuple(q) for q in np.asarray(it.points, float)]
+            if it.closed:
+                pts.append(pts[0])
+            if len(pts) >= 2:
+                parts.append(LineString(pts).buffer(1.5))
+    return unary_union(parts) if parts else None
+
+
+def _clear_point(area, ink, label: str):
+    """A point inside ``area`` (polylabel first, then the nearest of a 5 mm grid) where
+    the two-line "continued" label crosses no ink; None when there is none."""
+    from shapely.ops import polylabel
+
+    from .scene import text_width_mm
+
+    w = max(text_width_mm(label, 10.0) * 1.1, text_width_mm(f"piece {label}, continued", 3.5)) / 2 + 1.0
+
+    def clear(x, y):
+        return ink is None or not box(x - w, y - 7.0, x + w, y + 11.0).intersects(ink)
+
+    c = polylabel(area, tolerance=2.0)
+    if clear(c.x, c.y):
+        return (c.x, c.y)
+    x0, y0, x1, y1 = area.bounds
+    grid = [(x, y) for x in np.arange(x0, x1 + 1e-9, 5.0) for y in np.arange(y0, y1 + 1e-9, 5.0)]
+    grid.sort(key=lambda q: (q[0] - c.x) ** 2 + (q[1] - c.y) ** 2)
+    for x, y in grid:
+        if area.contains(Point(x, y)) and clear(x, y):
+            return (float(x), float(y))
+    return None
 
 
 NAME_BOX = (75.0, 22.0)  # (w, h) of the page's name and the pointer to the scale check page
