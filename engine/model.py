@@ -41,6 +41,9 @@ class Garment:
     source: str = ""
     units: str = "m"
     scale: float = 1.0
+    # faces of the file when the method works on a remeshed copy of it (a mesh above
+    # engine.mesh.validate.WORKING_FACES); 0: these are the file's own faces
+    source_faces: int = 0
 
     @property
     def n_faces(self) -> int:
@@ -317,6 +320,14 @@ class Settings:
     segment_min: int = 1
     segment_max: int = 6
     candidate_cap: int = 300
+    # most multi-patch groups the candidate search flattens (engine.segments), the work
+    # budget of step 2; 0: segments.BUDGET_PER_SLOT x candidate_cap. Groups that fail the
+    # limits are replaced by the next ones only until it is spent.
+    segment_budget: int = 0
+    # seconds the same search may take after the single patches (0: no limit): a bound for
+    # very large meshes, where 900 groups take minutes; the bundled and shared garments'
+    # whole step takes 9-40 s, so at 120 their results never depend on the machine's speed
+    segment_time_limit: float = 120.0
     max_distortion: float = 0.08  # area-weighted mean |log(A2D/A3D)| of a kept segment
     max_compression: float = -0.12  # worst per-face stretch of a kept segment
     lam: float = 0.2  # weight of the coarse (corner) turning distance
@@ -342,8 +353,10 @@ class Settings:
     max_oversize: float = 0.10
     # weight of E_reach in panel fitting (panels/energy.py): the regions' seam edges that
     # lie beyond the sewing line's reach outside the panel, so each garment's seams can
-    # be sewn on its own lines; 0 = the paper's energy
-    w_reach: float = 0.5
+    # be sewn on its own lines; 0 = the paper's energy. 0.25: on the four test pairs the
+    # seams improve and R_A and D_p stay within 0.95 / 1.10; at 0.5 the oversize pass
+    # has to lean the shirts' panels and their R_A drops to 0.948 (bench/bench_seams.py)
+    w_reach: float = 0.25
     min_edge: float = 0.03  # shortest panel edge, metres
     fit_iterations: int = 300  # Nelder-Mead iterations per panel fitting run
     # extra jittered restarts per corner count (4 and 5); 0: the fit starts from the best

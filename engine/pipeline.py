@@ -39,7 +39,8 @@ STEPS = ("decompose", "match", "fit")
 # The settings each step reads (the seam allowance sets how far the sewing lines reach).
 STEP_SETTINGS = {
     "decompose": ("patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric", "smooth_seams",
-                  "segment_min", "segment_max", "candidate_cap", "max_distortion", "max_compression"),
+                  "segment_min", "segment_max", "candidate_cap", "segment_budget", "segment_time_limit", "max_distortion",
+                  "max_compression"),
     "match": ("lam", "beta", "allow_mirror", "time_limit", "w_misfit"),
     "fit": ("w_gap", "max_oversize", "min_edge", "w_reach", "seam_allowance", "seam_extension"),
 }
@@ -329,6 +330,7 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     from .assembly import assembly_plan
     from .metrics import compute_metrics
     from .panels.energy import REACH_SHARE
+    from .reconfiguration.measures import reconfiguration_measures
     from .sewing.measures import seam_measures
 
     progress = progress or no_progress
@@ -340,6 +342,7 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     out.metrics = compute_metrics(out, recon)
     base = REACH_SHARE * out.settings.seam_allowance
     out.metrics["seams"] = {side: seam_measures(out.assembly[side], out.panels, base) for side in ("A", "B")}
+    out.metrics["reconfiguration"] = reconfiguration_measures(out)
     out.timings_s["reconstruct"] = time.perf_counter() - t0
     # Kept on this design object only (not a field: never saved, never copied to a
     # changed design), so reconstruct(out, side) does not rebuild what was just built.

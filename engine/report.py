@@ -8,9 +8,10 @@ from typing import Any, Dict
 
 from .model import Design
 
-METRIC_KEYS = ("panels", "patches_a", "patches_b", "segments_a", "segments_b", "R_D", "R_A", "E_rec", "D_p", "seams")
+METRIC_KEYS = ("panels", "patches_a", "patches_b", "segments_a", "segments_b", "R_D", "R_A", "E_rec", "D_p", "seams", "reconfiguration")
 TIMING_KEYS = ("layout", "segments", "distance", "ip", "fit", "reconstruct", "total")
 IP_KEYS = ("status", "objective", "bound", "gap")
+DIAGNOSTIC_KEYS = ("segments_a", "segments_b")
 
 
 def _clean(v: Any) -> Any:
@@ -20,11 +21,12 @@ def _clean(v: Any) -> Any:
 
 
 def design_report(design: Design) -> Dict[str, Dict[str, Any]]:
-    """The report's three sections, each with exactly its documented keys.
+    """The report's sections, each with exactly its documented keys (diagnostics: see :func:`diagnostics`).
 
     metrics: panels, patches_a/b (patch counts), segments_a/b (candidate counts), R_D, R_A,
     E_rec, D_p (see engine.metrics), seams: {"A": ..., "B": ...} the seam figures of each
-    garment (engine.sewing.measures); timings_s: seconds per step; ip: the matching
+    garment (engine.sewing.measures), reconfiguration: permanent share, connectors
+    and steps from A to B (engine.reconfiguration.measures); timings_s: seconds per step; ip: the matching
     program's status, objective, best bound and relative gap.
     """
     m = design.metrics
@@ -38,6 +40,7 @@ def design_report(design: Design) -> Dict[str, Dict[str, Any]]:
     for k in ("R_D", "R_A", "E_rec", "D_p"):
         metrics[k] = _clean(float(m[k])) if m.get(k) is not None else None
     metrics["seams"] = m.get("seams")
+    metrics["reconfiguration"] = m.get("reconfiguration")
     timings = {k: _clean(float(design.timings_s.get(k, 0.0))) for k in TIMING_KEYS}
     ip = design.ip
     ip_section = {
@@ -46,4 +49,15 @@ def design_report(design: Design) -> Dict[str, Dict[str, Any]]:
         "bound": _clean(ip.bound) if ip else None,
         "gap": _clean(ip.gap) if ip else None,
     }
-    return {"metrics": metrics, "timings_s": timings, "ip": ip_section}
+    return {"metrics": metrics, "timings_s": timings, "ip": ip_section, "diagnostics": diagnostics(design)}
+
+
+def diagnostics(design: Design) -> Dict[str, Any]:
+    """Explanations of what went short, per garment: segments_a / segments_b is None, or
+    the candidate search's shortfall (engine.segments.shortfall: few multi-patch
+    candidates, which patches' groups failed and why, and a ``message`` saying what to try)."""
+    out = {}
+    for key, layout in (("segments_a", design.layout_a), ("segments_b", design.layout_b)):
+        stats = (layout.stats or {}).get("segments", {}) if layout is not None else {}
+        out[key] = stats.get("shortfall")
+    return out

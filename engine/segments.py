@@ -20,6 +20,12 @@ FLATTEN_FACTOR times the slots are chosen; they are flattened in priority order 
 each size has its share passing the limits, and groups that fail leave room to the next.
 When there are more than GROUP_BUDGET connected groups of up to ``segment_max`` patches,
 the largest size is lowered and the stats say so.
+
+The search is bounded: at most ``segment_budget`` multi-patch groups are flattened
+(default BUDGET_PER_SLOT x candidate_cap), for at most ``segment_time_limit`` seconds
+(checked between batches), and progress counts against those bounds. When
+the garment yields few multi-patch candidates, stats["shortfall"] says which patches'
+groups failed, why (overlap, compression, distortion, not a disk) and what to try.
 """
 
 from __future__ import annotations
@@ -57,6 +63,15 @@ POOL_MIN_SECONDS = 6.0  # estimated serial work below which a process pool costs
 WORKERS = 2
 WATCHDOG_S = 90.0  # a pool with no chunk done for this long is given up for serial work
 CHUNK = 8
+# Default work budget (Settings.segment_budget = 0): multi-patch groups flattened per
+# candidate slot of the cap. At 30 patches and the cap of 300 the bundled and shared
+# garments flatten 270-390 multi-patch groups and stop (bench_segments.py), far from the
+# 900 of 3 x 300, so their results are unchanged; the pleated skirt, whose groups nearly
+# all fail on its sharp folds, used to flatten its whole pool, 13,351 groups in 381 s.
+BUDGET_PER_SLOT = 3
+# Fewer multi-patch candidates than this share of the free slots is a shortfall, which
+# the stats explain (which patches' groups fail, why, and what to try).
+FEW_SHARE = 0.5
 # Groups flattened per round, the same with or without a pool so results do not depend on
 # it: big enough to keep two workers busy, small enough to stop soon after the cap is met.
 BATCH = 64
@@ -75,7 +90,10 @@ class SegmentSet:
     cap), max_size (the largest group size used; max_size_asked is settings.segment_max),
     counted (connected groups up to that size), coverage ({size: [min, mean]} over patches
     of the kept candidates of that size containing the patch), time_s, workers (1 or 2
-    processes), notes (for the user).
+    processes), notes (for the user), budget (most multi-patch groups flattened),
+    budget_spent (the search stopped on it), time_limit_hit (it stopped on
+    segment_time_limit), shortfall (None, or the explanation of few
+    multi-patch candidates: see :func:`shortfall`).
     """
 
     segments: List[Segment] = field(default_factory=list)
@@ -349,6 +367,145 @@ def _select(table: GroupTable, adjacency, eligible: np.ndarray, sizes: Tuple[int
     return chosen
 
 
+def search_budget(settings: Settings) -> int:
+    """Most multi-patch groups the search flattens: ``settings.segment_budget``, or
+    BUDGET_PER_SLOT x candidate_cap when it is 0."""
+    b = int(settings.segment_budget)
+    if b < 0:
+        raise SettingsError(f"segment_budget = {b}: give a number of patch groups, or 0 for "
+                            f"{BUDGET_PER_SLOT} x the candidate cap")
+    return b or BUDGET_PER_SLOT * int(settings.candidate_cap)
+
+
+_BOUNDS = {"budget": "budget of {budget} flattened patch groups (segment_budget)",
+           "time": "time limit of {s.segment_time_limit:g} s (segment_time_limit)"}
+
+
+def _bound_reached(spent: int, budget: int, elapsed: float, settings: Settings) -> str:
+    """"budget" when ``spent`` groups use the budget up, "time" when ``elapsed`` seconds of
+    search pass settings.segment_time_limit (when set), else ""."""
+    if spent >= budget:
+        return "budget"
+    if settings.segment_time_limit > 0 and elapsed >= settings.segment_time_limit:
+        return "time"
+    return ""
+
+
+def failure(fl: Optional[Flattening], settings: Settings) -> str:
+    """Why a flattened group is dropped ("not_disk", "overlap", "distortion",
+    "compression"), checked in that order, or "" when it passes the limits."""
+    if fl is None:
+        return "not_disk"
+    if fl.overlapping:
+        return "overlap"
+    if fl.distortion > settings.max_distortion:
+        return "distortion"
+    if fl.compression < settings.max_compression:
+        return "compression"
+    return ""
+
+
+SHARP_FOLD_DEG = 60.0  # dihedral angle over which an edge is a sharp fold (a pressed crease)
+
+_ADVICE = {
+    "overlap": "faces of their flattenings flip over, as where the surface folds back on itself (pleats, "
+               "folds, gathers): try a smaller largest group (segment_max 2 or 3)",
+    "compression": "some faces must shrink more than the compression limit ({limit:.2f}): half of these groups "
+                   "would meet it at max_compression {typical:.2f}",
+    "distortion": "they stretch more than the distortion limit ({limit:.2f}): half of these groups would meet "
+                  "it at max_distortion {typical:.2f}, or try more patches",
+    "not_disk": "they are not disks (a group closes around an opening or holds a hole): try more patches",
+}
+
+
+def sharp_fold_edges(garment: Garment, edges: GarmentEdges, angle_deg: float = SHARP_FOLD_DEG) -> np.ndarray:
+    """(s, 2) int64: the two faces of every interior edge whose dihedral angle exceeds
+    ``angle_deg`` (their normals differ by more): the sharp folds of the mesh."""
+    t = np.asarray(garment.vertices, dtype=float)[np.asarray(garment.faces)]
+    n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    ef = edges.edge_faces[(edges.edge_faces >= 0).all(axis=1)]
+    return ef[(n[ef[:, 0]] * n[ef[:, 1]]).sum(axis=1) < np.cos(np.radians(angle_deg))]
+
+
+def sharp_fold_faces(garment: Garment, edges: GarmentEdges, angle_deg: float = SHARP_FOLD_DEG) -> np.ndarray:
+    """(m,) bool: faces on a sharp fold (an edge of :func:`sharp_fold_edges`)."""
+    out = np.zeros(garment.n_faces, dtype=bool)
+    out[sharp_fold_edges(garment, edges, angle_deg).reshape(-1)] = True
+    return out
+
+
+def _culprit_faces(fl: Flattening, settings: Settings) -> np.ndarray:
+    """(j,) garment ids of the faces of a flattening that break a worst-face limit: flipped
+    over in 2D, or shrunk past ``max_compression``."""
+    uv = fl.uv[fl.local_faces]
+    e1, e2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+    flipped = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0] <= 0
+    return fl.faces[flipped | (fl.stretch.min(axis=1) < settings.max_compression)]
+
+
+def _typical(values: List[float], step: float, down: bool) -> float:
+    """The median of ``values`` rounded outwards to ``step`` (down for compression, up
+    for distortion): a limit at which about half of those groups would pass."""
+    m = float(np.median(values)) / step
+    return (np.floor(m) if down else np.ceil(m)) * step
+
+
+def shortfall(failed: Dict[Group, str], results: Dict[Group, Optional[Flattening]], sharp: np.ndarray,
+              kept: int, room: int, n_patches: int, settings: Settings, flattened: int,
+              stopped: str, budget: int) -> Optional[Dict[str, Any]]:
+    """The explanation of a garment that yields few multi-patch candidates (fewer than
+    FEW_SHARE of the room), or None.
+
+    failed: multi-patch group -> reason (see :func:`failure`); results: their
+    flattenings; sharp: (m,) bool faces on sharp folds (:func:`sharp_fold_faces`);
+    flattened: multi-patch groups flattened; stopped: "budget" or "time" when the search
+    stopped on that bound, else "". Returns counts of the dropped groups by
+    reason, the patches whose groups failed most (worst first, with counts by reason),
+    the faces that broke the worst-face limits and how many lie on sharp folds, and a
+    message saying what to try.
+    """
+    if room <= 0 or kept >= FEW_SHARE * room:
+        return None
+    by_reason = {k: 0 for k in ("overlap", "compression", "distortion", "not_disk")}
+    per_patch = np.zeros((n_patches, len(by_reason)), dtype=np.int64)
+    col = {k: i for i, k in enumerate(by_reason)}
+    culprits: set = set()
+    for g, why in failed.items():
+        by_reason[why] += 1
+        per_patch[list(g), col[why]] += 1
+        if why in ("overlap", "compression"):
+            culprits.update(int(f) for f in _culprit_faces(results[g], settings))
+    worst = [int(p) for p in np.argsort(-per_patch.sum(axis=1), kind="stable")[:8] if per_patch[p].sum() > 0]
+    patches = [{"patch": p, **{k: int(per_patch[p, col[k]]) for k in by_reason}} for p in worst]
+    on_folds = int(sharp[list(culprits)].sum()) if culprits else 0
+    main = max(by_reason, key=lambda k: by_reason[k]) if failed else None
+    total = sum(by_reason.values())
+    parts = ", ".join(f"{by_reason[k]} {k.replace('_', ' ')}" for k in by_reason if by_reason[k])
+    msg = (f"only {kept} multi-patch candidate{'' if kept == 1 else 's'} for {room} free slots, so the design will have about one "
+           f"panel per patch: {total} of the {flattened} multi-patch groups flattened failed the limits "
+           f"({parts or 'none'})")
+    if main:
+        advice = _ADVICE[main]
+        if main in ("compression", "distortion"):
+            values = [getattr(results[g], main) for g, w in failed.items() if w == main]
+            advice = advice.format(limit=getattr(settings, f"max_{main}"),
+                                   typical=_typical(values, 0.05 if main == "compression" else 0.01,
+                                                    down=main == "compression"))
+        msg += (f"; most failed on {main.replace('_', ' ')}: {advice}. The groups of patches "
+                f"{', '.join(map(str, worst[:5]))} failed most")
+    if culprits and on_folds > 0.5 * len(culprits):
+        msg += (f". {100 * on_folds / len(culprits):.0f}% of the {len(culprits)} faces that flip or shrink too "
+                f"much lie on sharp folds (dihedral over {SHARP_FOLD_DEG:g} deg; {100 * sharp.mean():.0f}% of "
+                "the garment's faces): these limits judge the worst face, so a few faces on each fold fail a "
+                "whole group: try the limit above, or round the folds of the mesh over a few faces")
+    if stopped:
+        msg += f". The search stopped at its {_BOUNDS[stopped].format(budget=budget, s=settings)}: a larger one may find more"
+    return {"kept": kept, "room": room, "flattened": flattened, "failed": by_reason, "patches": patches,
+            "cause": main, "limit_faces": len(culprits), "limit_faces_on_sharp_folds": on_folds,
+            "budget_spent": stopped == "budget", "time_limit_hit": stopped == "time", "message": msg + "."}
+
+
 def coverage(segments: Iterable[Segment], n_patches: int) -> Dict[int, Tuple[int, float]]:
     """(min, mean) over patches of the number of candidates of each size containing it."""
     counts: Dict[int, np.ndarray] = {}
@@ -400,12 +557,26 @@ def enumerate_segments(
     report(0.0, "choosing patch groups spread over the garment")
     chosen = _select(table, adjacency, eligible, (min_size, max_size), flatten_slots, cancel)
     planned = _quotas(room, {s: len(rows) for s, rows in chosen.items()})
-    expected = n + len(hand) + sum(planned.values())
+    budget = search_budget(settings)
+    # the real bound on flattenings: every patch, the hand-made groups, the budget (or
+    # the pool, when it is smaller)
+    bound = n + len(hand) + min(budget, int(eligible.sum()))
     done_count = [0]
+    found = [0]  # multi-patch groups passing the limits so far
+    shown = [0.0]
+    t_search = [None]  # when the multi-patch search started
 
     def done(k: int) -> None:
+        # Work against the bound, time against the time limit, or candidates found
+        # against the room, whichever is furthest: each only grows, so the bar never goes back, and it reaches the end
+        # whether the search stops on its goal or on its budget.
         done_count[0] += k
-        report(min(0.99, done_count[0] / max(expected, 1)), f"flattened {done_count[0]} of at most {expected} patch groups")
+        limit = settings.segment_time_limit
+        timed = (time.perf_counter() - t_search[0]) / limit if t_search[0] is not None and limit > 0 else 0.0
+        shown[0] = max(shown[0], min(0.99, max(done_count[0] / max(bound, 1), timed,
+                                               min(found[0], room) / room if room else 0.0)))
+        report(shown[0], f"flattened {done_count[0]} of at most {bound} patch groups, "
+                         f"{found[0]} of {room} candidates found")
 
     flattener = _Flattener(garment, face_patch, ITERATIONS, False)
     results: Dict[Group, Optional[Flattening]] = {}
@@ -445,6 +616,9 @@ def enumerate_segments(
             queue[s] = list(chosen[s]) + sorted(rest, key=lambda r: (score[r], r))
         head = {s: 0 for s in chosen}
         passed = {s: 0 for s in chosen}
+        spent = 0  # multi-patch groups flattened, against the budget
+        stopped = ""  # "budget" or "time" when the search stopped on a bound, not its goal
+        t_search[0] = time.perf_counter()
         while True:
             check(cancel)
             # a size whose groups run out before its share passes gives the rest away
@@ -452,17 +626,24 @@ def enumerate_segments(
             want = {s: min(room_quota[s] - passed[s], len(queue[s]) - head[s]) for s in chosen}
             if not any(w > 0 for w in want.values()):
                 break
+            stopped = _bound_reached(spent, budget, time.perf_counter() - t_search[0], settings)
+            if stopped:
+                notes.append(f"the candidate search stopped at its {_BOUNDS[stopped].format(budget=budget, s=settings)} "
+                             f"with {sum(passed.values())} of {room} candidates found")
+                break
             batch: List[Group] = []
-            while len(batch) < BATCH and any(w > 0 for w in want.values()):
+            while len(batch) < min(BATCH, budget - spent) and any(w > 0 for w in want.values()):
                 for s in sorted(want):  # round robin over the sizes
-                    if want[s] > 0 and len(batch) < BATCH:
+                    if want[s] > 0 and len(batch) < min(BATCH, budget - spent):
                         batch.append(table.groups[queue[s][head[s]]])
                         head[s] += 1
                         want[s] -= 1
             flatten(batch)
+            spent += len(batch)
             for g in batch:
                 if passes(results[g]):
                     passed[len(g)] += 1
+            found[0] = sum(passed.values())
     finally:
         flattener.close()
 
@@ -509,19 +690,15 @@ def enumerate_segments(
     # Keep, per size, the first passing groups in priority order up to the size's share of
     # the room; room a size cannot use goes to the others' next passing groups.
     passing: List[Group] = []
+    failed: Dict[Group, str] = {}  # multi-patch group -> why it was dropped
     for r in (r for sz in sorted(queue) for r in queue[sz][: head[sz]]):
         g = table.groups[r]
         if g in fixed:
             continue
-        fl = results[g]
-        if fl is None:
-            stats["dropped_not_disk"] += 1
-        elif fl.overlapping:
-            stats["dropped_overlap"] += 1
-        elif fl.distortion > settings.max_distortion:
-            stats["dropped_distortion"] += 1
-        elif fl.compression < settings.max_compression:
-            stats["dropped_compression"] += 1
+        why = failure(results[g], settings)
+        if why:
+            stats[f"dropped_{why}"] += 1
+            failed[g] = why
         else:
             passing.append(g)
     room = max(0, int(settings.candidate_cap) - len(singles) - len(handed))
@@ -533,6 +710,11 @@ def enumerate_segments(
             keep.append(g)
             used[len(g)] += 1
     stats["dropped_cap"] = len(passing) - len(keep)
+    stats["budget"] = budget
+    stats["budget_spent"] = stopped == "budget"
+    stats["time_limit_hit"] = stopped == "time"
+    sharp = sharp_fold_faces(garment, edges) if failed else np.zeros(garment.n_faces, dtype=bool)
+    stats["shortfall"] = shortfall(failed, results, sharp, len(keep), room, n, settings, spent, stopped, budget)
     keep.sort(key=lambda g: (results[g].distortion, len(g), g))
 
     segments: List[Segment] = []

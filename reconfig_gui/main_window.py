@@ -20,7 +20,7 @@ from PySide6.QtWidgets import (QDockWidget, QFileDialog, QLabel, QMainWindow, QM
                                QPushButton, QSplitter, QTabWidget, QToolTip, QUndoView, QWidget)
 
 from engine import pipeline
-from engine.errors import ReconfigError
+from engine.errors import OutputError, ReconfigError
 from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
 from engine.progress import SubProgress, check
@@ -258,6 +258,10 @@ class MainWindow(QMainWindow):
         self.act_full_excess.setCheckable(True)
         self.act_full_excess.setChecked(str(self.qsettings.value("view/full_excess", "false")).lower() == "true")
         self.act_fit_each.setChecked(str(self.qsettings.value("view/fit_each", "false")).lower() == "true")
+        self.act_seams = self._action("Seams: sewn once / connector", self._show_connector_seams, None,
+                                      "Draw the seams sewn for both garments thin and dark, the ones that "
+                                      "open and close (connectors) thick and red", "showConnectorSeams")
+        self.act_seams.setCheckable(True)
         self.act_reset_layout = self._action("Reset layout", lambda: layout.reset(self), None,
                                              "Put every panel back in its place at its default size", "resetLayout")
         self.act_make_segment = self._action(
@@ -325,6 +329,7 @@ class MainWindow(QMainWindow):
         m.addSeparator()
         m.addAction(self.act_reset_camera)
         m.addAction(self.act_link_cameras)
+        m.addAction(self.act_seams)
         m.addAction(self.act_fit_each)
         m.addAction(self.act_full_excess)
         m.addSeparator()
@@ -923,6 +928,13 @@ class MainWindow(QMainWindow):
         return bool(path) and self.save_session_to(path)
 
     def save_session_to(self, path: str) -> bool:
+        from engine.output_paths import check_output_file
+
+        try:
+            check_output_file(path, "the design")
+        except OutputError as exc:  # the message names the path and what to do
+            show_error(self, "Cannot save the design", str(exc))
+            return False
         try:
             session.save_session(self.document.design, path)
         except (OSError, ValueError, ReconfigError) as exc:
@@ -1002,6 +1014,15 @@ class MainWindow(QMainWindow):
         if not paths:
             self.statusBar().showMessage("Nothing to export: no format chosen.", 5000)
             return
+        from engine.output_paths import check_output_file, check_output_folder
+
+        try:  # before the worker starts: a bad folder is told at once, not as a failed job
+            check_output_folder(folder, "the export folder")
+            for path in paths.values():
+                check_output_file(path, "the export")
+        except OutputError as exc:
+            show_error(self, "Cannot export", str(exc))
+            return
 
         def job(progress, cancel):
             options.validate()  # a plain message before any file is written
@@ -1051,8 +1072,21 @@ class MainWindow(QMainWindow):
             self.mode = scene.INPUT
             self.act_mode[scene.INPUT].setChecked(True)
         self._draw_views()
+        self._show_connector_seams()
         self._update_actions()
         self._update_title()
+
+    def _show_connector_seams(self, *_) -> None:
+        """View > Seams: each garment's seams on its view, sewn once or with a connector
+        (engine/reconfiguration); nothing when off or before the panels are fitted."""
+        from .connector_seams import connector_seam_paths
+
+        design = self.document.design
+        on = self.act_seams.isChecked()
+        paths = connector_seam_paths(design) if on and design is not None else {}
+        for side, view in self.views.items():
+            if view.has_mesh() and (paths.get(side) or view.seam_paths()):
+                view.set_seam_paths(paths.get(side, []))
 
     def _draw_views(self) -> None:
         design = self.document.design
@@ -1101,6 +1135,7 @@ class MainWindow(QMainWindow):
             if self._selected_row >= 0 and self._selected_row < len(self.rows):
                 view.highlight([self._selected_row])
             self._show_reconstruction_extras(side, view, design, mode, full)
+            remeshed = f", remeshed from {g.source_faces}" if getattr(g, "source_faces", 0) else ""
             if failed:
                 view.set_title(f"{side}: {g.name} — {scene.MODE_TITLES[self.mode]} failed, showing the input")
                 self.statusBar().showMessage(f"Reconstruction of garment {side} failed: {failed}")
@@ -1108,7 +1143,7 @@ class MainWindow(QMainWindow):
                 what = scene.MODE_TITLES[mode]
                 if mode == scene.RECONSTRUCTION:
                     what += ", whole panels" if full else ", as worn"
-                view.set_title(f"{side}: {g.name} — {what} ({g.n_faces} faces)")
+                view.set_title(f"{side}: {g.name} — {what} ({g.n_faces} faces{remeshed})")
         if refit:
             self.reset_cameras()
         # A selection belongs to the patches it was made on: a new decomposition drops it.

@@ -14,6 +14,7 @@ from PySide6.QtWidgets import (QCheckBox, QDoubleSpinBox, QFormLayout, QGroupBox
                                QSpinBox, QVBoxLayout, QWidget)
 
 from engine.model import Settings
+from engine.segments import BUDGET_PER_SLOT
 
 from . import steps
 from . import units as units_module
@@ -45,6 +46,13 @@ SPECS = {
     "candidate_cap": ("Regions tried per garment", int, 10, 100000, 10, 0,
                       "How many candidate regions of each garment are compared. More: a better "
                       "chance of good matches, and a longer search."),
+    "segment_budget": ("Regions flattened at most", int, 0, 1000000, 100, 0,
+                       "How many groups of patches the search for regions may flatten before it stops "
+                       f"(0: {BUDGET_PER_SLOT} x the regions tried). Larger: a longer search on garments "
+                       "whose regions rarely lie flat."),
+    "segment_time_limit": ("Region search time limit (s)", float, 0.0, 3600.0, 10.0, 0,
+                           "How many seconds the search for regions of one garment may take after its "
+                           "single patches (0: no limit)."),
     "max_distortion": ("Most flattening change", float, 0.0, 1.0, 0.01, 3,
                        "How much a region's area may change, on average, when it is laid flat. "
                        "Regions that change more are not used."),

@@ -9,7 +9,10 @@ import time
 from pathlib import Path
 
 from ..errors import SettingsError
+from ..output_paths import check_output_file, check_output_folder
 from .pair_args import add_pair_arguments, load_pair, pair_settings
+
+RESULT_FILES = ("design.json", "report.json", "panels.svg", "preview.png")
 
 
 def register(sub) -> None:
@@ -42,9 +45,10 @@ def run(args) -> int:
         if not 0.0 <= args.max_oversize <= 5.0:
             raise SettingsError(f"--max-oversize {args.max_oversize}: give a share from 0 to 5 (0.10 = 10%)")
         settings.max_oversize = args.max_oversize
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise SettingsError(f"{out}: exists and is not a folder; give a folder for the results")
+    out = check_output_folder(args.out, "the results folder")
+    for name in RESULT_FILES:  # a folder (or read-only file) where a result goes would fail at the end
+        if (out / name).exists():
+            check_output_file(out / name, "a result file")
     ga, gb = load_pair(args)
     cmp_ = compare_areas(ga, gb)
     if cmp_.warning:
@@ -74,7 +78,7 @@ def run(args) -> int:
         export_design(design, "svg", tmp / "panels.svg", ExportOptions())
         render_preview(design, {s: reconstruct(design, s, fold_excess=True) for s in ("A", "B")},
                        tmp / "preview.png")
-        for f in ("design.json", "report.json", "panels.svg", "preview.png"):
+        for f in RESULT_FILES:
             (tmp / f).replace(out / f)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -85,5 +89,8 @@ def run(args) -> int:
     gap = "n/a (no bound)" if ip["gap"] is None else f"{ip['gap']:.4f}"
     print(f"IP {ip['status']} objective {ip['objective']:.4f} gap {gap}")
     print("times (s): " + "  ".join(f"{k} {v:.1f}" for k, v in t.items()))
+    for key, why in rep["diagnostics"].items():
+        if why:
+            print(f"note: garment {key[-1].upper()} has few candidates: {why['message']}")
     print(f"written to {out}/: design.json report.json panels.svg preview.png")
     return 0

@@ -13,10 +13,12 @@ from typing import Optional, List, Tuple
 
 import numpy as np
 from reportlab.lib.units import mm as MM_PT
+from reportlab.lib.utils import simpleSplit
 from reportlab.pdfgen.canvas import Canvas
 from shapely.geometry import Point, box
 
 from ..model import Design
+from .bill import bill_line
 from .furniture import (SQUARE_BOX, alignment_triangle, free_spot_ink, glue_strip, legend, page_name,
                         scale_check, trim_line)
 from .layout import GAP_MM, Layout, shelf_layout
@@ -235,6 +237,9 @@ def _cover(c: Canvas, design: Design, options: ExportOptions, lay: Layout, grid:
         "Trim each page along its dashed line, lay it over the grey glue strip of its neighbour,",
         "match the numbered triangles, and tape or glue.",
     ]
+    lines += [bill_line(design)]
+    # every line wrapped to the paper (the page count and the bill can run long)
+    lines = [t for line in lines for t in simpleSplit(line, "Helvetica", 3.6 * MM_PT, (W - 2 * m) * MM_PT) if t]
     y = H - m - 16
     for t in lines:
         items.append(Text((m, y), t, 3.6, "text", "start"))
