@@ -104,7 +104,10 @@ def nest(drawings: List[PieceDrawing], width: float, gap: float, allow_mirror: b
     grown: List[np.ndarray] = []  # placed cut lines grown by the gap, (n, 2) mm
     occupied = None
     length = 0.0
-    cols = int(np.ceil(width / res)) + 1
+    # the piece's mask is its width plus two cells (grown by one): the raster is wider than
+    # the fabric by as much, or a piece nearly as wide as the fabric has no room in it
+    # (the FFT's "valid" correlation needs the raster at least as wide as the mask)
+    cols = int(np.ceil(width / res)) + 3
     for d in order:
         w, h = d.size
         rows = int(np.ceil((length + h + gap) / res)) + 3
