@@ -25,7 +25,7 @@ from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
 from engine.progress import SubProgress, check
 
-from . import history, layout, messages, scene, session, steps, undo
+from . import camera_scale, history, layout, messages, scene, session, steps, undo
 from . import units as units_module
 from .document import Document
 from .error_dialog import show_error
@@ -75,6 +75,7 @@ class MainWindow(QMainWindow):
         self._selection_layouts: Dict[str, object] = {"A": None, "B": None}
         self.hover_text = ""
         self._syncing_cameras = False
+        self.view_errors = {"A": "", "B": ""}  # why a view could not show its mode ("" if it could)
         self.context_menu: Optional[QMenu] = None
         self.export_dialog: Optional[ExportDialog] = None
 
@@ -161,6 +162,8 @@ class MainWindow(QMainWindow):
         self.panel_canvas.corners_edited.connect(self._on_corners_edited)
         self.panel_canvas.refit_requested.connect(self._on_refit)
         self.panel_canvas.seam_hovered.connect(self._on_seam_hovered)
+        self.panel_canvas.panel_clicked.connect(self._on_panel_clicked)
+        self.panel_canvas.set_units(self.display_units)
         self.log = LogView()
         self.bottom_tabs = QTabWidget()
         self.bottom_tabs.setDocumentMode(True)
@@ -245,6 +248,16 @@ class MainWindow(QMainWindow):
         self.act_link_cameras = self._action("Link cameras", self._link_cameras_toggled, "Ctrl+L",
                                              "Turn and zoom both garments together", "linkCameras")
         self.act_link_cameras.setCheckable(True)
+        self.act_fit_each = self._action("Fit each view", self._fit_each_toggled, None,
+                                         "Zoom each garment to fill its own view (off: both at one scale, "
+                                         "so their sizes compare)", "fitEachView")
+        self.act_fit_each.setCheckable(True)
+        self.act_full_excess = self._action("Whole panels in the reconstruction", self._full_excess_toggled, None,
+                                            "Show each panel whole, its excess past the region included "
+                                            "(off: the garment as worn, the excess folded in)", "fullExcess")
+        self.act_full_excess.setCheckable(True)
+        self.act_full_excess.setChecked(str(self.qsettings.value("view/full_excess", "false")).lower() == "true")
+        self.act_fit_each.setChecked(str(self.qsettings.value("view/fit_each", "false")).lower() == "true")
         self.act_seams = self._action("Seams: sewn once / connector", self._show_connector_seams, None,
                                       "Draw the seams sewn for both garments thin and dark, the ones that "
                                       "open and close (connectors) thick and red", "showConnectorSeams")
@@ -317,6 +330,8 @@ class MainWindow(QMainWindow):
         m.addAction(self.act_reset_camera)
         m.addAction(self.act_link_cameras)
         m.addAction(self.act_seams)
+        m.addAction(self.act_fit_each)
+        m.addAction(self.act_full_excess)
         m.addSeparator()
         units_menu = m.addMenu("Lengths in")
         for act in self.act_units.values():
@@ -452,7 +467,9 @@ class MainWindow(QMainWindow):
             recon = {}
             if isinstance(new, Design) and new.panels:
                 progress(None, "rebuilding both garments from the panels")
-                recon = {(id(new), side): pipeline.reconstruct(new, side) for side in ("A", "B")}
+                # as the view shows it by default (scene.reconstruction's key): as worn
+                recon = {(id(new), side, False): pipeline.reconstruct(new, side, fold_excess=True)
+                         for side in ("A", "B")}
             return new, recon
 
         return run
@@ -676,6 +693,7 @@ class MainWindow(QMainWindow):
         menu.addSeparator()
         menu.addAction(self.act_reset_camera)
         menu.addAction(self.act_link_cameras)
+        menu.addAction(self.act_fit_each)
         self.context_menu = menu
         menu.popup(global_pos)
 
@@ -747,6 +765,20 @@ class MainWindow(QMainWindow):
         keys = [int(rows[ids.index(pid)]) for pid in (panel_id, other) if pid in ids and rows[ids.index(pid)] >= 0]
         view.highlight(keys or None)
 
+    def _on_panel_clicked(self, panel_id: int) -> None:
+        """A panel clicked on the canvas selects its match: in the table, and through
+        the table's selection in both views and on the canvas."""
+        design = self.document.design
+        if design is None:
+            return
+        ids = [p.id for p in design.panels]
+        if panel_id not in ids:
+            return
+        row = int(scene.panel_rows(design, self.rows)[ids.index(panel_id)])
+        self.match_table.select_row(row)
+        if row < 0:
+            self.statusBar().showMessage("This panel's match is no longer in the table.", 5000)
+
     def _on_row_selected(self, row: int) -> None:
         self._selected_row = row
         for view in self.views.values():
@@ -767,6 +799,7 @@ class MainWindow(QMainWindow):
         self.act_units[self.display_units.name].setChecked(True)
         self.settings_panel.set_units(self.display_units)
         self.match_table.set_units(self.display_units)
+        self.panel_canvas.set_units(self.display_units)
         self._refresh()
 
     def set_mode(self, mode: str) -> None:
@@ -776,14 +809,42 @@ class MainWindow(QMainWindow):
         self.act_mode[mode].setChecked(True)
         self._draw_views()
 
+    def _show_reconstruction_extras(self, side: str, view, design, mode: str, full: bool) -> None:
+        """In the reconstruction view: the input garment as a ghost (gaps in red) and each
+        panel's number on it; in the other views neither."""
+        if mode != scene.RECONSTRUCTION or design is None:
+            if view.has_ghost() or view.labels():
+                view.set_ghost(None)
+                view.set_labels(None)
+                view.plotter.render()
+            return
+        gv, gf, grgb, labels = scene.reconstruction_extras(design, side, self._recon_cache, full)
+        view.set_ghost(gv, gf, grgb)
+        view.set_labels(labels)
+        view.plotter.render()
+
+    def _full_excess_toggled(self, on: bool) -> None:
+        self.qsettings.setValue("view/full_excess", "true" if on else "false")
+        if self.mode == scene.RECONSTRUCTION:
+            self._draw_views()
+
     def reset_cameras(self) -> None:
+        """Front views; both garments at one scale unless View > Fit each view is on."""
         self._syncing_cameras = True
         try:
             for view in self.views.values():
-                view.reset_camera()
+                if view.has_mesh():
+                    view.reset_camera()
+            if not self.act_fit_each.isChecked():
+                camera_scale.match_scale(list(self.views.values()))
+            for view in self.views.values():
                 view.plotter.render()
         finally:
             self._syncing_cameras = False
+
+    def _fit_each_toggled(self, on: bool) -> None:
+        self.qsettings.setValue("view/fit_each", "true" if on else "false")
+        self.reset_cameras()
 
     # ------------------------------------------------------------------ sessions
     def ask_open_session(self) -> None:
@@ -1035,6 +1096,7 @@ class MainWindow(QMainWindow):
         for k in keys[:-12]:
             if k[0] != id(design):
                 del self._recon_cache[k]
+        refit = False  # a new garment in a view: both cameras are fitted again, at one scale
         for side, view in self.views.items():
             g = self.garments[side]
             if g is None:
@@ -1043,29 +1105,47 @@ class MainWindow(QMainWindow):
                 view.set_title(f"Garment {side}: none (File > Open garment {side})")
                 continue
             mode = self.mode
+            full = self.act_full_excess.isChecked()
+            failed = ""
             try:
                 if design is None:
                     verts, faces, rgb, keys = scene.input_mesh(g)
                 else:
-                    verts, faces, rgb, keys = scene.mesh_for(design, side, mode, self.rows, self._recon_cache)
-            except Exception as exc:  # a failed reconstruction must not blank the window
-                self.log.log(f"garment {side}: cannot show {scene.MODE_TITLES[mode].lower()} ({exc})")
+                    verts, faces, rgb, keys = scene.mesh_for(design, side, mode, self.rows, self._recon_cache,
+                                                             full_excess=full)
+            except Exception as exc:  # a failed reconstruction must not blank the window...
+                failed = messages.plain(str(exc)) or type(exc).__name__
+                self.log.log(f"garment {side}: cannot show {scene.MODE_TITLES[mode].lower()} ({failed})")
                 mode = scene.INPUT
                 verts, faces, rgb, keys = scene.input_mesh(g)
+            # ...nor pass for one: the title and the status bar say it failed
+            self.view_errors[side] = failed
             # Same mesh as last time: recolour only; another mesh (another garment, a
             # reconstruction of another design, or the layout's smoothed cut of the input
             # after Decompose, whose vertices differ): rebuild, reframe for a new garment.
             identity = (id(g), id(design) if mode == scene.RECONSTRUCTION else None, len(faces), id(verts))
             previous = self._shown.get(side)
             if previous is None or previous[0] != identity or not view.has_mesh():
-                view.show_mesh(verts, faces, rgb, keys, reset_camera=previous is None or previous[0][0] != id(g))
+                new_garment = previous is None or previous[0][0] != id(g)
+                view.show_mesh(verts, faces, rgb, keys, reset_camera=new_garment)
+                refit = refit or new_garment
             else:
                 view.set_colors(rgb, keys)
             self._shown[side] = (identity, mode)
             if self._selected_row >= 0 and self._selected_row < len(self.rows):
                 view.highlight([self._selected_row])
-            view.set_title(f"{side}: {g.name} — {scene.MODE_TITLES[mode]} ({g.n_faces} faces"
-                           + (f", remeshed from {g.source_faces}" if getattr(g, "source_faces", 0) else "") + ")")
+            self._show_reconstruction_extras(side, view, design, mode, full)
+            remeshed = f", remeshed from {g.source_faces}" if getattr(g, "source_faces", 0) else ""
+            if failed:
+                view.set_title(f"{side}: {g.name} — {scene.MODE_TITLES[self.mode]} failed, showing the input")
+                self.statusBar().showMessage(f"Reconstruction of garment {side} failed: {failed}")
+            else:
+                what = scene.MODE_TITLES[mode]
+                if mode == scene.RECONSTRUCTION:
+                    what += ", whole panels" if full else ", as worn"
+                view.set_title(f"{side}: {g.name} — {what} ({g.n_faces} faces{remeshed})")
+        if refit:
+            self.reset_cameras()
         # A selection belongs to the patches it was made on: a new decomposition drops it.
         for side in SIDES:
             if self.patch_selection[side] and (design is None or scene.layout(design, side)
