@@ -171,11 +171,6 @@ def _initial_map(v3: np.ndarray, local_faces: np.ndarray, loop: np.ndarray) -> n
     return np.asarray(uv, dtype=float)
 
 
-# ARAP stops when no vertex moves more than this share of the flattening's size in an
-# iteration (1e-4: 0.05 mm on a 50 cm region)
-ARAP_TOL = 1e-4
-
-
 def _arap(uv: np.ndarray, local_faces: np.ndarray, qinv: np.ndarray, area3: np.ndarray, iterations: int) -> np.ndarray:
     """Local/global ARAP (Liu et al. 2008) from ``uv``: per-face closest rotations, then one
     prefactored area-weighted Poisson solve per iteration. Vertex 0 is pinned, which only
@@ -213,7 +208,6 @@ def _arap(uv: np.ndarray, local_faces: np.ndarray, qinv: np.ndarray, area3: np.n
     )
     scatter = grad.T.tocsr().multiply(np.tile(area3, 2)[None, :]).tocsr()[1:]
     uv = uv.copy()
-    size = float(np.ptp(uv, axis=0).max()) if len(uv) else 0.0
     for _ in range(int(iterations)):
         g = grad @ uv  # rows 0..k-1: d(u, v)/d axis 0; rows k..2k-1: d(u, v)/d axis 1
         # closest rotation to J = [[u0, u1], [v0, v1]] (rows uv, columns frame axes)
@@ -231,10 +225,7 @@ def _arap(uv: np.ndarray, local_faces: np.ndarray, qinv: np.ndarray, area3: np.n
         new = lu.solve(rhs)
         if not np.all(np.isfinite(new)):
             break
-        moved = float(np.abs(new - uv[1:]).max()) if len(new) else 0.0
         uv[1:] = new
-        if moved < ARAP_TOL * size:  # converged: further iterations move nothing a tailor sees
-            break
     return uv
 
 
