@@ -16,7 +16,8 @@ import numpy as np
 
 from .errors import ReconfigError
 from .model import AssemblyPlan, Design, Panel
-from .sewing.lines import arc_lengths, sewing_lines
+from .polyline import arc_lengths
+from .sewing.lines import sewing_lines
 from .sewing.meet import seam_gaps_3d
 from .sewing.notches import seam_notches
 from .sewing.seams import garment_seams

@@ -129,10 +129,10 @@ class CornerHandle(QGraphicsEllipseItem):
 def stretch_points(points: np.ndarray, start: float, length: float, step: float = 0.005) -> np.ndarray:
     """(n, 2) scene points along a closed line (metres, panel coordinates) from arc
     length ``start`` for ``length``."""
-    from engine.sewing.lines import point_at
+    from engine.polyline import points_at
 
     n = max(2, int(np.ceil(length / step)) + 1)
-    return to_scene(np.array([point_at(points, start + f * length)[0] for f in np.linspace(0.0, 1.0, n)]))
+    return to_scene(points_at(np.asarray(points, float), start + np.linspace(0.0, 1.0, n) * length))
 
 
 class SeamItem(QGraphicsPathItem):

@@ -7,7 +7,7 @@ from shapely.geometry import LineString, Polygon
 
 from engine.assembly import assembly_plan
 from engine.model import Design, Panel, Placement
-from engine.sewing.lines import arc_lengths, point_at
+from engine.polyline import arc_lengths, point_at
 from engine.sewing.meet import to_garment
 from test_panels_meshes import split_sheet
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from engine.assembly import assembly_plan
-from engine.reconfiguration.classify import FINISHED, HEM, PERMANENT, SWITCHING, classify
+from engine.reconfiguration.classify import FINISHED, HEM, PERMANENT, SWITCHING
 from engine.reconfiguration.connectors import (
     DEFAULT_TABLE, HOOK, SNAP_TAPE, SNAPS, ZIPPER, ConnectorTable, bill_of_materials, choose, offsets,
 )
@@ -19,7 +19,7 @@ from engine.reconfiguration.geometry import line_points
 from engine.reconfiguration.measures import plan_measures
 from engine.reconfiguration.plan import reconfiguration_plan
 from engine.reconfiguration.steps import CLOSE, OPEN, closed_set, replay
-from engine.sewing.lines import arc_lengths
+from engine.polyline import arc_lengths
 from engine.sewing.meet import to_garment
 from export_fixtures import make_design
 from test_assembly import H, W, _design
@@ -134,7 +134,7 @@ def test_matching_halves_meet_on_the_garment(case):
     lands where the matching mark of the other half does."""
     d = CASES[case]()
     plan = reconfiguration_plan(d)
-    from engine.sewing.lines import point_at
+    from engine.polyline import point_at
 
     for c in plan.connectors:
         segs = d.segments_a if c.garment == "A" else d.segments_b

@@ -17,7 +17,8 @@ from reportlab.pdfgen.canvas import Canvas
 
 from ..errors import ReconfigError
 from ..model import Design, SeamStretch
-from ..sewing.lines import outline_line, point_at
+from ..polyline import points_at, project
+from ..sewing.lines import line_of
 from ..sewing.meet import MEET_TOLERANCE
 from ..sewing.seams import EASE_LENGTH
 from .edges import edge_letter, edge_lengths, edges_of_stretch
@@ -33,28 +34,14 @@ def _natural(label: str):
     return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", label)]
 
 
-def _outline_position(poly: np.ndarray, pt: np.ndarray) -> float:
-    """Arc length from corner 0 of the outline point nearest ``pt``."""
-    a, b = poly, np.roll(poly, -1, axis=0)
-    e = b - a
-    lens = np.linalg.norm(e, axis=1)
-    t = np.clip(((pt - a) * e).sum(axis=1) / np.maximum(lens ** 2, 1e-30), 0.0, 1.0)
-    d = np.linalg.norm(a + t[:, None] * e - pt, axis=1)
-    k = int(np.argmin(d))
-    return float(lens[:k].sum() + t[k] * lens[k])
-
-
 def stretch_text(design: Design, st: SeamStretch, garment: str = "A") -> str:
     """'3 edge b', '3 edges b-c', or '7 edge a (from 0.0 to 34.0 cm along it)' for part
     of an edge: the panel edges the garment's sewing line runs beside along the stretch
     (measured on the panel's edge from its first corner)."""
     panel = next(p for p in design.panels if p.id == st.panel)
     poly = np.asarray(panel.corners, float)
-    plan = design.assembly.get(garment)
-    line = plan.line(panel.id) if plan is not None else None
-    pts = np.asarray((line or outline_line(panel, garment)).points, float)
-    start = _outline_position(poly, point_at(pts, st.start)[0])
-    end = _outline_position(poly, point_at(pts, st.end)[0])
+    pts = np.asarray(line_of(design.assembly.get(garment), panel).points, float)
+    start, end = (float(x) for x in project(points_at(pts, [st.start, st.end]), poly)[0])
     edges = edges_of_stretch(poly, start, end, tol=0.002)
     lens = edge_lengths(poly)
     if len(edges) == 1:

@@ -16,10 +16,9 @@ from typing import Dict, List, Optional
 import numpy as np
 
 from ..model import Design, Panel
+from ..polyline import arc_lengths, points_at
 from ..reconfiguration.connectors import HOOK, ZIPPER, Connector
-from ..reconfiguration.geometry import at_arc
 from ..reconfiguration.plan import ReconfigurationPlan, reconfiguration_plan
-from ..sewing.lines import arc_lengths
 from .scene import Item, Line, Text, text_width_mm
 
 TAPE_MM = 12.0  # half a 25 mm zipper tape: from the teeth on the line to the tape's edge
@@ -31,7 +30,7 @@ SHORT = {ZIPPER: "ZIP", HOOK: "HOOK"}
 
 def _inward(line: np.ndarray, s: np.ndarray) -> np.ndarray:
     """(k, 2) unit normals into the piece at arc lengths ``s`` of a counter-clockwise line."""
-    ahead = at_arc(line, s + 0.5) - at_arc(line, s - 0.5)
+    ahead = points_at(line, s + 0.5) - points_at(line, s - 0.5)
     t = ahead / np.maximum(np.linalg.norm(ahead, axis=1, keepdims=True), 1e-12)
     return np.column_stack([-t[:, 1], t[:, 0]])
 
@@ -51,7 +50,7 @@ def half_items(conn: Connector, k: int, line_mm: np.ndarray) -> List[Item]:
     if conn.type == ZIPPER:
         s = half.start * 1000.0 + half.direction * np.linspace(0.0, conn.length * 1000.0,
                                                               max(2, int(conn.length * 1000 / 5.0) + 1))
-        on = at_arc(line_mm, s % per)
+        on = points_at(line_mm, s % per)
         # normals from the stretch itself, so at a corner of the line ending the seam
         # the tape and stop stay square to the seam, not to the corner's bisector
         ahead = np.gradient(on, axis=0) * half.direction
@@ -62,7 +61,7 @@ def half_items(conn: Connector, k: int, line_mm: np.ndarray) -> List[Item]:
         for p, n in ((on[0], inward[0]), (on[-1], inward[-1])):  # bottom stop, top stop
             items.append(Line(np.array([p - 2.0 * n, p + STOP_MM * n]), f"stop_{g}"))
     else:
-        for p, n in zip(at_arc(line_mm, pos % per), _inward(line_mm, pos % per)):
+        for p, n in zip(points_at(line_mm, pos % per), _inward(line_mm, pos % per)):
             t = np.array([n[1], -n[0]])
             items.append(Line(_circle(p, SNAP_MM), f"snap_{g}", closed=True))
             items.append(Line(np.array([p - t * SNAP_MM, p + t * SNAP_MM]), f"snap_{g}"))
@@ -71,7 +70,7 @@ def half_items(conn: Connector, k: int, line_mm: np.ndarray) -> List[Item]:
     # garments' labels on one edge stay apart), clear of the tape whichever way it runs
     share = 0.4 if g == "A" else 0.6
     mid = (half.start * 1000.0 + half.direction * conn.length * 1000.0 * share) % per
-    p, n = at_arc(line_mm, np.array([mid]))[0], _inward(line_mm, np.array([mid]))[0]
+    p, n = points_at(line_mm, np.array([mid]))[0], _inward(line_mm, np.array([mid]))[0]
     name = SHORT.get(conn.type, f"{conn.count} SNAPS")
     text = f"{name} {conn.seam} {conn.length * 100:.0f} cm {half.part}"
     depth = TAPE_MM + 4.0 + abs(n[0]) * text_width_mm(text, TEXT_MM) / 2 + abs(n[1]) * TEXT_MM

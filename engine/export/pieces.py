@@ -20,7 +20,9 @@ from shapely.ops import polylabel
 
 from ..model import Design, Panel
 from ..panels.energy import REACH_SHARE
-from ..sewing.lines import arc_lengths, outline_line, point_at
+from ..panels.shape import ensure_ccw
+from ..polyline import arc_lengths, point_at
+from ..sewing.lines import line_of
 from .connector_marks import connector_items
 from .edges import edge_letter, edge_lengths, outward_normals
 from .options import ExportOptions
@@ -109,24 +111,13 @@ def cut_around(sewing: np.ndarray, lines: List[np.ndarray], sa_mm: float) -> np.
     grown = grown.buffer(CLOSE_MM, quad_segs=8).buffer(-CLOSE_MM, quad_segs=8)
     if grown.geom_type != "Polygon":
         grown = max(grown.geoms, key=lambda g: g.area)
-    return orient_ccw(np.asarray(grown.simplify(0.05).exterior.coords)[:-1])
-
-
-def orient_ccw(ring: np.ndarray) -> np.ndarray:
-    x, y = ring[:, 0], ring[:, 1]
-    area = 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
-    return ring if area > 0 else ring[::-1].copy()
+    return ensure_ccw(np.asarray(grown.simplify(0.05).exterior.coords)[:-1])
 
 
 def sewing_lines_mm(panel: Panel, design: Design) -> Dict[str, np.ndarray]:
     """Garment -> (n, 2) mm that garment's sewing line on the panel (its outline when the
     plan has no lines: an old design)."""
-    out = {}
-    for g in ("A", "B"):
-        plan = design.assembly.get(g)
-        line = plan.line(panel.id) if plan is not None else None
-        out[g] = np.asarray((line or outline_line(panel, g)).points, float) * 1000.0
-    return out
+    return {g: np.asarray(line_of(design.assembly.get(g), panel).points, float) * 1000.0 for g in ("A", "B")}
 
 
 def cut_instruction(panel: Panel, design: Design, options: ExportOptions) -> Tuple[List[str], List[str]]:

@@ -25,8 +25,8 @@ from typing import Dict, List, Optional, Tuple
 import numpy as np
 
 from ..model import Design, SewnSeam
-from ..sewing.lines import arc_lengths
-from .geometry import at_arc, distance_to_polyline, line_points, project_arc, stretch_length, stretch_points
+from ..polyline import arc_lengths, distance_to_polyline, points_at, project
+from .geometry import line_points, stretch_length, stretch_points
 
 PERMANENT, SWITCHING, FINISHED, HEM = "permanent", "switching", "finished", "hem"
 KINDS = (PERMANENT, SWITCHING, FINISHED, HEM)
@@ -128,7 +128,7 @@ def _labels_on_outline(design: Design, garment: str, panel, samples: np.ndarray)
     plan = design.assembly[garment]
     pts = line_points(design, plan, panel)
     per = float(arc_lengths(pts)[-1])
-    s, _ = project_arc(samples, pts)
+    s, _ = project(samples, pts)
     out: List[Optional[str]] = [None] * len(samples)
     for seam in plan.seams:
         for st in (seam.first, seam.second):
@@ -157,7 +157,7 @@ def classify_boundary(design: Design, seams: Dict[Tuple[str, str], SeamClass]) -
         per = float(cum[-1])
         n = max(8, int(np.ceil(per / OUTLINE_STEP)))
         s = (np.arange(n) + 0.5) * per / n  # sample midpoints: each stands for per / n
-        samples = at_arc(corners, s)
+        samples = points_at(corners, s)
         la = _labels_on_outline(design, "A", panel, samples)
         lb = _labels_on_outline(design, "B", panel, samples)
         state = [(a, b) for a, b in zip(la, lb)]

@@ -23,7 +23,7 @@ from typing import Dict, List, Tuple
 import numpy as np
 
 from ..model import Design, SewnSeam
-from ..sewing.lines import arc_lengths
+from ..polyline import arc_lengths
 from .classify import SWITCHING, Classification
 from .geometry import bend, line_points, stretch_points
 

@@ -9,10 +9,10 @@ from typing import List, Optional, Tuple
 import numpy as np
 
 from ..model import Design, SeamStretch
+from ..polyline import arc_lengths, points_at
 from .classify import PERMANENT, Classification
 from .connectors import Connector
-from .geometry import at_arc, line_points, stretch_length
-from ..sewing.lines import arc_lengths
+from .geometry import line_points, stretch_length
 
 CONNECTOR = "connector"
 
@@ -39,7 +39,7 @@ def half_on_panel(design: Design, conn: Connector, k: int, n: int = 40) -> np.nd
     """(n, 2) panel coordinates of half ``k`` of ``conn``, from its matching end."""
     half = conn.halves[k]
     pts = line_points(design, design.assembly[conn.garment], _panel(design, half.panel))
-    return at_arc(pts, half.start + half.direction * np.linspace(0.0, conn.length, n))
+    return points_at(pts, half.start + half.direction * np.linspace(0.0, conn.length, n))
 
 
 def half_on_garment(design: Design, conn: Connector, k: int) -> Optional[np.ndarray]:
@@ -55,7 +55,7 @@ def seam_paths(design: Design, garment: str, classes: Classification, n: int = 3
         st: SeamStretch = seam.first
         pts = line_points(design, design.assembly[garment], _panel(design, st.panel))
         per = float(arc_lengths(pts)[-1])
-        xy = at_arc(pts, st.start + np.linspace(0.0, stretch_length(st, per), n))
+        xy = points_at(pts, st.start + np.linspace(0.0, stretch_length(st, per), n))
         p3 = to_garment_of(design, garment, st.panel, xy)
         if p3 is None:
             return []

@@ -33,6 +33,7 @@ from shapely.geometry.polygon import orient
 from ..model import FREE_EDGE, Design, Panel, Placement, Segment, SewingLine
 from ..panels.energy import line_reach
 from ..panels.rigid import inverse
+from ..polyline import points_at, project
 
 # How far a line may run past the panel's edge is panels.energy.line_reach: half the seam
 # allowance (the other half is the narrowest allowance anywhere on the piece), plus the
@@ -46,28 +47,6 @@ ON_LINE = 1e-7  # metres: a point this close to the region's boundary lies on it
 
 def reach_of(design: Design) -> float:
     return line_reach(design.settings)
-
-
-def _project(pts: np.ndarray, ring: np.ndarray, cum: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
-    """Nearest points of a closed polyline to points: (param (n,) arc length along the
-    ring from its vertex 0, distance (n,)). pts (n, 2), ring (b, 2), cum (b + 1,)."""
-    a = ring
-    e = np.roll(ring, -1, axis=0) - a
-    l2 = np.maximum((e ** 2).sum(axis=1), 1e-30)
-    d = pts[:, None, :] - a[None]
-    t = np.clip(np.einsum("nkd,kd->nk", d, e) / l2, 0.0, 1.0)
-    near = a[None] + t[..., None] * e[None]
-    dist = np.linalg.norm(pts[:, None, :] - near, axis=-1)
-    k = np.argmin(dist, axis=1)
-    rows = np.arange(len(pts))
-    return cum[k] + t[rows, k] * (cum[k + 1] - cum[k]), dist[rows, k]
-
-
-def _at_param(ring: np.ndarray, cum: np.ndarray, param: np.ndarray) -> np.ndarray:
-    """(n, 2) points of a closed polyline at arc lengths ``param`` (n,)."""
-    k = np.clip(np.searchsorted(cum, param, side="right") - 1, 0, len(ring) - 1)
-    t = (param - cum[k]) / np.maximum(cum[k + 1] - cum[k], 1e-30)
-    return ring[k] + t[:, None] * (np.roll(ring, -1, axis=0)[k] - ring[k])
 
 
 def _region(seg: Segment, panel_of_patch: Dict[int, int], own: int):
@@ -116,9 +95,9 @@ def _edges_on(ring: np.ndarray, rpts: np.ndarray, cum: np.ndarray) -> Tuple[np.n
     """(points on the region's boundary (n,), edges i -> i+1 along it (n,)): an edge is
     on the boundary when both its ends and its middle are (a chord across a bay of the
     region has both ends on it but not its middle)."""
-    on = _project(ring, rpts, cum)[1] < ON_LINE
+    on = project(ring, rpts, cum)[1] < ON_LINE
     mids = 0.5 * (ring + np.roll(ring, -1, axis=0))
-    return on, on & np.roll(on, -1) & (_project(mids, rpts, cum)[1] < ON_LINE)
+    return on, on & np.roll(on, -1) & (project(mids, rpts, cum)[1] < ON_LINE)
 
 
 def _resample_clipped(ring: np.ndarray, param: np.ndarray, on: np.ndarray, edge_on: np.ndarray, per: float):
@@ -176,7 +155,7 @@ def sewing_line(seg: Segment, panel: Panel, placement: Placement, panel_of_patch
     if inter is None or inter.area <= 0:
         return None
     ring = np.asarray(inter.exterior.coords)[:-1]
-    param = _project(ring, rpts, cum)[0]
+    param = project(ring, rpts, cum)[0]
     on, edge_on = _edges_on(ring, rpts, cum)
     if edge_on.any() and not edge_on.all():
         _spread_clipped(ring, param, edge_on, per)
@@ -184,7 +163,7 @@ def sewing_line(seg: Segment, panel: Panel, placement: Placement, panel_of_patch
     ring, param = _insert_junctions(ring, param, per, cuts)
     ring, param, on = _resample_clipped(ring, param, *_edges_on(ring, rpts, cum), per)
     # how far the garment's line is from the point of the line standing in for it
-    off = np.where(on, 0.0, np.linalg.norm(ring - _at_param(rpts, cum, param), axis=1))
+    off = np.where(on, 0.0, np.linalg.norm(ring - points_at(rpts, param, cum), axis=1))
     # tag of each line edge: the region's edge at the param of its middle
     d = (np.roll(param, -1) - param) % per
     mid = (param + 0.5 * d) % per
@@ -214,6 +193,13 @@ def outline_line(panel: Panel, garment: str) -> SewingLine:
                       np.full(n, -1, np.int64))
 
 
+def line_of(plan, panel: Panel) -> SewingLine:
+    """The plan's sewing line on ``panel``, or its outline when the plan has none (a
+    hand-built plan, an old design): what every reader of the lines goes through."""
+    line = plan.line(panel.id) if plan is not None else None
+    return line if line is not None else outline_line(panel, plan.garment if plan is not None else "A")
+
+
 def sewing_lines(design: Design, side: str) -> List[SewingLine]:
     """Garment ``side``'s sewing line on every panel, in panel order."""
     segs = design.segments_a if side == "A" else design.segments_b
@@ -226,19 +212,3 @@ def sewing_lines(design: Design, side: str) -> List[SewingLine]:
         line = sewing_line(segs[regions[p.id]], p, placement, panel_of_patch, reach, side)
         out.append(line if line is not None else outline_line(p, side))
     return out
-
-
-def arc_lengths(points: np.ndarray) -> np.ndarray:
-    """(n, 2) closed polyline -> (n + 1,) arc length at each point, the last = perimeter."""
-    e = np.linalg.norm(np.roll(points, -1, axis=0) - points, axis=1)
-    return np.concatenate(([0.0], np.cumsum(e)))
-
-
-def point_at(points: np.ndarray, s: float) -> Tuple[np.ndarray, np.ndarray]:
-    """(point (2,), unit tangent (2,)) at arc length ``s`` (wraps) of a closed polyline."""
-    cum = arc_lengths(points)
-    s = float(s) % float(cum[-1])
-    i = int(np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(points) - 1))
-    a, b = points[i], points[(i + 1) % len(points)]
-    seg = max(cum[i + 1] - cum[i], 1e-12)
-    return a + (s - cum[i]) / seg * (b - a), (b - a) / seg

@@ -18,7 +18,7 @@ import igl
 import numpy as np
 
 from ..model import Design, Placement, Segment, SewingLine, SewnSeam
-from .lines import point_at
+from ..polyline import distance_to_polyline, points_at
 
 MEET_TOLERANCE = 0.005  # metres
 SAMPLES = 41
@@ -48,7 +48,7 @@ def to_garment(points: np.ndarray, placement: Placement, seg: Segment, vertices:
 def _side_points(seam: SewnSeam, first: bool, line: SewingLine, shares: np.ndarray) -> np.ndarray:
     st, length = (seam.first, seam.length_first) if first else (seam.second, seam.length_second)
     g = shares if (first or seam.aligned) else 1.0 - shares
-    return np.array([point_at(line.points, st.start + f * length)[0] for f in g])
+    return points_at(np.asarray(line.points, float), st.start + g * length)
 
 
 def seam_gaps_3d(design: Design, side: str, seams, lines: Dict[int, SewingLine]) -> Dict[str, float]:
@@ -66,13 +66,6 @@ def seam_gaps_3d(design: Design, side: str, seams, lines: Dict[int, SewingLine])
             seg = segs[p.seg_a if side == "A" else p.seg_b]
             pts.append(to_garment(_side_points(seam, first, lines[st.panel], shares), placement, seg, vertices))
         ends = max(float(np.linalg.norm(pts[0][0] - pts[1][0])), float(np.linalg.norm(pts[0][-1] - pts[1][-1])))
-        out[seam.label] = max(ends, _curve_distance(pts[0], pts[1]), _curve_distance(pts[1], pts[0]))
+        out[seam.label] = max(ends, float(distance_to_polyline(pts[0], pts[1]).max()),
+                              float(distance_to_polyline(pts[1], pts[0]).max()))
     return out
-
-
-def _curve_distance(p: np.ndarray, q: np.ndarray) -> float:
-    """Largest distance from a point of polyline p (n, 3) to polyline q (m, 3)."""
-    a, e = q[:-1], np.diff(q, axis=0)
-    d = p[:, None, :] - a[None]
-    t = np.clip(np.einsum("nkd,kd->nk", d, e) / np.maximum((e ** 2).sum(axis=1), 1e-30), 0.0, 1.0)
-    return float(np.linalg.norm(d - t[..., None] * e[None], axis=-1).min(axis=1).max())

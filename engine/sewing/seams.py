@@ -18,7 +18,7 @@ from typing import Dict, List, Tuple
 import numpy as np
 
 from ..model import FREE_EDGE, Panel, SeamStretch, SewingLine, SewnSeam
-from .lines import arc_lengths
+from ..polyline import arc_lengths
 
 # a tailor eases a seam whose sides differ by up to 3%, or 1 cm on a short one
 EASE_SHARE = 0.03
