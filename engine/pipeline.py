@@ -329,7 +329,7 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     """Assembly plans and the paper's measures for the design's current panels."""
     from .assembly import assembly_plan
     from .metrics import compute_metrics
-    from .panels.energy import REACH_SHARE
+    from .panels.energy import fit_reach
     from .reconfiguration.measures import reconfiguration_measures
     from .sewing.measures import seam_measures
 
@@ -340,7 +340,7 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
     out = _copy(design)
     out.assembly = {side: assembly_plan(out, side) for side in ("A", "B")}
     out.metrics = compute_metrics(out, recon)
-    base = REACH_SHARE * out.settings.seam_allowance
+    base = fit_reach(out.settings)  # half the allowance: what the pieces reach without extension
     out.metrics["seams"] = {side: seam_measures(out.assembly[side], out.panels, base) for side in ("A", "B")}
     out.metrics["reconfiguration"] = reconfiguration_measures(out)
     out.timings_s["reconstruct"] = time.perf_counter() - t0

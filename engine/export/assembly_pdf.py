@@ -20,7 +20,7 @@ from ..model import Design, SeamStretch
 from ..polyline import points_at, project
 from ..sewing.lines import line_of
 from ..sewing.meet import MEET_TOLERANCE
-from ..sewing.seams import EASE_LENGTH
+from ..sewing.seams import within_ease
 from .edges import edge_letter, edge_lengths, edges_of_stretch
 from .options import ExportOptions, ExportResult, Reconstruction
 from .render import render_garment
@@ -79,8 +79,7 @@ def seam_rows(design: Design, garment: str, flag: float) -> List[Tuple[str, str,
         text = (f"sew {stretch_text(design, s.first, garment)} to {stretch_text(design, s.second, garment)}{ends}, "
                 f"matching notches {s.label}")
         mm = f"{s.length_first * 100:.1f} / {s.length_second * 100:.1f} cm"
-        diff = abs(s.length_first - s.length_second)
-        flagged = diff > max(flag * max(s.length_first, s.length_second), EASE_LENGTH)
+        flagged = not within_ease(s.length_first, s.length_second, flag)
         if flagged:
             mm += f"  EASE {s.mismatch * 100:.1f}%: {_flag_reason(design, s, garment)}"
         else:

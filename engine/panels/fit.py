@@ -241,6 +241,7 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
     fa, fb = seg_a.flattening, seg_b.flattening
     fine_a, coarse_a = _ccw(fa.polygon), _ccw(fa.coarse_polygon)
     fine_b, coarse_b = _ccw(fb.polygon), _ccw(fb.coarse_polygon)
+    seams_a, seams_b = seam_points(fa), seam_points(fb)  # E_reach's points, each region's frame
     info = {}
 
     if fixed_corners is not None:
@@ -251,8 +252,8 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
         # B's flattening coords -> A's frame
         b_to_a = align_on_grain(simplified(fine_b, FIT_TOLERANCE), simplified(fine_a, FIT_TOLERANCE),
                                 settings.allow_mirror).placement
-        ta = Target.of(fine_a, coarse_a, seam_points(fa))
-        tb = Target.of(applied_ccw(b_to_a, fine_b), applied_ccw(b_to_a, coarse_b), b_to_a.apply(seam_points(fb)))
+        ta = Target.of(fine_a, coarse_a, seams_a)
+        tb = Target.of(applied_ccw(b_to_a, fine_b), applied_ccw(b_to_a, coarse_b), b_to_a.apply(seams_b))
         energy = PanelEnergy(ta, tb, settings, gap_weights=gap_weights)
         size = float(np.sqrt(max(ta.area, tb.area)))
         rng = np.random.default_rng(pair_seed(seg_a, seg_b))
@@ -271,12 +272,12 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
         frame_b = (compose(inverse(b_to_a), frame_a[0]),)
         edited = False
 
-    pl_a = _place(corners, seg_a, settings, frame_a, gap_weights, 0)
-    pl_b = _place(corners, seg_b, settings, frame_b, gap_weights, 1)
+    pl_a = _place(corners, seg_a, settings, frame_a, gap_weights, 0, seams_a)
+    pl_b = _place(corners, seg_b, settings, frame_b, gap_weights, 1, seams_b)
     _, gap_a, exc_a = cover_areas(corners, pl_a, fa.polygon)
     _, gap_b, exc_b = cover_areas(corners, pl_b, fb.polygon)
     terms = panel_terms(corners, pl_a, pl_b, fine_a, coarse_a, fine_b, coarse_b, settings, gap_weights,
-                        (seam_points(fa), seam_points(fb)))
+                        (seams_a, seams_b))
     terms.update(info)
     terms["time_s"] = time.monotonic() - t0
     terms["cpu_s"] = time.process_time() - c0
@@ -285,11 +286,12 @@ def fit_panel(seg_a: Segment, seg_b: Segment, settings: Settings, panel_id: int 
                  gap_a=gap_a, gap_b=gap_b, excess_a=exc_a, excess_b=exc_b, edited=edited)
 
 
-def _place(corners, seg: Segment, settings: Settings, frame, gap_weights, side: int) -> Placement:
-    """The best-overlap placement (place.py), then nudged to reach the seams."""
+def _place(corners, seg: Segment, settings: Settings, frame, gap_weights, side: int, seams: np.ndarray) -> Placement:
+    """The best-overlap placement (place.py), then nudged to reach the seam points
+    ``seams`` (m, 2) of the segment."""
     pl, _, _ = place_panel(corners, seg, settings.allow_mirror, frame)
     w_gap = settings.w_gap if gap_weights is None else gap_weights[side]
-    return seam_aware(corners, seg, pl, w_gap, settings.w_reach, fit_reach(settings))
+    return seam_aware(corners, seg, pl, seams, w_gap, settings.w_reach, fit_reach(settings))
 
 
 def panel_terms(corners, pl_a: Placement, pl_b: Placement, fine_a, coarse_a, fine_b, coarse_b,

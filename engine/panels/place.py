@@ -48,18 +48,18 @@ def cover_areas(corners: np.ndarray, placement: Placement, target: np.ndarray) -
     return inter, max(float(tg.area - inter), 0.0), max(float(pg.area - inter), 0.0)
 
 
-def seam_aware(corners: np.ndarray, segment: Segment, placement: Placement, w_gap: float, w_reach: float,
-               reach: float, maxiter: int = 120) -> Placement:
+def seam_aware(corners: np.ndarray, segment: Segment, placement: Placement, pts: np.ndarray, w_gap: float,
+               w_reach: float, reach: float, maxiter: int = 120) -> Placement:
     """Nudge a placement (angle within the grain window it is in, translation) so the
     panel reaches more of the region's seam edges: minimises w_gap * uncovered share +
     w_reach * E_reach's R (panels/energy.py). The panel's shape, and so D_p, is unchanged;
     a placement that maximises overlap can leave a long seam just out of reach while a
-    shift of a few millimetres brings it in. Returns the better of the two."""
+    shift of a few millimetres brings it in. ``pts``: the segment's seam points (m, 2)
+    (energy.seam_points). Returns the better of the two."""
     from scipy.optimize import minimize
 
-    from .energy import reach_ratio, seam_points
+    from .energy import reach_ratio
 
-    pts = seam_points(segment.flattening)
     if w_reach <= 0 or len(pts) == 0:
         return placement
     target = Polygon(segment.flattening.polygon)

@@ -25,8 +25,9 @@ EASE_SHARE = 0.03
 EASE_LENGTH = 0.01
 
 
-def within_ease(length_a: float, length_b: float) -> bool:
-    return abs(length_a - length_b) <= max(EASE_SHARE * max(length_a, length_b), EASE_LENGTH)
+def within_ease(length_a: float, length_b: float, share: float = EASE_SHARE) -> bool:
+    """The two sides differ by at most ``share`` of the longer, or EASE_LENGTH."""
+    return abs(length_a - length_b) <= max(share * max(length_a, length_b), EASE_LENGTH)
 
 
 @dataclass
