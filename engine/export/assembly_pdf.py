@@ -172,7 +172,7 @@ def _bill_page(c: Canvas, design: Design) -> int:
     """The connectors' bill of materials and where each one goes; returns the count of
     connectors listed (0: none, no page drawn)."""
     from ..reconfiguration.plan import reconfiguration_plan
-    from .bill import buy_rows, connector_rows, summary
+    from .bill import connector_rows, draw_buy_list, draw_heading, summary
 
     if not all(g in design.assembly for g in ("A", "B")):
         return 0
@@ -183,19 +183,9 @@ def _bill_page(c: Canvas, design: Design) -> int:
     c.drawString(M * MM_PT, (H - M - 6) * MM_PT, "Connectors - bill of materials")
     c.setFont("Helvetica", 9)
     c.drawString(M * MM_PT, (H - M - 12) * MM_PT, summary(plan) + ".")
-    y = H - M - 22
-    c.setFont("Helvetica-Bold", 10)
-    c.drawString(M * MM_PT, y * MM_PT, "Buy")
-    y -= 6
-    c.setFont("Helvetica", 9)
-    for what, qty in buy_rows(plan) or [("nothing: every seam is sewn for both garments", "")]:
-        c.drawString((M + 4) * MM_PT, y * MM_PT, what)
-        c.drawRightString((W - M) * MM_PT, y * MM_PT, qty)
-        y -= 5
-    y -= 4
-    c.setFont("Helvetica-Bold", 10)
-    c.drawString(M * MM_PT, y * MM_PT, "Where they go (halves at equal length from the seam's first notch on both pieces)")
-    y -= 6
+    y = draw_heading(c, "Buy", M, H - M - 22)
+    y = draw_buy_list(c, plan, M + 4, W - M, y)
+    y = draw_heading(c, "Where they go (halves at equal length from the seam's first notch on both pieces)", M, y)
     for row in connector_rows(design, plan):
         if y < M + 6:
             c.showPage()

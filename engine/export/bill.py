@@ -30,6 +30,31 @@ def buy_rows(plan: ReconfigurationPlan) -> List[Tuple[str, str]]:
     return rows
 
 
+NOTHING_TO_BUY = "nothing: every seam is sewn for both garments"
+
+
+def draw_heading(c, text: str, x_mm: float, y_mm: float) -> float:
+    """A 10 pt bold heading on a reportlab canvas at (x, y) mm; returns the next line's y."""
+    from reportlab.lib.units import mm as MM_PT
+
+    c.setFont("Helvetica-Bold", 10)
+    c.drawString(x_mm * MM_PT, y_mm * MM_PT, text)
+    return y_mm - 6
+
+
+def draw_buy_list(c, plan: ReconfigurationPlan, x_mm: float, right_mm: float, y_mm: float) -> float:
+    """The "what to buy" rows, quantities flush right at ``right_mm``; returns the y below
+    them (the assembly sheets' bill page and the guide's cover draw the same list)."""
+    from reportlab.lib.units import mm as MM_PT
+
+    c.setFont("Helvetica", 9)
+    for what, qty in buy_rows(plan) or [(NOTHING_TO_BUY, "")]:
+        c.drawString(x_mm * MM_PT, y_mm * MM_PT, what)
+        c.drawRightString(right_mm * MM_PT, y_mm * MM_PT, qty)
+        y_mm -= 5
+    return y_mm - 4
+
+
 def connector_rows(design: Design, plan: ReconfigurationPlan) -> List[str]:
     """One line per connector: seam, type, length, the two pieces and halves."""
     lab = {p.id: p.label for p in design.panels}

@@ -26,7 +26,7 @@ from ..reconfiguration.connectors import HOOK, SNAP_TAPE, ZIPPER, Connector
 from ..reconfiguration.on_garment import half_on_garment, half_on_panel
 from ..reconfiguration.plan import ReconfigurationPlan, reconfiguration_plan
 from ..reconfiguration.steps import OPEN, Step
-from .bill import buy_rows, summary
+from .bill import draw_buy_list, draw_heading, summary
 from .options import ExportOptions, ExportResult
 from .render import _font, garment_span, panel_colour, render_garment, to_pixels
 from .scene import COLOUR_A, COLOUR_B
@@ -155,19 +155,9 @@ def _cover(c: Canvas, design: Design, plan: ReconfigurationPlan, title: str) -> 
                  "Red, crossed: open this connector. Green, dotted: close it. The ring marks where to start."):
         c.drawString(M * MM_PT, y * MM_PT, text)
         y -= 5
-    y -= 4
-    c.setFont("Helvetica-Bold", 10)
-    c.drawString(M * MM_PT, y * MM_PT, "Bill of materials")
-    y -= 6
-    c.setFont("Helvetica", 9)
-    for what, qty in buy_rows(plan) or [("nothing: every seam is sewn for both garments", "")]:
-        c.drawString((M + 4) * MM_PT, y * MM_PT, what)
-        c.drawRightString((W - M) * MM_PT, y * MM_PT, qty)
-        y -= 5
-    y -= 4
-    c.setFont("Helvetica-Bold", 10)
-    c.drawString(M * MM_PT, y * MM_PT, "Sewn once, worn in both garments (never opened)")
-    y -= 6
+    y = draw_heading(c, "Bill of materials", M, y - 4)
+    y = draw_buy_list(c, plan, M + 4, W - M, y)
+    y = draw_heading(c, "Sewn once, worn in both garments (never opened)", M, y)
     c.setFont("Helvetica", 9)
     perm = [f"{cl.label} (= {cl.partner})" for (g, _), cl in plan.classes.seams.items() if g == "A" and cl.kind == "permanent"]
     for line in simpleSplit(", ".join(perm) or "none: every seam switches", "Helvetica", 9, (W - 2 * M) * MM_PT):
