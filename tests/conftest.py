@@ -35,3 +35,29 @@ def shared_window(qapp, tmp_path_factory, request):
     factory, cleanup = make_window_factory(None, tmp_path_factory.mktemp(request.module.__name__))
     yield factory()
     cleanup()
+
+
+@pytest.fixture
+def make_window(qtbot, tmp_path):
+    """A factory of fresh main windows (for tests that need a window of their own), closed
+    after the test."""
+    from reconfig_gui.testing import make_window_factory
+
+    factory, cleanup = make_window_factory(qtbot, tmp_path)
+    yield factory
+    cleanup()
+
+
+@pytest.fixture
+def tube_window(shared_window, qtbot):
+    """The module's shared window, idle, showing the inputs of the small hand-made tube
+    design with no match selected: where the GUI tests' own ``window`` fixtures start."""
+    from reconfig_gui import scene
+    from reconfig_gui.testing import tube_design
+
+    w = shared_window
+    qtbot.waitUntil(lambda: not w.runner.busy())
+    w.set_mode(scene.INPUT)
+    w.document.reset(tube_design())
+    w.match_table.select_row(-1)
+    return w

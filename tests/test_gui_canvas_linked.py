@@ -13,18 +13,14 @@ pytest.importorskip("pyvistaqt")
 from PySide6.QtCore import QPoint, Qt  # noqa: E402
 
 from reconfig_gui import colors, scene, undo  # noqa: E402
-from reconfig_gui.testing import tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 
 
 @pytest.fixture
-def window(shared_window, qtbot):
-    w = shared_window
-    qtbot.waitUntil(lambda: not w.runner.busy())
+def window(tube_window, qtbot):
+    w = tube_window
     w.set_display_units("cm")
-    w.document.reset(tube_design())
-    w.match_table.select_row(-1)
     w.show_tab(w.panel_canvas)
     qtbot.waitUntil(lambda: w.panel_canvas.isVisible())
     w.panel_canvas.fit_all()

@@ -14,18 +14,14 @@ from PySide6.QtWidgets import QApplication, QLineEdit, QMessageBox  # noqa: E402
 
 from engine.export import FORMATS, ExportOptions  # noqa: E402
 from reconfig_gui.export_dialog import ExportDialog  # noqa: E402
-from reconfig_gui.testing import tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 PT_PER_MM = 72.0 / 25.4
 
 
 @pytest.fixture
-def window(shared_window, qtbot):
-    w = shared_window
-    qtbot.waitUntil(lambda: not w.runner.busy())
-    w.document.reset(tube_design())
-    return w
+def window(tube_window):
+    return tube_window
 
 
 _TOKEN = re.compile(rb"\((?:\\.|[^\\)])*\)|[-+]?\d*\.\d+|[-+]?\d+|/[^\s/\[\]()<>]+|[A-Za-z*'\"]+|\[|\]")

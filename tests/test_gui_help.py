@@ -11,20 +11,16 @@ from PySide6.QtCore import Qt  # noqa: E402
 from PySide6.QtGui import QKeySequence  # noqa: E402
 from PySide6.QtWidgets import QApplication, QFileDialog  # noqa: E402
 
-from reconfig_gui import help_menu, scene  # noqa: E402
+from reconfig_gui import help_menu  # noqa: E402
 from reconfig_gui.testing import tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 
 
 @pytest.fixture
-def window(shared_window, qtbot):
-    w = shared_window
-    qtbot.waitUntil(lambda: not w.runner.busy())
-    w.set_mode(scene.INPUT)
-    w.document.reset(tube_design())
-    w.ask_before_close = False
-    return w
+def window(tube_window):
+    tube_window.ask_before_close = False
+    return tube_window
 
 
 def _text(dialog) -> str:

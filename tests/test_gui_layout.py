@@ -13,17 +13,10 @@ from PySide6.QtCore import QRect, Qt  # noqa: E402
 from PySide6.QtTest import QTest  # noqa: E402
 from PySide6.QtWidgets import QToolButton  # noqa: E402
 
-from reconfig_gui.testing import make_window_factory, tube_design  # noqa: E402
+from reconfig_gui.testing import tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 SHOTS = Path(os.environ.get("RECONFIG_SHOTS", "/tmp"))
-
-
-@pytest.fixture
-def make_window(qtbot, tmp_path):
-    factory, cleanup = make_window_factory(qtbot, tmp_path)
-    yield factory
-    cleanup()
 
 
 def _in_window(w, widget) -> bool:

@@ -11,19 +11,14 @@ pytest.importorskip("pyvistaqt")
 from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
 
 from reconfig_gui import messages, scene  # noqa: E402
-from reconfig_gui.testing import tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 
 
 @pytest.fixture
-def window(shared_window, qtbot):
-    w = shared_window
-    qtbot.waitUntil(lambda: not w.runner.busy())
-    w.set_mode(scene.INPUT)
-    w.document.reset(tube_design())
-    w.notes.clear_notice()
-    return w
+def window(tube_window):
+    tube_window.notes.clear_notice()
+    return tube_window
 
 
 def test_plain_messages_drop_python_names():

@@ -17,13 +17,10 @@ pytestmark = pytest.mark.gui
 
 
 @pytest.fixture
-def window(shared_window, qtbot):
-    w = shared_window
-    qtbot.waitUntil(lambda: not w.runner.busy())
+def window(tube_window):
+    w = tube_window
     if w.act_full_excess.isChecked():
         w.act_full_excess.trigger()
-    w.document.reset(tube_design())
-    w.match_table.select_row(-1)
     w.set_mode(scene.RECONSTRUCTION)
     return w
 

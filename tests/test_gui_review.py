@@ -11,26 +11,14 @@ from PySide6.QtWidgets import QMessageBox, QPushButton  # noqa: E402
 
 from engine.model import ACCEPTED, REJECTED  # noqa: E402
 from reconfig_gui import scene  # noqa: E402
-from reconfig_gui.testing import make_window_factory, non_background_share, tube_design  # noqa: E402
+from reconfig_gui.testing import non_background_share, tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 
 
 @pytest.fixture
-def make_window(qtbot, tmp_path):
-    factory, cleanup = make_window_factory(qtbot, tmp_path)
-    yield factory
-    cleanup()
-
-
-@pytest.fixture
-def window(shared_window, qtbot):
-    w = shared_window
-    qtbot.waitUntil(lambda: not w.runner.busy())
-    w.set_mode(scene.INPUT)
-    w.document.reset(tube_design())
-    w.match_table.select_row(-1)
-    return w
+def window(tube_window):
+    return tube_window
 
 
 def test_actions_follow_the_design(make_window):

@@ -10,20 +10,16 @@ from PySide6.QtCore import QPoint, Qt  # noqa: E402
 from PySide6.QtWidgets import QApplication, QMenu, QMessageBox, QToolTip  # noqa: E402
 
 from reconfig_gui import scene  # noqa: E402
-from reconfig_gui.testing import non_background_share, tube_design  # noqa: E402
+from reconfig_gui.testing import non_background_share  # noqa: E402
 
 pytestmark = pytest.mark.gui
 
 
 @pytest.fixture
-def window(shared_window, qtbot):
-    w = shared_window
-    qtbot.waitUntil(lambda: not w.runner.busy())
-    w.act_link_cameras.setChecked(False)
-    w.set_mode(scene.INPUT)
-    w.document.reset(tube_design())
-    w.clear_patch_selection()
-    return w
+def window(tube_window):
+    tube_window.act_link_cameras.setChecked(False)
+    tube_window.clear_patch_selection()
+    return tube_window
 
 
 def front_face_of_patch(w, side, patch):

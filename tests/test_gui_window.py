@@ -9,7 +9,7 @@ from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
 
 from reconfig_gui import app as app_module  # noqa: E402
 from reconfig_gui.recent import recent_files  # noqa: E402
-from reconfig_gui.testing import make_window_factory, non_background_share, write_test_garments  # noqa: E402
+from reconfig_gui.testing import non_background_share, write_test_garments  # noqa: E402
 
 pytestmark = pytest.mark.gui
 
@@ -17,13 +17,6 @@ pytestmark = pytest.mark.gui
 @pytest.fixture
 def garments(tmp_path):
     return write_test_garments(tmp_path / "garments")
-
-
-@pytest.fixture
-def make_window(qtbot, tmp_path):
-    factory, cleanup = make_window_factory(qtbot, tmp_path)
-    yield factory
-    cleanup()
 
 
 def test_window_shows_both_garments_reports_bad_files_and_closes_cleanly(make_window, garments, tmp_path, qtbot):
