@@ -33,20 +33,17 @@ from shapely.geometry.polygon import orient
 from ..model import FREE_EDGE, Design, Panel, Placement, Segment, SewingLine
 from ..panels.energy import line_reach
 from ..panels.rigid import inverse
-from ..polyline import points_at, project
+from ..polyline import arc_lengths, points_at, project
 
 # How far a line may run past the panel's edge is panels.energy.line_reach: half the seam
 # allowance (the other half is the narrowest allowance anywhere on the piece), plus the
 # designer's Settings.seam_extension; the panel fit's E_reach asks for the half allowance
 # only (panels.energy.fit_reach), so the extension covers what the fit could not reach.
+
 # clipped stretches (the line on the panel's offset edge) are sampled this finely, so
 # the gap to the garment's line is known along them, not only at their corners
 CLIP_STEP = 0.005
 ON_LINE = 1e-7  # metres: a point this close to the region's boundary lies on it
-
-
-def reach_of(design: Design) -> float:
-    return line_reach(design.settings)
 
 
 def _region(seg: Segment, panel_of_patch: Dict[int, int], own: int):
@@ -58,8 +55,7 @@ def _region(seg: Segment, panel_of_patch: Dict[int, int], own: int):
                      for t in fl.boundary_tags], dtype=np.int64)
     tags[tags == own] = FREE_EDGE  # a region sewn to itself (a closed tube) is not a seam here
     vids = np.asarray(fl.vertex_ids, np.int64)[fl.boundary]
-    lens = np.linalg.norm(np.roll(pts, -1, axis=0) - pts, axis=1)
-    return pts, tags, vids, np.concatenate(([0.0], np.cumsum(lens)))
+    return pts, tags, vids, arc_lengths(pts)
 
 
 def _largest(geom) -> Optional[Polygon]:
@@ -205,7 +201,7 @@ def sewing_lines(design: Design, side: str) -> List[SewingLine]:
     segs = design.segments_a if side == "A" else design.segments_b
     regions = {p.id: (p.seg_a if side == "A" else p.seg_b) for p in design.panels}
     panel_of_patch = {int(q): pid for pid, sid in regions.items() for q in segs[sid].patches}
-    reach = reach_of(design)
+    reach = line_reach(design.settings)
     out = []
     for p in design.panels:
         placement = p.placement_a if side == "A" else p.placement_b

@@ -32,13 +32,11 @@ def within_ease(length_a: float, length_b: float, share: float = EASE_SHARE) -> 
 
 @dataclass
 class Run:
-    """A stretch of one line facing one neighbour: line point indices first..last
-    (cyclic), its arc positions and length, the garment vertices along it."""
+    """A stretch of one line facing one neighbour: its arc positions and length, the
+    garment vertices along it."""
 
     panel: int
     neighbour: int
-    first: int
-    last: int
     start: float
     end: float
     length: float
@@ -57,7 +55,7 @@ def runs_of(line: SewingLine) -> List[Run]:
     if np.all(tags == tags[0]):
         if tags[0] == FREE_EDGE:
             return []
-        return [Run(line.panel, int(tags[0]), 0, 0, 0.0, 0.0, per, np.asarray(line.vertex), float(line.off.max()))]
+        return [Run(line.panel, int(tags[0]), 0.0, 0.0, per, np.asarray(line.vertex), float(line.off.max()))]
     out = []
     for c in np.flatnonzero(tags != np.roll(tags, 1)):
         if tags[c] == FREE_EDGE:
@@ -67,7 +65,7 @@ def runs_of(line: SewingLine) -> List[Run]:
             count += 1
         idx = (c + np.arange(count + 1)) % n
         length = float(sum(cum[i + 1] - cum[i] for i in idx[:-1]))
-        out.append(Run(line.panel, int(tags[c]), int(c), int(idx[-1]), float(cum[c]), float(cum[idx[-1]]),
+        out.append(Run(line.panel, int(tags[c]), float(cum[c]), float(cum[idx[-1]]),
                        length, np.asarray(line.vertex)[idx], float(np.asarray(line.off)[idx].max())))
     return out
 
