@@ -349,7 +349,9 @@ def _decorations(drawing: PieceDrawing, sa: float) -> List[Item]:
     return items
 
 
-def piece_drawing(panel: Panel, design: Design, options: ExportOptions) -> PieceDrawing:
+def piece_drawing(panel: Panel, design: Design, options: ExportOptions, connectors=None) -> PieceDrawing:
+    """``connectors``: the design's ReconfigurationPlan when the caller has it (built here
+    otherwise), so a set of pieces builds it once."""
     sa = seam_allowance_mm(design, options)
     sewing = np.asarray(panel.corners, float) * 1000.0
     lines = sewing_lines_mm(panel, design)
@@ -369,7 +371,7 @@ def piece_drawing(panel: Panel, design: Design, options: ExportOptions) -> Piece
         role = "notch_AB" if n.shared else f"notch_{n.garment}"
         d.items += [Line(st, role) for st in n.strokes]
     d.items += ticks
-    d.items += connector_items(panel, design, lines)
+    d.items += connector_items(panel, design, lines, connectors)
     d.items += _decorations(d, sa)
     return d
 
@@ -380,4 +382,8 @@ def piece_drawings(design: Design, options: ExportOptions) -> List[PieceDrawing]
 
     if not design.panels:
         raise ReconfigError("the design has no panels yet: fit the panels before exporting.")
-    return [piece_drawing(p, design, options) for p in design.panels]
+    from ..reconfiguration.plan import reconfiguration_plan
+
+    # the connectors of every piece come from one plan: building it is most of a piece's time
+    connectors = reconfiguration_plan(design) if all(g in design.assembly for g in ("A", "B")) else None
+    return [piece_drawing(p, design, options, connectors) for p in design.panels]
