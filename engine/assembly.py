@@ -37,7 +37,7 @@ def _check_regions(design: Design, side: str) -> Dict[int, int]:
     return regions
 
 
-def assembly_plan(design: Design, side: str, check_3d: bool = True) -> AssemblyPlan:
+def assembly_plan(design: Design, side: str) -> AssemblyPlan:
     """Regions, sewing lines, seams and notches of garment ``side`` ("A" or "B")."""
     if side not in ("A", "B"):
         raise ReconfigError(f"garment side must be 'A' or 'B', not {side!r}")
@@ -52,7 +52,7 @@ def assembly_plan(design: Design, side: str, check_3d: bool = True) -> AssemblyP
 
     seams, junctions = garment_seams(side, design.panels, lines, mirrored, length_3d)
     by_panel = {ln.panel: ln for ln in lines}
-    if check_3d and seams:
+    if seams:
         for seam, gap in zip(seams, seam_gaps_3d(design, side, seams, by_panel).values()):
             seam.meet_3d = gap
     plan = AssemblyPlan(garment=side, regions=regions, seams=seams, lines=lines, junctions=junctions)
