@@ -9,7 +9,8 @@ from __future__ import annotations
 import math
 from typing import Optional
 
-from PySide6.QtWidgets import QHeaderView, QTableWidget, QTableWidgetItem, QWidget
+from PySide6.QtCore import QAbstractTableModel, QModelIndex, Qt
+from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QTableView, QWidget
 
 from engine.model import Design
 from engine.report import diagnostics
@@ -145,27 +146,63 @@ def connector_rows(rec: Optional[dict], u) -> list:
     return out
 
 
-class MetricsPanel(QTableWidget):
+class _RowsModel(QAbstractTableModel):
+    """(label, value, tooltip) rows held in Python. A model rather than a QTableWidget: the
+    panel is refilled on every design change, and recreating one QTableWidgetItem per cell
+    each time churned C++ objects with Python owners (a crash seen once under CI's Xvfb)."""
+
+    HEADERS = ("Measure", "Value")
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self._rows: list = []
+
+    def set_rows(self, rows: list) -> None:
+        self.beginResetModel()
+        self._rows = [tuple(str(x) for x in row) for row in rows]
+        self.endResetModel()
+
+    def rows(self) -> list:
+        return list(self._rows)
+
+    def rowCount(self, parent=QModelIndex()) -> int:  # noqa: N802 (Qt's name)
+        return 0 if parent.isValid() else len(self._rows)
+
+    def columnCount(self, parent=QModelIndex()) -> int:  # noqa: N802
+        return 0 if parent.isValid() else 2
+
+    def data(self, index, role=Qt.ItemDataRole.DisplayRole):
+        if not index.isValid() or index.row() >= len(self._rows):
+            return None
+        label, text, tip = self._rows[index.row()]
+        if role == Qt.ItemDataRole.DisplayRole:
+            return (label, text)[index.column()]
+        if role == Qt.ItemDataRole.ToolTipRole:
+            return tip  # on the name and the value alike
+        return None
+
+    def headerData(self, section, orientation, role=Qt.ItemDataRole.DisplayRole):  # noqa: N802
+        if role == Qt.ItemDataRole.DisplayRole and orientation == Qt.Orientation.Horizontal:
+            return self.HEADERS[section]
+        return None
+
+
+class MetricsPanel(QTableView):
     def __init__(self, parent: Optional[QWidget] = None):
-        super().__init__(0, 2, parent)
-        self.setHorizontalHeaderLabels(["Measure", "Value"])
+        super().__init__(parent)
+        self._model = _RowsModel(self)
+        self.setModel(self._model)
         self.horizontalHeader().setSectionResizeMode(0, QHeaderView.ResizeMode.ResizeToContents)
         self.horizontalHeader().setStretchLastSection(True)
         self.verticalHeader().hide()
         self.verticalHeader().setDefaultSectionSize(self.fontMetrics().height() + 6)
-        self.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
+        self.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
 
     def show_design(self, design: Optional[Design], units: Optional[units_module.Units] = None) -> None:
-        data = metric_rows(design, units)
-        self.setRowCount(len(data))
-        for i, (label, text, tip) in enumerate(data):
-            for j, value in enumerate((label, text)):
-                item = QTableWidgetItem(value)
-                item.setToolTip(tip)  # on the name and the value alike
-                self.setItem(i, j, item)
+        self._model.set_rows(metric_rows(design, units))
 
     def values(self) -> dict:
-        return {self.item(i, 0).text(): self.item(i, 1).text() for i in range(self.rowCount())}
+        return {label: text for label, text, _ in self._model.rows()}
 
     def tooltips(self) -> dict:
-        return {self.item(i, 0).text(): self.item(i, 0).toolTip() for i in range(self.rowCount())}
+        return {label: tip for label, _, tip in self._model.rows()}
