@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV) || { bash scripts/system-deps.sh && $(PYTHON) -m venv $(VENV); }
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -e ".[gui,test]"
-	$(PY) -m engine.jit
+	$(PY) -m engine.warm
 	@touch $(STAMP)
 
 venv: $(STAMP)

@@ -21,7 +21,7 @@ import trimesh  # noqa: E402
 
 from engine.mesh import load_garment  # noqa: E402
 from engine.pipeline import run_all  # noqa: E402
-from engine.report import design_report  # noqa: E402
+from engine.measures.report import design_report  # noqa: E402
 
 SAMPLES = ROOT / "resources" / "samples"
 

@@ -25,7 +25,7 @@ sys.path.insert(0, str(ROOT / "bench"))
 
 from table1 import PAIRS, fmt_table  # noqa: E402
 
-from engine.design_io import load_design, save_design  # noqa: E402
+from engine.files.design_io import load_design, save_design  # noqa: E402
 from engine.export import ExportOptions  # noqa: E402
 from engine.export.marker import bottom_left_marker  # noqa: E402
 from engine.export.marker_sparrow import SparrowFailed, marker_problems, nest_sparrow  # noqa: E402

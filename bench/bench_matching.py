@@ -144,7 +144,7 @@ def real_instance(name, path, mesh_a, mesh_b, patches):
     """(segments_a, segments_b, n_a, n_b, settings) of a decomposed real design: the
     design file when present, else decompose the meshes (slow: minutes)."""
     from engine import pipeline
-    from engine.design_io import load_design
+    from engine.files.design_io import load_design
     from engine.model import Settings
 
     if Path(path).exists():

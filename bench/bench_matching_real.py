@@ -52,7 +52,7 @@ def cpu() -> float:
 def load(name: str, fresh_distance: bool):
     """(design, D (na, nb)) of one instance; decomposes and saves the design when absent."""
     from engine import pipeline
-    from engine.design_io import load_design, save_design
+    from engine.files.design_io import load_design, save_design
     from engine.distance import distance_matrix_with_mirror
     from engine.mesh import compare_areas, load_garment, scale_to_area
     from engine.model import Settings
@@ -80,7 +80,7 @@ def load(name: str, fresh_distance: bool):
 
 def pipeline_cost(d, D, path: str, fresh: bool) -> np.ndarray:
     """(na, nb) what pipeline.find_matches minimises: D plus the misfit terms (cached)."""
-    from engine.pipeline import matching_cost
+    from engine.matching.cost import matching_cost
 
     cache = Path(path).with_suffix(".C.npy")
     if cache.exists() and not fresh:

@@ -25,8 +25,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
 
-from engine.assembly import assembly_plan  # noqa: E402
-from engine.metrics import compute_metrics  # noqa: E402
+from engine.assembly.plan import assembly_plan  # noqa: E402
+from engine.measures.metrics import compute_metrics  # noqa: E402
 from engine.model import Design, Garment, Settings  # noqa: E402
 from engine.panels import fit_panel, fit_panels  # noqa: E402
 from engine.panels.energy import PanelEnergy, Target  # noqa: E402
@@ -83,7 +83,7 @@ def main():
 
 def build(name, path_a, path_b, patches, time_limit=30.0):
     from engine import pipeline
-    from engine.design_io import save_design
+    from engine.files.design_io import save_design
     from engine.mesh import compare_areas, load_garment, scale_to_area
 
     ga, gb = load_garment(path_a), load_garment(path_b)
@@ -100,7 +100,7 @@ def table(paths, processes=1):
     import dataclasses
 
     from engine import pipeline
-    from engine.design_io import load_design
+    from engine.files.design_io import load_design
     from engine.panels import fit_panels as fit_all
 
     print(f"{'design':28s} {'panels':>6s} {'R_A':>6s} {'E_rec':>7s} {'E_worn':>7s} {'D_p':>6s} "
@@ -113,10 +113,10 @@ def table(paths, processes=1):
             d.settings, w_gap=defaults.w_gap, fit_iterations=defaults.fit_iterations,
             fit_restarts=defaults.fit_restarts))
         c0, w0 = time.process_time(), time.perf_counter()
-        panels = fit_all(pipeline._pairs(d), d.settings, processes=processes)
+        panels = fit_all([(d.segments_a[m.a], d.segments_b[m.b]) for m in d.matches], d.settings, processes=processes)
         wall = time.perf_counter() - w0
         cpu = time.process_time() - c0 if processes == 1 else sum(p.terms.get("cpu_s", 0.0) for p in panels)
-        m = pipeline.evaluate(pipeline._copy(d, panels=panels)).metrics
+        m = pipeline.evaluate(d.with_changes(panels=panels)).metrics
         n = max(m["panels"], 1)
         print(f"{Path(path).stem:28s} {m['panels']:6d} {m['R_A']:6.3f} {m['E_rec']:7.4f} "
               f"{m.get('E_rec_worn', float('nan')):7.4f} {m['D_p']:6.3f} {cpu:9.1f} {wall:7.1f} {cpu / n:9.2f} "

@@ -23,7 +23,7 @@ sys.path.insert(0, str(ROOT / "bench"))
 
 from table1 import PAIRS, fmt_table  # noqa: E402
 
-from engine.design_io import load_design, save_design  # noqa: E402
+from engine.files.design_io import load_design, save_design  # noqa: E402
 from engine.mesh import compare_areas, load_garment, scale_to_area  # noqa: E402
 from engine.model import Settings  # noqa: E402
 from engine.pipeline import evaluate, run_all  # noqa: E402

@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from engine.model import Garment, PatchLayout, Settings  # noqa: E402
-from engine.segments import coverage, enumerate_segments  # noqa: E402
+from engine.segments.candidates import coverage, enumerate_segments  # noqa: E402
 
 GARMENTS = ROOT.parent / "shared" / "garments"
 SAMPLES = ROOT / "resources" / "samples"
@@ -73,7 +73,7 @@ def layout_for(garment: Garment, k: int, settings: Settings) -> tuple[PatchLayou
 def check_flattenings(g: Garment, layout: PatchLayout, segments) -> None:
     """Warm-started candidates against a cold LSCM + 30 ARAP flattening, and the time of
     flatten_faces on the largest kept segment."""
-    from engine.flatten import flatten_faces, garment_edges
+    from engine.geometry.flatten import flatten_faces, garment_edges
 
     edges = garment_edges(g)
     multi = [s for s in segments if len(s.patches) > 1]
@@ -158,9 +158,9 @@ def match_row(label: str, design, t_seg: float, t_match: float) -> None:
 
 def match_bench(args) -> None:
     """Candidates and matching on one pair, as in `reconfig design`."""
-    from engine.design_io import load_design
+    from engine.files.design_io import load_design
     from engine.mesh import compare_areas, load_garment, scale_to_area
-    from engine.pipeline import _copy, decompose, find_matches, new_design
+    from engine.pipeline import decompose, find_matches, new_design
 
     print(f"{'rows':8s} {'A kept by size 1..6':>22s} {'B kept by size 1..6':>22s} {'covA':>8s} {'covB':>8s} "
           f"{'seg_s':>7s} {'match_s':>7s} {'object':>7s} {'bound':>7s} {'status':>9s} {'pairs':>5s}  pair sizes A-B:count")
@@ -169,7 +169,7 @@ def match_bench(args) -> None:
         cached = load_design(args.design)
         settings = cached.settings
         settings.time_limit = args.time_limit
-        base = _copy(cached, matches=[], decisions=[], panels=[], ip=None)
+        base = cached.with_changes(matches=[], decisions=[], panels=[], ip=None)
         t = time.perf_counter()
         before = find_matches(base)
         match_row("cached", before, float("nan"), time.perf_counter() - t)
@@ -178,7 +178,7 @@ def match_bench(args) -> None:
         for lab, g, lay in (("A", cached.garment_a, cached.layout_a), ("B", cached.garment_b, cached.layout_b)):
             segs[lab] = enumerate_segments(g, lay, settings, garment_label=lab, parallel=not args.serial).segments
         t_seg = time.perf_counter() - t
-        now = _copy(cached, segments_a=segs["A"], segments_b=segs["B"], matches=[], decisions=[], panels=[],
+        now = cached.with_changes(segments_a=segs["A"], segments_b=segs["B"], matches=[], decisions=[], panels=[],
                     distance=None, mirrored=None, ip=None, stale=[])
     else:
         names = args.names or [str(SAMPLES / "skirt.obj"), str(SAMPLES / "crop_top.obj")]

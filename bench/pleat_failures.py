@@ -24,12 +24,12 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from engine.flatten import NotADiskError, flatten_faces, garment_edges  # noqa: E402
+from engine.geometry.flatten import NotADiskError, flatten_faces, garment_edges  # noqa: E402
 from engine.layout import compute_layout  # noqa: E402
 from engine.mesh import load_garment  # noqa: E402
 from engine.model import Settings  # noqa: E402
-from engine.patch_graph import group_faces, patch_adjacency, patch_faces  # noqa: E402
-from engine.segments import _culprit_faces, failure, sharp_fold_edges, sharp_fold_faces  # noqa: E402
+from engine.segments.patch_graph import group_faces, patch_adjacency, patch_faces  # noqa: E402
+from engine.segments.candidates import _culprit_faces, failure, sharp_fold_edges, sharp_fold_faces  # noqa: E402
 
 SAMPLES = ROOT / "resources" / "samples"
 LET_OFF = 0.03  # share of a group's area let off the worst-face tests in the "lenient" count
@@ -46,7 +46,7 @@ def groups_to_try(adjacency, n_patches: int, triples: int = 80, seed: int = 0):
 def lenient_pass(fl, settings: Settings, area: np.ndarray) -> bool:
     """The limits with the worst LET_OFF of the group's area let off the flip and
     compression tests. area: (m,) garment face areas."""
-    from engine.flatten import _is_simple
+    from engine.geometry.flatten import _is_simple
 
     a = area[fl.faces] / area[fl.faces].sum()
     uv = fl.uv[fl.local_faces]

@@ -18,7 +18,7 @@ sys.path.insert(0, str(ROOT))
 from engine.mesh import compare_areas, load_garment, scale_to_area  # noqa: E402
 from engine.model import Settings  # noqa: E402
 from engine.pipeline import run_all  # noqa: E402
-from engine.report import design_report  # noqa: E402
+from engine.measures.report import design_report  # noqa: E402
 
 SHARED = ROOT.parent / "shared" / "garments"
 SAMPLES = ROOT / "resources" / "samples"

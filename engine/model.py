@@ -150,7 +150,7 @@ class Segment:
     patches: Tuple[int, ...]
     flattening: Flattening
     hand_made: bool = False
-    # share of the outline a simple 4/5-sided panel cannot follow (engine.segment_misfit);
+    # share of the outline a simple 4/5-sided panel cannot follow (engine.segments.misfit);
     # None until measured
     misfit: Optional[float] = None
 
@@ -219,7 +219,7 @@ class Panel:
 
 @dataclass
 class SewingLine:
-    """Garment ``garment``'s sewing line on panel ``panel`` (engine.sewing.lines).
+    """Garment ``garment``'s sewing line on panel ``panel`` (engine.assembly.sewing.lines).
 
     The boundary of the panel as placed on its region, intersected with the region (the
     panel grown by a reach inside the seam allowance, so the line follows the garment's
@@ -273,7 +273,7 @@ class SewnSeam:
     # (the fabric does not reach that far; 0 when both lines are the garment's)
     gap: float = 0.0
     # largest distance between the two sides when both are put back on the garment in 3D
-    # (engine.sewing.meet), metres; None until checked
+    # (engine.assembly.sewing.meet), metres; None until checked
     meet_3d: Optional[float] = None
 
 
@@ -320,7 +320,7 @@ class Settings:
     segment_min: int = 1
     segment_max: int = 6
     candidate_cap: int = 300
-    # most multi-patch groups the candidate search flattens (engine.segments), the work
+    # most multi-patch groups the candidate search flattens (engine.segments.candidates), the work
     # budget of step 2; 0: segments.BUDGET_PER_SLOT x candidate_cap. Groups that fail the
     # limits are replaced by the next ones only until it is spent.
     segment_budget: int = 0
@@ -334,7 +334,7 @@ class Settings:
     beta: float = 1.0  # weight of the scale penalty
     allow_mirror: bool = True  # the fabric has no face side: panels may be cut face down
     # weight of the segments' misfit to a simple panel in the matching cost
-    # (pipeline.matching_cost; 0 = the paper's objective, D alone). 7: on the bundled
+    # (matching/cost.py; 0 = the paper's objective, D alone). 7: on the bundled
     # pair 7 panels, R_A 0.955, D_p 1.084, proven in 2.5 s; 10 covers more with more,
     # smaller panels (bundled: 10 panels, R_A 0.963, D_p 1.076) and is harder to prove;
     # 5 and below lets the real pairs' R_A drop under 0.95 (bench/RESULTS.md)
@@ -413,3 +413,15 @@ class Design:
         if layout is None or layout.vertices is None or len(layout.vertices) != len(garment.vertices):
             return garment
         return dataclasses.replace(garment, vertices=np.asarray(layout.vertices, dtype=float))
+
+    def with_changes(self, **changes) -> "Design":
+        """A shallow copy with ``changes``; list fields are copied so edits never alias:
+        every step and edit returns a new design and leaves its input as it was."""
+        out = dataclasses.replace(self, **changes)
+        for name in ("segments_a", "segments_b", "matches", "decisions", "panels", "stale"):
+            if name not in changes:
+                setattr(out, name, list(getattr(out, name)))
+        out.metrics = dict(out.metrics)
+        out.timings_s = dict(out.timings_s)
+        out.assembly = dict(out.assembly)
+        return out

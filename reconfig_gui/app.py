@@ -39,11 +39,11 @@ def warm_kernels_in_background() -> None:
     """
     import subprocess
 
-    from engine.kernel_cache import kernels_cached
+    from engine.kernels.cache import kernels_cached
 
     if kernels_cached():
         return
-    cmd = [sys.executable, "--warm-kernels"] if getattr(sys, "frozen", False) else [sys.executable, "-m", "engine.jit"]
+    cmd = [sys.executable, "--warm-kernels"] if getattr(sys, "frozen", False) else [sys.executable, "-m", "engine.kernels.jit"]
     try:
         subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                          start_new_session=True)
@@ -87,8 +87,8 @@ def start(argv: Optional[List[str]] = None):
 
 def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
-    if args.warm_kernels:  # the frozen app's own way of running engine.jit (see warm_kernels_in_background)
-        from engine.jit import warm
+    if args.warm_kernels:  # the frozen app's own way of running engine.kernels.jit (see warm_kernels_in_background)
+        from engine.warm import warm
 
         warm()
         return 0

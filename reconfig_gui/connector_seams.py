@@ -15,8 +15,8 @@ def connector_seam_paths(design) -> Dict[str, List]:
     has no assembly plans for both garments yet (the panels are not fitted)."""
     if design is None or not all(g in (design.assembly or {}) for g in ("A", "B")) or not design.panels:
         return {}
-    from engine.reconfiguration.classify import classify
-    from engine.reconfiguration.on_garment import seam_paths
+    from engine.assembly.reconfiguration.classify import classify
+    from engine.assembly.reconfiguration.on_garment import seam_paths
 
     try:
         classes = classify(design)

@@ -24,7 +24,7 @@ from typing import Dict, List, Optional, Tuple
 
 from PySide6.QtCore import QObject, Signal
 
-from engine.design_io import load_design, save_design
+from engine.files.design_io import load_design, save_design
 from engine.errors import ReconfigError
 from engine.model import Design
 

@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (QDockWidget, QFileDialog, QLabel, QMainWindow, QM
                                QPushButton, QSplitter, QTabWidget, QToolTip, QUndoView, QWidget)
 
 from engine import pipeline
+from engine import edits
 from engine.errors import OutputError, ReconfigError
 from engine.export import FORMATS, ExportOptions, export_design
 from engine.model import Design, Garment, Settings
@@ -536,7 +537,7 @@ class MainWindow(QMainWindow):
             self.settings = dataclasses.replace(self.settings, **{name: value})
             return
         new_settings = dataclasses.replace(design.settings, **{name: value})
-        new = pipeline.with_settings(design, new_settings)
+        new = edits.with_settings(design, new_settings)
         label = name.replace("_", " ")
         undo.push(self.document, new, f"Set {label} = {value}", merge_key=name)
 
@@ -565,7 +566,7 @@ class MainWindow(QMainWindow):
         label = next((p.label for p in design.panels if p.id == panel_id), str(panel_id))
         self.runner.run(f"Edit panel {label}",
                         self._with_reconstructions(
-                            lambda progress, cancel: pipeline.set_panel_corners(design, panel_id, corners)),
+                            lambda progress, cancel: edits.set_panel_corners(design, panel_id, corners)),
                         self._unwrap(lambda new: undo.push(self.document, new, f"Move corners of panel {label}")))
 
     def _on_refit(self, panel_id: int) -> None:
@@ -574,7 +575,7 @@ class MainWindow(QMainWindow):
             return
         label = next((p.label for p in design.panels if p.id == panel_id), str(panel_id))
         self.runner.run(f"Refit panel {label}",
-                        self._with_reconstructions(lambda progress, cancel: pipeline.refit_panel(design, panel_id)),
+                        self._with_reconstructions(lambda progress, cancel: edits.refit_panel(design, panel_id)),
                         self._unwrap(lambda new: undo.push(self.document, new, f"Refit panel {label}")))
 
     def _on_face_picked(self, side: str, face: int, key: int) -> None:
@@ -670,7 +671,7 @@ class MainWindow(QMainWindow):
 
         def job(progress, cancel):
             progress(None, f"flattening patches {', '.join(map(str, patches))} of garment {side}")
-            return pipeline.add_hand_segment(design, side, patches)
+            return edits.add_hand_segment(design, side, patches)
 
         def done(new: Design) -> None:
             segs = scene.segments(new, side)
@@ -928,7 +929,7 @@ class MainWindow(QMainWindow):
         return bool(path) and self.save_session_to(path)
 
     def save_session_to(self, path: str) -> bool:
-        from engine.output_paths import check_output_file
+        from engine.files.output_paths import check_output_file
 
         try:
             check_output_file(path, "the design")
@@ -1014,7 +1015,7 @@ class MainWindow(QMainWindow):
         if not paths:
             self.statusBar().showMessage("Nothing to export: no format chosen.", 5000)
             return
-        from engine.output_paths import check_output_file, check_output_folder
+        from engine.files.output_paths import check_output_file, check_output_folder
 
         try:  # before the worker starts: a bad folder is told at once, not as a failed job
             check_output_folder(folder, "the export folder")

@@ -13,7 +13,7 @@ from PySide6.QtCore import QAbstractTableModel, QModelIndex, Qt
 from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QTableView, QWidget
 
 from engine.model import Design
-from engine.report import diagnostics
+from engine.measures.report import diagnostics
 
 from . import units as units_module
 

@@ -1,5 +1,5 @@
 """The shared panels in 2D: each panel, garment A's and garment B's sewing lines on it
-(engine.sewing.lines; the regions' outlines as placed when the design has no assembly
+(engine.assembly.sewing.lines; the regions' outlines as placed when the design has no assembly
 plans yet), its label and grainline. Hovering a seam's stretch shows its two lengths and
 lights up the panel it is sewn to. Drag a corner to edit a panel.
 
@@ -129,7 +129,7 @@ class CornerHandle(QGraphicsEllipseItem):
 def stretch_points(points: np.ndarray, start: float, length: float, step: float = 0.005) -> np.ndarray:
     """(n, 2) scene points along a closed line (metres, panel coordinates) from arc
     length ``start`` for ``length``."""
-    from engine.polyline import points_at
+    from engine.geometry.polyline import points_at
 
     n = max(2, int(np.ceil(length / step)) + 1)
     return to_scene(points_at(np.asarray(points, float), start + np.linspace(0.0, 1.0, n) * length))

@@ -15,6 +15,7 @@ from typing import Dict, List, Optional, Tuple
 import numpy as np
 
 from engine import pipeline
+from engine import edits
 from engine.model import PROPOSED, REJECTED, Design
 
 from . import colors
@@ -228,4 +229,4 @@ def available_modes(design: Optional[Design]) -> List[str]:
 
 def with_decision(design: Design, a: int, b: int, status: str) -> Design:
     """The design with the decision on (a, b) recorded (the engine validates it)."""
-    return pipeline.set_decision(design, a, b, status)
+    return edits.set_decision(design, a, b, status)

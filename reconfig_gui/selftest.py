@@ -5,7 +5,7 @@ main window, opening the bundled garment pair), runs Decompose, Find matches and
 panels through the window's own step actions (the same engine calls, worker thread and
 progress path a designer uses) with small settings, checks that both viewports really
 drew and that pymeshlab's repair filters load, saves the design with
-``engine.design_io.save_design`` into a temporary folder, reads it back and compares.
+``engine.files.design_io.save_design`` into a temporary folder, reads it back and compares.
 Prints a short summary; returns 0 on success, 1 on any failure (message on stderr). A
 watchdog ends the process (exit 3) after RECONFIG_SELFTEST_TIMEOUT seconds (300).
 
@@ -110,7 +110,7 @@ def _run(args, tmp: Path) -> str:
     from PySide6.QtCore import QSettings
     from PySide6.QtWidgets import QApplication
 
-    from engine.design_io import load_design, save_design
+    from engine.files.design_io import load_design, save_design
 
     from . import app as app_module
     from . import steps

@@ -14,7 +14,7 @@ from typing import Callable, Optional
 
 from PySide6.QtCore import QObject, QStandardPaths, QTimer, Signal
 
-from engine.design_io import load_design, save_design
+from engine.files.design_io import load_design, save_design
 from engine.model import Design
 
 FILE_FILTER = "Reconfig design (*.json);;All files (*)"

@@ -14,7 +14,7 @@ from PySide6.QtWidgets import (QCheckBox, QDoubleSpinBox, QFormLayout, QGroupBox
                                QSpinBox, QVBoxLayout, QWidget)
 
 from engine.model import Settings
-from engine.segments import BUDGET_PER_SLOT
+from engine.segments.candidates import BUDGET_PER_SLOT
 
 from . import steps
 from . import units as units_module

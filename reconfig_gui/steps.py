@@ -1,6 +1,6 @@
 """The method's steps, which settings each one reads, and when a step can run.
 
-Staleness itself is the engine's: ``pipeline.with_settings`` records in
+Staleness itself is the engine's: ``edits.with_settings`` records in
 ``Design.stale`` which results predate a settings change.
 """
 
@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import Dict, Optional
 
 from engine import pipeline
+from engine import edits
 from engine.model import Design
 from engine.pipeline import STEP_SETTINGS
 

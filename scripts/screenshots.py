@@ -117,7 +117,7 @@ def shot_hand_made_and_export(app, w, shot, wait, out: Path) -> None:
     import numpy as np
     from PySide6.QtCore import QTimer
 
-    from engine.patch_graph import patch_adjacency
+    from engine.segments.patch_graph import patch_adjacency
     from reconfig_gui import scene
 
     d = w.document.design

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from shapely.geometry import LineString, Polygon
 
-from engine.assembly import assembly_plan
+from engine.assembly.plan import assembly_plan
 from engine.model import Design, Panel, Placement
-from engine.polyline import arc_lengths, point_at
-from engine.sewing.meet import to_garment
+from engine.geometry.polyline import arc_lengths, point_at
+from engine.assembly.sewing.meet import to_garment
 from test_panels_meshes import split_sheet
 
 W, H = 0.4, 0.6

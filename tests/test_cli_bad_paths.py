@@ -120,7 +120,7 @@ def test_design_refuses_a_file_as_its_folder(tmp_path):
 
 @pytest.fixture
 def design_file(tmp_path):
-    from engine.design_io import save_design
+    from engine.files.design_io import save_design
     from export_fixtures import make_small_design
 
     path = tmp_path / "design.json"
@@ -152,7 +152,7 @@ def test_match_layout_segments_and_samples_refuse_bad_outputs_before_computing(t
 
 def test_a_good_output_path_is_left_as_it_was(tmp_path):
     # the check makes and removes a probe file: the folder is empty afterwards
-    from engine.output_paths import check_output_file, check_output_folder
+    from engine.files.output_paths import check_output_file, check_output_folder
 
     check_output_file(tmp_path / "a.json")
     check_output_folder(tmp_path / "new" / "deeper")

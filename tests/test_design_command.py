@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from engine.cli import main
-from engine.design_io import design_to_dict, load_design
-from engine.jsonio import to_jsonable
-from engine.report import DIAGNOSTIC_KEYS, IP_KEYS, METRIC_KEYS, TIMING_KEYS
+from engine.files.design_io import design_to_dict, load_design
+from engine.files.jsonio import to_jsonable
+from engine.measures.report import DIAGNOSTIC_KEYS, IP_KEYS, METRIC_KEYS, TIMING_KEYS
 
 SMALL = ["--patches-a", "8", "--patches-b", "8", "--segment-max", "3", "--cap", "40", "--time-limit", "10"]
 
@@ -88,7 +88,7 @@ def test_impossible_settings_exit_2(tmp_path, capsys):
 
 
 def test_report_seam_figures_agree_with_the_assembly_plans(design_out):
-    from engine.sewing.seams import within_ease
+    from engine.assembly.sewing.seams import within_ease
 
     rep = json.loads((design_out / "report.json").read_text())
     design = load_design(design_out / "design.json")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from engine.cli import main
-from engine.design_io import save_design
+from engine.files.design_io import save_design
 from export_fixtures import make_small_design
 from export_pdfcheck import read, squares
 

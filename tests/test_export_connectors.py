@@ -14,7 +14,7 @@ import pytest
 from engine.export import ExportOptions, export_design
 from engine.export.pieces import piece_drawings
 from engine.export.scene import STYLES, Line, Text
-from engine.reconfiguration.plan import reconfiguration_plan
+from engine.assembly.reconfiguration.plan import reconfiguration_plan
 from export_fixtures import make_design
 from export_pdfcheck import PT_PER_MM, page_paths, read
 from test_reconfiguration import H, _sheet_switching
@@ -72,7 +72,7 @@ def test_the_pdf_sheet_prints_the_zipper_stops_at_true_scale(tmp_path):
 
 
 def test_snaps_are_drawn_one_circle_each_at_the_pitch():
-    from engine.reconfiguration.connectors import SNAP_TAPE, ConnectorTable
+    from engine.assembly.reconfiguration.connectors import SNAP_TAPE, ConnectorTable
     import engine.export.connector_marks as marks
 
     d = _sheet_switching()

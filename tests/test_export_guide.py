@@ -10,11 +10,11 @@ import re
 import numpy as np
 
 from engine.cli import main
-from engine.design_io import save_design
+from engine.files.design_io import save_design
 from engine.export import ExportOptions, export_design
 from engine.export.guide_pdf import CLOSE_RGB, OPEN_RGB
-from engine.reconfiguration.plan import reconfiguration_plan
-from engine.reconfiguration.steps import OPEN
+from engine.assembly.reconfiguration.plan import reconfiguration_plan
+from engine.assembly.reconfiguration.steps import OPEN
 from export_fixtures import make_design, make_small_design
 from export_pdfcheck import read
 from test_reconfiguration import _sheet_switching
@@ -94,7 +94,7 @@ def test_the_command_line_writes_the_guide(tmp_path, capsys):
 
 def test_each_connector_type_is_named_in_the_tailors_words():
     from engine.export.guide_pdf import step_text
-    from engine.reconfiguration.connectors import ConnectorTable, SNAP_TAPE
+    from engine.assembly.reconfiguration.connectors import ConnectorTable, SNAP_TAPE
 
     d = _sheet_switching()
     plan = reconfiguration_plan(d, ConnectorTable(zipper_min=0.7))

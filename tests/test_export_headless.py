@@ -15,7 +15,7 @@ sys.meta_path.insert(0, Block())
 import engine.export
 for m in pkgutil.walk_packages(engine.export.__path__, 'engine.export.'):
     importlib.import_module(m.name)
-import engine.commands.export
+import engine.cli.commands.export
 print('ok')
 """
 

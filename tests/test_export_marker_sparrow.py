@@ -13,7 +13,7 @@ import pytest
 from shapely.geometry import MultiPoint, Polygon
 
 from engine.cli import main
-from engine.design_io import save_design
+from engine.files.design_io import save_design
 from engine.errors import Cancelled, SettingsError
 from engine.export import ExportOptions
 from engine.export import marker_sparrow

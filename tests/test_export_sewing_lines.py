@@ -8,7 +8,7 @@ import subprocess
 import numpy as np
 from shapely.geometry import Polygon
 
-from engine.assembly import assembly_plan
+from engine.assembly.plan import assembly_plan
 from engine.export import ExportOptions, export_design
 from engine.export.pieces import piece_drawings
 from engine.model import Design, Garment, Panel, Placement

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from engine.flatten import NotADiskError, flatten_faces, union_warm_start
+from engine.geometry.flatten import NotADiskError, flatten_faces, union_warm_start
 from engine.model import FREE_EDGE, Garment
 
 

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from engine.flatten import flatten_faces
+from engine.geometry.flatten import flatten_faces
 from engine.model import Garment
 
 

@@ -6,7 +6,7 @@ import pytest
 pytest.importorskip("pyvistaqt")
 
 from engine.export import FORMATS  # noqa: E402
-from engine.reconfiguration.measures import reconfiguration_measures  # noqa: E402
+from engine.assembly.reconfiguration.measures import reconfiguration_measures  # noqa: E402
 from export_pdfcheck import read  # noqa: E402
 from test_reconfiguration import _sheet_same_in_both, _sheet_switching  # noqa: E402
 

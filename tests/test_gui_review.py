@@ -211,7 +211,7 @@ def test_reconstruction_mode_and_export(window, qtbot, tmp_path):
 
 
 def test_recovery_file_is_offered_at_start(make_window, tmp_path, monkeypatch):
-    from engine.design_io import save_design
+    from engine.files.design_io import save_design
 
     save_design(tube_design(n_matches=3), tmp_path / "recovery" / "recovery-design.json")
     monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Open)
@@ -415,7 +415,7 @@ def test_the_undo_history_is_saved_with_the_design_and_offered_after_reopening(m
     w.act_redo.trigger()
     assert not w.document.is_dirty()
     # A design file written again elsewhere (here: by hand) has lost its history: not offered.
-    from engine.design_io import save_design
+    from engine.files.design_io import save_design
 
     save_design(tube_design(n_matches=3), path)
     assert history.count(str(path)) == 0
@@ -428,7 +428,7 @@ def test_a_second_save_writes_only_the_new_steps_of_the_history(tmp_path, monkey
 
     designs = [tube_design(n_matches=k) for k in (1, 2, 3)]
     path = tmp_path / "d.json"
-    from engine.design_io import save_design
+    from engine.files.design_io import save_design
 
     save_design(designs[2], path)
     history.save(str(path), [("one", designs[0])])

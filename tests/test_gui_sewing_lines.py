@@ -9,7 +9,7 @@ pytest.importorskip("pyvistaqt")
 from PySide6.QtCore import QPoint  # noqa: E402
 from PySide6.QtGui import QColor  # noqa: E402
 
-from engine.assembly import assembly_plan  # noqa: E402
+from engine.assembly.plan import assembly_plan  # noqa: E402
 from reconfig_gui import colors, scene  # noqa: E402
 from reconfig_gui.panel_canvas import SeamItem  # noqa: E402
 from test_assembly import _design  # noqa: E402
@@ -73,7 +73,7 @@ def test_hovering_a_seam_lights_its_two_panels_in_that_garments_view(shared_wind
 
 
 def test_metrics_panel_shows_the_seam_figures_in_plain_words(shared_window, qtbot):
-    from engine.sewing.measures import seam_measures
+    from engine.assembly.sewing.measures import seam_measures
 
     w = shared_window
     qtbot.waitUntil(lambda: not w.runner.busy())

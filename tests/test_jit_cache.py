@@ -1,4 +1,4 @@
-"""The engine's compiled kernels: `python -m engine.jit` (run by make after installing,
+"""The engine's compiled kernels: `python -m engine.warm` (run by make after installing,
 and by the window in the background) fills numba's disk cache, and later processes load
 them from it instead of compiling again."""
 
@@ -21,9 +21,9 @@ def _run(code_or_module, cache, module=False):
 
 
 def test_warming_fills_the_cache_and_the_next_process_loads_it(tmp_path):
-    probe = "from engine.kernel_cache import kernels_cached; print(kernels_cached())"
+    probe = "from engine.kernels.cache import kernels_cached; print(kernels_cached())"
     assert _run(probe, tmp_path)[0].strip() == "False"
-    _, cold = _run("engine.jit", tmp_path, module=True)
+    _, cold = _run("engine.warm", tmp_path, module=True)
     assert _run(probe, tmp_path)[0].strip() == "True"
-    _, warm = _run("engine.jit", tmp_path, module=True)
+    _, warm = _run("engine.warm", tmp_path, module=True)
     assert warm < cold  # loaded, not compiled again (measured: ~1 s against 9-15 s)

@@ -1,11 +1,11 @@
-"""engine.jit's kernel thread pool and forking: the pool is stopped before a fork only
+"""engine.kernels.jit's kernel thread pool and forking: the pool is stopped before a fork only
 when nothing else could be using it, and comes back for the next parallel call."""
 
 import threading
 
 import numpy as np
 
-from engine import jit
+from engine.kernels import jit
 
 
 def _fill(out):

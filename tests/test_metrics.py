@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from engine.metrics import chamfer, compute_metrics, relative_area_difference, sample_surface
+from engine.measures.metrics import chamfer, compute_metrics, relative_area_difference, sample_surface
 from engine.model import Design, Panel, Placement
 from test_panels_meshes import flat_sheet, make_segment
 

@@ -6,7 +6,7 @@ import pytest
 from engine.errors import Cancelled
 from engine.model import Settings
 from engine.panels import fit_panels
-from engine.panels.shape import signed_area
+from engine.geometry.polygon import signed_area
 from engine.progress import CancelToken
 from test_panels_meshes import polygon_segment
 

@@ -4,7 +4,8 @@ import pytest
 from engine.model import Settings
 from engine.panels.energy import PanelEnergy, Target
 from engine.panels.fit import fit_panel, oriented_box, split_longest
-from engine.panels.shape import edge_lengths, is_simple, signed_area
+from engine.geometry.polygon import signed_area
+from engine.panels.shape import edge_lengths, is_simple
 from test_panels_meshes import polygon_segment
 
 RECT = np.array([[0, 0], [0.4, 0], [0.4, 0.6], [0, 0.6]])

@@ -6,7 +6,7 @@ from engine.model import Settings
 from engine.panels import fit_panel
 from engine.panels.gap_weights import region_gap_weights
 from engine.panels.oversize import PanelShares, choose_lean, panel_shares
-from engine.panels.shape import signed_area
+from engine.geometry.polygon import signed_area
 from test_panels_meshes import polygon_segment
 
 

@@ -1,7 +1,9 @@
 import numpy as np
 import pytest
 
-from engine.panels.shape import canonical_order, ensure_ccw, is_simple, problems, signed_area, validity_penalty
+from engine.geometry.polygon import ensure_ccw, signed_area
+
+from engine.panels.shape import canonical_order, is_simple, problems, validity_penalty
 from engine.panels.turning import TurningTarget, turning_cells, turning_distance
 
 SQUARE = np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]])

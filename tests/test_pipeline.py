@@ -6,7 +6,10 @@ import dataclasses
 import numpy as np
 import pytest
 
+from engine import edits as E
 from engine import pipeline as P
+from engine.matching.cost import matching_cost
+from engine.matching.decisions import decision_map
 from engine.errors import DecisionError, SettingsError
 from engine.mesh import load_garment
 from engine.model import ACCEPTED, LOCKED, REJECTED, Settings
@@ -35,34 +38,34 @@ def test_steps_never_mutate_their_input(decomposed, matched):
 
 def test_decisions_are_honoured_and_contradictions_refused(matched):
     first, second = matched.matches[0], matched.matches[1]
-    d = P.set_decision(matched, first.a, first.b, ACCEPTED)
-    d = P.set_decision(d, second.a, second.b, REJECTED)
-    assert P.decision_map(d) == {(first.a, first.b): ACCEPTED, (second.a, second.b): REJECTED}
-    assert P.decision_map(matched) == {}  # the old design is untouched
+    d = E.set_decision(matched, first.a, first.b, ACCEPTED)
+    d = E.set_decision(d, second.a, second.b, REJECTED)
+    assert decision_map(d.decisions) == {(first.a, first.b): ACCEPTED, (second.a, second.b): REJECTED}
+    assert decision_map(matched.decisions) == {}  # the old design is untouched
     again = P.find_matches(d)
     pairs = {(m.a, m.b) for m in again.matches}
     assert (first.a, first.b) in pairs and (second.a, second.b) not in pairs
     # accepting a second pair that shares a patch of A with an accepted one is refused
     other = next(j for j in range(len(matched.segments_b)) if j != first.b)
-    clash = P.set_decision(d, first.a, other, ACCEPTED)
+    clash = E.set_decision(d, first.a, other, ACCEPTED)
     with pytest.raises(DecisionError):
         P.find_matches(clash)
 
 
 def test_lock_marks_the_panel_and_clear_removes_the_decision(matched):
     m = matched.matches[0]
-    d = P.set_decision(matched, m.a, m.b, LOCKED)
-    assert P.decision_map(d)[(m.a, m.b)] == LOCKED
-    d = P.set_decision(d, m.a, m.b, "proposed")
-    assert P.decision_map(d) == {}
+    d = E.set_decision(matched, m.a, m.b, LOCKED)
+    assert decision_map(d.decisions)[(m.a, m.b)] == LOCKED
+    d = E.set_decision(d, m.a, m.b, "proposed")
+    assert decision_map(d.decisions) == {}
     with pytest.raises(DecisionError):
-        P.set_decision(matched, 10_000, 0, ACCEPTED)
+        E.set_decision(matched, 10_000, 0, ACCEPTED)
 
 
 def test_settings_change_marks_later_steps_stale(matched):
-    d = P.with_settings(matched, dataclasses.replace(matched.settings, beta=2.0))
+    d = E.with_settings(matched, dataclasses.replace(matched.settings, beta=2.0))
     assert d.stale == ["match", "fit"]
-    d = P.with_settings(matched, dataclasses.replace(matched.settings, patches_a=9))
+    d = E.with_settings(matched, dataclasses.replace(matched.settings, patches_a=9))
     assert d.stale[0] == "decompose"
     assert matched.stale == []
 
@@ -76,7 +79,7 @@ def test_hand_made_segment_joins_the_candidates(matched):
     while len(group) < 3:
         group.append(min(p for q in group for p in nb[q] if p not in group))
     assert tuple(sorted(group)) not in existing
-    d = P.add_hand_segment(matched, "A", group)
+    d = E.add_hand_segment(matched, "A", group)
     seg = d.segments_a[-1]
     assert seg.hand_made and tuple(seg.patches) == tuple(sorted(group))
     assert d.distance.shape == (len(d.segments_a), len(d.segments_b))
@@ -84,19 +87,19 @@ def test_hand_made_segment_joins_the_candidates(matched):
     assert len(matched.segments_a) == len(d.segments_a) - 1
     with pytest.raises(SettingsError, match="not connected"):
         far = max(range(layout.n_patches), key=lambda p: 0 if p in nb[0] or p == 0 else p)
-        P.add_hand_segment(matched, "A", [0, far])
+        E.add_hand_segment(matched, "A", [0, far])
 
 
 def test_the_matching_cost_adds_the_misfits_to_d_and_the_matches_report_d(matched):
     D = matched.distance
     assert all(s.misfit is not None and 0.0 <= s.misfit <= 1.0 for s in matched.segments_a + matched.segments_b)
     paper = dataclasses.replace(matched, settings=dataclasses.replace(matched.settings, w_misfit=0.0))
-    assert P.matching_cost(paper, D) is D
-    cost = P.matching_cost(matched, D)
+    assert matching_cost(paper, D) is D
+    cost = matching_cost(matched, D)
     assert cost.shape == D.shape and (cost >= D).all() and (cost > D).any()
     heavier = dataclasses.replace(matched, settings=dataclasses.replace(matched.settings,
                                                                        w_misfit=2.0 * matched.settings.w_misfit))
-    np.testing.assert_allclose(P.matching_cost(heavier, D) - D, 2.0 * (cost - D))
+    np.testing.assert_allclose(matching_cost(heavier, D) - D, 2.0 * (cost - D))
     for m in matched.matches:
         assert m.distance == pytest.approx(D[m.a, m.b])
 
@@ -126,14 +129,14 @@ def test_evaluate_keeps_its_reconstructions_for_the_same_design_only(decomposed)
 
 
 def test_panels_are_refitted_leaner_only_above_the_oversize_limit(matched):
-    free = P.fit_panels(P.with_settings(matched, dataclasses.replace(matched.settings, max_oversize=10.0)))
+    free = P.fit_panels(E.with_settings(matched, dataclasses.replace(matched.settings, max_oversize=10.0)))
     d_p = free.metrics["D_p"]
     assert d_p > 1.0
     # a limit the free fit meets changes nothing
-    loose = P.fit_panels(P.with_settings(matched, dataclasses.replace(matched.settings, max_oversize=d_p - 1 + 0.01)))
+    loose = P.fit_panels(E.with_settings(matched, dataclasses.replace(matched.settings, max_oversize=d_p - 1 + 0.01)))
     assert all(np.array_equal(p.corners, q.corners) for p, q in zip(free.panels, loose.panels))
     # a limit it misses: leaner panels, less oversize, at most a little less coverage
-    tight = P.fit_panels(P.with_settings(matched, dataclasses.replace(matched.settings, max_oversize=0.0)))
+    tight = P.fit_panels(E.with_settings(matched, dataclasses.replace(matched.settings, max_oversize=0.0)))
     assert tight.metrics["D_p"] < d_p - 0.01
     assert tight.metrics["R_A"] <= free.metrics["R_A"] + 1e-3
     assert sorted(p.label for p in tight.panels) == sorted(p.label for p in free.panels)

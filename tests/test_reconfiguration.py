@@ -10,17 +10,16 @@ import dataclasses
 import numpy as np
 import pytest
 
-from engine.assembly import assembly_plan
-from engine.reconfiguration.classify import FINISHED, HEM, PERMANENT, SWITCHING
-from engine.reconfiguration.connectors import (
-    DEFAULT_TABLE, HOOK, SNAP_TAPE, SNAPS, ZIPPER, ConnectorTable, bill_of_materials, choose, offsets,
-)
-from engine.reconfiguration.geometry import line_points
-from engine.reconfiguration.measures import plan_measures
-from engine.reconfiguration.plan import reconfiguration_plan
-from engine.reconfiguration.steps import CLOSE, OPEN, closed_set, replay
-from engine.polyline import arc_lengths
-from engine.sewing.meet import to_garment
+from engine.assembly.plan import assembly_plan
+from engine.assembly.reconfiguration.classify import FINISHED, HEM, PERMANENT, SWITCHING
+from engine.assembly.reconfiguration.connectors import (
+    DEFAULT_TABLE, HOOK, SNAP_TAPE, SNAPS, ZIPPER, ConnectorTable, bill_of_materials, choose, offsets)
+from engine.assembly.reconfiguration.geometry import line_points
+from engine.assembly.reconfiguration.measures import plan_measures
+from engine.assembly.reconfiguration.plan import reconfiguration_plan
+from engine.assembly.reconfiguration.steps import CLOSE, OPEN, closed_set, replay
+from engine.geometry.polyline import arc_lengths
+from engine.assembly.sewing.meet import to_garment
 from export_fixtures import make_design
 from test_assembly import H, W, _design
 
@@ -81,7 +80,7 @@ def test_a_seam_moved_to_other_edges_switches_and_leaves_finished_edges():
 
 
 def test_the_seven_panels_share_one_seam_and_switch_the_rest():
-    from engine.reconfiguration.measures import neighbours_kept
+    from engine.assembly.reconfiguration.measures import neighbours_kept
 
     # A and B sew 17 different pairs of panels, 5 of them in both (1-3, 2-4, 5-6, 6-7, 5-7),
     # but only 2-4 along the same edges
@@ -134,7 +133,7 @@ def test_matching_halves_meet_on_the_garment(case):
     lands where the matching mark of the other half does."""
     d = CASES[case]()
     plan = reconfiguration_plan(d)
-    from engine.polyline import point_at
+    from engine.geometry.polyline import point_at
 
     for c in plan.connectors:
         segs = d.segments_a if c.garment == "A" else d.segments_b
@@ -213,7 +212,7 @@ def test_evaluate_puts_the_figures_in_report_json():
     import json
 
     from engine.pipeline import evaluate
-    from engine.report import design_report
+    from engine.measures.report import design_report
 
     rec = design_report(evaluate(_design()))["metrics"]["reconfiguration"]
     rec = json.loads(json.dumps(rec))  # plain JSON, as report.json holds it

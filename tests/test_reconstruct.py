@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from engine.metrics import reconstruction_error
+from engine.measures.metrics import reconstruction_error
 from engine.model import Panel, Placement
-from engine.reconstruct import lift, reconstruct_garment, triangulate_polygon
+from engine.panels.reconstruct import lift, reconstruct_garment, triangulate_polygon
 from test_panels_meshes import cylinder_strip, make_segment
 
 R, ANGLE, H = 0.2, 1.5, 0.5
@@ -76,7 +76,7 @@ def test_a_misplaced_panel_has_a_larger_error():
 def test_fitted_panel_rebuilds_two_bent_strips():
     """Two strips of different cylinders with the same unrolled shape: one fitted panel
     rebuilds both (fit -> placement -> reconstruction -> measures)."""
-    from engine.metrics import compute_metrics
+    from engine.measures.metrics import compute_metrics
     from engine.model import Design, Settings
     from engine.panels import fit_panel
 

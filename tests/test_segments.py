@@ -8,9 +8,9 @@ import pytest
 
 from engine.errors import Cancelled, SettingsError
 from engine.model import FREE_EDGE, Garment, PatchLayout, Settings
-from engine.patch_graph import connected_groups, count_groups, is_connected, patch_adjacency, patch_faces
+from engine.segments.patch_graph import connected_groups, count_groups, is_connected, patch_adjacency, patch_faces
 from engine.progress import CancelToken
-from engine.segments import enumerate_segments
+from engine.segments.candidates import enumerate_segments
 
 # Connected vertex subsets of the 3x3 grid graph by size (polyominoes fitting in 3x3;
 # checked below by brute force too).
@@ -143,9 +143,9 @@ def test_enumeration_is_deterministic_and_cancellable():
 
 
 def test_parallel_from_a_worker_thread_matches_serial(monkeypatch):
-    import engine.segments
+    import engine.segments.candidates
 
-    monkeypatch.setattr(engine.segments, "POOL_MIN_SECONDS", 0.0)  # small work: force the pool
+    monkeypatch.setattr(engine.segments.candidates, "POOL_MIN_SECONDS", 0.0)  # small work: force the pool
     g, layout = grid_garment(cells=4, bend=1.0)
     s = Settings(segment_max=3, candidate_cap=60)
     serial = enumerate_segments(g, layout, s, parallel=False)
@@ -160,9 +160,9 @@ def test_parallel_from_a_worker_thread_matches_serial(monkeypatch):
 
 
 def test_too_many_groups_lower_the_largest_size(monkeypatch):
-    import engine.segments
+    import engine.segments.candidates
 
-    monkeypatch.setattr(engine.segments, "GROUP_BUDGET", 30)  # 3x3 grid: 43 groups up to 3, 21 up to 2
+    monkeypatch.setattr(engine.segments.candidates, "GROUP_BUDGET", 30)  # 3x3 grid: 43 groups up to 3, 21 up to 2
     g, layout = grid_garment()
     res = enumerate_segments(g, layout, Settings(segment_max=4, candidate_cap=1000), parallel=False)
     assert res.stats["max_size"] == 2 and res.stats["max_size_asked"] == 4
@@ -172,7 +172,7 @@ def test_too_many_groups_lower_the_largest_size(monkeypatch):
 
 
 def test_group_table_measures_match_the_faces():
-    from engine.patch_graph import group_faces, group_table
+    from engine.segments.patch_graph import group_faces, group_table
 
     g, layout = grid_garment(cells=3, quads_per_cell=2)
     adj = patch_adjacency(g, layout.face_patch)
@@ -200,7 +200,7 @@ def test_group_table_measures_match_the_faces():
 
 def test_rings_have_euler_characteristic_zero():
     import tests.test_flatten as tf
-    from engine.patch_graph import group_table
+    from engine.segments.patch_graph import group_table
 
     tube = tf.cylinder(nu=16, nv=2, closed=True)
     c = tube.vertices[tube.faces].mean(axis=1)
@@ -215,7 +215,7 @@ def test_rings_have_euler_characteristic_zero():
 
 
 def test_quotas_split_evenly_and_pass_on_what_a_size_cannot_use():
-    from engine.segments import _quotas
+    from engine.segments.candidates import _quotas
 
     assert _quotas(50, {2: 100, 3: 100}) == {2: 25, 3: 25}
     assert _quotas(50, {2: 5, 3: 100, 4: 100}) == {2: 5, 3: 22, 4: 23}
@@ -252,8 +252,8 @@ def test_a_tight_cap_spreads_candidates_over_every_patch_and_size():
 
 
 def test_partitions_are_disjoint_and_deterministic():
-    from engine.patch_graph import group_table
-    from engine.segments import _group_scores, _partitions
+    from engine.segments.patch_graph import group_table
+    from engine.segments.candidates import _group_scores, _partitions
 
     g, layout = grid_garment(cells=4, quads_per_cell=2, bend=1.0)
     adj = patch_adjacency(g, layout.face_patch)
@@ -271,7 +271,7 @@ def test_partitions_are_disjoint_and_deterministic():
 
 def _counting_flattener(monkeypatch):
     """Count the real flattenings of a serial enumeration: [number of calls so far]."""
-    import engine.segments as S
+    import engine.segments.candidates as S
 
     calls = [0]
     real = S.flatten_faces
@@ -308,7 +308,7 @@ def test_search_stops_at_its_budget_and_progress_tells_the_truth(monkeypatch):
 
 
 def test_default_budget_is_a_multiple_of_the_cap_and_unreached_on_a_flat_sheet(monkeypatch):
-    from engine.segments import BUDGET_PER_SLOT, search_budget
+    from engine.segments.candidates import BUDGET_PER_SLOT, search_budget
 
     assert search_budget(Settings(candidate_cap=100)) == BUDGET_PER_SLOT * 100
     assert search_budget(Settings(candidate_cap=100, segment_budget=7)) == 7
@@ -342,7 +342,7 @@ def test_pleated_skirt_search_stays_within_budget_and_says_why(monkeypatch, samp
 
 def test_the_shortfall_reaches_the_report_and_the_windows_measures():
     from engine.model import Design
-    from engine.report import design_report
+    from engine.measures.report import design_report
 
     g, layout = grid_garment(cells=4, bend=3.0)
     res = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=40, max_distortion=1e-4,

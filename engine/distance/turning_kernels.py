@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..jit import in_parallel, njit
+from ..kernels.jit import in_parallel, njit
 
 
 @njit

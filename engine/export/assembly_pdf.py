@@ -17,10 +17,10 @@ from reportlab.pdfgen.canvas import Canvas
 
 from ..errors import ReconfigError
 from ..model import Design, SeamStretch
-from ..polyline import points_at, project
-from ..sewing.lines import line_of
-from ..sewing.meet import MEET_TOLERANCE
-from ..sewing.seams import within_ease
+from ..geometry.polyline import points_at, project
+from ..assembly.sewing.lines import line_of
+from ..assembly.sewing.meet import MEET_TOLERANCE
+from ..assembly.sewing.seams import within_ease
 from .edges import edge_letter, edge_lengths, edges_of_stretch
 from .options import ExportOptions, ExportResult, Reconstruction
 from .render import render_garment
@@ -171,7 +171,7 @@ def _garment_page(c: Canvas, design: Design, garment: str, options: ExportOption
 def _bill_page(c: Canvas, design: Design) -> int:
     """The connectors' bill of materials and where each one goes; returns the count of
     connectors listed (0: none, no page drawn)."""
-    from ..reconfiguration.plan import reconfiguration_plan
+    from ..assembly.reconfiguration.plan import reconfiguration_plan
     from .bill import connector_rows, draw_buy_list, draw_heading, summary
 
     if not all(g in design.assembly for g in ("A", "B")):

@@ -1,13 +1,13 @@
 """The connectors' bill of materials and placement list in the tailor's words, for the
-assembly sheets and the reconfiguration guide (engine.reconfiguration)."""
+assembly sheets and the reconfiguration guide (engine.assembly.reconfiguration)."""
 
 from __future__ import annotations
 
 from typing import Dict, List, Tuple
 
 from ..model import Design
-from ..reconfiguration.connectors import SNAP_TAPE, ZIPPER
-from ..reconfiguration.plan import ReconfigurationPlan
+from ..assembly.reconfiguration.connectors import SNAP_TAPE, ZIPPER
+from ..assembly.reconfiguration.plan import ReconfigurationPlan
 
 
 def _cm(key: str) -> int:
@@ -82,7 +82,7 @@ def bill_line(design: Design) -> str:
     """The bill of materials in one line, for a cover page; "" without both plans."""
     if not all(g in design.assembly for g in ("A", "B")):
         return ""
-    from ..reconfiguration.plan import reconfiguration_plan
+    from ..assembly.reconfiguration.plan import reconfiguration_plan
 
     rows = buy_rows(reconfiguration_plan(design))
     if not rows:

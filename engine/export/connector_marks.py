@@ -1,4 +1,4 @@
-"""Where the connectors go on a piece (engine.reconfiguration.connectors), drawn on the
+"""Where the connectors go on a piece (engine.assembly.reconfiguration.connectors), drawn on the
 seam's garment's sewing line, inside the piece:
 - a separating zipper: its tape edge, TAPE_MM inside the sewing line (the teeth lie on
   the line), and a stop mark across the line at the bottom stop (box / pin) and at the
@@ -16,9 +16,9 @@ from typing import Dict, List, Optional
 import numpy as np
 
 from ..model import Design, Panel
-from ..polyline import arc_lengths, points_at
-from ..reconfiguration.connectors import HOOK, ZIPPER, Connector
-from ..reconfiguration.plan import ReconfigurationPlan, reconfiguration_plan
+from ..geometry.polyline import arc_lengths, points_at
+from ..assembly.reconfiguration.connectors import HOOK, ZIPPER, Connector
+from ..assembly.reconfiguration.plan import ReconfigurationPlan, reconfiguration_plan
 from .scene import Item, Line, Text, text_width_mm
 
 TAPE_MM = 12.0  # half a 25 mm zipper tape: from the teeth on the line to the tape's edge

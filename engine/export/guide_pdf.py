@@ -1,5 +1,5 @@
 """``reconfig export --format guide``: how the wearer turns garment A into garment B and
-back, step by step (engine.reconfiguration.steps).
+back, step by step (engine.assembly.reconfiguration.steps).
 
 Page 1: what the design needs (bill of materials) and which seams stay sewn. Then one
 block per step, two to a page: what to do ("open the 35 cm separating zipper of seam A5,
@@ -22,10 +22,10 @@ from reportlab.pdfgen.canvas import Canvas
 
 from ..errors import ReconfigError
 from ..model import Design
-from ..reconfiguration.connectors import HOOK, SNAP_TAPE, ZIPPER, Connector
-from ..reconfiguration.on_garment import half_on_garment, half_on_panel
-from ..reconfiguration.plan import ReconfigurationPlan, reconfiguration_plan
-from ..reconfiguration.steps import OPEN, Step
+from ..assembly.reconfiguration.connectors import HOOK, SNAP_TAPE, ZIPPER, Connector
+from ..assembly.reconfiguration.on_garment import half_on_garment, half_on_panel
+from ..assembly.reconfiguration.plan import ReconfigurationPlan, reconfiguration_plan
+from ..assembly.reconfiguration.steps import OPEN, Step
 from .bill import draw_buy_list, draw_heading, summary
 from .options import ExportOptions, ExportResult
 from .render import _font, garment_span, panel_colour, render_garment, to_pixels

@@ -1,5 +1,5 @@
 """One pattern piece per panel, as the tailor cuts it: cut line, garment A's and garment
-B's sewing lines (engine.sewing.lines: each garment's own seam line mapped onto the
+B's sewing lines (engine.assembly.sewing.lines: each garment's own seam line mapped onto the
 panel), grainline, label and cut instruction, edge letters of the panel's outline, and
 the notches of both garments on their own lines, told apart by colour and by shape (A:
 one straight cut, B: a V) so they read on a black-and-white print.
@@ -20,9 +20,9 @@ from shapely.ops import polylabel
 
 from ..model import Design, Panel
 from ..panels.energy import REACH_SHARE
-from ..panels.shape import ensure_ccw
-from ..polyline import arc_lengths, point_at
-from ..sewing.lines import line_of
+from ..geometry.polygon import ensure_ccw
+from ..geometry.polyline import arc_lengths, point_at
+from ..assembly.sewing.lines import line_of
 from .connector_marks import connector_items
 from .edges import edge_letter, edge_lengths, outward_normals
 from .options import ExportOptions
@@ -382,7 +382,7 @@ def piece_drawings(design: Design, options: ExportOptions) -> List[PieceDrawing]
 
     if not design.panels:
         raise ReconfigError("the design has no panels yet: fit the panels before exporting.")
-    from ..reconfiguration.plan import reconfiguration_plan
+    from ..assembly.reconfiguration.plan import reconfiguration_plan
 
     # the connectors of every piece come from one plan: building it is most of a piece's time
     connectors = reconfiguration_plan(design) if all(g in design.assembly for g in ("A", "B")) else None

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse
 
-from ..edges import edge_table
+from ..geometry.edges import edge_table
 
 
 @dataclass

@@ -228,7 +228,7 @@ def _layout_labels(
 
 
 def layout_stats(garment: Garment, layout: PatchLayout, graph: DualGraph | None = None, cancel=None) -> Dict[str, Any]:
-    """Statistics of a layout, each patch flattened by engine.flatten (30 ARAP iterations).
+    """Statistics of a layout, each patch flattened by engine.geometry.flatten (30 ARAP iterations).
 
     Keys: n_patches, n_faces; within_2.5pct, within_5pct (share of faces whose |stretch|
     along u and v is within the limit); worst_stretch (max |stretch|, None when nothing

@@ -1,4 +1,4 @@
-"""The stretch test of one patch, through engine.flatten, remembered per face set.
+"""The stretch test of one patch, through engine.geometry.flatten, remembered per face set.
 
 Refinement asks for the same patches and unions many times; flattening dominates the
 layout's run time, so results are kept by the patch's exact face set.
@@ -11,10 +11,10 @@ from typing import Dict, Optional
 
 import numpy as np
 
-from ..flatten import NotADiskError, flatten_faces, garment_edges
+from ..geometry.flatten import NotADiskError, flatten_faces, garment_edges
 from ..model import Garment
 
-# ARAP iterations while refining; the final statistics use engine.flatten's default.
+# ARAP iterations while refining; the final statistics use engine.geometry.flatten's default.
 REFINE_ITERATIONS = 10
 
 

@@ -2,7 +2,7 @@
 
 A patch is a disk when its faces are connected through edges, its Euler characteristic
 V - E + F is 1 and no vertex is visited twice by its boundary (a pinch), the same test
-engine.flatten applies before flattening. A corner is a boundary vertex where the
+engine.geometry.flatten applies before flattening. A corner is a boundary vertex where the
 neighbour across the boundary changes (the garment's free edge counts as a neighbour), or
 a sharp turn: a geodesic turning above SHARP_TURN, summed over a few edges either side so
 that the zig-zag of mesh edges does not count.

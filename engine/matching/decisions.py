@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Dict, Iterable, List, Mapping, Sequence, Tuple, Union
 
 from ..errors import DecisionError
-from ..model import ACCEPTED, LOCKED, PROPOSED, REJECTED, STATUSES, Match, Segment
+from ..model import ACCEPTED, LOCKED, PROPOSED, STATUSES, Match, Segment
 
 Pair = Tuple[int, int]
 DecisionsLike = Union[Mapping[Pair, str], Iterable[Match], Iterable[Tuple[int, int, str]], None]
@@ -80,3 +80,8 @@ def check_decisions(segments_a: Sequence[Segment], segments_b: Sequence[Segment]
     if problems:
         raise DecisionError("contradictory decisions: " + "; ".join(problems)
                             + ". Release one of each (set it back to proposed).")
+
+
+def decision_map(decisions: Sequence[Match]) -> Dict[Pair, str]:
+    """The designer's decisions as ``{(a, b): status}``."""
+    return {(m.a, m.b): m.status for m in decisions if m.status != PROPOSED}

@@ -36,7 +36,7 @@ import numpy as np
 from numba import types
 from numba.typed import Dict
 
-from ..jit import njit
+from ..kernels.jit import njit
 
 DONE, PAUSED, FULL, FOUND, STOP = 0, 1, 2, 3, 4
 # ist (Q, QSTATE: partners_run's partition and whether its search is under way)

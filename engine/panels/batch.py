@@ -25,7 +25,7 @@ from ..errors import Cancelled
 from ..model import Panel, Segment, Settings
 from ..progress import check
 from .fit import fit_panel
-from .shape import signed_area
+from ..geometry.polygon import signed_area
 
 
 def _fit_job(args) -> Panel:
@@ -93,7 +93,7 @@ def fit_panels(pairs: List[Tuple[Segment, Segment]], settings: Settings,
 
 
 def _fit_parallel(jobs, processes, results, report, cancel) -> None:
-    from ..jit import sole_thread
+    from ..kernels.jit import sole_thread
 
     method = "fork" if "fork" in mp.get_all_start_methods() and sole_thread() else "spawn"
     ctx = mp.get_context(method)

@@ -39,10 +39,11 @@ import shapely
 from shapely.geometry import Polygon
 
 from ..model import FREE_EDGE, Flattening, Settings
-from .shape import ENERGY_TOLERANCE, TURN_TOLERANCE, signed_area, simplified, validity_penalty
+from ..geometry.polygon import signed_area
+from .shape import ENERGY_TOLERANCE, TURN_TOLERANCE, simplified, validity_penalty
 from .turning import TurningSet, TurningTarget, step_function
 
-# share of the seam allowance a sewing line may reach past the panel (engine.sewing.lines
+# share of the seam allowance a sewing line may reach past the panel (engine.assembly.sewing.lines
 # imports it from here: the fit and the lines must agree on it)
 REACH_SHARE = 0.5
 SEAM_STEP = 0.01  # metres between the seam points of E_reach

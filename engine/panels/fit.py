@@ -30,11 +30,12 @@ import shapely
 from scipy.optimize import minimize
 from shapely.geometry import Polygon
 
+from ..geometry.polygon import ensure_ccw, reduce_polygon
 from ..model import Panel, Placement, Segment, Settings
 from .energy import PanelEnergy, Target, combine, fit_reach, reach_ratio, seam_points
 from .place import align_on_grain, cover_areas, place_panel, seam_aware
 from .rigid import applied_ccw, compose, inverse, translation
-from .shape import FIT_TOLERANCE, canonical_order, ensure_ccw, simplified, validity_penalty
+from .shape import FIT_TOLERANCE, canonical_order, simplified, validity_penalty
 
 PREFER_SIMPLER = 1e-6
 GOOD_ENOUGH = 1e-3  # a 4-gon below this energy is kept without trying the 5-gon
@@ -66,18 +67,6 @@ def split_longest(poly: np.ndarray) -> np.ndarray:
     i = int(np.argmax(np.hypot(e[:, 0], e[:, 1])))
     mid = poly[i] + 0.5 * e[i]
     return np.insert(poly, i + 1, mid, axis=0)
-
-
-def reduce_polygon(poly: np.ndarray, k: int) -> np.ndarray:
-    """(n, 2) CCW -> (k, 2): Visvalingam-Whyatt, dropping the corner of least triangle
-    area until k remain (area-preserving in spirit: a k-gon tracing the outline)."""
-    p = ensure_ccw(np.asarray(poly, dtype=float))
-    while len(p) > k:
-        prev, nxt = np.roll(p, 1, axis=0), np.roll(p, -1, axis=0)
-        tri = np.abs((p[:, 0] - prev[:, 0]) * (nxt[:, 1] - prev[:, 1])
-                     - (nxt[:, 0] - prev[:, 0]) * (p[:, 1] - prev[:, 1]))
-        p = np.delete(p, int(np.argmin(tri)), axis=0)
-    return p
 
 
 def _outline(g) -> Optional[np.ndarray]:

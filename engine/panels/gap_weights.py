@@ -28,8 +28,11 @@ brought under Settings.max_oversize by oversize.py.)
 
 from __future__ import annotations
 
+from typing import List, Tuple
+
 import numpy as np
 
+from ..model import Design, Segment
 from .energy import EXCESS_WEIGHT
 
 
@@ -39,3 +42,17 @@ def region_gap_weights(shares: np.ndarray, w_gap: float, w_excess: float = EXCES
     f = np.asarray(shares, dtype=float).reshape(-1, 2)
     n = len(f)
     return np.maximum(w_excess, (w_gap + w_excess) * n * f - w_excess)
+
+
+def garment_areas(design: Design) -> Tuple[float, float]:
+    """3D areas of both garments as their layouts cut them (what R_A divides by)."""
+    return design.cut_garment("A").area(), design.cut_garment("B").area()
+
+
+def design_gap_weights(design: Design, pairs: List[Tuple[Segment, Segment]],
+                 areas: Tuple[float, float]) -> List[Tuple[float, float]]:
+    """Each pair's two gap weights (panels/gap_weights.py), from its regions' shares of
+    their garments' 3D areas ``areas``."""
+    area_a, area_b = areas
+    shares = np.array([(a.flattening.area_3d / area_a, b.flattening.area_3d / area_b) for a, b in pairs])
+    return [(float(wa), float(wb)) for wa, wb in region_gap_weights(shares, design.settings.w_gap)]

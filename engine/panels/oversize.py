@@ -17,11 +17,13 @@ design reports its D_p). Panels the designer locked or drew are kept in both pas
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
-from typing import List, Sequence
+from typing import Dict, List, Sequence, Tuple
 
-from ..metrics import area_ratio, covered_area
-from ..model import Panel, Segment
+from ..model import Design, Panel, Segment
+from ..progress import ProgressFn
+from .place import area_ratio, covered_area
 
 # Gap weights of the lean pass, as a share of the first pass's (w_gap 5 -> 2.5).
 LEAN_FACTOR = 0.5
@@ -62,3 +64,31 @@ def choose_lean(full: Sequence[PanelShares], lean: Sequence[PanelShares], limit:
         use[i] = True
         total -= full[i].oversize - lean[i].oversize
     return use
+
+
+def within_oversize(design: Design, pairs, panels: List[Panel], weights, areas: Tuple[float, float],
+                     keep: Dict[int, Panel], processes: int, progress: ProgressFn, cancel) -> List[Panel]:
+    """The panels, some refitted leaner where their mean oversize (D_p - 1) is above
+    Settings.max_oversize (panels/oversize.py)."""
+    from .batch import assign_labels, fit_panels as fit_all  # batch imports this module's callers' modules
+
+    area_a, area_b = areas
+
+    def shares(ps):
+        return [panel_shares(p, a, b, area_a, area_b, len(ps)) for p, (a, b) in zip(ps, pairs)]
+
+    limit = 1.0 + design.settings.max_oversize
+    full = shares(panels)
+    if sum(s.oversize for s in full) <= limit or len(keep) == len(panels):
+        return panels
+    starts = [p.placement_a.apply(p.corners) for p in panels]
+    lean_weights = [(LEAN_FACTOR * wa, LEAN_FACTOR * wb) for wa, wb in weights]
+    # the lean fit drops the seam-reach term: it buys coverage with fabric, as the gap
+    # weights do, and the sewing lines' extension (Settings.seam_extension) takes over
+    lean_settings = dataclasses.replace(design.settings, w_reach=0.0)
+    lean = fit_all(pairs, lean_settings, locked=keep, processes=processes, gap_weights=lean_weights,
+                   starts=starts, progress=progress, cancel=cancel)
+    use = choose_lean(full, shares(lean), limit)
+    out = [lp if u else p for p, lp, u in zip(panels, lean, use)]
+    assign_labels(out)
+    return out

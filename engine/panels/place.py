@@ -19,8 +19,9 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from ..model import Placement, Segment
+from ..model import Panel, Placement, Segment
 from .align import align_polygons
+from ..geometry.polygon import signed_area
 from .shape import FIT_TOLERANCE, simplified
 
 GRAIN_TOLERANCE = np.radians(15.0)
@@ -46,6 +47,20 @@ def cover_areas(corners: np.ndarray, placement: Placement, target: np.ndarray) -
         tg = shapely.make_valid(tg)
     inter = float(pg.intersection(tg).area)
     return inter, max(float(tg.area - inter), 0.0), max(float(pg.area - inter), 0.0)
+
+
+def covered_area(panel: Panel, segment: Segment, side: str) -> float:
+    """3D area of ``segment`` (the panel's region in garment ``side``) that the placed
+    panel covers: R_A's part of one region (engine/measures/metrics.py)."""
+    placement = panel.placement_a if side == "A" else panel.placement_b
+    poly = segment.flattening.polygon
+    inter, _, _ = cover_areas(np.asarray(panel.corners, float), placement, poly)
+    return segment.flattening.area_3d * inter / Polygon(poly).area
+
+
+def area_ratio(panel: Panel, segment: Segment) -> float:
+    """area(panel) / area3d(region): D_p's term of one panel and region."""
+    return abs(signed_area(np.asarray(panel.corners, float))) / segment.flattening.area_3d
 
 
 def seam_aware(corners: np.ndarray, segment: Segment, placement: Placement, pts: np.ndarray, w_gap: float,

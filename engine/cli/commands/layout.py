@@ -1,0 +1,68 @@
+"""``reconfig layout MESH --patches N``: the patch layout of one garment (step 1)."""
+
+from __future__ import annotations
+
+import time
+
+from ...errors import SettingsError
+from ...files.output_paths import check_output_file
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "layout",
+        help="cut one garment into patches and print their stretch statistics",
+        description="Cut a garment into about N disk patches that flatten with little stretch, seams along "
+        "principal curvature directions. Prints the patch count, stretch statistics and time; writes the "
+        "layout as JSON (-o) and a front/back picture (--png).",
+    )
+    p.add_argument("mesh", help="garment mesh (OBJ, PLY, OFF, STL, glTF)")
+    p.add_argument("--patches", type=int, default=30, help="requested patch count (default 30; 20 to 60 is usual)")
+    p.add_argument("-o", "--out", default=None, help="write the layout (PatchLayout + statistics) to this JSON file")
+    p.add_argument("--png", default=None, help="write a picture of the layout (front and back) to this PNG file")
+    p.add_argument("--units", default="auto", choices=["auto", "mm", "cm", "m", "in"],
+                   help="units of the file (default: guessed from its size)")
+    p.add_argument("--symmetric", action="store_true", help="mirror-symmetric layout about x = 0")
+    p.add_argument("--max-stretch", type=float, default=None, help="per-face stretch limit (default 0.05)")
+    p.add_argument("--progress", action="store_true", help="show a progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ...files.jsonio import to_jsonable, write_json_atomic
+    from ...layout import compute_layout
+    from ...mesh import load_garment
+    from ...model import Settings
+    from ..terminal_progress import TerminalProgress
+
+    if args.patches < 1:
+        raise SettingsError(f"--patches {args.patches}: ask for at least 1 patch (20 to 60 is usual)")
+    settings = Settings(symmetric=args.symmetric)
+    if args.max_stretch is not None:
+        if not 0 < args.max_stretch < 1:
+            raise SettingsError(f"--max-stretch {args.max_stretch}: give a fraction between 0 and 1, e.g. 0.05")
+        settings.max_stretch = args.max_stretch
+    if args.out:
+        check_output_file(args.out, "the layout file")
+    if args.png:
+        check_output_file(args.png, "the picture", make_folders=False)
+    garment = load_garment(args.mesh, units=args.units)
+    t0 = time.perf_counter()
+    layout = compute_layout(garment, args.patches, settings, progress=TerminalProgress(bar=args.progress) if args.progress else None)
+    dt = time.perf_counter() - t0
+    s = layout.stats
+    print(f"{garment.name}: {garment.n_faces} faces, {layout.n_patches} patches (asked {args.patches})")
+    print(f"stretch: {100 * s['within_2.5pct']:.1f}% of faces within +-2.5%, {100 * s['within_5pct']:.1f}% within +-5%, "
+          "worst " + (f"{100 * s['worst_stretch']:.1f}%" if s["worst_stretch"] is not None else "n/a (no patch flattens)"))
+    print(f"corners per patch: max {s['corners_max']}, mean {s['corners_mean']:.1f}; "
+          f"boundary loops per patch: max {s['loops_max']}; seams: {len(layout.seams)}")
+    print(f"time: {dt:.2f} s")
+    if args.out:
+        write_json_atomic(args.out, {"garment": garment.name, "source": garment.source, "layout": to_jsonable(layout)})
+        print(f"wrote {args.out}")
+    if args.png:
+        from ...layout.picture import render_layout
+
+        render_layout(garment.vertices, garment.faces, layout.face_patch, args.png)
+        print(f"wrote {args.png}")
+    return 0

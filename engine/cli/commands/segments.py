@@ -1,0 +1,101 @@
+"""``reconfig segments MESH --patches N``: the candidate segments of one garment (step 2)."""
+
+from __future__ import annotations
+
+import time
+
+from ...errors import SettingsError
+from ...files.output_paths import check_output_file
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "segments",
+        help="cut one garment into patches and list its candidate segments",
+        description="Cut a garment into about N patches, then enumerate connected groups of 1 to K patches, "
+        "flatten each and keep the least distorted (at most C in all; single patches always). Prints the "
+        "candidate statistics and time; writes the candidates as JSON (-o).",
+    )
+    p.add_argument("mesh", help="garment mesh (OBJ, PLY, OFF, STL, glTF)")
+    p.add_argument("--patches", type=int, default=30, help="requested patch count (default 30)")
+    p.add_argument("--max-size", type=int, default=None, help="largest group of patches (default 6)")
+    p.add_argument("--cap", type=int, default=None, help="most candidates kept (default 300)")
+    p.add_argument("--budget", type=int, default=None,
+                   help="most patch groups flattened in the search (default 3 x the cap)")
+    p.add_argument("--search-time", type=float, default=None, metavar="S",
+                   help="most seconds of search after the single patches (default 120; 0 = no limit)")
+    p.add_argument("--max-distortion", type=float, default=None, help="area distortion limit (default 0.08)")
+    p.add_argument("--units", default="auto", choices=["auto", "mm", "cm", "m", "in"],
+                   help="units of the file (default: guessed from its size)")
+    p.add_argument("--serial", action="store_true", help="use one process only")
+    p.add_argument("--progress", action="store_true", help="show a progress bar")
+    p.add_argument("-o", "--out", default=None, help="write the candidate segments (and the layout) to this JSON file")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ...model import Settings
+
+    try:
+        from ...layout import compute_layout
+        from ...mesh import load_garment
+    except ImportError as exc:
+        raise SettingsError(f"this build has no patch layout or mesh loader yet ({exc}); the segments command needs both")
+    from ...files.jsonio import to_jsonable, write_json_atomic
+    from ...segments.candidates import enumerate_segments
+    from ..terminal_progress import TerminalProgress
+
+    settings = Settings()
+    if args.patches < 1:
+        raise SettingsError(f"--patches {args.patches}: ask for at least 1 patch (20 to 60 is usual)")
+    if args.max_size is not None:
+        if not 1 <= args.max_size <= 10:
+            raise SettingsError(f"--max-size {args.max_size}: give 1 to 10 patches (the paper uses 6)")
+        settings.segment_max = args.max_size
+    if args.cap is not None:
+        if args.cap < 1:
+            raise SettingsError(f"--cap {args.cap}: keep at least 1 candidate (the paper keeps 300)")
+        settings.candidate_cap = args.cap
+    if args.budget is not None:
+        if args.budget < 1:
+            raise SettingsError(f"--budget {args.budget}: flatten at least 1 patch group (default 3 x the cap)")
+        settings.segment_budget = args.budget
+    if args.search_time is not None:
+        if not args.search_time >= 0:
+            raise SettingsError(f"--search-time {args.search_time}: give seconds, or 0 for no limit")
+        settings.segment_time_limit = args.search_time
+    if args.max_distortion is not None:
+        if not args.max_distortion > 0:
+            raise SettingsError(f"--max-distortion {args.max_distortion}: give a positive number, e.g. 0.08")
+        settings.max_distortion = args.max_distortion
+    if args.out:
+        check_output_file(args.out, "the segments file")
+    garment = load_garment(args.mesh, units=args.units)
+    bar = TerminalProgress(bar=args.progress) if args.progress else None
+    t0 = time.perf_counter()
+    layout = compute_layout(garment, args.patches, settings, progress=bar)
+    t_layout = time.perf_counter() - t0
+    res = enumerate_segments(garment, layout, settings, progress=bar, parallel=not args.serial)
+    s = res.stats
+    sizes = {}
+    for seg in res.segments:
+        sizes[len(seg.patches)] = sizes.get(len(seg.patches), 0) + 1
+    print(f"{garment.name}: {garment.n_faces} faces, {layout.n_patches} patches (layout {t_layout:.2f} s)")
+    print(f"connected groups of up to {s['max_size']} patches: {s['counted']}; examined {s['enumerated']}, "
+          f"disks {s['disk']}")
+    print(f"kept {s['kept']} (by size: " + ", ".join(f"{k}: {v}" for k, v in sorted(sizes.items())) + ")")
+    print(f"dropped: not a disk {s['dropped_not_disk']}, distortion {s['dropped_distortion']}, "
+          f"compression {s['dropped_compression']}, overlap {s['dropped_overlap']}, over the cap {s['dropped_cap']}")
+    print(f"search: {s['flattened']} groups flattened, budget {s['budget']} multi-patch groups"
+          + (" (spent: the search stopped on it)" if s["budget_spent"] else "")
+          + (f"; stopped on its time limit of {settings.segment_time_limit:g} s" if s["time_limit_hit"] else ""))
+    for note in s["notes"]:
+        print(f"note: {note}")
+    if s["shortfall"]:
+        print(f"few candidates: {s['shortfall']['message']}")
+    print(f"time: {s['time_s']:.2f} s on {s['workers']} process(es)")
+    if args.out:
+        write_json_atomic(args.out, {"garment": garment.name, "source": garment.source, "layout": to_jsonable(layout),
+                                     "segments": to_jsonable(res.segments), "stats": to_jsonable(s)})
+        print(f"wrote {args.out}")
+    return 0

@@ -1,0 +1,1 @@
+"""Geometry several steps share: mesh edge tables, flattening to the plane, polylines and polygons."""

@@ -1,0 +1,405 @@
+"""Flattening a set of garment faces to the plane, as a tailor would cut it.
+
+The faces must form one topological disk. The map starts from LSCM (two far boundary
+vertices pinned), is refined by libigl's ARAP (local/global, so fabric lengths are kept
+rather than angles), then normalised: orientation preserving (mirrored if needed), total
+area equal to the 3D area, rotated so the garment's vertical (+y) runs along +v (the
+grainline), and moved so its bounding box starts at (0, 0).
+
+Stretch of a face along u (resp. v) is the length in 2D of a fabric thread lying along u
+(resp. v) divided by its length on the garment, minus 1: > 0 the fabric is stretched when
+sewn, < 0 it is compressed. With J the 2x2 Jacobian from the face's 3D tangent frame to
+(u, v), the thread along u has 3D direction J^-1 e_u, hence
+``stretch_u = 1 / |J^-1 e_u| - 1 = |det J| / |row_v(J)| - 1`` and symmetrically for v.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional, Sequence, Tuple
+
+import igl
+import numpy as np
+import scipy.sparse
+import scipy.sparse.csgraph
+
+from .edges import edge_table
+from ..errors import ReconfigError
+from ..model import FREE_EDGE, Flattening, Garment
+
+# Corner search when the seam tags give fewer than 3 corners.
+MAX_CORNERS = 8
+SHARP_TURN = np.radians(50.0)  # extra corners beyond the third must turn at least this much
+
+
+class NotADiskError(ReconfigError):
+    """The faces asked for are not one topological disk (several pieces, a hole, a tube)."""
+
+
+@dataclass
+class GarmentEdges:
+    """Undirected edges of a garment, built once and shared by many flattenings.
+
+    face_edges: (m, 3) int64, the edge of face corner k -> k + 1; edge_faces: (e, 2) int64,
+    the faces on each side of an edge (-1 on the garment's own boundary; the order is that
+    of first appearance, not a side).
+    """
+
+    face_edges: np.ndarray
+    edge_faces: np.ndarray
+
+
+def garment_edges(garment: Garment) -> GarmentEdges:
+    _, face_edges, edge_faces = edge_table(garment.faces)
+    return GarmentEdges(face_edges=face_edges, edge_faces=edge_faces)
+
+
+@dataclass
+class _Disk:
+    """The sub-mesh of the faces, checked to be a disk.
+
+    vertex_ids: (q,) garment ids of local vertices; local_faces: (k, 3); loop: (b,) local
+    boundary loop following the faces' orientation; loop_next_face: (b,) garment face across
+    the edge loop[i] -> loop[i + 1], or -1.
+    """
+
+    vertex_ids: np.ndarray
+    local_faces: np.ndarray
+    loop: np.ndarray
+    loop_other_face: np.ndarray
+
+
+def _extract_disk(garment: Garment, face_ids: np.ndarray, edges: GarmentEdges) -> _Disk:
+    faces = np.asarray(garment.faces, dtype=np.int64)[face_ids]
+    vertex_ids, inverse = np.unique(faces.reshape(-1), return_inverse=True)
+    local = inverse.reshape(-1, 3).astype(np.int64)
+    k, q = len(face_ids), len(vertex_ids)
+
+    fe = edges.face_edges[face_ids]  # (k, 3)
+    eid, ecount = np.unique(fe.reshape(-1), return_counts=True)
+    if np.any(ecount > 2):
+        raise NotADiskError("the faces have a non-manifold edge")
+    n_edges = len(eid)
+    euler = q - n_edges + k
+    # Face connectivity through interior edges only: faces touching at a vertex are apart.
+    flat = fe.reshape(-1)
+    face_of = np.repeat(np.arange(k), 3)
+    order = np.argsort(flat, kind="stable")
+    fs, ff = flat[order], face_of[order]
+    pair = np.nonzero(fs[1:] == fs[:-1])[0]
+    adj = scipy.sparse.coo_matrix((np.ones(len(pair)), (ff[pair], ff[pair + 1])), shape=(k, k))
+    n_comp, _ = scipy.sparse.csgraph.connected_components(adj, directed=False)
+    if n_comp != 1:
+        raise NotADiskError(f"the faces form {n_comp} separate pieces")
+
+    # Boundary half-edges, in face orientation: their chain is the boundary loop.
+    is_boundary = np.isin(fe, eid[ecount == 1])
+    rows, cols = np.nonzero(is_boundary)
+    if len(rows) == 0:
+        raise NotADiskError("the faces form a closed surface with no boundary")
+    start = local[rows, cols]
+    end = local[rows, (cols + 1) % 3]
+    if len(np.unique(start)) != len(start):
+        raise NotADiskError("the boundary touches itself at a vertex")
+    if euler != 1:
+        raise NotADiskError(f"the faces are not a disk (Euler characteristic {euler}: a hole or a tube)")
+    nxt = np.full(q, -1, dtype=np.int64)
+    nxt[start] = end
+    half_of = np.full(q, -1, dtype=np.int64)
+    half_of[start] = np.arange(len(start))
+    loop = np.empty(len(start), dtype=np.int64)
+    v = int(start.min())  # deterministic start
+    for i in range(len(start)):
+        loop[i] = v
+        v = int(nxt[v])
+        if v < 0:
+            raise NotADiskError("the boundary is not a closed loop")
+        if v == loop[0] and i + 1 < len(start):
+            raise NotADiskError("the faces have more than one boundary loop (a hole)")
+    if v != loop[0]:
+        raise NotADiskError("the boundary is not a closed loop")
+
+    garment_face = face_ids[rows[half_of[loop]]]
+    ef = edges.edge_faces[fe[rows[half_of[loop]], cols[half_of[loop]]]]
+    other = np.where(ef[:, 0] == garment_face, ef[:, 1], ef[:, 0])
+    return _Disk(vertex_ids=vertex_ids, local_faces=local, loop=loop, loop_other_face=other)
+
+
+def _tangent_frames(p: np.ndarray):
+    """p: (k, 3, 3) triangle corners. Returns inverse edge matrices (k, 2, 2) of the
+    triangles in their own orthonormal frame, the frames' axes (k, 3) x2, and 3D areas."""
+    e1 = p[:, 1] - p[:, 0]
+    e2 = p[:, 2] - p[:, 0]
+    n = np.cross(e1, e2)
+    dbl = np.linalg.norm(n, axis=1)
+    l1 = np.linalg.norm(e1, axis=1)
+    ax = e1 / np.maximum(l1, 1e-300)[:, None]
+    ay = np.cross(n / np.maximum(dbl, 1e-300)[:, None], ax)
+    q = np.zeros((len(p), 2, 2))
+    q[:, 0, 0] = l1
+    q[:, 0, 1] = np.einsum("ij,ij->i", e2, ax)
+    q[:, 1, 1] = np.einsum("ij,ij->i", e2, ay)
+    det = q[:, 0, 0] * q[:, 1, 1]
+    det = np.where(np.abs(det) > 1e-300, det, 1e-300)
+    qinv = np.zeros_like(q)
+    qinv[:, 0, 0] = q[:, 1, 1] / det
+    qinv[:, 0, 1] = -q[:, 0, 1] / det
+    qinv[:, 1, 1] = q[:, 0, 0] / det
+    return qinv, ax, ay, 0.5 * dbl
+
+
+def _jacobians(uv: np.ndarray, local_faces: np.ndarray, qinv: np.ndarray) -> np.ndarray:
+    """(k, 2, 2) Jacobian of each face from its 3D tangent frame to (u, v)."""
+    t = uv[local_faces]
+    d = np.stack([t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]], axis=2)  # columns are edges
+    return d @ qinv
+
+
+def _signed_areas(uv: np.ndarray, local_faces: np.ndarray) -> np.ndarray:
+    t = uv[local_faces]
+    a, b = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+    return 0.5 * (a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+
+
+def _initial_map(v3: np.ndarray, local_faces: np.ndarray, loop: np.ndarray) -> np.ndarray:
+    p0 = v3[loop[0]]
+    far = loop[int(np.argmax(np.linalg.norm(v3[loop] - p0, axis=1)))]
+    d = float(np.linalg.norm(v3[far] - p0)) or 1.0
+    b = np.array([loop[0], far], dtype=np.int64)
+    bc = np.array([[0.0, 0.0], [d, 0.0]])
+    uv, _ = igl.lscm(v3, local_faces, b, bc)
+    return np.asarray(uv, dtype=float)
+
+
+def _arap(uv: np.ndarray, local_faces: np.ndarray, qinv: np.ndarray, area3: np.ndarray, iterations: int) -> np.ndarray:
+    """Local/global ARAP (Liu et al. 2008) from ``uv``: per-face closest rotations, then one
+    prefactored area-weighted Poisson solve per iteration. Vertex 0 is pinned, which only
+    removes the translation null space and so does not bias the result. The rotation is
+    taken in closed form (2x2 polar decomposition), without trigonometry or SVD."""
+    import scipy.sparse.linalg
+
+    q, k = len(uv), len(local_faces)
+    diff = np.array([[-1.0, 1.0, 0.0], [-1.0, 0.0, 1.0]])
+    # coef[f, a, c]: weight of corner c's value in the frame-axis-a gradient on face f.
+    coef = np.einsum("ec,kea->kac", diff, qinv)
+    wcoef = coef * area3[:, None, None]
+    # Laplacian sum_f A_f grad_f^T grad_f, with vertex 0 (pinned) left out.
+    vals = np.einsum("kac,kad->kcd", wcoef, coef).reshape(-1)
+    ri = np.repeat(local_faces, 3, axis=1).reshape(-1)
+    ci = np.tile(local_faces, (1, 3)).reshape(-1)
+    keep = (ri > 0) & (ci > 0)
+    lap = scipy.sparse.csc_matrix((vals[keep], (ri[keep] - 1, ci[keep] - 1)), shape=(q - 1, q - 1))
+    try:
+        lu = scipy.sparse.linalg.splu(lap, permc_spec="MMD_AT_PLUS_A")
+    except RuntimeError:  # singular system: degenerate triangles; keep the start map
+        return uv
+    pinned = ci == 0
+    pin_rows, pin_vals = ri[pinned & (ri > 0)] - 1, vals[pinned & (ri > 0)]
+    pin = np.bincount(pin_rows, pin_vals, minlength=q - 1)
+    # Both steps are linear maps, prebuilt as sparse matrices: grad (2k, q) stacks the
+    # frame-axis-0 then axis-1 gradients; scatter (q, 2k) sends per-face targets to the
+    # vertices, weighted by area.
+    fidx = np.repeat(np.arange(k), 3)
+    cols = local_faces.reshape(-1)
+    grad = scipy.sparse.csr_matrix(
+        (np.concatenate([coef[:, 0, :].reshape(-1), coef[:, 1, :].reshape(-1)]),
+         (np.concatenate([fidx, fidx + k]), np.concatenate([cols, cols]))),
+        shape=(2 * k, q),
+    )
+    scatter = grad.T.tocsr().multiply(np.tile(area3, 2)[None, :]).tocsr()[1:]
+    uv = uv.copy()
+    for _ in range(int(iterations)):
+        g = grad @ uv  # rows 0..k-1: d(u, v)/d axis 0; rows k..2k-1: d(u, v)/d axis 1
+        # closest rotation to J = [[u0, u1], [v0, v1]] (rows uv, columns frame axes)
+        cs = g[:k, 0] + g[k:, 1]
+        sn = g[:k, 1] - g[k:, 0]
+        r = np.hypot(cs, sn)
+        r[r == 0] = 1.0
+        cs, sn = cs / r, sn / r
+        # target gradients: axis 0 -> (c, s), axis 1 -> (-s, c)
+        target = np.empty((2 * k, 2))
+        target[:k, 0], target[:k, 1] = cs, sn
+        target[k:, 0], target[k:, 1] = -sn, cs
+        rhs = scatter @ target
+        rhs -= pin[:, None] * uv[0][None, :]
+        new = lu.solve(rhs)
+        if not np.all(np.isfinite(new)):
+            break
+        uv[1:] = new
+    return uv
+
+
+def _turning(poly: np.ndarray) -> np.ndarray:
+    """(b,) absolute turning angle at each vertex of a closed polygon, measured between
+    points a few vertices away so that mesh-edge jitter does not read as a corner."""
+    b = len(poly)
+    w = max(1, b // 40)
+    prev = poly[(np.arange(b) - w) % b]
+    nxt = poly[(np.arange(b) + w) % b]
+    d0, d1 = poly - prev, nxt - poly
+    cross = d0[:, 0] * d1[:, 1] - d0[:, 1] * d1[:, 0]
+    dot = np.einsum("ij,ij->i", d0, d1)
+    return np.abs(np.arctan2(cross, dot))
+
+
+def _corners(poly: np.ndarray, tags: np.ndarray) -> np.ndarray:
+    b = len(tags)
+    corners = list(np.nonzero(tags != np.roll(tags, 1))[0])
+    if len(corners) >= 3 or b < 3:
+        return np.array(sorted(corners), dtype=np.int64)
+    seg = np.linalg.norm(np.roll(poly, -1, axis=0) - poly, axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(seg)[:-1]])
+    perimeter = float(seg.sum()) or 1.0
+    min_gap = perimeter / 10.0
+    turn = _turning(poly)
+    for i in np.argsort(-turn, kind="stable"):
+        if len(corners) >= MAX_CORNERS or (len(corners) >= 3 and turn[i] < SHARP_TURN):
+            break
+        gaps = [min(abs(arc[i] - arc[c]), perimeter - abs(arc[i] - arc[c])) for c in corners]
+        if all(g >= min_gap for g in gaps):
+            corners.append(int(i))
+    return np.array(sorted(corners), dtype=np.int64)
+
+
+def _is_simple(poly: np.ndarray) -> bool:
+    from shapely.geometry import LinearRing
+
+    try:
+        return bool(LinearRing(poly).is_simple)
+    except Exception:  # degenerate rings (all points collinear) are not cuttable shapes
+        return False
+
+
+def flatten_faces(
+    garment: Garment,
+    face_ids: np.ndarray,
+    face_patch: Optional[np.ndarray] = None,
+    iterations: int = 30,
+    warm_start: Optional[np.ndarray] = None,
+    edges: Optional[GarmentEdges] = None,
+) -> Flattening:
+    """Flatten garment faces ``face_ids`` (k,) int that form one disk.
+
+    face_patch: (m,) int patch of every garment face, used to tag the boundary with the
+    neighbour patch across each edge (all FREE_EDGE when None). iterations: ARAP
+    iterations after LSCM (0 = LSCM only). warm_start: (q, 2) start map for the local
+    vertices (in ``np.unique`` order of the faces' vertex ids) instead of LSCM. edges:
+    :func:`garment_edges` of the garment, to share between many calls.
+    Raises :class:`NotADiskError` when the faces are not one disk.
+    """
+    face_ids = np.unique(np.asarray(face_ids, dtype=np.int64).reshape(-1))
+    if len(face_ids) == 0:
+        raise NotADiskError("no faces to flatten")
+    if edges is None:
+        edges = garment_edges(garment)
+    disk = _extract_disk(garment, face_ids, edges)
+    v3 = np.asarray(garment.vertices, dtype=float)[disk.vertex_ids]
+    lf = disk.local_faces
+
+    if warm_start is not None:
+        uv = np.array(warm_start, dtype=float).reshape(len(v3), 2)
+    else:
+        uv = _initial_map(v3, lf, disk.loop)
+    qinv, ax, ay, area3 = _tangent_frames(v3[lf])
+    if iterations > 0:
+        uv = _arap(uv, lf, qinv, area3, iterations)
+
+    area_3d = float(area3.sum())
+    if _signed_areas(uv, lf).sum() < 0:
+        uv[:, 0] = -uv[:, 0]  # orientation-reversing map: mirror so the fabric's face side is up
+    area2 = np.abs(_signed_areas(uv, lf)).sum()
+    if area2 > 0:
+        uv *= np.sqrt(area_3d / area2)
+
+    # Grainline: rotate so the area-weighted image of the 3D vertical points to +v. Faces
+    # that are nearly horizontal carry a short projected vertical and weigh little.
+    jac = _jacobians(uv, lf, qinv)
+    up = np.array([0.0, 1.0, 0.0])
+    g = np.stack([ax @ up, ay @ up], axis=1)  # (k, 2) vertical in each face frame
+    mapped = np.einsum("kij,kj->ki", jac, g) * area3[:, None]
+    s = mapped.sum(axis=0)
+    if np.linalg.norm(s) > 1e-9 * (np.linalg.norm(mapped, axis=1).sum() + 1e-300):
+        theta = np.arctan2(s[0], s[1])  # rotate s onto +v
+        c, sn = np.cos(theta), np.sin(theta)
+        uv = uv @ np.array([[c, -sn], [sn, c]]).T
+    uv -= uv.min(axis=0)
+
+    jac = _jacobians(uv, lf, qinv)
+    det = jac[:, 0, 0] * jac[:, 1, 1] - jac[:, 0, 1] * jac[:, 1, 0]
+    row_u = np.linalg.norm(jac[:, 0, :], axis=1)
+    row_v = np.linalg.norm(jac[:, 1, :], axis=1)
+    tiny = 1e-300
+    stretch = np.stack([np.abs(det) / np.maximum(row_v, tiny) - 1.0, np.abs(det) / np.maximum(row_u, tiny) - 1.0], axis=1)
+    sa = _signed_areas(uv, lf)
+    area_2d = float(np.abs(sa).sum())
+    ratio = np.maximum(np.abs(sa), tiny) / np.maximum(area3, tiny)
+    distortion = float((area3 * np.abs(np.log(ratio))).sum() / max(area_3d, tiny))
+    flipped = bool(np.any(sa <= 0))
+
+    loop, other = disk.loop, disk.loop_other_face
+    poly = uv[loop]
+    x, y = poly[:, 0], poly[:, 1]
+    if 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)) < 0:
+        # Only when flipped faces dominate the outline; the edge loop[i]->loop[i+1] becomes
+        # rev[j+1]->rev[j], so each edge keeps its face across.
+        loop = loop[::-1].copy()
+        other = np.roll(other[::-1], -1)
+        poly = uv[loop]
+    if face_patch is None:
+        tags = np.full(len(loop), FREE_EDGE, dtype=np.int64)
+    else:
+        fp = np.asarray(face_patch, dtype=np.int64)
+        tags = np.where(other >= 0, fp[np.maximum(other, 0)], FREE_EDGE).astype(np.int64)
+    corners = _corners(poly, tags)
+
+    return Flattening(
+        faces=face_ids,
+        vertex_ids=disk.vertex_ids.astype(np.int64),
+        local_faces=lf,
+        uv=uv,
+        stretch=stretch,
+        boundary=loop.astype(np.int64),
+        boundary_tags=tags,
+        corners=corners,
+        area_2d=area_2d,
+        area_3d=area_3d,
+        distortion=distortion,
+        compression=float(stretch.min()),
+        overlapping=flipped or not _is_simple(poly),
+    )
+
+
+def union_warm_start(vertex_ids: np.ndarray, parts: Sequence[Tuple[np.ndarray, np.ndarray]]) -> Optional[np.ndarray]:
+    """A start map (q, 2) for the local vertices ``vertex_ids`` (q,) sorted, from flattenings
+    of parts covering them: ``parts`` are (vertex_ids (p,), uv (p, 2)) pairs; the first is
+    kept as it is and each next one is moved rigidly (Procrustes, no scale: every
+    flattening keeps its area) onto the vertices it shares with those placed before.
+    None when a part shares fewer than 2 vertices with the ones before it."""
+    q = len(vertex_ids)
+    uv = np.zeros((q, 2))
+    placed = np.zeros(q, dtype=bool)
+    for i, (ids, puv) in enumerate(parts):
+        pos = np.searchsorted(vertex_ids, ids)
+        pos = np.clip(pos, 0, q - 1)
+        ok = vertex_ids[pos] == ids
+        pos, puv = pos[ok], np.asarray(puv, dtype=float)[ok]
+        if i == 0:
+            uv[pos] = puv
+            placed[pos] = True
+            continue
+        shared = placed[pos]
+        if shared.sum() < 2:
+            return None
+        src, dst = puv[shared], uv[pos[shared]]
+        sc, dc = src.mean(axis=0), dst.mean(axis=0)
+        h = (src - sc).T @ (dst - dc)
+        u, _, vt = np.linalg.svd(h)
+        r = (u @ vt).T
+        if np.linalg.det(r) < 0:  # both maps keep orientation: never mirror a part
+            u[:, -1] *= -1
+            r = (u @ vt).T
+        moved = (puv - sc) @ r.T + dc
+        new = ~shared
+        uv[pos[new]] = moved[new]
+        placed[pos[new]] = True
+    return uv if placed.all() else None

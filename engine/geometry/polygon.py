@@ -1,0 +1,31 @@
+"""Plane polygons as (n, 2) corner arrays: orientation and reduction, for the steps that
+outline a region (the segments' misfit estimate) and the panels fitted to them."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def signed_area(poly: np.ndarray) -> float:
+    """(n, 2) -> shoelace area, positive when counter-clockwise."""
+    x, y = poly[:, 0], poly[:, 1]
+    xn, yn = np.concatenate((x[1:], x[:1])), np.concatenate((y[1:], y[:1]))
+    return 0.5 * float(x @ yn - xn @ y)
+
+
+def ensure_ccw(poly: np.ndarray) -> np.ndarray:
+    """(n, 2) -> the same corners, counter-clockwise (a copy)."""
+    p = np.asarray(poly, dtype=float)
+    return p[::-1].copy() if signed_area(p) < 0 else p.copy()
+
+
+def reduce_polygon(poly: np.ndarray, k: int) -> np.ndarray:
+    """(n, 2) CCW -> (k, 2): Visvalingam-Whyatt, dropping the corner of least triangle
+    area until k remain (area-preserving in spirit: a k-gon tracing the outline)."""
+    p = ensure_ccw(np.asarray(poly, dtype=float))
+    while len(p) > k:
+        prev, nxt = np.roll(p, 1, axis=0), np.roll(p, -1, axis=0)
+        tri = np.abs((p[:, 0] - prev[:, 0]) * (nxt[:, 1] - prev[:, 1])
+                     - (nxt[:, 0] - prev[:, 0]) * (p[:, 1] - prev[:, 1]))
+        p = np.delete(p, int(np.argmin(tri)), axis=0)
+    return p

@@ -1,0 +1,1 @@
+"""Step 2 of the method: candidate segments (connected patch groups), flattened and scored."""
