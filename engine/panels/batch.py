@@ -1,12 +1,8 @@
 """Fit the panels of every matched pair, in parallel when there are several.
 
-Pairs are independent, so they go to a ProcessPoolExecutor. Start method: 'fork' when
-the caller is single-threaded once the engine's idle kernel threads are stopped
-(jit.sole_thread: a script or the command line; fast, nothing re-imported),
-'spawn' when other threads run (the application: forking a process with Qt or BLAS
-threads can deadlock the child). Spawn re-imports the main module in each worker, so an
-application entry script must keep its start-up under ``if __name__ == "__main__"``.
-If a pool cannot be started or breaks, the remaining pairs are fitted serially.
+Pairs are independent, so they go to worker processes (engine/parallel.py says which
+start method and why). If a pool cannot be started or breaks, the remaining pairs are
+fitted serially.
 Restart seeds come from the pair (fit.pair_seed), so serial and parallel runs agree.
 Labels are "1", "2", ... in order of decreasing panel area (ties: by panel id), so the
 largest piece is always "1" on the cutting table.
@@ -14,14 +10,11 @@ largest piece is always "1" on the cutting table.
 
 from __future__ import annotations
 
-import concurrent.futures as cf
-import multiprocessing as mp
 from concurrent.futures.process import BrokenProcessPool
 from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
-from ..errors import Cancelled
 from ..model import Panel, Segment, Settings
 from ..progress import check
 from .fit import fit_panel
@@ -93,23 +86,16 @@ def fit_panels(pairs: List[Tuple[Segment, Segment]], settings: Settings,
 
 
 def _fit_parallel(jobs, processes, results, report, cancel) -> None:
-    from ..kernels.jit import sole_thread
+    from ..parallel import process_pool, run_jobs
 
-    method = "fork" if "fork" in mp.get_all_start_methods() and sole_thread() else "spawn"
-    ctx = mp.get_context(method)
-    pool = cf.ProcessPoolExecutor(max_workers=min(processes, len(jobs)), mp_context=ctx)
+    pool = process_pool(min(processes, len(jobs)), preload=[__name__])
+
+    def finished(i, panel):
+        results[jobs[i][3]] = panel
+        report(f"panel {len(results)} of {len(jobs)} fitted")
+
     try:
-        futures = {pool.submit(_fit_job, job): job[3] for job in jobs}
-        pending = set(futures)
-        while pending:
-            done, pending = cf.wait(pending, timeout=0.2, return_when=cf.FIRST_COMPLETED)
-            for f in done:
-                results[futures[f]] = f.result()
-                report(f"panel {len(results)} of {len(jobs)} fitted")
-            if cancel is not None and cancel.is_set():
-                for f in pending:
-                    f.cancel()
-                raise Cancelled("cancelled by the user")
+        run_jobs(pool, _fit_job, jobs, finished, cancel)
     finally:
         # waits for at most the pairs already running (a few seconds), so no orphan
         # worker outlives the call

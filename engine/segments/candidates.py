@@ -30,11 +30,9 @@ groups failed, why (overlap, compression, distortion, not a disk) and what to tr
 
 from __future__ import annotations
 
-import multiprocessing
 import os
-import threading
 import time
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, Dict, Iterable, List, Optional, Tuple
 
@@ -148,20 +146,11 @@ class _Flattener:
         self.workers = 1
 
     def _start_pool(self) -> None:
-        from ..kernels.jit import sole_thread
+        from ..parallel import process_pool
 
         self.parallel = False  # one attempt only
         try:
-            methods = multiprocessing.get_all_start_methods()
-            if "fork" in methods and threading.current_thread() is threading.main_thread() and sole_thread():
-                ctx = multiprocessing.get_context("fork")  # one thread: forking is safe and instant
-            elif "forkserver" in methods:
-                # Called from a worker thread (the GUI): never fork a threaded process.
-                ctx = multiprocessing.get_context("forkserver")
-                ctx.set_forkserver_preload(["engine.segments.candidates"])
-            else:
-                ctx = multiprocessing.get_context("spawn")
-            self.pool = ProcessPoolExecutor(max_workers=WORKERS, mp_context=ctx, initializer=_init_state, initargs=self.args)
+            self.pool = process_pool(WORKERS, preload=[__name__], initializer=_init_state, initargs=self.args)
             self.workers = WORKERS
         except Exception:
             self.pool = None
@@ -182,24 +171,17 @@ class _Flattener:
             self._start_pool()
         if self.pool is None or len(groups) < 2 * CHUNK:
             return self._local(groups, cancel, done)
+        from ..parallel import run_jobs
+
         chunks = [groups[i : i + CHUNK] for i in range(0, len(groups), CHUNK)]
         try:
-            pending = {self.pool.submit(_flatten_chunk, c): len(c) for c in chunks}
             out = []
-            last = time.perf_counter()
-            while pending:
-                finished, _ = wait(list(pending), timeout=0.2, return_when=FIRST_COMPLETED)
-                if finished:
-                    last = time.perf_counter()
-                elif time.perf_counter() - last > WATCHDOG_S:
-                    raise TimeoutError("the process pool stopped answering")
-                if cancel is not None and cancel.is_set():
-                    for f in pending:
-                        f.cancel()
-                    raise Cancelled("cancelled by the user")
-                for f in finished:
-                    out.extend(f.result())
-                    done(pending.pop(f))
+
+            def finished(i, flattened):
+                out.extend(flattened)
+                done(len(chunks[i]))
+
+            run_jobs(self.pool, _flatten_chunk, chunks, finished, cancel, watchdog_s=WATCHDOG_S)
             return out
         except Cancelled:
             raise
