@@ -125,13 +125,14 @@ def test_dialog_previews_pages_and_exports_with_its_options(window, qtbot, tmp_p
 
 
 def test_export_errors_are_plain_messages(window, qtbot, tmp_path, monkeypatch):
-    import reconfig_gui.main_window as mw
+    import reconfig_gui.export_runner as export_runner
 
     w = window
     blocker = tmp_path / "not-a-folder"
     blocker.write_text("a file where the folder should be")
     shown = []
-    monkeypatch.setattr(mw, "show_error", lambda parent, title, message, details="": shown.append((title, message)))
+    monkeypatch.setattr(export_runner, "show_error",
+                        lambda parent, title, message, details="": shown.append((title, message)))
     # a file where the folder should be: told at once, before any worker starts
     w.export(str(blocker / "out"), ["svg"])
     assert not w.runner.busy()

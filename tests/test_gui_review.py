@@ -453,10 +453,13 @@ def test_a_second_save_writes_only_the_new_steps_of_the_history(tmp_path, monkey
 
 def test_save_and_export_refuse_unwritable_paths_at_once(window, monkeypatch):
     # The dialogs' paths are checked before anything is written or a worker starts.
-    import reconfig_gui.main_window as mw
+    import reconfig_gui.export_runner as export_runner
+    import reconfig_gui.file_commands as file_commands
 
     shown = []
-    monkeypatch.setattr(mw, "show_error", lambda parent, title, message, details="": shown.append((title, message)))
+    for module in (file_commands, export_runner):  # where saving and exporting tell their errors
+        monkeypatch.setattr(module, "show_error",
+                            lambda parent, title, message, details="": shown.append((title, message)))
     w = window
     assert not w.save_session_to("/proc/design.json")
     assert shown[-1][0] == "Cannot save the design" and "/proc" in shown[-1][1]
