@@ -13,7 +13,7 @@ from PyInstaller.utils.hooks import collect_data_files, collect_submodules
 
 ROOT = os.path.abspath(os.path.join(SPECPATH, ".."))
 
-# Resources travel as <bundle>/resources/ (reconfig_gui.app looks for ROOT/resources).
+# Resources travel as <bundle>/resources/ (reconfig_gui.startup looks for ROOT/resources).
 datas = [
     (os.path.join(ROOT, "resources", "icons"), os.path.join("resources", "icons")),
     (os.path.join(ROOT, "resources", "samples"), os.path.join("resources", "samples")),

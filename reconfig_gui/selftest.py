@@ -1,6 +1,6 @@
 """``reconfig-gui --selftest``: proves an installed (or frozen) application really works.
 
-It starts the application the way ``reconfig-gui`` does (``app.start``: QApplication,
+It starts the application the way ``reconfig-gui`` does (``startup.start``: QApplication,
 main window, opening the bundled garment pair), runs Decompose, Find matches and Fit
 panels through the window's own step actions (the same engine calls, worker thread and
 progress path a designer uses) with small settings, checks that both viewports really
@@ -24,6 +24,8 @@ import time
 import traceback
 from pathlib import Path
 from typing import Callable, Optional
+
+from . import startup
 
 # Small settings: the whole run takes well under a minute on the bundled pair.
 SELFTEST_SETTINGS = dict(patches_a=8, patches_b=8, segment_max=3, candidate_cap=60, time_limit=20.0,
@@ -67,12 +69,10 @@ def _wait(app, predicate: Callable[[], bool], timeout_s: float, what: str) -> No
 
 
 def _bundled_pair(args) -> dict:
-    from . import app as app_module
-
     given = {s: p for s, p in (("A", getattr(args, "garment_a", None)), ("B", getattr(args, "garment_b", None))) if p}
     if len(given) == 2:
         return given
-    paths = {s: str(p) for s, p in zip("AB", app_module.DEFAULT_PAIR)}
+    paths = {s: str(p) for s, p in zip("AB", startup.DEFAULT_PAIR)}
     missing = [p for p in paths.values() if not Path(p).is_file()]
     if missing:
         raise SelftestError(f"bundled sample garments not found: {', '.join(missing)}")
@@ -112,7 +112,6 @@ def _run(args, tmp: Path) -> str:
 
     from engine.design_io import load_design, save_design
 
-    from . import app as app_module
     from . import steps
     from .main_window import MainWindow
 
@@ -123,15 +122,15 @@ def _run(args, tmp: Path) -> str:
     # through these variables (QSettings, QStandardPaths).
     for var, sub in (("XDG_CONFIG_HOME", "config"), ("XDG_DATA_HOME", "data"), ("XDG_STATE_HOME", "state")):
         os.environ[var] = str(tmp / sub)
-    if hasattr(app_module, "start"):
+    if hasattr(startup, "start"):
         # The application's own start-up: QApplication, icon, main window, opening the
         # garments (the reading runs in a worker; its result is applied when events run).
-        app, window = app_module.start([paths["A"], paths["B"], "--units", units])
+        app, window = startup.start([paths["A"], paths["B"], "--units", units])
         opened = True
     else:
         app = QApplication.instance() or QApplication(sys.argv[:1])
-        app.setOrganizationName(app_module.ORGANIZATION)
-        app.setApplicationName(app_module.APPLICATION)
+        app.setOrganizationName(startup.ORGANIZATION)
+        app.setApplicationName(startup.APPLICATION)
         window = MainWindow(qsettings=QSettings(str(tmp / "settings.ini"), QSettings.Format.IniFormat),
                             recovery_dir=tmp / "recovery", units=units)
         window.show()
@@ -234,9 +233,7 @@ def run_selftest(args=None) -> int:
 
 def main(argv: Optional[list] = None) -> int:
     """``python -m reconfig_gui.selftest`` (same as ``reconfig-gui --selftest``)."""
-    from .app import build_parser
-
-    args, _ = build_parser().parse_known_args(argv)
+    args, _ = startup.build_parser().parse_known_args(argv)
     return run_selftest(args)
 
 
