@@ -44,10 +44,10 @@ PAPER = [
 ]
 
 HEADER = ("pair", "patches", "segs", "panels", "R_D", "R_A", "E_rec", "D_p", "T_IP s", "T_Fit s", "T_total s")
-# the seam figures (engine/sewing/measures.py), A / B: share of seams within 3% or 1 cm,
+# the seam figures (engine/assembly/sewing/measures.py), A / B: share of seams within 3% or 1 cm,
 # worst mismatch of seams of 10 cm or more, seams whose sides do not meet in 3D
 SEAM_HEADER = ("seams ok A/B", "worst A/B", "not meeting A/B")
-# what changing form takes (engine/reconfiguration/measures.py): share of seam length sewn
+# what changing form takes (engine/assembly/reconfiguration/measures.py): share of seam length sewn
 # once, connectors (count, total length) and connector actions from A to B
 RECONF_HEADER = ("permanent", "connectors", "connector m", "steps A->B")
 

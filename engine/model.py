@@ -365,7 +365,7 @@ class Settings:
     seam_allowance: float = 0.01  # metres, added around every piece
     # how far past the panel's edge (beyond half the allowance) a piece may be extended so
     # each garment's sewing line stays on the garment's own seam line; the cut line bulges
-    # there (engine/sewing/lines.py), which costs 1-2% more fabric than the panels on the
+    # there (engine/assembly/sewing/lines.py), which costs 1-2% more fabric than the panels on the
     # test pairs. 0 = the paper's simple panels, the seam lines cut short and listed as gaps
     seam_extension: float = 0.02
 

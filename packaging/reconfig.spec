@@ -59,7 +59,7 @@ a = Analysis(
     excludes=excludes,
     noarchive=False,
     # numba keys its on-disk cache of compiled kernels on the source files: ship the
-    # engine's sources beside its bytecode (engine/jit.py puts the cache in the user's
+    # engine's sources beside its bytecode (engine/kernels/cache.py puts the cache in the user's
     # cache folder), or every start would compile them again (seconds).
     module_collection_mode={"engine": "pyz+py"},
 )

@@ -11,7 +11,6 @@ import dataclasses
 import traceback
 from typing import List
 
-from engine import pipeline
 from engine import edits
 from engine.errors import ReconfigError
 from engine.model import Design

@@ -98,7 +98,7 @@ def metric_rows(design: Optional[Design], units: Optional[units_module.Units] = 
 
 
 def seam_rows(seams: Optional[dict], u) -> list:
-    """The tailor's figures per garment (engine/sewing/measures.py), in plain words."""
+    """The tailor's figures per garment (engine/assembly/sewing/measures.py), in plain words."""
     out = []
     for g, s in sorted((seams or {}).items()):
         if not isinstance(s, dict) or not s.get("count"):
@@ -124,7 +124,7 @@ def seam_rows(seams: Optional[dict], u) -> list:
 
 
 def connector_rows(rec: Optional[dict], u) -> list:
-    """What changing form takes (engine/reconfiguration/measures.py), in plain words."""
+    """What changing form takes (engine/assembly/reconfiguration/measures.py), in plain words."""
     if not isinstance(rec, dict):
         return []
     out = [("Seams sewn once", f"{_percent(rec.get('permanent_share', 0.0), 0)} of the seam length",

@@ -9,7 +9,6 @@ from __future__ import annotations
 from typing import Dict, Optional
 
 from engine import pipeline
-from engine import edits
 from engine.model import Design
 from engine.pipeline import STEP_SETTINGS
 

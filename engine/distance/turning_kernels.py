@@ -1,4 +1,4 @@
-"""Compiled kernels of the turning distance (numba, see engine/jit.py).
+"""Compiled kernels of the turning distance (numba, see engine/kernels/jit.py).
 
 :func:`window_minima` is the exact local sweep of turning.py's guaranteed fine level: h
 at both ends of each window from the grid identity, and at every event inside from the

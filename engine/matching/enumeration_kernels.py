@@ -1,4 +1,4 @@
-"""Compiled kernels of the partition enumeration (numba, see engine/jit.py).
+"""Compiled kernels of the partition enumeration (numba, see engine/kernels/jit.py).
 
 The two depth-first searches of enumeration.py, :func:`partitions_run` (its partitions())
 and :func:`partner_run` (its cheapest_partner()), written as loops over an explicit stack
