@@ -29,7 +29,7 @@ from engine.layout import compute_layout  # noqa: E402
 from engine.mesh import load_garment  # noqa: E402
 from engine.model import Settings  # noqa: E402
 from engine.segments.patch_graph import group_faces, patch_adjacency, patch_faces  # noqa: E402
-from engine.segments.candidates import _culprit_faces, failure, sharp_fold_edges, sharp_fold_faces  # noqa: E402
+from engine.segments.shortfall import _culprit_faces, failure, sharp_fold_edges, sharp_fold_faces  # noqa: E402
 
 SAMPLES = ROOT / "resources" / "samples"
 LET_OFF = 0.03  # share of a group's area let off the worst-face tests in the "lenient" count

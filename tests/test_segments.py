@@ -215,7 +215,7 @@ def test_rings_have_euler_characteristic_zero():
 
 
 def test_quotas_split_evenly_and_pass_on_what_a_size_cannot_use():
-    from engine.segments.candidates import _quotas
+    from engine.segments.choice import quotas as _quotas
 
     assert _quotas(50, {2: 100, 3: 100}) == {2: 25, 3: 25}
     assert _quotas(50, {2: 5, 3: 100, 4: 100}) == {2: 5, 3: 22, 4: 23}
@@ -251,27 +251,9 @@ def test_a_tight_cap_spreads_candidates_over_every_patch_and_size():
     assert tilings >= 5
 
 
-def test_partitions_are_disjoint_and_deterministic():
-    from engine.segments.patch_graph import group_table
-    from engine.segments.candidates import _group_scores, _partitions
-
-    g, layout = grid_garment(cells=4, quads_per_cell=2, bend=1.0)
-    adj = patch_adjacency(g, layout.face_patch)
-    t = group_table(g, layout.face_patch, adj, 5)
-    eligible = (t.size >= 2) & (t.euler == 1)
-    parts = _partitions(t, adj, eligible, _group_scores(t), (2, 5), 6, None)
-    assert parts == _partitions(t, adj, eligible, _group_scores(t), (2, 5), 6, None)
-    assert len({tuple(p) for p in parts}) > 1  # the seeds give different tilings
-    for rows in parts:
-        patches = [p for r in rows for p in t.groups[r]]
-        assert len(patches) == len(set(patches))  # disjoint (the rest are single patches)
-        assert len(patches) >= 12
-        assert all(t.size[r] >= 3 for r in rows[:2])
-
-
 def _counting_flattener(monkeypatch):
     """Count the real flattenings of a serial enumeration: [number of calls so far]."""
-    import engine.segments.candidates as S
+    import engine.segments.flattener as S  # where the serial flattening calls it
 
     calls = [0]
     real = S.flatten_faces

@@ -14,8 +14,7 @@ Euler characteristic, |Gaussian curvature| inside, compactness perimeter^2 / are
 ranked within their size by curvature and compactness. The free slots are split evenly
 over the sizes 2..segment_max. Each size takes groups chosen greedily for coverage: the
 next group is the one whose patches the groups of its size chosen so far cover least, plus
-its score (optionally, first the groups of PARTITIONS seeded random greedy partitions of
-the garment into large blocky groups, up to PARTITION_SHARE of its slots; off by default).
+its score (choice.py). See flattener.py for the pool, shortfall.py for the explanation of few candidates.
 FLATTEN_FACTOR times the slots are chosen; they are flattened in priority order until
 each size has its share passing the limits, and groups that fail leave room to the next.
 When there are more than GROUP_BUDGET connected groups of up to ``segment_max`` patches,
@@ -32,45 +31,29 @@ from __future__ import annotations
 
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, Dict, Iterable, List, Optional, Tuple
 
 import numpy as np
 
-from ..errors import Cancelled, SettingsError
-from ..geometry.flatten import GarmentEdges, NotADiskError, flatten_faces, garment_edges
+from ..errors import SettingsError
+from ..geometry.flatten import GarmentEdges, NotADiskError, garment_edges
 from ..model import Flattening, Garment, PatchLayout, Segment, Settings
-from .patch_graph import (
-    Group, GroupTable, count_groups, group_faces, group_table, is_connected, patch_adjacency, patch_faces)
 from ..progress import check
+from .choice import group_scores, quotas, select
+from .flattener import ITERATIONS, POOL_MIN_SECONDS, Flattener
 from .misfit import with_misfits
+from .patch_graph import Group, count_groups, group_table, is_connected, patch_adjacency
+from .shortfall import BOUNDS, failure, sharp_fold_faces, shortfall
 
 GROUP_BUDGET = 20000  # connected groups counted before the largest size is lowered
-ITERATIONS = 30  # ARAP iterations from LSCM
 FLATTEN_FACTOR = 1.4  # groups chosen for flattening per free candidate slot (reserve for rejects)
-CURVATURE_WEIGHT = 0.5  # share of the |Gaussian curvature| rank in the proxy score (rest: compactness)
-SCORE_WEIGHT = 2.0  # proxy score (0..1) against mean coverage count in the greedy choice
-# Seeded random partitions of the garment whose groups are chosen first. Off: on the
-# bundled pair and skirt + leggins they lowered the LP bound but made the matching program
-# harder (worse solutions in 30 s, once none at all) than coverage balancing alone.
-PARTITIONS = 0
-PARTITION_SHARE = 0.5  # at most this share of a size's slots from the partitions
-PARTITION_NOISE = 1.0  # random noise added to the score when growing a partition
-PARTITION_SEED = 0
-POOL_MIN_SECONDS = 6.0  # estimated serial work below which a process pool costs more than it saves
-WORKERS = 2
-WATCHDOG_S = 90.0  # a pool with no chunk done for this long is given up for serial work
-CHUNK = 8
 # Default work budget (Settings.segment_budget = 0): multi-patch groups flattened per
 # candidate slot of the cap. At 30 patches and the cap of 300 the bundled and shared
 # garments flatten 270-390 multi-patch groups and stop (bench_segments.py), far from the
 # 900 of 3 x 300, so their results are unchanged; the pleated skirt, whose groups nearly
 # all fail on its sharp folds, used to flatten its whole pool, 13,351 groups in 381 s.
 BUDGET_PER_SLOT = 3
-# Fewer multi-patch candidates than this share of the free slots is a shortfall, which
-# the stats explain (which patches' groups fail, why, and what to try).
-FEW_SHARE = 0.5
 # Groups flattened per round, the same with or without a pool so results do not depend on
 # it: big enough to keep two workers busy, small enough to stop soon after the cap is met.
 BATCH = 64
@@ -99,106 +82,6 @@ class SegmentSet:
     stats: Dict[str, Any] = field(default_factory=dict)
 
 
-# --- flattening a group, in this process or in a pool worker --------------------------
-
-_STATE: Dict[str, Any] = {}
-
-
-def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, iterations: int) -> None:
-    garment = Garment(name="worker", vertices=vertices, faces=faces)
-    _STATE.update(
-        garment=garment,
-        face_patch=face_patch,
-        per_patch=patch_faces(face_patch),
-        edges=garment_edges(garment),
-        iterations=iterations,
-    )
-
-
-def _flatten_group(group: Group) -> Tuple[Group, Optional[Flattening], str]:
-    s = _STATE
-    faces = group_faces(s["per_patch"], group)
-    try:
-        fl = flatten_faces(s["garment"], faces, s["face_patch"], iterations=s["iterations"], edges=s["edges"])
-    except NotADiskError as exc:
-        return group, None, str(exc)
-    return group, fl, ""
-
-
-def _flatten_chunk(tasks) -> List[Tuple[Group, Optional[Flattening], str]]:
-    return [_flatten_group(t) for t in tasks]
-
-
-class _Flattener:
-    """Flattens lists of groups, on a 2-process pool when there is enough work, else here.
-    A pool that fails (no fork server, pickling, a killed worker) falls back to serial."""
-
-    def __init__(self, garment: Garment, face_patch: np.ndarray, iterations: int, parallel: bool):
-        self.args = (
-            np.asarray(garment.vertices, dtype=float),
-            np.asarray(garment.faces, dtype=np.int64),
-            np.asarray(face_patch, dtype=np.int64),
-            iterations,
-        )
-        self.local_ready = False
-        self.pool: Optional[ProcessPoolExecutor] = None
-        self.parallel = parallel and (os.cpu_count() or 1) > 1
-        self.workers = 1
-
-    def _start_pool(self) -> None:
-        from ..parallel import process_pool
-
-        self.parallel = False  # one attempt only
-        try:
-            self.pool = process_pool(WORKERS, preload=[__name__], initializer=_init_state, initargs=self.args)
-            self.workers = WORKERS
-        except Exception:
-            self.pool = None
-
-    def _local(self, groups, cancel, done):
-        if not self.local_ready:
-            _init_state(*self.args)
-            self.local_ready = True
-        out = []
-        for g in groups:
-            check(cancel)
-            out.append(_flatten_group(g))
-            done(1)
-        return out
-
-    def run(self, groups: List[Group], cancel, done) -> List[Tuple[Group, Optional[Flattening], str]]:
-        if self.pool is None and self.parallel and len(groups) >= 2 * CHUNK:
-            self._start_pool()
-        if self.pool is None or len(groups) < 2 * CHUNK:
-            return self._local(groups, cancel, done)
-        from ..parallel import run_jobs
-
-        chunks = [groups[i : i + CHUNK] for i in range(0, len(groups), CHUNK)]
-        try:
-            out = []
-
-            def finished(i, flattened):
-                out.extend(flattened)
-                done(len(chunks[i]))
-
-            run_jobs(self.pool, _flatten_chunk, chunks, finished, cancel, watchdog_s=WATCHDOG_S)
-            return out
-        except Cancelled:
-            raise
-        except Exception:
-            self.close()
-            self.workers = 1
-            return self._local(groups, cancel, done)
-
-    def close(self) -> None:
-        if self.pool is not None:
-            self.pool.shutdown(wait=False, cancel_futures=True)
-            self.pool = None
-
-
-# --- the enumeration ------------------------------------------------------------------
-
-
 def _normalise_hand_made(hand_made: Iterable[Iterable[int]], n_patches: int, adjacency) -> List[Group]:
     out: List[Group] = []
     for g in hand_made:
@@ -224,132 +107,6 @@ def _choose_max_size(adjacency, settings: Settings, cancel) -> Tuple[int, int, L
         size -= 1
 
 
-def _quotas(total: int, available: Dict[int, int]) -> Dict[int, int]:
-    """Split ``total`` slots evenly over the sizes, never more than a size has (water
-    filling: what a small size cannot use goes to the others)."""
-    quota = {s: 0 for s in available}
-    left = {s for s, a in available.items() if a > 0}
-    rest = int(total)
-    while left and rest > 0:
-        share = rest // len(left)
-        if share == 0:
-            for s in sorted(left, reverse=True)[:rest]:  # the remainder to the largest sizes
-                quota[s] += 1
-            break
-        full = {s for s in left if available[s] - quota[s] <= share}
-        if not full:
-            for s in left:
-                quota[s] += share
-            rest -= share * len(left)
-            continue
-        for s in full:
-            rest -= available[s] - quota[s]
-            quota[s] = available[s]
-        left -= full
-    return quota
-
-
-def _percentile_within_size(values: np.ndarray, size: np.ndarray) -> np.ndarray:
-    """Rank of each value among the groups of its size, scaled to [0, 1] (ties by index)."""
-    out = np.zeros(len(values))
-    for s in np.unique(size):
-        idx = np.where(size == s)[0]
-        order = idx[np.argsort(values[idx], kind="stable")]
-        out[order] = np.arange(len(idx)) / max(len(idx) - 1, 1)
-    return out
-
-
-def _group_scores(table: GroupTable) -> np.ndarray:
-    """Proxy cost of every group in [0, 1] (lower is better), within its size: the rank of
-    its |Gaussian curvature| (developability) and of its compactness (blocky groups match
-    the 4- and 5-gon panels best)."""
-    return CURVATURE_WEIGHT * _percentile_within_size(table.curvature, table.size) + (
-        1.0 - CURVATURE_WEIGHT
-    ) * _percentile_within_size(table.compactness, table.size)
-
-
-def _partitions(table: GroupTable, adjacency, eligible: np.ndarray, score: np.ndarray,
-                sizes: Tuple[int, int], count: int, cancel) -> List[List[int]]:
-    """``count`` partitions of the garment's patches into eligible groups, each grown by a
-    seeded random greedy: take the uncovered patch with the fewest uncovered neighbours,
-    give it the best (score + noise) eligible group of the partition's target size (or
-    smaller) among the uncovered patches, repeat. Patches left alone stay single patches.
-    Returns, per partition, the table rows of its groups."""
-    members = table.members
-    n = members.shape[1]
-    lo, hi = sizes
-    big = list(range(max(lo, hi - 2), hi + 1))
-    out = []
-    for k in range(count):
-        check(cancel)
-        rng = np.random.default_rng(PARTITION_SEED + k)
-        covered = np.zeros(n)
-        noise = rng.uniform(0.0, PARTITION_NOISE, len(score))
-        tie = rng.permutation(n)
-        rows = []
-        free_rows = eligible.copy()
-        while covered.sum() < n:
-            uncovered = np.where(covered == 0)[0]
-            nb = np.array([sum(1 for q in adjacency[p] if covered[q] == 0) for p in uncovered])
-            seed = uncovered[np.lexsort((tie[uncovered], nb))[0]]
-            free_rows &= (members @ covered) == 0
-            cand = free_rows & (members[:, seed] > 0)
-            target = int(rng.choice(big))
-            picked = None
-            for t in range(target, lo - 1, -1):
-                rows_t = np.where(cand & (table.size == t))[0]
-                if len(rows_t):
-                    picked = int(rows_t[np.argmin(score[rows_t] + noise[rows_t])])
-                    break
-            if picked is None:
-                covered[seed] = 1.0
-                continue
-            rows.append(picked)
-            covered += members[picked]
-        out.append(rows)
-    return out
-
-
-def _select(table: GroupTable, adjacency, eligible: np.ndarray, sizes: Tuple[int, int], total: int,
-            cancel) -> Dict[int, List[int]]:
-    """Table rows to flatten, per size, in priority order: groups of PARTITIONS exact
-    partitions of the garment first (none by default), then a greedy
-    that balances coverage: each next group of a size is the one whose patches are the
-    least covered by the groups of that size chosen so far (mean count), plus
-    SCORE_WEIGHT times its proxy score. (Forcing the least covered patch in first raised
-    the minimum coverage a little but gave worse matchings on both test pairs.) ``total`` slots are split evenly over the sizes."""
-    lo, hi = sizes
-    members = table.members
-    score = _group_scores(table)
-    available = {s: int((eligible & (table.size == s)).sum()) for s in range(lo, hi + 1)}
-    quota = _quotas(total, available)
-    chosen: Dict[int, List[int]] = {s: [] for s in quota}
-    taken = np.zeros(len(table.groups), dtype=bool)
-    if hi >= lo:
-        for rows in _partitions(table, adjacency, eligible, score, sizes, PARTITIONS, cancel):
-            for r in rows:
-                s = int(table.size[r])
-                if not taken[r] and len(chosen[s]) < PARTITION_SHARE * quota[s]:
-                    chosen[s].append(r)
-                    taken[r] = True
-    for s in sorted(quota):
-        check(cancel)
-        rows = np.where(eligible & (table.size == s))[0]
-        if not len(rows):
-            continue
-        sub = members[rows]
-        cover = members[chosen[s]].sum(axis=0) if chosen[s] else np.zeros(members.shape[1])
-        free = ~taken[rows]
-        while len(chosen[s]) < quota[s] and free.any():
-            key = (sub @ cover) / s + SCORE_WEIGHT * score[rows]
-            key[~free] = np.inf
-            i = int(np.argmin(key))
-            chosen[s].append(int(rows[i]))
-            free[i] = False
-            cover += sub[i]
-    return chosen
-
-
 def search_budget(settings: Settings) -> int:
     """Most multi-patch groups the search flattens: ``settings.segment_budget``, or
     BUDGET_PER_SLOT x candidate_cap when it is 0."""
@@ -360,10 +117,6 @@ def search_budget(settings: Settings) -> int:
     return b or BUDGET_PER_SLOT * int(settings.candidate_cap)
 
 
-_BOUNDS = {"budget": "budget of {budget} flattened patch groups (segment_budget)",
-           "time": "time limit of {s.segment_time_limit:g} s (segment_time_limit)"}
-
-
 def _bound_reached(spent: int, budget: int, elapsed: float, settings: Settings) -> str:
     """"budget" when ``spent`` groups use the budget up, "time" when ``elapsed`` seconds of
     search pass settings.segment_time_limit (when set), else ""."""
@@ -372,121 +125,6 @@ def _bound_reached(spent: int, budget: int, elapsed: float, settings: Settings) 
     if settings.segment_time_limit > 0 and elapsed >= settings.segment_time_limit:
         return "time"
     return ""
-
-
-def failure(fl: Optional[Flattening], settings: Settings) -> str:
-    """Why a flattened group is dropped ("not_disk", "overlap", "distortion",
-    "compression"), checked in that order, or "" when it passes the limits."""
-    if fl is None:
-        return "not_disk"
-    if fl.overlapping:
-        return "overlap"
-    if fl.distortion > settings.max_distortion:
-        return "distortion"
-    if fl.compression < settings.max_compression:
-        return "compression"
-    return ""
-
-
-SHARP_FOLD_DEG = 60.0  # dihedral angle over which an edge is a sharp fold (a pressed crease)
-
-_ADVICE = {
-    "overlap": "faces of their flattenings flip over, as where the surface folds back on itself (pleats, "
-               "folds, gathers): try a smaller largest group (segment_max 2 or 3)",
-    "compression": "some faces must shrink more than the compression limit ({limit:.2f}): half of these groups "
-                   "would meet it at max_compression {typical:.2f}",
-    "distortion": "they stretch more than the distortion limit ({limit:.2f}): half of these groups would meet "
-                  "it at max_distortion {typical:.2f}, or try more patches",
-    "not_disk": "they are not disks (a group closes around an opening or holds a hole): try more patches",
-}
-
-
-def sharp_fold_edges(garment: Garment, edges: GarmentEdges, angle_deg: float = SHARP_FOLD_DEG) -> np.ndarray:
-    """(s, 2) int64: the two faces of every interior edge whose dihedral angle exceeds
-    ``angle_deg`` (their normals differ by more): the sharp folds of the mesh."""
-    t = np.asarray(garment.vertices, dtype=float)[np.asarray(garment.faces)]
-    n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
-    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
-    ef = edges.edge_faces[(edges.edge_faces >= 0).all(axis=1)]
-    return ef[(n[ef[:, 0]] * n[ef[:, 1]]).sum(axis=1) < np.cos(np.radians(angle_deg))]
-
-
-def sharp_fold_faces(garment: Garment, edges: GarmentEdges, angle_deg: float = SHARP_FOLD_DEG) -> np.ndarray:
-    """(m,) bool: faces on a sharp fold (an edge of :func:`sharp_fold_edges`)."""
-    out = np.zeros(garment.n_faces, dtype=bool)
-    out[sharp_fold_edges(garment, edges, angle_deg).reshape(-1)] = True
-    return out
-
-
-def _culprit_faces(fl: Flattening, settings: Settings) -> np.ndarray:
-    """(j,) garment ids of the faces of a flattening that break a worst-face limit: flipped
-    over in 2D, or shrunk past ``max_compression``."""
-    uv = fl.uv[fl.local_faces]
-    e1, e2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
-    flipped = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0] <= 0
-    return fl.faces[flipped | (fl.stretch.min(axis=1) < settings.max_compression)]
-
-
-def _typical(values: List[float], step: float, down: bool) -> float:
-    """The median of ``values`` rounded outwards to ``step`` (down for compression, up
-    for distortion): a limit at which about half of those groups would pass."""
-    m = float(np.median(values)) / step
-    return (np.floor(m) if down else np.ceil(m)) * step
-
-
-def shortfall(failed: Dict[Group, str], results: Dict[Group, Optional[Flattening]], sharp: np.ndarray,
-              kept: int, room: int, n_patches: int, settings: Settings, flattened: int,
-              stopped: str, budget: int) -> Optional[Dict[str, Any]]:
-    """The explanation of a garment that yields few multi-patch candidates (fewer than
-    FEW_SHARE of the room), or None.
-
-    failed: multi-patch group -> reason (see :func:`failure`); results: their
-    flattenings; sharp: (m,) bool faces on sharp folds (:func:`sharp_fold_faces`);
-    flattened: multi-patch groups flattened; stopped: "budget" or "time" when the search
-    stopped on that bound, else "". Returns counts of the dropped groups by
-    reason, the patches whose groups failed most (worst first, with counts by reason),
-    the faces that broke the worst-face limits and how many lie on sharp folds, and a
-    message saying what to try.
-    """
-    if room <= 0 or kept >= FEW_SHARE * room:
-        return None
-    by_reason = {k: 0 for k in ("overlap", "compression", "distortion", "not_disk")}
-    per_patch = np.zeros((n_patches, len(by_reason)), dtype=np.int64)
-    col = {k: i for i, k in enumerate(by_reason)}
-    culprits: set = set()
-    for g, why in failed.items():
-        by_reason[why] += 1
-        per_patch[list(g), col[why]] += 1
-        if why in ("overlap", "compression"):
-            culprits.update(int(f) for f in _culprit_faces(results[g], settings))
-    worst = [int(p) for p in np.argsort(-per_patch.sum(axis=1), kind="stable")[:8] if per_patch[p].sum() > 0]
-    patches = [{"patch": p, **{k: int(per_patch[p, col[k]]) for k in by_reason}} for p in worst]
-    on_folds = int(sharp[list(culprits)].sum()) if culprits else 0
-    main = max(by_reason, key=lambda k: by_reason[k]) if failed else None
-    total = sum(by_reason.values())
-    parts = ", ".join(f"{by_reason[k]} {k.replace('_', ' ')}" for k in by_reason if by_reason[k])
-    msg = (f"only {kept} multi-patch candidate{'' if kept == 1 else 's'} for {room} free slots, so the design will have about one "
-           f"panel per patch: {total} of the {flattened} multi-patch groups flattened failed the limits "
-           f"({parts or 'none'})")
-    if main:
-        advice = _ADVICE[main]
-        if main in ("compression", "distortion"):
-            values = [getattr(results[g], main) for g, w in failed.items() if w == main]
-            advice = advice.format(limit=getattr(settings, f"max_{main}"),
-                                   typical=_typical(values, 0.05 if main == "compression" else 0.01,
-                                                    down=main == "compression"))
-        msg += (f"; most failed on {main.replace('_', ' ')}: {advice}. The groups of patches "
-                f"{', '.join(map(str, worst[:5]))} failed most")
-    if culprits and on_folds > 0.5 * len(culprits):
-        msg += (f". {100 * on_folds / len(culprits):.0f}% of the {len(culprits)} faces that flip or shrink too "
-                f"much lie on sharp folds (dihedral over {SHARP_FOLD_DEG:g} deg; {100 * sharp.mean():.0f}% of "
-                "the garment's faces): these limits judge the worst face, so a few faces on each fold fail a "
-                "whole group: try the limit above, or round the folds of the mesh over a few faces")
-    if stopped:
-        msg += f". The search stopped at its {_BOUNDS[stopped].format(budget=budget, s=settings)}: a larger one may find more"
-    return {"kept": kept, "room": room, "flattened": flattened, "failed": by_reason, "patches": patches,
-            "cause": main, "limit_faces": len(culprits), "limit_faces_on_sharp_folds": on_folds,
-            "budget_spent": stopped == "budget", "time_limit_hit": stopped == "time", "message": msg + "."}
 
 
 def coverage(segments: Iterable[Segment], n_patches: int) -> Dict[int, Tuple[int, float]]:
@@ -538,8 +176,8 @@ def enumerate_segments(
     room = max(0, int(settings.candidate_cap) - n - len(hand))
     flatten_slots = int(np.ceil(FLATTEN_FACTOR * room))
     report(0.0, "choosing patch groups spread over the garment")
-    chosen = _select(table, adjacency, eligible, (min_size, max_size), flatten_slots, cancel)
-    planned = _quotas(room, {s: len(rows) for s, rows in chosen.items()})
+    chosen = select(table, adjacency, eligible, (min_size, max_size), flatten_slots, cancel)
+    planned = quotas(room, {s: len(rows) for s, rows in chosen.items()})
     budget = search_budget(settings)
     # the real bound on flattenings: every patch, the hand-made groups, the budget (or
     # the pool, when it is smaller)
@@ -561,7 +199,7 @@ def enumerate_segments(
         report(shown[0], f"flattened {done_count[0]} of at most {bound} patch groups, "
                          f"{found[0]} of {room} candidates found")
 
-    flattener = _Flattener(garment, face_patch, ITERATIONS, False)
+    flattener = Flattener(garment, face_patch, ITERATIONS, False)
     results: Dict[Group, Optional[Flattening]] = {}
     reasons: Dict[Group, str] = {}
 
@@ -591,7 +229,7 @@ def enumerate_segments(
         # share of the room passing the limits (batches do not depend on the pool: same
         # results). When groups fail, the next ones of their size take their place: first
         # the reserve chosen above, then the groups not chosen, best proxy score first.
-        score = _group_scores(table)
+        score = group_scores(table)
         queue: Dict[int, List[int]] = {}
         for s in chosen:
             picked = set(chosen[s])
@@ -605,13 +243,13 @@ def enumerate_segments(
         while True:
             check(cancel)
             # a size whose groups run out before its share passes gives the rest away
-            room_quota = _quotas(room, {s: passed[s] + len(queue[s]) - head[s] for s in chosen})
+            room_quota = quotas(room, {s: passed[s] + len(queue[s]) - head[s] for s in chosen})
             want = {s: min(room_quota[s] - passed[s], len(queue[s]) - head[s]) for s in chosen}
             if not any(w > 0 for w in want.values()):
                 break
             stopped = _bound_reached(spent, budget, time.perf_counter() - t_search[0], settings)
             if stopped:
-                notes.append(f"the candidate search stopped at its {_BOUNDS[stopped].format(budget=budget, s=settings)} "
+                notes.append(f"the candidate search stopped at its {BOUNDS[stopped].format(budget=budget, s=settings)} "
                              f"with {sum(passed.values())} of {room} candidates found")
                 break
             batch: List[Group] = []
@@ -685,7 +323,7 @@ def enumerate_segments(
         else:
             passing.append(g)
     room = max(0, int(settings.candidate_cap) - len(singles) - len(handed))
-    final_quota = _quotas(room, {s: sum(1 for g in passing if len(g) == s) for s in chosen})
+    final_quota = quotas(room, {s: sum(1 for g in passing if len(g) == s) for s in chosen})
     keep: List[Group] = []
     used = {s: 0 for s in chosen}
     for g in passing:

@@ -1,0 +1,117 @@
+"""Flattening candidate patch groups, in this process or on a pool of worker processes
+(engine/parallel.py). Each worker holds the garment once (_init_state), so a job is only
+a tuple of patch ids."""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ProcessPoolExecutor
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+
+from ..errors import Cancelled
+from ..geometry.flatten import NotADiskError, flatten_faces, garment_edges
+from ..model import Flattening, Garment
+from ..progress import check
+from .patch_graph import Group, group_faces, patch_faces
+
+ITERATIONS = 30  # ARAP iterations from LSCM
+POOL_MIN_SECONDS = 6.0  # estimated serial work below which a process pool costs more than it saves
+WORKERS = 2
+WATCHDOG_S = 90.0  # a pool with no chunk done for this long is given up for serial work
+CHUNK = 8
+
+_STATE: Dict[str, Any] = {}
+
+
+def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, iterations: int) -> None:
+    garment = Garment(name="worker", vertices=vertices, faces=faces)
+    _STATE.update(
+        garment=garment,
+        face_patch=face_patch,
+        per_patch=patch_faces(face_patch),
+        edges=garment_edges(garment),
+        iterations=iterations,
+    )
+
+
+def _flatten_group(group: Group) -> Tuple[Group, Optional[Flattening], str]:
+    s = _STATE
+    faces = group_faces(s["per_patch"], group)
+    try:
+        fl = flatten_faces(s["garment"], faces, s["face_patch"], iterations=s["iterations"], edges=s["edges"])
+    except NotADiskError as exc:
+        return group, None, str(exc)
+    return group, fl, ""
+
+
+def _flatten_chunk(tasks) -> List[Tuple[Group, Optional[Flattening], str]]:
+    return [_flatten_group(t) for t in tasks]
+
+
+class Flattener:
+    """Flattens lists of groups, on a 2-process pool when there is enough work, else here.
+    A pool that fails (no fork server, pickling, a killed worker) falls back to serial."""
+
+    def __init__(self, garment: Garment, face_patch: np.ndarray, iterations: int, parallel: bool):
+        self.args = (
+            np.asarray(garment.vertices, dtype=float),
+            np.asarray(garment.faces, dtype=np.int64),
+            np.asarray(face_patch, dtype=np.int64),
+            iterations,
+        )
+        self.local_ready = False
+        self.pool: Optional[ProcessPoolExecutor] = None
+        self.parallel = parallel and (os.cpu_count() or 1) > 1
+        self.workers = 1
+
+    def _start_pool(self) -> None:
+        from ..parallel import process_pool
+
+        self.parallel = False  # one attempt only
+        try:
+            self.pool = process_pool(WORKERS, preload=[__name__], initializer=_init_state, initargs=self.args)
+            self.workers = WORKERS
+        except Exception:
+            self.pool = None
+
+    def _local(self, groups, cancel, done):
+        if not self.local_ready:
+            _init_state(*self.args)
+            self.local_ready = True
+        out = []
+        for g in groups:
+            check(cancel)
+            out.append(_flatten_group(g))
+            done(1)
+        return out
+
+    def run(self, groups: List[Group], cancel, done) -> List[Tuple[Group, Optional[Flattening], str]]:
+        if self.pool is None and self.parallel and len(groups) >= 2 * CHUNK:
+            self._start_pool()
+        if self.pool is None or len(groups) < 2 * CHUNK:
+            return self._local(groups, cancel, done)
+        from ..parallel import run_jobs
+
+        chunks = [groups[i : i + CHUNK] for i in range(0, len(groups), CHUNK)]
+        try:
+            out = []
+
+            def finished(i, flattened):
+                out.extend(flattened)
+                done(len(chunks[i]))
+
+            run_jobs(self.pool, _flatten_chunk, chunks, finished, cancel, watchdog_s=WATCHDOG_S)
+            return out
+        except Cancelled:
+            raise
+        except Exception:
+            self.close()
+            self.workers = 1
+            return self._local(groups, cancel, done)
+
+    def close(self) -> None:
+        if self.pool is not None:
+            self.pool.shutdown(wait=False, cancel_futures=True)
+            self.pool = None
