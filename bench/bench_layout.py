@@ -28,7 +28,8 @@ from engine.model import Garment, PatchLayout, Settings  # noqa: E402
 
 GARMENTS = ROOT.parent / "shared" / "garments"
 SAMPLES = ROOT / "resources" / "samples"
-UNITS = {"skirt_fixed.obj": "cm", "leggins.ply": "m", "shirt_tpose.obj": "m", "shirt_robert.obj": "m", "pants_02703.obj": "m"}
+UNITS = {"skirt_fixed.obj": "cm", "leggins.ply": "m", "shirt_tpose.obj": "m", "shirt_robert.obj": "m",
+         "pants_02703.obj": "m"}
 
 
 def row(name: str, faces: int, req: int, stats: dict, seconds: float, cpu: float) -> str:
@@ -79,7 +80,8 @@ def main() -> int:
     ap.add_argument("--patches", type=int, default=30)
     ap.add_argument("--only", default=None)
     ap.add_argument("--png-dir", default=None)
-    ap.add_argument("--symmetric", action="store_true", help="mirror-symmetric layouts (garments symmetric about x = 0)")
+    ap.add_argument("--symmetric", action="store_true",
+                    help="mirror-symmetric layouts (garments symmetric about x = 0)")
     args = ap.parse_args()
     inputs = [(GARMENTS / n, u) for n, u in UNITS.items()]
     inputs += [(p, "auto") for p in sorted(SAMPLES.glob("*.obj"))]

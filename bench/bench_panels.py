@@ -61,7 +61,8 @@ def main():
     t = time.perf_counter()
     p = fit_panel(a, b, s)
     print(f"fit_panel: {time.perf_counter() - t:.2f} s, {len(p.corners)} corners, energy {p.energy:.4f}, "
-          f"evaluations {p.terms['evaluations']:.0f}, gap ratio A {p.terms['gap_ratio_a']:.4f} B {p.terms['gap_ratio_b']:.4f}")
+          f"evaluations {p.terms['evaluations']:.0f}, gap ratio A {p.terms['gap_ratio_a']:.4f} "
+          f"B {p.terms['gap_ratio_b']:.4f}")
     pairs = []
     for i in range(N_PAIRS):
         _, sa = tapered_sheet(0.3 + 0.02 * i, 0.5, 0.1 + 0.01 * i, 0.02, nx=20, ny=30, seg_id=i, side="A")

@@ -111,7 +111,8 @@ def main() -> None:
     args.names = args.names or DEFAULT
     settings = Settings(segment_max=args.max_size)
     print(f"{'garment':22s} {'faces':>6s} {'layout':>14s} {'patches':>7s} {'counted':>8s} {'enum':>6s} {'disk':>6s} "
-          f"{'kept':>5s} {'d_dist':>6s} {'d_comp':>6s} {'d_ovl':>6s} {'d_cap':>6s} {'maxK':>4s} {'wrk':>3s} {'time_s':>7s}")
+          f"{'kept':>5s} {'d_dist':>6s} {'d_comp':>6s} {'d_ovl':>6s} {'d_cap':>6s} {'maxK':>4s} {'wrk':>3s} "
+          f"{'time_s':>7s}")
     for name in args.names:
         g = load(name)
         t = time.perf_counter()
@@ -119,8 +120,9 @@ def main() -> None:
         t_layout = time.perf_counter() - t
         res = enumerate_segments(g, layout, settings, parallel=not args.serial)
         s = res.stats
-        print(f"{name:22s} {g.n_faces:6d} {how + f' {t_layout:.1f}s':>14s} {layout.n_patches:7d} {s['counted']:8d} {s['enumerated']:6d} {s['disk']:6d} "
-              f"{s['kept']:5d} {s['dropped_distortion']:6d} {s['dropped_compression']:6d} {s['dropped_overlap']:6d} {s['dropped_cap']:6d} "
+        print(f"{name:22s} {g.n_faces:6d} {how + f' {t_layout:.1f}s':>14s} {layout.n_patches:7d} {s['counted']:8d} "
+              f"{s['enumerated']:6d} {s['disk']:6d} {s['kept']:5d} {s['dropped_distortion']:6d} "
+              f"{s['dropped_compression']:6d} {s['dropped_overlap']:6d} {s['dropped_cap']:6d} "
               f"{s['max_size']:4d} {s['workers']:3d} {s['time_s']:7.2f}")
         print("    " + size_line(res.segments, layout.n_patches))
         print(f"    search: {s['flattened']} groups flattened ({s['flattened'] - layout.n_patches} multi-patch), "
@@ -136,7 +138,8 @@ def main() -> None:
 def size_line(segments, n_patches: int) -> str:
     """Kept per size and coverage min/mean per size."""
     cov = coverage(segments, n_patches)
-    parts = [f"{k}:{sum(1 for x in segments if len(x.patches) == k)} cov {cov[k][0]}/{cov[k][1]:.1f}" for k in sorted(cov)]
+    parts = [f"{k}:{sum(1 for x in segments if len(x.patches) == k)} cov {cov[k][0]}/{cov[k][1]:.1f}"
+             for k in sorted(cov)]
     return "kept by size (count, coverage min/mean): " + ", ".join(parts)
 
 
@@ -148,11 +151,13 @@ def match_row(label: str, design, t_seg: float, t_match: float) -> None:
     covs = []
     for segs, lay in ((design.segments_a, design.layout_a), (design.segments_b, design.layout_b)):
         cov = {k: v for k, v in coverage(segs, lay.n_patches).items() if k > 1}
-        covs.append(f"{min((v[0] for v in cov.values()), default=0)}/{np.mean([v[1] for v in cov.values()]) if cov else 0:.1f}")
+        covs.append(f"{min((v[0] for v in cov.values()), default=0)}/"
+                    f"{np.mean([v[1] for v in cov.values()]) if cov else 0:.1f}")
     ip = design.ip
     num = lambda x: "-" if x is None else f"{x:.3f}"  # noqa: E731  (no solution within the time limit)
     print(f"{label:8s} {sizes(design.segments_a):>22s} {sizes(design.segments_b):>22s} {covs[0]:>8s} {covs[1]:>8s} "
-          f"{t_seg:7.1f} {t_match:7.1f} {num(ip.objective):>7s} {num(ip.bound):>7s} {ip.status:>9s} {len(design.matches):5d}  "
+          f"{t_seg:7.1f} {t_match:7.1f} {num(ip.objective):>7s} {num(ip.bound):>7s} {ip.status:>9s} "
+          f"{len(design.matches):5d}  "
           + " ".join(f"{a}-{b}:{c}" for (a, b), c in sorted(mix.items())))
 
 
@@ -163,7 +168,8 @@ def match_bench(args) -> None:
     from engine.pipeline import decompose, find_matches, new_design
 
     print(f"{'rows':8s} {'A kept by size 1..6':>22s} {'B kept by size 1..6':>22s} {'covA':>8s} {'covB':>8s} "
-          f"{'seg_s':>7s} {'match_s':>7s} {'object':>7s} {'bound':>7s} {'status':>9s} {'pairs':>5s}  pair sizes A-B:count")
+          f"{'seg_s':>7s} {'match_s':>7s} {'object':>7s} {'bound':>7s} {'status':>9s} {'pairs':>5s}  "
+          "pair sizes A-B:count")
     print("  (cov: min over sizes 2..6 of the min over patches / mean over sizes of the mean; times are wall seconds)")
     if args.design:
         cached = load_design(args.design)

@@ -38,9 +38,11 @@ LET_OFF = 0.03  # share of a group's area let off the worst-face tests in the "l
 def groups_to_try(adjacency, n_patches: int, triples: int = 80, seed: int = 0):
     """Single patches, every pair of neighbours, ``triples`` seeded random connected triples."""
     pairs = sorted({tuple(sorted((p, q))) for p in adjacency for q in adjacency[p]})
-    tri = sorted({tuple(sorted((p, q, r))) for p, q in pairs for r in adjacency[p] | adjacency[q] if r not in (p, q)})
+    tri = sorted({tuple(sorted((p, q, r)))
+                  for p, q in pairs for r in adjacency[p] | adjacency[q] if r not in (p, q)})
     pick = np.random.default_rng(seed).choice(len(tri), min(triples, len(tri)), replace=False)
-    return {"single patches": [(p,) for p in range(n_patches)], "pairs": pairs, "triples": [tri[i] for i in sorted(pick)]}
+    return {"single patches": [(p,) for p in range(n_patches)], "pairs": pairs,
+            "triples": [tri[i] for i in sorted(pick)]}
 
 
 def lenient_pass(fl, settings: Settings, area: np.ndarray) -> bool:
@@ -87,7 +89,8 @@ def analyse(garment, face_patch, groups, settings: Settings, sharp: np.ndarray, 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("meshes", nargs="*", default=[str(SAMPLES / "pleated_skirt.obj"), str(SAMPLES / "straight_skirt.obj")])
+    ap.add_argument("meshes", nargs="*",
+                    default=[str(SAMPLES / "pleated_skirt.obj"), str(SAMPLES / "straight_skirt.obj")])
     ap.add_argument("--patches", type=int, default=30)
     ap.add_argument("--iterations", type=int, default=30, help="ARAP iterations (the engine's: 30)")
     args = ap.parse_args()

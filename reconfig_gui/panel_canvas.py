@@ -251,7 +251,8 @@ class PanelItem(QGraphicsPathItem):
                     f"Seam {seam.label} of garment {side}: sewn to panel {labels.get(other.panel, other.panel)}\n"
                     f"this side {mine * 100:.1f} cm, the other {theirs * 100:.1f} cm "
                     f"({seam.mismatch * 100:.1f}% to ease)"
-                    + (f"\nthe fabric stops {seam.gap * 100:.1f} cm short of the seam line" if seam.gap > 0.005 else ""))
+                    + (f"\nthe fabric stops {seam.gap * 100:.1f} cm short of the seam line"
+                       if seam.gap > 0.005 else ""))
 
     def update_outline(self) -> None:
         self.body.setPolygon(QPolygonF([h.pos() for h in self.handles]))

@@ -232,7 +232,8 @@ class GarmentView(QWidget):
             rgb[~chosen] = fade.round().astype(np.uint8)
         if self._marked is not None:
             m = self._marked[(self._marked >= 0) & (self._marked < len(rgb))]
-            rgb[m] = (rgb[m].astype(float) * (1 - SELECTION_TINT) + SELECTION_RGB * SELECTION_TINT).round().astype(np.uint8)
+            rgb[m] = (rgb[m].astype(float) * (1 - SELECTION_TINT)
+                      + SELECTION_RGB * SELECTION_TINT).round().astype(np.uint8)
         self._mesh.cell_data["rgb"] = rgb
         # name= replaces the previous actor; keeping the camera where the designer put it.
         self.plotter.add_mesh(self._mesh, scalars="rgb", rgb=True, name="garment",
@@ -274,7 +275,8 @@ class GarmentView(QWidget):
         for kind, colour, width in (("permanent", colors.SEAM_PERMANENT, 3), ("connector", colors.SEAM_CONNECTOR, 6)):
             name = f"seams_{kind}"
             self.plotter.remove_actor(name, render=False)
-            lines = [pv.lines_from_points(np.asarray(p, float)) for _, k, p in self._seam_paths if k == kind and len(p) > 1]
+            lines = [pv.lines_from_points(np.asarray(p, float))
+                     for _, k, p in self._seam_paths if k == kind and len(p) > 1]
             if lines:
                 mesh = lines[0].merge(lines[1:]) if len(lines) > 1 else lines[0]
                 self.plotter.add_mesh(mesh, color=colour, line_width=width, name=name, pickable=False,

@@ -24,13 +24,16 @@ def svg() -> str:
     def pts(p):
         return " ".join(f"{x},{y}" for x, y in p)
 
-    return f"""<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64" viewBox="0 0 64 64">
-  <rect x="{BACK[0]}" y="{BACK[1]}" width="{BACK[2] - BACK[0]}" height="{BACK[3] - BACK[1]}" rx="12" fill="{COLOURS['back']}"/>
-  <polygon points="{pts(TOP)}" fill="{COLOURS['top']}"/>
-  <polygon points="{pts(SKIRT)}" fill="{COLOURS['skirt']}"/>
-  <polygon points="{pts(PANEL)}" fill="{COLOURS['panel']}" fill-opacity="0.85" stroke="{COLOURS['line']}" stroke-width="1.5" stroke-dasharray="3 2"/>
-</svg>
-"""
+    return (
+        '<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64" viewBox="0 0 64 64">\n'
+        f'  <rect x="{BACK[0]}" y="{BACK[1]}" width="{BACK[2] - BACK[0]}" height="{BACK[3] - BACK[1]}" rx="12" '
+        f'fill="{COLOURS["back"]}"/>\n'
+        f'  <polygon points="{pts(TOP)}" fill="{COLOURS["top"]}"/>\n'
+        f'  <polygon points="{pts(SKIRT)}" fill="{COLOURS["skirt"]}"/>\n'
+        f'  <polygon points="{pts(PANEL)}" fill="{COLOURS["panel"]}" fill-opacity="0.85" stroke="{COLOURS["line"]}" '
+        'stroke-width="1.5" stroke-dasharray="3 2"/>\n'
+        '</svg>\n'
+    )
 
 
 def png(size: int) -> Image.Image:

@@ -32,7 +32,8 @@ def _check_regions(design: Design, side: str) -> Dict[int, int]:
         if not 0 <= sid < len(segs):
             raise ReconfigError(f"panel {p.label} is placed on segment {sid} of garment {side}, which does not exist")
         if sid in owner:
-            raise ReconfigError(f"panels {owner[sid].label} and {p.label} are both placed on segment {sid} of garment {side}")
+            raise ReconfigError(f"panels {owner[sid].label} and {p.label} are both placed on segment {sid} "
+                                f"of garment {side}")
         owner[sid] = p
     return regions
 

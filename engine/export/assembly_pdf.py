@@ -118,7 +118,8 @@ def _garment_page(c: Canvas, design: Design, garment: str, options: ExportOption
     c.setFillColorRGB(0, 0, 0)
     c.setFont("Helvetica", 9)
     c.drawString(M * MM_PT, (H - M - 12) * MM_PT,
-                 f"Sew right sides together on garment {garment}'s sewing line ({'dashed' if garment == 'A' else 'dotted'}), "
+                 f"Sew right sides together on garment {garment}'s sewing line "
+                 f"({'dashed' if garment == 'A' else 'dotted'}), "
                  f"matching the {garment} notches of each seam.")
     mirrored = [p.label for p in design.panels if (p.placement_a if garment == "A" else p.placement_b).mirror]
     y = H - M - 17
@@ -141,7 +142,8 @@ def _garment_page(c: Canvas, design: Design, garment: str, options: ExportOption
         y -= 9
     rows = seam_rows(design, garment, options.ease_flag)
     c.setFont("Helvetica-Bold", 10)
-    c.drawString(M * MM_PT, y * MM_PT, f"Seams ({len(rows)}); edges are lettered a, b, c... from each piece's corner 0, counter-clockwise")
+    c.drawString(M * MM_PT, y * MM_PT,
+                 f"Seams ({len(rows)}); edges are lettered a, b, c... from each piece's corner 0, counter-clockwise")
     y -= 6
     for label, text, lengths, flagged in rows:
         if y < M + 8:
@@ -213,4 +215,5 @@ def export_assembly(design: Design, path: str, options: ExportOptions) -> Export
     pages = c.getPageNumber() - 1
     c.save()
     flagged = {g: [r[0] for r in seam_rows(design, g, options.ease_flag) if r[3]] for g in garments}
-    return ExportResult("assembly", [str(path)], pages=pages, page_size_mm=PAGE, details={"flagged": flagged, "connectors": connectors})
+    return ExportResult("assembly", [str(path)], pages=pages, page_size_mm=PAGE,
+                        details={"flagged": flagged, "connectors": connectors})

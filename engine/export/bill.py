@@ -24,7 +24,8 @@ def buy_rows(plan: ReconfigurationPlan) -> List[Tuple[str, str]]:
             for key in sorted(buy, key=_cm):
                 rows.append((f"separating zipper, {key}", f"{buy[key]}"))
         elif kind == SNAP_TAPE:
-            rows.append((f"snap tape, {row['pieces']} snap pairs at the table's pitch", f"{buy['tape m'] * 100:.0f} cm"))
+            rows.append((f"snap tape, {row['pieces']} snap pairs at the table's pitch",
+                         f"{buy['tape m'] * 100:.0f} cm"))
         else:
             rows.append((f"{kind}", f"{buy['pairs']} pairs"))
     return rows

@@ -2,7 +2,8 @@
 
 Layers: 1 cut line (boundary), 4 notches, 7 grainline, 8 internal lines, 14 sewing line,
 15 text. A piece carries two sewing lines on layer 14, one per garment, told apart by
-linetype (A DASHED, B DOT) and by a "SEW LINE A" / "SEW LINE B" annotation at each. Each piece is a BLOCK named after its label, placed by an INSERT. R12 by default
+linetype (A DASHED, B DOT) and by a "SEW LINE A" / "SEW LINE B" annotation at each. Each
+piece is a BLOCK named after its label, placed by an INSERT. R12 by default
 (the oldest readers take it; ezdxf writes POLYLINE, LINE, TEXT, BLOCK and INSERT there):
 R12 has no units header, so the file says "UNITS = METRIC" (mm) in a text on layer 15 as
 AAMA files do; R2000 also sets $INSUNITS = 4 (mm).
@@ -80,10 +81,13 @@ def export_dxf(design: Design, path: str, options: ExportOptions) -> ExportResul
                 else:
                     blk.add_polyline2d(pts, close=it.closed, dxfattribs=attribs)
         # the piece's name as an AAMA annotation, and its cut instruction
-        blk.add_text(f"PIECE NAME: {d.label}", dxfattribs={"layer": "15", "height": 3.0}).set_placement((2.0, -6.0))
-        blk.add_text(f"CUT: {' / '.join(d.instruction)}", dxfattribs={"layer": "15", "height": 3.0}).set_placement((2.0, -11.0))
+        blk.add_text(f"PIECE NAME: {d.label}",
+                     dxfattribs={"layer": "15", "height": 3.0}).set_placement((2.0, -6.0))
+        blk.add_text(f"CUT: {' / '.join(d.instruction)}",
+                     dxfattribs={"layer": "15", "height": 3.0}).set_placement((2.0, -11.0))
         msp.add_blockref(name, (placed.x, placed.y))
-    msp.add_text("UNITS = METRIC (mm)", dxfattribs={"layer": "15", "height": 5.0}).set_placement((0.0, lay.height + 20.0))
+    msp.add_text("UNITS = METRIC (mm)",
+                 dxfattribs={"layer": "15", "height": 5.0}).set_placement((0.0, lay.height + 20.0))
     # ezdxf warns that R12 cannot hold $INSUNITS; the file says its units in text instead
     log = logging.getLogger("ezdxf")
     level = log.level
@@ -94,4 +98,5 @@ def export_dxf(design: Design, path: str, options: ExportOptions) -> ExportResul
         log.setLevel(level)
     return ExportResult("dxf", [str(path)], pages=1, page_size_mm=(lay.width, lay.height),
                         details={"blocks": names, "version": options.dxf_version},
-                        notes=[] if options.dxf_version != "R12" else ["R12: units given as 'UNITS = METRIC (mm)' text; R12 has no $INSUNITS."])
+                        notes=([] if options.dxf_version != "R12"
+                               else ["R12: units given as 'UNITS = METRIC (mm)' text; R12 has no $INSUNITS."]))

@@ -70,7 +70,8 @@ class Pictures:
         if garment not in self.base:
             rec = self.rec[garment]
             if rec is not None:
-                self.base[garment] = render_garment(rec.vertices, rec.faces, rec.face_panel, self.labels, VIEW, self.colours)
+                self.base[garment] = render_garment(rec.vertices, rec.faces, rec.face_panel, self.labels, VIEW,
+                                                    self.colours)
             else:
                 self.base[garment] = self._flat(garment)
         return self.base[garment]
@@ -109,7 +110,8 @@ class Pictures:
             d.polygon([tuple(q) for q in px], fill=self.colours[p.id], outline=(60, 60, 60))
             c = px.mean(axis=0)
             d.text((c[0], c[1]), p.label, fill="black", font=font, anchor="mm")
-        d.text((10, 10), f"pieces laid flat (garment {garment}'s shape is not in this design)", fill="black", font=_font(14))
+        d.text((10, 10), f"pieces laid flat (garment {garment}'s shape is not in this design)", fill="black",
+               font=_font(14))
         return img
 
     def marked(self, step: Step, conn: Connector) -> Image.Image:
@@ -159,7 +161,8 @@ def _cover(c: Canvas, design: Design, plan: ReconfigurationPlan, title: str) -> 
     y = draw_buy_list(c, plan, M + 4, W - M, y)
     y = draw_heading(c, "Sewn once, worn in both garments (never opened)", M, y)
     c.setFont("Helvetica", 9)
-    perm = [f"{cl.label} (= {cl.partner})" for (g, _), cl in plan.classes.seams.items() if g == "A" and cl.kind == "permanent"]
+    perm = [f"{cl.label} (= {cl.partner})" for (g, _), cl in plan.classes.seams.items()
+            if g == "A" and cl.kind == "permanent"]
     for line in simpleSplit(", ".join(perm) or "none: every seam switches", "Helvetica", 9, (W - 2 * M) * MM_PT):
         c.drawString((M + 4) * MM_PT, y * MM_PT, line)
         y -= 5
@@ -179,7 +182,8 @@ def _steps(c: Canvas, design: Design, plan: ReconfigurationPlan, pics: Pictures,
             c.setPageSize((W * MM_PT, H * MM_PT))
             c.setFillColorRGB(*(COLOUR_A if source == "A" else COLOUR_B))
             c.setFont("Helvetica-Bold", 13)
-            c.drawString(M * MM_PT, (H - M - 5) * MM_PT, f"From {source} ({names[source]}) to {target} ({names[target]})")
+            c.drawString(M * MM_PT, (H - M - 5) * MM_PT,
+                         f"From {source} ({names[source]}) to {target} ({names[target]})")
             c.setFillColorRGB(0, 0, 0)
         top = H - M - 12 - (i % 2) * slot_h
         conn = by_seam[(step.garment, step.seam)]

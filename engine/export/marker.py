@@ -118,7 +118,8 @@ def nest(drawings: List[PieceDrawing], width: float, gap: float, allow_mirror: b
             shape_poly = Polygon(base)
             mh, mw = int(np.ceil(h / res)) + 2, int(np.ceil(w / res)) + 2
             mask = _raster([base], (mh, mw), res, grow_cells=1)
-            hits = fftconvolve(occ, mask[::-1, ::-1], mode="valid") if occupied is not None else np.zeros((rows - mh + 1, cols - mw + 1))
+            hits = (fftconvolve(occ, mask[::-1, ::-1], mode="valid") if occupied is not None
+                    else np.zeros((rows - mh + 1, cols - mw + 1)))
             jmax = int(np.floor((width - w) / res))
             free = hits[:, : jmax + 1] < 0.5
             for i, j in zip(*np.nonzero(free)):  # row-major: lowest row first, then leftmost
@@ -238,7 +239,8 @@ def write_marker_svg(marker: Marker, path: str) -> None:
 
     pad = 20.0
     items = transform(marker_items(marker, text_scale=4.0), translation(pad, pad))
-    items += [Text((pad, marker.length + pad + 8 + 12 * i), t, 9.0, "text", "start") for i, t in enumerate(_summary(marker))]
+    items += [Text((pad, marker.length + pad + 8 + 12 * i), t, 9.0, "text", "start")
+              for i, t in enumerate(_summary(marker))]
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(svg_document(items, marker.width + 2 * pad, marker.length + 2 * pad + 40))
 

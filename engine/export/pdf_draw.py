@@ -50,7 +50,8 @@ def draw_items(canvas, items: Iterable[Item], pm: PageMap) -> None:
         st = STYLES[it.role]
         if isinstance(it, Line):
             canvas.setStrokeColorRGB(*st.colour)
-            canvas.setLineWidth(st.width_mm * MM_PT * (pm.line_scale if pm.line_scale is not None else (pm.sx + pm.sy) / 2))
+            canvas.setLineWidth(st.width_mm * MM_PT
+                                * (pm.line_scale if pm.line_scale is not None else (pm.sx + pm.sy) / 2))
             canvas.setLineJoin(0)  # mitre: the cut corners print sharp
             if st.dash_mm:
                 canvas.setDash([st.dash_mm[0] * MM_PT, st.dash_mm[1] * MM_PT])

@@ -34,7 +34,8 @@ def _layout(drawings: List[PieceDrawing], room: float) -> Layout:
     return lay
 
 
-def plan_sheet(drawings: List[PieceDrawing], options: ExportOptions) -> Tuple[Layout, Tuple[float, float], Tuple[float, float], str]:
+def plan_sheet(drawings: List[PieceDrawing],
+               options: ExportOptions) -> Tuple[Layout, Tuple[float, float], Tuple[float, float], str]:
     """(layout, page size mm, lower-left of the check block, sheet name): A0 portrait when
     everything fits, else the narrowest roll that takes the widest piece, as long as needed.
     The check block goes in free room among the pieces, else above them."""

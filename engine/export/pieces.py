@@ -32,8 +32,8 @@ LABEL_MM = 20.0
 TEXT_MM = 6.0
 SMALL_MM = 3.5
 NOTCH_IN_MM = 6.0  # how far a notch cuts into the seam allowance from the cut edge
-NOTCH_OUT_MM = 3.0
-CLOSE_MM = 15.0  # nicks narrower than twice this are filled where a piece is extended  # and how far it sticks out past the cut edge, to be seen
+NOTCH_OUT_MM = 3.0  # and how far it sticks out past the cut edge, to be seen
+CLOSE_MM = 15.0  # nicks narrower than twice this are filled where a piece is extended
 
 
 @dataclass
@@ -345,7 +345,8 @@ def _decorations(drawing: PieceDrawing, sa: float) -> List[Item]:
         if clash:  # crowded corner: the nearest free place, so labels never overlap
             p = _free_label_spot(line, n.position, w, h, room, boxes, p)
         boxes.append((p[0] - w / 2, p[1] - h / 2, p[0] + w / 2, p[1] + h / 2))
-        items.append(Text((float(p[0]), float(p[1] - h * 0.35)), n.label, SMALL_MM, f"text_{n.garment}", "middle", bold=True))
+        items.append(Text((float(p[0]), float(p[1] - h * 0.35)), n.label, SMALL_MM, f"text_{n.garment}", "middle",
+                          bold=True))
     return items
 
 

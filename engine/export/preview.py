@@ -24,7 +24,8 @@ def render_preview(design: Design, reconstructions: Dict[str, object], path: str
         img = render_garment(r.vertices, r.faces, r.face_panel, labels, size=size, colours=colours)
         garment = design.garment_a if side == "A" else design.garment_b
         head = Image.new("RGB", (img.width, 36), "white")
-        ImageDraw.Draw(head).text((12, 18), f"Garment {side}: {garment.name}", fill="black", font=_font(22), anchor="lm")
+        ImageDraw.Draw(head).text((12, 18), f"Garment {side}: {garment.name}", fill="black", font=_font(22),
+                                  anchor="lm")
         rows.append((head, img))
     w = max(img.width for _, img in rows)
     h = sum(head.height + img.height for head, img in rows)

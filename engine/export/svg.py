@@ -33,8 +33,10 @@ def svg_document(items: List[Item], width: float, height: float, groups: List[Tu
         if isinstance(it, Text):
             anchor = {"middle": "middle", "end": "end"}.get(it.anchor, "start")
             weight = ' font-weight="bold"' if it.bold else ""
-            return (f'<text x="{it.pos[0]:.3f}" y="{height - it.pos[1]:.3f}" font-family="Helvetica, Arial, sans-serif" '
-                    f'font-size="{it.size_mm:.2f}" text-anchor="{anchor}" fill="{_hex(st.colour)}"{weight}>{escape(it.text)}</text>')
+            return (f'<text x="{it.pos[0]:.3f}" y="{height - it.pos[1]:.3f}" '
+                    'font-family="Helvetica, Arial, sans-serif" '
+                    f'font-size="{it.size_mm:.2f}" text-anchor="{anchor}" fill="{_hex(st.colour)}"{weight}>'
+                    f'{escape(it.text)}</text>')
         pts = " ".join(xy(p) for p in np.asarray(it.points))
         if isinstance(it, Fill):
             return f'<polygon points="{pts}" fill="{_hex(st.colour)}" stroke="none"/>'
@@ -73,7 +75,8 @@ def export_svg(design: Design, path: str, options: ExportOptions) -> ExportResul
     lay = shelf_layout(drawings, row_width=1500.0)
     # the scale check and legend beside the pieces: the file is printed at real size too
     x = lay.width + 20.0
-    extra = scale_check(x, 0.0, ["scale check"]) + legend(x, SQUARE_BOX[1] + 4.0, design.garment_a.name, design.garment_b.name)
+    extra = (scale_check(x, 0.0, ["scale check"])
+             + legend(x, SQUARE_BOX[1] + 4.0, design.garment_a.name, design.garment_b.name))
     lay.width = max(lay.width, x + 110.0)
     lay.height = max(lay.height, SQUARE_BOX[1] + 45.0)
     text = layout_svg(lay, extra)

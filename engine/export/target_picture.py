@@ -21,7 +21,8 @@ def target_reconstruction(design: Design, garment: str) -> Optional[Reconstructi
     plan = design.assembly.get(garment)
     face_panel = np.full(len(mesh.faces), -1, dtype=np.int64)
     for p in design.panels:
-        seg_id = plan.regions.get(p.id) if plan is not None and p.id in plan.regions else (p.seg_a if garment == "A" else p.seg_b)
+        seg_id = (plan.regions.get(p.id) if plan is not None and p.id in plan.regions
+                  else (p.seg_a if garment == "A" else p.seg_b))
         seg = segments.get(seg_id)
         if seg is None:
             continue

@@ -329,7 +329,8 @@ def flatten_faces(
     row_u = np.linalg.norm(jac[:, 0, :], axis=1)
     row_v = np.linalg.norm(jac[:, 1, :], axis=1)
     tiny = 1e-300
-    stretch = np.stack([np.abs(det) / np.maximum(row_v, tiny) - 1.0, np.abs(det) / np.maximum(row_u, tiny) - 1.0], axis=1)
+    stretch = np.stack([np.abs(det) / np.maximum(row_v, tiny) - 1.0, np.abs(det) / np.maximum(row_u, tiny) - 1.0],
+                       axis=1)
     sa = _signed_areas(uv, lf)
     area_2d = float(np.abs(sa).sum())
     ratio = np.maximum(np.abs(sa), tiny) / np.maximum(area3, tiny)

@@ -41,7 +41,9 @@ def cut_costs(graph: DualGraph, frames: FaceFrames, field: CrossField) -> np.nda
     return out
 
 
-def smooth_boundaries(graph: DualGraph, labels: np.ndarray, costs: np.ndarray, sweeps: int = SWEEPS, cancel=None) -> np.ndarray:
+def smooth_boundaries(
+    graph: DualGraph, labels: np.ndarray, costs: np.ndarray, sweeps: int = SWEEPS, cancel=None
+) -> np.ndarray:
     """(m,) labels after moving boundary faces to lower the total cut cost."""
     lab = labels.copy()
     fe = graph.face_edges
@@ -142,7 +144,9 @@ def faces_form_disk(faces: np.ndarray) -> bool:
     return len(np.unique(starts)) == len(starts)
 
 
-def straighten_seams(graph: DualGraph, labels: np.ndarray, frames: FaceFrames, field: CrossField, cancel=None) -> np.ndarray:
+def straighten_seams(
+    graph: DualGraph, labels: np.ndarray, frames: FaceFrames, field: CrossField, cancel=None
+) -> np.ndarray:
     """(m,) labels with every seam between two patches replaced by the cheapest mesh-edge
     path between its two end points inside the two patches (cost: length x (1 +
     PATH_ALIGN_WEIGHT x field misalignment)). A replacement is kept only when both patches

@@ -86,7 +86,8 @@ def solve_cross_field(graph: DualGraph, frames: FaceFrames, curv: FaceCurvature)
         np.add.at(diag, f, SMOOTHNESS)
         np.add.at(diag, g, SMOOTHNESS)
         off = scipy.sparse.csr_matrix(
-            (SMOOTHNESS * np.concatenate([-np.conj(r), -r]), (np.concatenate([f, g]), np.concatenate([g, f]))), shape=(m, m)
+            (SMOOTHNESS * np.concatenate([-np.conj(r), -r]), (np.concatenate([f, g]), np.concatenate([g, f]))),
+            shape=(m, m),
         )
         a = (off[free][:, free] + scipy.sparse.diags(diag[free] + weight[free] + 1e-12)).tocsc()
         rhs = target[free] - off[free][:, np.flatnonzero(hard)] @ u[hard]

@@ -41,7 +41,9 @@ STATS_LIMITS = (0.025, 0.05)
 
 def _check_request(garment: Garment, n_patches: int) -> None:
     if int(n_patches) != n_patches or n_patches < 1:
-        raise SettingsError(f"patch count {n_patches!r}: ask for a whole number of patches, at least 1 (20 to 60 is usual).")
+        raise SettingsError(
+            f"patch count {n_patches!r}: ask for a whole number of patches, at least 1 (20 to 60 is usual)."
+        )
     if garment.n_faces < MIN_FACES_PER_PATCH * n_patches:
         most = garment.n_faces // MIN_FACES_PER_PATCH
         raise SettingsError(
@@ -71,7 +73,10 @@ def compute_layout(
         frames, field, metric = _field_metric(graph, n_patches)
         half = symmetric_half(graph, frames, field, cancel)
         # the seam x = 0 is a seam of the layout: lay out one half for half the count
-        labels = _layout_labels(garment, graph, stretch, max(1, n_patches // 2), settings, SubProgress(progress, 0.0, 0.8), cancel, restrict=half)
+        labels = _layout_labels(
+            garment, graph, stretch, max(1, n_patches // 2), settings, SubProgress(progress, 0.0, 0.8), cancel,
+            restrict=half,
+        )
         labels = symmetric_labels(labels, mirror, half, graph)
         # small asymmetries near x = 0 can leave a stray piece: repair on the whole garment
         ctx = _context(graph, garment, stretch, settings, metric)
@@ -127,7 +132,9 @@ def _symmetric_corner_fix(ctx: RefineContext, labels, mirror, half, n_patches: i
     keep the (slightly asymmetric) fix itself."""
     def excess(lab):
         n = int(lab.max()) + 1
-        return int(np.maximum(corners_per_patch(patch_boundaries(ctx.graph, lab, ctx.angles), n) - MAX_CORNERS, 0).sum())
+        return int(
+            np.maximum(corners_per_patch(patch_boundaries(ctx.graph, lab, ctx.angles), n) - MAX_CORNERS, 0).sum()
+        )
 
     before = excess(labels)
     if before == 0:
@@ -199,12 +206,16 @@ def _layout_labels(
     progress(0.2, f"growing {n_patches} patches")
     labels = lloyd_partition(metric, n_patches, ctx.free_faces, cancel=cancel)
     cuts = cut_costs(graph, frames, field)
-    labels = compact_labels(repair_pieces(graph, smooth_boundaries(graph, repair_pieces(graph, labels), cuts, cancel=cancel)))
+    labels = compact_labels(
+        repair_pieces(graph, smooth_boundaries(graph, repair_pieces(graph, labels), cuts, cancel=cancel))
+    )
     progress(0.35, "disk patches")
     labels = enforce_disks(ctx, labels, cancel)
     max_count = max(n_patches, int(np.floor(n_patches * (1 + COUNT_TOLERANCE))))
     progress(0.45, "stretch test")
-    labels = refine_stretch(ctx, labels, n_patches, max_count, progress=lambda f, msg: progress(None, msg), cancel=cancel)
+    labels = refine_stretch(
+        ctx, labels, n_patches, max_count, progress=lambda f, msg: progress(None, msg), cancel=cancel
+    )
     progress(0.8, "straightening seams")
     labels = compact_labels(repair_pieces(graph, smooth_boundaries(graph, labels, cuts, cancel=cancel)))
     labels = enforce_disks(ctx, labels, cancel)
@@ -241,7 +252,6 @@ def layout_stats(garment: Garment, layout: PatchLayout, graph: DualGraph | None 
     n = int(labels.max()) + 1 if len(labels) else 0
     cache = StretchCache(garment, iterations=30)
     worst = np.full(len(labels), np.inf)
-    smin, smax = np.inf, -np.inf
     for p in range(n):
         check(cancel)
         ids = np.flatnonzero(labels == p)

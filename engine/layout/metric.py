@@ -48,7 +48,9 @@ def vertex_neighbour_pairs(graph: DualGraph) -> tuple[np.ndarray, np.ndarray]:
     return adj.row.astype(np.int64), adj.col.astype(np.int64)
 
 
-def step_costs(graph: DualGraph, field: CrossField, density: np.ndarray, pairs: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+def step_costs(
+    graph: DualGraph, field: CrossField, density: np.ndarray, pairs: tuple[np.ndarray, np.ndarray]
+) -> np.ndarray:
     """(p,) cost of each step between the face pairs ``pairs``."""
     f, g = pairs
     d = graph.centroids[g] - graph.centroids[f]

@@ -30,7 +30,9 @@ def nearest_seed(metric: scipy.sparse.csr_matrix, seeds: np.ndarray) -> tuple[np
     return label, dist
 
 
-def farthest_point_seeds(metric: scipy.sparse.csr_matrix, k: int, start: int = 0, mask: Optional[np.ndarray] = None) -> np.ndarray:
+def farthest_point_seeds(
+    metric: scipy.sparse.csr_matrix, k: int, start: int = 0, mask: Optional[np.ndarray] = None
+) -> np.ndarray:
     """(k,) face ids, each the farthest (in the metric) from those before; restricted to
     faces where ``mask`` (m,) bool is true when given."""
     m = metric.shape[0]

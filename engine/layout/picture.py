@@ -27,7 +27,9 @@ def patch_colours(n: int) -> np.ndarray:
     return out
 
 
-def render_layout(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, path: str | Path, size: int = 600) -> None:
+def render_layout(
+    vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, path: str | Path, size: int = 600
+) -> None:
     """Write a PNG with the garment seen from the front (-z looking) and from the back."""
     from PIL import Image, ImageDraw
 

@@ -161,7 +161,9 @@ def refine_stretch(
     return merge_down(ctx, lab, target, progress, cancel)
 
 
-def merge_down(ctx: RefineContext, lab: np.ndarray, target: int, progress=None, cancel=None, force: bool = False) -> np.ndarray:
+def merge_down(
+    ctx: RefineContext, lab: np.ndarray, target: int, progress=None, cancel=None, force: bool = False
+) -> np.ndarray:
     """Merge neighbour pairs, smallest union first, while the count exceeds ``target``.
 
     A pair is merged when its union is a disk with at most MAX_CORNERS corners and either
@@ -194,7 +196,8 @@ def merge_down(ctx: RefineContext, lab: np.ndarray, target: int, progress=None, 
             trial[trial == q] = p
             trial = compact_labels(trial)
             newp = int(trial[ids[0]])
-            if not patch_topology(ctx.graph, trial).is_disk[newp] or _corner_count(ctx, trial, [newp])[newp] > MAX_CORNERS:
+            if (not patch_topology(ctx.graph, trial).is_disk[newp]
+                    or _corner_count(ctx, trial, [newp])[newp] > MAX_CORNERS):
                 rejected.add(key)
                 continue
             lab = trial
@@ -228,7 +231,9 @@ def _touching(ctx: RefineContext, lab: np.ndarray, patches) -> np.ndarray:
     return np.unique(np.concatenate([np.asarray(patches, dtype=np.int64), a[sel], b[sel]]))
 
 
-def enforce_corners(ctx: RefineContext, labels: np.ndarray, max_count: int, cancel=None, rounds: int = 30) -> np.ndarray:
+def enforce_corners(
+    ctx: RefineContext, labels: np.ndarray, max_count: int, cancel=None, rounds: int = 30
+) -> np.ndarray:
     """Patches with more than MAX_CORNERS corners: first let the neighbour with the shortest
     run along it retreat (its faces touching the patch join the patch, a few layers deep),
     else split the patch."""
@@ -284,7 +289,6 @@ def _retreat_shortest(ctx: RefineContext, lab: np.ndarray, p: int, excess: int) 
     sel = (lb == p) & (la != p)
     for x, ln in zip(la[sel], graph.edge_len[ie][sel]):
         runs[int(x)] = runs.get(int(x), 0.0) + ln
-    n = int(lab.max()) + 1
     # the shortest runs are the ones a retreat can remove; longer ones would need a redesign
     for q, _len in sorted(runs.items(), key=lambda kv: (kv[1], kv[0]))[:RETREAT_CANDIDATES]:
         around = _touching(ctx, lab, [p, q])
@@ -297,7 +301,8 @@ def _retreat_shortest(ctx: RefineContext, lab: np.ndarray, p: int, excess: int) 
                 break
             trial[grab] = p
             # only p and q changed: check just them (labels keep their numbers, no compaction)
-            if not (is_disk_patch(graph, np.flatnonzero(trial == p)) and is_disk_patch(graph, np.flatnonzero(trial == q))):
+            if not (is_disk_patch(graph, np.flatnonzero(trial == p))
+                    and is_disk_patch(graph, np.flatnonzero(trial == q))):
                 continue
             if _excess(ctx, trial, _touching(ctx, trial, [p, q])) < before:
                 return trial.copy()

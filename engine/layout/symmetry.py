@@ -34,7 +34,9 @@ def mirror_map(graph: DualGraph) -> np.ndarray:
     return idx.astype(np.int64)
 
 
-def symmetric_labels(labels: np.ndarray, mirror: np.ndarray, half: np.ndarray, graph: DualGraph | None = None) -> np.ndarray:
+def symmetric_labels(
+    labels: np.ndarray, mirror: np.ndarray, half: np.ndarray, graph: DualGraph | None = None
+) -> np.ndarray:
     """(m,) labels of the whole garment from ``labels`` (m,) set on ``half`` (m,) bool.
 
     Patch p of the half has mirror patch p + n. Faces whose mirror face is not in the half

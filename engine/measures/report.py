@@ -8,7 +8,8 @@ from typing import Any, Dict
 
 from ..model import Design
 
-METRIC_KEYS = ("panels", "patches_a", "patches_b", "segments_a", "segments_b", "R_D", "R_A", "E_rec", "D_p", "seams", "reconfiguration")
+METRIC_KEYS = ("panels", "patches_a", "patches_b", "segments_a", "segments_b", "R_D", "R_A", "E_rec", "D_p", "seams",
+               "reconfiguration")
 TIMING_KEYS = ("layout", "segments", "distance", "ip", "fit", "reconstruct", "total")
 IP_KEYS = ("status", "objective", "bound", "gap")
 DIAGNOSTIC_KEYS = ("segments_a", "segments_b")

@@ -107,16 +107,18 @@ class MeshReport:
             f"  vertices          {self.vertices} after welding ({self.file_vertices} as read)",
             f"  faces             {self.faces} ({self.file_faces} as read)",
             f"  pieces            {self.components}"
-            + (f" ({self.file_pieces} in the file's own numbering)" if self.file_pieces not in (None, self.components) else ""),
+            + (f" ({self.file_pieces} in the file's own numbering)"
+               if self.file_pieces not in (None, self.components) else ""),
             f"  non-manifold      {self.non_manifold_edges} edges, {self.non_manifold_vertices} vertices",
             f"  boundary loops    {self.boundary_loops}"
-            + (" (lengths " + ", ".join(f"{x:.3f}" for x in self.boundary_lengths) + " m)" if self.boundary_lengths else ""),
+            + (" (lengths " + ", ".join(f"{x:.3f}" for x in self.boundary_lengths) + " m)"
+               if self.boundary_lengths else ""),
             f"  removed           {self.degenerate_faces} degenerate faces, {self.duplicate_faces} duplicate faces, "
             f"{self.unreferenced_vertices} unused vertices",
             f"  orientation       {'consistent' if self.orientable else 'NOT orientable'}"
             + (f" ({self.flipped_faces} faces flipped)" if self.flipped_faces else ""),
-            f"  needle triangles  {self.needle_triangles} ({100 * self.needle_share:.1f}% below {NEEDLE_ANGLE_DEG:g} deg);"
-            f" smallest angle {self.min_angle_deg:.2f} deg",
+            f"  needle triangles  {self.needle_triangles} ({100 * self.needle_share:.1f}% below "
+            f"{NEEDLE_ANGLE_DEG:g} deg); smallest angle {self.min_angle_deg:.2f} deg",
             f"  surface area      {self.surface_area:.4f} m^2",
             f"  bounding box      {ext} m",
         ]
@@ -241,7 +243,8 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
     if t.n_components > 1:
         sizes = np.bincount(t.component_faces)
         r.problems.append(
-            f"has {t.n_components} separate pieces (faces per piece: {', '.join(map(str, sorted(sizes, reverse=True)[:8]))}"
+            f"has {t.n_components} separate pieces "
+            f"(faces per piece: {', '.join(map(str, sorted(sizes, reverse=True)[:8]))}"
             f"{', ...' if t.n_components > 8 else ''}); the method needs one connected garment; "
             "join them into one surface in a mesh editor, or open one piece on its own"
             + (" (tiny stray pieces are removed by loading with repair)." if sizes.min() < 0.01 * len(faces) else ".")
@@ -263,7 +266,8 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
             f"is not manifold ({t.non_manifold_edges} edges shared by more than two faces, "
             f"{t.non_manifold_vertices} vertices where separate sheets touch). "
             + ("Repair could not fix it; fix it in a mesh editor." if r.repaired else
-               "Load it with repair to fix this, or fix it in a mesh editor (MeshLab: Select Non Manifold Edges/Vertices).")
+               "Load it with repair to fix this, or fix it in a mesh editor "
+               "(MeshLab: Select Non Manifold Edges/Vertices).")
         )
     if not t.boundary_loops and not t.non_manifold_edges:
         r.problems.append(
@@ -277,8 +281,8 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
         )
     if len(faces) < MIN_FACES:
         r.problems.append(
-            f"has only {len(faces)} face{'' if len(faces) == 1 else 's'}; the method cuts a garment into patches of at least "
-            f"{MIN_FACES_PER_PATCH} faces each (20 to 60 patches), so it needs at least {MIN_FACES} faces "
+            f"has only {len(faces)} face{'' if len(faces) == 1 else 's'}; the method cuts a garment into patches "
+            f"of at least {MIN_FACES_PER_PATCH} faces each (20 to 60 patches), so it needs at least {MIN_FACES} faces "
             f"({20 * MIN_FACES_PER_PATCH} for 20 patches). Remesh it finer (MeshLab: Remeshing > "
             "Isotropic Explicit Remeshing) or export it from the CAD tool at a finer resolution."
         )

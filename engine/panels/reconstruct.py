@@ -138,7 +138,8 @@ def reconstruct_garment(garment: Garment, segments: Union[Dict[int, Segment], Li
         check(cancel)
         seg_id = p.seg_a if side == "A" else p.seg_b
         if seg_id not in segs:
-            raise ReconfigError(f"panel {p.label} is placed on segment {seg_id} of garment {side}, which does not exist")
+            raise ReconfigError(f"panel {p.label} is placed on segment {seg_id} of garment {side}, "
+                                "which does not exist")
         placement = p.placement_a if side == "A" else p.placement_b
         corners = np.asarray(p.corners, float)
         shapes = _folded_parts(corners, placement, segs[seg_id].flattening) if fold_excess else [corners]

@@ -42,14 +42,21 @@ GARMENT_TYPES: Dict[str, GarmentType] = {
     "pleated_skirt": GarmentType(
         pleated_skirt, 2, {"length": 0.6, "flare": 0.1, "pleat_depth": 0.05}, "knee-length skirt with deep knife pleats"
     ),
-    "crop_top": GarmentType(_top(0.03, 0.12, 0.05, False), 4, {"length": 0.34, "flare": 0.05}, "sleeveless top ending above the waist"),
-    "short_sleeve_shirt": GarmentType(
-        _top(0.08, 0.10, 0.06, True), 4, {"length": 0.66, "flare": 0.05, "sleeve_length": 0.22}, "hip-length shirt with short sleeves"
+    "crop_top": GarmentType(
+        _top(0.03, 0.12, 0.05, False), 4, {"length": 0.34, "flare": 0.05}, "sleeveless top ending above the waist"
     ),
-    "vest": GarmentType(_top(0.06, 0.10, 0.14, False), 4, {"length": 0.56, "flare": 0.05}, "hip-length sleeveless vest, deep neckline"),
+    "short_sleeve_shirt": GarmentType(
+        _top(0.08, 0.10, 0.06, True), 4, {"length": 0.66, "flare": 0.05, "sleeve_length": 0.22},
+        "hip-length shirt with short sleeves",
+    ),
+    "vest": GarmentType(
+        _top(0.06, 0.10, 0.14, False), 4, {"length": 0.56, "flare": 0.05}, "hip-length sleeveless vest, deep neckline"
+    ),
     "shorts": GarmentType(bottoms, 3, {"length": 0.42, "flare": 0.1}, "mid-thigh shorts"),
     "long_pants": GarmentType(bottoms, 3, {"length": 0.98, "flare": 0.0}, "full-length straight trousers"),
-    "dress": GarmentType(_top(0.04, 0.12, 0.08, False), 4, {"length": 1.0, "flare": 0.35}, "sleeveless knee-length dress"),
+    "dress": GarmentType(
+        _top(0.04, 0.12, 0.08, False), 4, {"length": 1.0, "flare": 0.35}, "sleeveless knee-length dress"
+    ),
 }
 
 
@@ -62,8 +69,8 @@ def make_garment(kind: str, body: BodyMeasurements | None = None, target_faces: 
     """A sample garment of family ``kind`` on ``body`` (default: a 1.70 m adult).
 
     style: the family's style values (``length``, ``sleeve_length`` in metres, ``flare`` a
-    ratio); None means the default, whose lengths are scaled to the body's height. Raises SettingsError for an unknown family, an unknown style
-    name or a value out of range.
+    ratio); None means the default, whose lengths are scaled to the body's height. Raises
+    SettingsError for an unknown family, an unknown style name or a value out of range.
     """
     gt = GARMENT_TYPES.get(kind)
     if gt is None:

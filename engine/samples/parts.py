@@ -87,7 +87,10 @@ def neckline(body: BodyMeasurements, ease: float, scoop: float) -> list[Ellipsoi
     return cuts
 
 
-def arm(body: BodyMeasurements, side: int, droop_deg: float, reach: float, root: tuple[float, float], end: tuple[float, float]) -> tuple[SegmentTube, np.ndarray, np.ndarray]:
+def arm(
+    body: BodyMeasurements, side: int, droop_deg: float, reach: float, root: tuple[float, float],
+    end: tuple[float, float],
+) -> tuple[SegmentTube, np.ndarray, np.ndarray]:
     """One arm tube from inside the shoulder outwards and down.
 
     side: +1 right (x > 0) or -1; droop_deg: angle below horizontal; reach: length of the

@@ -220,7 +220,8 @@ def _choose_max_size(adjacency, settings: Settings, cancel) -> Tuple[int, int, L
         total = sum(counts.values())
         if total <= GROUP_BUDGET or size <= 2:
             return size, total, notes
-        notes.append(f"more than {GROUP_BUDGET} connected groups of up to {size} patches: largest group size lowered to {size - 1}")
+        notes.append(f"more than {GROUP_BUDGET} connected groups of up to {size} patches: "
+                     f"largest group size lowered to {size - 1}")
         size -= 1
 
 
@@ -317,7 +318,8 @@ def _select(table: GroupTable, adjacency, eligible: np.ndarray, sizes: Tuple[int
     that balances coverage: each next group of a size is the one whose patches are the
     least covered by the groups of that size chosen so far (mean count), plus
     SCORE_WEIGHT times its proxy score. (Forcing the least covered patch in first raised
-    the minimum coverage a little but gave worse matchings on both test pairs.) ``total`` slots are split evenly over the sizes."""
+    the minimum coverage a little but gave worse matchings on both test pairs.) ``total``
+    slots are split evenly over the sizes."""
     lo, hi = sizes
     members = table.members
     score = _group_scores(table)
@@ -465,9 +467,9 @@ def shortfall(failed: Dict[Group, str], results: Dict[Group, Optional[Flattening
     main = max(by_reason, key=lambda k: by_reason[k]) if failed else None
     total = sum(by_reason.values())
     parts = ", ".join(f"{by_reason[k]} {k.replace('_', ' ')}" for k in by_reason if by_reason[k])
-    msg = (f"only {kept} multi-patch candidate{'' if kept == 1 else 's'} for {room} free slots, so the design will have about one "
-           f"panel per patch: {total} of the {flattened} multi-patch groups flattened failed the limits "
-           f"({parts or 'none'})")
+    msg = (f"only {kept} multi-patch candidate{'' if kept == 1 else 's'} for {room} free slots, so the design "
+           f"will have about one panel per patch: {total} of the {flattened} multi-patch groups flattened "
+           f"failed the limits ({parts or 'none'})")
     if main:
         advice = _ADVICE[main]
         if main in ("compression", "distortion"):
@@ -483,7 +485,8 @@ def shortfall(failed: Dict[Group, str], results: Dict[Group, Optional[Flattening
                 "the garment's faces): these limits judge the worst face, so a few faces on each fold fail a "
                 "whole group: try the limit above, or round the folds of the mesh over a few faces")
     if stopped:
-        msg += f". The search stopped at its {_BOUNDS[stopped].format(budget=budget, s=settings)}: a larger one may find more"
+        msg += (f". The search stopped at its {_BOUNDS[stopped].format(budget=budget, s=settings)}: "
+                "a larger one may find more")
     return {"kept": kept, "room": room, "flattened": flattened, "failed": by_reason, "patches": patches,
             "cause": main, "limit_faces": len(culprits), "limit_faces_on_sharp_folds": on_folds,
             "budget_spent": stopped == "budget", "time_limit_hit": stopped == "time", "message": msg + "."}
@@ -611,7 +614,8 @@ def enumerate_segments(
                 break
             stopped = _bound_reached(spent, budget, time.perf_counter() - t_search[0], settings)
             if stopped:
-                notes.append(f"the candidate search stopped at its {_BOUNDS[stopped].format(budget=budget, s=settings)} "
+                notes.append("the candidate search stopped at its "
+                             f"{_BOUNDS[stopped].format(budget=budget, s=settings)} "
                              f"with {sum(passed.values())} of {room} candidates found")
                 break
             batch: List[Group] = []

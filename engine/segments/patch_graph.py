@@ -110,14 +110,15 @@ def count_groups(adjacency: Dict[int, Set[int]], max_size: int, budget: int, can
 class GroupTable:
     """Connected groups with measures computed from per-patch sums (no flattening).
 
-    groups: the groups (sorted tuples); members: (N, n) float 0/1 patch membership; size: (N,) patches per group; euler: (N,) V - E + F
-    of the group's faces (1 for a disk; a ring around a leg has 0); area: (N,) 3D area;
-    perimeter: (N,) 3D length of the group's outline; compactness: perimeter^2 / (4 pi area)
-    (1 for a round disk, 1.27 for a square, large for long thin groups); curvature: (N,)
-    sum over the group's patches and the seams inside it of |integrated Gaussian curvature|
-    (angle defect summed over the interior vertices of each patch, of each seam and of each
-    seam junction, taken in absolute value per piece), a developability proxy: zero on
-    cylinders and cones, large on domes and saddles, which flatten with area distortion.
+    groups: the groups (sorted tuples); members: (N, n) float 0/1 patch membership; size: (N,)
+    patches per group; euler: (N,) V - E + F of the group's faces (1 for a disk; a ring around a
+    leg has 0); area: (N,) 3D area; perimeter: (N,) 3D length of the group's outline;
+    compactness: perimeter^2 / (4 pi area) (1 for a round disk, 1.27 for a square, large for
+    long thin groups); curvature: (N,) sum over the group's patches and the seams inside it of
+    |integrated Gaussian curvature| (angle defect summed over the interior vertices of each
+    patch, of each seam and of each seam junction, taken in absolute value per piece), a
+    developability proxy: zero on cylinders and cones, large on domes and saddles, which flatten
+    with area distortion.
     """
 
     def __init__(self, groups, members, size, euler, area, perimeter, curvature):

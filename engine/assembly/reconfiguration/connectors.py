@@ -131,7 +131,8 @@ def seam_connector(design: Design, seam: SewnSeam, table: ConnectorTable = DEFAU
         halves.append(ConnectorHalf(st.panel, seam.garment, parts[k], (start + direction * off) % per,
                                     start, direction))
     longer = max(seam.length_first, seam.length_second)
-    note = f"ease the longer side's extra {(longer - length) * 100:.1f} cm in past the end" if longer - length > 0.005 else ""
+    note = (f"ease the longer side's extra {(longer - length) * 100:.1f} cm in past the end"
+            if longer - length > 0.005 else "")
     return Connector(seam.garment, seam.label, kind, length, stock, count if kind != ZIPPER else 1,
                      (halves[0], halves[1]), (seam.first.panel, seam.second.panel), note)
 

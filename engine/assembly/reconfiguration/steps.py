@@ -42,7 +42,8 @@ def steps(connectors: List[Connector], source: str, target: str) -> List[Step]:
     first), then close the target's, in seam order."""
     if {source, target} != {"A", "B"}:
         raise ValueError(f"steps go between garments A and B, not {source!r} to {target!r}")
-    out = [Step(OPEN, c.garment, c.seam, c.type, c.panels, c.length) for c in reversed(connectors) if c.garment == source]
+    out = [Step(OPEN, c.garment, c.seam, c.type, c.panels, c.length)
+           for c in reversed(connectors) if c.garment == source]
     out += [Step(CLOSE, c.garment, c.seam, c.type, c.panels, c.length) for c in connectors if c.garment == target]
     return out
 
