@@ -103,7 +103,8 @@ def _choose_max_size(adjacency, settings: Settings, cancel) -> Tuple[int, int, L
         total = sum(counts.values())
         if total <= GROUP_BUDGET or size <= 2:
             return size, total, notes
-        notes.append(f"more than {GROUP_BUDGET} connected groups of up to {size} patches: largest group size lowered to {size - 1}")
+        notes.append(f"more than {GROUP_BUDGET} connected groups of up to {size} patches: "
+                     f"largest group size lowered to {size - 1}")
         size -= 1
 
 

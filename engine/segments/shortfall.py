@@ -111,8 +111,9 @@ def shortfall(failed: Dict[Group, str], results: Dict[Group, Optional[Flattening
     main = max(by_reason, key=lambda k: by_reason[k]) if failed else None
     total = sum(by_reason.values())
     parts = ", ".join(f"{by_reason[k]} {k.replace('_', ' ')}" for k in by_reason if by_reason[k])
-    msg = (f"only {kept} multi-patch candidate{'' if kept == 1 else 's'} for {room} free slots, so the design will have about one "
-           f"panel per patch: {total} of the {flattened} multi-patch groups flattened failed the limits "
+    msg = (f"only {kept} multi-patch candidate{'' if kept == 1 else 's'} for {room} free slots, so the design "
+           f"will have about one panel per patch: {total} of the {flattened} multi-patch groups flattened "
+           f"failed the limits "
            f"({parts or 'none'})")
     if main:
         advice = _ADVICE[main]
@@ -129,7 +130,8 @@ def shortfall(failed: Dict[Group, str], results: Dict[Group, Optional[Flattening
                 "the garment's faces): these limits judge the worst face, so a few faces on each fold fail a "
                 "whole group: try the limit above, or round the folds of the mesh over a few faces")
     if stopped:
-        msg += f". The search stopped at its {BOUNDS[stopped].format(budget=budget, s=settings)}: a larger one may find more"
+        bound = BOUNDS[stopped].format(budget=budget, s=settings)
+        msg += f". The search stopped at its {bound}: a larger one may find more"
     return {"kept": kept, "room": room, "flattened": flattened, "failed": by_reason, "patches": patches,
             "cause": main, "limit_faces": len(culprits), "limit_faces_on_sharp_folds": on_folds,
             "budget_spent": stopped == "budget", "time_limit_hit": stopped == "time", "message": msg + "."}
