@@ -12,7 +12,8 @@ from .garment_io import FILE_FILTER, UNITS
 UNIT_LABELS = {"auto": "Guess from size", "m": "metres", "cm": "centimetres", "mm": "millimetres", "in": "inches"}
 
 
-def ask_garment_file(parent: Optional[QWidget], side: str, folder: str = "", units: str = "auto") -> Optional[Tuple[str, str]]:
+def ask_garment_file(parent: Optional[QWidget], side: str, folder: str = "",
+                     units: str = "auto") -> Optional[Tuple[str, str]]:
     """(path, units) or None when the designer cancels."""
     dialog = QFileDialog(parent, f"Open garment {side}", folder, FILE_FILTER)
     dialog.setFileMode(QFileDialog.FileMode.ExistingFile)
