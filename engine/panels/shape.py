@@ -10,17 +10,13 @@ from typing import List
 
 import numpy as np
 
+from ..plane import signed_area
+
 # Added to the energy of a self-crossing or clockwise polygon: far above any real energy
 # (a real panel scores a few units at worst), so the simplex always backs away from it.
 INVALID_PENALTY = 1.0e3
 # Weight of the squared relative shortfall of an edge below min_edge.
 SHORT_EDGE_WEIGHT = 10.0
-
-
-def signed_area(poly: np.ndarray) -> float:
-    x, y = poly[:, 0], poly[:, 1]
-    xn, yn = np.concatenate((x[1:], x[:1])), np.concatenate((y[1:], y[:1]))
-    return 0.5 * float(x @ yn - xn @ y)
 
 
 def edge_lengths(poly: np.ndarray) -> np.ndarray:

@@ -23,9 +23,10 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..plane import TWO_PI
+
 N_CELLS = 128
 SMALL_TARGET = 16  # targets with at most this many vertices are always solved exactly
-TWO_PI = 2.0 * np.pi
 
 
 def _edges_and_turning(poly) -> tuple:
