@@ -42,7 +42,7 @@ from engine.distance import segment_distance  # noqa: E402
 from engine.distance.segment_distance import (COARSE_REFINE_MAX_VERTICES, FINE_REFINE_MAX_VERTICES,  # noqa: E402
                                               FINE_SAMPLES, scale_distance,
                                               shape_distances)
-from engine.distance.turning import turning_distance_exact  # noqa: E402
+from engine.distance import turning_distance_exact  # noqa: E402
 from engine.matching import solve_matching  # noqa: E402
 from engine.matching.synthetic import synthetic_instance, voronoi_garment  # noqa: E402
 from engine.model import REJECTED  # noqa: E402
@@ -65,7 +65,8 @@ def exact_fine(fa, fb, mirror=False):
     """(n, m) exact turning distances by the full sweep of every critical shift (the
     small-pair method, itself checked against turning_distance_exact to 2e-13), on the
     turning functions without their straight vertices: fast enough for 200-vertex outlines."""
-    from engine.distance.turning import full_sweep, merged_turning, mirrored_turning, turning_functions
+    from engine.distance.sweep import full_sweep
+    from engine.distance.turning_function import merged_turning, mirrored_turning, turning_functions
 
     ta = [merged_turning(t) for t in turning_functions(fa)]
     ta = [mirrored_turning(t) for t in ta] if mirror else ta
@@ -81,7 +82,7 @@ def fine_error(fa, fb, n=12):
     """{setting: (max |err|, most negative err, mean |err|)} of the fine level on n x n
     pairs, direct and mirrored, for the production setting and the guaranteed one; and
     the mean exact distance."""
-    from engine.distance.turning import turning_distance_matrices
+    from engine.distance import turning_distance_matrices
 
     exact = [exact_fine(fa[:n], fb[:n], m) for m in (False, True)]
     out = {}
@@ -103,7 +104,7 @@ def print_fine_error(fa, fb, n):
 
 def coarse_error(ca, cb, n=40):
     """(max, mean) |fast - exact| of the coarse level on n x n pairs, direct and mirrored."""
-    from engine.distance.turning import mirror_polygon, turning_distance_matrices
+    from engine.distance import mirror_polygon, turning_distance_matrices
 
     fast = turning_distance_matrices(ca[:n], cb[:n], (False, True), refine_max_vertices=COARSE_REFINE_MAX_VERTICES)
     e = np.concatenate([(f - np.array([[turning_distance_exact(mirror_polygon(a) if m else a, b) for b in cb[:n]]

@@ -93,7 +93,7 @@ def warm() -> float:
 
     import numpy as np
 
-    from .distance.turning import turning_distance_matrices
+    from .distance import turning_distance_matrices
     from .matching import enumeration
     from .matching.program import build_program, relax
     from .matching.synthetic import synthetic_instance

@@ -3,7 +3,7 @@
 import numpy as np
 
 from engine.distance import distance_matrix, distance_matrix_with_mirror, scale_distance
-from engine.distance.turning import mirror_polygon
+from engine.distance import mirror_polygon
 from engine.model import Flattening, Segment
 
 L_SHAPE = np.array([[0, 0], [2, 0], [2, 1], [1, 1], [1, 3], [0, 3]], dtype=float)
@@ -74,7 +74,7 @@ def wavy_outline(rng, n):
 def test_segment_distance_is_within_1e3_of_the_exact_turning_distance():
     # The production path (both levels, both placements) on outlines of 40-120 points:
     # D_shape within (1 - lam) 1e-3 + lam 1e-3 of the same blend of exact distances.
-    from engine.distance.turning import turning_distance_exact
+    from engine.distance import turning_distance_exact
     rng = np.random.default_rng(5)
     A = [segment(wavy_outline(rng, int(n)), k, "A", per_edge=1) for k, n in enumerate(rng.integers(40, 121, 5))]
     B = [segment(wavy_outline(rng, int(n)), k, "B", per_edge=1) for k, n in enumerate(rng.integers(40, 121, 4))]

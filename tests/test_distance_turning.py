@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
-from engine.distance.turning import (critical_shifts, merged_turning, mirror_polygon, mirrored_turning, shift_objective,
-                                     turning_distance_exact, turning_distance_matrices, turning_distance_matrix,
-                                     turning_function, turning_functions)
+from engine.distance import (mirror_polygon, turning_distance_exact, turning_distance_matrices, turning_distance_matrix,
+                             turning_function)
+from engine.distance.exact import critical_shifts, shift_objective
+from engine.distance.turning_function import merged_turning, mirrored_turning, turning_functions
 
 
 def random_polygon(rng, n):
@@ -140,15 +141,13 @@ def test_default_path_agrees_with_exact_within_1e3_on_random_polygons_up_to_100_
         assert direct[0, -1] < 1e-2  # the near copy
 
 
-def test_a_looser_tolerance_is_kept_and_the_estimate_stays_available():
+def test_a_looser_tolerance_is_kept():
     rng = np.random.default_rng(19)
     A = [random_polygon(rng, int(n)) for n in rng.integers(40, 81, 4)]
     B = [random_polygon(rng, int(n)) for n in rng.integers(40, 81, 4)]
     exact = np.array([[turning_distance_exact(a, b) for b in B] for a in A])
     loose = turning_distance_matrix(A, B, tolerance=2e-2)
     assert (loose - exact).max() <= 2e-2 and (loose - exact).min() > -1e-9
-    estimate = turning_distance_matrix(A, B, tolerance=None)  # the FFT estimate: no bound
-    assert np.abs(estimate - exact).max() < 0.1
 
 
 def test_batched_turning_functions_equal_the_single_ones():

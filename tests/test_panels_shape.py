@@ -50,7 +50,7 @@ def test_turning_cells_total_turn():
 
 
 def test_fast_turning_distance_matches_the_exact_one():
-    from engine.distance.turning import turning_distance_exact
+    from engine.distance import turning_distance_exact
 
     rng = np.random.default_rng(1)
     th = np.linspace(0, 2 * np.pi, 200, endpoint=False)
@@ -62,7 +62,7 @@ def test_fast_turning_distance_matches_the_exact_one():
 
 
 def test_turning_set_equals_the_single_exact_distances():
-    from engine.distance.turning import turning_distance_exact
+    from engine.distance import turning_distance_exact
     from engine.panels.turning import TurningSet, step_function
 
     rng = np.random.default_rng(3)

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from engine.distance.turning import turning_distance_exact
+from engine.distance import turning_distance_exact
 from engine.segment_misfit import outline_misfit, pair_mismatch, segment_misfits
 from test_distance_segment import segment
 

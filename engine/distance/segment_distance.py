@@ -17,23 +17,22 @@ import numpy as np
 
 from ..model import Segment
 from ..progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
-from .turning import clean_polygon, turning_distance_matrices
+from .matrices import turning_distance_matrices
+from .turning_function import clean_polygon
 
 # FFT grid sizes, for the pairs with a large polygon: every fine pair, and the coarse pairs
 # whose coarse level fell back to the fine boundary (see _polygons).
 COARSE_SAMPLES = 256
 FINE_SAMPLES = 256
 # The large pairs' accuracy: every large pair within this of the exact distance
-# (turning.py's guaranteed fine level, its local sweeps compiled; measured max error
-# 2.2e-13 on four real designs; the whole 300 x 300 matrix in 1.6-1.9 s wall, 2.3-2.7 s
-# for outlines of twice the vertices). None would keep the FFT estimate: about 1 s
-# faster, but up to 1.3e-2 off (16-51% of the pairs by more than 1e-3).
+# (window.py; measured max error 2.2e-13 on four real designs; the whole 300 x 300 matrix
+# in 1.6-1.9 s wall, 2.3-2.7 s for outlines of twice the vertices).
 LARGE_TOLERANCE = 1e-3
 # Coarse polygons of real designs have up to ~20 corners: every pair with both polygons up
-# to this size is exact (all critical shifts, see turning.py). Measured on the coarse
+# to this size is exact (all critical shifts, see sweep.py). Measured on the coarse
 # pairs of three real designs and a synthetic one, 2 x 90 000 pairs each: max error 2.4e-13
 # against an independent exact sweep, 2.1e-13 against turning_distance_exact on 5 000 of
-# them (the former grid refinement: up to 1e-3).
+# them.
 COARSE_REFINE_MAX_VERTICES = 32
 # The same for the fine level, counted once straight vertices are dropped: a resampled
 # straight-edged outline (the synthetic instances: 200 vertices, 3-29 corners) is exact at

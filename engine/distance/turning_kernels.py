@@ -1,6 +1,6 @@
 """Compiled kernels of the turning distance (numba, see engine/jit.py).
 
-:func:`window_minima` is the exact local sweep of turning.py's guaranteed fine level: h
+:func:`window_minima` is the exact local sweep of window.py's bounded search: h
 at both ends of each window from the grid identity, and at every event inside from the
 sorted events. In numpy the same sweep needed ~15 temporaries per event and a padded sort
 (180 ns an event: 5 s for the 28 M events of the bundled design's 300 x 300 outlines);
@@ -89,12 +89,12 @@ def _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1
 def window_minima(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1, m0, m1, tau2, ymax, out):
     """Writes out[q], the exact minimum of h over window q, for every q.
 
-    Window q: X polygon ix[q] against Y polygon iy[q] (a turning.Grid and a turning.Table:
+    Window q: X polygon ix[q] against Y polygon iy[q] (a window.Grid and a window.Table:
     xvert (5, V) pos, jump, frac, jplus, jminus; xcell (V,); xstart (kx + 1,); yvert (3, 3V')
     arc length, jump, frac of the extended copies; ylook (ky S, 4), S = ystride), the
     shifts d0[q] / N .. (d1[q] + 1) / N (d0 < N, d1 - d0 < N - 1); m0, m1: (q,) the bound
     M at d0 and d1 + 1; tau2: (q,) tauX tauY; ymax: the most vertices of a Y polygon. See
-    turning.py's module doc for the identity.
+    window.py's module doc for the identity.
     """
     in_parallel(len(ix), lambda q0, q1: _window_range(xvert, xcell, xstart, yvert, ylook, ystride, N, ix, iy, d0, d1,
                                                        m0, m1, tau2, out, q0, q1, ymax))
@@ -211,7 +211,7 @@ def _products(xs, ys, rows, const, out, r0, r1):
 
 
 def spectrum_products(xs, ys, rows, const, out):
-    """The bound's spectrum (turning._bound_block) for A polygons ``rows``: xs (3, ka, F),
+    """The bound's spectrum (window._bound_block) for A polygons ``rows``: xs (3, ka, F),
     ys (3, kb, F) complex, const (r, kb), out (r, kb, F); rows in threads."""
     in_parallel(len(rows), lambda r0, r1: _products(xs, ys, rows, const, out, r0, r1), min_part=1)
 
@@ -219,7 +219,7 @@ def spectrum_products(xs, ys, rows, const, out):
 @njit
 def _lowest_at_events(ts, ws, n, h0, s, t2):
     """min over the sorted events k < n of h0 + t_k (s - t2 t_k) + 2 (t_k W_k - V_k), with
-    W_k, V_k the running sums of w and w t: h at every event (turning.py's module doc)."""
+    W_k, V_k the running sums of w and w t: h at every event (sweep.py's module doc)."""
     best = np.inf
     wk = 0.0
     vk = 0.0
@@ -267,7 +267,7 @@ def _sorted_events(t, w, n, span, ts, ws, bk, cnt):
 
 def pair_sweeps(pos_a, jump_a, count_a, pos_b, jump_b, count_b, c0, out):
     """out[k, i, j] = the exact min over t of h for A polygon i (in placement k) against B
-    polygon j, from all their critical shifts (turning.py's module doc: h_k at the sorted
+    polygon j, from all their critical shifts (sweep.py's module doc: h_k at the sorted
     events t = (a - b) mod 1, weights w = JA JB).
 
     pos_a: (M, ra, n) vertex arc lengths of the A polygons in M placements sharing

@@ -122,7 +122,7 @@ def voronoi_instance(n_patches: int = 30, n_segments: int = 300, max_size: int =
     polygons: dict with "fine_a", "coarse_a", "area_a", and the same for b.
     """
     from ..distance.segment_distance import scale_distance
-    from ..distance.turning import turning_distance_matrix
+    from ..distance.matrices import turning_distance_matrix
 
     rng = np.random.default_rng(seed)
     sa, fa, ca, aa = voronoi_garment(n_patches, n_segments, max_size, rng, "A")
