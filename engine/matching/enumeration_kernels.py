@@ -1,13 +1,13 @@
 """Compiled kernels of the partition enumeration (numba, see engine/jit.py).
 
-The two depth-first searches of enumeration.py, :func:`partitions_run` (its partitions())
-and :func:`partner_run` (its cheapest_partner()), written as loops over an explicit stack
+The two depth-first searches of the enumeration, :func:`partitions_run` (compiled.partitions())
+and :func:`partner_run` (compiled.cheapest_partner()), written as loops over an explicit stack
 so that they can stop and resume: numba cannot read the clock or a cancel flag, so each
 call runs until its node count reaches ``pause_at`` (counted exactly as the Python
 recursion counts ticks: one node per visited state, counted on entry, before its work),
 and returns with the whole search state kept in the caller's arrays; the caller looks at
 its budget and calls again to resume where it stopped. The Python recursions in
-enumeration.py are the reference (and the fallback past 62 patches): the kernels take the
+python_search.py are the reference (and the fallback past 62 patches): the kernels take the
 same steps in the same order, with the same floating point operations, so they find the
 same covers with the same sums, bit for bit.
 
@@ -101,7 +101,7 @@ def _lowest(x):
 @njit
 def partitions_run(bp_off, bp_r, bp_m, bp_i, full, limit, memo, fi, ff, chosen, out_tot, out_seg, out_end,
                    ist, fst):
-    """enumeration.partitions' search: every exact cover of ``full`` with sum r <= limit.
+    """compiled.partitions' search: every exact cover of ``full`` with sum r <= limit.
 
     by patch p: bp_r, bp_m, bp_i[bp_off[p]:bp_off[p + 1]] are (r, mask, local id) of the
     usable segments holding p, cheapest first. memo: cov -> bound on completing cov
@@ -212,7 +212,7 @@ def partitions_run(bp_off, bp_r, bp_m, bp_i, full, limit, memo, fi, ff, chosen, 
 @njit
 def partner_run(part, bp_off, bp_e, bp_m, bp_b, ch_off, ch_e, ch_m, n_o, full, all_used, largest, memo,
                 fi, ff, own, pos, pairs, best, ist, fst):
-    """enumeration.cheapest_partner's search for the partition ``part`` (k local segments).
+    """compiled.cheapest_partner's search for the partition ``part`` (k local segments).
 
     For segment a and patch p of the other garment, bp_e, bp_m, bp_b[bp_off[a n_o + p]:
     bp_off[a n_o + p + 1]] are (excess, mask, other segment) of a's pairs holding p,
@@ -401,7 +401,7 @@ def partner_run(part, bp_off, bp_e, bp_m, bp_b, ch_off, ch_e, ch_m, n_o, full, a
 @njit(inline="always")
 def _numpy_sum(a, n):
     """float(a[:n].sum()) as numpy computes it (pairwise: 8 partial sums from 8 values on;
-    n <= 128), bit for bit, so that the root bound is _cheapest_partner_py's."""
+    n <= 128), bit for bit, so that the root bound is python_search.cheapest_partner_py's."""
     if n < 8:
         res = 0.0
         for i in range(n):
@@ -503,7 +503,7 @@ def partners_run(order, parts_off, parts_seg, bases, bounds, lows, gap, tol, sha
 
 @njit
 def pair_lists_fill(a, b, e, masks_o, n_o, n_seg, off, out_e, out_m, out_b, share):
-    """enumeration._pair_lists' lists from the pairs (a[t], b[t], e[t]) sorted by (a, e, b):
+    """compiled._pair_lists' lists from the pairs (a[t], b[t], e[t]) sorted by (a, e, b):
     off (n_seg n_o + 1,) and out_* by (segment, patch), each cheapest first; share
     (n_seg, n_o), min over a's pairs (a, b) holding p of e / |b|, inf where none."""
     cells = n_seg * n_o
