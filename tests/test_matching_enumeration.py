@@ -7,7 +7,7 @@ import time
 import numpy as np
 import pytest
 
-from engine.matching import solve_matching, solve_paper_formulation
+from engine.matching import solve_matching
 from engine.matching import enumeration
 from engine.matching.incumbent import greedy_incumbent
 from engine.matching.mip import solve_mip
@@ -16,6 +16,7 @@ from engine.matching.synthetic import synthetic_instance
 from engine.model import ACCEPTED, REJECTED
 from engine.progress import CancelToken
 
+from matching_oracles import solve_paper_formulation
 from test_matching_program import GROUPS_A, GROUPS_B, brute_force, covered_once, segs
 
 

@@ -7,24 +7,24 @@ import time
 import numpy as np
 import pytest
 
-from engine.matching import solve_matching, solve_paper_formulation
+from engine.matching import solve_matching
 from engine.matching.mip import count_lp, count_range, prove, solve_mip
 from engine.matching.program import build_program, relax
 from engine.matching.synthetic import synthetic_instance
 from engine.model import REJECTED
 from engine.progress import CancelToken
 
+from matching_oracles import solve_paper_formulation
 from test_matching_program import GROUPS_A, GROUPS_B, brute_force, covered_once, segs
 
 
 @pytest.mark.parametrize("seed", range(3))
-def test_highs_and_cpsat_engines_agree_with_the_paper_formulation(seed):
+def test_solve_matching_agrees_with_the_paper_formulation(seed):
     sa, sb, D = synthetic_instance(10, 40, 4, seed=seed)
-    res_h = solve_matching(sa, sb, 10, 10, D, time_limit=30, engine="highs")
-    res_c = solve_matching(sa, sb, 10, 10, D, time_limit=30, engine="cpsat")
+    res_h = solve_matching(sa, sb, 10, 10, D, time_limit=30)
     status, obj, _ = solve_paper_formulation(sa, sb, 10, 10, D, time_limit=30)
-    assert res_h.ip.status == res_c.ip.status == status == "optimal"
-    assert np.isclose(res_h.ip.objective, obj, atol=1e-5) and np.isclose(res_c.ip.objective, obj, atol=1e-5)
+    assert res_h.ip.status == status == "optimal"
+    assert np.isclose(res_h.ip.objective, obj, atol=1e-5)
     assert covered_once(res_h.matches, sa, sb, 10)
     assert res_h.ip.gap == 0.0
 

@@ -5,8 +5,10 @@ import itertools
 import numpy as np
 import pytest
 
-from engine.matching import solve_matching, solve_paper_formulation
+from engine.matching import solve_matching
 from engine.model import PROPOSED, Segment
+
+from matching_oracles import solve_paper_formulation
 
 
 def segs(groups, garment):
@@ -114,22 +116,3 @@ def test_nearest_partner_heuristic_is_never_called_optimal():
     assert res.ip.objective >= best - 1e-9
     assert covered_once(res.matches, sa, sb, 5)
 
-
-def test_neighbourhood_search_keeps_a_cover_and_improves_it():
-    import time
-
-    from engine.matching.neighbourhood import improve
-    from engine.matching.program import build_program
-
-    rng = np.random.default_rng(1)
-    sa, sb = segs(GROUPS_A, "A"), segs(GROUPS_B, "B")
-    D = rng.uniform(0.1, 1.0, (len(sa), len(sb)))
-    prog = build_program(sa, sb, 5, 5, D)
-    col = {(int(a), int(b)): k for k, (a, b) in enumerate(zip(prog.pair_a, prog.pair_b))}
-    start = np.array([col[(i, i)] for i in range(5)])  # single patches matched in order
-    better = improve(prog, start, time.perf_counter() + 1.0, max_free=5)
-    cover = np.asarray(prog.rows[:, better].sum(axis=1)).ravel()
-    assert np.all(cover == 1)
-    assert prog.cost[better].sum() <= prog.cost[start].sum()
-    best, _ = brute_force(GROUPS_A, GROUPS_B, 5, D)
-    assert np.isclose(prog.cost[better].sum(), best)  # 5 pairs: freeing all of them is exact

@@ -5,15 +5,15 @@ patches by the selected segments (eq. 4), sum_j m_ij = x_i^A and sum_i m_ij = x_
 (eq. 5), minimising sum D_ij m_ij (eq. 6). Substituting x by eq. 5 gives the same
 optimum with the pair variables only: one column per allowed pair (i, j), and one
 exact-cover row per patch of either garment (the pair covers the patches of its A
-segment and of its B segment). That is the production formulation ("pairs"); the
-paper's is kept (``formulation="paper"``) to cross-check it.
+segment and of its B segment). That is the production formulation; the tests check it
+against the paper's as written (tests/matching_oracles.py).
 
 Exact reduction (on by default): the LP relaxation (HiGHS) gives a lower bound LB and
 reduced costs rc >= 0 with cost(x) = LB + sum rc_q x_q for every cover x. With any
 feasible incumbent of cost UB, a column with rc_q > UB - LB cannot be in a solution
 better than UB, so it is dropped; the optimum of what is left is the global optimum.
 The incumbent comes from solve.py's heuristics (previous solution, LP greedy, LP dive,
-neighbourhood search, CP-SAT on the columns of smallest reduced cost).
+the partition enumeration, restricted HiGHS MIPs on the columns of smallest reduced cost).
 
 Decisions: accepted and locked pairs are fixed; their patches leave the cover rows and
 every column touching them (or re-using their segments) is dropped; rejected pairs are
@@ -302,34 +302,3 @@ def solve_cover(cost: np.ndarray, rows: sparse.csr_matrix, time_limit: float, wo
     if code == cp_model.MODEL_INVALID:
         raise RuntimeError(f"CP-SAT rejected the matching model: {solver.ResponseStats()}")
     return _Solve("unknown", None, None, -np.inf)
-
-
-def solve_paper_formulation(segments_a, segments_b, n_patches_a, n_patches_b, D, time_limit=60.0,
-                            workers=2) -> Tuple[str, Optional[float], List[Tuple[int, int]]]:
-    """The paper's x/m program as written (eqs. 4-6), no decisions, no reduction.
-
-    Returns (status, objective, pairs); for cross-checking the production formulation.
-    """
-    D = np.asarray(D, dtype=float)
-    na, nb = D.shape
-    model = cp_model.CpModel()
-    xa = [model.NewBoolVar(f"xa{i}") for i in range(na)]
-    xb = [model.NewBoolVar(f"xb{j}") for j in range(nb)]
-    m = [[model.NewBoolVar(f"m{i}_{j}") for j in range(nb)] for i in range(na)]
-    for side, segs, x, n in (("A", segments_a, xa, n_patches_a), ("B", segments_b, xb, n_patches_b)):
-        for k in range(n):
-            model.Add(sum(x[i] for i, s in enumerate(segs) if k in s.patches) == 1)
-    for i in range(na):
-        model.Add(sum(m[i]) == xa[i])
-    for j in range(nb):
-        model.Add(sum(m[i][j] for i in range(na)) == xb[j])
-    icost = np.rint(D * COST_SCALE).astype(np.int64)
-    model.Minimize(sum(int(icost[i, j]) * m[i][j] for i in range(na) for j in range(nb)))
-    solver = cp_model.CpSolver()
-    solver.parameters.max_time_in_seconds = time_limit
-    solver.parameters.num_workers = workers
-    code = solver.Solve(model)
-    if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-        return ("infeasible" if code == cp_model.INFEASIBLE else "unknown"), None, []
-    pairs = [(i, j) for i in range(na) for j in range(nb) if solver.BooleanValue(m[i][j])]
-    return ("optimal" if code == cp_model.OPTIMAL else "feasible"), float(sum(D[i, j] for i, j in pairs)), pairs

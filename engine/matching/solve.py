@@ -4,11 +4,11 @@ Phases (see program.py and mip.py for why each is exact):
 1. build the pair-column program after the designer's decisions;
 2. LP relaxation -> lower bound and reduced costs (an integral LP optimum is proven
    optimal at once);
-3-4, engine "highs" (default): incumbent = the previous solution if still a cover, else
-   the LP-guided greedy; then the exact partition enumeration (enumeration.py: every
-   cover costs LP bound + its reduced costs, so the covers within a reduced-cost gap G
-   use partitions of each garment whose segments' least reduced costs sum to <= G, and
-   those are few; G grows until a cover within it is found, which is then optimal).
+3-4. incumbent = the previous solution if still a cover, else the LP-guided greedy; then
+   the exact partition enumeration (enumeration.py: every cover costs LP bound + its
+   reduced costs, so the covers within a reduced-cost gap G use partitions of each
+   garment whose segments' least reduced costs sum to <= G, and those are few; G grows
+   until a cover within it is found, which is then optimal).
    Measured on the real designs (30 patches, 300 x 300 candidates, D alone): pants +
    leggings, skirt + leggings, the two shirts and the bundled pair all proven optimal in
    0.6-2.5 s, re-solves after one rejection in 1-2.5 s (before: pants + leggings had no
@@ -19,10 +19,6 @@ Phases (see program.py and mip.py for why each is exact):
    cost (their optimum proves global optimality when every column that could improve is
    inside); then reduced-cost fixing against the incumbent and the proof with HiGHS,
    split by the number of pairs (mip.py).
-3-4, engine "cpsat" (the previous default): the better of the greedy and an LP dive
-   (incumbent.py), improved by exact re-solves of small neighbourhoods (neighbourhood.py)
-   and CP-SAT on the columns of smallest reduced cost (grown while it pays); then
-   reduced-cost fixing and CP-SAT on what is left, hinted with the incumbent.
 """
 
 from __future__ import annotations
@@ -40,18 +36,14 @@ from .decisions import DecisionsLike, check_decisions, normalise_decisions
 from .enumeration import EnumerationResult
 from .incumbent import greedy_incumbent, lp_dive, singles_incumbent
 from .infeasible import explain_infeasible
-from .neighbourhood import improve
 from .mip import prove, solve_mip
 from .program import Program, Reporter, build_program, relax, solve_cover
 from .result import MatchingResult
 
-FIRST_RESTRICTION = 2000  # columns in the first incumbent search
-NEIGHBOURHOOD_SHARE = 0.3  # of the remaining time, for neighbourhood search on the incumbent
-MIN_SOLVE_S = 0.5  # no new CP-SAT phase with less time than this left (building one takes time)
 RC_TOL = 1e-5  # slack on reduced-cost fixing for LP tolerances and cost rounding
-RESTRICTION_START = 500  # columns in the first restricted HiGHS MIP (engine "highs")
+RESTRICTION_START = 500  # columns in the first restricted HiGHS MIP
 RESTRICTION_SLICE_S = 2.0  # time for each restricted HiGHS MIP
-# Of the time left after the LP, what the partition enumeration may use (engine "highs"):
+# Of the time left after the LP, what the partition enumeration may use:
 # on the real designs it needs 0.2-2 s; where it runs out HiGHS gets the rest.
 ENUMERATION_SHARE = 0.5
 DIVE_S = 2.0  # at most this for the LP dive when the enumeration did not prove
@@ -101,8 +93,7 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
                    D: np.ndarray, decisions: DecisionsLike = None, time_limit: float = 60.0,
                    hint: Optional[Iterable] = None, progress: Optional[ProgressFn] = None,
                    cancel: Optional[CancelFlag] = None, workers: int = 2, reduce: bool = True,
-                   on_infeasible: str = "raise", nearest: Optional[int] = None,
-                   engine: str = "highs") -> MatchingResult:
+                   on_infeasible: str = "raise", nearest: Optional[int] = None) -> MatchingResult:
     """Best matching of segments_a to segments_b (paper eqs. 4-6) honouring decisions.
 
     D: (na, nb) segment distances (inf = never pair); decisions: {(a, b): status} or
@@ -111,13 +102,9 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
     nearest: HEURISTIC, off by default: keep only each segment's ``nearest`` closest
     partners (either side), plus decided and hinted pairs. The result is then never
     reported "optimal" (at best "feasible"), since pairs were left out unproven.
-    engine: after the LP, "highs" (default: restricted HiGHS MIPs for the incumbent, then
-    the proof by pair count, see mip.py) or "cpsat" (neighbourhood search and CP-SAT).
     Infeasible programs raise InfeasibleError with the diagnosis, or with
     ``on_infeasible="return"`` give status "infeasible" and the diagnosis in ``message``.
     """
-    if engine not in ("highs", "cpsat"):
-        raise ValueError(f"engine must be 'highs' or 'cpsat', not {engine!r}")
     t0 = time.perf_counter()
     progress = progress or no_progress
     dec = normalise_decisions(decisions)
@@ -202,78 +189,7 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
             stats["kept_columns"] = int(len(chosen))
             return finish("optimal", chosen, lp.bound + prog.fixed_cost)
 
-    if engine == "highs":
-        return _highs_search(prog, lp, hinted, report, stats, remaining, finish, stopped, infeasible, cancel)
-
-    # Incumbent: the previous solution if still complete, else the LP-guided greedy.
-    best: Optional[np.ndarray] = None
-    if hinted.any() and _is_cover(prog, np.nonzero(hinted)[0]):
-        best = np.nonzero(hinted)[0]
-    else:
-        best = greedy_incumbent(prog, lp, np.nonzero(hinted)[0])
-        if hinted.any():  # also the plain greedy: the repair is not always better
-            plain = greedy_incumbent(prog, lp)
-            if plain is not None and (best is None or prog.cost[plain].sum() < prog.cost[best].sum()):
-                best = plain
-        dive = lp_dive(prog, lp, t0 + 0.5 * time_limit, cancel)
-        if dive is not None and (best is None or prog.cost[dive].sum() < prog.cost[best].sum()):
-            best = dive
-    if best is not None:
-        report.solution(float(prog.cost[best].sum()), -np.inf)
-        # Local improvement first: far cheaper than CP-SAT on the whole program, and a
-        # better incumbent makes reduced-cost fixing drop more columns.
-        if prog.n_columns > FIRST_RESTRICTION:  # small programs go straight to CP-SAT
-            best = improve(prog, best, time.perf_counter() + NEIGHBOURHOOD_SHARE * remaining(), report, cancel)
-    stats["incumbent_s"] = time.perf_counter() - t0
-    order = np.argsort(lp.reduced, kind="stable")
-    size = min(prog.n_columns, max(FIRST_RESTRICTION, 20 * prog.rows.shape[0]))
-    support = np.nonzero((lp.x > 1e-9) | hinted)[0]
-    # Improve the incumbent on the columns of smallest reduced cost (growing), until
-    # either that restricted program is solved to optimality and holds every column
-    # that could still improve (then the incumbent is optimal), or few enough columns
-    # survive reduced-cost fixing to prove optimality on them directly.
-    while True:
-        if cancel is not None and cancel.is_set() or remaining() <= MIN_SOLVE_S:
-            return stopped(best, report.floor)
-        sub = np.union1d(order[:size], support if best is None else np.union1d(support, best))
-        sub_hint = hinted[sub] if best is None else np.isin(sub, best)
-        budget = max(0.05, min(remaining(), max(1.0, 0.25 * remaining())))
-        res = solve_cover(prog.cost[sub], prog.rows[:, sub], budget, workers, sub_hint, report, False, cancel)
-        if res.chosen is not None and (best is None or res.objective < prog.cost[best].sum() - 1e-12):
-            best = sub[res.chosen]
-        if best is None:
-            if res.status == "infeasible" and size >= prog.n_columns:
-                return infeasible()
-            if res.status not in ("infeasible", "optimal") and (cancel is not None and cancel.is_set()):
-                return stopped(None, None)
-            size = min(prog.n_columns, size * 4)
-            continue
-        ub = float(prog.cost[best].sum())
-        threshold = ub - lp.bound + RC_TOL * (1 + prog.rows.shape[0])
-        first_out = float(lp.reduced[order[size]]) if size < prog.n_columns else np.inf
-        if res.status == "optimal" and threshold < first_out:
-            stats["kept_columns"] = int(np.count_nonzero(lp.reduced <= threshold))
-            return finish("optimal", best, ub + prog.fixed_cost)
-        n_keep = int(np.count_nonzero(lp.reduced <= threshold))
-        if n_keep <= 2 * size or size >= prog.n_columns:
-            break
-        size = min(prog.n_columns, size * 4)
-
-    keep = np.nonzero(lp.reduced <= threshold)[0]
-    keep = np.union1d(keep, best)
-    stats["kept_columns"] = int(len(keep))
-    if cancel is not None and cancel.is_set() or remaining() <= MIN_SOLVE_S:
-        return stopped(best, report.floor)
-    progress(None, f"{len(keep)} of {prog.n_columns} columns can still improve; proving optimality")
-    res = solve_cover(prog.cost[keep], prog.rows[:, keep], max(0.05, remaining()), workers, np.isin(keep, best),
-                      report, True, cancel)
-    if res.chosen is not None and res.objective < ub:
-        best, ub = keep[res.chosen], res.objective
-    if res.status in ("optimal", "infeasible"):  # infeasible cannot happen with the incumbent kept
-        return finish("optimal", best, ub + prog.fixed_cost)
-    # The reduced program's bound is global for solutions better than the incumbent.
-    bound = max(report.floor, min(res.bound, ub) + prog.fixed_cost) if np.isfinite(res.bound) else report.floor
-    return stopped(best, bound)
+    return _highs_search(prog, lp, hinted, report, stats, remaining, finish, stopped, infeasible, cancel)
 
 
 def _first_incumbent(prog: Program, lp, hinted: np.ndarray) -> Optional[np.ndarray]:
