@@ -11,14 +11,16 @@ each vertex's cell alpha_i and position x_i in it, exactly
             + tauA sum JA x (1 - x) / N^2 + tauB sum JB y (1 - y) / N^2 - tauA tauB / (6 N^2):
 
 the grid correlation of the cell means, corrected by the vertex pairs on the diagonal d
-of cells (w_ij = JA_i JB_j as in sweep.py). As 0 <= min(x, y) - x y <= 1/4 and h dips
-below its chords only at its convex hinges, over the cell [d / N, (d + 1) / N]
+of cells (w_ij = JA_i JB_j as in sweep.py). As 0 <= min(x, y) - x y <= 1/4,
+h(d / N) >= hN(d) - P(d) / (2 N), P(e) the sum of the positive w_ij with
+alpha_i - beta_j = e; between two grid shifts h is concave but for its convex hinges,
+each dipping below the chord by at most w / (2 N), and the events of the cell
+[d / N, (d + 1) / N] lie on the diagonals d and d + 1. Hence over that cell
 
-    h >= min(M(d), M(d + 1)),  M(e) = hN(e) - (P(e - 1) / 2 + P(e) + P(e + 1) / 2) / N,
+    h >= min(M(d), M(d + 1)),  M(e) = hN(e) - (P(e - 1) / 2 + P(e) + P(e + 1) / 2) / N.
 
-P(e) the sum of the positive w_ij with alpha_i - beta_j = e. M for every shift of many
-pairs is one inverse FFT of three spectrum products (the cell means; the cell sums of the
-positive and of the negative exterior angles). Every cell next to a shift with
+M for every shift of many pairs is one inverse FFT of three spectrum products (the cell
+means; the cell sums of the positive and of the negative exterior angles). Every cell next to a shift with
 M < (sqrt(h_best) - tol)^2 is then swept exactly (turning_kernels.window_minima): h at a
 window's ends from the identity above, and inside from the sorted events,
 
