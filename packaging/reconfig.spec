@@ -13,7 +13,7 @@ from PyInstaller.utils.hooks import collect_data_files, collect_submodules
 
 ROOT = os.path.abspath(os.path.join(SPECPATH, ".."))
 
-# Resources travel as <bundle>/resources/ (reconfig_gui.app looks for ROOT/resources).
+# Resources travel as <bundle>/resources/ (reconfig_gui.startup looks for ROOT/resources).
 datas = [
     (os.path.join(ROOT, "resources", "icons"), os.path.join("resources", "icons")),
     (os.path.join(ROOT, "resources", "samples"), os.path.join("resources", "samples")),
@@ -59,7 +59,7 @@ a = Analysis(
     excludes=excludes,
     noarchive=False,
     # numba keys its on-disk cache of compiled kernels on the source files: ship the
-    # engine's sources beside its bytecode (engine/jit.py puts the cache in the user's
+    # engine's sources beside its bytecode (engine/kernels/cache.py puts the cache in the user's
     # cache folder), or every start would compile them again (seconds).
     module_collection_mode={"engine": "pyz+py"},
 )

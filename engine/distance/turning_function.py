@@ -15,7 +15,7 @@ from typing import List, Sequence, Tuple
 
 import numpy as np
 
-from ..plane import TWO_PI, signed_area
+from ..geometry.polygon import TWO_PI, signed_area
 
 
 @dataclass

@@ -1,4 +1,4 @@
-"""Compiled kernels of the turning distance (numba, see engine/jit.py).
+"""Compiled kernels of the turning distance (numba, see engine/kernels/jit.py).
 
 :func:`window_minima` is the exact local sweep of window.py's bounded search: h
 at both ends of each window from the grid identity, and at every event inside from the
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..jit import in_parallel, njit
+from ..kernels.jit import in_parallel, njit
 
 
 @njit

@@ -40,7 +40,7 @@ from typing import List, Sequence, Tuple
 import numpy as np
 import scipy.fft
 
-from ..plane import TWO_PI
+from ..geometry.polygon import TWO_PI
 from .sweep import full_sweep
 from .turning_function import Stacked, TurningFunction
 from .turning_kernels import candidate_windows, spectrum_products, window_minima

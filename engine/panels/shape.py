@@ -10,7 +10,7 @@ from typing import List
 
 import numpy as np
 
-from ..plane import signed_area
+from ..geometry.polygon import ensure_ccw, signed_area
 
 # Added to the energy of a self-crossing or clockwise polygon: far above any real energy
 # (a real panel scores a few units at worst), so the simplex always backs away from it.
@@ -59,11 +59,6 @@ def is_simple(poly: np.ndarray) -> bool:
             if _segments_touch(a, b, pts[j], pts[(j + 1) % k]):
                 return False
     return True
-
-
-def ensure_ccw(poly: np.ndarray) -> np.ndarray:
-    p = np.asarray(poly, dtype=float)
-    return p[::-1].copy() if signed_area(p) < 0 else p.copy()
 
 
 def validity_penalty(poly: np.ndarray, min_edge: float) -> float:

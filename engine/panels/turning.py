@@ -23,7 +23,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..plane import TWO_PI
+from ..geometry.polygon import TWO_PI
 
 N_CELLS = 128
 SMALL_TARGET = 16  # targets with at most this many vertices are always solved exactly
