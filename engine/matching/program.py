@@ -32,11 +32,9 @@ from ortools.sat.python import cp_model
 from scipy import sparse
 from scipy.optimize import linprog
 
-from ..errors import InfeasibleError
-from ..model import ACCEPTED, LOCKED, PROPOSED, REJECTED, IPResult, Match, Segment
+from ..model import REJECTED, Segment
 from ..progress import CancelFlag, ProgressFn, no_progress
-from .decisions import DecisionsLike, check_decisions, fixed_pairs, normalise_decisions
-from .result import MatchingResult
+from .decisions import fixed_pairs
 
 # CP-SAT needs integer costs: D is scaled and rounded (1e-6 resolution).
 COST_SCALE = 1_000_000

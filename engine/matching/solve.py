@@ -24,7 +24,7 @@ Phases (see program.py and mip.py for why each is exact):
 from __future__ import annotations
 
 import time
-from typing import Iterable, List, Optional, Sequence
+from typing import Iterable, Optional, Sequence
 
 import numpy as np
 
@@ -134,7 +134,8 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
         if status == "infeasible" and on_infeasible == "raise":
             raise InfeasibleError(message)
         done = {"optimal": "optimal", "feasible": "time limit reached", "cancelled": "cancelled"}.get(status, status)
-        progress(1.0, f"{done}: {len(matches)} pairs" + (f", objective {objective:.4f}" if objective is not None else ""))
+        shown = f", objective {objective:.4f}" if objective is not None else ""
+        progress(1.0, f"{done}: {len(matches)} pairs{shown}")
         return MatchingResult(matches=matches, ip=ip, history=list(report.history), message=message, stats=stats)
 
     def infeasible() -> MatchingResult:
