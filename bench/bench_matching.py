@@ -137,7 +137,8 @@ REAL = [
      (REPO / "resources/samples/crop_top.obj", "auto"), 30),
     ("sample20", "/tmp/tune_sample20.json", (REPO / "resources/samples/skirt.obj", "auto"),
      (REPO / "resources/samples/crop_top.obj", "auto"), 20),
-    ("skirtleg30", "/tmp/tune_skirtleg30.json", (GARMENTS / "skirt_fixed.obj", "cm"), (GARMENTS / "leggins.ply", "m"), 30),
+    ("skirtleg30", "/tmp/tune_skirtleg30.json", (GARMENTS / "skirt_fixed.obj", "cm"),
+     (GARMENTS / "leggins.ply", "m"), 30),
 ]
 
 
@@ -202,6 +203,7 @@ def real_run(name, inst, time_limit, distance_only=False, repeat=1, fine_pairs=1
     out = [name, used]
     if distance_only:
         return out + [""] + [float("nan")] * 2 + [""] + [float("nan")] * 2
+    first = None  # the first solve's result, which the re-solve rejects a pair of
     for label, dec, hint in (("IP", None, None), ("re-solve", "reject", None)):
         if dec == "reject":
             bad = (first.matches[0].a, first.matches[0].b)
@@ -244,9 +246,11 @@ def main():
         real_rows.append(real_run(name, inst, args.time_limit, args.distance_only, args.repeat, args.fine_pairs,
                                   args.guaranteed))
     if real_rows:
-        print(f"{'real':>10} {'dist CPU':>8} | {'IP':>9} {'wall':>6} {'CPU':>6} | {'re-solve':>9} {'wall':>6} {'CPU':>6}")
+        print(f"{'real':>10} {'dist CPU':>8} | {'IP':>9} {'wall':>6} {'CPU':>6} | "
+              f"{'re-solve':>9} {'wall':>6} {'CPU':>6}")
         for r in real_rows:
-            print(f"{r[0]:>10} {r[1]:>8.2f} | {r[2]:>9} {r[3]:>6.2f} {r[4]:>6.2f} | {r[5]:>9} {r[6]:>6.2f} {r[7]:>6.2f}")
+            print(f"{r[0]:>10} {r[1]:>8.2f} | {r[2]:>9} {r[3]:>6.2f} {r[4]:>6.2f} | "
+                  f"{r[5]:>9} {r[6]:>6.2f} {r[7]:>6.2f}")
     if args.real is not None:
         return
     rows = []

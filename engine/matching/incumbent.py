@@ -11,7 +11,7 @@ with CP-SAT instead.
 
 from __future__ import annotations
 
-from typing import Dict, List, Optional, Set, Tuple
+from typing import Dict, List, Optional, Set
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -178,7 +178,8 @@ def singles_incumbent(prog: Program) -> Optional[np.ndarray]:
         chosen: List[int] = []
         used: Set[int] = set()
         need = n - target  # pieces to remove by merging
-        for s in sorted((s for s, p in patches.items() if len(p) > 1), key=lambda s: (len(patches[s]), cheap.get(s, np.inf))):
+        merged = (s for s, p in patches.items() if len(p) > 1)
+        for s in sorted(merged, key=lambda s: (len(patches[s]), cheap.get(s, np.inf))):
             if need <= 0:
                 break
             p = patches[s]
