@@ -28,7 +28,7 @@ sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
 from engine.assembly.plan import assembly_plan  # noqa: E402
 from engine.measures.metrics import compute_metrics  # noqa: E402
 from engine.model import Design, Garment, Settings  # noqa: E402
-from engine.panels import fit_panel, fit_panels  # noqa: E402
+from engine.panels import fit_pairs, fit_panel  # noqa: E402
 from engine.panels.energy import PanelEnergy, Target  # noqa: E402
 from engine.panels.fit import oriented_box  # noqa: E402
 from test_panels_meshes import grid, make_segment  # noqa: E402
@@ -70,8 +70,8 @@ def main():
         pairs.append((sa, sb))
     for procs in (1, 2):
         t = time.perf_counter()
-        fit_panels(pairs, s, processes=procs)
-        print(f"fit_panels, {N_PAIRS} pairs, {procs} process(es): {time.perf_counter() - t:.1f} s")
+        fit_pairs(pairs, s, processes=procs)
+        print(f"fit_pairs, {N_PAIRS} pairs, {procs} process(es): {time.perf_counter() - t:.1f} s")
     d = Design(ga, gb, settings=s, segments_a=[a], segments_b=[b], panels=[p])
     t = time.perf_counter()
     m = compute_metrics(d)
@@ -102,7 +102,7 @@ def table(paths, processes=1):
 
     from engine import pipeline
     from engine.files.design_io import load_design
-    from engine.panels import fit_panels as fit_all
+    from engine.panels import fit_pairs
 
     print(f"{'design':28s} {'panels':>6s} {'R_A':>6s} {'E_rec':>7s} {'E_worn':>7s} {'D_p':>6s} "
           f"{'fit CPU s':>9s} {'wall s':>7s} {'CPU/panel':>9s} {'evals/panel':>11s} {'5-gons':>6s}")
@@ -114,7 +114,7 @@ def table(paths, processes=1):
             d.settings, w_gap=defaults.w_gap, fit_iterations=defaults.fit_iterations,
             fit_restarts=defaults.fit_restarts))
         c0, w0 = time.process_time(), time.perf_counter()
-        panels = fit_all([(d.segments_a[m.a], d.segments_b[m.b]) for m in d.matches], d.settings, processes=processes)
+        panels = fit_pairs([(d.segments_a[m.a], d.segments_b[m.b]) for m in d.matches], d.settings, processes=processes)
         wall = time.perf_counter() - w0
         cpu = time.process_time() - c0 if processes == 1 else sum(p.terms.get("cpu_s", 0.0) for p in panels)
         m = pipeline.evaluate(d.with_changes(panels=panels)).metrics

@@ -138,7 +138,7 @@ def fit_panels(design: Design, progress: Optional[ProgressFn] = None, cancel: Op
 
     Locked panels keep their shape; panels edited by hand are only re-placed.
     """
-    from .panels import fit_panels as fit_all
+    from .panels import fit_pairs
     from .panels.gap_weights import design_gap_weights, garment_areas
     from .panels.oversize import within_oversize
 
@@ -155,7 +155,7 @@ def fit_panels(design: Design, progress: Optional[ProgressFn] = None, cancel: Op
     pairs = [(design.segments_a[m.a], design.segments_b[m.b]) for m in design.matches]
     areas = garment_areas(design)
     weights = design_gap_weights(design, pairs, areas)
-    panels = fit_all(pairs, design.settings, locked=keep, processes=processes, gap_weights=weights,
+    panels = fit_pairs(pairs, design.settings, locked=keep, processes=processes, gap_weights=weights,
                      progress=SubProgress(progress, 0.0, 0.6, "panels: "), cancel=cancel)
     panels = within_oversize(design, pairs, panels, weights, areas, keep, processes,
                               SubProgress(progress, 0.6, 0.8, "leaner panels: "), cancel)

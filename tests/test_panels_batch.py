@@ -5,7 +5,7 @@ import pytest
 
 from engine.errors import Cancelled
 from engine.model import Settings
-from engine.panels import fit_panels
+from engine.panels import fit_pairs
 from engine.geometry.polygon import signed_area
 from engine.progress import CancelToken
 from test_panels_meshes import polygon_segment
@@ -30,9 +30,9 @@ def _same(p, q):
 
 def test_parallel_equals_serial_and_labels_follow_area():
     pairs = _pairs()
-    serial = fit_panels(pairs, FAST, processes=1)
+    serial = fit_pairs(pairs, FAST, processes=1)
     seen = []
-    parallel = fit_panels(pairs, FAST, processes=2, progress=lambda f, m: seen.append(f))
+    parallel = fit_pairs(pairs, FAST, processes=2, progress=lambda f, m: seen.append(f))
     assert [p.id for p in serial] == [0, 1, 2]
     assert all(_same(p, q) for p, q in zip(serial, parallel))
     areas = [abs(signed_area(p.corners)) for p in serial]
@@ -43,12 +43,12 @@ def test_parallel_equals_serial_and_labels_follow_area():
 
 def test_works_from_a_worker_thread_and_keeps_locked_panels():
     pairs = _pairs()[:2]
-    first = fit_panels(pairs, FAST, processes=1)
+    first = fit_pairs(pairs, FAST, processes=1)
     drawn = first[1]
     drawn.corners = drawn.corners * 0.9
     drawn.edited, drawn.locked = True, True
     out = {}
-    t = threading.Thread(target=lambda: out.setdefault("r", fit_panels(pairs, FAST, locked={1: drawn}, processes=2)))
+    t = threading.Thread(target=lambda: out.setdefault("r", fit_pairs(pairs, FAST, locked={1: drawn}, processes=2)))
     t.start()
     t.join(120)
     res = out["r"]
@@ -66,7 +66,7 @@ def test_cancel_between_pairs():
             token.set()  # the user presses Cancel once the first panel is done
 
     with pytest.raises(Cancelled):
-        fit_panels(_pairs(), FAST, processes=1, progress=progress, cancel=token)
+        fit_pairs(_pairs(), FAST, processes=1, progress=progress, cancel=token)
     assert sum("fitted" in m for m in messages) == 1
     with pytest.raises(Cancelled):
-        fit_panels(_pairs(), FAST, processes=2, cancel=token)
+        fit_pairs(_pairs(), FAST, processes=2, cancel=token)

@@ -46,9 +46,9 @@ def assign_labels(panels: List[Panel]) -> None:
         p.label = str(n)
 
 
-def fit_panels(pairs: List[Tuple[Segment, Segment]], settings: Settings,
-               locked: Optional[Dict[int, Panel]] = None, processes: int = 2,
-               progress=None, cancel=None, gap_weights=None, starts=None) -> List[Panel]:
+def fit_pairs(pairs: List[Tuple[Segment, Segment]], settings: Settings,
+              locked: Optional[Dict[int, Panel]] = None, processes: int = 2,
+              progress=None, cancel=None, gap_weights=None, starts=None) -> List[Panel]:
     """One panel per (segment of A, segment of B) pair; panel id = index in ``pairs``.
 
     locked: panel id -> a panel the designer locked or drew; its corners are kept and

@@ -70,7 +70,7 @@ def within_oversize(design: Design, pairs, panels: List[Panel], weights, areas: 
                      keep: Dict[int, Panel], processes: int, progress: ProgressFn, cancel) -> List[Panel]:
     """The panels, some refitted leaner where their mean oversize (D_p - 1) is above
     Settings.max_oversize (panels/oversize.py)."""
-    from .batch import assign_labels, fit_panels as fit_all  # batch imports this module's callers' modules
+    from .batch import assign_labels, fit_pairs  # lazy: batch imports the fit, which imports this module's neighbours
 
     area_a, area_b = areas
 
@@ -86,7 +86,7 @@ def within_oversize(design: Design, pairs, panels: List[Panel], weights, areas: 
     # the lean fit drops the seam-reach term: it buys coverage with fabric, as the gap
     # weights do, and the sewing lines' extension (Settings.seam_extension) takes over
     lean_settings = dataclasses.replace(design.settings, w_reach=0.0)
-    lean = fit_all(pairs, lean_settings, locked=keep, processes=processes, gap_weights=lean_weights,
+    lean = fit_pairs(pairs, lean_settings, locked=keep, processes=processes, gap_weights=lean_weights,
                    starts=starts, progress=progress, cancel=cancel)
     use = choose_lean(full, shares(lean), limit)
     out = [lp if u else p for p, lp, u in zip(panels, lean, use)]
