@@ -16,6 +16,8 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
+from .settings import Settings  # noqa: F401  (its schema lives beside it)
+
 FORMAT_VERSION = 1
 
 # Match statuses, as the designer sets them.
@@ -304,70 +306,6 @@ class AssemblyPlan:
 
     def line(self, panel: int) -> Optional[SewingLine]:
         return next((ln for ln in self.lines if ln.panel == panel), None)
-
-
-@dataclass
-class Settings:
-    """Every setting of the method, with the paper's defaults where it gives them."""
-
-    patches_a: int = 30
-    patches_b: int = 30
-    max_stretch: float = 0.05  # per-face stretch limit of a patch, both signs
-    stretch_share: float = 0.95  # share of faces that must lie within the limit
-    symmetric: bool = False
-    # slide seam vertices along the surface onto smooth cut lines (layout/seam_smoothing.py)
-    smooth_seams: bool = True
-    segment_min: int = 1
-    segment_max: int = 6
-    candidate_cap: int = 300
-    # most multi-patch groups the candidate search flattens (engine.segments.candidates), the work
-    # budget of step 2; 0: segments.BUDGET_PER_SLOT x candidate_cap. Groups that fail the
-    # limits are replaced by the next ones only until it is spent.
-    segment_budget: int = 0
-    # seconds the same search may take after the single patches (0: no limit): a bound for
-    # very large meshes, where 900 groups take minutes; the bundled and shared garments'
-    # whole step takes 9-40 s, so at 120 their results never depend on the machine's speed
-    segment_time_limit: float = 120.0
-    max_distortion: float = 0.08  # area-weighted mean |log(A2D/A3D)| of a kept segment
-    max_compression: float = -0.12  # worst per-face stretch of a kept segment
-    lam: float = 0.2  # weight of the coarse (corner) turning distance
-    beta: float = 1.0  # weight of the scale penalty
-    allow_mirror: bool = True  # the fabric has no face side: panels may be cut face down
-    # weight of the segments' misfit to a simple panel in the matching cost
-    # (matching/cost.py; 0 = the paper's objective, D alone). 7: on the bundled
-    # pair 7 panels, R_A 0.955, D_p 1.084, proven in 2.5 s; 10 covers more with more,
-    # smaller panels (bundled: 10 panels, R_A 0.963, D_p 1.076) and is harder to prove;
-    # 5 and below lets the real pairs' R_A drop under 0.95 (bench/RESULTS.md)
-    w_misfit: float = 7.0
-    time_limit: float = 60.0  # integer program, seconds
-    # weight of the gap term in panel fitting (per unit area ratio) for a region of average
-    # size; larger regions weigh more, smaller less (panels/gap_weights.py). 5, not 10: at
-    # 10 the gap swamped the shape terms and panels grew to 1.5-2.5x their regions; 5
-    # against the oversize term (engine.panels.energy.EXCESS_WEIGHT = 1) trades coverage
-    # (R_A) for fit (D_p) about evenly on the test pairs (see bench/bench_panels.py)
-    w_gap: float = 5.0
-    # most mean oversize of the panels over their regions, D_p - 1 (panels/oversize.py):
-    # above it, panels are refitted leaner where that costs the least coverage. 0.10: the
-    # fabric a tailor can fold in as seam allowance on average; 1 or more: no limit in
-    # practice (a panel twice its region)
-    max_oversize: float = 0.10
-    # weight of E_reach in panel fitting (panels/energy.py): the regions' seam edges that
-    # lie beyond the sewing line's reach outside the panel, so each garment's seams can
-    # be sewn on its own lines; 0 = the paper's energy. 0.25: on the four test pairs the
-    # seams improve and R_A and D_p stay within 0.95 / 1.10; at 0.5 the oversize pass
-    # has to lean the shirts' panels and their R_A drops to 0.948 (bench/bench_seams.py)
-    w_reach: float = 0.25
-    min_edge: float = 0.03  # shortest panel edge, metres
-    fit_iterations: int = 300  # Nelder-Mead iterations per panel fitting run
-    # extra jittered restarts per corner count (4 and 5); 0: the fit starts from the best
-    # of several candidate panels instead, which is as good and several times faster
-    fit_restarts: int = 0
-    seam_allowance: float = 0.01  # metres, added around every piece
-    # how far past the panel's edge (beyond half the allowance) a piece may be extended so
-    # each garment's sewing line stays on the garment's own seam line; the cut line bulges
-    # there (engine/sewing/lines.py), which costs 1-2% more fabric than the panels on the
-    # test pairs. 0 = the paper's simple panels, the seam lines cut short and listed as gaps
-    seam_extension: float = 0.02
 
 
 @dataclass

@@ -43,6 +43,7 @@ import numpy as np
 from ..errors import Cancelled, SettingsError
 from ..geometry.flatten import GarmentEdges, NotADiskError, flatten_faces, garment_edges
 from ..model import Flattening, Garment, PatchLayout, Segment, Settings
+from ..settings import BUDGET_PER_SLOT
 from .patch_graph import (
     Group, GroupTable, count_groups, group_faces, group_table, is_connected, patch_adjacency, patch_faces)
 from ..progress import check
@@ -64,12 +65,6 @@ POOL_MIN_SECONDS = 6.0  # estimated serial work below which a process pool costs
 WORKERS = 2
 WATCHDOG_S = 90.0  # a pool with no chunk done for this long is given up for serial work
 CHUNK = 8
-# Default work budget (Settings.segment_budget = 0): multi-patch groups flattened per
-# candidate slot of the cap. At 30 patches and the cap of 300 the bundled and shared
-# garments flatten 270-390 multi-patch groups and stop (bench_segments.py), far from the
-# 900 of 3 x 300, so their results are unchanged; the pleated skirt, whose groups nearly
-# all fail on its sharp folds, used to flatten its whole pool, 13,351 groups in 381 s.
-BUDGET_PER_SLOT = 3
 # Fewer multi-patch candidates than this share of the free slots is a shortfall, which
 # the stats explain (which patches' groups fail, why, and what to try).
 FEW_SHARE = 0.5
