@@ -11,20 +11,18 @@ import numpy as np
 
 from .errors import DecisionError, SettingsError
 from .model import LOCKED, PROPOSED, STATUSES, Design, Match, Segment, Settings
-from .pipeline import STEP_SETTINGS, STEPS, evaluate
+from .pipeline import evaluate
+from .settings import DECOMPOSE, FIT, MATCH, STEP_SETTINGS, STEPS
 
 
 def with_settings(design: Design, settings: Settings) -> Design:
     """Change the settings and mark the steps they affect as stale (results are kept)."""
     old = design.settings
     changed = {f.name for f in dataclasses.fields(Settings) if getattr(old, f.name) != getattr(settings, f.name)}
-    first = None
-    if changed & set(STEP_SETTINGS["decompose"]) and design.layout_a is not None:
-        first = "decompose"
-    elif changed & set(STEP_SETTINGS["match"]) and design.matches:
-        first = "match"
-    elif changed & set(STEP_SETTINGS["fit"]) and design.panels:
-        first = "fit"
+    # a step with no result yet has nothing to be stale; the first that has one and reads
+    # a changed setting makes itself and every later step stale
+    has_result = {DECOMPOSE: design.layout_a is not None, MATCH: bool(design.matches), FIT: bool(design.panels)}
+    first = next((step for step in STEPS if changed & set(STEP_SETTINGS[step]) and has_result[step]), None)
     stale = list(design.stale)
     if first is not None:
         for step in STEPS[STEPS.index(first):]:

@@ -19,17 +19,9 @@ from typing import Dict, Optional
 from .errors import InfeasibleError, SettingsError
 from .model import LOCKED, Design, Garment, Panel, Settings
 from .progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
-
-# Later steps made stale by an earlier one, in order.
-STEPS = ("decompose", "match", "fit")
-# The settings each step reads (the seam allowance sets how far the sewing lines reach).
-STEP_SETTINGS = {
-    "decompose": ("patches_a", "patches_b", "max_stretch", "stretch_share", "symmetric", "smooth_seams",
-                  "segment_min", "segment_max", "candidate_cap", "segment_budget", "segment_time_limit", "max_distortion",
-                  "max_compression"),
-    "match": ("lam", "beta", "allow_mirror", "time_limit", "w_misfit"),
-    "fit": ("w_gap", "max_oversize", "min_edge", "w_reach", "seam_allowance", "seam_extension"),
-}
+from .settings import DECOMPOSE, FIT, MATCH, validate
+# The steps and the settings each reads are the schema's; named here too for the callers.
+from .settings import STEP_SETTINGS, STEPS  # noqa: F401
 
 
 _RECONSTRUCTIONS = "_reconstructions"  # evaluate's reconstructions, on the design object
@@ -50,7 +42,7 @@ def decompose(design: Design, progress: Optional[ProgressFn] = None, cancel: Opt
     from .segments.candidates import enumerate_segments
 
     progress = progress or no_progress
-    s = design.settings
+    s = validate(design.settings, DECOMPOSE)
     timings = {}
     t0 = time.perf_counter()
     layout_a = compute_layout(design.garment_a, s.patches_a, s, SubProgress(progress, 0.0, 0.3, "A layout: "), cancel)
@@ -92,7 +84,7 @@ def find_matches(design: Design, progress: Optional[ProgressFn] = None, cancel: 
     if design.layout_a is None or not design.segments_a or not design.segments_b:
         raise SettingsError("decompose both garments before finding matches")
     progress = progress or no_progress
-    s = design.settings
+    s = validate(design.settings, MATCH)
     decisions = decision_map(design.decisions)
     check_decisions(design.segments_a, design.segments_b, decisions)
     timings = dict(design.timings_s)
@@ -144,6 +136,7 @@ def fit_panels(design: Design, progress: Optional[ProgressFn] = None, cancel: Op
 
     if not design.matches:
         raise SettingsError("find matches before fitting panels")
+    validate(design.settings, FIT)
     progress = progress or no_progress
     by_pair = {(p.seg_a, p.seg_b): p for p in design.panels}
     keep: Dict[int, Panel] = {}
@@ -210,6 +203,7 @@ def run_all(garment_a: Garment, garment_b: Garment, settings: Optional[Settings]
     progress = progress or no_progress
     t0 = time.perf_counter()
     d = new_design(garment_a, garment_b, settings)
+    validate(d.settings)  # every step's, before minutes of work on the first
     d = decompose(d, SubProgress(progress, 0.0, 0.45, "decompose: "), cancel)
     d = find_matches(d, SubProgress(progress, 0.45, 0.7, "match: "), cancel)
     d = fit_panels(d, SubProgress(progress, 0.7, 1.0, "fit: "), cancel)

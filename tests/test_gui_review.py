@@ -52,11 +52,12 @@ def test_settings_change_marks_later_steps_stale_and_undoes(window, qtbot):
 
 def test_every_step_setting_has_an_editor_in_its_group_and_the_oversize_limit_marks_fit_stale(window, qtbot):
     from engine.pipeline import STEP_SETTINGS
+    from engine.settings import SCHEMA
 
     w = window
     for step, fields in STEP_SETTINGS.items():
         box = w.settings_panel.groups[step]
-        for name in fields:
+        for name in (n for n in fields if SCHEMA[n].shown):
             editor = w.settings_panel.editors[name]
             assert box.isAncestorOf(editor), f"{name} is not in the {step} group"
     assert w.settings_panel.value("max_oversize") == pytest.approx(w.document.design.settings.max_oversize)

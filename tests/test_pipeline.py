@@ -129,7 +129,7 @@ def test_evaluate_keeps_its_reconstructions_for_the_same_design_only(decomposed)
 
 
 def test_panels_are_refitted_leaner_only_above_the_oversize_limit(matched):
-    free = P.fit_panels(E.with_settings(matched, dataclasses.replace(matched.settings, max_oversize=10.0)))
+    free = P.fit_panels(E.with_settings(matched, dataclasses.replace(matched.settings, max_oversize=5.0)))  # no limit
     d_p = free.metrics["D_p"]
     assert d_p > 1.0
     # a limit the free fit meets changes nothing

@@ -20,6 +20,7 @@ import numpy as np
 from ..errors import SettingsError
 from ..mesh.validate import MIN_FACES_PER_PATCH  # one definition: the loader refuses meshes too coarse for ten patches
 from ..model import Garment, PatchLayout, Settings
+from ..settings import check_setting
 from ..progress import SubProgress, check, no_progress
 from .boundaries import cut_costs, repair_pieces, smooth_boundaries, straighten_seams
 from .crossfield import solve_cross_field
@@ -40,8 +41,7 @@ STATS_LIMITS = (0.025, 0.05)
 
 
 def _check_request(garment: Garment, n_patches: int) -> None:
-    if int(n_patches) != n_patches or n_patches < 1:
-        raise SettingsError(f"patch count {n_patches!r}: ask for a whole number of patches, at least 1 (20 to 60 is usual).")
+    check_setting("patches_a", n_patches, who="patch count")  # one range for both garments
     if garment.n_faces < MIN_FACES_PER_PATCH * n_patches:
         most = garment.n_faces // MIN_FACES_PER_PATCH
         raise SettingsError(
