@@ -8,8 +8,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from ...errors import SettingsError
 from ...files.output_paths import check_output_file, check_output_folder
+from ..setting_flags import add_setting
 from .pair_args import add_pair_arguments, load_pair, pair_settings
 
 RESULT_FILES = ("design.json", "report.json", "panels.svg", "preview.png")
@@ -27,9 +27,8 @@ def register(sub) -> None:
     p.add_argument("-o", "--out", required=True, help="output folder (created if missing)")
     p.add_argument("--scale-to-match", action="store_true",
                    help="scale garment B to garment A's surface area when they differ")
-    p.add_argument("--no-mirror", action="store_true", help="the fabric has a face side: never cut a panel face down")
-    p.add_argument("--max-oversize", type=float, default=None,
-                   help="most that the panels may exceed their regions on average, as a share (D_p - 1; default 0.10)")
+    add_setting(p, "--no-mirror", "allow_mirror", help="the fabric has a face side: never cut a panel face down")
+    add_setting(p, "--max-oversize", "max_oversize")
     p.set_defaults(func=run)
 
 
@@ -40,11 +39,7 @@ def run(args) -> int:
     from ...measures.report import design_report
     from ..terminal_progress import TerminalProgress
 
-    settings = pair_settings(args, allow_mirror=not args.no_mirror)
-    if args.max_oversize is not None:
-        if not 0.0 <= args.max_oversize <= 5.0:
-            raise SettingsError(f"--max-oversize {args.max_oversize}: give a share from 0 to 5 (0.10 = 10%)")
-        settings.max_oversize = args.max_oversize
+    settings = pair_settings(args)
     out = check_output_folder(args.out, "the results folder")
     for name in RESULT_FILES:  # a folder (or read-only file) where a result goes would fail at the end
         if (out / name).exists():

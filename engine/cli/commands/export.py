@@ -6,6 +6,7 @@ import argparse
 
 from ...files.design_io import load_design
 from ...errors import SettingsError
+from ...settings import SCHEMA
 
 
 def _paper(text: str) -> str:
@@ -33,7 +34,8 @@ def register(subparsers) -> None:
     p.add_argument("--landscape", action="store_true")
     p.add_argument("--margin", type=float, default=10.0, metavar="MM")
     p.add_argument("--seam-allowance", type=float, default=None, metavar="CM",
-                   help="seam allowance in cm (default: the design's, 1 cm)")
+                   help=f"seam allowance in cm (default: the design's; a new design's is "
+                        f"{SCHEMA['seam_allowance'].default * 100:g} cm)")
     p.add_argument("--fabric", default="main fabric", help="fabric name printed on each piece")
     p.add_argument("--fabric-width", type=float, default=150.0, metavar="CM", help="marker fabric width")
     p.add_argument("--gap", type=float, default=1.0, metavar="CM", help="marker gap between pieces")

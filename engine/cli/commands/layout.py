@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import time
 
-from ...errors import SettingsError
 from ...files.output_paths import check_output_file
+from ...mesh.units import UNIT_CHOICES
+from ..setting_flags import add_setting, settings_from_args
 
 
 def register(sub) -> None:
@@ -17,13 +18,14 @@ def register(sub) -> None:
         "layout as JSON (-o) and a front/back picture (--png).",
     )
     p.add_argument("mesh", help="garment mesh (OBJ, PLY, OFF, STL, glTF)")
-    p.add_argument("--patches", type=int, default=30, help="requested patch count (default 30; 20 to 60 is usual)")
+    add_setting(p, "--patches", "patches_a", dest="patches",
+                help="Requested patch count: the garment is cut into about this many patches (20 to 60 is usual).")
     p.add_argument("-o", "--out", default=None, help="write the layout (PatchLayout + statistics) to this JSON file")
     p.add_argument("--png", default=None, help="write a picture of the layout (front and back) to this PNG file")
-    p.add_argument("--units", default="auto", choices=["auto", "mm", "cm", "m", "in"],
+    p.add_argument("--units", default="auto", choices=UNIT_CHOICES,
                    help="units of the file (default: guessed from its size)")
-    p.add_argument("--symmetric", action="store_true", help="mirror-symmetric layout about x = 0")
-    p.add_argument("--max-stretch", type=float, default=None, help="per-face stretch limit (default 0.05)")
+    add_setting(p, "--symmetric", "symmetric")
+    add_setting(p, "--max-stretch", "max_stretch")
     p.add_argument("--progress", action="store_true", help="show a progress bar")
     p.set_defaults(func=run)
 
@@ -32,16 +34,9 @@ def run(args) -> int:
     from ...files.jsonio import to_jsonable, write_json_atomic
     from ...layout import compute_layout
     from ...mesh import load_garment
-    from ...model import Settings
     from ..terminal_progress import TerminalProgress
 
-    if args.patches < 1:
-        raise SettingsError(f"--patches {args.patches}: ask for at least 1 patch (20 to 60 is usual)")
-    settings = Settings(symmetric=args.symmetric)
-    if args.max_stretch is not None:
-        if not 0 < args.max_stretch < 1:
-            raise SettingsError(f"--max-stretch {args.max_stretch}: give a fraction between 0 and 1, e.g. 0.05")
-        settings.max_stretch = args.max_stretch
+    settings = settings_from_args(args)
     if args.out:
         check_output_file(args.out, "the layout file")
     if args.png:

@@ -6,6 +6,8 @@ import time
 
 from ...errors import SettingsError
 from ...files.output_paths import check_output_file
+from ...mesh.units import UNIT_CHOICES
+from ..setting_flags import add_setting, settings_from_args
 
 
 def register(sub) -> None:
@@ -17,15 +19,14 @@ def register(sub) -> None:
         "candidate statistics and time; writes the candidates as JSON (-o).",
     )
     p.add_argument("mesh", help="garment mesh (OBJ, PLY, OFF, STL, glTF)")
-    p.add_argument("--patches", type=int, default=30, help="requested patch count (default 30)")
-    p.add_argument("--max-size", type=int, default=None, help="largest group of patches (default 6)")
-    p.add_argument("--cap", type=int, default=None, help="most candidates kept (default 300)")
-    p.add_argument("--budget", type=int, default=None,
-                   help="most patch groups flattened in the search (default 3 x the cap)")
-    p.add_argument("--search-time", type=float, default=None, metavar="S",
-                   help="most seconds of search after the single patches (default 120; 0 = no limit)")
-    p.add_argument("--max-distortion", type=float, default=None, help="area distortion limit (default 0.08)")
-    p.add_argument("--units", default="auto", choices=["auto", "mm", "cm", "m", "in"],
+    add_setting(p, "--patches", "patches_a", dest="patches",
+                help="Requested patch count: the garment is cut into about this many patches (20 to 60 is usual).")
+    add_setting(p, "--max-size", "segment_max")
+    add_setting(p, "--cap", "candidate_cap")
+    add_setting(p, "--budget", "segment_budget")
+    add_setting(p, "--search-time", "segment_time_limit", metavar="S")
+    add_setting(p, "--max-distortion", "max_distortion")
+    p.add_argument("--units", default="auto", choices=UNIT_CHOICES,
                    help="units of the file (default: guessed from its size)")
     p.add_argument("--serial", action="store_true", help="use one process only")
     p.add_argument("--progress", action="store_true", help="show a progress bar")
@@ -34,8 +35,6 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from ...model import Settings
-
     try:
         from ...layout import compute_layout
         from ...mesh import load_garment
@@ -45,29 +44,7 @@ def run(args) -> int:
     from ...segments.candidates import enumerate_segments
     from ..terminal_progress import TerminalProgress
 
-    settings = Settings()
-    if args.patches < 1:
-        raise SettingsError(f"--patches {args.patches}: ask for at least 1 patch (20 to 60 is usual)")
-    if args.max_size is not None:
-        if not 1 <= args.max_size <= 10:
-            raise SettingsError(f"--max-size {args.max_size}: give 1 to 10 patches (the paper uses 6)")
-        settings.segment_max = args.max_size
-    if args.cap is not None:
-        if args.cap < 1:
-            raise SettingsError(f"--cap {args.cap}: keep at least 1 candidate (the paper keeps 300)")
-        settings.candidate_cap = args.cap
-    if args.budget is not None:
-        if args.budget < 1:
-            raise SettingsError(f"--budget {args.budget}: flatten at least 1 patch group (default 3 x the cap)")
-        settings.segment_budget = args.budget
-    if args.search_time is not None:
-        if not args.search_time >= 0:
-            raise SettingsError(f"--search-time {args.search_time}: give seconds, or 0 for no limit")
-        settings.segment_time_limit = args.search_time
-    if args.max_distortion is not None:
-        if not args.max_distortion > 0:
-            raise SettingsError(f"--max-distortion {args.max_distortion}: give a positive number, e.g. 0.08")
-        settings.max_distortion = args.max_distortion
+    settings = settings_from_args(args)
     if args.out:
         check_output_file(args.out, "the segments file")
     garment = load_garment(args.mesh, units=args.units)
