@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (QCheckBox, QComboBox, QDialog, QDialogButtonBox, 
 
 from engine.errors import ReconfigError
 from engine.export import ExportOptions
+from engine.settings import SCHEMA
 
 from .error_dialog import show_error
 from .workers import TaskRunner
@@ -132,7 +133,8 @@ class ExportDialog(QDialog):
         self._pending_print = None
         self.last_error = ""
         self.checks: Dict[str, QCheckBox] = {}
-        seam_m = float(getattr(getattr(design, "settings", None), "seam_allowance", 0.01) or 0.0)
+        seam = SCHEMA["seam_allowance"]
+        seam_m = float(getattr(getattr(design, "settings", None), "seam_allowance", seam.default) or 0.0)
         # The seam allowance and the fabric width in the window's length unit (the settings
         # show the same seam allowance); paper sizes and margins stay in mm, as printers say.
         from . import units as units_module
@@ -167,7 +169,8 @@ class ExportDialog(QDialog):
         self.orientation.addItems(["Portrait", "Landscape"])
         self.margin = _spin(0, 50, 10, 1, 1, " mm", "margin")
         self.overlap = _spin(0, 30, 10, 1, 1, " mm", "overlap")
-        self.seam = _spin(0, u.length(0.05), u.length(seam_m), u.length(0.001), fine, f" {u.name}", "seamAllowance")
+        self.seam = _spin(u.length(seam.range[0]), u.length(seam.range[1]), u.length(seam_m), u.length(seam.increment),
+                          fine, f" {u.name}", "seamAllowance")
         self.fabric_width = _spin(u.length(0.2), u.length(3.0), u.length(1.5), u.length(0.05), max(fine - 2, 0),
                                   f" {u.name}", "fabricWidth")
         self.marker_seconds = _spin(0, 600, 20, 5, 0, " s", "markerSeconds")

@@ -1,6 +1,7 @@
 """The method's steps, which settings each one reads, and when a step can run.
 
-Staleness itself is the engine's: ``edits.with_settings`` records in
+The steps, their titles and their settings are the engine's schema (engine.settings);
+staleness itself is the engine's too: ``edits.with_settings`` records in
 ``Design.stale`` which results predate a settings change.
 """
 
@@ -11,22 +12,18 @@ from typing import Dict, Optional
 from engine import pipeline
 from engine import edits
 from engine.model import Design
-from engine.pipeline import STEP_SETTINGS
+from engine.settings import DECOMPOSE, FIT, MATCH, SCHEMA, STEP_SETTINGS, STEP_TITLES, STEPS
 
-DECOMPOSE, MATCH, FIT = "decompose", "match", "fit"
-ORDER = (DECOMPOSE, MATCH, FIT)
-TITLES = {DECOMPOSE: "Decompose", MATCH: "Find matches", FIT: "Fit panels"}
+ORDER = STEPS
+TITLES = STEP_TITLES
 # The engine function that runs each step: fn(design, progress=..., cancel=...) -> Design.
 ENGINE_FUNCTION = {DECOMPOSE: pipeline.decompose, MATCH: pipeline.find_matches, FIT: pipeline.fit_panels}
 
-FIELDS: Dict[str, tuple] = {step: STEP_SETTINGS[step] for step in ORDER}
+FIELDS: Dict[str, tuple] = STEP_SETTINGS
 
 
 def step_of_field(name: str) -> Optional[str]:
-    for step, fields in FIELDS.items():
-        if name in fields:
-            return step
-    return None  # e.g. seam_allowance: read by the exports only
+    return SCHEMA[name].step  # None: read by the exports only
 
 
 def done(design: Optional[Design], step: str) -> bool:

@@ -382,7 +382,7 @@ def test_lengths_in_the_designers_unit_areas_in_its_square_and_plain_words(windo
         assert label.toolTip() and label.toolTip() == panel.editors[name].toolTip(), name
         for jargon in ("turning distance", "paper's cost", "A2D", "log(", "Nelder"):
             assert jargon not in label.toolTip(), (name, jargon)
-    assert all("(m)" not in settings_dock.SPECS[n][0] for n in settings_dock.SPECS)
+    assert all("(m)" not in settings_dock.SPECS[n].label for n in settings_dock.SPECS)
 
 
 def test_the_undo_history_is_saved_with_the_design_and_offered_after_reopening(make_window, qtbot, tmp_path,

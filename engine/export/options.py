@@ -13,6 +13,7 @@ from typing import Any, Callable, Dict, List, Optional, Tuple, Union
 import numpy as np
 
 from ..errors import SettingsError
+from ..settings import SCHEMA
 
 PAPERS_MM: Dict[str, Tuple[float, float]] = {
     "a4": (210.0, 297.0),
@@ -81,8 +82,9 @@ class ExportOptions:
         w, h = self.paper_size_mm()
         if self.margin_mm < 0 or 2 * self.margin_mm + 3 * self.overlap_mm >= min(w, h):
             raise SettingsError(f"margin {self.margin_mm} mm leaves no room on a {w:.0f} x {h:.0f} mm page.")
-        if self.seam_allowance_m is not None and not (0.0 <= self.seam_allowance_m <= 0.05):
-            raise SettingsError(f"seam allowance {self.seam_allowance_m * 100:g} cm: use 0 to 5 cm.")
+        lo, hi = SCHEMA["seam_allowance"].range  # the design's setting and this override: one range
+        if self.seam_allowance_m is not None and not (lo <= self.seam_allowance_m <= hi):
+            raise SettingsError(f"seam allowance {self.seam_allowance_m * 100:g} cm: use {lo * 100:g} to {hi * 100:g} cm.")
         if self.fabric_width_mm < 200:
             raise SettingsError(f"fabric width {self.fabric_width_mm / 10:g} cm is too narrow (rolls are 60-180 cm).")
         if not (0.0 <= self.marker_seconds <= 3600.0):
