@@ -9,10 +9,11 @@ from __future__ import annotations
 from pathlib import Path
 
 from engine.errors import GarmentError
+from engine.mesh import UNIT_CHOICES
 from engine.mesh import load_garment as _engine_load_garment
 from engine.model import Garment
 
-UNITS = ("auto", "m", "cm", "mm", "in")
+UNITS = UNIT_CHOICES  # the units menu: the engine's list, "auto" first
 FILE_FILTER = "Meshes (*.obj *.ply *.off *.stl *.glb *.gltf);;All files (*)"
 
 

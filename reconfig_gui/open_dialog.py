@@ -21,7 +21,7 @@ def ask_garment_file(parent: Optional[QWidget], side: str, folder: str = "", uni
     combo = QComboBox(dialog)
     combo.setObjectName("unitsCombo")
     for u in UNITS:
-        combo.addItem(UNIT_LABELS[u], u)
+        combo.addItem(UNIT_LABELS.get(u, u), u)  # a unit the engine adds shows by its name
     combo.setCurrentIndex(max(UNITS.index(units) if units in UNITS else 0, 0))
     grid = dialog.layout()
     if isinstance(grid, QGridLayout):

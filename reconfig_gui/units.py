@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from engine.mesh import UNIT_SCALES
+
 KEY = "units/length"
 DEFAULT = "cm"
 
@@ -47,10 +49,12 @@ class Units:
         return f"{self.area(square_metres):,.{self.area_decimals}f} {self.area_name}"
 
 
+# The engine's unit names and sizes (engine.mesh.UNIT_SCALES); the metre is left out: a
+# designer measures seam allowances in the smaller units.
 UNITS = {
-    "cm": Units("cm", 100.0, 1, 0, "Centimetres (cm)"),
-    "mm": Units("mm", 1000.0, 0, 0, "Millimetres (mm)"),
-    "in": Units("in", 1 / 0.0254, 2, 1, "Inches (in)"),
+    "cm": Units("cm", 1 / UNIT_SCALES["cm"], 1, 0, "Centimetres (cm)"),
+    "mm": Units("mm", 1 / UNIT_SCALES["mm"], 0, 0, "Millimetres (mm)"),
+    "in": Units("in", 1 / UNIT_SCALES["in"], 2, 1, "Inches (in)"),
 }
 
 

@@ -15,7 +15,7 @@ from ..errors import GarmentError
 
 UNIT_SCALES = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254}
 UNIT_CHOICES = ("auto",) + tuple(UNIT_SCALES)
-GUESS_ORDER = ("m", "cm", "mm", "in")
+GUESS_ORDER = ("m", "cm", "mm", "in")  # every unit of UNIT_SCALES, the likeliest first
 PLAUSIBLE_EXTENT = (0.2, 2.5)  # metres, largest bounding-box extent of a garment
 
 
@@ -56,7 +56,7 @@ def choose_units(largest_extent: float, units: str = "auto", source: str = "the 
         raise GarmentError(
             f"{source}: its size ({largest_extent:.4g} file units across) is not that of a garment "
             f"in any unit ({sizes}; a garment is {lo} to {hi} m across). "
-            "Give the units explicitly (--units m|cm|mm|in) or scale the mesh."
+            f"Give the units explicitly (--units {'|'.join(UNIT_SCALES)}) or scale the mesh."
         )
     best = fits[0]
     return UnitChoice(best, UNIT_SCALES[best], True, True, largest_extent * UNIT_SCALES[best], fits[1:])
