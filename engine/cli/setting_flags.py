@@ -16,19 +16,19 @@ def add_setting(p, flag: str, name: str, dest: Optional[str] = None, help: Optio
                 metavar: Optional[str] = None) -> None:
     """Flag ``flag`` for setting ``name``; ``dest`` other than the setting's name is a
     value the command uses itself (``reconfig layout --patches`` for one garment), checked
-    against the setting's range but not put into the Settings; ``help`` for such a flag,
-    when the setting's own would name the wrong garment."""
+    against the setting's range but not put into the Settings; ``help`` where the setting's
+    own would name the wrong garment or read the wrong way round (--no-mirror)."""
     spec = SCHEMA[name]
     dest = dest or name
-    text = f"{help or spec.help} Default {spec.default_text()}; {spec.range_text()}."
+    text = help or spec.help
     if spec.kind is bool:
         # a switch turns the default over: --symmetric on, --no-mirror off
         p.add_argument(flag, dest=dest, action="store_false" if spec.default else "store_true",
-                       help=(help or spec.help).replace("%", "%%"))
+                       help=text.replace("%", "%%"))  # argparse formats help with %
     else:
         p.add_argument(flag, dest=dest, type=spec.kind, default=spec.default,
                        metavar=metavar or flag.lstrip("-").replace("-", "_").upper(),
-                       help=text.replace("%", "%%"))  # argparse formats help with %
+                       help=f"{text} Default {spec.default_text()}; {spec.range_text()}.".replace("%", "%%"))
     flags = dict(p.get_default(_FLAGS) or {})
     flags[dest] = (flag, name)
     p.set_defaults(**{_FLAGS: flags})
