@@ -52,11 +52,12 @@ def test_settings_change_marks_later_steps_stale_and_undoes(window, qtbot):
 
 def test_every_step_setting_has_an_editor_in_its_group_and_the_oversize_limit_marks_fit_stale(window, qtbot):
     from engine.pipeline import STEP_SETTINGS
+    from engine.settings import SCHEMA
 
     w = window
     for step, fields in STEP_SETTINGS.items():
         box = w.settings_panel.groups[step]
-        for name in fields:
+        for name in (n for n in fields if SCHEMA[n].shown):
             editor = w.settings_panel.editors[name]
             assert box.isAncestorOf(editor), f"{name} is not in the {step} group"
     assert w.settings_panel.value("max_oversize") == pytest.approx(w.document.design.settings.max_oversize)
@@ -381,7 +382,7 @@ def test_lengths_in_the_designers_unit_areas_in_its_square_and_plain_words(windo
         assert label.toolTip() and label.toolTip() == panel.editors[name].toolTip(), name
         for jargon in ("turning distance", "paper's cost", "A2D", "log(", "Nelder"):
             assert jargon not in label.toolTip(), (name, jargon)
-    assert all("(m)" not in settings_dock.SPECS[n][0] for n in settings_dock.SPECS)
+    assert all("(m)" not in settings_dock.SPECS[n].label for n in settings_dock.SPECS)
 
 
 def test_the_undo_history_is_saved_with_the_design_and_offered_after_reopening(make_window, qtbot, tmp_path,

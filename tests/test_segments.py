@@ -290,7 +290,8 @@ def test_search_stops_at_its_budget_and_progress_tells_the_truth(monkeypatch):
 
 
 def test_default_budget_is_a_multiple_of_the_cap_and_unreached_on_a_flat_sheet(monkeypatch):
-    from engine.segments.candidates import BUDGET_PER_SLOT, search_budget
+    from engine.segments.candidates import search_budget
+    from engine.settings import BUDGET_PER_SLOT
 
     assert search_budget(Settings(candidate_cap=100)) == BUDGET_PER_SLOT * 100
     assert search_budget(Settings(candidate_cap=100, segment_budget=7)) == 7

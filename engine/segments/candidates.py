@@ -39,6 +39,7 @@ import numpy as np
 from ..errors import SettingsError
 from ..geometry.flatten import GarmentEdges, NotADiskError, garment_edges
 from ..model import Flattening, Garment, PatchLayout, Segment, Settings
+from ..settings import BUDGET_PER_SLOT
 from ..progress import check
 from .choice import group_scores, quotas, select
 from .flattener import ITERATIONS, POOL_MIN_SECONDS, Flattener
@@ -48,12 +49,6 @@ from .shortfall import BOUNDS, failure, sharp_fold_faces, shortfall
 
 GROUP_BUDGET = 20000  # connected groups counted before the largest size is lowered
 FLATTEN_FACTOR = 1.4  # groups chosen for flattening per free candidate slot (reserve for rejects)
-# Default work budget (Settings.segment_budget = 0): multi-patch groups flattened per
-# candidate slot of the cap. At 30 patches and the cap of 300 the bundled and shared
-# garments flatten 270-390 multi-patch groups and stop (bench_segments.py), far from the
-# 900 of 3 x 300, so their results are unchanged; the pleated skirt, whose groups nearly
-# all fail on its sharp folds, used to flatten its whole pool, 13,351 groups in 381 s.
-BUDGET_PER_SLOT = 3
 # Groups flattened per round, the same with or without a pool so results do not depend on
 # it: big enough to keep two workers busy, small enough to stop soon after the cap is met.
 BATCH = 64

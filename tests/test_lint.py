@@ -1,0 +1,25 @@
+"""The code's floor plan and style, as the project states them in pyproject.toml:
+import-linter's contracts (engine/ is headless; the method's steps are layers) and ruff's
+rules. Both tools are in the test extras, so a missing one fails here, not skips."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+BIN = Path(sys.executable).parent
+
+
+def _run(*cmd):
+    return subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+
+
+def test_import_contracts_are_kept():
+    out = _run(str(BIN / "lint-imports"), "--no-cache")
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-2000:]
+    assert "2 kept, 0 broken" in out.stdout
+
+
+def test_ruff_finds_nothing():
+    out = _run(sys.executable, "-m", "ruff", "check", "--no-cache", ".")
+    assert out.returncode == 0, out.stdout[-4000:] + out.stderr[-2000:]
