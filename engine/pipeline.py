@@ -62,8 +62,8 @@ def decompose(design: Design, progress: Optional[ProgressFn] = None, cancel: Opt
     progress(1.0, f"{layout_a.n_patches} + {layout_b.n_patches} patches, "
                   f"{len(seg_a.segments)} + {len(seg_b.segments)} candidate segments")
     out = design.with_changes(layout_a=layout_a, layout_b=layout_b, segments_a=list(seg_a.segments),
-                segments_b=list(seg_b.segments), matches=[], decisions=[], panels=[], distance=None,
-                mirrored=None, mismatch=None, ip=None, metrics={}, assembly={}, stale=[])
+                              segments_b=list(seg_b.segments), matches=[], decisions=[], panels=[], distance=None,
+                              mirrored=None, mismatch=None, ip=None, metrics={}, assembly={}, stale=[])
     out.timings_s = {k: v for k, v in design.timings_s.items() if k not in ("layout", "segments")}
     out.timings_s.update(timings)
     return out
@@ -118,9 +118,8 @@ def find_matches(design: Design, progress: Optional[ProgressFn] = None, cancel: 
     stale = [st for st in design.stale if st not in ("decompose", "match")]
     if len(panels) != len(result.matches) and "fit" not in stale and design.panels:
         stale.append("fit")
-    return design.with_changes(distance=D, mirrored=mirrored, mismatch=mismatch, matches=list(result.matches), ip=result.ip,
-                 panels=panels, timings_s=timings, stale=stale,
-                 metrics={}, assembly={})
+    return design.with_changes(distance=D, mirrored=mirrored, mismatch=mismatch, matches=list(result.matches),
+                               ip=result.ip, panels=panels, timings_s=timings, stale=stale, metrics={}, assembly={})
 
 
 # ---------------------------------------------------------------- step 3: fit

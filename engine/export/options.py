@@ -84,7 +84,8 @@ class ExportOptions:
             raise SettingsError(f"margin {self.margin_mm} mm leaves no room on a {w:.0f} x {h:.0f} mm page.")
         lo, hi = SCHEMA["seam_allowance"].range  # the design's setting and this override: one range
         if self.seam_allowance_m is not None and not (lo <= self.seam_allowance_m <= hi):
-            raise SettingsError(f"seam allowance {self.seam_allowance_m * 100:g} cm: use {lo * 100:g} to {hi * 100:g} cm.")
+            raise SettingsError(f"seam allowance {self.seam_allowance_m * 100:g} cm: "
+                                f"use {lo * 100:g} to {hi * 100:g} cm.")
         if self.fabric_width_mm < 200:
             raise SettingsError(f"fabric width {self.fabric_width_mm / 10:g} cm is too narrow (rolls are 60-180 cm).")
         if not (0.0 <= self.marker_seconds <= 3600.0):

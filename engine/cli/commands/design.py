@@ -79,7 +79,8 @@ def run(args) -> int:
         shutil.rmtree(tmp, ignore_errors=True)
     rep = design_report(design)
     m, t, ip = rep["metrics"], rep["timings_s"], rep["ip"]
-    print(f"panels {m['panels']}  patches {m['patches_a']}+{m['patches_b']}  segments {m['segments_a']}+{m['segments_b']}")
+    print(f"panels {m['panels']}  patches {m['patches_a']}+{m['patches_b']}  "
+          f"segments {m['segments_a']}+{m['segments_b']}")
     print(f"R_D {m['R_D']:.3f}  R_A {m['R_A']:.3f}  E_rec {m['E_rec']:.4f}  D_p {m['D_p']:.3f}")
     for g, s in sorted((m.get("seams") or {}).items()):
         if s.get("count"):

@@ -43,12 +43,14 @@ def run(args) -> int:
         check_output_file(args.png, "the picture", make_folders=False)
     garment = load_garment(args.mesh, units=args.units)
     t0 = time.perf_counter()
-    layout = compute_layout(garment, args.patches, settings, progress=TerminalProgress(bar=args.progress) if args.progress else None)
+    progress = TerminalProgress(bar=args.progress) if args.progress else None
+    layout = compute_layout(garment, args.patches, settings, progress=progress)
     dt = time.perf_counter() - t0
     s = layout.stats
     print(f"{garment.name}: {garment.n_faces} faces, {layout.n_patches} patches (asked {args.patches})")
-    print(f"stretch: {100 * s['within_2.5pct']:.1f}% of faces within +-2.5%, {100 * s['within_5pct']:.1f}% within +-5%, "
-          "worst " + (f"{100 * s['worst_stretch']:.1f}%" if s["worst_stretch"] is not None else "n/a (no patch flattens)"))
+    worst = f"{100 * s['worst_stretch']:.1f}%" if s["worst_stretch"] is not None else "n/a (no patch flattens)"
+    print(f"stretch: {100 * s['within_2.5pct']:.1f}% of faces within +-2.5%, {100 * s['within_5pct']:.1f}% within "
+          f"+-5%, worst {worst}")
     print(f"corners per patch: max {s['corners_max']}, mean {s['corners_mean']:.1f}; "
           f"boundary loops per patch: max {s['loops_max']}; seams: {len(layout.seams)}")
     print(f"time: {dt:.2f} s")

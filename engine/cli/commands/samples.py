@@ -42,7 +42,8 @@ def register(subparsers) -> None:
     mp.add_argument("-o", "--output", required=True, help="OBJ file to write")
     for name in ("height", "bust", "waist", "hip"):
         mp.add_argument(f"--{name}", type=float, help=f"body {name} in metres (girths are circumferences)")
-    mp.add_argument("--length", type=float, help="garment length in metres (skirts/pants from the waist, tops from the neck)")
+    mp.add_argument("--length", type=float,
+                    help="garment length in metres (skirts/pants from the waist, tops from the neck)")
     mp.add_argument("--flare", type=float, help="hem widening as a fraction of the fitted girth (0 = straight)")
     mp.add_argument("--sleeve-length", dest="sleeve_length", type=float, help="sleeve length from the shoulder, metres")
     mp.add_argument("--pleat-depth", dest="pleat_depth", type=float,

@@ -39,7 +39,8 @@ def run(args) -> int:
         from ...layout import compute_layout
         from ...mesh import load_garment
     except ImportError as exc:
-        raise SettingsError(f"this build has no patch layout or mesh loader yet ({exc}); the segments command needs both")
+        raise SettingsError(f"this build has no patch layout or mesh loader yet ({exc}); "
+                            "the segments command needs both")
     from ...files.jsonio import to_jsonable, write_json_atomic
     from ...segments.candidates import enumerate_segments
     from ..terminal_progress import TerminalProgress
