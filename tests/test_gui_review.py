@@ -195,11 +195,27 @@ def test_metrics_and_sessions(make_window, qtbot, tmp_path, monkeypatch):
 
 def test_reconstruction_mode_and_export(window, qtbot, tmp_path):
     w = window
-    assert scene.RECONSTRUCTION in scene.available_modes(w.document.design)
+    d = w.document.design
+    assert scene.RECONSTRUCTION in scene.available_modes(d)
+    before = {side: w.views[side].screenshot() for side in "AB"}  # the input mode's picture
     w.set_mode(scene.RECONSTRUCTION)
     assert w.mode == scene.RECONSTRUCTION, w.log.toPlainText()
+    # The window catches a failed reconstruction and draws the input instead: prove it
+    # drew the reconstruction (no error, the reconstruction's own mesh, another picture).
+    assert w.view_errors == {"A": "", "B": ""}, w.view_errors
+    assert "cannot show" not in w.log.toPlainText(), w.log.toPlainText()
     for side in "AB":
-        assert non_background_share(w.views[side].screenshot()) > 0.03
+        rec_v, rec_f, _ = scene.reconstruction(d, side, full_excess=w.act_full_excess.isChecked())
+        shown = w.views[side]._mesh
+        g = scene.garment(d, side)
+        assert shown.n_cells == len(rec_f) != g.n_faces
+        assert shown.n_points == len(rec_v)
+        # shown vertices are the reconstruction's, lifted a little off the garment
+        assert np.abs(np.asarray(shown.points) - rec_v).max() < 0.01 * np.ptp(rec_v, axis=0).max()
+        img = w.views[side].screenshot()
+        assert non_background_share(img) > 0.03
+        changed = (np.abs(img[..., :3].astype(int) - before[side][..., :3].astype(int)).sum(axis=2) > 24).mean()
+        assert changed > 0.01, f"{side}: the reconstruction looks like the input ({changed:.3f} of pixels differ)"
     assert w.act_export.isEnabled()
     errors = []
     w.runner.failed.connect(lambda t, m, d: errors.append(m))
