@@ -15,7 +15,8 @@ from engine.errors import SettingsError
 from engine.export import ExportOptions, export_design
 from engine.export.pdf_draw import PageMap, draw_items
 from export_fixtures import make_design, make_small_design
-from export_pdfcheck import page_size_mm, page_texts, rasterise, read, squares, triangles
+from export_pdfcheck import (page_size_mm, page_texts, raster_squares, rasterise, rasterise_page, read, squares,
+                             triangles)
 
 
 @pytest.fixture(scope="module")
@@ -65,6 +66,34 @@ def test_correction_factors_change_the_printed_square(tmp_path):
     page = read(path).pages[1]
     sq = [s for s in squares(page, 100.0, tol_mm=3) if abs(s[0] - 102.0) < 0.1]
     assert sq and abs(sq[0][1] - 98.5) < 0.1
+
+
+def _printed_squares(path, page_no, tmp_path, dpi=300):
+    return raster_squares(rasterise_page(path, page_no, dpi, tmp_path), dpi)
+
+
+def test_the_rasterised_pages_print_the_squares_at_true_size(tiled, tmp_path):
+    """What a printer prints (poppler applies every transform, ``cm`` included), measured
+    in pixels at a known DPI: the 10 cm square and the 4 in square within 0.5 mm, on the
+    scale check page and on the first and last pattern pages that carry their own."""
+    path, result = tiled
+    crowded = result.details["crowded"]
+    first = 1 if result.details["scale_page"] is None else 2
+    own = [first + 1 + i for i, t in enumerate(result.details["grid"].printed) if t.number not in crowded]
+    checked = ([2] if crowded else []) + [own[0], own[-1]]
+    assert len(set(checked)) > 1
+    for page_no in checked:
+        found = _printed_squares(path, page_no, tmp_path)
+        assert any(abs(w - 100.0) < 0.5 and abs(h - 100.0) < 0.5 for w, h in found), (page_no, found)
+        assert any(abs(w - 101.6) < 0.5 and abs(h - 101.6) < 0.5 for w, h in found), (page_no, found)
+
+
+def test_the_rasterised_square_carries_the_correction_factors(tmp_path):
+    path = tmp_path / "c.pdf"
+    export_design(make_small_design(), "pdf-tiled", path, ExportOptions(scale_x=1.02, scale_y=0.985))
+    found = _printed_squares(path, 2, tmp_path)
+    assert any(abs(w - 102.0) < 0.5 and abs(h - 98.5) < 0.5 for w, h in found), found
+    assert not any(abs(w - 100.0) < 0.5 and abs(h - 100.0) < 0.5 for w, h in found), found
 
 
 def test_correction_factor_out_of_range_is_refused(tmp_path):
