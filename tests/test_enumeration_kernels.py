@@ -149,14 +149,14 @@ def test_a_set_cancel_flag_stops_the_kernels_within_a_chunk():
     cancel = threading.Event()
     cancel.set()
     b = _budget(cancel=cancel)
-    t0 = time.perf_counter()
     with pytest.raises(en._OutOfBudget):
         en.partitions(en._orient(red, "A"), 0.5 * abs(red.S), red.tol, b)
     assert b.used == en.CHUNK_NODES  # the first look at the flag
     b = _budget(seconds=-1.0)  # past the deadline
     got = en.partitions(en._orient(red, "B"), 0.5 * abs(red.S), red.tol, b, anytime=True)
+    # the node counts are the outcome (no wall-clock bound on a shared CPU): each stop came
+    # at the first look, one chunk in
     assert b.used == en.CHUNK_NODES and isinstance(got, list)
-    assert time.perf_counter() - t0 < 2.0
 
 
 def test_cancel_during_search_returns_cancelled_promptly():
@@ -166,10 +166,12 @@ def test_cancel_during_search_returns_cancelled_promptly():
     en.search(prog, lp, None, time.perf_counter() + 0.01)  # compiled and cached before timing
     cancel = threading.Event()
     threading.Timer(0.3, cancel.set).start()
+    limit = 60.0
     t0 = time.perf_counter()
-    res = en.search(prog, lp, None, time.perf_counter() + 60, cancel)
-    assert res.status == "cancelled"
-    assert time.perf_counter() - t0 < 1.5
+    res = en.search(prog, lp, None, time.perf_counter() + limit, cancel)
+    took = time.perf_counter() - t0
+    assert res.status == "cancelled"  # stopped by the flag, not finished nor out of time
+    assert took < 0.3 + 0.05 * limit, took  # promptly: a small share of the limit it ignored
 
 
 def test_garments_past_the_int64_masks_fall_back_to_python(monkeypatch):

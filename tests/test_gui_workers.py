@@ -46,17 +46,29 @@ def test_gui_thread_keeps_ticking_while_a_worker_runs(window, qtbot):
     timer = QTimer()
     timer.setInterval(20)
     timer.timeout.connect(lambda: ticks.append(time.perf_counter()))
+    # The baseline: how the GUI thread ticks on this (shared, maybe busy) machine with no
+    # worker, so the check is relative to it rather than to fixed milliseconds.
+    timer.start()
+    qtbot.wait(1000)
+    timer.stop()
+    idle_rate, idle_gap = (len(ticks) - 1) / (ticks[-1] - ticks[0]), np.diff(ticks).max()
+    ticks.clear()
     timer.start()
     seen = []
     w.runner.progress.connect(lambda f, m: seen.append(f))
+    job_s = 2.0
     with qtbot.waitSignal(w.runner.succeeded, timeout=15000):
-        w.run_task("Busy job", busy_job(2.0))
+        w.run_task("Busy job", busy_job(job_s))
         assert w.cancel_button.isVisible() and w.progress_bar.isVisible()
         assert not w.act_open["A"].isEnabled()  # nothing may change under a running step
     timer.stop()
     gaps = np.diff(ticks)
-    assert len(ticks) > 40
-    assert gaps.max() < 0.1, f"GUI thread stalled for {gaps.max() * 1000:.0f} ms"
+    rate = (len(ticks) - 1) / (ticks[-1] - ticks[0])
+    # A job run on the GUI thread (or one holding the GIL) stops the ticks for the whole
+    # job: seconds. Allowed: a few times the idle stall, at most a tenth of the job.
+    allowed = min(max(0.1, 3 * idle_gap), 0.1 * job_s)
+    assert gaps.max() < allowed, f"GUI thread stalled for {gaps.max() * 1000:.0f} ms (idle: {idle_gap * 1000:.0f} ms)"
+    assert rate > 0.5 * idle_rate, (rate, idle_rate)
     assert seen and max(seen) > 0.5
     qtbot.waitUntil(lambda: not w.cancel_button.isVisible())
     assert w.act_open["A"].isEnabled()

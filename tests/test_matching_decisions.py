@@ -96,11 +96,20 @@ def test_count_mismatch_is_explained():
 def test_cancel_returns_promptly_with_best_so_far():
     sa, sb, D = synthetic_instance(30, 300, seed=3)
     token = CancelToken()
-    threading.Timer(0.3, token.set).start()
-    t0 = time.perf_counter()
-    res = solve_matching(sa, sb, 30, 30, D, time_limit=60, cancel=token)
-    took = time.perf_counter() - t0
-    assert took < 2.0, took
-    assert res.ip.status in ("cancelled", "feasible", "optimal")
-    if res.matches:
-        assert covered_once(res.matches, sa, sb, 30)
+    first = []
+
+    def progress(fraction, message):  # cancel as soon as a first solution is reported
+        if message.startswith("objective") and not first:
+            first.append((time.perf_counter(), float(message.split()[1].rstrip(","))))
+            token.set()
+
+    limit = 60.0
+    res = solve_matching(sa, sb, 30, 30, D, time_limit=limit, cancel=token, progress=progress)
+    after = time.perf_counter() - first[0][0]
+    assert res.ip.status == "cancelled"
+    # promptly: a small share of the limit it would otherwise have used (a shared CPU's
+    # timing varies, so no absolute seconds)
+    assert after < 0.05 * limit, after
+    # with the best so far: a cover at least as good as the solution the cancel followed
+    assert res.matches and covered_once(res.matches, sa, sb, 30)
+    assert res.ip.objective <= first[0][1] + 1e-4

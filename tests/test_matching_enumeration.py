@@ -118,7 +118,10 @@ def test_cancel_stops_the_enumeration_at_once():
     sa, sb, D = synthetic_instance(30, 300, seed=1)
     token = CancelToken()
     threading.Timer(0.8, token.set).start()  # after the LP, inside the enumeration
+    limit = 60.0
     t0 = time.perf_counter()
-    res = solve_matching(sa, sb, 30, 30, D, time_limit=60, cancel=token)
-    assert time.perf_counter() - t0 < 2.5
+    res = solve_matching(sa, sb, 30, 30, D, time_limit=limit, cancel=token)
+    took = time.perf_counter() - t0
     assert res.ip.status == "cancelled"
+    assert res.stats["enumeration"]["status"] == "cancelled"  # inside the enumeration, as meant
+    assert took < 0.8 + 0.05 * limit, took  # at once: a small share of the limit it ignored

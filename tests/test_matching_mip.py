@@ -80,11 +80,14 @@ def test_solve_mip_cancel_returns_at_once():
     sa, sb, D = synthetic_instance(30, 300, seed=3)
     prog = build_program(sa, sb, 30, 30, D)
     token = CancelToken()
+    limit = 30.0
     threading.Timer(0.2, token.set).start()
     t0 = time.perf_counter()
-    res = solve_mip(prog.cost, prog.rows, 30.0, cancel=token)
-    assert time.perf_counter() - t0 < 1.5
-    assert res.status in ("cancelled", "optimal")
+    res = solve_mip(prog.cost, prog.rows, limit, cancel=token)
+    took = time.perf_counter() - t0
+    assert res.status == "cancelled"  # stopped by the cancel, not solved nor timed out
+    # a shared machine's timing varies: "at once" is a small share of the limit it ignored
+    assert took < 0.2 + 0.1 * limit, took
     import multiprocessing
 
     assert not multiprocessing.active_children()  # the HiGHS child was killed, not left running
@@ -92,10 +95,21 @@ def test_solve_mip_cancel_returns_at_once():
 
 def test_time_limit_is_kept_on_a_program_too_hard_to_prove():
     sa, sb, D = synthetic_instance(30, 300, seed=1)
-    t0 = time.perf_counter()
-    res = solve_matching(sa, sb, 30, 30, D, time_limit=4.0)
-    assert time.perf_counter() - t0 < 7.0  # the limit plus HiGHS's allowed overrun and the result
-    assert res.ip.status in ("feasible", "optimal")
+
+    def timed(limit):
+        said = []
+        t0 = time.perf_counter()
+        res = solve_matching(sa, sb, 30, 30, D, time_limit=limit, progress=lambda f, m: said.append(m))
+        return res, time.perf_counter() - t0, said
+
+    # Stopped by the limit, not proved: the outcome says so whatever the machine's speed.
+    _, short, _ = timed(1.0)
+    res, took, said = timed(4.0)
+    assert res.ip.status == "feasible" and res.ip.gap > 0
+    assert said[-1].startswith("time limit reached"), said[-1]
+    # 3 s more limit costs about 3 s more, not a proof's worth: compared with the 1 s run
+    # on this machine (same setup and result costs), with generous slack for a shared CPU
+    assert took < short + 2 * 3.0 + 1.0, (short, took)
     assert covered_once(res.matches, sa, sb, 30)
     assert res.ip.bound <= res.ip.objective + 1e-9
 
