@@ -13,7 +13,7 @@ XVFB := xvfb-run -a -s "-screen 0 1920x1200x24 +extension GLX +render -noreset"
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV) || { bash scripts/system-deps.sh && $(PYTHON) -m venv $(VENV); }
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e ".[gui,test]"
+	$(PY) -m pip install -q -e ".[gui,test,package]"
 	$(PY) -m engine.jit
 	@touch $(STAMP)
 

@@ -4,7 +4,7 @@ beside it; View > Fit each view zooms each garment to fill its own view."""
 import numpy as np
 import pytest
 
-pytest.importorskip("pyvistaqt")
+import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail rather than skip)
 
 from reconfig_gui.testing import make_window_factory, tube, write_obj  # noqa: E402
 

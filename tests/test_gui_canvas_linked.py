@@ -8,7 +8,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-pytest.importorskip("pyvistaqt")
+import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail rather than skip)
 
 from PySide6.QtCore import QPoint, Qt  # noqa: E402
 

@@ -3,7 +3,7 @@ panel) and offers the reconfiguration guide in the export dialog, which writes i
 
 import pytest
 
-pytest.importorskip("pyvistaqt")
+import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail rather than skip)
 
 from engine.export import FORMATS  # noqa: E402
 from engine.reconfiguration.measures import reconfiguration_measures  # noqa: E402

@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-pytest.importorskip("pyvistaqt")
+import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail rather than skip)
 
 from PySide6.QtCore import Qt, QTimer  # noqa: E402
 from PySide6.QtPrintSupport import QPrinter  # noqa: E402

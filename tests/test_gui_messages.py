@@ -6,7 +6,7 @@ import threading
 
 import pytest
 
-pytest.importorskip("pyvistaqt")
+import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail rather than skip)
 
 from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
 

@@ -7,7 +7,7 @@ instead of passing the input off as it."""
 import numpy as np
 import pytest
 
-pytest.importorskip("pyvistaqt")
+import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail rather than skip)
 
 from engine.errors import ReconfigError  # noqa: E402
 from reconfig_gui import colors, reconstruction_view, scene  # noqa: E402

@@ -4,7 +4,7 @@ picking, the match table with undo, the panel canvas, metrics and sessions."""
 import numpy as np
 import pytest
 
-pytest.importorskip("pyvistaqt")
+import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail rather than skip)
 
 from PySide6.QtCore import QPoint, Qt  # noqa: E402
 from PySide6.QtWidgets import QMessageBox, QPushButton  # noqa: E402

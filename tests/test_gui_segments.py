@@ -4,7 +4,7 @@ and linked cameras, on the real window with a small hand-made design."""
 import numpy as np
 import pytest
 
-pytest.importorskip("pyvistaqt")
+import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail rather than skip)
 
 from PySide6.QtCore import QPoint, Qt  # noqa: E402
 from PySide6.QtWidgets import QApplication, QMenu, QMessageBox, QToolTip  # noqa: E402

@@ -3,7 +3,7 @@ cleanly; loading errors reach the designer as a message naming the file."""
 
 import pytest
 
-pytest.importorskip("pyvistaqt")
+import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail rather than skip)
 
 from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
 

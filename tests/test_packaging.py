@@ -87,22 +87,21 @@ def test_selftest_from_source_tree(tmp_path):
 
 
 # ------------------------------------------------------------------ frozen build
-def _ensure_pyinstaller() -> None:
-    check = [sys.executable, "-c", "import PyInstaller"]
-    if subprocess.run(check, capture_output=True).returncode == 0:
-        return
-    pin = next(line.strip() for line in (PACKAGING / "requirements-build.txt").read_text().splitlines()
-               if line.lower().startswith("pyinstaller=="))
-    res = subprocess.run([sys.executable, "-m", "pip", "install", "-q", pin], capture_output=True, text=True)
-    if res.returncode != 0 or subprocess.run(check, capture_output=True).returncode != 0:
-        pytest.skip(f"PyInstaller cannot be installed ({pin}): {res.stderr.strip()[-500:]}")
+def _need_pyinstaller() -> None:
+    """PyInstaller comes with the ``package`` extra that ``make venv`` installs: the test
+    uses it as installed (never installs it, so it needs no network) and fails without it."""
+    try:
+        import PyInstaller  # noqa: F401
+    except ImportError:
+        pytest.fail("PyInstaller is not installed: it is in pyproject.toml's [package] extra, which `make venv` "
+                    "installs (pip install -e '.[gui,test,package]')")
 
 
 @pytest.fixture(scope="module")
 def frozen_app(tmp_path_factory):
     """packaging/build.sh into a temporary dist folder (the work cache stays in
     packaging/build/ so the next run is faster). Returns the application folder."""
-    _ensure_pyinstaller()
+    _need_pyinstaller()
     dist = tmp_path_factory.mktemp("dist")
     env = dict(os.environ, PY=sys.executable, DISTPATH=str(dist), TARBALL="0")
     t0 = time.monotonic()

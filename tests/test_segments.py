@@ -352,7 +352,7 @@ def test_the_shortfall_reaches_the_report_and_the_windows_measures():
     design = Design(garment_a=g, garment_b=g, layout_a=layout, layout_b=plain)
     diag = design_report(design)["diagnostics"]
     assert diag["segments_a"]["message"] == res.stats["shortfall"]["message"] and diag["segments_b"] is None
-    pytest.importorskip("PySide6")
+    import PySide6  # noqa: F401  (the gui extra, installed by make venv: missing, this fails)
     from reconfig_gui.metrics_panel import metric_rows
 
     rows = {label: text for label, text, _tip in metric_rows(design)}
