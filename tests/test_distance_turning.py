@@ -238,3 +238,79 @@ def test_two_threads_at_once_get_the_serial_results():
         t.join()
     for g in got:
         assert all(np.array_equal(x, y) for x, y in zip(g, want))
+
+
+# ------------------------------------------------------------------ an independent oracle
+# Written from the definition alone (Arkin et al. 1991), sharing no code with
+# engine/distance/turning.py: its own turning function, the integrals evaluated exactly at
+# each of a dense set of shifts (between the merged breakpoints both step functions are
+# constant), the best rotation in closed form, then the best shifts refined on finer grids.
+
+
+def _own_turning(poly):
+    """(breaks (n + 1,), directions (n,), total turning) of a counter-clockwise polygon."""
+    p = np.asarray(poly, dtype=float)
+    edges = np.roll(p, -1, axis=0) - p  # edge i runs from vertex i to vertex i + 1
+    lengths = np.hypot(edges[:, 0], edges[:, 1])
+    heading = np.arctan2(edges[:, 1], edges[:, 0])
+    turn = np.angle(np.exp(1j * (np.roll(heading, -1) - heading)))  # at the end of each edge, in (-pi, pi]
+    directions = heading[0] + np.r_[0.0, np.cumsum(turn[:-1])]
+    breaks = np.r_[0.0, np.cumsum(lengths)] / lengths.sum()
+    return breaks, directions, float(turn.sum())
+
+
+def _own_theta(tf, x):
+    """theta at arc lengths x in [0, 2): theta(x + 1) = theta(x) + total."""
+    breaks, directions, total = tf
+    whole = np.floor(x)
+    i = np.clip(np.searchsorted(breaks, x - whole, side="right") - 1, 0, len(directions) - 1)
+    return directions[i] + total * whole
+
+
+def _own_objective(ta, tb, shifts):
+    """min over the rotation c of integral_0^1 (thetaA(s + t) - thetaB(s) + c)^2 ds, at each shift t."""
+    t = np.asarray(shifts, dtype=float)[:, None]
+    cuts = np.sort(np.hstack([np.mod(ta[0][None, :] - t, 1.0), np.broadcast_to(tb[0], (len(t), len(tb[0])))]), axis=1)
+    width = np.diff(cuts, axis=1)
+    mid = (cuts[:, :-1] + cuts[:, 1:]) / 2
+    f = _own_theta(ta, mid + t) - _own_theta(tb, mid)
+    mean = (width * f).sum(axis=1)
+    return (width * f * f).sum(axis=1) - mean ** 2  # c = -mean is the best rotation
+
+
+def _oracle_distance(P, Q, coarse=20000, keep=12, levels=3):
+    ta, tb = _own_turning(P), _own_turning(Q)
+    shifts = (np.arange(coarse) + 0.5) / coarse
+    h = _own_objective(ta, tb, shifts)
+    step = 1.0 / coarse
+    best = h.min()
+    starts = shifts[np.argsort(h)[:keep]]
+    for _ in range(levels):  # finer and finer grids around the best shifts found so far
+        fine = (starts[:, None] + np.linspace(-1.5 * step, 1.5 * step, 61)[None, :]).ravel() % 1.0
+        hf = _own_objective(ta, tb, fine)
+        best = min(best, hf.min())
+        starts = fine[np.argsort(hf)[:keep]]
+        step /= 20
+    return float(np.sqrt(max(best, 0.0)))
+
+
+def _own_mirror(P):
+    Q = np.array(P, dtype=float)
+    Q[:, 0] = -Q[:, 0]
+    return Q[::-1]
+
+
+def test_fast_distance_agrees_with_an_independent_brute_force_oracle():
+    rng = np.random.default_rng(29)
+    small = [random_polygon(rng, int(n)) for n in rng.integers(3, 13, 6)]  # the exact small-pair path
+    large = [random_polygon(rng, int(n)) for n in rng.integers(17, 45, 3)]  # the grid-bound path
+    A, B = small[:3] + large[:1], small[3:] + large[1:]
+    direct, mirrored = turning_distance_matrices(A, B, (False, True))
+    oracle = np.array([[_oracle_distance(a, b) for b in B] for a in A])
+    oracle_m = np.array([[_oracle_distance(_own_mirror(a), b) for b in B] for a in A])
+    assert oracle.min() > 0.05  # the polygons differ: the comparison is not vacuous
+    # the oracle's refined shifts reach the minimum to ~1e-8; the fast path is exact on
+    # small pairs and never below, at most its 1e-3 tolerance above, on large ones
+    for fast, want in ((direct, oracle), (mirrored, oracle_m)):
+        assert np.abs(fast[:3, :3] - want[:3, :3]).max() < 1e-6, np.abs(fast - want)
+        assert (fast - want).min() > -1e-6 and (fast - want).max() < 1e-3 + 1e-6, fast - want
