@@ -44,15 +44,41 @@ def refused(*args, names=()):
 # --- bad inputs ------------------------------------------------------------------------
 
 
+def _unreadable(tmp_path):
+    """A mesh file this process cannot read: a real mesh without read permission, or, for
+    root (who reads every file), a name for a write-only kernel file (reading it is
+    refused to root too). None where neither exists."""
+    if os.geteuid() != 0:
+        locked = tmp_path / "locked.obj"
+        locked.write_bytes(SAMPLES.joinpath("skirt.obj").read_bytes())
+        locked.chmod(0)
+        return locked
+    for target in ("/sys/bus/pci/rescan",):
+        try:
+            with open(target, "rb") as fh:
+                fh.read(1)
+        except PermissionError:
+            link = tmp_path / "locked.obj"
+            link.symlink_to(target)
+            return link
+        except OSError:
+            continue
+    return None
+
+
 @pytest.fixture
 def bad_meshes(tmp_path):
     """name -> path of a garment file that cannot be used."""
     garbage = tmp_path / "garbage.obj"
     garbage.write_bytes(np.random.default_rng(1).integers(0, 256, 3000, dtype=np.uint8).tobytes())
+    text = tmp_path / "notes.obj"  # a text file, but not a mesh
+    text.write_text("Dear tailor,\nthis is a shopping list, not a mesh.\n- thread\n- 12 buttons\n")
     v, f = grid(n=12)
     return {
         "missing": tmp_path / "missing.obj",
         "garbage": garbage,
+        "text": text,
+        "unreadable": _unreadable(tmp_path),
         "folder": tmp_path,
         "one_triangle": write_obj(tmp_path / "one.obj", [[0, 0, 0], [0.5, 0, 0], [0, 0.5, 0]], [[0, 1, 2]]),
         # a fin: three triangles on one edge, on a sheet big enough to pass the face count
@@ -63,19 +89,27 @@ def bad_meshes(tmp_path):
 
 # what the message must say about each (any one of the alternatives)
 PROBLEM = {"missing": ("no such file",), "garbage": ("damaged", "no vertices"), "folder": ("not a file",),
+           "text": ("contains no vertices",), "unreadable": ("Permission denied",),
            "one_triangle": ("only 1 face",), "non_manifold": ("not manifold",)}
+
+
+def _bad(bad_meshes, kind):
+    if bad_meshes[kind] is None:
+        pytest.skip("no file here is unreadable to this user (root, and no write-only kernel file)")
+    return bad_meshes[kind]
 
 
 @pytest.mark.parametrize("kind", sorted(PROBLEM))
 def test_inspect_refuses_a_bad_mesh(bad_meshes, kind):
-    path = bad_meshes[kind]
+    path = _bad(bad_meshes, kind)
     msg = refused("inspect", path, names=[path.name])
     assert any(why in msg for why in PROBLEM[kind]), msg
 
 
-@pytest.mark.parametrize("kind", ["missing", "one_triangle", "non_manifold"])
+@pytest.mark.parametrize("kind", ["missing", "text", "unreadable", "one_triangle", "non_manifold"])
 def test_design_refuses_a_bad_mesh_before_the_first_step(bad_meshes, tmp_path, kind):
     out = tmp_path / "out"
+    _bad(bad_meshes, kind)
     msg = refused("design", bad_meshes[kind], TOP, "-o", out, "--progress", *SMALL, names=[bad_meshes[kind].name])
     assert any(why in msg for why in PROBLEM[kind]), msg
     assert not out.exists()  # nothing made for a design that never started
