@@ -107,14 +107,10 @@ def _check_pymeshlab(garment) -> None:
 
 
 def _run(args, tmp: Path) -> str:
-    from PySide6.QtCore import QSettings
-    from PySide6.QtWidgets import QApplication
-
     from engine.design_io import load_design, save_design
 
     from . import app as app_module
     from . import steps
-    from .main_window import MainWindow
 
     t_start = time.perf_counter()
     paths = _bundled_pair(args)
@@ -123,19 +119,9 @@ def _run(args, tmp: Path) -> str:
     # through these variables (QSettings, QStandardPaths).
     for var, sub in (("XDG_CONFIG_HOME", "config"), ("XDG_DATA_HOME", "data"), ("XDG_STATE_HOME", "state")):
         os.environ[var] = str(tmp / sub)
-    if hasattr(app_module, "start"):
-        # The application's own start-up: QApplication, icon, main window, opening the
-        # garments (the reading runs in a worker; its result is applied when events run).
-        app, window = app_module.start([paths["A"], paths["B"], "--units", units])
-        opened = True
-    else:
-        app = QApplication.instance() or QApplication(sys.argv[:1])
-        app.setOrganizationName(app_module.ORGANIZATION)
-        app.setApplicationName(app_module.APPLICATION)
-        window = MainWindow(qsettings=QSettings(str(tmp / "settings.ini"), QSettings.Format.IniFormat),
-                            recovery_dir=tmp / "recovery", units=units)
-        window.show()
-        opened = False
+    # The application's own start-up: QApplication, icon, main window, opening the
+    # garments (the reading runs in a worker; its result is applied when events run).
+    app, window = app_module.start([paths["A"], paths["B"], "--units", units])
     window.ask_before_close = False
     # The settings a new design takes (applied when both garments are read).
     window.settings = dataclasses.replace(window.settings, **SELFTEST_SETTINGS)
@@ -144,8 +130,6 @@ def _run(args, tmp: Path) -> str:
     try:
         window.show()
         _wait(app, window.isVisible, 30, "showing the main window")
-        if not opened and not window.open_garments(paths, units):
-            raise SelftestError("the window refused to open the garments")
         _wait(app, lambda: not window.runner.busy() and (errors or window.document.design is not None),
               STEP_TIMEOUT_S, "opening the garments")
         if errors:

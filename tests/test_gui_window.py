@@ -1,6 +1,8 @@
 """Step 1: the window opens two garments side by side, really draws them, and closes
 cleanly; loading errors reach the designer as a message naming the file."""
 
+from pathlib import Path
+
 import pytest
 
 import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail rather than skip)
@@ -58,8 +60,12 @@ def test_command_line_defaults(tmp_path):
     assert app_module.initial_paths(args) == {"A": "a.obj", "B": "b.obj"}
     assert args.units == "cm"
     none = app_module.build_parser().parse_args([])
+    # the bundled pair (resources/samples, in the checkout): the skirt and the crop top
+    samples = Path(__file__).resolve().parent.parent / "resources" / "samples"
+    assert (samples / "skirt.obj").is_file() and (samples / "crop_top.obj").is_file()
     paths = app_module.initial_paths(none)
-    assert set(paths) <= {"A", "B"}  # the bundled pair, when it exists
+    assert {s: Path(p).resolve() for s, p in paths.items()} == {"A": samples / "skirt.obj", "B": samples / "crop_top.obj"}
+    assert app_module.initial_paths(app_module.build_parser().parse_args(["a.obj"])) == {"A": "a.obj"}
 
 
 def test_main_entry_point_opens_the_given_pair(garments, qapp, qtbot, tmp_path, monkeypatch):

@@ -26,9 +26,19 @@ def test_layout_command_writes_json_and_png(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "patches (asked 8)" in text and "within +-5%" in text and "time:" in text
     data = json.loads(out.read_text())
-    lay = data["layout"]
-    assert lay["n_patches"] == data["layout"]["stats"]["n_patches"]
-    assert lay["face_patch"]["shape"] == [2 * 32 * 12]
+    from engine.jsonio import from_jsonable
+    from engine.model import PatchLayout
+
+    lay = from_jsonable(PatchLayout, data["layout"])
+    # the file holds the layout the text reports: every face in one of the 8 patches asked
+    n = lay.n_patches
+    assert f"768 faces, {n} patches (asked 8)" in text and 6 <= n <= 10
+    assert lay.face_patch.shape == (2 * 32 * 12,)
+    assert set(np.unique(lay.face_patch)) == set(range(n))
+    stats = lay.stats
+    assert stats["n_patches"] == n and stats["n_faces"] == 768 and stats["requested"] == 8
+    assert stats["failed_faces"] == 0 and stats["all_disks"]
+    assert f"{100 * stats['within_5pct']:.1f}% within +-5%" in text
     from PIL import Image
 
     img = np.asarray(Image.open(png).convert("RGB"))

@@ -51,13 +51,11 @@ def test_agrees_with_highs_on_random_instances_with_forbidden_pairs(seed):
     sa, sb, D = synthetic_instance(n, 4 * n, 4, seed=seed)
     D = np.where(rng.random(D.shape) < 0.3, np.inf, D)  # pairs that may never be chosen
     prog = build_program(sa, sb, n, n, D)
-    if prog.uncovered_a or prog.uncovered_b:
-        pytest.skip("a patch with no allowed pair")
+    # every seed here leaves each patch a pair and has a cover (infeasible programs are
+    # the tests below): no seed may quietly skip or take another path
+    assert not (prog.uncovered_a or prog.uncovered_b)
     ref = solve_mip(prog.cost, prog.rows, 30.0)
     res = run(prog)
-    if ref.status == "infeasible":
-        assert res.status == "infeasible"
-        return
     assert ref.status == "optimal" and res.status == "optimal"
     assert is_cover(prog, res.chosen)
     assert np.isclose(prog.cost[res.chosen].sum(), ref.objective, atol=1e-6)

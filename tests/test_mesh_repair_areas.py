@@ -16,10 +16,25 @@ def garment(scale=1.0, name="g"):
     return Garment(name=name, vertices=v * scale, faces=f)
 
 
+def _triangles(v, f):
+    """The surface as a set of oriented triangles of vertex positions (each starting at its
+    smallest vertex, so the same triangle in another order of vertices or faces compares
+    equal, and a flipped one does not)."""
+    out = set()
+    for tri in np.asarray(v)[np.asarray(f)]:
+        keys = [tuple(np.round(p, 9)) for p in tri]
+        k = keys.index(min(keys))
+        out.add(tuple(keys[k:] + keys[:k]))
+    return out
+
+
 def test_repair_keeps_a_clean_mesh():
     v, f = tube()
     rv, rf = repair_mesh(v, f)
     assert rv.shape == v.shape and rf.shape == f.shape
+    # the same surface: every vertex where it was, the same triangles, the same orientation
+    np.testing.assert_array_equal(np.unique(rv, axis=0), np.unique(v, axis=0))
+    assert _triangles(rv, rf) == _triangles(v, f)
 
 
 def test_repair_removes_duplicates_and_stray_pieces():
@@ -29,6 +44,9 @@ def test_repair_removes_duplicates_and_stray_pieces():
     ff = np.vstack([f, f[:4], [[len(vv) - 3, len(vv) - 2, len(vv) - 1]]])
     rv, rf = repair_mesh(vv, ff)
     assert (len(rv), len(rf)) == (len(v), len(f))
+    # what is left is the tube itself: the duplicates merged, the stray triangle gone
+    np.testing.assert_array_equal(np.unique(rv, axis=0), np.unique(v, axis=0))
+    assert _triangles(rv, rf) == _triangles(v, f)
 
 
 @pytest.mark.parametrize("edge", [0.02, 0.08])

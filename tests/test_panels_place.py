@@ -5,7 +5,6 @@ from engine.panels.align import align_polygons
 from engine.panels.place import GRAIN_TOLERANCE, cover_areas, place_panel
 from engine.panels.rigid import compose, from_matrix, inverse
 from engine.panels.shape import edge_lengths
-from test_panels_meshes import polygon_segment
 
 L_SHAPE = np.array([[0, 0], [0.3, 0], [0.3, 0.1], [0.1, 0.1], [0.1, 0.5], [0, 0.5]])  # no symmetry
 
@@ -30,10 +29,8 @@ def test_placement_algebra_is_rigid():
 
 def test_place_panel_recovers_a_known_placement():
     truth = Placement(False, np.radians(8), (0.7, 0.2))
-    seg = polygon_segment(truth.apply(L_SHAPE)) if False else None
-    # the L shape is not convex: build its segment from a fan of a convex hull instead
+    # the L shape is not convex: its segment is a fan of triangles from one corner
     target = truth.apply(L_SHAPE)
-    from engine.model import Segment
     from test_panels_meshes import make_segment
     from engine.model import Garment
     tris = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 5]])
