@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, SAMPLES
-from test_mesh_bad_inputs import grid, write_obj
+from meshes import square_sheet, write_obj
 
 SKIRT, TOP = str(SAMPLES / "skirt.obj"), str(SAMPLES / "crop_top.obj")
 SMALL = ["--patches-a", "8", "--patches-b", "8", "--segment-max", "3", "--cap", "40", "--time-limit", "10"]
@@ -73,7 +73,7 @@ def bad_meshes(tmp_path):
     garbage.write_bytes(np.random.default_rng(1).integers(0, 256, 3000, dtype=np.uint8).tobytes())
     text = tmp_path / "notes.obj"  # a text file, but not a mesh
     text.write_text("Dear tailor,\nthis is a shopping list, not a mesh.\n- thread\n- 12 buttons\n")
-    v, f = grid(n=12)
+    v, f = square_sheet(n=12)
     return {
         "missing": tmp_path / "missing.obj",
         "garbage": garbage,

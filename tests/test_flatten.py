@@ -5,31 +5,7 @@ import pytest
 
 from engine.flatten import NotADiskError, flatten_faces, union_warm_start
 from engine.model import FREE_EDGE, Garment
-
-
-def grid(nx, ny, size=(1.0, 1.0)):
-    """A planar (nx x ny quads) grid in the xy plane, faces CCW seen from +z."""
-    xs, ys = np.linspace(0, size[0], nx + 1), np.linspace(0, size[1], ny + 1)
-    v = np.array([[x, y, 0.0] for y in ys for x in xs])
-    f = []
-    for j in range(ny):
-        for i in range(nx):
-            a = j * (nx + 1) + i
-            f += [[a, a + 1, a + nx + 2], [a, a + nx + 2, a + nx + 1]]
-    return v, np.array(f, dtype=np.int64)
-
-
-def cylinder(nu=24, nv=8, r=0.3, h=0.8, closed=True, wrap=1.0):
-    """A tube around the y axis; ``closed=False`` cuts it open along one generator."""
-    cols = nu if closed else nu + 1
-    ang = np.arange(cols) * (2 * np.pi * wrap / nu)
-    v = np.array([[r * np.cos(a), h * j / nv, r * np.sin(a)] for j in range(nv + 1) for a in ang])
-    f = []
-    for j in range(nv):
-        for i in range(nu):
-            a, b = j * cols + i, j * cols + (i + 1) % cols
-            f += [[a, a + cols, b], [b, a + cols, b + cols]]
-    return Garment("tube", v, np.array(f, dtype=np.int64))
+from meshes import cylinder, plane
 
 
 def shoelace(p):
@@ -52,7 +28,7 @@ def test_open_cylinder_flattens_without_stretch():
 def sphere_cap(n=14, radius=0.2, opening=np.radians(70)):
     """A grid laid on a sphere (azimuthal equidistant): a cap reaching ``opening`` from
     the top pole, which is +y."""
-    v, f = grid(n, n, size=(2.0, 2.0))
+    v, f = plane(n, n, size=(2.0, 2.0))
     p = v[:, :2] - 1.0
     rho = np.linalg.norm(p, axis=1)
     th = rho * opening
@@ -85,7 +61,7 @@ def _image_of_vertical(fl, vertices):
 
 @pytest.mark.parametrize("normal", [(0.0, 0.0, 1.0), (0.3, 0.5, 0.8), (-0.7, -0.2, 0.4)])
 def test_grainline_maps_3d_vertical_to_plus_v(normal):
-    v, f = grid(12, 3, size=(1.2, 0.2))
+    v, f = plane(12, 3, size=(1.2, 0.2))
     # tilt the strip in its plane by 35 degrees, then turn the plane to face ``normal``
     t = np.radians(35)
     v = v @ np.array([[np.cos(t), np.sin(t), 0], [-np.sin(t), np.cos(t), 0], [0, 0, 1]])
@@ -107,7 +83,7 @@ def test_grainline_maps_3d_vertical_to_plus_v(normal):
 
 
 def test_mirrored_input_is_mirrored_back_to_ccw():
-    v, f = grid(6, 4)
+    v, f = plane(6, 4)
     g = Garment("flipped", v, f[:, ::-1].copy())  # faces seen from -z: orientation reversing
     fl = flatten_faces(g, np.arange(len(f)))
     assert shoelace(fl.polygon) > 0
@@ -118,7 +94,7 @@ def test_mirrored_input_is_mirrored_back_to_ccw():
 
 
 def _three_patch_grid():
-    v, f = grid(8, 8)
+    v, f = plane(8, 8)
     c = v[f].mean(axis=1)
     patch = np.where(c[:, 0] < 0.5, 0, np.where(c[:, 1] < 0.5, 1, 2))
     return Garment("three", v, f), patch, v
@@ -155,7 +131,7 @@ def test_non_disks_are_refused():
     tube = cylinder(closed=True)
     with pytest.raises(NotADiskError):
         flatten_faces(tube, np.arange(tube.n_faces))
-    v, f = grid(6, 6)
+    v, f = plane(6, 6)
     c = v[f].mean(axis=1)
     ring = np.nonzero(np.abs(c[:, :2] - 0.5).max(axis=1) > 0.2)[0]  # a square annulus
     with pytest.raises(NotADiskError):

@@ -5,16 +5,7 @@ import json
 import numpy as np
 
 from engine.cli import main
-
-
-def write_cylinder_obj(path, n_around=32, n_up=12, radius=0.15, height=0.45):
-    t = np.arange(n_around) * 2 * np.pi / n_around
-    lines = [f"v {radius * np.cos(a):.6f} {h:.6f} {radius * np.sin(a):.6f}" for h in np.linspace(0, height, n_up + 1) for a in t]
-    for j in range(n_up):
-        for i in range(n_around):
-            a, b = j * n_around + i + 1, j * n_around + (i + 1) % n_around + 1
-            lines += [f"f {a} {a + n_around} {b}", f"f {b} {a + n_around} {b + n_around}"]
-    path.write_text("\n".join(lines) + "\n")
+from meshes import write_cylinder_obj
 
 
 def test_layout_command_writes_json_and_png(tmp_path, capsys):

@@ -8,26 +8,7 @@ from engine.layout import compute_layout, layout_stats
 from engine.layout.dual_graph import build_dual_graph
 from engine.layout.patch_topology import corners_per_patch, patch_boundaries, patch_topology
 from engine.model import FREE_EDGE, Garment, PatchLayout, Settings
-
-
-def cylinder(n_around: int = 40, n_up: int = 16, radius: float = 0.15, height: float = 0.5) -> Garment:
-    """An open cylinder about the y axis (a developable tube, like a straight skirt).
-
-    Quads are split along opposite diagonals on the two sides of x = 0, so that the
-    triangulation itself is mirror-symmetric (n_around a multiple of 4)."""
-    t = np.arange(n_around) * 2 * np.pi / n_around
-    y = np.linspace(0.0, height, n_up + 1)
-    v = np.array([[radius * np.cos(a), h, radius * np.sin(a)] for h in y for a in t])
-    f = []
-    for j in range(n_up):
-        for i in range(n_around):
-            a, b = j * n_around + i, j * n_around + (i + 1) % n_around
-            c, d = a + n_around, b + n_around
-            if np.cos(t[i] + np.pi / n_around) > 0:
-                f += [[a, c, b], [b, c, d]]
-            else:
-                f += [[a, c, d], [a, d, b]]
-    return Garment("cylinder", v, np.asarray(f, dtype=np.int64))
+from meshes import symmetric_cylinder
 
 
 def dome(n_around: int = 40, n_up: int = 14, radius: float = 0.2) -> Garment:
@@ -46,7 +27,7 @@ def dome(n_around: int = 40, n_up: int = 14, radius: float = 0.2) -> Garment:
 
 @pytest.fixture(scope="module")
 def cylinder_layout():
-    g = cylinder()
+    g = symmetric_cylinder()
     return g, compute_layout(g, 12)
 
 
@@ -87,7 +68,7 @@ def test_seams_cover_every_patch_boundary(cylinder_layout):
 
 
 def test_layout_is_deterministic():
-    g = cylinder(32, 12)
+    g = symmetric_cylinder(32, 12)
     a = compute_layout(g, 8)
     b = compute_layout(g, 8)
     assert np.array_equal(a.face_patch, b.face_patch)
@@ -102,13 +83,13 @@ def test_doubly_curved_dome_meets_the_stretch_target():
 
 
 def test_too_small_garment_is_refused_with_a_clear_message():
-    g = cylinder(10, 5)  # 100 faces
+    g = symmetric_cylinder(10, 5)  # 100 faces
     with pytest.raises(SettingsError, match=r"100 faces, too few for 30 patches.*at most 5 patches"):
         compute_layout(g, 30)
 
 
 def test_symmetric_layout_mirrors_about_x0():
-    g = cylinder(40, 12)
+    g = symmetric_cylinder(40, 12)
     lay = compute_layout(g, 10, Settings(symmetric=True))
     c = g.vertices[g.faces].mean(axis=1)
     from scipy.spatial import cKDTree
@@ -121,14 +102,14 @@ def test_symmetric_layout_mirrors_about_x0():
 
 
 def test_asymmetric_garment_refuses_symmetry():
-    g = cylinder()
+    g = symmetric_cylinder()
     g.vertices = g.vertices + np.array([0.05, 0.0, 0.0])
     with pytest.raises(SettingsError, match="not mirror-symmetric"):
         compute_layout(g, 10, Settings(symmetric=True))
 
 
 def test_layout_stats_counts_failing_faces_of_a_non_disk_patch():
-    g = cylinder(24, 8)
+    g = symmetric_cylinder(24, 8)
     stats = layout_stats(g, PatchLayout(face_patch=np.zeros(g.n_faces, dtype=np.int64), n_patches=1))
     assert stats["n_patches"] == 1 and not stats["all_disks"] and stats["loops_max"] == 2
     assert stats["within_5pct"] == 0.0 and stats["failed_faces"] == g.n_faces
@@ -142,7 +123,7 @@ def test_cancel_stops_the_layout():
     ev = threading.Event()
     ev.set()
     with pytest.raises(Cancelled):
-        compute_layout(cylinder(24, 8), 4, cancel=ev)
+        compute_layout(symmetric_cylinder(24, 8), 4, cancel=ev)
 
 
 def test_real_skirt_layout(shared_garments):

@@ -10,25 +10,7 @@ import trimesh
 from engine.errors import GarmentError
 from engine.mesh import inspect_mesh, load_garment
 from engine.mesh.validate import MIN_FACES
-
-
-def write_obj(path, vertices, faces):
-    lines = ["v " + " ".join(repr(float(c)) for c in row) for row in np.asarray(vertices, dtype=float)]
-    lines += ["f " + " ".join(str(i + 1) for i in f) for f in faces]
-    path.write_text("\n".join(lines) + "\n")
-    return path
-
-
-def grid(n=6, size=0.5, offset=(0.0, 0.0, 0.0)):
-    """An open square sheet in the x-y plane: (n*n, 3) vertices, 2 (n-1)^2 faces."""
-    xs = np.linspace(0, size, n)
-    v = np.array([[x, y, 0.0] for y in xs for x in xs]) + offset
-    f = []
-    for j in range(n - 1):
-        for i in range(n - 1):
-            a = j * n + i
-            f += [[a, a + 1, a + n + 1], [a, a + n + 1, a + n]]
-    return v, np.array(f)
+from meshes import square_sheet, write_obj
 
 
 def refused(path, *fragments, **kw):
@@ -79,7 +61,7 @@ def test_point_cloud(tmp_path):
 
 
 def test_nan_coordinates(tmp_path):
-    v, f = grid()
+    v, f = square_sheet()
     v[3, 1] = np.nan
     p = write_obj(tmp_path / "nan.obj", v, f)
     refused(p, "NaN")
@@ -97,8 +79,8 @@ def test_closed_sphere(tmp_path):
 
 
 def test_two_disjoint_squares(tmp_path):
-    va, fa = grid()
-    vb, fb = grid(offset=(1.0, 0.0, 0.0))
+    va, fa = square_sheet()
+    vb, fb = square_sheet(offset=(1.0, 0.0, 0.0))
     p = write_obj(tmp_path / "two.obj", np.vstack([va, vb]), np.vstack([fa, fb + len(va)]))
     assert inspect_mesh(p).components == 2
     refused(p, "has 2 separate pieces", "one connected garment", "open one piece")
@@ -116,7 +98,7 @@ def test_non_manifold_edge(tmp_path):
 
 
 def test_non_manifold_fin_on_sheet_is_repaired(tmp_path):
-    v, f = grid(n=12)
+    v, f = square_sheet(n=12)
     a, b = f[40][0], f[40][1]
     p = write_obj(tmp_path / "sheet_fin.obj", np.vstack([v, [[0.2, 0.2, 0.3]]]), np.vstack([f, [[a, b, len(v)]]]))
     assert inspect_mesh(p).non_manifold_edges == 1
@@ -136,7 +118,7 @@ def test_bow_tie_vertex_is_non_manifold(tmp_path):
 
 
 def test_absurd_size(tmp_path):
-    v, f = grid(n=12, size=5000.0)  # 5 km in m, 50 m in cm, 5 m in mm, 127 m in inches
+    v, f = square_sheet(n=12, size=5000.0)  # 5 km in m, 50 m in cm, 5 m in mm, 127 m in inches
     p = write_obj(tmp_path / "huge.obj", v, f)
     refused(p, "not that of a garment", "units")
     g = load_garment(p, units="mm")  # explicit units are obeyed
@@ -144,14 +126,14 @@ def test_absurd_size(tmp_path):
 
 
 def test_unknown_units(tmp_path):
-    v, f = grid()
+    v, f = square_sheet()
     p = write_obj(tmp_path / "sheet.obj", v, f)
     with pytest.raises(GarmentError, match="unknown units"):
         load_garment(p, units="furlong")
 
 
 def test_degenerate_and_duplicate_faces_are_removed(tmp_path):
-    v, f = grid(n=12)
+    v, f = square_sheet(n=12)
     bad = np.vstack([f, f[:3], [[0, 0, 1]], [[0, 1, 2]]])  # 3 duplicates, 1 repeated index, 1 flat
     p = write_obj(tmp_path / "dirty.obj", v, bad)
     r = inspect_mesh(p)
@@ -172,7 +154,7 @@ def test_face_index_out_of_range(tmp_path):
 
 @pytest.mark.parametrize("n", [2, 6])
 def test_too_few_faces_is_refused_with_the_minimum(tmp_path, n):
-    v, f = grid(n=n)  # 2 and 50 faces: fewer than the ten patches of 20 faces the method needs
+    v, f = square_sheet(n=n)  # 2 and 50 faces: fewer than the ten patches of 20 faces the method needs
     p = write_obj(tmp_path / f"coarse{n}.obj", v, f)
     r = inspect_mesh(p)
     assert not r.usable and r.faces == len(f)

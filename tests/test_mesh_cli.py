@@ -6,11 +6,11 @@ import numpy as np
 import trimesh
 
 from engine.cli import main
-from test_mesh_formats_units import tube
+from meshes import plain_tube
 
 
 def _tube_file(tmp_path, scale=1.0, name="tube.obj"):
-    v, f = tube()
+    v, f = plain_tube()
     p = tmp_path / name
     trimesh.Trimesh(v * scale, f, process=False).export(p)
     return p
@@ -61,7 +61,7 @@ def test_inspect_units_option(tmp_path, capsys):
 
 
 def test_inspect_repair_option(tmp_path, capsys):
-    v, f = tube()
+    v, f = plain_tube()
     a, b = f[10][0], f[10][1]
     p = tmp_path / "fin.obj"
     trimesh.Trimesh(np.vstack([v, [[0.5, 0.3, 0.0]]]), np.vstack([f, [[a, b, len(v)]]]), process=False).export(p)

@@ -7,24 +7,12 @@ import trimesh
 from engine.errors import GarmentError
 from engine.mesh import choose_units, inspect_mesh, load_garment, weld_vertices
 from engine.mesh.orient import orient_faces
-
-
-def tube(n=24, rows=12, radius=0.2, height=0.6):
-    """An open cylinder (a plain skirt): (n*rows, 3) vertices, two boundary loops."""
-    th = np.linspace(0, 2 * np.pi, n, endpoint=False)
-    v = np.array([[radius * np.cos(t), y, radius * np.sin(t)] for y in np.linspace(0, height, rows) for t in th])
-    f = []
-    for j in range(rows - 1):
-        for i in range(n):
-            a, b = j * n + i, j * n + (i + 1) % n
-            f += [[a, a + n, b], [b, a + n, b + n]]
-    return v, np.array(f)
-
+from meshes import plain_tube
 
 
 @pytest.mark.parametrize("ext", ["obj", "ply", "off", "stl", "glb"])
 def test_every_format_reads_to_the_same_garment(tmp_path, ext):
-    v, f = tube()
+    v, f = plain_tube()
     mesh = trimesh.Trimesh(v, f, process=False)
     p = tmp_path / f"tube.{ext}"
     mesh.export(p)
@@ -40,7 +28,7 @@ def test_every_format_reads_to_the_same_garment(tmp_path, ext):
 
 
 def test_glb_scene_nodes_are_placed_by_their_transforms(tmp_path):
-    v, f = tube()
+    v, f = plain_tube()
     half = len(f) // 2
     shift = np.array([0.0, 0.0, 5.0])
     scene = trimesh.Scene()
@@ -55,7 +43,7 @@ def test_glb_scene_nodes_are_placed_by_their_transforms(tmp_path):
 
 
 def test_obj_with_several_objects_is_concatenated(tmp_path):
-    v, f = tube()
+    v, f = plain_tube()
     half = len(f) // 2
     lines = [f"v {x} {y} {z}" for x, y, z in v] + ["o front"]
     lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in f[:half]] + ["o back"]
@@ -99,7 +87,7 @@ def test_units_explicit_and_absurd():
 
 
 def test_cm_file_is_read_in_metres(tmp_path):
-    v, f = tube()
+    v, f = plain_tube()
     p = tmp_path / "tube_cm.ply"
     trimesh.Trimesh(v * 100, f, process=False).export(p)
     g = load_garment(p)
@@ -108,7 +96,7 @@ def test_cm_file_is_read_in_metres(tmp_path):
 
 
 def test_orientation_is_made_consistent_and_outward(tmp_path):
-    v, f = tube()
+    v, f = plain_tube()
     scrambled = f.copy()
     scrambled[::3] = scrambled[::3, ::-1]
     p = tmp_path / "scrambled.obj"
@@ -134,5 +122,5 @@ def test_moebius_strip_is_not_orientable():
             c, d = d, c  # the half twist
         f += [[a, b, c], [b, d, c]]
     assert not orient_faces(np.array(v), np.array(f)).orientable
-    v2, f2 = tube()
+    v2, f2 = plain_tube()
     assert orient_faces(v2, f2).orientable

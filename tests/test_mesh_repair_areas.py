@@ -8,11 +8,11 @@ from engine.mesh import compare_areas, repair_mesh, scale_to_area
 from engine.mesh.topology import analyse
 from engine.model import Garment
 from engine.progress import CancelToken
-from test_mesh_formats_units import tube
+from meshes import plain_tube
 
 
 def garment(scale=1.0, name="g"):
-    v, f = tube()
+    v, f = plain_tube()
     return Garment(name=name, vertices=v * scale, faces=f)
 
 
@@ -29,7 +29,7 @@ def _triangles(v, f):
 
 
 def test_repair_keeps_a_clean_mesh():
-    v, f = tube()
+    v, f = plain_tube()
     rv, rf = repair_mesh(v, f)
     assert rv.shape == v.shape and rf.shape == f.shape
     # the same surface: every vertex where it was, the same triangles, the same orientation
@@ -38,7 +38,7 @@ def test_repair_keeps_a_clean_mesh():
 
 
 def test_repair_removes_duplicates_and_stray_pieces():
-    v, f = tube()
+    v, f = plain_tube()
     stray = np.array([[2.0, 0, 0], [2.1, 0, 0], [2.0, 0.1, 0]])
     vv = np.vstack([v, v[:5], stray])  # 5 duplicate vertices (unused) and a lone triangle
     ff = np.vstack([f, f[:4], [[len(vv) - 3, len(vv) - 2, len(vv) - 1]]])
@@ -51,7 +51,7 @@ def test_repair_removes_duplicates_and_stray_pieces():
 
 @pytest.mark.parametrize("edge", [0.02, 0.08])
 def test_remesh_to_target_edge(edge):
-    v, f = tube()
+    v, f = plain_tube()
     rv, rf = repair_mesh(v, f, target_edge=edge)
     e = rv[rf] - rv[np.roll(rf, -1, axis=1)]
     mean_edge = np.linalg.norm(e, axis=2).mean()
@@ -64,13 +64,13 @@ def test_remesh_to_target_edge(edge):
 
 
 def test_remesh_to_target_face_count():
-    v, f = tube()
+    v, f = plain_tube()
     _, rf = repair_mesh(v, f, target_faces=2000)
     assert 1400 <= len(rf) <= 2600
 
 
 def test_repair_refuses_bad_targets_and_unfixable_meshes():
-    v, f = tube()
+    v, f = plain_tube()
     with pytest.raises(GarmentError, match="positive length"):
         repair_mesh(v, f, target_edge=-1.0)
     two_v = np.vstack([v, v + [1.0, 0, 0]])
@@ -107,7 +107,7 @@ def test_load_garment_reports_progress_and_cancels(tmp_path):
 
     from engine.mesh import load_garment
 
-    v, f = tube()
+    v, f = plain_tube()
     p = tmp_path / "tube.ply"
     trimesh.Trimesh(v, f, process=False).export(p)
     seen = []

@@ -7,34 +7,13 @@ from __future__ import annotations
 import numpy as np
 
 from engine.model import FREE_EDGE, Flattening, Garment, Segment
-
-
-def grid(nx: int, ny: int, w: float, h: float):
-    """(n, 2) vertices of a w x h grid with nx x ny cells, (m, 3) CCW faces."""
-    xs, ys = np.linspace(0, w, nx + 1), np.linspace(0, h, ny + 1)
-    uv = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
-    idx = lambda i, j: j * (nx + 1) + i
-    faces = []
-    for j in range(ny):
-        for i in range(nx):
-            a, b, c, d = idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1)
-            faces += [[a, b, c], [a, c, d]]
-    return uv, np.array(faces, dtype=np.int64)
+from meshes import cylinder_strip, grid  # noqa: F401  (bench/bench_panels.py and other tests import them from here)
 
 
 def flat_sheet(w=0.4, h=0.6, nx=8, ny=12, name="sheet"):
     """A flat garment in the z = 0 plane (y up), and its per-vertex uv = (x, y)."""
     uv, faces = grid(nx, ny, w, h)
     return Garment(name, np.c_[uv, np.zeros(len(uv))], faces), uv
-
-
-def cylinder_strip(radius=0.2, angle=1.5, h=0.5, nx=24, ny=10, name="strip"):
-    """A strip of a vertical cylinder; uv = (radius * theta, y) is its exact isometric
-    flattening."""
-    uv, faces = grid(nx, ny, radius * angle, h)
-    theta = uv[:, 0] / radius
-    v = np.c_[radius * np.sin(theta), uv[:, 1], radius * np.cos(theta)]
-    return Garment(name, v, faces), uv
 
 
 def _tri_areas(p, f):

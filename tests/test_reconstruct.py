@@ -4,7 +4,8 @@ import pytest
 from engine.metrics import reconstruction_error
 from engine.model import Panel, Placement
 from engine.reconstruct import lift, reconstruct_garment, triangulate_polygon
-from test_panels_meshes import cylinder_strip, make_segment
+from meshes import cylinder_strip
+from test_panels_meshes import make_segment
 
 R, ANGLE, H = 0.2, 1.5, 0.5
 
