@@ -24,7 +24,7 @@ datas += collect_data_files("ezdxf", excludes=["**/tests/**"])
 
 hiddenimports = (
     collect_submodules("engine")
-    + collect_submodules("reconfig_gui", filter=lambda n: n != "reconfig_gui.testing")
+    + collect_submodules("reconfig_gui")
 )
 
 # Not needed by the application; most are pulled in by optional imports of its

@@ -16,6 +16,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(1, str(ROOT / "tests"))  # the test helpers: the hand-made design and garments
 
 from PySide6.QtCore import QSettings  # noqa: E402
 from PySide6.QtWidgets import QApplication  # noqa: E402
@@ -44,7 +45,7 @@ def main() -> int:
     app = QApplication.instance() or QApplication(sys.argv[:1])
     from reconfig_gui import app as app_module, scene, steps
     from reconfig_gui.main_window import MainWindow
-    from reconfig_gui.testing import tube_design, write_test_garments
+    from gui_helpers import tube_design, write_test_garments
 
     tmp = Path(tempfile.mkdtemp(prefix="reconfig-shots-"))
     w = MainWindow(qsettings=QSettings(str(tmp / "settings.ini"), QSettings.Format.IniFormat),

@@ -30,7 +30,7 @@ def samples_dir() -> Path:
 def shared_window(qapp, tmp_path_factory, request):
     """One main window per GUI test module: each window costs seconds under software
     OpenGL. Each module's ``window`` fixture puts it into the state its tests start from."""
-    from reconfig_gui.testing import make_window_factory
+    from gui_helpers import make_window_factory
 
     factory, cleanup = make_window_factory(None, tmp_path_factory.mktemp(request.module.__name__))
     yield factory()
@@ -41,7 +41,7 @@ def shared_window(qapp, tmp_path_factory, request):
 def make_window(qtbot, tmp_path):
     """A factory of fresh main windows (for tests that need a window of their own), closed
     after the test."""
-    from reconfig_gui.testing import make_window_factory
+    from gui_helpers import make_window_factory
 
     factory, cleanup = make_window_factory(qtbot, tmp_path)
     yield factory
@@ -53,7 +53,7 @@ def tube_window(shared_window, qtbot):
     """The module's shared window, idle, showing the inputs of the small hand-made tube
     design with no match selected: where the GUI tests' own ``window`` fixtures start."""
     from reconfig_gui import scene
-    from reconfig_gui.testing import tube_design
+    from gui_helpers import tube_design
 
     w = shared_window
     qtbot.waitUntil(lambda: not w.runner.busy())

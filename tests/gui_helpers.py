@@ -1,5 +1,6 @@
-"""Test helpers shared by tests/test_gui_*.py and scripts/screenshots.py: small garment
-meshes and a window factory that owns its clean-up (close, process events)."""
+"""Test helpers shared by tests/test_gui_*.py, tests/conftest.py and scripts/screenshots.py:
+small garment files and a hand-made design (meshes from tests/meshes.py), and a window
+factory that owns its clean-up (close, process events). Not part of the application."""
 
 from __future__ import annotations
 
@@ -8,40 +9,15 @@ from typing import Dict
 
 import numpy as np
 
-
-def tube(radius_top: float, radius_bottom: float, height: float, rings: int = 12, around: int = 32,
-         y0: float = 0.0) -> tuple:
-    """An open tube (a skirt or a sleeveless top without caps), y-up, metres.
-    Returns vertices (n, 3), faces (m, 3), consistently oriented."""
-    ys = np.linspace(y0 + height, y0, rings + 1)
-    rs = np.linspace(radius_top, radius_bottom, rings + 1)
-    t = np.linspace(0, 2 * np.pi, around, endpoint=False)
-    v = np.array([[r * np.cos(a), y, r * np.sin(a)] for y, r in zip(ys, rs) for a in t])
-    f = []
-    for i in range(rings):
-        for j in range(around):
-            a, b = i * around + j, i * around + (j + 1) % around
-            c, d = a + around, b + around
-            f += [[a, c, b], [b, c, d]]
-    return v, np.array(f, dtype=np.int64)
-
-
-def write_obj(path: Path, vertices: np.ndarray, faces: np.ndarray) -> Path:
-    path = Path(path)
-    with open(path, "w") as fh:
-        for x, y, z in vertices:
-            fh.write(f"v {x:.6f} {y:.6f} {z:.6f}\n")
-        for a, b, c in faces + 1:
-            fh.write(f"f {a} {b} {c}\n")
-    return path
+from meshes import tube, write_obj
 
 
 def write_test_garments(folder: Path) -> Dict[str, Path]:
     """A small skirt-like and top-like pair (a few hundred faces each) in ``folder``."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    skirt = write_obj(folder / "test_skirt.obj", *tube(0.16, 0.30, 0.55, 10, 28, y0=0.45))
-    top = write_obj(folder / "test_top.obj", *tube(0.17, 0.16, 0.40, 8, 28, y0=1.05))
+    skirt = write_obj(folder / "test_skirt.obj", *tube(0.16, 0.30, 0.55, 10, 28, y0=0.45), digits=6)
+    top = write_obj(folder / "test_top.obj", *tube(0.17, 0.16, 0.40, 8, 28, y0=1.05), digits=6)
     return {"A": skirt, "B": top}
 
 
@@ -73,7 +49,7 @@ def make_window_factory(qtbot, tmp_path):  # qtbot may be None (module-scoped wi
     from PySide6.QtTest import QTest
     from PySide6.QtWidgets import QApplication
 
-    from .main_window import MainWindow
+    from reconfig_gui.main_window import MainWindow
 
     windows = []
 

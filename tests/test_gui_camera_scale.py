@@ -6,7 +6,8 @@ import pytest
 
 import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail rather than skip)
 
-from reconfig_gui.testing import make_window_factory, tube, write_obj  # noqa: E402
+from gui_helpers import make_window_factory  # noqa: E402
+from meshes import tube, write_obj  # noqa: E402
 
 pytestmark = pytest.mark.gui
 
@@ -17,8 +18,8 @@ SKIRT_H, LEGGINGS_H = 0.42, 1.00
 def window(qtbot, tmp_path):
     factory, cleanup = make_window_factory(qtbot, tmp_path)
     # a short skirt (waist to above the knee) and leggings (waist to ankle), metres, y up
-    skirt = write_obj(tmp_path / "skirt.obj", *tube(0.15, 0.22, SKIRT_H, 10, 28, y0=0.58))
-    legs = write_obj(tmp_path / "leggings.obj", *tube(0.17, 0.10, LEGGINGS_H, 14, 28, y0=0.0))
+    skirt = write_obj(tmp_path / "skirt.obj", *tube(0.15, 0.22, SKIRT_H, 10, 28, y0=0.58), digits=6)
+    legs = write_obj(tmp_path / "leggings.obj", *tube(0.17, 0.10, LEGGINGS_H, 14, 28, y0=0.0), digits=6)
     yield factory({"A": skirt, "B": legs})
     cleanup()
 

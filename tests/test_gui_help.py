@@ -12,7 +12,7 @@ from PySide6.QtGui import QKeySequence  # noqa: E402
 from PySide6.QtWidgets import QApplication, QFileDialog  # noqa: E402
 
 from reconfig_gui import help_menu  # noqa: E402
-from reconfig_gui.testing import tube_design  # noqa: E402
+from gui_helpers import tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 

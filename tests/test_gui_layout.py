@@ -13,7 +13,7 @@ from PySide6.QtCore import QRect, Qt  # noqa: E402
 from PySide6.QtTest import QTest  # noqa: E402
 from PySide6.QtWidgets import QToolButton  # noqa: E402
 
-from reconfig_gui.testing import tube_design  # noqa: E402
+from gui_helpers import tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 SHOTS = Path(os.environ.get("RECONFIG_SHOTS", "/tmp"))

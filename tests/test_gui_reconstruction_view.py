@@ -11,7 +11,7 @@ import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail r
 
 from engine.errors import ReconfigError  # noqa: E402
 from reconfig_gui import colors, reconstruction_view, scene  # noqa: E402
-from reconfig_gui.testing import tube_design  # noqa: E402
+from gui_helpers import tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 

@@ -11,7 +11,7 @@ from PySide6.QtWidgets import QMessageBox, QPushButton  # noqa: E402
 
 from engine.model import ACCEPTED, REJECTED  # noqa: E402
 from reconfig_gui import scene  # noqa: E402
-from reconfig_gui.testing import non_background_share, tube_design  # noqa: E402
+from gui_helpers import non_background_share, tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 

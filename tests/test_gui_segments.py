@@ -10,7 +10,7 @@ from PySide6.QtCore import QPoint, Qt  # noqa: E402
 from PySide6.QtWidgets import QApplication, QMenu, QMessageBox, QToolTip  # noqa: E402
 
 from reconfig_gui import scene  # noqa: E402
-from reconfig_gui.testing import non_background_share  # noqa: E402
+from gui_helpers import non_background_share  # noqa: E402
 
 pytestmark = pytest.mark.gui
 

@@ -11,7 +11,7 @@ from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
 
 from reconfig_gui import app as app_module  # noqa: E402
 from reconfig_gui.recent import recent_files  # noqa: E402
-from reconfig_gui.testing import non_background_share, write_test_garments  # noqa: E402
+from gui_helpers import non_background_share, write_test_garments  # noqa: E402
 
 pytestmark = pytest.mark.gui
 

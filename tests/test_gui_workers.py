@@ -13,7 +13,7 @@ from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
 
 from engine.errors import SettingsError  # noqa: E402
 from engine.progress import check  # noqa: E402
-from reconfig_gui.testing import make_window_factory, write_test_garments  # noqa: E402
+from gui_helpers import make_window_factory, write_test_garments  # noqa: E402
 
 pytestmark = pytest.mark.gui
 

@@ -6,7 +6,7 @@ import dataclasses
 import numpy as np
 
 from reconfig_gui import reconstruction_view, scene
-from reconfig_gui.testing import tube_design
+from gui_helpers import tube_design
 
 
 def test_gaps_are_marked_where_no_panel_covers_the_garment():
