@@ -5,14 +5,14 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("pyvistaqt")
+import pyvistaqt  # noqa: E402,F401  (the gui extra: missing, these tests fail rather than skip)
 
 from PySide6.QtCore import Qt  # noqa: E402
 from PySide6.QtGui import QKeySequence  # noqa: E402
 from PySide6.QtWidgets import QApplication, QFileDialog  # noqa: E402
 
 from reconfig_gui import help_menu  # noqa: E402
-from reconfig_gui.testing import tube_design  # noqa: E402
+from gui_helpers import tube_design  # noqa: E402
 
 pytestmark = pytest.mark.gui
 

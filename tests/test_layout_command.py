@@ -5,16 +5,7 @@ import json
 import numpy as np
 
 from engine.cli import main
-
-
-def write_cylinder_obj(path, n_around=32, n_up=12, radius=0.15, height=0.45):
-    t = np.arange(n_around) * 2 * np.pi / n_around
-    lines = [f"v {radius * np.cos(a):.6f} {h:.6f} {radius * np.sin(a):.6f}" for h in np.linspace(0, height, n_up + 1) for a in t]
-    for j in range(n_up):
-        for i in range(n_around):
-            a, b = j * n_around + i + 1, j * n_around + (i + 1) % n_around + 1
-            lines += [f"f {a} {a + n_around} {b}", f"f {b} {a + n_around} {b + n_around}"]
-    path.write_text("\n".join(lines) + "\n")
+from meshes import write_cylinder_obj
 
 
 def test_layout_command_writes_json_and_png(tmp_path, capsys):
@@ -26,9 +17,19 @@ def test_layout_command_writes_json_and_png(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "patches (asked 8)" in text and "within +-5%" in text and "time:" in text
     data = json.loads(out.read_text())
-    lay = data["layout"]
-    assert lay["n_patches"] == data["layout"]["stats"]["n_patches"]
-    assert lay["face_patch"]["shape"] == [2 * 32 * 12]
+    from engine.files.jsonio import from_jsonable
+    from engine.model import PatchLayout
+
+    lay = from_jsonable(PatchLayout, data["layout"])
+    # the file holds the layout the text reports: every face in one of the 8 patches asked
+    n = lay.n_patches
+    assert f"768 faces, {n} patches (asked 8)" in text and 6 <= n <= 10
+    assert lay.face_patch.shape == (2 * 32 * 12,)
+    assert set(np.unique(lay.face_patch)) == set(range(n))
+    stats = lay.stats
+    assert stats["n_patches"] == n and stats["n_faces"] == 768 and stats["requested"] == 8
+    assert stats["failed_faces"] == 0 and stats["all_disks"]
+    assert f"{100 * stats['within_5pct']:.1f}% within +-5%" in text
     from PIL import Image
 
     img = np.asarray(Image.open(png).convert("RGB"))

@@ -70,7 +70,7 @@ def test_the_pipeline_refuses_out_of_range_settings_before_any_work():
 
 def test_with_settings_marks_the_step_the_schema_names_stale():
     from engine import edits
-    from reconfig_gui.testing import tube_design
+    from gui_helpers import tube_design
 
     design = tube_design()
     assert design.layout_a is not None and design.matches and design.panels
