@@ -62,35 +62,31 @@ def set_decision(design: Design, a: int, b: int, status: str) -> Design:
 def set_panel_corners(design: Design, panel_id: int, corners: np.ndarray) -> Design:
     """The designer moved a panel's corners: keep them, re-place the panel on both regions,
     and update the measures."""
-    from .panels import fit_panel
-    from .panels.gap_weights import design_gap_weights, garment_areas
-
-    corners = np.asarray(corners, dtype=float)
-    pairs = [(design.segments_a[p.seg_a], design.segments_b[p.seg_b]) for p in design.panels]
-    weights = design_gap_weights(design, pairs, garment_areas(design))
-    panels = []
-    for p, w in zip(design.panels, weights):
-        if p.id == panel_id:
-            placed = fit_panel(design.segments_a[p.seg_a], design.segments_b[p.seg_b], design.settings,
-                               panel_id=p.id, label=p.label, fixed_corners=corners, gap_weights=w)
-            p = dataclasses.replace(placed, edited=True, locked=p.locked)
-        panels.append(p)
-    return evaluate(design.with_changes(panels=panels))
+    return _refit(design, panel_id, np.asarray(corners, dtype=float))
 
 
 def refit_panel(design: Design, panel_id: int) -> Design:
     """Return a hand-edited panel to the optimiser."""
+    return _refit(design, panel_id, None)
+
+
+def _refit(design: Design, panel_id: int, corners) -> Design:
+    """Panel ``panel_id`` fitted again (corners None) or only re-placed with the designer's
+    ``corners``; its gap weights as the whole fit gives them, the others unchanged."""
     from .panels import fit_panel
     from .panels.gap_weights import design_gap_weights, garment_areas
 
     pairs = [(design.segments_a[p.seg_a], design.segments_b[p.seg_b]) for p in design.panels]
     weights = design_gap_weights(design, pairs, garment_areas(design))
     panels = []
-    for p, w in zip(design.panels, weights):
+    for p, w, (seg_a, seg_b) in zip(design.panels, weights, pairs):
         if p.id == panel_id:
-            fitted = fit_panel(design.segments_a[p.seg_a], design.segments_b[p.seg_b], design.settings,
-                               panel_id=p.id, label=p.label, gap_weights=w)
-            p = dataclasses.replace(fitted, edited=False, locked=False)
+            fitted = fit_panel(seg_a, seg_b, design.settings, panel_id=p.id, label=p.label,
+                               fixed_corners=corners, gap_weights=w)
+            # hand-placed corners stay the designer's (and keep the lock); a refit hands
+            # the panel back to the optimiser
+            p = (dataclasses.replace(fitted, edited=True, locked=p.locked) if corners is not None
+                 else dataclasses.replace(fitted, edited=False, locked=False))
         panels.append(p)
     return evaluate(design.with_changes(panels=panels))
 
