@@ -31,7 +31,8 @@ from engine.model import Design, Garment, Settings  # noqa: E402
 from engine.panels import fit_pairs, fit_panel  # noqa: E402
 from engine.panels.energy import PanelEnergy, Target  # noqa: E402
 from engine.panels.fit import oriented_box  # noqa: E402
-from test_panels_meshes import grid, make_segment  # noqa: E402
+from meshes import grid  # noqa: E402
+from panel_fixtures import make_segment  # noqa: E402
 
 
 N_PAIRS = 8

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the one-folder desktop application into packaging/dist/reconfig-gui/ and a
-# tarball beside it. Called by `make package` and by tests/test_packaging.py.
+# tarball beside it. Called by `make package` and by tests/packaging/test_packaging.py.
 #
 #   PY=...            the Python to build with (default: the project's .venv)
 #   DISTPATH=...      where the application folder goes (default: packaging/dist)

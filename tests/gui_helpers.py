@@ -1,4 +1,4 @@
-"""Test helpers shared by tests/test_gui_*.py, tests/conftest.py and scripts/screenshots.py:
+"""Test helpers shared by tests/gui/test_gui_*.py, tests/conftest.py and scripts/screenshots.py:
 small garment files and a hand-made design (meshes from tests/meshes.py), and a window
 factory that owns its clean-up (close, process events). Not part of the application."""
 
