@@ -113,7 +113,7 @@ def tube_design(rings: int = 8, around: int = 24, bands: int = 2, sectors: int =
             last_sector = p % sectors == sectors - 1
             uv = []
             for x in vids:
-                col, ring = int(x) % around, int(x) // around
+                col = int(x) % around
                 if last_sector and col == 0:
                     col = around  # the seam closing the tube: continue past 2 pi
                 r = np.hypot(*g.vertices[x][[0, 2]])

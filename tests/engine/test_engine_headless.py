@@ -10,7 +10,8 @@ import sys, importlib, pkgutil
 class Block:
     def find_spec(self, name, path=None, target=None):
         root = name.split('.')[0]
-        if root in ('PySide6', 'PyQt5', 'PyQt6', 'qtpy', 'pyvista', 'pyvistaqt', 'superqt', 'vtk', 'vtkmodules', 'reconfig_gui'):
+        if root in ('PySide6', 'PyQt5', 'PyQt6', 'qtpy', 'pyvista', 'pyvistaqt', 'superqt', 'vtk', 'vtkmodules',
+                    'reconfig_gui'):
             raise ImportError('blocked for the headless check: ' + name)
         return None
 sys.meta_path.insert(0, Block())

@@ -44,7 +44,8 @@ def test_both_views_share_one_scale_by_default(window, qtbot):
     assert ha / hb == pytest.approx(SKIRT_H / LEGGINGS_H, rel=0.08)
     # Reset cameras keeps the common scale
     w.act_reset_camera.trigger()
-    assert projected_height(w.views["A"]) / projected_height(w.views["B"]) == pytest.approx(SKIRT_H / LEGGINGS_H, rel=0.08)
+    assert (projected_height(w.views["A"]) / projected_height(w.views["B"])
+            == pytest.approx(SKIRT_H / LEGGINGS_H, rel=0.08))
 
 
 def test_fit_each_view_is_one_toggle_away(window, qtbot):

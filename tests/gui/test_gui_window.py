@@ -65,7 +65,8 @@ def test_command_line_defaults(tmp_path):
     samples = ROOT / "resources" / "samples"
     assert (samples / "skirt.obj").is_file() and (samples / "crop_top.obj").is_file()
     paths = app_module.initial_paths(none)
-    assert {s: Path(p).resolve() for s, p in paths.items()} == {"A": samples / "skirt.obj", "B": samples / "crop_top.obj"}
+    assert ({s: Path(p).resolve() for s, p in paths.items()}
+            == {"A": samples / "skirt.obj", "B": samples / "crop_top.obj"})
     assert app_module.initial_paths(app_module.build_parser().parse_args(["a.obj"])) == {"A": "a.obj"}
 
 

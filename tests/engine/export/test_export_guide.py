@@ -63,7 +63,8 @@ def test_on_the_garment_the_zipper_is_marked_where_the_seam_is(tmp_path):
     pages = read(path).pages
     assert len(pages) == 3  # cover, A to B (open A1, close B1), B to A (open B1, close A1)
     text = pages[1].extract_text()
-    assert "open the 60 cm separating zipper of seam A1" in text and "close the 60 cm separating zipper of seam B1" in text
+    assert ("open the 60 cm separating zipper of seam A1" in text
+            and "close the 60 cm separating zipper of seam B1" in text)
     imgs = [np.asarray(im.image.convert("RGB")).astype(int) for im in pages[1].images]
     near = lambda img, rgb: np.abs(img - np.array(rgb)).max(axis=-1) <= 30
     # one picture marks the zipper to open, the other the one to close (pypdf lists them

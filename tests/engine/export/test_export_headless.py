@@ -9,7 +9,8 @@ CHECK = r"""
 import sys, importlib, pkgutil
 class Block:
     def find_spec(self, name, path=None, target=None):
-        if name.split('.')[0] in ('PySide6', 'PyQt5', 'PyQt6', 'qtpy', 'pyvista', 'pyvistaqt', 'superqt', 'vtk', 'vtkmodules', 'reconfig_gui'):
+        if name.split('.')[0] in ('PySide6', 'PyQt5', 'PyQt6', 'qtpy', 'pyvista', 'pyvistaqt', 'superqt', 'vtk',
+                                  'vtkmodules', 'reconfig_gui'):
             raise ImportError('blocked: ' + name)
         return None
 sys.meta_path.insert(0, Block())

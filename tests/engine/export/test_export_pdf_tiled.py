@@ -200,7 +200,8 @@ def test_pieces_are_whole_when_the_pages_are_put_together(tmp_path, tiled):
     m = options.margin_mm
     for t, img in zip(grid.printed, pages):
         # the page's printable area, trimmed of the margins, goes where the grid says
-        crop = img[int(round(m * px)):int(round((m + grid.page_h) * px)), int(round(m * px)):int(round((m + grid.page_w) * px))] < 200
+        crop = img[int(round(m * px)):int(round((m + grid.page_h) * px)),
+                   int(round(m * px)):int(round((m + grid.page_w) * px))] < 200
         r0, c0 = int(round((grid.tiles[0].y1 - t.y1) * px)), int(round((t.x0 - gx0) * px))
         h = min(crop.shape[0], stitched.shape[0] - r0)
         w = min(crop.shape[1], stitched.shape[1] - c0)

@@ -10,7 +10,8 @@ def test_front_of_the_skirt_flattens_with_its_waist_up(shared_garments):
     import trimesh
 
     mesh = trimesh.load(str(shared_garments / "skirt_fixed.obj"), process=True, force="mesh")
-    g = Garment("skirt", np.asarray(mesh.vertices, float) * 0.01, np.asarray(mesh.faces, np.int64), units="cm", scale=0.01)
+    g = Garment("skirt", np.asarray(mesh.vertices, float) * 0.01, np.asarray(mesh.faces, np.int64), units="cm",
+                scale=0.01)
     c = g.vertices[g.faces].mean(axis=1)
     centre = g.vertices.mean(axis=0)
     front = np.nonzero(c[:, 2] > centre[2])[0]  # half of a tube: a disk

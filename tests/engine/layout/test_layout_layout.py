@@ -15,7 +15,8 @@ def dome(n_around: int = 40, n_up: int = 14, radius: float = 0.2) -> Garment:
     """A spherical cap (doubly curved: no patch flattens exactly), opening downwards."""
     t = np.arange(n_around) * 2 * np.pi / n_around
     phi = np.linspace(0.25, 1.3, n_up + 1)  # polar angle from +y, a hole at the top
-    v = np.array([[radius * np.sin(p) * np.cos(a), radius * np.cos(p), radius * np.sin(p) * np.sin(a)] for p in phi for a in t])
+    v = np.array([[radius * np.sin(p) * np.cos(a), radius * np.cos(p), radius * np.sin(p) * np.sin(a)]
+                  for p in phi for a in t])
     f = []
     for j in range(n_up):
         for i in range(n_around):

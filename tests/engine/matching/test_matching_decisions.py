@@ -1,6 +1,5 @@
 """Designer decisions: accepted, rejected, locked; contradictions; infeasibility; cancel."""
 
-import threading
 import time
 
 import numpy as np
@@ -9,7 +8,7 @@ import pytest
 from engine.errors import DecisionError, InfeasibleError
 from engine.matching import check_decisions, solve_matching
 from engine.matching.synthetic import synthetic_instance
-from engine.model import ACCEPTED, LOCKED, PROPOSED, REJECTED, Match, Segment
+from engine.model import ACCEPTED, LOCKED, PROPOSED, REJECTED, Match
 from engine.progress import CancelToken
 
 from test_matching_program import GROUPS_A, GROUPS_B, brute_force, covered_once, segs

@@ -107,7 +107,8 @@ def test_reduce_polygon_and_starts():
 
     th = np.linspace(0, 2 * np.pi, 60, endpoint=False)
     # a rounded rectangle: its 4-gon reduction keeps the four corners' neighbourhood
-    sq = np.c_[np.sign(np.cos(th)) * np.abs(np.cos(th)) ** 0.2 * 0.2, np.sign(np.sin(th)) * np.abs(np.sin(th)) ** 0.2 * 0.3]
+    sq = np.c_[np.sign(np.cos(th)) * np.abs(np.cos(th)) ** 0.2 * 0.2,
+               np.sign(np.sin(th)) * np.abs(np.sin(th)) ** 0.2 * 0.3]
     q = reduce_polygon(sq, 4)
     assert len(q) == 4 and is_simple(q) and signed_area(q) > 0
     assert 0.8 < signed_area(q) / signed_area(sq) < 1.05

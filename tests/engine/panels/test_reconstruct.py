@@ -39,7 +39,8 @@ def test_triangulation_covers_the_polygon():
     poly = np.array([[0, 0], [0.3, 0], [0.3, 0.2], [0.15, 0.05], [0, 0.2]])  # concave
     pts, tri = triangulate_polygon(poly, 0.02)
     p = pts[tri]
-    area = 0.5 * np.abs((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1]) - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
+    area = 0.5 * np.abs((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
+                        - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
     assert area.sum() == pytest.approx(0.3 * 0.2 - 0.5 * 0.3 * 0.15, rel=1e-9)
     assert area.min() > 1e-7  # no slivers
 

@@ -42,7 +42,8 @@ def grid_garment(cells=3, quads_per_cell=2, bend=0.0):
 
 
 def brute_counts(adj, n, max_size):
-    return {s: sum(1 for g in itertools.combinations(range(n), s) if is_connected(adj, g)) for s in range(1, max_size + 1)}
+    return {s: sum(1 for g in itertools.combinations(range(n), s) if is_connected(adj, g))
+            for s in range(1, max_size + 1)}
 
 
 def test_patch_adjacency_of_a_grid():
@@ -88,7 +89,8 @@ def test_enumerate_keeps_every_flat_group_when_the_cap_allows():
 
 def test_cap_keeps_single_patches_and_hand_made_groups():
     g, layout = grid_garment(bend=1.2)
-    res = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=14), hand_made=[(0, 1, 2)], parallel=False)
+    res = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=14), hand_made=[(0, 1, 2)],
+                             parallel=False)
     assert len(res.segments) == 14 == res.stats["kept"]
     assert [s.patches for s in res.segments[:9]] == [(p,) for p in range(9)]
     assert res.segments[9].patches == (0, 1, 2) and res.segments[9].hand_made
@@ -101,9 +103,11 @@ def test_cap_keeps_single_patches_and_hand_made_groups():
 
 def test_distortion_limit_drops_curved_groups_but_never_single_patches():
     g, layout = grid_garment(bend=2.5)
-    loose = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=1000, max_distortion=1.0, max_compression=-1.0), parallel=False)
+    loose = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=1000, max_distortion=1.0,
+                                                   max_compression=-1.0), parallel=False)
     limit = float(np.median([s.flattening.distortion for s in loose.segments if len(s.patches) > 1]))
-    tight = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=1000, max_distortion=limit, max_compression=-1.0), parallel=False)
+    tight = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=1000, max_distortion=limit,
+                                                   max_compression=-1.0), parallel=False)
     assert tight.stats["dropped_distortion"] > 0
     assert all(s.flattening.distortion <= limit for s in tight.segments if len(s.patches) > 1)
     assert {(p,) for p in range(9)} <= {s.patches for s in tight.segments}
@@ -156,7 +160,8 @@ def test_parallel_from_a_worker_thread_matches_serial(monkeypatch):
     par = out["res"]
     assert par.stats["workers"] == 2
     assert [x.patches for x in par.segments] == [x.patches for x in serial.segments]
-    assert np.allclose([x.flattening.distortion for x in par.segments], [x.flattening.distortion for x in serial.segments])
+    assert np.allclose([x.flattening.distortion for x in par.segments],
+                       [x.flattening.distortion for x in serial.segments])
 
 
 def test_too_many_groups_lower_the_largest_size(monkeypatch):
