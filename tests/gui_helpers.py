@@ -1,4 +1,4 @@
-"""Test helpers shared by tests/test_gui_*.py, tests/conftest.py and scripts/screenshots.py:
+"""Test helpers shared by tests/gui/test_gui_*.py, tests/conftest.py and scripts/screenshots.py:
 small garment files and a hand-made design (meshes from tests/meshes.py), and a window
 factory that owns its clean-up (close, process events). Not part of the application."""
 
@@ -113,7 +113,7 @@ def tube_design(rings: int = 8, around: int = 24, bands: int = 2, sectors: int =
             last_sector = p % sectors == sectors - 1
             uv = []
             for x in vids:
-                col, ring = int(x) % around, int(x) // around
+                col = int(x) % around
                 if last_sector and col == 0:
                     col = around  # the seam closing the tube: continue past 2 pi
                 r = np.hypot(*g.vertices[x][[0, 2]])
