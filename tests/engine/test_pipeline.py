@@ -140,3 +140,31 @@ def test_panels_are_refitted_leaner_only_above_the_oversize_limit(matched):
     assert tight.metrics["D_p"] < d_p - 0.01
     assert tight.metrics["R_A"] <= free.metrics["R_A"] + 1e-3
     assert sorted(p.label for p in tight.panels) == sorted(p.label for p in free.panels)
+
+
+def test_hand_placed_corners_are_kept_until_the_panel_is_refitted(matched):
+    fitted = P.fit_panels(matched)
+    p = fitted.panels[0]
+    moved = np.asarray(p.corners, float) * 0.97 + 0.001  # a little smaller, shifted
+    hand = E.set_panel_corners(fitted, p.id, moved)
+    q = next(x for x in hand.panels if x.id == p.id)
+    assert q.edited and not fitted.panels[0].edited  # the input design is untouched
+    np.testing.assert_allclose(q.corners, moved)
+    assert hand.metrics["panels"] == fitted.metrics["panels"]  # measures recomputed
+    others = [(x.id, np.asarray(x.corners).tolist()) for x in hand.panels if x.id != p.id]
+    assert others == [(x.id, np.asarray(x.corners).tolist()) for x in fitted.panels if x.id != p.id]
+    back = E.refit_panel(hand, p.id)
+    r = next(x for x in back.panels if x.id == p.id)
+    assert not r.edited and not r.locked
+    # the optimiser's panel again: off the hand-placed corners, close to the first fit's
+    # (which may have come from the leaner oversize pass, so not equal to it)
+    assert len(r.corners) in (4, 5)
+    if len(r.corners) == len(moved):
+        assert np.abs(np.asarray(r.corners) - moved).max() > 1e-3
+    assert abs(abs(_area(r.corners)) - abs(_area(p.corners))) < 0.1 * abs(_area(p.corners))
+
+
+def _area(corners) -> float:
+    from engine.geometry.polygon import signed_area
+
+    return signed_area(np.asarray(corners, float))
