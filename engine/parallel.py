@@ -10,6 +10,10 @@ server. Spawn re-imports the main module in each worker, so an entry script must
 its start-up under ``if __name__ == "__main__"``.
 
 Callers fall back to running the jobs here when a pool cannot start or breaks.
+
+One long call that cannot report progress or be interrupted itself (a C library's single
+call, such as pymeshlab's remesh) runs in a child process of its own (run_in_process), so
+the caller's thread keeps reporting and a cancel kills the child at once.
 """
 
 from __future__ import annotations
@@ -17,7 +21,9 @@ from __future__ import annotations
 import multiprocessing
 import threading
 import time
+import traceback
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from multiprocessing.connection import wait as wait_ready
 from typing import Callable, Iterable, Optional, Sequence
 
 from .errors import Cancelled
@@ -65,3 +71,77 @@ def run_jobs(pool: ProcessPoolExecutor, fn: Callable, items: Iterable, on_done: 
             for f in pending:
                 f.cancel()
             raise Cancelled("cancelled by the user")
+
+
+class ChildDied(RuntimeError):
+    """The child process of run_in_process ended without answering (killed, crashed in C
+    code, out of memory). ``exitcode``: its exit code, negative for the signal."""
+
+    def __init__(self, exitcode: Optional[int]):
+        self.exitcode = exitcode
+        self.how = f"killed by signal {-exitcode}" if exitcode is not None and exitcode < 0 else f"exit code {exitcode}"
+        super().__init__(f"the child process stopped without an answer ({self.how})")
+
+
+def _answer(conn, fn: Callable, args: tuple) -> None:
+    """The child's side of run_in_process: ("ok", result) or ("raise", exception)."""
+    try:
+        answer = ("ok", fn(*args))
+    except BaseException as exc:  # the caller sees the error it would have seen in-process
+        exc.add_note("in the child process:\n" + "".join(traceback.format_exception(exc)))
+        answer = ("raise", exc)
+    try:
+        conn.send(answer)
+    except Exception as exc:  # an unpicklable exception or result: say so rather than die silently
+        conn.send(("raise", RuntimeError(f"{answer[0]}: {answer[1]!r} could not be sent back ({exc})")))
+    finally:
+        conn.close()
+
+
+def run_in_process(fn: Callable, args: tuple = (), tick: Optional[Callable[[float], None]] = None, cancel=None,
+                   timeout_s: Optional[float] = None, preload: Sequence[str] = ()):
+    """fn(*args) in a child process of its own; returns its result.
+
+    fn must be a module-level function (a forkserver or spawn child imports it by name);
+    args and the result travel pickled, so arrays come back bit for bit. tick(elapsed_s)
+    is called on this thread every POLL_S while the child works. A set cancel flag kills
+    the child and raises Cancelled; running past timeout_s kills it and raises
+    TimeoutError; a child that dies without answering raises ChildDied; fn's own exception
+    is raised here. No child outlives the call. preload: modules a fork server imports
+    before it forks (fn's module, heavy libraries it uses).
+    """
+    ctx = multiprocessing.get_context(start_method())
+    if ctx.get_start_method() == "forkserver" and preload:
+        ctx.set_forkserver_preload(list(preload))
+    mine, theirs = ctx.Pipe(duplex=False)
+    child = ctx.Process(target=_answer, args=(theirs, fn, args), daemon=True, name="engine-child")
+    t0 = time.perf_counter()
+    child.start()
+    theirs.close()  # else a dead child's end stays open here and recv never sees EOF
+    try:
+        while True:
+            ready = wait_ready([mine, child.sentinel], timeout=POLL_S)
+            if mine in ready:
+                try:
+                    kind, value = mine.recv()
+                except EOFError:
+                    child.join(1.0)
+                    raise ChildDied(child.exitcode) from None
+                if kind == "raise":
+                    raise value
+                return value
+            if child.sentinel in ready and not mine.poll(0):
+                # Exited with nothing on the pipe: the answer, if any, would be there first.
+                raise ChildDied(child.exitcode)
+            if cancel is not None and cancel.is_set():
+                raise Cancelled("cancelled by the user")
+            elapsed = time.perf_counter() - t0
+            if timeout_s is not None and elapsed > timeout_s:
+                raise TimeoutError(f"the child process ran for more than {timeout_s:.0f} s")
+            if tick is not None:
+                tick(elapsed)
+    finally:
+        mine.close()
+        if child.is_alive():
+            child.kill()  # SIGKILL: a C call in progress never looks at signals it could catch
+        child.join()

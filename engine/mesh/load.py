@@ -8,7 +8,7 @@ from typing import Optional
 
 from ..errors import GarmentError
 from ..model import Garment
-from ..progress import check, no_progress
+from ..progress import SubProgress, check, no_progress
 from .orient import orient_faces
 from .read import read_mesh
 from .repair import repair_mesh
@@ -77,7 +77,8 @@ def load_garment_with_report(
     if repair and not fatal:
         progress(0.4, "repairing" + (" and remeshing" if remesh else ""))
         try:
-            v, f = repair_mesh(checked.vertices, checked.faces, target_edge=target_edge, target_faces=target_faces)
+            v, f = repair_mesh(checked.vertices, checked.faces, target_edge=target_edge, target_faces=target_faces,
+                               progress=SubProgress(progress, 0.4, 0.9), cancel=cancel)
         except GarmentError as exc:
             raise GarmentError(f"{raw.path}: {exc}") from None
         check(cancel)
