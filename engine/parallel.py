@@ -132,6 +132,7 @@ def run_in_process(fn: Callable, args: tuple = (), tick: Optional[Callable[[floa
                 return value
             if child.sentinel in ready and not mine.poll(0):
                 # Exited with nothing on the pipe: the answer, if any, would be there first.
+                child.join(1.0)  # reaps it, else exitcode is still None
                 raise ChildDied(child.exitcode)
             if cancel is not None and cancel.is_set():
                 raise Cancelled("cancelled by the user")

@@ -97,9 +97,13 @@ def repair_mesh(
         ) from None
     except TimeoutError:
         raise GarmentError(
-            f"repair: {label} ran for more than {CHILD_TIMEOUT_S / 60:.0f} minutes and was stopped; "
+            f"repair: {label} ran for more than {_duration(CHILD_TIMEOUT_S)} and was stopped; "
             f"{advice}."
         ) from None
+
+
+def _duration(seconds: float) -> str:
+    return f"{seconds / 60:.0f} minutes" if seconds >= 120 else f"{seconds:.0f} s"
 
 
 def _check_arguments(f: np.ndarray, target_edge: Optional[float], target_faces: Optional[int]) -> None:

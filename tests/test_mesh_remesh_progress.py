@@ -1,0 +1,119 @@
+"""Large repairs run pymeshlab in a child process: the result is the same as in-process,
+the caller hears progress while it runs, a cancel kills it at once, and a child that dies
+or runs too long becomes a GarmentError saying what to do."""
+
+import multiprocessing
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import engine.parallel
+from engine.errors import Cancelled, GarmentError
+from engine.mesh import load_garment_with_report, repair
+from engine.mesh.repair import repair_mesh
+from test_mesh_bad_inputs import grid, write_obj
+
+
+def tube(around: int, along: int, radius: float = 0.15, height: float = 0.6):
+    """An open cylinder: vertices (around * along, 3), faces (2 * around * (along - 1), 3)."""
+    t = np.linspace(0.0, 2.0 * np.pi, around, endpoint=False)
+    T, Y = np.meshgrid(t, np.linspace(0.0, height, along))
+    v = np.stack([radius * np.cos(T).ravel(), Y.ravel(), radius * np.sin(T).ravel()], axis=1)
+    j, i = np.meshgrid(np.arange(along - 1), np.arange(around), indexing="ij")
+    a, b = j * around + i, j * around + (i + 1) % around
+    f = np.concatenate([np.stack([a, b, b + around], -1).reshape(-1, 3),
+                        np.stack([a, b + around, a + around], -1).reshape(-1, 3)])
+    return v, f
+
+
+def is_tick(message: str) -> bool:
+    return message.endswith(" s") and ": " in message
+
+
+def test_the_child_gives_the_in_process_result_bit_for_bit():
+    v, f = tube(100, 61)  # 12000 faces
+    here = repair_mesh(v, f, target_faces=3000, in_child=False)
+    there = repair_mesh(v, f, target_faces=3000, in_child=True)
+    for a, b in zip(here, there):
+        assert a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+    assert multiprocessing.active_children() == []
+
+
+def test_a_small_repair_starts_no_process(monkeypatch):
+    def refuse(*args, **kwargs):
+        raise AssertionError("a small repair started a child process")
+
+    monkeypatch.setattr(engine.parallel, "run_in_process", refuse)
+    v, f = grid(n=21)
+    out_v, out_f = repair_mesh(v, f, target_faces=300)
+    assert len(out_f) > 100
+
+
+def test_loading_a_large_mesh_reports_progress_while_it_remeshes(tmp_path):
+    v, f = tube(150, 121)  # 36000 faces: over the child threshold, remeshed in a second or two
+    path = write_obj(tmp_path / "cad.obj", v, f)
+    heard = []
+    g, report = load_garment_with_report(path, units="m", working_faces=8000,
+                                         progress=lambda fraction, message: heard.append((fraction, message)))
+    assert g.source_faces == 36000 and 4000 < g.n_faces < 12000
+    messages = [m for _, m in heard]
+    done = messages.index("checking the repaired mesh")
+    during = {m for m in messages[:done] if "remeshing to about 8000 faces" in m}
+    assert len(during) >= 2 and any(is_tick(m) for m in during), messages
+    fractions = [x for x, _ in heard if x is not None]
+    assert fractions == sorted(fractions) and fractions[-1] == 1.0
+    assert all(0.4 <= x < 0.9 for x, m in heard if is_tick(m))
+
+
+def test_a_cancel_from_another_thread_kills_the_child_at_once():
+    v, f = tube(150, 121)
+    cancel, started = threading.Event(), threading.Event()
+    asked = []
+
+    def user():
+        started.wait(30)
+        asked.append(time.perf_counter())
+        cancel.set()
+
+    button = threading.Thread(target=user)
+    button.start()
+    try:
+        with pytest.raises(Cancelled):
+            repair_mesh(v, f, target_faces=20000, cancel=cancel, in_child=True,
+                        progress=lambda fraction, message: is_tick(message) and started.set())
+    finally:
+        started.set()
+        button.join()
+    assert time.perf_counter() - asked[0] < 2.0
+    assert multiprocessing.active_children() == []
+
+
+def test_a_child_killed_midway_is_a_garment_error_naming_the_file(tmp_path):
+    v, f = tube(150, 121)
+    path = write_obj(tmp_path / "cad.obj", v, f)
+
+    def kill_the_child(fraction, message):
+        if is_tick(message):
+            for child in multiprocessing.active_children():
+                os.kill(child.pid, signal.SIGKILL)
+
+    with pytest.raises(GarmentError) as err:
+        load_garment_with_report(path, units="m", working_faces=8000, progress=kill_the_child)
+    msg = str(err.value)
+    assert "cad.obj" in msg and "stopped before it finished" in msg and "signal 9" in msg, msg
+    assert "mesh editor" in msg and "Traceback" not in msg
+    assert multiprocessing.active_children() == []
+
+
+def test_a_child_past_the_time_bound_is_stopped(monkeypatch):
+    monkeypatch.setattr(repair, "CHILD_TIMEOUT_S", 0.5)
+    v, f = tube(150, 121)
+    t0 = time.perf_counter()
+    with pytest.raises(GarmentError, match="ran for more than 0 s and was stopped"):
+        repair_mesh(v, f, target_faces=20000, in_child=True)
+    assert time.perf_counter() - t0 < 3.0
+    assert multiprocessing.active_children() == []
