@@ -15,8 +15,9 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QFileDialog, QMessageBox
 
 from engine import pipeline
-from engine.errors import OutputError, ReconfigError
+from engine.errors import Cancelled, OutputError, ReconfigError
 from engine.model import Garment
+from engine.progress import SubProgress
 
 from . import history, messages, session, undo
 from .error_dialog import show_error
@@ -50,9 +51,11 @@ class FileCommands:
         def job(progress, cancel):
             out = {}
             for i, (side, path) in enumerate(paths.items()):
-                progress(i / len(paths), f"reading {Path(path).name}")
+                part = SubProgress(progress, i / len(paths), (i + 1) / len(paths), prefix=f"{side}: ")
                 try:
-                    out[side] = load_garment(path, units)
+                    out[side] = load_garment(path, units, progress=part, cancel=cancel)
+                except Cancelled:
+                    raise
                 except ReconfigError as exc:
                     # Which garment, which file, and the engine's reason in plain words.
                     raise type(exc)(messages.garment_not_read(side, path, str(exc))) from exc

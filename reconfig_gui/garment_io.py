@@ -16,11 +16,14 @@ UNITS = ("auto", "m", "cm", "mm", "in")
 FILE_FILTER = "Meshes (*.obj *.ply *.off *.stl *.glb *.gltf);;All files (*)"
 
 
-def load_garment(path, units: str = "auto") -> Garment:
-    """Read ``path`` as a Garment in metres. Raises GarmentError naming the file."""
+def load_garment(path, units: str = "auto", progress=None, cancel=None) -> Garment:
+    """Read ``path`` as a Garment in metres. Raises GarmentError naming the file.
+
+    progress(fraction, message) and cancel reach the engine's loader, whose remesh of a
+    large file runs in a child process that reports its time and stops on cancel."""
     path = Path(path)
     if not path.is_file():
         raise GarmentError(f"{path}: no such file.")
     if units not in UNITS:
         raise GarmentError(f"unknown units {units!r}; use one of {', '.join(UNITS)}.")
-    return _engine_load_garment(str(path), units=units)
+    return _engine_load_garment(str(path), units=units, progress=progress, cancel=cancel)

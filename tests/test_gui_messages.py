@@ -88,3 +88,27 @@ def test_progress_text_fits_beside_its_bar(window, qtbot):
         release.set()
     qtbot.waitUntil(lambda: not w.runner.busy(), timeout=10000)
     assert not label.isVisible() and not bar.isVisible()
+
+
+def test_opening_a_cad_size_garment_shows_the_remesh_time_and_cancel_stops_it(window, qtbot, tmp_path):
+    import multiprocessing
+    import time
+
+    from test_mesh_bad_inputs import write_obj
+    from test_mesh_remesh_progress import tube
+
+    w = window
+    before = w.garments["A"]
+    path = write_obj(tmp_path / "cad_export.obj", *tube(150, 121))  # 36000 faces: remeshed in a child
+    heard = []
+    w.runner.progress.connect(lambda fraction, message: heard.append(message))
+    w.open_garments({"A": str(path)})
+    qtbot.waitUntil(lambda: any("remeshing to about" in m and m.endswith(" s") for m in heard), timeout=30000)
+    asked = time.perf_counter()
+    with qtbot.waitSignal(w.runner.cancelled, timeout=5000):
+        w.runner.cancel()
+    assert time.perf_counter() - asked < 2.0
+    qtbot.waitUntil(lambda: not w.runner.busy(), timeout=5000)
+    assert multiprocessing.active_children() == []
+    assert w.garments["A"] is before
+    assert any(m.startswith("A: ") for m in heard)
