@@ -111,8 +111,10 @@ def run_in_process(fn: Callable, args: tuple = (), tick: Optional[Callable[[floa
     before it forks (fn's module, heavy libraries it uses).
     """
     ctx = multiprocessing.get_context(start_method())
-    if ctx.get_start_method() == "forkserver" and preload:
-        ctx.set_forkserver_preload(list(preload))
+    if ctx.get_start_method() == "forkserver":
+        # This module too: the child runs _answer from it, and importing it (numba) costs
+        # each child half a second when the server has not.
+        ctx.set_forkserver_preload([__name__, *preload])
     mine, theirs = ctx.Pipe(duplex=False)
     child = ctx.Process(target=_answer, args=(theirs, fn, args), daemon=True, name="engine-child")
     t0 = time.perf_counter()
