@@ -2,7 +2,10 @@
 --twice, 300k) against the bundled crop top, through the whole method. Prints the load
 (remeshing to the working resolution), each step's time and the measures.
 
-    .venv/bin/python bench/bench_large_mesh.py [--levels 2]
+    .venv/bin/python bench/bench_large_mesh.py [--levels 2] [--remesh-only]
+
+--remesh-only prints just the remesh to the working resolution, in this process and in
+the child process a large load uses (engine.mesh.repair), and whether they agree.
 """
 
 from __future__ import annotations
@@ -20,6 +23,8 @@ import numpy as np  # noqa: E402
 import trimesh  # noqa: E402
 
 from engine.mesh import load_garment  # noqa: E402
+from engine.mesh.repair import repair_mesh  # noqa: E402
+from engine.mesh.validate import WORKING_FACES  # noqa: E402
 from engine.pipeline import run_all  # noqa: E402
 from engine.measures.report import design_report  # noqa: E402
 
@@ -29,11 +34,14 @@ SAMPLES = ROOT / "resources" / "samples"
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--levels", type=int, default=2, help="times to subdivide (each x4 faces)")
+    ap.add_argument("--remesh-only", action="store_true", help="only time the remesh, in-process and in a child")
     args = ap.parse_args()
     skirt = trimesh.load(SAMPLES / "skirt.obj", process=False)
     v, f = np.asarray(skirt.vertices), np.asarray(skirt.faces)
     for _ in range(args.levels):
         v, f = trimesh.remesh.subdivide(v, f)
+    if args.remesh_only:
+        return remesh_rows(v, f)
     with tempfile.TemporaryDirectory() as tmp:
         big = Path(tmp) / "skirt_fine.obj"
         trimesh.Trimesh(v, f, process=False).export(big)
@@ -52,6 +60,20 @@ def main() -> int:
     print(f"| {len(f)} | {ga.n_faces} | {t_load:.1f} | {t['layout']:.1f} | {t['segments']:.1f} | {t['distance']:.1f} | "
           f"{t['ip']:.1f} | {t['fit']:.1f} | {total:.1f} | {m['panels']} | {m['R_A']:.3f} | {m['D_p']:.3f} |")
     return 0
+
+
+def remesh_rows(v: np.ndarray, f: np.ndarray) -> int:
+    """The remesh of (V (n, 3), F (m, 3)) to WORKING_FACES, here and in a child, timed."""
+    print("| file faces | working faces | in-process s | child s | identical |")
+    print("|---|---|---|---|---|")
+    t0 = time.perf_counter()
+    here = repair_mesh(v, f, target_faces=WORKING_FACES, in_child=False)
+    t1 = time.perf_counter()
+    there = repair_mesh(v, f, target_faces=WORKING_FACES, in_child=True)
+    t2 = time.perf_counter()
+    same = all(a.dtype == b.dtype and a.tobytes() == b.tobytes() for a, b in zip(here, there))
+    print(f"| {len(f)} | {len(here[1])} | {t1 - t0:.1f} | {t2 - t1:.1f} | {'yes' if same else 'NO'} |")
+    return 0 if same else 1
 
 
 if __name__ == "__main__":
