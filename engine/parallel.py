@@ -83,6 +83,10 @@ class ChildDied(RuntimeError):
         super().__init__(f"the child process stopped without an answer ({self.how})")
 
 
+class ChildTimedOut(TimeoutError):
+    """The child process of run_in_process ran past its time bound and was killed."""
+
+
 def _answer(conn, fn: Callable, args: tuple) -> None:
     """The child's side of run_in_process: ("ok", result) or ("raise", exception)."""
     try:
@@ -106,7 +110,7 @@ def run_in_process(fn: Callable, args: tuple = (), tick: Optional[Callable[[floa
     args and the result travel pickled, so arrays come back bit for bit. tick(elapsed_s)
     is called on this thread every POLL_S while the child works. A set cancel flag kills
     the child and raises Cancelled; running past timeout_s kills it and raises
-    TimeoutError; a child that dies without answering raises ChildDied; fn's own exception
+    ChildTimedOut; a child that dies without answering raises ChildDied; fn's own exception
     is raised here. No child outlives the call. preload: modules a fork server imports
     before it forks (fn's module, heavy libraries it uses).
     """
@@ -140,7 +144,7 @@ def run_in_process(fn: Callable, args: tuple = (), tick: Optional[Callable[[floa
                 raise Cancelled("cancelled by the user")
             elapsed = time.perf_counter() - t0
             if timeout_s is not None and elapsed > timeout_s:
-                raise TimeoutError(f"the child process ran for more than {timeout_s:.0f} s")
+                raise ChildTimedOut(f"the child process ran for more than {timeout_s:.0f} s")
             if tick is not None:
                 tick(elapsed)
     finally:

@@ -9,6 +9,7 @@ shorter calls it would re-project onto its own output and drift from the input s
 from __future__ import annotations
 
 import math
+import multiprocessing
 from typing import Optional, Tuple
 
 import numpy as np
@@ -69,7 +70,8 @@ def repair_mesh(
     made = _faces_made(v, f, target_edge, target_faces)
     label = f"repairing and remeshing to about {made} faces" if made else "repairing"
     if in_child is None:
-        in_child = len(f) + made > CHILD_WORK_FACES
+        # A daemonic process (a pool's worker) may not start children of its own.
+        in_child = len(f) + made > CHILD_WORK_FACES and not multiprocessing.current_process().daemon
     if not in_child:
         progress(0.0, label)
         return _repair(v, f, target_edge, target_faces)
@@ -80,7 +82,7 @@ def repair_mesh(
         progress(min(0.95, 1.0 - math.exp(-elapsed_s / max(expected_s, 0.1))), f"{label}: {elapsed_s:.0f} s")
 
     # Here, not at the top: engine.parallel brings numba, which reading a mesh does not need.
-    from ..parallel import ChildDied, run_in_process
+    from ..parallel import ChildDied, ChildTimedOut, run_in_process
 
     progress(0.0, label)
     advice = ("repair the mesh in a mesh editor" if not made else
@@ -95,7 +97,7 @@ def repair_mesh(
             "Try again; "
             f"if it happens again, {advice}."
         ) from None
-    except TimeoutError:
+    except ChildTimedOut:
         raise GarmentError(
             f"repair: {label} ran for more than {_duration(CHILD_TIMEOUT_S)} and was stopped; "
             f"{advice}."
