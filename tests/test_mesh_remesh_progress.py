@@ -15,7 +15,6 @@ import engine.parallel
 from engine.errors import Cancelled, GarmentError
 from engine.mesh import load_garment_with_report, repair
 from engine.mesh.repair import repair_mesh
-from test_mesh_bad_inputs import grid, write_obj
 
 
 def tube(around: int, along: int, radius: float = 0.15, height: float = 0.6):
@@ -28,6 +27,14 @@ def tube(around: int, along: int, radius: float = 0.15, height: float = 0.6):
     f = np.concatenate([np.stack([a, b, b + around], -1).reshape(-1, 3),
                         np.stack([a, b + around, a + around], -1).reshape(-1, 3)])
     return v, f
+
+
+def write_obj(path, vertices, faces):
+    """An OBJ file of (n, 3) vertices and (m, 3) zero-based faces, exactly as given."""
+    lines = ["v " + " ".join(repr(float(c)) for c in row) for row in np.asarray(vertices, dtype=float)]
+    lines += ["f " + " ".join(str(i + 1) for i in f) for f in faces]
+    path.write_text("\n".join(lines) + "\n")
+    return path
 
 
 def is_tick(message: str) -> bool:
@@ -48,7 +55,7 @@ def test_a_small_repair_starts_no_process(monkeypatch):
         raise AssertionError("a small repair started a child process")
 
     monkeypatch.setattr(engine.parallel, "run_in_process", refuse)
-    v, f = grid(n=21)
+    v, f = tube(30, 11)  # 600 faces
     out_v, out_f = repair_mesh(v, f, target_faces=300)
     assert len(out_f) > 100
 
