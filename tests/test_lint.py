@@ -23,3 +23,11 @@ def test_import_contracts_are_kept():
 def test_ruff_finds_nothing():
     out = _run(sys.executable, "-m", "ruff", "check", "--no-cache", ".")
     assert out.returncode == 0, out.stdout[-4000:] + out.stderr[-2000:]
+
+
+def test_a_bare_pytest_finds_the_real_engine_not_the_tests_folder():
+    # tests/engine/ mirrors engine/; without the checkout on sys.path (pyproject's
+    # pythonpath) a bare `pytest` imported it as a namespace package "engine".
+    out = _run(str(BIN / "pytest"), "--collect-only", "-q", "-p", "no:cacheprovider",
+               "tests/engine/panels/test_panels_batch.py")
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-2000:]
