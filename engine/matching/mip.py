@@ -45,9 +45,9 @@ OVERRUN_S = 0.5  # a HiGHS call that overruns its time limit by this much is aba
 # (scipy's milp cannot be interrupted; an abandoned thread would keep a core busy until
 # its own time limit, which HiGHS overruns under load). Elsewhere: a thread.
 USE_PROCESS = sys.platform.startswith("linux")
-FIRST_PROOF_SLICE_S = 4.0
+FIRST_PROOF_SLICE_S = 4.0  # first time slice of a proof; doubled after each unfinished one
 SPLIT_MAX_COLUMNS = 30_000  # larger programs are proved whole (their count LPs are slow)
-SPLIT_LP_S = 2.0  # time limit of each LP of the split  # first time slice of a proof; doubled after each unfinished one
+SPLIT_LP_S = 2.0  # time limit of each LP of the split
 
 
 @dataclass
