@@ -45,7 +45,7 @@ OVERRUN_S = 0.5  # a HiGHS call that overruns its time limit by this much is aba
 # (scipy's milp cannot be interrupted; an abandoned thread would keep a core busy until
 # its own time limit, which HiGHS overruns under load). Elsewhere: a thread.
 USE_PROCESS = sys.platform.startswith("linux")
-FIRST_PROOF_SLICE_S = 4.0  # first time slice of a proof; doubled after each unfinished one
+FIRST_PROOF_SLICE_S = 4.0  # first time slice of a proof (see prove: what comes after it)
 SPLIT_MAX_COLUMNS = 30_000  # larger programs are proved whole (their count LPs are slow)
 SPLIT_LP_S = 2.0  # time limit of each LP of the split
 
@@ -271,7 +271,13 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
             parts.pop(0)
         else:
             part.bound = max(part.bound, min(res.bound, ub))
-            slice_s *= 2.0  # restart with more time: the abandoned work is at most half
+            # Out of time on this part. Split by pair count, each part restarts with twice
+            # the time (the abandoned work is at most half). The whole program instead gets
+            # the rest of the time in one call: restarting it threw away HiGHS's search
+            # tree each time, and on pants + leggings at 50 + 50 patches the doubled slices
+            # never proved the optimum in 300 s (and kept a cover 24% above it at the
+            # default 60 s), where one call proves it in 142 s (bench/bench_matching_large.py).
+            slice_s = np.inf if part.k is None else 2.0 * slice_s
         parts = [p for p in parts if p.bound < ub - ABS_TOL]
         parts.sort(key=lambda p: p.bound)
         on_bound(floor())

@@ -1,0 +1,88 @@
+"""The matching program at the paper's larger patch counts (issue 16): 50 + 50 and 60 + 30.
+
+Per pair and patch count: decompose (300 candidates per garment, the defaults), then the
+production solver (engine.matching.solve_matching on the pipeline's cost) at each time
+limit, and HiGHS on the paper's formulation as written (one binary per pair, every patch
+covered once) as the reference optimum. Prints status, objective, bound and seconds; the
+machine is shared, so the load average is printed too.
+
+    .venv/bin/python bench/bench_matching_large.py [--limits 60 200] [--reference-limit 600]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from engine import pipeline  # noqa: E402
+from engine.distance import distance_matrix_with_mirror  # noqa: E402
+from engine.matching import solve_matching  # noqa: E402
+from engine.matching.cost import matching_cost  # noqa: E402
+from engine.mesh import load_garment  # noqa: E402
+from engine.model import Settings  # noqa: E402
+
+SHARED = Path(os.environ.get("RECONFIG_SHARED", ROOT.parent / "shared")) / "garments"
+PAIRS = [  # name, (mesh A, units), (mesh B, units), (patches A, patches B)
+    ("Pants + Leggings", ("pants_02703.obj", "m"), ("leggins.ply", "m"), (50, 50)),
+    ("Pants + Leggings", ("pants_02703.obj", "m"), ("leggins.ply", "m"), (60, 30)),
+    ("Skirt + Leggings", ("skirt_fixed.obj", "cm"), ("leggins.ply", "m"), (50, 50)),
+]
+
+
+def reference(design, cost: np.ndarray, time_limit: float):
+    """HiGHS on the paper's program: (status, objective, seconds)."""
+    from scipy.optimize import Bounds, LinearConstraint, milp
+    from scipy.sparse import csr_matrix, vstack
+
+    cover = []
+    for segs, n in ((design.segments_a, design.layout_a.n_patches), (design.segments_b, design.layout_b.n_patches)):
+        m = np.zeros((n, len(segs)))
+        for i, s in enumerate(segs):
+            m[list(s.patches), i] = 1
+        cover.append(m)
+    ia, ib = np.nonzero(np.isfinite(cost))
+    rows = vstack([csr_matrix(cover[0][:, ia]), csr_matrix(cover[1][:, ib])])
+    t = time.perf_counter()
+    res = milp(cost[ia, ib], constraints=LinearConstraint(rows, 1, 1), integrality=np.ones(len(ia)),
+               bounds=Bounds(0, 1), options={"time_limit": time_limit})
+    status = "optimal" if res.status == 0 else ("feasible" if res.x is not None else "unknown")
+    return status, (float(res.fun) if res.x is not None else float("nan")), time.perf_counter() - t
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--limits", type=float, nargs="+", default=[60.0, 200.0])
+    ap.add_argument("--reference-limit", type=float, default=600.0)
+    args = ap.parse_args()
+    if not SHARED.is_dir():
+        sys.exit(f"needs the shared garments at {SHARED}")
+    print(f"load average {os.getloadavg()[0]:.1f}")
+    print(f"{'pair':18s} {'patches':>7s} {'solver':>14s} {'status':>9s} {'objective':>10s} {'bound':>10s} {'s':>7s}")
+    for name, (fa, ua), (fb, ub), (na, nb) in PAIRS:
+        s = Settings(patches_a=na, patches_b=nb)
+        d = pipeline.new_design(load_garment(SHARED / fa, units=ua), load_garment(SHARED / fb, units=ub), s)
+        d = pipeline.decompose(d)
+        D, _ = distance_matrix_with_mirror(d.segments_a, d.segments_b, lam=s.lam, beta=s.beta,
+                                           allow_mirror=s.allow_mirror)
+        cost = matching_cost(d, D)
+        pa, pb = d.layout_a.n_patches, d.layout_b.n_patches
+        for limit in args.limits:
+            t = time.perf_counter()
+            r = solve_matching(d.segments_a, d.segments_b, pa, pb, cost, time_limit=limit)
+            print(f"{name:18s} {pa:>3d}+{pb:<3d} {f'ours, {limit:g} s':>14s} {r.ip.status:>9s} "
+                  f"{r.ip.objective:10.4f} {r.ip.bound:10.4f} {time.perf_counter() - t:7.1f}", flush=True)
+        st, obj, sec = reference(d, cost, args.reference_limit)
+        print(f"{name:18s} {pa:>3d}+{pb:<3d} {'HiGHS, paper':>14s} {st:>9s} {obj:10.4f} {'':>10s} {sec:7.1f}",
+              flush=True)
+
+
+if __name__ == "__main__":
+    main()
