@@ -116,6 +116,12 @@ class Flattening:
     the neighbour patch across it, or FREE_EDGE for the garment's own edge.
     corners: (c,) int64 positions in ``boundary`` where the tag changes (seam end
     points); the coarse polygon is ``uv[boundary[corners]]``.
+    overlapping: some face is flipped over in 2D or the outline crosses itself;
+    outline_simple tells the two apart, flipped_share says how much area flipped.
+    face_areas: (k,) float64 3D area of each face, m^2, and on_fold: (k,) bool faces
+    touching a sharp fold of the garment, so the candidate limits can let off the few
+    crease faces that break them (engine.segments.shortfall.failure); None in flattenings
+    written before they were recorded, which those limits then judge by their worst face.
     """
 
     faces: np.ndarray
@@ -131,6 +137,10 @@ class Flattening:
     distortion: float  # area-weighted mean |log(A_2D / A_3D)| over faces
     compression: float  # worst (most negative) per-face stretch
     overlapping: bool = False
+    outline_simple: bool = True  # the boundary in 2D is a simple polygon (a piece one can cut)
+    flipped_share: float = 0.0  # share of area_3d on faces flipped over in 2D
+    face_areas: Optional[np.ndarray] = None
+    on_fold: Optional[np.ndarray] = None
 
     @property
     def polygon(self) -> np.ndarray:

@@ -11,6 +11,12 @@ Stretch of a face along u (resp. v) is the length in 2D of a fabric thread lying
 sewn, < 0 it is compressed. With J the 2x2 Jacobian from the face's 3D tangent frame to
 (u, v), the thread along u has 3D direction J^-1 e_u, hence
 ``stretch_u = 1 / |J^-1 e_u| - 1 = |det J| / |row_v(J)| - 1`` and symmetrically for v.
+
+Besides the worst face (``compression``, ``overlapping``), each flattening records what
+the candidate limits need to weigh the faces that break them (engine.segments.shortfall):
+the 3D area of every face, which faces touch a sharp fold of the garment (a pressed
+crease, SHARP_FOLD_DEG), the share of the area flipped over, and whether the outline
+alone is a simple polygon.
 """
 
 from __future__ import annotations
@@ -36,22 +42,49 @@ class NotADiskError(ReconfigError):
     """The faces asked for are not one topological disk (several pieces, a hole, a tube)."""
 
 
+SHARP_FOLD_DEG = 60.0  # dihedral angle over which an edge is a sharp fold (a pressed crease)
+
+
 @dataclass
 class GarmentEdges:
     """Undirected edges of a garment, built once and shared by many flattenings.
 
     face_edges: (m, 3) int64, the edge of face corner k -> k + 1; edge_faces: (e, 2) int64,
     the faces on each side of an edge (-1 on the garment's own boundary; the order is that
-    of first appearance, not a side).
+    of first appearance, not a side). sharp: (e,) bool, interior edges whose dihedral
+    angle exceeds SHARP_FOLD_DEG (the sharp folds); fold_vertex: (n,) bool, the vertices
+    on them.
     """
 
     face_edges: np.ndarray
     edge_faces: np.ndarray
+    sharp: Optional[np.ndarray] = None
+    fold_vertex: Optional[np.ndarray] = None
+
+
+def sharp_edges(garment: Garment, edge_faces: np.ndarray, angle_deg: float = SHARP_FOLD_DEG) -> np.ndarray:
+    """(e,) bool: interior edges whose two faces' normals differ by more than ``angle_deg``."""
+    t = np.asarray(garment.vertices, dtype=float)[np.asarray(garment.faces)]
+    n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    inner = (edge_faces >= 0).all(axis=1)
+    ef = np.maximum(edge_faces, 0)
+    return inner & ((n[ef[:, 0]] * n[ef[:, 1]]).sum(axis=1) < np.cos(np.radians(angle_deg)))
 
 
 def garment_edges(garment: Garment) -> GarmentEdges:
-    _, face_edges, edge_faces = edge_table(garment.faces)
-    return GarmentEdges(face_edges=face_edges, edge_faces=edge_faces)
+    edge_verts, face_edges, edge_faces = edge_table(garment.faces)
+    sharp = sharp_edges(garment, edge_faces)
+    fold_vertex = np.zeros(len(garment.vertices), dtype=bool)
+    fold_vertex[edge_verts[sharp].reshape(-1)] = True
+    return GarmentEdges(face_edges=face_edges, edge_faces=edge_faces, sharp=sharp, fold_vertex=fold_vertex)
+
+
+def fold_faces(garment: Garment, face_ids: np.ndarray, edges: GarmentEdges) -> np.ndarray:
+    """(k,) bool: faces ``face_ids`` (k,) that touch a sharp fold (a vertex on one). A
+    vertex, not only an edge: a flattening that cannot lay a crease flat flips and crushes
+    the faces around its vertices, on both sides of the crease edge and beyond its ends."""
+    return edges.fold_vertex[np.asarray(garment.faces, dtype=np.int64)[face_ids]].any(axis=1)
 
 
 @dataclass
@@ -335,7 +368,7 @@ def flatten_faces(
     area_2d = float(np.abs(sa).sum())
     ratio = np.maximum(np.abs(sa), tiny) / np.maximum(area3, tiny)
     distortion = float((area3 * np.abs(np.log(ratio))).sum() / max(area_3d, tiny))
-    flipped = bool(np.any(sa <= 0))
+    flipped = sa <= 0
 
     loop, other = disk.loop, disk.loop_other_face
     poly = uv[loop]
@@ -352,6 +385,7 @@ def flatten_faces(
         fp = np.asarray(face_patch, dtype=np.int64)
         tags = np.where(other >= 0, fp[np.maximum(other, 0)], FREE_EDGE).astype(np.int64)
     corners = _corners(poly, tags)
+    simple = _is_simple(poly)
 
     return Flattening(
         faces=face_ids,
@@ -366,7 +400,11 @@ def flatten_faces(
         area_3d=area_3d,
         distortion=distortion,
         compression=float(stretch.min()),
-        overlapping=flipped or not _is_simple(poly),
+        overlapping=bool(flipped.any()) or not simple,
+        outline_simple=simple,
+        flipped_share=float(area3[flipped].sum() / max(area_3d, tiny)),
+        face_areas=area3,
+        on_fold=fold_faces(garment, face_ids, edges) if edges.sharp is not None else None,
     )
 
 
