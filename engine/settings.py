@@ -190,6 +190,17 @@ class Settings:
         "How much any part of a region may be squeezed when it is laid flat (a negative number: -12 means "
         "squeezed by 12%).",
         DECOMPOSE, unit=SHARE, range=(-1.0, 0.0), increment=0.01, decimals=3)
+    # share of a region's 3D area on sharp folds that may break the two worst-face limits
+    # above (flipped over in 2D, or squeezed past max_compression) and still pass: the few
+    # faces of a pressed crease (pleats, folds) that no flattening lays flat, where the
+    # fabric is folded anyway (engine.segments.shortfall). Faces off the folds and an
+    # outline that crosses itself always fail. 0: every face must meet them (the paper)
+    fold_allowance: float = _setting(
+        0.03, "Area let off at folds",
+        "How much of a region may flip over or be squeezed past the limit above when it is laid flat, "
+        "where it lies on a sharp crease (pleats, folds); the fabric is folded there anyway. 0: no part "
+        "of a region may.",
+        DECOMPOSE, unit=SHARE, range=(0.0, 0.25), increment=0.01, decimals=3)
     # weight of the coarse (corner) turning distance
     lam: float = _setting(
         0.2, "Weight of corners",

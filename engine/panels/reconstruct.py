@@ -5,6 +5,8 @@ flattening (Placement.apply), and every vertex is lifted into 3D through that
 flattening: barycentric coordinates in the flattened triangle holding it, or, for a point
 outside the flattening (panel excess), coordinates extrapolated from the nearest
 flattened triangle, so the excess continues the surface smoothly instead of folding.
+Triangles flipped over or crushed in the flattening (the crease faces the candidate
+limits let off) are skipped: extrapolated through them, a point lands metres away.
 """
 
 from __future__ import annotations
@@ -66,6 +68,23 @@ def triangulate_polygon(poly: np.ndarray, resolution: float):
     return pts, tri[keep].astype(np.int64)
 
 
+CRUSHED = 0.1  # a flattened face with less than this share of its 3D area is crushed
+
+
+def _well_laid(flattening: Flattening, garment: Garment) -> np.ndarray:
+    """(k,) bool: the flattening's faces that points may be lifted through: all of them but
+    those flipped over or crushed (a crease the candidate limits let off, see
+    engine.segments.shortfall.failure), whose barycentric coordinates would fling an
+    extrapolated point far off the garment; all of them if none is left."""
+    t = flattening.uv[flattening.local_faces]
+    e1, e2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+    a2 = 0.5 * (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+    p = np.asarray(garment.vertices, dtype=float)[flattening.vertex_ids[flattening.local_faces]]
+    a3 = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    ok = a2 > CRUSHED * a3
+    return ok if ok.any() else np.ones(len(ok), dtype=bool)
+
+
 def lift(flattening: Flattening, garment: Garment, pts: np.ndarray) -> np.ndarray:
     """(n, 2) points in flattening coordinates -> (n, 3) points on (or, outside the
     flattening, extrapolated from) the garment surface."""
@@ -73,7 +92,9 @@ def lift(flattening: Flattening, garment: Garment, pts: np.ndarray) -> np.ndarra
     tri = flattening.local_faces
     v2 = np.c_[uv, np.zeros(len(uv))]
     p3 = np.c_[pts, np.zeros(len(pts))]
-    _, face, _ = igl.point_mesh_squared_distance(p3, v2, tri)
+    laid = np.flatnonzero(_well_laid(flattening, garment))
+    _, face, _ = igl.point_mesh_squared_distance(p3, v2, tri[laid])
+    face = laid[face]
     corners = uv[tri[face]]  # (n, 3, 2)
     a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
     # barycentric coordinates, unclamped so points outside extrapolate

@@ -4,7 +4,8 @@ Every single patch is a candidate and is always kept (so that some choice of can
 partitions the garment), and so is every group the designer picked by hand. Connected
 groups of ``segment_min..segment_max`` patches are kept when they are disks, do not
 overlap in 2D, and stay within ``max_distortion`` and ``max_compression``, up to
-``candidate_cap`` in all.
+``candidate_cap`` in all (faces on sharp folds, up to ``fold_allowance`` of a group's
+area, may break the last two and the overlap test: shortfall.failure).
 
 Which groups: the matching program must tile both garments exactly with candidates, so
 the candidates must be spread over the garment at every size, not crowded around its
@@ -206,12 +207,7 @@ def enumerate_segments(
                 reasons[g] = why
 
     def passes(fl: Optional[Flattening]) -> bool:
-        return (
-            fl is not None
-            and not fl.overlapping
-            and fl.distortion <= settings.max_distortion
-            and fl.compression >= settings.max_compression
-        )
+        return fl is not None and not failure(fl, settings)
 
     try:
         report(0.0, f"flattening {n} patches")

@@ -1,14 +1,33 @@
 """Why a flattened group is dropped, and the explanation of a garment that yields few
 multi-patch candidates: which patches' groups fail, why (overlap, compression,
-distortion, not a disk), whether the faces that fail lie on sharp folds, and what to try."""
+distortion, not a disk), whether the faces that fail lie on sharp folds, and what to try.
+
+The fold allowance (issue 16, "Pleats, folds and gathers"). The paper's limits judge
+the worst face of a group's flattening: one face flipped over, or shrunk past
+``max_compression``, drops the group. A pressed crease (a pleat, a fold) is where no
+flattening lays the mesh flat: its few faces flip or are crushed, so on a pleated skirt
+899 of 900 groups failed and the design had one panel per patch. :func:`failure` lets
+such faces off, up to ``fold_allowance`` of the group's 3D area (3%), when they lie on a
+sharp fold (a face with a vertex on an edge whose dihedral angle exceeds SHARP_FOLD_DEG).
+What the tailor gets: the piece is the flattening's outline, which must still be a simple
+polygon (an outline that crosses itself always fails: the piece would lie over itself);
+inside it, the let-off faces are where the fabric is folded and pressed anyway, and they
+hold at most that share of the area, so the piece is at most about twice it short of
+fabric along its creases. Faces off the folds are judged as before, so garments without
+sharp folds keep their candidates (the Table-1 pairs' designs are unchanged; letting off
+faces anywhere cost the Pants + Leggings pair 0.011 of R_A, bench/RESULTS.md "Pleats").
+The measures stay those of the whole flattening: the distortion still weighs every face,
+R_A and D_p compare with the region's 3D area, and the reconstruction lifts no point
+through a crushed or flipped face (engine.panels.reconstruct).
+"""
 
 from __future__ import annotations
 
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-from ..geometry.flatten import GarmentEdges
+from ..geometry.flatten import SHARP_FOLD_DEG, GarmentEdges, sharp_edges
 from ..model import Flattening, Garment, Settings
 from .patch_graph import Group
 
@@ -20,41 +39,89 @@ BOUNDS = {"budget": "budget of {budget} flattened patch groups (segment_budget)"
            "time": "time limit of {s.segment_time_limit:g} s (segment_time_limit)"}
 
 
+def _flipped(fl: Flattening) -> np.ndarray:
+    """(k,) bool: faces of a flattening flipped over in 2D (signed area <= 0)."""
+    uv = fl.uv[fl.local_faces]
+    e1, e2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+    return e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0] <= 0
+
+
+def _strict(fl: Flattening, settings: Settings) -> bool:
+    """The paper's rule judges ``fl``: no allowance, or a flattening written before its
+    face areas and folds were recorded."""
+    return settings.fold_allowance <= 0 or fl.face_areas is None or fl.on_fold is None
+
+
+def limit_shares(fl: Flattening, settings: Settings) -> Tuple[float, float]:
+    """(flipped, broken): the shares of a flattening's 3D area on faces flipped over in
+    2D, and on faces that break either worst-face limit (flipped, or shrunk past
+    ``max_compression``), wherever they lie. Without face areas (a flattening written
+    before they were recorded) a share is 1 when any face breaks the limit, else 0."""
+    if fl.face_areas is None:
+        flipped = 1.0 if fl.overlapping else 0.0
+        return flipped, 1.0 if flipped or fl.compression < settings.max_compression else 0.0
+    a = np.asarray(fl.face_areas, dtype=float)
+    a = a / max(float(a.sum()), 1e-300)
+    flipped = _flipped(fl)
+    broken = flipped | (fl.stretch.min(axis=1) < settings.max_compression)
+    return float(a[flipped].sum()), float(a[broken].sum())
+
+
+def _off_folds(fl: Flattening, faces: np.ndarray) -> bool:
+    """Some of the faces selected by ``faces`` (k,) bool lie off the sharp folds."""
+    return bool((faces & ~np.asarray(fl.on_fold, dtype=bool)).any())
+
+
 def failure(fl: Optional[Flattening], settings: Settings) -> str:
     """Why a flattened group is dropped ("not_disk", "overlap", "distortion",
-    "compression"), checked in that order, or "" when it passes the limits."""
+    "compression"), checked in that order, or "" when it passes the limits.
+
+    "overlap": the outline crosses itself, or faces flip over in 2D off the sharp folds
+    or on more than ``fold_allowance`` of the area; "compression": faces flip or shrink
+    past ``max_compression`` off the sharp folds or on more than that share. At
+    ``fold_allowance`` 0 (and for flattenings written before face areas and folds were
+    recorded) any one such face fails the group: the paper's worst-face rule.
+    """
     if fl is None:
         return "not_disk"
-    if fl.overlapping:
+    allowance = float(settings.fold_allowance)
+    if _strict(fl, settings):
+        if fl.overlapping:
+            return "overlap"
+        if fl.distortion > settings.max_distortion:
+            return "distortion"
+        return "compression" if fl.compression < settings.max_compression else ""
+    if not fl.outline_simple:
+        return "overlap"  # the cut piece would lie over itself: no crease makes that up
+    flipped, broken = limit_shares(fl, settings)
+    if flipped > allowance or _off_folds(fl, _flipped(fl)):
         return "overlap"
     if fl.distortion > settings.max_distortion:
         return "distortion"
-    if fl.compression < settings.max_compression:
+    if broken > allowance or _off_folds(fl, fl.stretch.min(axis=1) < settings.max_compression):
         return "compression"
     return ""
 
 
-SHARP_FOLD_DEG = 60.0  # dihedral angle over which an edge is a sharp fold (a pressed crease)
-
 _ADVICE = {
     "overlap": "faces of their flattenings flip over, as where the surface folds back on itself (pleats, "
-               "folds, gathers): try a smaller largest group (segment_max 2 or 3)",
-    "compression": "some faces must shrink more than the compression limit ({limit:.2f}): half of these groups "
-                   "would meet it at max_compression {typical:.2f}",
+               "folds, gathers){beyond}: try a smaller largest group (segment_max 2 or 3)",
+    "compression": "some faces must shrink more than the compression limit ({limit:.2f}){beyond}: half of "
+                   "these groups would meet it at max_compression {typical:.2f}",
     "distortion": "they stretch more than the distortion limit ({limit:.2f}): half of these groups would meet "
                   "it at max_distortion {typical:.2f}, or try more patches",
     "not_disk": "they are not disks (a group closes around an opening or holds a hole): try more patches",
 }
+# what the advice adds when fold_allowance lets part of a group's area off
+_BEYOND = {"overlap": ", over more than the {a:.0%} of a group's area let off at folds (fold_allowance), or "
+                      "their outline crosses itself",
+           "compression": ", over more than the {a:.0%} of a group's area let off at folds (fold_allowance)"}
 
 
 def sharp_fold_edges(garment: Garment, edges: GarmentEdges, angle_deg: float = SHARP_FOLD_DEG) -> np.ndarray:
     """(s, 2) int64: the two faces of every interior edge whose dihedral angle exceeds
     ``angle_deg`` (their normals differ by more): the sharp folds of the mesh."""
-    t = np.asarray(garment.vertices, dtype=float)[np.asarray(garment.faces)]
-    n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
-    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
-    ef = edges.edge_faces[(edges.edge_faces >= 0).all(axis=1)]
-    return ef[(n[ef[:, 0]] * n[ef[:, 1]]).sum(axis=1) < np.cos(np.radians(angle_deg))]
+    return edges.edge_faces[sharp_edges(garment, edges.edge_faces, angle_deg)]
 
 
 def sharp_fold_faces(garment: Garment, edges: GarmentEdges, angle_deg: float = SHARP_FOLD_DEG) -> np.ndarray:
@@ -67,10 +134,43 @@ def sharp_fold_faces(garment: Garment, edges: GarmentEdges, angle_deg: float = S
 def _culprit_faces(fl: Flattening, settings: Settings) -> np.ndarray:
     """(j,) garment ids of the faces of a flattening that break a worst-face limit: flipped
     over in 2D, or shrunk past ``max_compression``."""
-    uv = fl.uv[fl.local_faces]
-    e1, e2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
-    flipped = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0] <= 0
-    return fl.faces[flipped | (fl.stretch.min(axis=1) < settings.max_compression)]
+    return fl.faces[_flipped(fl) | (fl.stretch.min(axis=1) < settings.max_compression)]
+
+
+def let_off_compression(fl: Flattening, settings: Settings) -> float:
+    """The least negative ``max_compression`` at which a flattening would pass the
+    compression test of :func:`failure`: the worst stretch left once its flipped faces and
+    then its most shrunk faces on sharp folds, up to ``fold_allowance`` of its area, are
+    let off (faces off the folds never are)."""
+    if _strict(fl, settings):
+        return fl.compression
+    a = np.asarray(fl.face_areas, dtype=float)
+    a = a / max(float(a.sum()), 1e-300)
+    flipped, fold = _flipped(fl), np.asarray(fl.on_fold, dtype=bool)
+    worst = fl.stretch.min(axis=1)
+    off = ~flipped & ~fold
+    kept = float(worst[off].min()) if off.any() else 0.0
+    on = ~flipped & fold
+    order = np.argsort(worst[on], kind="stable")
+    past = np.flatnonzero(a[flipped].sum() + np.cumsum(a[on][order]) > settings.fold_allowance)
+    return min(kept, float(worst[on][order][past[0]])) if len(past) else kept
+
+
+def _allowance_to_pass(failed: Dict[Group, str], results: Dict[Group, Optional[Flattening]],
+                       settings: Settings) -> Optional[float]:
+    """The fold_allowance (rounded up to 0.01) at which half of the groups that failed on
+    overlap or compression would pass those tests, or None when none could: groups with
+    an outline that crosses itself or a broken face off the folds count as never."""
+    shares = []
+    for g, why in failed.items():
+        fl = results[g]
+        if why not in ("overlap", "compression") or _strict(fl, settings):
+            continue
+        broken = _flipped(fl) | (fl.stretch.min(axis=1) < settings.max_compression)
+        shares.append(limit_shares(fl, settings)[1] if fl.outline_simple and not _off_folds(fl, broken) else np.inf)
+    if not shares or not np.isfinite(np.median(shares)):
+        return None
+    return float(np.ceil(np.median(shares) / 0.01) * 0.01)
 
 
 def _typical(values: List[float], step: float, down: bool) -> float:
@@ -117,18 +217,25 @@ def shortfall(failed: Dict[Group, str], results: Dict[Group, Optional[Flattening
            f"({parts or 'none'})")
     if main:
         advice = _ADVICE[main]
-        if main in ("compression", "distortion"):
-            values = [getattr(results[g], main) for g, w in failed.items() if w == main]
-            advice = advice.format(limit=getattr(settings, f"max_{main}"),
-                                   typical=_typical(values, 0.05 if main == "compression" else 0.01,
-                                                    down=main == "compression"))
+        beyond = _BEYOND.get(main, "").format(a=settings.fold_allowance) if settings.fold_allowance > 0 else ""
+        values = [let_off_compression(results[g], settings) if main == "compression" else results[g].distortion
+                  for g, w in failed.items() if w == main] if main in ("compression", "distortion") else [0.0]
+        advice = advice.format(limit=getattr(settings, f"max_{main}", 0.0), beyond=beyond,
+                               typical=_typical(values, 0.05 if main == "compression" else 0.01,
+                                                down=main == "compression"))
         msg += (f"; most failed on {main.replace('_', ' ')}: {advice}. The groups of patches "
                 f"{', '.join(map(str, worst[:5]))} failed most")
     if culprits and on_folds > 0.5 * len(culprits):
         msg += (f". {100 * on_folds / len(culprits):.0f}% of the {len(culprits)} faces that flip or shrink too "
                 f"much lie on sharp folds (dihedral over {SHARP_FOLD_DEG:g} deg; {100 * sharp.mean():.0f}% of "
-                "the garment's faces): these limits judge the worst face, so a few faces on each fold fail a "
-                "whole group: try the limit above, or round the folds of the mesh over a few faces")
+                "the garment's faces): ")
+        judge = ("these limits judge the worst face, so a few faces on each fold fail a whole group"
+                 if settings.fold_allowance <= 0 else
+                 f"these limits let off only {settings.fold_allowance:.0%} of a group's area (fold_allowance)")
+        wanted = _allowance_to_pass(failed, results, settings)
+        larger = (f"try fold_allowance {wanted:.2f} (half of these groups would pass), "
+                  if wanted is not None and wanted > settings.fold_allowance else "")
+        msg += f"{judge}: {larger}try the limit above, or round the folds of the mesh over a few faces"
     if stopped:
         bound = BOUNDS[stopped].format(budget=budget, s=settings)
         msg += f". The search stopped at its {bound}: a larger one may find more"

@@ -96,6 +96,7 @@ FLAGS = [
     (["design", "a.obj", "b.obj", "-o", "out"], "--segment-budget", "segment_budget"),
     (["design", "a.obj", "b.obj", "-o", "out"], "--segment-time", "segment_time_limit"),
     (["design", "a.obj", "b.obj", "-o", "out"], "--max-oversize", "max_oversize"),
+    (["design", "a.obj", "b.obj", "-o", "out"], "--fold-allowance", "fold_allowance"),
     (["match", "a.obj", "b.obj", "-o", "m.json"], "--patches-a", "patches_a"),
     (["layout", "a.obj"], "--patches", "patches_a"),
     (["layout", "a.obj"], "--max-stretch", "max_stretch"),
@@ -105,6 +106,7 @@ FLAGS = [
     (["segments", "a.obj"], "--budget", "segment_budget"),
     (["segments", "a.obj"], "--search-time", "segment_time_limit"),
     (["segments", "a.obj"], "--max-distortion", "max_distortion"),
+    (["segments", "a.obj"], "--fold-allowance", "fold_allowance"),
 ]
 
 

@@ -21,6 +21,7 @@ def add_pair_arguments(p) -> None:
     add_setting(p, "--cap", "candidate_cap")
     add_setting(p, "--segment-budget", "segment_budget")
     add_setting(p, "--segment-time", "segment_time_limit", metavar="S")
+    add_setting(p, "--fold-allowance", "fold_allowance")
     p.add_argument("--progress", action="store_true", help="show a progress bar per step")
 
 

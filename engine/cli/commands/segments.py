@@ -26,6 +26,7 @@ def register(sub) -> None:
     add_setting(p, "--budget", "segment_budget")
     add_setting(p, "--search-time", "segment_time_limit", metavar="S")
     add_setting(p, "--max-distortion", "max_distortion")
+    add_setting(p, "--fold-allowance", "fold_allowance")
     p.add_argument("--units", default="auto", choices=UNIT_CHOICES,
                    help="units of the file (default: guessed from its size)")
     p.add_argument("--serial", action="store_true", help="use one process only")

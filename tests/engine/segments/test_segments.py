@@ -314,7 +314,8 @@ def test_pleated_skirt_search_stays_within_budget_and_says_why(monkeypatch, samp
     g = load_garment(samples_dir / "pleated_skirt.obj")
     layout = compute_layout(g, 20, Settings())
     calls = _counting_flattener(monkeypatch)
-    settings = Settings(segment_max=4, candidate_cap=120, segment_budget=150)
+    # the paper's worst-face rule (no fold allowance), under which the folds fail nearly all
+    settings = Settings(segment_max=4, candidate_cap=120, segment_budget=150, fold_allowance=0.0)
     res = enumerate_segments(g, layout, settings, parallel=False)
     n = layout.n_patches
     assert calls[0] <= n + 150 and res.stats["flattened"] == calls[0]
@@ -326,6 +327,7 @@ def test_pleated_skirt_search_stays_within_budget_and_says_why(monkeypatch, samp
     assert why["cause"] in why["message"] and "try" in why["message"]
     # and the faces that break those worst-face limits are the ones on the sharp folds
     assert why["limit_faces_on_sharp_folds"] > 0.5 * why["limit_faces"] and "sharp folds" in why["message"]
+    assert "judge the worst face" in why["message"] and "try fold_allowance 0." in why["message"]
 
 
 def test_the_shortfall_reaches_the_report_and_the_windows_measures():
