@@ -157,20 +157,23 @@ def let_off_compression(fl: Flattening, settings: Settings) -> float:
 
 
 def _allowance_to_pass(failed: Dict[Group, str], results: Dict[Group, Optional[Flattening]],
-                       settings: Settings) -> Optional[float]:
-    """The fold_allowance (rounded up to 0.01) at which half of the groups that failed on
-    overlap or compression would pass those tests, or None when none could: groups with
-    an outline that crosses itself or a broken face off the folds count as never."""
+                       settings: Settings) -> Optional[Tuple[float, int]]:
+    """(allowance, passed): a fold_allowance (rounded up to 0.01) that would pass half of
+    the failed groups a larger one can pass at all, and how many of them it passes; None
+    when none can. Those are the groups that failed on overlap or compression only
+    through faces on sharp folds, with an outline that does not cross itself."""
     shares = []
     for g, why in failed.items():
         fl = results[g]
-        if why not in ("overlap", "compression") or _strict(fl, settings):
+        if why not in ("overlap", "compression") or fl.face_areas is None or fl.on_fold is None:
             continue
         broken = _flipped(fl) | (fl.stretch.min(axis=1) < settings.max_compression)
-        shares.append(limit_shares(fl, settings)[1] if fl.outline_simple and not _off_folds(fl, broken) else np.inf)
-    if not shares or not np.isfinite(np.median(shares)):
+        if fl.outline_simple and not _off_folds(fl, broken):
+            shares.append(limit_shares(fl, settings)[1])
+    if not shares:
         return None
-    return float(np.ceil(np.median(shares) / 0.01) * 0.01)
+    allowance = float(np.ceil(np.median(shares) / 0.01 - 1e-9) * 0.01)
+    return allowance, sum(1 for x in shares if x <= allowance)
 
 
 def _typical(values: List[float], step: float, down: bool) -> float:
@@ -233,9 +236,9 @@ def shortfall(failed: Dict[Group, str], results: Dict[Group, Optional[Flattening
                  if settings.fold_allowance <= 0 else
                  f"these limits let off only {settings.fold_allowance:.0%} of a group's area (fold_allowance)")
         wanted = _allowance_to_pass(failed, results, settings)
-        larger = (f"try fold_allowance {wanted:.2f} (half of these groups would pass), "
-                  if wanted is not None and wanted > settings.fold_allowance else "")
-        msg += f"{judge}: {larger}try the limit above, or round the folds of the mesh over a few faces"
+        larger = (f"fold_allowance {wanted[0]:.2f} (it would pass {wanted[1]} of these groups), "
+                  if wanted is not None and wanted[0] > settings.fold_allowance else "")
+        msg += f"{judge}: try {larger}the limit above, or round the folds of the mesh over a few faces"
     if stopped:
         bound = BOUNDS[stopped].format(budget=budget, s=settings)
         msg += f". The search stopped at its {bound}: a larger one may find more"

@@ -327,7 +327,8 @@ def test_pleated_skirt_search_stays_within_budget_and_says_why(monkeypatch, samp
     assert why["cause"] in why["message"] and "try" in why["message"]
     # and the faces that break those worst-face limits are the ones on the sharp folds
     assert why["limit_faces_on_sharp_folds"] > 0.5 * why["limit_faces"] and "sharp folds" in why["message"]
-    assert "judge the worst face" in why["message"] and "try fold_allowance 0." in why["message"]
+    assert "judge the worst face" in why["message"] and "try fold_allowance 0.0" in why["message"]
+    assert why["message"].count("it would pass") == 1
 
 
 def test_the_shortfall_reaches_the_report_and_the_windows_measures():
