@@ -9,7 +9,9 @@ against on its seams; then, for the single patches, every pair of neighbour patc
 80 seeded random triples: how many fail on overlap (faces flipped in 2D, or an outline
 that crosses itself), compression (the worst face) and distortion (the area-weighted
 mean), how many of the faces that break a worst-face limit lie on sharp folds, and how
-many groups would pass if the worst 3% of a group's area were let off those two tests.
+many groups would pass if the worst 3% of a group's area were let off those two tests,
+and how many pass the engine's limits with its fold allowance (faces on sharp folds up
+to settings.fold_allowance of the area let off: engine.segments.shortfall.failure).
 """
 
 from __future__ import annotations
@@ -67,14 +69,16 @@ def analyse(garment, face_patch, groups, settings: Settings, sharp: np.ndarray, 
     per = patch_faces(face_patch)
     area = garment.face_areas()
     why = {"": 0, "overlap": 0, "compression": 0, "distortion": 0, "not_disk": 0}
-    culprits, on_folds, lenient, dist = 0, 0, 0, []
+    culprits, on_folds, lenient, allowed, dist = 0, 0, 0, 0, []
+    worst_face = dataclasses.replace(settings, fold_allowance=0.0)  # the columns: the paper's rule
     for g in groups:
         try:
             fl = flatten_faces(garment, group_faces(per, g), face_patch, iterations=iterations, edges=edges)
         except NotADiskError:
             why["not_disk"] += 1
             continue
-        why[failure(fl, settings)] += 1
+        why[failure(fl, worst_face)] += 1
+        allowed += not failure(fl, settings)
         dist.append(fl.distortion)
         bad = _culprit_faces(fl, settings)
         culprits += len(bad)
@@ -84,7 +88,7 @@ def analyse(garment, face_patch, groups, settings: Settings, sharp: np.ndarray, 
             f"{why['compression']:4d}, distortion {why['distortion']:3d}, not a disk {why['not_disk']:3d}; "
             f"median distortion {np.median(dist) if dist else float('nan'):.4f}; faces past the worst-face limits "
             f"{culprits}, on sharp folds {100 * on_folds / max(culprits, 1):.0f}%; pass with {LET_OFF:.0%} let off "
-            f"{lenient}")
+            f"{lenient}; pass with fold_allowance {settings.fold_allowance:g} {allowed}")
 
 
 def main() -> None:

@@ -113,9 +113,10 @@ _ADVICE = {
     "not_disk": "they are not disks (a group closes around an opening or holds a hole): try more patches",
 }
 # what the advice adds when fold_allowance lets part of a group's area off
-_BEYOND = {"overlap": ", over more than the {a:.0%} of a group's area let off at folds (fold_allowance), or "
-                      "their outline crosses itself",
-           "compression": ", over more than the {a:.0%} of a group's area let off at folds (fold_allowance)"}
+_BEYOND = {"overlap": ", off the sharp folds or over more than the {a:.0%} of a group's area let off on them "
+                      "(fold_allowance), or their outline crosses itself",
+           "compression": ", off the sharp folds or over more than the {a:.0%} of a group's area let off on them "
+                          "(fold_allowance)"}
 
 
 def sharp_fold_edges(garment: Garment, edges: GarmentEdges, angle_deg: float = SHARP_FOLD_DEG) -> np.ndarray:
