@@ -271,13 +271,15 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
             parts.pop(0)
         else:
             part.bound = max(part.bound, min(res.bound, ub))
-            # Out of time on this part. Split by pair count, each part restarts with twice
-            # the time (the abandoned work is at most half). The whole program instead gets
-            # the rest of the time in one call: restarting it threw away HiGHS's search
-            # tree each time, and on pants + leggings at 50 + 50 patches the doubled slices
-            # never proved the optimum in 300 s (and kept a cover 24% above it at the
-            # default 60 s), where one call proves it in 142 s (bench/bench_matching_large.py).
-            slice_s = np.inf if part.k is None else 2.0 * slice_s
+            # Out of time on this part: it gets the rest of the time in one call. Restarting
+            # it with doubled slices threw away HiGHS's search tree each time: on pants +
+            # leggings at 50 + 50 patches the doubled slices never proved the optimum in
+            # 300 s and at the default 60 s kept a cover 3% above it (24% with another job
+            # on the machine), where one call per part comes within 0.001% in 60 s and
+            # proves it in 142 s (bench/bench_matching_large.py). The parts are taken most
+            # promising (lowest bound) first, so the time goes where a better cover is
+            # likeliest.
+            slice_s = np.inf
         parts = [p for p in parts if p.bound < ub - ABS_TOL]
         parts.sort(key=lambda p: p.bound)
         on_bound(floor())
