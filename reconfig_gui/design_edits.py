@@ -14,6 +14,7 @@ from typing import List
 from engine import edits
 from engine.errors import ReconfigError
 from engine.model import Design
+from engine.settings import METRES, SCHEMA, SHARE
 
 from . import scene, undo
 from .error_dialog import show_error
@@ -32,8 +33,7 @@ class DesignEdits:
             return
         new_settings = dataclasses.replace(design.settings, **{name: value})
         new = edits.with_settings(design, new_settings)
-        label = name.replace("_", " ")
-        undo.push(w.document, new, f"Set {label} = {value}", merge_key=name)
+        undo.push(w.document, new, f"Set {setting_text(name, value, w.display_units)}", merge_key=name)
 
     def on_decision(self, row_ids: List[int], status: str) -> None:
         w = self.w
@@ -103,3 +103,20 @@ class DesignEdits:
             w.clear_patch_selection()
 
         w.runner.run(f"Make candidate segment ({side}: patches {patches})", job, done)
+
+
+def setting_text(name: str, value, units) -> str:
+    """"Weight of corners = 0.35", "Most stretch of a patch = 6%", "Seam allowance = 1.2 cm":
+    the undo history in the dock's words and units, not the field's name."""
+    setting = SCHEMA.get(name)
+    if setting is None:
+        return f"{name.replace('_', ' ')} = {value}"
+    if isinstance(value, bool):
+        shown = "on" if value else "off"
+    elif setting.unit == SHARE:
+        shown = f"{100 * float(value):g}%"
+    elif setting.unit == METRES:
+        shown = units.length_text(float(value))
+    else:
+        shown = f"{value:g}" if isinstance(value, float) else str(value)
+    return f"{setting.label} = {shown}"

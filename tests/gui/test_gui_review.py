@@ -420,7 +420,7 @@ def test_the_undo_history_is_saved_with_the_design_and_offered_after_reopening(m
     assert w.open_session(str(path))
     # The History tab lists the steps of the last session; undo walks back through them.
     names = [w.undo_view.model().data(w.undo_view.model().index(i, 0)) for i in range(w.undo_view.model().rowCount())]
-    assert names[1:] == ["Set beta = 2.0", "Reject A1–B1"], names
+    assert names[1:] == ["Set Weight of size difference = 2", "Reject A1–B1"], names
     assert not w.document.is_dirty()  # as saved
     assert (1, 1, REJECTED) in {(m.a, m.b, m.status) for m in w.document.design.decisions}
     w.act_undo.trigger()
