@@ -92,7 +92,8 @@ def _answer(conn, fn: Callable, args: tuple) -> None:
     try:
         answer = ("ok", fn(*args))
     except BaseException as exc:  # the caller sees the error it would have seen in-process
-        exc.add_note("in the child process:\n" + "".join(traceback.format_exception(exc)))
+        if hasattr(exc, "add_note"):  # Python 3.11+; the project supports 3.10 too
+            exc.add_note("in the child process:\n" + "".join(traceback.format_exception(exc)))
         answer = ("raise", exc)
     try:
         conn.send(answer)
