@@ -93,6 +93,17 @@ def read_mesh(path: str | Path) -> RawMesh:
         )
     if p.stat().st_size == 0:
         raise GarmentError(f"{p}: the file is empty. Export the garment again from its modelling program.")
+    try:  # apart from the parsing, so a permissions problem is not called a damaged file
+        with open(p, "rb") as fh:
+            fh.read(1)
+    except PermissionError as exc:
+        raise GarmentError(
+            f"{p}: this user may not read the file ({exc.strerror}). Change its permissions, or copy it "
+            "to a folder of yours and open the copy."
+        ) from None
+    except OSError as exc:
+        raise GarmentError(f"{p}: cannot be read ({exc.strerror or exc}). Check the disk or copy the file "
+                           "and open the copy.") from None
     try:
         loaded = trimesh.load(str(p), process=False)
     except Exception as exc:  # trimesh raises many kinds on damaged files

@@ -104,6 +104,8 @@ def test_inspect_refuses_a_bad_mesh(bad_meshes, kind):
     path = _bad(bad_meshes, kind)
     msg = refused("inspect", path, names=[path.name])
     assert any(why in msg for why in PROBLEM[kind]), msg
+    if kind == "unreadable":  # a permissions problem, not a damaged file: say what to do about it
+        assert "damaged" not in msg and "permissions" in msg, msg
 
 
 @pytest.mark.parametrize("kind", ["missing", "text", "unreadable", "one_triangle", "non_manifold"])
