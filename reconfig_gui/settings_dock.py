@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Dict, Optional
 
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtWidgets import (QCheckBox, QDoubleSpinBox, QFormLayout, QGroupBox, QLabel, QScrollArea,
+from PySide6.QtWidgets import (QCheckBox, QDoubleSpinBox, QFormLayout, QGroupBox, QLabel, QScrollArea, QStyle,
                                QSpinBox, QVBoxLayout, QWidget)
 
 from engine.model import Settings
@@ -77,8 +77,11 @@ class SettingsPanel(QWidget):
         """Wide enough for every label and its value side by side, plus the scroll bar:
         only right once the panel is shown (before, the hint is half the real width),
         hence :meth:`showEvent`."""
-        return (self.inner.minimumSizeHint().width() + self.scroll.verticalScrollBar().sizeHint().width()
-                + 2 * self.scroll.frameWidth() + 2)
+        # The scroll bar's width from the style, not from the QScrollBar itself: asking for
+        # that widget's wrapper once returned a stale wrapper of another type (a
+        # QOffscreenSurface of pyvistaqt's at the reused address) in CI.
+        bar = self.scroll.style().pixelMetric(QStyle.PixelMetric.PM_ScrollBarExtent, None, self.scroll)
+        return self.inner.minimumSizeHint().width() + bar + 2 * self.scroll.frameWidth() + 2
 
     def showEvent(self, event) -> None:
         super().showEvent(event)
