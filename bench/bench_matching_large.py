@@ -17,10 +17,8 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
+sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
 
 from engine import pipeline  # noqa: E402
 from engine.distance import distance_matrix_with_mirror  # noqa: E402
@@ -28,6 +26,7 @@ from engine.matching import solve_matching  # noqa: E402
 from engine.matching.cost import matching_cost  # noqa: E402
 from engine.mesh import load_garment  # noqa: E402
 from engine.model import Settings  # noqa: E402
+from matching_oracles import exact_paper_milp  # noqa: E402
 
 SHARED = Path(os.environ.get("RECONFIG_SHARED", ROOT.parent / "shared")) / "garments"
 PAIRS = [  # name, (mesh A, units), (mesh B, units), (patches A, patches B)
@@ -35,27 +34,6 @@ PAIRS = [  # name, (mesh A, units), (mesh B, units), (patches A, patches B)
     ("Pants + Leggings", ("pants_02703.obj", "m"), ("leggins.ply", "m"), (60, 30)),
     ("Skirt + Leggings", ("skirt_fixed.obj", "cm"), ("leggins.ply", "m"), (50, 50)),
 ]
-
-
-def reference(design, cost: np.ndarray, time_limit: float):
-    """HiGHS on the paper's program: (status, objective, seconds)."""
-    from scipy.optimize import Bounds, LinearConstraint, milp
-    from scipy.sparse import csr_matrix, vstack
-
-    cover = []
-    for segs, n in ((design.segments_a, design.layout_a.n_patches), (design.segments_b, design.layout_b.n_patches)):
-        m = np.zeros((n, len(segs)))
-        for i, s in enumerate(segs):
-            m[list(s.patches), i] = 1
-        cover.append(m)
-    ia, ib = np.nonzero(np.isfinite(cost))
-    rows = vstack([csr_matrix(cover[0][:, ia]), csr_matrix(cover[1][:, ib])])
-    t = time.perf_counter()
-    res = milp(cost[ia, ib], constraints=LinearConstraint(rows, 1, 1), integrality=np.ones(len(ia)),
-               bounds=Bounds(0, 1), options={"time_limit": time_limit})
-    status = "optimal" if res.status == 0 else ("feasible" if res.x is not None else "unknown")
-    return status, (float(res.fun) if res.x is not None else float("nan")), time.perf_counter() - t
-
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -79,10 +57,9 @@ def main() -> None:
             r = solve_matching(d.segments_a, d.segments_b, pa, pb, cost, time_limit=limit)
             print(f"{name:18s} {pa:>3d}+{pb:<3d} {f'ours, {limit:g} s':>14s} {r.ip.status:>9s} "
                   f"{r.ip.objective:10.4f} {r.ip.bound:10.4f} {time.perf_counter() - t:7.1f}", flush=True)
-        st, obj, sec = reference(d, cost, args.reference_limit)
+        st, obj, _, sec = exact_paper_milp(d, cost, time_limit=args.reference_limit)
         print(f"{name:18s} {pa:>3d}+{pb:<3d} {'HiGHS, paper':>14s} {st:>9s} {obj:10.4f} {'':>10s} {sec:7.1f}",
               flush=True)
-
 
 if __name__ == "__main__":
     main()

@@ -23,6 +23,7 @@ from typing import Dict, List, Sequence, Tuple
 
 from ..model import Design, Panel, Segment
 from ..progress import ProgressFn
+from .batch import assign_labels, fit_pairs
 from .place import area_ratio, covered_area
 
 # Gap weights of the lean pass, as a share of the first pass's (w_gap 5 -> 2.5).
@@ -70,8 +71,6 @@ def within_oversize(design: Design, pairs, panels: List[Panel], weights, areas: 
                      keep: Dict[int, Panel], processes: int, progress: ProgressFn, cancel) -> List[Panel]:
     """The panels, some refitted leaner where their mean oversize (D_p - 1) is above
     Settings.max_oversize (panels/oversize.py)."""
-    from .batch import assign_labels, fit_pairs  # lazy: batch imports the fit, which imports this module's neighbours
-
     area_a, area_b = areas
 
     def shares(ps):

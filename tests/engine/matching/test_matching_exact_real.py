@@ -8,8 +8,7 @@ pair, each patch of both garments covered once), with and without a rejected pai
 
 import numpy as np
 import pytest
-from scipy.optimize import Bounds, LinearConstraint, milp
-from scipy.sparse import csr_matrix, vstack
+from matching_oracles import exact_paper_milp
 
 from engine import pipeline as P
 from engine.distance import distance_matrix_with_mirror
@@ -31,24 +30,9 @@ def instance(samples_dir):
 
 
 def _exact(d, cost: np.ndarray, banned=()):
-    """HiGHS on the paper's program: min sum c_ab m_ab, every patch of A in exactly one
-    chosen pair's A segment, the same for B. Returns (objective, pairs)."""
-    cost = np.array(cost, dtype=float)
-    for a, b in banned:
-        cost[a, b] = np.inf
-    cover = []
-    for segs, n in ((d.segments_a, d.layout_a.n_patches), (d.segments_b, d.layout_b.n_patches)):
-        m = np.zeros((n, len(segs)))
-        for i, s in enumerate(segs):
-            m[list(s.patches), i] = 1
-        cover.append(m)
-    ia, ib = np.nonzero(np.isfinite(cost))
-    rows = vstack([csr_matrix(cover[0][:, ia]), csr_matrix(cover[1][:, ib])])
-    res = milp(cost[ia, ib], constraints=LinearConstraint(rows, 1, 1), integrality=np.ones(len(ia)),
-               bounds=Bounds(0, 1), options={"time_limit": 300})
-    assert res.status == 0, res.message  # proven optimal, not stopped by the limit
-    chosen = np.flatnonzero(res.x > 0.5)
-    return float(res.fun), sorted(zip(ia[chosen].tolist(), ib[chosen].tolist()))
+    status, objective, pairs, _ = exact_paper_milp(d, cost, banned)
+    assert status == "optimal"  # proven, not stopped by the limit
+    return objective, pairs
 
 
 def test_the_optimum_of_a_real_30_patch_program_is_the_exact_mips(instance):
