@@ -51,11 +51,14 @@ def process_pool(workers: int, preload: Sequence[str] = (), initializer: Optiona
 
 
 def run_jobs(pool: ProcessPoolExecutor, fn: Callable, items: Iterable, on_done: Callable[[int, object], None],
-             cancel=None, watchdog_s: Optional[float] = None) -> None:
+             cancel=None, watchdog_s: Optional[float] = None,
+             tick: Optional[Callable[[float], None]] = None) -> None:
     """fn(item) for every item on ``pool``; on_done(index, result) on the calling thread
     as each finishes (in the order they finish). A set cancel flag cancels what has not
     started and raises Cancelled; no job finishing for ``watchdog_s`` seconds raises
-    TimeoutError (a worker that hangs). A job's exception is raised here."""
+    TimeoutError (a worker that hangs). A job's exception is raised here. tick(seconds
+    since a job last finished, or since the start) is called on the calling thread every
+    POLL_S while no job finishes, so a caller can say the work goes on."""
     futures = {pool.submit(fn, item): i for i, item in enumerate(items)}
     pending = set(futures)
     last = time.perf_counter()
@@ -65,6 +68,8 @@ def run_jobs(pool: ProcessPoolExecutor, fn: Callable, items: Iterable, on_done: 
             last = time.perf_counter()
         elif watchdog_s is not None and time.perf_counter() - last > watchdog_s:
             raise TimeoutError("the process pool stopped answering")
+        elif tick is not None:
+            tick(time.perf_counter() - last)
         for f in finished:
             on_done(futures[f], f.result())
         if cancel is not None and cancel.is_set():

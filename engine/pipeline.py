@@ -38,10 +38,12 @@ def decompose(design: Design, progress: Optional[ProgressFn] = None, cancel: Opt
 
     Clears matches, decisions that no longer name valid segments, and panels.
     """
+    progress = progress or no_progress
+    # Said before the imports: the first step of a session loads its kernels (seconds).
+    progress(0.0, "A layout: starting")
     from .layout import compute_layout
     from .segments.candidates import enumerate_segments
 
-    progress = progress or no_progress
     s = validate(design.settings, DECOMPOSE)
     timings = {}
     t0 = time.perf_counter()
@@ -76,14 +78,17 @@ def find_matches(design: Design, progress: Optional[ProgressFn] = None, cancel: 
     The previous solution is the solver's hint. Panels of pairs that survive the
     re-solve are kept (their fit is still valid); the others are dropped.
     """
+    if design.layout_a is None or not design.segments_a or not design.segments_b:
+        raise SettingsError("decompose both garments before finding matches")
+    progress = progress or no_progress
+    # Said before the imports: the first comparison of a session loads its kernels and
+    # the solver (measured 3-7 s on a loaded machine).
+    progress(0.0, "comparing the regions: loading the distance kernels and the solver")
     from .distance import distance_matrix_with_mirror
     from .matching import check_decisions, solve_matching
     from .matching.cost import matching_cost, pair_mismatch
     from .matching.decisions import decision_map
 
-    if design.layout_a is None or not design.segments_a or not design.segments_b:
-        raise SettingsError("decompose both garments before finding matches")
-    progress = progress or no_progress
     s = validate(design.settings, MATCH)
     decisions = decision_map(design.decisions)
     check_decisions(design.segments_a, design.segments_b, decisions)
@@ -129,14 +134,15 @@ def fit_panels(design: Design, progress: Optional[ProgressFn] = None, cancel: Op
 
     Locked panels keep their shape; panels edited by hand are only re-placed.
     """
-    from .panels import fit_pairs
-    from .panels.gap_weights import design_gap_weights, garment_areas
-    from .panels.oversize import within_oversize
-
     if not design.matches:
         raise SettingsError("find matches before fitting panels")
     validate(design.settings, FIT)
     progress = progress or no_progress
+    progress(0.0, "panels: starting")
+    from .panels import fit_pairs
+    from .panels.gap_weights import design_gap_weights, garment_areas
+    from .panels.oversize import within_oversize
+
     by_pair = {(p.seg_a, p.seg_b): p for p in design.panels}
     keep: Dict[int, Panel] = {}
     for i, m in enumerate(design.matches):
@@ -167,13 +173,21 @@ def evaluate(design: Design, progress: Optional[ProgressFn] = None, cancel: Opti
 
     progress = progress or no_progress
     t0 = time.perf_counter()
-    recon = {side: reconstruct(design, side) for side in ("A", "B")}
-    check(cancel)
+    recon = {}
+    for side, at in (("A", 0.0), ("B", 0.2)):
+        progress(at, f"rebuilding garment {side} from the panels")
+        recon[side] = reconstruct(design, side)
+        check(cancel)
     out = design.with_changes()
+    progress(0.4, "assembly plans")
     out.assembly = {side: assembly_plan(out, side) for side in ("A", "B")}
+    check(cancel)
+    progress(0.6, "measures")
     out.metrics = compute_metrics(out, recon)
+    progress(0.7, "seam lengths and notches")
     base = fit_reach(out.settings)  # half the allowance: what the pieces reach without extension
     out.metrics["seams"] = {side: seam_measures(out.assembly[side], out.panels, base) for side in ("A", "B")}
+    progress(0.85, "connectors and the reconfiguration steps")
     out.metrics["reconfiguration"] = reconfiguration_measures(out)
     out.timings_s["reconstruct"] = time.perf_counter() - t0
     # Kept on this design object only (not a field: never saved, never copied to a

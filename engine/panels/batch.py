@@ -94,8 +94,21 @@ def _fit_parallel(jobs, processes, results, report, cancel) -> None:
         results[jobs[i][3]] = panel
         report(f"panel {len(results)} of {len(jobs)} fitted")
 
+    said = [0]
+
+    def tick(waited_s):
+        # A panel takes seconds (a five-sided one, on a loaded machine, ten or more): say
+        # each whole second that the fitting goes on rather than sit silent.
+        if int(waited_s) > said[0]:
+            said[0] = int(waited_s)
+            left = len(jobs) - len(results)
+            report(f"{len(results)} of {len(jobs)} panels fitted; fitting {'the last' if left == 1 else left}"
+                   f"{'' if left == 1 else ' more'}: {said[0]} s")
+        elif waited_s < 1.0:
+            said[0] = 0
+
     try:
-        run_jobs(pool, _fit_job, jobs, finished, cancel)
+        run_jobs(pool, _fit_job, jobs, finished, cancel, tick=tick)
     finally:
         # waits for at most the pairs already running (a few seconds), so no orphan
         # worker outlives the call

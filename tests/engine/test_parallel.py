@@ -42,3 +42,14 @@ def test_a_set_cancel_flag_stops_the_wait_at_once():
         assert time.perf_counter() - t0 < 5.0  # 20 jobs of 0.5 s were not all waited for
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+def test_run_jobs_ticks_while_no_job_finishes():
+    pool = process_pool(1)
+    ticks = []
+    try:
+        run_jobs(pool, time.sleep, [1.0], lambda i, r: None, tick=ticks.append)
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+    assert len(ticks) >= 3  # every POLL_S (0.2 s) of the one-second job
+    assert ticks == sorted(ticks) and ticks[-1] < 5.0

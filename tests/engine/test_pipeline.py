@@ -168,3 +168,19 @@ def _area(corners) -> float:
     from engine.geometry.polygon import signed_area
 
     return signed_area(np.asarray(corners, float))
+
+
+def test_every_step_reports_at_its_start_and_its_fraction_never_goes_back(decomposed):
+    """The progress of a step opens with a message (before its first import, which can take
+    seconds) and its fraction only moves forwards, through the fit and the measures."""
+    for step, design in ((P.find_matches, decomposed), (P.fit_panels, P.find_matches(decomposed))):
+        seen = []
+        step(design, progress=lambda f, m: seen.append((f, m)))
+        assert seen[0][0] == 0.0, step.__name__
+        fractions = [f for f, _ in seen if f is not None]
+        assert fractions == sorted(fractions), step.__name__
+        assert fractions[-1] == pytest.approx(1.0)
+        if step is P.fit_panels:
+            messages = " | ".join(m for _, m in seen)
+            for part in ("rebuilding garment A", "assembly plans", "seam lengths", "connectors"):
+                assert part in messages
