@@ -309,4 +309,9 @@ def validate(settings: Settings, step: Optional[str] = None) -> Settings:
     for name, spec in SCHEMA.items():
         if step is None or spec.step == step:
             spec.check(getattr(settings, name))
+    if (step is None or step == DECOMPOSE) and settings.segment_min > settings.segment_max:
+        lo, hi = SCHEMA["segment_min"], SCHEMA["segment_max"]
+        raise SettingsError(
+            f"{lo.label} ({settings.segment_min}) is more than {hi.label} ({settings.segment_max}): no region "
+            f"could be made. Lower the first or raise the second.")
     return settings

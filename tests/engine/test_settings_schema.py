@@ -68,6 +68,17 @@ def test_the_pipeline_refuses_out_of_range_settings_before_any_work():
         pipeline.run_all(g, g, Settings(time_limit=0.0))  # a match setting, refused before decompose
 
 
+
+def test_a_smallest_region_larger_than_the_largest_is_refused_naming_both():
+    from engine.settings import validate
+
+    with pytest.raises(SettingsError, match=r"Smallest region \(patches\) \(4\) is more than Largest region"):
+        validate(Settings(segment_min=4, segment_max=3))
+    with pytest.raises(SettingsError, match="Smallest region"):
+        validate(Settings(segment_min=4, segment_max=3), "decompose")
+    validate(Settings(segment_min=4, segment_max=3), "fit")  # the fit does not read them
+    validate(Settings(segment_min=3, segment_max=3))
+
 def test_with_settings_marks_the_step_the_schema_names_stale():
     from engine import edits
     from gui_helpers import tube_design
