@@ -46,6 +46,11 @@ class Garment:
     # faces of the file when the method works on a remeshed copy of it (a mesh above
     # engine.mesh.validate.WORKING_FACES); 0: these are the file's own faces
     source_faces: int = 0
+    # the source file's size in bytes and SHA-256 when remeshed (source_faces > 0), so the
+    # full mesh can be read again for display and measures (engine.mesh.full) and a file
+    # changed since is noticed instead of mistaken for the one worked on; "" / 0: unknown
+    source_digest: str = ""
+    source_size: int = 0
 
     @property
     def n_faces(self) -> int:

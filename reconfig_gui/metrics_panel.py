@@ -82,6 +82,7 @@ def metric_rows(design: Optional[Design], units: Optional[units_module.Units] = 
             out.append((label, text, tip))
     out += seam_rows(metrics.pop("seams", None), u)
     out += connector_rows(metrics.pop("reconfiguration", None), u)
+    out += full_mesh_rows(metrics.pop("full_mesh", None), u)
     out += [(str(k), _fmt(v), "") for k, v in sorted(metrics.items()) if k not in HIDDEN]
     if design.ip is not None:
         ip = design.ip
@@ -94,6 +95,27 @@ def metric_rows(design: Optional[Design], units: Optional[units_module.Units] = 
     for key, why in diagnostics(design).items():
         if why:
             out.append((f"Few candidates ({key[-1].upper()})", why["message"], why["message"]))
+    return out
+
+
+def full_mesh_rows(full: Optional[dict], u) -> list:
+    """For a garment worked on as a remeshed copy (engine.measures.full_mesh): which surface
+    its measures were taken on, and the working copy's figures beside the full mesh's."""
+    out = []
+    for g, s in sorted((full or {}).items()):
+        if not isinstance(s, dict) or not s.get("remeshed"):
+            continue
+        tip = ("Garment " + g + " has more faces than the method needs, so the method works on a remeshed "
+               "copy and carries its results back to the file's faces. " + str(s.get("message", "")))
+        if s.get("surface") == "full":
+            text = (f"{s['working_faces']} working faces carried back to {s['file_faces']}; "
+                    f"area {_percent(s['area_ratio'] - 1.0, 2)} off the file's")
+            if s.get("E_rec_full") is not None:
+                text += (f"; E_rec {_percent(s['E_rec_full'], 2)} on the full mesh, "
+                         f"{_percent(s['E_rec_working'], 2)} on the copy")
+        else:
+            text = f"measured on the working copy ({s['working_faces']} of {s['file_faces']} faces): the file moved or changed"
+        out.append((f"Full mesh, garment {g}", text, tip))
     return out
 
 

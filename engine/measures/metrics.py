@@ -19,6 +19,12 @@
   reconstruct_garment(fold_excess=True)). E_rec (the whole panel, its excess extrapolated
   through the flattening) is the issue's measure and stays the headline number;
   E_rec_worn shows what the excess costs in the worn garment (usually less).
+- A garment the method worked on as a remeshed copy (Garment.source_faces, a file above
+  engine.mesh.validate.WORKING_FACES) is the file's full mesh for these measures: E_rec
+  and E_rec_worn are taken against the full surface, read again from the file, and R_A
+  weighs each region by the full faces mapped onto it (engine.measures.full_mesh, which
+  also reports the working copy's figures and the two areas under ``full_mesh``). When
+  the file has moved or changed, the working copy stands in, and ``full_mesh`` says so.
 - D_p (panel distortion): mean over panels and their two regions of
   area(panel) / area3d(region): 1 is a perfect fit, above 1 the panel carries excess.
 - per panel: its corners count, area, gaps and excesses on both regions (m^2).
@@ -35,6 +41,7 @@ from ..model import Design, Garment, Panel, Segment
 from ..panels.place import area_ratio, covered_area
 from ..geometry.polygon import signed_area
 from ..panels.reconstruct import ReconstructedGarment, reconstruct_garment
+from .full_mesh import full_mesh_summary, reference_surfaces
 
 CHAMFER_SAMPLES = 40000
 CHAMFER_SEED = 12345
@@ -124,20 +131,40 @@ def compute_metrics(design: Design, reconstructions: Optional[Dict[str, Reconstr
     }
     if not design.panels:
         out.update(R_A=0.0, R_A_a=0.0, R_A_b=0.0, E_rec=float("nan"), D_p=float("nan"), per_panel=[])
+        surfaces = reference_surfaces(design.garment_a, design.garment_b)
+        out["full_mesh"] = {side: full_mesh_summary(side, g, surfaces[side], {}, [], None, None, None)
+                            for side, g in (("A", design.garment_a), ("B", design.garment_b))}
         return out
     ra = reusable_area_ratio(design.cut_garment("A"), sa, design.panels, "A")
     rb = reusable_area_ratio(design.cut_garment("B"), sb, design.panels, "B")
-    out.update(R_A=0.5 * (ra + rb), R_A_a=ra, R_A_b=rb)
+    working_ra = {"A": ra, "B": rb}
+    # A garment worked on as a remeshed copy is measured against its file's full mesh when
+    # it can be read again (engine.measures.full_mesh); elsewhere reference = the garment.
+    surfaces = reference_surfaces(design.garment_a, design.garment_b)
+    reference = {side: (s.garment if s is not None and s.available else g)
+                 for side, s, g in (("A", surfaces["A"], design.garment_a), ("B", surfaces["B"], design.garment_b))}
     recs = dict(reconstructions or {})
-    errors = {}
+    errors, working_errors = {}, {}
     for i, (side, garment, segs) in enumerate((("A", design.garment_a, sa), ("B", design.garment_b, sb))):
         check(cancel)
         if side not in recs:
             recs[side] = reconstruct_garment(design.cut_garment(side), segs, design.panels, side, cancel=cancel)
-        errors[side] = reconstruction_error(garment, recs[side], samples)
+        errors[side] = reconstruction_error(reference[side], recs[side], samples)
+        working_errors[side] = (errors[side] if reference[side] is garment
+                                else reconstruction_error(garment, recs[side], samples))
         if progress is not None:
             progress((i + 1) / 2, f"reconstruction error of garment {side}")
     out.update(E_rec=0.5 * (errors["A"] + errors["B"]), E_rec_a=errors["A"], E_rec_b=errors["B"])
+    summaries = {}
+    for side, garment, segs in (("A", design.garment_a, sa), ("B", design.garment_b, sb)):
+        surface = surfaces[side]
+        summaries[side] = full_mesh_summary(
+            side, garment, surface, segs, design.panels,
+            errors[side] if reference[side] is not garment else None, working_errors[side], working_ra[side])
+        if summaries[side].get("R_A_full") is not None:
+            working_ra[side] = summaries[side]["R_A_full"]
+    ra, rb = working_ra["A"], working_ra["B"]
+    out.update(R_A=0.5 * (ra + rb), R_A_a=ra, R_A_b=rb, full_mesh=summaries)
     if worn:
         worn_recs = dict(worn_reconstructions or {})
         worn_err = {}
@@ -146,7 +173,7 @@ def compute_metrics(design: Design, reconstructions: Optional[Dict[str, Reconstr
             if side not in worn_recs:
                 worn_recs[side] = reconstruct_garment(design.cut_garment(side), segs, design.panels, side,
                                                       fold_excess=True, cancel=cancel)
-            worn_err[side] = reconstruction_error(garment, worn_recs[side], samples)
+            worn_err[side] = reconstruction_error(reference[side], worn_recs[side], samples)
         out.update(E_rec_worn=0.5 * (worn_err["A"] + worn_err["B"]), E_rec_worn_a=worn_err["A"],
                    E_rec_worn_b=worn_err["B"])
     out["D_p"] = panel_distortion(design)

@@ -9,7 +9,7 @@ from typing import Any, Dict
 from ..model import Design
 
 METRIC_KEYS = ("panels", "patches_a", "patches_b", "segments_a", "segments_b", "R_D", "R_A", "E_rec", "D_p", "seams",
-               "reconfiguration")
+               "reconfiguration", "full_mesh")
 TIMING_KEYS = ("layout", "segments", "distance", "ip", "fit", "reconstruct", "total")
 IP_KEYS = ("status", "objective", "bound", "gap")
 DIAGNOSTIC_KEYS = ("segments_a", "segments_b")
@@ -21,13 +21,23 @@ def _clean(v: Any) -> Any:
     return v
 
 
+def _clean_tree(v: Any) -> Any:
+    if isinstance(v, dict):
+        return {k: _clean_tree(x) for k, x in v.items()}
+    return _clean(float(v)) if isinstance(v, float) else v
+
+
 def design_report(design: Design) -> Dict[str, Dict[str, Any]]:
     """The report's sections, each with exactly its documented keys (diagnostics: see :func:`diagnostics`).
 
     metrics: panels, patches_a/b (patch counts), segments_a/b (candidate counts), R_D, R_A,
     E_rec, D_p (see engine.measures.metrics), seams: {"A": ..., "B": ...} the seam figures of each
     garment (engine.assembly.sewing.measures), reconfiguration: permanent share, connectors
-    and steps from A to B (engine.assembly.reconfiguration.measures); timings_s: seconds per step; ip: the matching
+    and steps from A to B (engine.assembly.reconfiguration.measures), full_mesh: {"A": ..., "B": ...}
+    which surface each garment was measured on (``surface``: "file" its own faces, "full" the full
+    mesh of a garment worked on as a remeshed copy, "working" that copy when the file could not be
+    read again), with both E_rec and R_A, both areas and the reason (engine.measures.full_mesh);
+    None in designs measured before it was recorded; timings_s: seconds per step; ip: the matching
     program's status, objective, best bound and relative gap.
     """
     m = design.metrics
@@ -42,6 +52,7 @@ def design_report(design: Design) -> Dict[str, Dict[str, Any]]:
         metrics[k] = _clean(float(m[k])) if m.get(k) is not None else None
     metrics["seams"] = m.get("seams")
     metrics["reconfiguration"] = m.get("reconfiguration")
+    metrics["full_mesh"] = _clean_tree(m.get("full_mesh"))
     timings = {k: _clean(float(design.timings_s.get(k, 0.0))) for k in TIMING_KEYS}
     ip = design.ip
     ip_section = {

@@ -9,6 +9,7 @@ from typing import Optional
 from ..errors import GarmentError
 from ..model import Garment
 from ..progress import SubProgress, check, no_progress
+from .full import file_digest
 from .orient import orient_faces
 from .read import read_mesh
 from .repair import repair_mesh
@@ -52,7 +53,8 @@ def load_garment_with_report(
 
     A usable mesh with more than ``working_faces`` faces (None: no limit) is remeshed to
     about that many, as repair would with ``target_faces``; Garment.source_faces keeps
-    the file's count so the window and the report can say so."""
+    the file's count (and its size and digest) so the window and the measures can read the
+    full mesh again and carry the results back to it (engine.mesh.full)."""
     progress = progress or no_progress
     progress(0.0, f"reading {Path(path).name}")
     raw = read_mesh(path)
@@ -89,7 +91,8 @@ def load_garment_with_report(
         if source_faces:
             repaired.warnings.append(
                 f"{source_faces} faces: more than the method needs, so it works on a copy remeshed to {len(f)} "
-                f"faces ({len(v)} vertices), the surface kept within half an edge length of the file's."
+                f"faces ({len(v)} vertices), the surface kept within half an edge length of the file's; its "
+                "results are carried back to the file's faces for the views, the reconstruction error and the areas."
             )
         else:
             repaired.warnings.append(
@@ -97,6 +100,7 @@ def load_garment_with_report(
                 f"faces to {len(v)} / {len(f)}."
             )
         check_surface(repaired, v, f)
+        repaired.working_faces = len(f) if source_faces else 0
         o = orient_faces(v, f)
         repaired.flipped_faces, repaired.orientable = o.flipped, o.orientable
         if not o.orientable:
@@ -107,6 +111,9 @@ def load_garment_with_report(
         vertices, faces = checked.vertices, checked.faces
     if not report.usable:
         raise GarmentError(report.error_message())
+    digest, size = "", 0
+    if source_faces:  # the full mesh is read again for display and measures (engine.mesh.full)
+        digest, size = file_digest(raw.path), Path(raw.path).stat().st_size
     progress(1.0, "loaded")
     garment = Garment(
         name=name or Path(raw.path).stem,
@@ -116,5 +123,7 @@ def load_garment_with_report(
         units=report.units,
         scale=report.scale,
         source_faces=source_faces,
+        source_digest=digest,
+        source_size=size,
     )
     return garment, report

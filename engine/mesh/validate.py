@@ -73,6 +73,9 @@ class MeshReport:
     scale: float = 1.0
     units_guessed: bool = False
     repaired: bool = False
+    # faces of the working copy the method uses (engine.mesh.load: about WORKING_FACES,
+    # remeshed, results carried back to the file's faces); 0: it works on the file's faces
+    working_faces: int = 0
     problems: List[str] = field(default_factory=list)
     warnings: List[str] = field(default_factory=list)
 
@@ -124,6 +127,10 @@ class MeshReport:
         ]
         if self.repaired:
             lines.append("  repaired          yes")
+        if self.working_faces:
+            about, full = ("", self.file_faces) if self.repaired else ("about ", self.faces)
+            lines.append(f"  working copy      {about}{self.working_faces} faces, remeshed (the method's working "
+                         f"resolution); results carried back to the file's {full} faces")
         lines.append(f"  usable            {'yes' if self.usable else 'NO'}")
         lines += [f"  problem: {p}" for p in self.problems]
         lines += [f"  warning: {w}" for w in self.warnings]
@@ -290,6 +297,9 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
         r.warnings.append(f"only {len(faces)} faces: too coarse for fine patches; remesh it with a target edge length.")
     elif len(faces) > MANY_FACES:
         r.warnings.append(f"{len(faces)} faces: the method will be slow; remesh it to fewer faces (target faces).")
-    if len(faces) > WORKING_FACES:
+    if len(faces) > WORKING_FACES and not r.repaired:
+        r.working_faces = WORKING_FACES
         r.warnings.append(f"{len(faces)} faces: more than the method needs; it works on a copy remeshed to about "
-                          f"{WORKING_FACES} faces (the surface kept within half an edge length of the original).")
+                          f"{WORKING_FACES} faces (the surface kept within half an edge length of the original) "
+                          f"and carries its results back to these {len(faces)} faces: the views show them, and "
+                          "the reconstruction error and the areas are measured on them.")
