@@ -20,6 +20,7 @@ class Drawing:
         self.w = window
         self._shown: Dict[str, tuple] = {}  # side -> (mesh identity, mode) last drawn
         self._pair_colors: Dict[tuple, int] = {}  # (seg_a, seg_b) -> colour, see scene.with_stable_colors
+        self._warned: Dict[str, int] = {}  # side -> id of the garment whose missing full mesh was logged
 
     def refresh(self) -> None:
         w = self.w
@@ -96,6 +97,11 @@ class Drawing:
                 verts, faces, rgb, keys = scene.input_mesh(g)
             # ...nor pass for one: the title and the status bar say it failed
             w.view_errors[side] = failed
+            # A garment worked on as a remeshed copy is shown on its file's full mesh, each
+            # full face coloured (and picked) as the working face under it.
+            face_map = None
+            if mode != scene.RECONSTRUCTION:
+                verts, faces, rgb, keys, face_map = scene.on_full_mesh(g, verts, faces, rgb, keys)
             # Same mesh as last time: recolour only; another mesh (another garment, a
             # reconstruction of another design, or the layout's smoothed cut of the input
             # after Decompose, whose vertices differ): rebuild, reframe for a new garment.
@@ -103,7 +109,7 @@ class Drawing:
             previous = self._shown.get(side)
             if previous is None or previous[0] != identity or not view.has_mesh():
                 new_garment = previous is None or previous[0][0] != id(g)
-                view.show_mesh(verts, faces, rgb, keys, reset_camera=new_garment)
+                view.show_mesh(verts, faces, rgb, keys, reset_camera=new_garment, face_map=face_map)
                 refit = refit or new_garment
             else:
                 view.set_colors(rgb, keys)
@@ -112,7 +118,7 @@ class Drawing:
             if selected >= 0 and selected < len(w.rows):
                 view.highlight([selected])
             self._show_reconstruction_extras(side, view, design, mode, full)
-            remeshed = f", remeshed from {g.source_faces}" if getattr(g, "source_faces", 0) else ""
+            remeshed = self._remeshed_note(side, g, face_map)
             if failed:
                 view.set_title(f"{side}: {g.name} — {scene.MODE_TITLES[w.mode]} failed, showing the input")
                 w.statusBar().showMessage(f"Reconstruction of garment {side} failed: {failed}")
@@ -120,13 +126,28 @@ class Drawing:
                 what = scene.MODE_TITLES[mode]
                 if mode == scene.RECONSTRUCTION:
                     what += ", whole panels" if full else ", as worn"
-                view.set_title(f"{side}: {g.name} — {what} ({g.n_faces} faces{remeshed})")
+                view.set_title(f"{side}: {g.name} — {what} ({remeshed or f'{g.n_faces} faces'})")
         if refit:
             w.reset_cameras()
         w.links.drop_stale_selection(design)
         w.links.show_patch_selection()
         self._show_hand_made()
         w.links.redescribe_hovered()
+
+    def _remeshed_note(self, side: str, g, face_map) -> str:
+        """The face counts for the title of a garment worked on as a remeshed copy ("" for
+        a garment that is its file's own mesh); when its full mesh cannot be read again,
+        the log says why, once per garment."""
+        if not getattr(g, "source_faces", 0):
+            return ""
+        if face_map is not None:
+            return f"{len(face_map)} faces, the method's {g.n_faces}-face working copy carried back"
+        surface = scene.full_surface(g)
+        if surface is not None and not surface.available and self._warned.get(side) != id(g):
+            self._warned[side] = id(g)
+            self.w.log.log(f"garment {side}: {surface.message}")
+        return f"{g.n_faces} faces, remeshed from {g.source_faces}" + (
+            "" if surface is None or surface.available else "; full mesh not found")
 
     def _show_hand_made(self) -> None:
         w = self.w

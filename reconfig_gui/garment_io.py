@@ -11,6 +11,7 @@ from pathlib import Path
 from engine.errors import GarmentError
 from engine.mesh import UNIT_CHOICES
 from engine.mesh import load_garment as _engine_load_garment
+from engine.mesh.full import full_surface
 from engine.model import Garment
 
 UNITS = UNIT_CHOICES  # the units menu: the engine's list, "auto" first
@@ -27,4 +28,11 @@ def load_garment(path, units: str = "auto", progress=None, cancel=None) -> Garme
         raise GarmentError(f"{path}: no such file.")
     if units not in UNITS:
         raise GarmentError(f"unknown units {units!r}; use one of {', '.join(UNITS)}.")
-    return _engine_load_garment(str(path), units=units, progress=progress, cancel=cancel)
+    garment = _engine_load_garment(str(path), units=units, progress=progress, cancel=cancel)
+    if garment.source_faces:
+        # Here in the loading worker, not on the first redraw: the views show the full mesh
+        # (engine.mesh.full keeps it), and reading and mapping 120k faces takes seconds.
+        if progress is not None:
+            progress(1.0, f"mapping the {garment.source_faces} faces of the file to the working copy")
+        full_surface(garment)
+    return garment

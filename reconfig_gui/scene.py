@@ -165,6 +165,9 @@ def reconstruction_extras(design: Design, side: str, cache: Optional[dict] = Non
     g = garment(design, side)
     reach = 1.5 * max(float(design.settings.seam_allowance), 0.01)
     worn = reconstruction(design, side, cache, False)[0] if full_excess else vertices
+    surface = full_surface(g)
+    if surface is not None and surface.available:  # the ghost is the file's garment, as E_rec measures it
+        g = surface.garment
     gaps = rv.gap_faces(g.vertices, g.faces, worn, reach)
     labels = rv.panel_labels(vertices, faces, face_panel, {p.id: p.label for p in design.panels})
     return g.vertices, g.faces, rv.ghost_rgb(gaps), labels
@@ -205,6 +208,26 @@ def mesh_for(design: Design, side: str, mode: str, table: List[Row], cache: Opti
     else:
         rgb = input_mesh(g)[2]
     return g.vertices, g.faces, rgb, keys
+
+
+def full_surface(g):
+    """The full mesh behind a garment worked on as a remeshed copy (engine.mesh.full), or
+    None when the garment is its file's own mesh."""
+    from engine.mesh.full import full_surface as engine_full_surface
+
+    return engine_full_surface(g) if getattr(g, "source_faces", 0) else None
+
+
+def on_full_mesh(g, vertices: np.ndarray, faces: np.ndarray, rgb: np.ndarray, keys: np.ndarray):
+    """The view of garment ``g``'s working copy (faces (m, 3), rgb (m, 3), keys (m,)) carried
+    back to the file's full mesh when ``g`` was remeshed and its file can be read again:
+    (vertices (N, 3), faces (N', 3), rgb (N', 3), keys (N',), face_map (N',) the working
+    face of each full face). Otherwise the same arrays and face_map None."""
+    surface = full_surface(g)
+    if surface is None or not surface.available or len(faces) != surface.transfer.n_working:
+        return vertices, faces, rgb, keys, None
+    t = surface.transfer
+    return surface.garment.vertices, surface.garment.faces, t.labels(rgb), t.labels(keys), t.working_face
 
 
 def input_mesh(g) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

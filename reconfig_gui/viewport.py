@@ -59,7 +59,9 @@ class GarmentView(QWidget):
         self._base_rgb: Optional[np.ndarray] = None
         self._keys: Optional[np.ndarray] = None
         self._highlight: Optional[set] = None
-        self._marked: Optional[np.ndarray] = None  # faces of the patch selection
+        self._marked: Optional[np.ndarray] = None  # faces of the patch selection (the method's ids)
+        self._face_map: Optional[np.ndarray] = None  # shown face -> method face (see show_mesh)
+        self._method_keys: Optional[np.ndarray] = None  # key of each method face, from _keys
         self._outlines: list = []  # face arrays whose boundary is drawn as a line
         self._press = None
         self._right_press = None
@@ -102,10 +104,19 @@ class GarmentView(QWidget):
         return self._mesh is not None
 
     def show_mesh(self, vertices: np.ndarray, faces: np.ndarray, face_rgb: np.ndarray,
-                  face_keys: Optional[np.ndarray] = None, reset_camera: bool = False) -> None:
-        """Show a mesh: vertices (n, 3), faces (m, 3), face_rgb (m, 3) uint8, face_keys (m,)."""
+                  face_keys: Optional[np.ndarray] = None, reset_camera: bool = False,
+                  face_map: Optional[np.ndarray] = None) -> None:
+        """Show a mesh: vertices (n, 3), faces (m, 3), face_rgb (m, 3) uint8, face_keys (m,).
+
+        face_map: (m,) int64, the face of the method's mesh each shown face stands for, when
+        the view shows a garment's full mesh in place of the working copy the method used
+        (engine.mesh.transfer); None: the shown faces are the method's. Face ids in and
+        out of the view (picks, hovers, marks, outlines, key_of, face_center) are always
+        the method's, so the window works the same on either mesh."""
         first = self._mesh is None
         faces = np.asarray(faces, dtype=np.int64)
+        self._face_map = None if face_map is None else np.asarray(face_map, dtype=np.int64)
+        self._method_keys = None
         self._mesh = pv.PolyData.from_regular_faces(np.asarray(vertices, dtype=float), faces)
         self._base_rgb = np.asarray(face_rgb, dtype=np.uint8)
         self._keys = (np.full(len(faces), -1, dtype=np.int64) if face_keys is None
@@ -126,6 +137,7 @@ class GarmentView(QWidget):
         self._base_rgb = np.asarray(face_rgb, dtype=np.uint8)
         if face_keys is not None:
             self._keys = np.asarray(face_keys, dtype=np.int64)
+            self._method_keys = None
         self._highlight = None
         self._draw()
         self.plotter.render()
@@ -212,6 +224,7 @@ class GarmentView(QWidget):
         self._labels = []
         self.plotter.clear()
         self._mesh = self._base_rgb = self._keys = None
+        self._face_map = self._method_keys = None
         self._marked = None
         self._outlines = []
         self.plotter.render()
@@ -231,7 +244,8 @@ class GarmentView(QWidget):
                     + 255 * colors.HIGHLIGHT_DIM)
             rgb[~chosen] = fade.round().astype(np.uint8)
         if self._marked is not None:
-            m = self._marked[(self._marked >= 0) & (self._marked < len(rgb))]
+            m = self._shown_faces(self._marked)
+            m = m[(m >= 0) & (m < len(rgb))]
             rgb[m] = (rgb[m].astype(float) * (1 - SELECTION_TINT)
                       + SELECTION_RGB * SELECTION_TINT).round().astype(np.uint8)
         self._mesh.cell_data["rgb"] = rgb
@@ -245,6 +259,7 @@ class GarmentView(QWidget):
         """The boundary edges of each face group, merged into one line mesh (None if none)."""
         lines = []
         for group in groups:
+            group = self._shown_faces(group)
             group = group[(group >= 0) & (group < self._mesh.n_cells)]
             if not len(group):
                 continue
@@ -323,14 +338,36 @@ class GarmentView(QWidget):
         return int(self._picker.GetCellId())
 
     def key_of(self, face: int) -> int:
-        return int(self._keys[face]) if self._keys is not None and 0 <= face < len(self._keys) else -1
+        """The key of the method's face ``face`` (-1: none)."""
+        keys = self._keys
+        if keys is not None and self._face_map is not None:
+            if self._method_keys is None:  # full faces take their working face's key: any one will do
+                self._method_keys = np.full(int(self._face_map.max()) + 1, -1, dtype=np.int64)
+                self._method_keys[self._face_map] = keys
+            keys = self._method_keys
+        return int(keys[face]) if keys is not None and 0 <= face < len(keys) else -1
+
+    def _method_face(self, shown: int) -> int:
+        """The method's face a shown face stands for (-1 stays -1)."""
+        if self._face_map is None or not (0 <= shown < len(self._face_map)):
+            return shown
+        return int(self._face_map[shown])
+
+    def _shown_faces(self, faces: np.ndarray) -> np.ndarray:
+        """(k,) int64 the shown faces standing for the method's faces ``faces``."""
+        faces = np.asarray(faces, dtype=np.int64)
+        return faces if self._face_map is None else np.flatnonzero(np.isin(self._face_map, faces))
+
+    def shown_faces(self) -> int:
+        """How many faces the view draws (the full mesh's when it shows one)."""
+        return 0 if self._mesh is None else int(self._mesh.n_cells)
 
     def pick_at(self, x: int, y: int, extend: bool = False) -> int:
         """Pick the face under display position (x, y) (VTK coordinates, origin bottom
         left); emits face_picked (face_shift_picked when ``extend``) and returns the face id, or -1."""
         if self._mesh is None:
             return -1
-        face = self._face_at(x, y)
+        face = self._method_face(self._face_at(x, y))
         if extend:
             self.face_shift_picked.emit(face)
         else:
@@ -353,7 +390,7 @@ class GarmentView(QWidget):
     def _hover_pick(self) -> None:
         if self._mesh is None or self._hover_xy is None or self._closed:
             return
-        face = self._face_at(*self._hover_xy)
+        face = self._method_face(self._face_at(*self._hover_xy))
         if face != self._hover_face:
             self._hover_face = face
             self.face_hovered.emit(face, self.key_of(face))
@@ -410,8 +447,11 @@ class GarmentView(QWidget):
         return int(round(x)), int(round(y))
 
     def face_center(self, face: int) -> np.ndarray:
+        """(3,) the centre of the method's face ``face`` as shown (on a full mesh: the
+        centre of the full faces standing for it)."""
         pts = np.asarray(self._mesh.points)
-        return pts[np.asarray(self._mesh.regular_faces)[face]].mean(axis=0)
+        shown = self._shown_faces(np.array([face]))
+        return pts[np.asarray(self._mesh.regular_faces)[shown]].mean(axis=(0, 1))
 
     # -- pixels and life cycle -------------------------------------------------------
     def screenshot(self) -> np.ndarray:

@@ -7,13 +7,14 @@ source_digest, set by engine.mesh.load). :func:`full_surface` reads the file aga
 the same welding, units and orientation as the load, checks it is the file the copy was
 made from, and maps its faces to the copy's (engine.mesh.transfer). When the file is gone
 or has changed, it says so and the caller falls back to the working copy. Results are
-kept for the last few garments, since the window redraws often and a read of 120k faces
-takes seconds.
+kept for the last few garments while their files' size and modification time stay the
+same, since the window redraws often and a read of 120k faces takes seconds.
 """
 
 from __future__ import annotations
 
 import hashlib
+import threading
 from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,7 +27,8 @@ from ..model import Garment
 from .transfer import FaceTransfer, map_faces
 
 CACHE_SIZE = 4
-_cache: "OrderedDict[tuple, FullSurface]" = OrderedDict()
+_cache: "OrderedDict[tuple, tuple]" = OrderedDict()  # key -> (file stamp, FullSurface)
+_lock = threading.Lock()  # the window's workers and its redraws share the cache
 
 
 @dataclass
@@ -64,16 +66,29 @@ def full_surface(garment: Garment) -> Optional[FullSurface]:
         return None
     key = (garment.source, garment.source_digest, garment.source_size, garment.n_faces,
            hashlib.sha1(np.ascontiguousarray(garment.faces, dtype=np.int64).tobytes()).hexdigest())
-    found = _cache.get(key)
-    if found is not None:
-        _cache.move_to_end(key)
-        return found
+    stamp = _stamp(garment.source)
+    with _lock:
+        kept = _cache.get(key)
+        if kept is not None and kept[0] == stamp:  # the file is as it was read: no need to read it again
+            _cache.move_to_end(key)
+            return kept[1]
     found = _read(garment)
     if found.available:  # a failure is not kept: the user may put the file back
-        _cache[key] = found
-        while len(_cache) > CACHE_SIZE:
-            _cache.popitem(last=False)
+        with _lock:
+            _cache[key] = (stamp, found)
+            while len(_cache) > CACHE_SIZE:
+                _cache.popitem(last=False)
     return found
+
+
+def _stamp(path: str) -> tuple:
+    """(size, mtime in ns) of a file, () when it is not there: a cached full mesh is used
+    only while its file's stamp is unchanged (a stat per redraw, not a read)."""
+    try:
+        st = Path(path).stat()
+    except OSError:
+        return ()
+    return (st.st_size, st.st_mtime_ns)
 
 
 def _fallback(garment: Garment, why: str) -> FullSurface:

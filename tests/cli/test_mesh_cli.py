@@ -69,3 +69,20 @@ def test_inspect_repair_option(tmp_path, capsys):
     assert "not manifold" in capsys.readouterr().err
     assert main(["inspect", str(p), "--repair"]) == 0
     assert "repaired          yes" in capsys.readouterr().out
+
+
+def test_inspect_names_the_working_resolution_and_the_carrying_back(tmp_path, capsys, monkeypatch):
+    from engine.mesh import validate
+
+    monkeypatch.setattr(validate, "WORKING_FACES", 300)
+    p = _tube_file(tmp_path)  # 528 faces
+    assert main(["inspect", str(p)]) == 0
+    out = capsys.readouterr().out
+    assert "working copy      about 300 faces, remeshed (the method's working resolution); " \
+           "results carried back to the file's 528 faces" in out
+    assert "carries its results back to these 528 faces" in out
+    assert main(["inspect", str(p), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["working_faces"] == 300
+    monkeypatch.setattr(validate, "WORKING_FACES", 20000)
+    assert main(["inspect", str(p)]) == 0
+    assert "working copy" not in capsys.readouterr().out
