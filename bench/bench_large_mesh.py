@@ -1,8 +1,11 @@
-"""A CAD-resolution garment: the bundled skirt subdivided to about 77k faces (and, with
---twice, 300k) against the bundled crop top, through the whole method. Prints the load
-(remeshing to the working resolution), each step's time and the measures.
+"""A CAD-resolution garment: the bundled skirt remeshed to a sixteenth of --faces (default
+120k) and subdivided twice (or, with --levels N and --faces 0, subdivided N times), against
+the bundled crop top, through the whole method. Prints the load (remeshing to the working
+resolution), the full mesh read again and its faces mapped to the working copy's
+(engine.mesh.full, engine.mesh.transfer), each step's time and the measures on the full
+mesh and on the working copy.
 
-    .venv/bin/python bench/bench_large_mesh.py [--levels 2] [--remesh-only]
+    .venv/bin/python bench/bench_large_mesh.py [--faces 120000] [--levels 2] [--remesh-only]
 
 --remesh-only prints just the remesh to the working resolution, in this process and in
 the child process a large load uses (engine.mesh.repair), and whether they agree.
@@ -24,6 +27,7 @@ import trimesh  # noqa: E402
 
 from engine.mesh import load_garment  # noqa: E402
 from engine.mesh.repair import repair_mesh  # noqa: E402
+from engine.mesh.transfer import map_faces  # noqa: E402
 from engine.mesh.validate import WORKING_FACES  # noqa: E402
 from engine.pipeline import run_all  # noqa: E402
 from engine.measures.report import design_report  # noqa: E402
@@ -33,33 +37,58 @@ SAMPLES = ROOT / "resources" / "samples"
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--faces", type=int, default=120_000,
+                    help="about this many faces in the file (0: --levels subdivisions of the skirt as it is)")
     ap.add_argument("--levels", type=int, default=2, help="times to subdivide (each x4 faces)")
     ap.add_argument("--remesh-only", action="store_true", help="only time the remesh, in-process and in a child")
     args = ap.parse_args()
     skirt = trimesh.load(SAMPLES / "skirt.obj", process=False)
     v, f = np.asarray(skirt.vertices), np.asarray(skirt.faces)
-    for _ in range(args.levels):
+    levels = args.levels
+    if args.faces:  # a coarser or finer skirt first, so that two subdivisions land near --faces
+        v, f = repair_mesh(v, f, target_faces=max(args.faces // 16, 500), in_child=False)
+        levels = 2
+    for _ in range(levels):
         v, f = trimesh.remesh.subdivide(v, f)
     if args.remesh_only:
         return remesh_rows(v, f)
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp:  # kept to the end: the measures read the full mesh again
         big = Path(tmp) / "skirt_fine.obj"
         trimesh.Trimesh(v, f, process=False).export(big)
         t0 = time.perf_counter()
         ga = load_garment(big, units="m")
         t_load = time.perf_counter() - t0
-    gb = load_garment(SAMPLES / "crop_top.obj", units="m")
-    t1 = time.perf_counter()
-    d = run_all(ga, gb)
-    total = time.perf_counter() - t1
-    rep = design_report(d)
+        t_read, t_map = full_mesh_times(ga)
+        gb = load_garment(SAMPLES / "crop_top.obj", units="m")
+        t1 = time.perf_counter()
+        d = run_all(ga, gb)
+        total = time.perf_counter() - t1
+        rep = design_report(d)
     m, t = rep["metrics"], rep["timings_s"]
-    print("| file faces | working faces | load + remesh s | layout s | segments s | distance s | ip s | fit s | "
-          "design s | panels | R_A | D_p |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-    print(f"| {len(f)} | {ga.n_faces} | {t_load:.1f} | {t['layout']:.1f} | {t['segments']:.1f} | {t['distance']:.1f} | "
-          f"{t['ip']:.1f} | {t['fit']:.1f} | {total:.1f} | {m['panels']} | {m['R_A']:.3f} | {m['D_p']:.3f} |")
+    fa = m["full_mesh"]["A"]
+    print("| file faces | working faces | load + remesh s | full mesh read s | transfer s | layout s | segments s | "
+          "distance s | ip s | fit s | design s | load + design s | panels | R_A full / working (A) | "
+          "E_rec full / working (A) | area working / full | offset max mm | D_p |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print(f"| {len(f)} | {ga.n_faces} | {t_load:.1f} | {t_read:.1f} | {t_map:.2f} | {t['layout']:.1f} | "
+          f"{t['segments']:.1f} | {t['distance']:.1f} | {t['ip']:.1f} | {t['fit']:.1f} | {total:.1f} | "
+          f"{t_load + total:.1f} | {m['panels']} | {fa['R_A_full']:.3f} / {fa['R_A_working']:.3f} | "
+          f"{fa['E_rec_full']:.4f} / {fa['E_rec_working']:.4f} | {fa['area_ratio']:.4f} | "
+          f"{1000 * fa['offset_max']:.2f} | {m['D_p']:.3f} |")
     return 0
+
+
+def full_mesh_times(garment) -> tuple:
+    """(s to read and check the file again, s to map its faces to the working copy's), cold."""
+    from engine.mesh.read import read_mesh
+    from engine.mesh.validate import check_raw
+
+    t0 = time.perf_counter()
+    checked = check_raw(read_mesh(garment.source), garment.units)
+    t1 = time.perf_counter()
+    map_faces(checked.vertices, checked.faces, garment.vertices, garment.faces)
+    t2 = time.perf_counter()
+    return t1 - t0, t2 - t1
 
 
 def remesh_rows(v: np.ndarray, f: np.ndarray) -> int:

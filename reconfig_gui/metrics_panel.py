@@ -114,7 +114,8 @@ def full_mesh_rows(full: Optional[dict], u) -> list:
                 text += (f"; E_rec {_percent(s['E_rec_full'], 2)} on the full mesh, "
                          f"{_percent(s['E_rec_working'], 2)} on the copy")
         else:
-            text = f"measured on the working copy ({s['working_faces']} of {s['file_faces']} faces): the file moved or changed"
+            text = (f"measured on the working copy ({s['working_faces']} of {s['file_faces']} faces): "
+                    "the file moved or changed")
         out.append((f"Full mesh, garment {g}", text, tip))
     return out
 

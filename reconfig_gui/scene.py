@@ -223,8 +223,12 @@ def on_full_mesh(g, vertices: np.ndarray, faces: np.ndarray, rgb: np.ndarray, ke
     back to the file's full mesh when ``g`` was remeshed and its file can be read again:
     (vertices (N, 3), faces (N', 3), rgb (N', 3), keys (N',), face_map (N',) the working
     face of each full face). Otherwise the same arrays and face_map None."""
-    surface = full_surface(g)
-    if surface is None or not surface.available or len(faces) != surface.transfer.n_working:
+    if not getattr(g, "source_faces", 0) or len(faces) != g.n_faces or len(vertices) != len(g.vertices):
+        return vertices, faces, rgb, keys, None
+    # mapped onto the working copy as drawn (the layout's cut slides its seams), so the full
+    # mesh's patch borders follow the smoothed seams the working copy shows
+    surface = full_surface(replace(g, vertices=np.asarray(vertices, dtype=float)))
+    if surface is None or not surface.available:
         return vertices, faces, rgb, keys, None
     t = surface.transfer
     return surface.garment.vertices, surface.garment.faces, t.labels(rgb), t.labels(keys), t.working_face

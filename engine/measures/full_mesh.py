@@ -27,7 +27,9 @@ from ..panels.place import covered_area
 
 
 def reference_surfaces(garment_a: Garment, garment_b: Garment) -> Dict[str, Optional[FullSurface]]:
-    """{"A": ..., "B": ...}: each garment's full surface, None when it is the file's own mesh."""
+    """{"A": ..., "B": ...}: each garment's full surface, None when it is the file's own mesh;
+    pass the garments as their layouts cut them (Design.cut_garment), whose faces the
+    segments' regions are, so the full faces follow the regions' smoothed borders."""
     return {"A": full_surface(garment_a), "B": full_surface(garment_b)}
 
 

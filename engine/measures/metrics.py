@@ -140,7 +140,7 @@ def compute_metrics(design: Design, reconstructions: Optional[Dict[str, Reconstr
     working_ra = {"A": ra, "B": rb}
     # A garment worked on as a remeshed copy is measured against its file's full mesh when
     # it can be read again (engine.measures.full_mesh); elsewhere reference = the garment.
-    surfaces = reference_surfaces(design.garment_a, design.garment_b)
+    surfaces = reference_surfaces(design.cut_garment("A"), design.cut_garment("B"))
     reference = {side: (s.garment if s is not None and s.available else g)
                  for side, s, g in (("A", surfaces["A"], design.garment_a), ("B", surfaces["B"], design.garment_b))}
     recs = dict(reconstructions or {})

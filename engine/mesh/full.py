@@ -26,8 +26,9 @@ from ..errors import GarmentError
 from ..model import Garment
 from .transfer import FaceTransfer, map_faces
 
-CACHE_SIZE = 4
-_cache: "OrderedDict[tuple, tuple]" = OrderedDict()  # key -> (file stamp, FullSurface)
+CACHE_SIZE = 6  # full meshes and mappings each: both garments, their cut and uncut copies
+_meshes: "OrderedDict[tuple, tuple]" = OrderedDict()  # file key -> (file stamp, the full mesh as a Garment)
+_transfers: "OrderedDict[tuple, FullSurface]" = OrderedDict()  # + the working copy's faces and vertices
 _lock = threading.Lock()  # the window's workers and its redraws share the cache
 
 
@@ -60,25 +61,44 @@ def file_digest(path: str | Path) -> str:
 
 def full_surface(garment: Garment) -> Optional[FullSurface]:
     """The full mesh behind ``garment`` (None: the garment is its file's own mesh, nothing
-    to carry back). Never raises for a missing or changed file: the result's message
-    says what happened and what to do."""
+    to carry back), its faces mapped to ``garment``'s as they lie now (the layout's cut of
+    the copy, Design.cut_garment, slides its seam vertices: its mapping follows the smoothed
+    seams). Never raises for a missing or changed file: the result's message says what
+    happened and what to do."""
     if not garment.source_faces:
         return None
-    key = (garment.source, garment.source_digest, garment.source_size, garment.n_faces,
-           hashlib.sha1(np.ascontiguousarray(garment.faces, dtype=np.int64).tobytes()).hexdigest())
+    file_key = (garment.source, garment.source_digest, garment.source_size, garment.source_faces, garment.units)
     stamp = _stamp(garment.source)
     with _lock:
-        kept = _cache.get(key)
-        if kept is not None and kept[0] == stamp:  # the file is as it was read: no need to read it again
-            _cache.move_to_end(key)
-            return kept[1]
-    found = _read(garment)
-    if found.available:  # a failure is not kept: the user may put the file back
-        with _lock:
-            _cache[key] = (stamp, found)
-            while len(_cache) > CACHE_SIZE:
-                _cache.popitem(last=False)
+        kept = _meshes.get(file_key)
+        full = kept[1] if kept is not None and kept[0] == stamp else None  # the file as it was read
+    if full is None:
+        read = _read(garment)
+        if not isinstance(read, Garment):
+            return read  # a failure is not kept: the user may put the file back
+        full = read
+        _keep(_meshes, file_key, (stamp, full))
+    key = (file_key, stamp, _digest_array(garment.faces, np.int64), _digest_array(garment.vertices, np.float64))
+    with _lock:
+        found = _transfers.get(key)
+        if found is not None:
+            _transfers.move_to_end(key)
+            return found
+    found = FullSurface(full, map_faces(full.vertices, full.faces, garment.vertices, garment.faces))
+    _keep(_transfers, key, found)
     return found
+
+
+def _digest_array(a: np.ndarray, dtype) -> str:
+    return hashlib.sha1(np.ascontiguousarray(a, dtype=dtype).tobytes()).hexdigest()
+
+
+def _keep(cache: OrderedDict, key, value) -> None:
+    with _lock:
+        cache[key] = value
+        cache.move_to_end(key)
+        while len(cache) > CACHE_SIZE:
+            cache.popitem(last=False)
 
 
 def _stamp(path: str) -> tuple:
@@ -96,7 +116,8 @@ def _fallback(garment: Garment, why: str) -> FullSurface:
                                    f"instead of the file's {garment.source_faces}.")
 
 
-def _read(garment: Garment) -> FullSurface:
+def _read(garment: Garment):
+    """The full mesh as a Garment, or a FullSurface saying why it cannot be used."""
     from .read import read_mesh
     from .validate import check_raw
 
@@ -114,9 +135,8 @@ def _read(garment: Garment) -> FullSurface:
         return _fallback(garment, f"{path}: the full mesh cannot be read again ({exc})")
     if len(checked.faces) != garment.source_faces:  # an older design without a digest
         return _changed(garment, path)
-    full = Garment(name=garment.name, vertices=checked.vertices, faces=checked.faces, source=str(path),
+    return Garment(name=garment.name, vertices=checked.vertices, faces=checked.faces, source=str(path),
                    units=garment.units, scale=garment.scale)
-    return FullSurface(full, map_faces(full.vertices, full.faces, garment.vertices, garment.faces))
 
 
 def _changed(garment: Garment, path: Path) -> FullSurface:
