@@ -46,7 +46,8 @@ def main() -> int:
     v, f = np.asarray(skirt.vertices), np.asarray(skirt.faces)
     levels = args.levels
     if args.faces:  # a coarser or finer skirt first, so that two subdivisions land near --faces
-        v, f = repair_mesh(v, f, target_faces=max(args.faces // 16, 500), in_child=False)
+        # (the remesh lands about 7% under its target)
+        v, f = repair_mesh(v, f, target_faces=max(round(args.faces / 16 * 1.07), 500), in_child=False)
         levels = 2
     for _ in range(levels):
         v, f = trimesh.remesh.subdivide(v, f)
@@ -64,18 +65,34 @@ def main() -> int:
         d = run_all(ga, gb)
         total = time.perf_counter() - t1
         rep = design_report(d)
+        t_full, t_working = measure_times(d)
     m, t = rep["metrics"], rep["timings_s"]
     fa = m["full_mesh"]["A"]
     print("| file faces | working faces | load + remesh s | full mesh read s | transfer s | layout s | segments s | "
           "distance s | ip s | fit s | design s | load + design s | panels | R_A full / working (A) | "
-          "E_rec full / working (A) | area working / full | offset max mm | D_p |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "E_rec full / working (A) | area working / full | offset max mm | D_p | measures s full / working only |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     print(f"| {len(f)} | {ga.n_faces} | {t_load:.1f} | {t_read:.1f} | {t_map:.2f} | {t['layout']:.1f} | "
           f"{t['segments']:.1f} | {t['distance']:.1f} | {t['ip']:.1f} | {t['fit']:.1f} | {total:.1f} | "
           f"{t_load + total:.1f} | {m['panels']} | {fa['R_A_full']:.3f} / {fa['R_A_working']:.3f} | "
-          f"{fa['E_rec_full']:.4f} / {fa['E_rec_working']:.4f} | {fa['area_ratio']:.4f} | "
-          f"{1000 * fa['offset_max']:.2f} | {m['D_p']:.3f} |")
+          f"{fa['E_rec_full']:.5f} / {fa['E_rec_working']:.5f} | {fa['area_ratio']:.4f} | "
+          f"{1000 * fa['offset_max']:.2f} | {m['D_p']:.3f} | {t_full:.1f} / {t_working:.1f} |")
     return 0
+
+
+def measure_times(design) -> tuple:
+    """(s for the measures with the full mesh, its file already read; s for them on the working
+    copy only, as before the full mesh was carried back): what the full surface adds to Fit."""
+    import dataclasses
+
+    from engine.measures.metrics import compute_metrics
+
+    t0 = time.perf_counter()
+    compute_metrics(design)
+    t1 = time.perf_counter()
+    working = design.with_changes(garment_a=dataclasses.replace(design.garment_a, source_faces=0))
+    compute_metrics(working)
+    return t1 - t0, time.perf_counter() - t1
 
 
 def full_mesh_times(garment) -> tuple:

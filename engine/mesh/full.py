@@ -89,6 +89,19 @@ def full_surface(garment: Garment) -> Optional[FullSurface]:
     return found
 
 
+def remember(garment: Garment, vertices: np.ndarray, faces: np.ndarray) -> None:
+    """Keep the full mesh the loader has just read and checked (vertices (n, 3) metres, faces
+    (m, 3), as :func:`full_surface` would read them again) for ``garment``, its working copy:
+    in the process that loaded it, the file is then not read a second time."""
+    if not garment.source_faces:
+        return
+    file_key = (garment.source, garment.source_digest, garment.source_size, garment.source_faces, garment.units)
+    full = Garment(name=garment.name, vertices=np.asarray(vertices, dtype=np.float64),
+                   faces=np.asarray(faces, dtype=np.int64), source=garment.source, units=garment.units,
+                   scale=garment.scale)
+    _keep(_meshes, file_key, (_stamp(garment.source), full))
+
+
 def _digest_array(a: np.ndarray, dtype) -> str:
     return hashlib.sha1(np.ascontiguousarray(a, dtype=dtype).tobytes()).hexdigest()
 

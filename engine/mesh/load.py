@@ -9,7 +9,7 @@ from typing import Optional
 from ..errors import GarmentError
 from ..model import Garment
 from ..progress import SubProgress, check, no_progress
-from .full import file_digest
+from .full import file_digest, remember
 from .orient import orient_faces
 from .read import read_mesh
 from .repair import repair_mesh
@@ -126,4 +126,6 @@ def load_garment_with_report(
         source_digest=digest,
         source_size=size,
     )
+    if source_faces:
+        remember(garment, checked.vertices, checked.faces)
     return garment, report

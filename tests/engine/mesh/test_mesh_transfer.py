@@ -6,6 +6,7 @@ import pytest
 import trimesh
 
 from engine.mesh import load_garment
+from engine.mesh import full as full_module
 from engine.mesh.full import full_surface
 from engine.mesh.transfer import face_areas, map_faces, surface_distance
 from meshes import tube, write_obj
@@ -45,6 +46,9 @@ def test_every_full_face_takes_the_label_of_the_working_face_under_it(remeshed):
     assert surface.available and surface.message == ""
     full, t = surface.garment, surface.transfer
     assert full.n_faces == t.n_full == 12288 and t.n_working == g.n_faces
+    # the mesh the loader kept is the one a later session reads again from the file
+    again = full_module._read(g)
+    assert np.array_equal(again.vertices, full.vertices) and np.array_equal(again.faces, full.faces)
     # the working face chosen is the nearest to the full face's centroid (brute force over all faces)
     centroids = full.vertices[full.faces].mean(axis=1)
     rng = np.random.default_rng(0)
