@@ -137,7 +137,7 @@ def compute_metrics(design: Design, reconstructions: Optional[Dict[str, Reconstr
         return out
     ra = reusable_area_ratio(design.cut_garment("A"), sa, design.panels, "A")
     rb = reusable_area_ratio(design.cut_garment("B"), sb, design.panels, "B")
-    working_ra = {"A": ra, "B": rb}
+    r_a = {"A": ra, "B": rb}  # the working copy's, then the full mesh's where it is read
     # A garment worked on as a remeshed copy is measured against its file's full mesh when
     # it can be read again (engine.measures.full_mesh); elsewhere reference = the garment.
     surfaces = reference_surfaces(design.cut_garment("A"), design.cut_garment("B"))
@@ -160,10 +160,10 @@ def compute_metrics(design: Design, reconstructions: Optional[Dict[str, Reconstr
         surface = surfaces[side]
         summaries[side] = full_mesh_summary(
             side, garment, surface, segs, design.panels,
-            errors[side] if reference[side] is not garment else None, working_errors[side], working_ra[side])
+            errors[side] if reference[side] is not garment else None, working_errors[side], r_a[side])
         if summaries[side].get("R_A_full") is not None:
-            working_ra[side] = summaries[side]["R_A_full"]
-    ra, rb = working_ra["A"], working_ra["B"]
+            r_a[side] = summaries[side]["R_A_full"]
+    ra, rb = r_a["A"], r_a["B"]
     out.update(R_A=0.5 * (ra + rb), R_A_a=ra, R_A_b=rb, full_mesh=summaries)
     if worn:
         worn_recs = dict(worn_reconstructions or {})
