@@ -86,3 +86,28 @@ def test_the_measures_panel_says_which_surface_was_measured():
     assert rows["Full mesh, garment B"][0] == "measured on the working copy (19900 of 90000 faces): " \
                                               "the file moved or changed"
     assert "full_mesh" not in rows
+
+
+def test_opening_a_large_garment_file_shows_its_full_mesh(make_window, tmp_path, qtbot, monkeypatch):
+    import functools
+
+    from engine.mesh import load_garment
+    from meshes import tube
+    from reconfig_gui import garment_io
+
+    from engine.mesh import repair
+
+    # a working resolution of 1500 faces for this test (the application's is 20,000), the
+    # remesh in a child process as every load above the working resolution runs it (pymeshlab
+    # run in the window's worker thread corrupts the heap: the process aborts at exit)
+    monkeypatch.setattr(garment_io, "_engine_load_garment", functools.partial(load_garment, working_faces=1500))
+    monkeypatch.setattr(repair, "CHILD_WORK_FACES", 0)
+    v, f = tube(0.16, 0.30, 0.55, 12, 32, y0=0.45)
+    v, f = trimesh.remesh.subdivide(v, f)
+    path = write_obj(tmp_path / "cad_skirt.obj", v, f)  # 3072 faces
+    w = make_window({"A": str(path)})
+    g = w.garments["A"]
+    assert g.source_faces == 3072 and g.n_faces < 1500
+    view = w.views["A"]
+    assert view.shown_faces() == 3072
+    assert f"3072 faces, the method's {g.n_faces}-face working copy carried back" in view.title()
