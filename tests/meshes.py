@@ -132,6 +132,18 @@ def square_sheet(n: int = 6, size: float = 0.5, offset=(0.0, 0.0, 0.0)):
 
 
 # ------------------------------------------------------------------ files
+def grid_tube(around: int, along: int, radius: float = 0.15, height: float = 0.6):
+    """An open cylinder: vertices (around * along, 3), faces (2 * around * (along - 1), 3)."""
+    t = np.linspace(0.0, 2.0 * np.pi, around, endpoint=False)
+    T, Y = np.meshgrid(t, np.linspace(0.0, height, along))
+    v = np.stack([radius * np.cos(T).ravel(), Y.ravel(), radius * np.sin(T).ravel()], axis=1)
+    j, i = np.meshgrid(np.arange(along - 1), np.arange(around), indexing="ij")
+    a, b = j * around + i, j * around + (i + 1) % around
+    f = np.concatenate([np.stack([a, b, b + around], -1).reshape(-1, 3),
+                        np.stack([a, b + around, a + around], -1).reshape(-1, 3)])
+    return v, f
+
+
 def write_obj(path, vertices, faces, digits: Optional[int] = None) -> Path:
     """An OBJ file of ``vertices`` (rows of any length: bad inputs too) and ``faces``
     (0-based, any length). Coordinates exactly (``repr``), or with ``digits`` decimals."""

@@ -94,7 +94,7 @@ def test_opening_a_cad_size_garment_shows_the_remesh_time_and_cancel_stops_it(wi
     import multiprocessing
     import time
 
-    from test_mesh_remesh_progress import tube, write_obj
+    from meshes import grid_tube as tube, write_obj
 
     w = window
     before = w.garments["A"]

@@ -8,33 +8,13 @@ import signal
 import threading
 import time
 
-import numpy as np
 import pytest
 
 import engine.parallel
 from engine.errors import Cancelled, GarmentError
 from engine.mesh import load_garment_with_report, repair
 from engine.mesh.repair import repair_mesh
-
-
-def tube(around: int, along: int, radius: float = 0.15, height: float = 0.6):
-    """An open cylinder: vertices (around * along, 3), faces (2 * around * (along - 1), 3)."""
-    t = np.linspace(0.0, 2.0 * np.pi, around, endpoint=False)
-    T, Y = np.meshgrid(t, np.linspace(0.0, height, along))
-    v = np.stack([radius * np.cos(T).ravel(), Y.ravel(), radius * np.sin(T).ravel()], axis=1)
-    j, i = np.meshgrid(np.arange(along - 1), np.arange(around), indexing="ij")
-    a, b = j * around + i, j * around + (i + 1) % around
-    f = np.concatenate([np.stack([a, b, b + around], -1).reshape(-1, 3),
-                        np.stack([a, b + around, a + around], -1).reshape(-1, 3)])
-    return v, f
-
-
-def write_obj(path, vertices, faces):
-    """An OBJ file of (n, 3) vertices and (m, 3) zero-based faces, exactly as given."""
-    lines = ["v " + " ".join(repr(float(c)) for c in row) for row in np.asarray(vertices, dtype=float)]
-    lines += ["f " + " ".join(str(i + 1) for i in f) for f in faces]
-    path.write_text("\n".join(lines) + "\n")
-    return path
+from meshes import grid_tube as tube, write_obj
 
 
 def is_tick(message: str) -> bool:
