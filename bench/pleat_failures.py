@@ -1,7 +1,9 @@
-"""Why a pleated skirt's patch groups fail the candidate limits (issue 16, "Pleats").
+"""Why a pleated or gathered skirt's patch groups fail the candidate limits (issue 16,
+"Pleats, folds and gathers").
 
 Usage: .venv/bin/python bench/pleat_failures.py [--patches 30] [--iterations 30] [meshes...]
-(default: the bundled pleated_skirt.obj and, as the control, straight_skirt.obj).
+(default: the bundled pleated_skirt.obj, gathered_skirt.obj and, as the control,
+straight_skirt.obj).
 
 Per garment: the share of faces on sharp folds (an edge with a dihedral angle over
 segments.SHARP_FOLD_DEG) and how many sharp edges the patch layout leaves inside patches
@@ -94,7 +96,7 @@ def analyse(garment, face_patch, groups, settings: Settings, sharp: np.ndarray, 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("meshes", nargs="*",
-                    default=[str(SAMPLES / "pleated_skirt.obj"), str(SAMPLES / "straight_skirt.obj")])
+                    default=[str(SAMPLES / f"{k}_skirt.obj") for k in ("pleated", "gathered", "straight")])
     ap.add_argument("--patches", type=int, default=30)
     ap.add_argument("--iterations", type=int, default=30, help="ARAP iterations (the engine's: 30)")
     args = ap.parse_args()

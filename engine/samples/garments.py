@@ -9,10 +9,14 @@ from ..errors import SettingsError
 from ..model import Garment
 from .body import BodyMeasurements
 from .bottoms import bottoms
-from .skirts import pleated_skirt, skirt
+from .skirts import gathered_skirt, pleated_skirt, skirt
 from .spec import GarmentSpec
 from .surface import garment_surface
 from .tops import top
+
+
+# Style values that are ratios, not lengths: kept as they are on a taller or shorter body.
+RATIOS = frozenset({"flare", "fullness"})
 
 
 @dataclass(frozen=True)
@@ -41,6 +45,10 @@ GARMENT_TYPES: Dict[str, GarmentType] = {
     "long_skirt": GarmentType(skirt, 2, {"length": 0.92, "flare": 0.6}, "ankle-length A-line skirt"),
     "pleated_skirt": GarmentType(
         pleated_skirt, 2, {"length": 0.6, "flare": 0.1, "pleat_depth": 0.05}, "knee-length skirt with deep knife pleats"
+    ),
+    "gathered_skirt": GarmentType(
+        gathered_skirt, 2, {"length": 0.6, "flare": 0.15, "fullness": 2.0},
+        "knee-length skirt gathered onto a waistband in soft folds",
     ),
     "crop_top": GarmentType(
         _top(0.03, 0.12, 0.05, False), 4, {"length": 0.34, "flare": 0.05}, "sleeveless top ending above the waist"
@@ -86,7 +94,7 @@ def make_garment(kind: str, body: BodyMeasurements | None = None, target_faces: 
     body = body or BodyMeasurements()
     # Default lengths are for a 1.70 m body: scale them with the stature (flare is a ratio).
     scale = body.height / 1.70
-    defaults = {k: (v if k == "flare" else round(v * scale, 4)) for k, v in gt.defaults.items()}
+    defaults = {k: (v if k in RATIOS else round(v * scale, 4)) for k, v in gt.defaults.items()}
     values = {**defaults, **{k: v for k, v in style.items() if v is not None}}
     spec = gt.build(body, kind, **values)
     v, f = garment_surface(spec.field, spec.lo, spec.hi, spec.cuts, target_faces)

@@ -25,7 +25,7 @@ def _make(args: argparse.Namespace) -> int:
     )
     check_output_file(args.output, "the OBJ file", make_folders=False)
     style = {"length": args.length, "flare": args.flare, "sleeve_length": args.sleeve_length,
-             "pleat_depth": args.pleat_depth}
+             "pleat_depth": args.pleat_depth, "fullness": args.fullness}
     g = make_garment(args.type, body, target_faces=args.faces, **style)
     write_obj(g, args.output)
     print(f"{args.output}: {args.type}, {len(g.vertices)} vertices, {g.n_faces} faces, {g.area():.3f} m^2")
@@ -48,5 +48,7 @@ def register(subparsers) -> None:
     mp.add_argument("--sleeve-length", dest="sleeve_length", type=float, help="sleeve length from the shoulder, metres")
     mp.add_argument("--pleat-depth", dest="pleat_depth", type=float,
                     help="pleated_skirt: how far each fold stands out, metres (0 to 0.12)")
+    mp.add_argument("--fullness", type=float,
+                    help="gathered_skirt: width of the fabric gathered onto the band over the band's girth (1 to 3)")
     mp.add_argument("--faces", type=int, default=5000, help="target triangle count, 2500-9000 (default 5000)")
     mp.set_defaults(func=_make)

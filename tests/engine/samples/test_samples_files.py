@@ -20,6 +20,7 @@ AREA = {
     "skirt": (0.15, 0.4),
     "straight_skirt": (0.4, 1.2),
     "long_skirt": (0.7, 1.6),
+    "gathered_skirt": (0.6, 1.1),
     "crop_top": (0.15, 0.4),
     "short_sleeve_shirt": (0.5, 1.1),
     "vest": (0.3, 0.7),

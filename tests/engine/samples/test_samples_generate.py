@@ -132,3 +132,49 @@ def test_pleated_skirt_folds_back_on_itself_and_its_depth_is_a_setting(samples_d
     assert pleated.area() > 1.5 * flat.area()
     with pytest.raises(SettingsError, match="pleat_depth"):
         make_garment("pleated_skirt", pleat_depth=0.5)
+
+
+def _fold_spectrum(garment, below_waist: float) -> tuple[np.ndarray, float]:
+    """The horizontal section ``below_waist`` metres under the garment's top: the
+    amplitudes (metres) of its radius's harmonics around the axis (the angle taken on
+    the section's ellipse, width/depth 1.3, so folds evenly spaced on it show as one
+    harmonic), and the section's length (metres)."""
+    import trimesh
+
+    mesh = trimesh.Trimesh(garment.vertices, garment.faces, process=False)
+    y = garment.vertices[:, 1].max() - below_waist
+    outline = max(mesh.section(plane_origin=[0, y, 0], plane_normal=[0, 1, 0]).discrete, key=len)
+    x, z = outline[:, 0] / 1.3, outline[:, 2]
+    angle, order = np.arctan2(z, x), np.argsort(np.arctan2(z, x))
+    t = np.linspace(-np.pi, np.pi, 1024, endpoint=False)
+    radius = np.interp(t, angle[order], np.hypot(x, z)[order], period=2 * np.pi)
+    return 2 * np.abs(np.fft.rfft(radius)) / len(t), float(np.linalg.norm(np.diff(outline, axis=0), axis=1).sum())
+
+
+def test_gathered_skirt_takes_up_its_fabric_in_soft_folds_that_open_out(samples_dir):
+    from engine.samples.skirts import GATHER_COUNT, gather_depth
+
+    gathered = read_obj(samples_dir / "gathered_skirt.obj")
+    plain = make_garment("gathered_skirt", target_faces=3000, fullness=1.0)
+    for below in (0.15, 0.3, 0.5):  # from under the band to near the hem
+        spectrum, length = _fold_spectrum(gathered, below)
+        # GATHER_COUNT folds, evenly spaced: their harmonic stands above every other fold-sized one
+        assert 6 + int(np.argmax(spectrum[6:40])) == GATHER_COUNT
+        assert spectrum[GATHER_COUNT] > 0.005
+        plain_spectrum, plain_length = _fold_spectrum(plain, below)
+        assert plain_spectrum[GATHER_COUNT] < 0.001  # fullness 1: no fabric to gather, no folds
+        assert length > 1.15 * plain_length  # the folds hold the extra fabric
+    # deep and close under the band, opening out as the skirt widens: depth / width falls
+    assert gather_depth(np.array([2.0]))[0] > gather_depth(np.array([1.3]))[0] > 0.0 == gather_depth(np.array([0.9]))[0]
+    with pytest.raises(SettingsError, match="fullness"):
+        make_garment("gathered_skirt", fullness=5.0)
+
+
+def test_gathered_skirt_fullness_through_the_command_line(tmp_path, capsys):
+    out = tmp_path / "gathers.obj"
+    assert main(["samples", "make", "gathered_skirt", "-o", str(out), "--fullness", "1.6", "--faces", "3000"]) == 0
+    assert "gathered_skirt" in capsys.readouterr().out
+    g = read_obj(out)
+    assert n_components(g.faces) == 1 and boundary_loops(g.faces) == 2 and directed_edges_unique(g.faces)
+    # waist to hem: the default length on the 1.70 m body
+    assert g.vertices[:, 1].max() - g.vertices[:, 1].min() == pytest.approx(0.6, abs=0.01)

@@ -165,3 +165,24 @@ def test_the_pleated_sample_gets_multi_patch_candidates(samples_dir):
         kept[allowance] = sum(1 for s in res.segments if len(s.patches) > 1)
     room = 40 - layout.n_patches  # 27 (13 patches): 0 under the worst-face rule, 13 now
     assert kept[0.0] <= 1 and kept[settings.fold_allowance] >= 0.4 * room
+
+
+def test_the_gathered_sample_gets_multi_patch_candidates(samples_dir):
+    # Soft folds, not pressed creases: at 5k faces about a tenth of the faces still sit on
+    # an edge over SHARP_FOLD_DEG, and the groups that fail, fail on compression under the
+    # band, where the gathering itself squeezes the fabric (bench/RESULTS.md "Gathers").
+    from engine.layout import compute_layout
+    from engine.mesh import load_garment
+    from engine.segments.candidates import enumerate_segments
+
+    g = load_garment(samples_dir / "gathered_skirt.obj")
+    settings = Settings(segment_max=3, candidate_cap=40)
+    layout = compute_layout(g, 12, settings)
+    if layout.vertices is not None:  # the cut the engine flattens
+        g = dataclasses.replace(g, vertices=np.asarray(layout.vertices, dtype=float))
+    res = enumerate_segments(g, layout, settings, parallel=False)
+    multi = [s for s in res.segments if len(s.patches) > 1]
+    room = 40 - layout.n_patches  # 27 (13 patches): 2 under the worst-face rule, 27 with the allowance
+    assert len(multi) >= 0.5 * room
+    assert res.stats["dropped_overlap"] == 0 and res.stats["shortfall"] is None
+    assert {len(s.patches) for s in multi} == {2, 3}
