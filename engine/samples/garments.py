@@ -12,7 +12,6 @@ from .bottoms import bottoms
 from .skirts import gathered_skirt, pleated_skirt, skirt
 from .spec import GarmentSpec
 from .surface import garment_surface
-from .tiers import tiered_skirt
 from .tops import top
 
 
@@ -50,10 +49,6 @@ GARMENT_TYPES: Dict[str, GarmentType] = {
     "gathered_skirt": GarmentType(
         gathered_skirt, 2, {"length": 0.6, "flare": 0.15, "fullness": 2.0},
         "knee-length skirt gathered onto a waistband in soft folds",
-    ),
-    "tiered_skirt": GarmentType(
-        tiered_skirt, 2, {"length": 0.62, "fullness": 1.25},
-        "knee-length skirt of gathered tiers, each hanging over the next in a tuck",
     ),
     "crop_top": GarmentType(
         _top(0.03, 0.12, 0.05, False), 4, {"length": 0.34, "flare": 0.05}, "sleeveless top ending above the waist"

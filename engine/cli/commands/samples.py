@@ -49,7 +49,6 @@ def register(subparsers) -> None:
     mp.add_argument("--pleat-depth", dest="pleat_depth", type=float,
                     help="pleated_skirt: how far each fold stands out, metres (0 to 0.12)")
     mp.add_argument("--fullness", type=float,
-                    help="gathered_skirt, tiered_skirt: width of the fabric gathered over the girth it is sewn to "
-                         "(1 to 3)")
+                    help="gathered_skirt: width of the fabric gathered onto the band over the band's girth (1 to 3)")
     mp.add_argument("--faces", type=int, default=5000, help="target triangle count, 2500-9000 (default 5000)")
     mp.set_defaults(func=_make)

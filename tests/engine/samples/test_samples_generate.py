@@ -12,14 +12,7 @@ from engine.errors import SettingsError
 from engine.samples import BodyMeasurements, GARMENT_TYPES, garment_types, make_garment, read_obj
 from engine.samples.body import ellipse_axes
 from repo import ROOT
-from samples_checks import (
-    boundary_loops,
-    directed_edges_unique,
-    edge_face_counts,
-    min_angles_deg,
-    n_components,
-    vertex_manifold,
-)
+from samples_checks import boundary_loops, directed_edges_unique, min_angles_deg, n_components
 
 def _script():
     spec = importlib.util.spec_from_file_location("make_samples", ROOT / "scripts" / "make_samples.py")
@@ -185,32 +178,3 @@ def test_gathered_skirt_fullness_through_the_command_line(tmp_path, capsys):
     assert n_components(g.faces) == 1 and boundary_loops(g.faces) == 2 and directed_edges_unique(g.faces)
     # waist to hem: the default length on the 1.70 m body
     assert g.vertices[:, 1].max() - g.vertices[:, 1].min() == pytest.approx(0.6, abs=0.01)
-
-
-def _layers(garment, below_waist: float) -> int:
-    """How many closed outlines the horizontal section ``below_waist`` metres under the
-    garment's top has: the layers of fabric a ray from the axis crosses there."""
-    import trimesh
-
-    mesh = trimesh.Trimesh(garment.vertices, garment.faces, process=False)
-    y = garment.vertices[:, 1].max() - below_waist
-    return len(mesh.section(plane_origin=[0, y, 0], plane_normal=[0, 1, 0]).discrete)
-
-
-def test_tiered_skirt_is_one_piece_that_folds_back_under_each_tier(samples_dir):
-    from engine.samples.skirts import WAISTBAND
-    from engine.samples.tiers import TIER_COUNT, TIER_OVERLAP
-
-    g = read_obj(samples_dir / "tiered_skirt.obj")
-    assert 2000 <= g.n_faces <= 10000 and n_components(g.faces) == 1
-    assert edge_face_counts(g.faces)[1].max() == 2 and vertex_manifold(g.faces)
-    assert directed_edges_unique(g.faces) and boundary_loops(g.faces) == 2
-    assert (min_angles_deg(g.vertices, g.faces) > 20).mean() >= 0.97  # the tucks' tight turns
-    assert 0.9 <= g.area() <= 1.6
-    tier = (GARMENT_TYPES["tiered_skirt"].defaults["length"] - WAISTBAND) / TIER_COUNT
-    for i in range(1, TIER_COUNT):
-        hem = WAISTBAND + i * tier  # below the waist
-        assert _layers(g, hem - TIER_OVERLAP / 2) == 3  # the tier, its tuck turned back, the next tier
-        assert _layers(g, hem + tier / 2) == 1
-    with pytest.raises(SettingsError, match="fullness"):
-        make_garment("tiered_skirt", fullness=4.0)
