@@ -123,10 +123,11 @@ def gather_depth(fullness: np.ndarray) -> np.ndarray:
 class GatheredTube:
     """A tube whose fabric is wider than its girth, taken up by GATHER_COUNT soft folds:
     its radius waves in and out around the tube by ``depth(y)`` metres (peak to trough).
-    Where a fold is deeper than it is wide it leans over its neighbour (its phase shifts
-    with the distance from its trough), so the surface folds back on itself, as deep
-    gathers fall; shallow folds stand upright. Field in metres near the surface,
-    negative inside."""
+    A fold leans over its neighbour in proportion to its depth over its width (its phase
+    shifts with the distance from its trough; ``lean(y)`` fold widths at the crest), as
+    deep gathers fall: past a lean of 1/pi the surface folds back on itself (at the
+    defaults, only the deepest folds, just under the band); shallow folds stand upright.
+    Field in metres near the surface, negative inside."""
 
     def __init__(self, tube, depth, lean):
         self.tube, self.depth, self.lean = tube, depth, lean
