@@ -178,3 +178,25 @@ def test_gathered_skirt_fullness_through_the_command_line(tmp_path, capsys):
     assert n_components(g.faces) == 1 and boundary_loops(g.faces) == 2 and directed_edges_unique(g.faces)
     # waist to hem: the default length on the 1.70 m body
     assert g.vertices[:, 1].max() - g.vertices[:, 1].min() == pytest.approx(0.6, abs=0.01)
+
+
+def test_lengths_scale_with_the_stature_and_ratios_do_not(monkeypatch):
+    import dataclasses
+
+    from engine.samples import garments
+
+    seen = {}
+
+    class Built(Exception):
+        pass
+
+    def build(body, kind, **values):
+        seen.update(values)
+        raise Built
+
+    gt = dataclasses.replace(garments.GARMENT_TYPES["gathered_skirt"], build=build)
+    monkeypatch.setitem(garments.GARMENT_TYPES, "gathered_skirt", gt)
+    with pytest.raises(Built):
+        make_garment("gathered_skirt", BodyMeasurements(height=1.36, waist=0.6, hip=0.8))
+    # a body 0.8 times as tall: the length scaled, the flare and the fullness (ratios) kept
+    assert seen == {"length": pytest.approx(0.48), "flare": 0.15, "fullness": 2.0}
