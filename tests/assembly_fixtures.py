@@ -44,3 +44,14 @@ def _sheet_switching():
     """B has the left panel face down and the right one upside down: in B the cut is
     sewn along the panels' other long edges."""
     return _planned(_design())
+
+
+def _sheet_slid(left: float, right: float):
+    """The sheet sewn into B along the same cut as A, but with the left and right panels
+    sitting ``left`` and ``right`` metres higher on their regions in B: B's seam runs on
+    the same edges of the panels, slid along them."""
+    d = _design()
+    for p, dy in zip(d.panels, (left, right)):
+        tx, ty = p.placement_a.translation
+        p.placement_b = Placement(False, 0.0, (tx, ty + dy))
+    return _planned(d)

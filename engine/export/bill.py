@@ -75,7 +75,9 @@ def connector_rows(design: Design, plan: ReconfigurationPlan) -> List[str]:
 def summary(plan: ReconfigurationPlan) -> str:
     m = plan.classes.seams.values()
     perm = sum(1 for c in m if c.kind == "permanent" and c.garment == "A")
-    return (f"{perm} seam(s) sewn once for both garments; {len(plan.connectors)} connectors; "
+    part = sum(1 for c in m if c.kind == "partial" and c.garment == "A")
+    partly = f" and {part} in part" if part else ""
+    return (f"{perm} seam(s){partly} sewn once for both garments; {len(plan.connectors)} connectors; "
             f"{len(plan.a_to_b)} steps from A to B, {len(plan.b_to_a)} back")
 
 

@@ -161,8 +161,9 @@ def _cover(c: Canvas, design: Design, plan: ReconfigurationPlan, title: str) -> 
     y = draw_buy_list(c, plan, M + 4, W - M, y)
     y = draw_heading(c, "Sewn once, worn in both garments (never opened)", M, y)
     c.setFont("Helvetica", 9)
-    perm = [f"{cl.label} (= {cl.partner})" for (g, _), cl in plan.classes.seams.items()
-            if g == "A" and cl.kind == "permanent"]
+    perm = [f"{cl.label} (= {cl.partner})" if cl.kind == "permanent" else
+            f"{cl.label} (= {cl.partner}, {cl.permanent_length * 100:.0f} of {cl.length * 100:.0f} cm)"
+            for (g, _), cl in plan.classes.seams.items() if g == "A" and cl.kind in ("permanent", "partial")]
     for line in simpleSplit(", ".join(perm) or "none: every seam switches", "Helvetica", 9, (W - 2 * M) * MM_PT):
         c.drawString((M + 4) * MM_PT, y * MM_PT, line)
         y -= 5

@@ -67,9 +67,11 @@ class ConnectorHalf:
 
 @dataclass
 class Connector:
-    """The connector of one switching seam: type, length sewn on (metres, equal on both
-    sides), the stock bought (a zipper's length, tape by ``tape_step``, or 0), the count
-    (snaps or hooks per side; 1 for a zipper) and its two halves."""
+    """The connector of one switching seam piece (``seam``: the piece's label, the seam's
+    own when it is the whole seam, "<label>.<k>" for a piece of a partly permanent one;
+    ``of_seam``: the seam's label): type, length sewn on (metres, equal on both sides),
+    the stock bought (a zipper's length, tape by ``tape_step``, or 0), the count (snaps or
+    hooks per side; 1 for a zipper) and its two halves."""
 
     garment: str
     seam: str
@@ -80,6 +82,7 @@ class Connector:
     halves: Tuple[ConnectorHalf, ConnectorHalf]
     panels: Tuple[int, int] = (0, 0)
     note: str = ""
+    of_seam: str = ""
 
 
 def choose(length: float, bent: float, table: ConnectorTable = DEFAULT_TABLE) -> Tuple[str, float, int]:
@@ -114,8 +117,10 @@ def offsets(kind: str, length: float, count: int, table: ConnectorTable = DEFAUL
 PARTS = {ZIPPER: ("pin", "box"), SNAP_TAPE: ("stud", "socket"), SNAPS: ("stud", "socket"), HOOK: ("hook", "eye")}
 
 
-def seam_connector(design: Design, seam: SewnSeam, table: ConnectorTable = DEFAULT_TABLE) -> Connector:
-    """The connector of one switching seam, with both halves placed."""
+def seam_connector(design: Design, seam: SewnSeam, table: ConnectorTable = DEFAULT_TABLE,
+                   of_seam: str = "") -> Connector:
+    """The connector of one switching seam (or piece of one, as a seam of its own:
+    classify.part_of), with both halves placed."""
     plan = design.assembly[seam.garment]
     panels = {p.id: p for p in design.panels}
     length = min(seam.length_first, seam.length_second)
@@ -134,16 +139,18 @@ def seam_connector(design: Design, seam: SewnSeam, table: ConnectorTable = DEFAU
     note = (f"ease the longer side's extra {(longer - length) * 100:.1f} cm in past the end"
             if longer - length > 0.005 else "")
     return Connector(seam.garment, seam.label, kind, length, stock, count if kind != ZIPPER else 1,
-                     (halves[0], halves[1]), (seam.first.panel, seam.second.panel), note)
+                     (halves[0], halves[1]), (seam.first.panel, seam.second.panel), note, of_seam or seam.label)
 
 
 def place_connectors(design: Design, classes: Classification, table: ConnectorTable = DEFAULT_TABLE) -> List[Connector]:
-    """A connector on every switching seam of both garments, in garment and label order."""
+    """A connector on every switching piece of every seam of both garments, in garment,
+    seam and piece order."""
     out = []
     for g in ("A", "B"):
         for seam in design.assembly[g].seams:
-            if classes.seams[(g, seam.label)].kind == SWITCHING:
-                out.append(seam_connector(design, seam, table))
+            for pc in classes.seams[(g, seam.label)].pieces:
+                if pc.kind == SWITCHING:
+                    out.append(seam_connector(design, pc.seam, table, of_seam=seam.label))
     return out
 
 

@@ -1,7 +1,9 @@
 """report.json's metrics.reconfiguration: how easy the design is to change form.
 
-- permanent_share: length of the permanent seams over the length of all seams of both
-  garments (a permanent seam is counted in both, as it is worn in both);
+- permanent_share: length of the permanent seams and permanent parts of seams over the
+  length of all seams of both garments (a permanent seam is counted in both, as it is
+  worn in both);
+- permanent_seams / partial_seams: seams of A sewn once all along / over part of them;
 - connectors: per type, how many, total length sewn on (m), pieces per side (snaps,
   hooks; 1 per zipper) and what to buy;
 - connector_count / connector_length: over all types;
@@ -17,7 +19,7 @@ from __future__ import annotations
 from typing import Any, Dict
 
 from ...model import Design
-from .classify import KINDS, PERMANENT
+from .classify import KINDS, PARTIAL, PERMANENT
 from .plan import ReconfigurationPlan, reconfiguration_plan
 
 
@@ -31,10 +33,11 @@ def neighbours_kept(design: Design) -> float:
 def plan_measures(plan: ReconfigurationPlan) -> Dict[str, Any]:
     seams = plan.classes.seams.values()
     total = sum(c.length for c in seams)
-    permanent = sum(c.length for c in seams if c.kind == PERMANENT)
+    permanent = sum(c.permanent_length for c in seams)
     return {
         "permanent_share": float(permanent / total) if total > 0 else 1.0,
         "permanent_seams": sum(1 for c in seams if c.kind == PERMANENT and c.garment == "A"),
+        "partial_seams": sum(1 for c in seams if c.kind == PARTIAL and c.garment == "A"),
         "switching_seams": {g: sum(1 for c in seams if c.garment == g and c.kind != PERMANENT) for g in ("A", "B")},
         "connectors": plan.bill,
         "connector_count": len(plan.connectors),

@@ -48,17 +48,18 @@ def half_on_garment(design: Design, conn: Connector, k: int) -> Optional[np.ndar
 
 
 def seam_paths(design: Design, garment: str, classes: Classification, n: int = 30) -> List[Tuple[str, str, np.ndarray]]:
-    """[(label, "permanent" or "connector", (n, 3) points)] for every seam of the garment
-    (its first side, put back on the garment); [] without the garment's regions."""
+    """[(label, "permanent" or "connector", (n, 3) points)] for every seam piece of the
+    garment (its first side, put back on the garment; a partly permanent seam gives its
+    permanent part and its connector pieces); [] without the garment's regions."""
     out = []
     for seam in design.assembly[garment].seams:
-        st: SeamStretch = seam.first
-        pts = line_points(design, design.assembly[garment], _panel(design, st.panel))
-        per = float(arc_lengths(pts)[-1])
-        xy = points_at(pts, st.start + np.linspace(0.0, stretch_length(st, per), n))
-        p3 = to_garment_of(design, garment, st.panel, xy)
-        if p3 is None:
-            return []
-        kind = PERMANENT if classes.seams[(garment, seam.label)].kind == PERMANENT else CONNECTOR
-        out.append((seam.label, kind, p3))
+        for pc in classes.seams[(garment, seam.label)].pieces:
+            st: SeamStretch = pc.seam.first
+            pts = line_points(design, design.assembly[garment], _panel(design, st.panel))
+            per = float(arc_lengths(pts)[-1])
+            xy = points_at(pts, st.start + np.linspace(0.0, stretch_length(st, per), n))
+            p3 = to_garment_of(design, garment, st.panel, xy)
+            if p3 is None:
+                return []
+            out.append((pc.label, PERMANENT if pc.kind == PERMANENT else CONNECTOR, p3))
     return out

@@ -2,10 +2,11 @@
 being taken apart, then close every connector of the garment being put together.
 Permanent seams stay sewn throughout.
 
-The seam set a garment has closed is its own seams plus, for each permanent one, the
-other garment's label for that same sewing (it is one seam, sewn once): replaying the
-steps on the first garment's closed set must give the second's exactly
-(:func:`replay`)."""
+The seam set a garment has closed is its own seams and their pieces (a partly permanent
+seam: its permanent part under the seam's label, the rest "<label>.1", "<label>.2") plus,
+for each permanent part, the other garment's label for that same sewing (it is one seam,
+sewn once): replaying the steps on the first garment's closed set must give the second's
+exactly (:func:`replay`)."""
 
 from __future__ import annotations
 
@@ -32,9 +33,10 @@ class Step:
 
 
 def closed_set(classes: Classification, garment: str) -> Set[str]:
-    """Every seam label (of either garment) that is closed when ``garment`` is worn."""
+    """Every seam and piece label (of either garment) that is closed when ``garment`` is worn."""
     own = {label for (g, label) in classes.seams if g == garment}
-    return own | {c.partner for (g, _), c in classes.seams.items() if g == garment and c.kind == PERMANENT}
+    pieces = classes.pieces(garment)
+    return own | {pc.label for pc in pieces} | {pc.partner for pc in pieces if pc.kind == PERMANENT}
 
 
 def steps(connectors: List[Connector], source: str, target: str) -> List[Step]:

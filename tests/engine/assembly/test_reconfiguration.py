@@ -18,11 +18,12 @@ from engine.assembly.reconfiguration.plan import reconfiguration_plan
 from engine.assembly.reconfiguration.steps import CLOSE, OPEN, closed_set, replay
 from engine.geometry.polyline import arc_lengths
 from engine.assembly.sewing.meet import to_garment
-from assembly_fixtures import H, W, _design, _sheet_same_in_both, _sheet_switching
+from assembly_fixtures import H, W, _design, _sheet_same_in_both, _sheet_slid, _sheet_switching
 from export_fixtures import make_design
 
 
-CASES = {"same": _sheet_same_in_both, "switching": _sheet_switching, "seven panels": make_design}
+CASES = {"same": _sheet_same_in_both, "switching": _sheet_switching, "seven panels": make_design,
+         "slid": lambda: _sheet_slid(0.2, 0.2)}
 
 
 def test_the_same_seam_in_both_garments_is_permanent_and_needs_nothing():
@@ -47,6 +48,7 @@ def test_a_seam_moved_to_other_edges_switches_and_leaves_finished_edges():
     d = _sheet_switching()
     plan = reconfiguration_plan(d)
     assert {k: c.kind for k, c in plan.classes.seams.items()} == {("A", "A1"): SWITCHING, ("B", "B1"): SWITCHING}
+    assert [(c.seam, c.of_seam) for c in plan.connectors] == [("A1", "A1"), ("B1", "B1")]
     # a straight 60 cm seam in each garment: one 60 cm separating zipper each
     assert [(c.garment, c.seam, c.type, c.stock) for c in plan.connectors] == [
         ("A", "A1", ZIPPER, 0.60), ("B", "B1", ZIPPER, 0.60)]
@@ -81,9 +83,10 @@ def test_every_seam_and_every_bit_of_every_outline_is_classified(case):
         mine = [b for b in plan.classes.boundary if b.panel == p.id]
         assert all(b.kind in (PERMANENT, SWITCHING, FINISHED, HEM) for b in mine)
         assert sum(b.length for b in mine) == pytest.approx(arc_lengths(np.asarray(p.corners))[-1])
-    # a switching seam has a connector, a permanent one has none
+    # a switching seam (or switching piece of one) has a connector, a permanent one has none
     with_conn = {(c.garment, c.seam) for c in plan.connectors}
-    assert with_conn == {k for k, c in plan.classes.seams.items() if c.kind == SWITCHING}
+    assert with_conn == {(g, pc.label) for g in ("A", "B") for pc in plan.classes.pieces(g) if pc.kind == SWITCHING}
+    assert {(g, c.label) for (g, _), c in plan.classes.seams.items() if c.kind == SWITCHING} <= with_conn
 
 
 @pytest.mark.parametrize("case", sorted(CASES))
@@ -92,7 +95,8 @@ def test_connector_halves_sit_at_equal_arc_length_on_both_sides(case):
     plan = reconfiguration_plan(d)
     panels = {p.id: p for p in d.panels}
     for c in plan.connectors:
-        seam = next(s for s in d.assembly[c.garment].seams if s.label == c.seam)
+        # the piece of its seam the connector is on (the whole seam unless part is permanent)
+        seam = next(pc.seam for pc in plan.classes.seams[(c.garment, c.of_seam)].pieces if pc.label == c.seam)
         expect = offsets(c.type, c.length, c.count)
         for half, st in zip(c.halves, (seam.first, seam.second)):
             per = arc_lengths(line_points(d, d.assembly[c.garment], panels[half.panel]))[-1]
@@ -202,3 +206,58 @@ def test_evaluate_puts_the_figures_in_report_json():
     # the sheet's outline: both long edges of both panels finished for a connector, the rest hem
     assert rec["boundary"]["finished"] == pytest.approx(4 * H, abs=0.02)
     assert sum(rec["boundary"].values()) == pytest.approx(2 * 2 * (W / 2 + H))
+
+
+def test_a_seam_slid_along_both_panels_is_sewn_once_where_the_partners_coincide():
+    """Both panels sit 20 cm higher on their regions in B: B sews the same points of the
+    two panels together over 40 cm of A's 60 cm seam. That part is sewn once; connectors
+    go on the rest only, and the parts of each seam tile it."""
+    from engine.assembly.reconfiguration.classify import PARTIAL
+    from engine.assembly.reconfiguration.common import sides_at
+
+    d = _sheet_slid(0.2, 0.2)
+    plan = reconfiguration_plan(d)
+    a, b = plan.classes.seams[("A", "A1")], plan.classes.seams[("B", "B1")]
+    assert a.kind == PARTIAL and b.kind == PARTIAL and a.partner == "B1" and b.partner == "A1"
+    assert a.permanent_length == pytest.approx(H - 0.2, abs=0.01)
+    pa = next(pc for pc in a.pieces if pc.kind == PERMANENT)
+    pb = next(pc for pc in b.pieces if pc.kind == PERMANENT)
+    assert (pa.label, pa.partner, pb.label, pb.partner) == ("A1", "B1", "B1", "A1")
+    # on both panels, each point of the permanent part and its partner are where B has them
+    f = np.linspace(0.0, 1.0, 41)
+    for panel in (0, 1):
+        pts_a, partners_a = sides_at(d, pa.seam, panel, f)
+        pts_b, partners_b = sides_at(d, pb.seam, panel, f)
+        assert np.linalg.norm(pts_a - pts_b, axis=1).max() < 0.015
+        assert np.linalg.norm(partners_a - partners_b, axis=1).max() < 0.015
+    for c in (a, b):  # the pieces tile the seam
+        seam = next(s for s in d.assembly[c.garment].seams if s.label == c.label)
+        assert sum(pc.seam.length_first for pc in c.pieces) == pytest.approx(seam.length_first)
+        assert sum(pc.seam.length_second for pc in c.pieces) == pytest.approx(seam.length_second)
+    # a connector on each switching piece, none on the permanent parts
+    assert sorted((c.seam, c.of_seam) for c in plan.connectors) == [("A1.1", "A1"), ("B1.1", "B1")]
+    assert plan.connectors[0].length == pytest.approx(0.2, abs=0.01)
+    m = plan_measures(plan)
+    assert m["partial_seams"] == 1 and m["permanent_seams"] == 0
+    assert m["permanent_share"] == pytest.approx((a.permanent_length + b.permanent_length) / (a.length + b.length))
+    # where both garments sew the panels the same way, the outline is permanent
+    perm = sum(x.length for x in plan.classes.boundary if x.kind == PERMANENT)
+    assert perm == pytest.approx(2 * (H - 0.2), abs=0.03)
+
+
+def test_a_seam_slid_on_one_panel_only_is_not_permanent():
+    """Only the left panel sits 10 cm higher in B: both garments sew the same edges of the
+    same two panels, and on each panel most of A's stretch lies on B's, but each point is
+    sewn to a point 10 cm away from its partner in A: nothing is the same sewing."""
+    from engine.geometry.polyline import distance_to_polyline
+    from engine.assembly.reconfiguration.common import sides_at
+
+    d = _sheet_slid(0.1, 0.0)
+    f = np.linspace(0.0, 1.0, 61)
+    sa, sb = d.assembly["A"].seams[0], d.assembly["B"].seams[0]
+    for panel in (0, 1):
+        on = distance_to_polyline(sides_at(d, sa, panel, f)[0], sides_at(d, sb, panel, f)[0]) < 0.015
+        assert on.mean() > 0.8
+    plan = reconfiguration_plan(d)
+    assert {k: c.kind for k, c in plan.classes.seams.items()} == {("A", "A1"): SWITCHING, ("B", "B1"): SWITCHING}
+    assert len(plan.connectors) == 2 and plan_measures(plan)["permanent_share"] == 0.0
