@@ -10,8 +10,9 @@
 - steps_a_to_b / steps_b_to_a: connector actions (open these, close those);
 - boundary: metres of panel outline of each kind (permanent, switching, finished, hem);
 - neighbours_kept: panel pairs sewn together in both garments (along any stretches) over
-  the pairs sewn in either: how far a fit aligning their shared edges could go towards
-  permanent seams (the "prefer easy reconfiguration" lever).
+  the pairs sewn in either: an upper bound on what aligning their shared edges could make
+  permanent (on the Table-1 designs a placement nudge within a coverage budget got almost
+  none of it: bench/RESULTS.md, "Easy reconfiguration").
 """
 
 from __future__ import annotations
