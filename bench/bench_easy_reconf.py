@@ -33,6 +33,7 @@ from engine.mesh import compare_areas, load_garment, scale_to_area  # noqa: E402
 from engine.model import REJECTED, Match, Settings  # noqa: E402
 from engine.pipeline import evaluate, find_matches, fit_panels, run_all  # noqa: E402
 
+NOISE_R_A, NOISE_D_P = 0.003, 0.005  # what "within noise" means for R_A (down) and D_p (up)
 HEADER = ("pair", "variant", "objective", "R_A", "D_p", "panels", "connectors", "connector m", "permanent",
           "seams ok A/B")
 
@@ -92,15 +93,24 @@ def main() -> int:
                                   f"({time.perf_counter() - t0:.0f} s)", nudged))
             print(fmt_table(rows), flush=True)
         if args.alternatives:
-            best = None
+            base = d.metrics
+            seen, best = {frozenset((x.a, x.b) for x in d.matches)}, None
             for m in d.matches:
-                alt = fit_panels(find_matches(d.with_changes(decisions=[Match(m.a, m.b, m.distance, REJECTED)])))
+                alt = find_matches(d.with_changes(decisions=[Match(m.a, m.b, m.distance, REJECTED)]))
+                key = frozenset((x.a, x.b) for x in alt.matches)
+                if key in seen:
+                    continue  # rejecting another pair gave this matching already
+                seen.add(key)
+                alt = fit_panels(alt)
                 r = row(name, f"without pair A{m.a}-B{m.b}", alt)
-                if best is None or alt.metrics["reconfiguration"]["connector_length"] < best[0]:
-                    best = (alt.metrics["reconfiguration"]["connector_length"], r)
                 print(" ", r, flush=True)
-            if best:
-                rows.append(best[1][:1] + ("best alternative: " + best[1][1],) + best[1][2:])
+                am = alt.metrics
+                # within noise of the optimum's R_A and D_p (the bar), shortest connectors
+                if am["R_A"] >= base["R_A"] - NOISE_R_A and am["D_p"] <= base["D_p"] + NOISE_D_P:
+                    if best is None or am["reconfiguration"]["connector_length"] < best[0]:
+                        best = (am["reconfiguration"]["connector_length"], r)
+            rows.append(best[1][:1] + (f"best of {len(seen) - 1} alternatives: " + best[1][1],) + best[1][2:]
+                        if best else (name, f"{len(seen) - 1} alternatives: none within noise") + ("",) * 8)
         print(fmt_table(rows), flush=True)
     print()
     print(fmt_table(rows))
