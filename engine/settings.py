@@ -37,6 +37,7 @@ STEP_TITLES = {DECOMPOSE: "Decompose", MATCH: "Find matches", FIT: "Fit panels"}
 # whose groups nearly all fail (sharp pleats), which would otherwise flatten their whole
 # pool of groups.
 BUDGET_PER_SLOT = 3
+ARAP_TOLERANCE = 1e-6  # the default of arap_tolerance (see there)
 
 # Units of a setting. "share": a fraction (0.05 = 5%), shown in percent by the window;
 # "m": a length in metres, shown in the window's unit.
@@ -201,6 +202,15 @@ class Settings:
         "where it lies on a sharp crease (pleats, folds); the fabric is folded there anyway. 0: no part "
         "of a region may.",
         DECOMPOSE, unit=SHARE, range=(0.0, 0.25), increment=0.01, decimals=3)
+    # ARAP of a candidate region stops when an iteration gains less than this (the energy's
+    # drop over the area: engine.geometry.flatten._Arap.run); regions that stop near the
+    # two limits above get all 30 iterations, so the limits judge them as without it.
+    # 0: always 30 iterations
+    arap_tolerance: float = _setting(
+        ARAP_TOLERANCE, "Flattening convergence",
+        "Flattening a region stops when a step improves it by less than this (0: always 30 steps). "
+        "Larger: a faster region search, flattenings a little further from the best.",
+        DECOMPOSE, range=(0.0, 0.001), increment=0.0000001, decimals=8)
     # weight of the coarse (corner) turning distance
     lam: float = _setting(
         0.2, "Weight of corners",

@@ -204,62 +204,79 @@ def _initial_map(v3: np.ndarray, local_faces: np.ndarray, loop: np.ndarray) -> n
     return np.asarray(uv, dtype=float)
 
 
-def _arap(uv: np.ndarray, local_faces: np.ndarray, qinv: np.ndarray, area3: np.ndarray, iterations: int) -> np.ndarray:
-    """Local/global ARAP (Liu et al. 2008) from ``uv``: per-face closest rotations, then one
+# ARAP work done in this process (calls, iterations), for the benchmarks and the
+# candidate search's stats; a worker process counts its own.
+ARAP_WORK = {"calls": 0, "iterations": 0}
+
+
+class _Arap:
+    """Local/global ARAP (Liu et al. 2008): per-face closest rotations, then one
     prefactored area-weighted Poisson solve per iteration. Vertex 0 is pinned, which only
     removes the translation null space and so does not bias the result. The rotation is
-    taken in closed form (2x2 polar decomposition), without trigonometry or SVD."""
-    import scipy.sparse.linalg
+    taken in closed form (2x2 polar decomposition), without trigonometry or SVD; the local
+    step is one compiled pass over the faces (flatten_kernels.arap_local_rhs). The
+    factorisation is kept, so that :meth:`run` can go on from where it stopped: n
+    iterations and then m more are exactly n + m iterations."""
 
-    q, k = len(uv), len(local_faces)
-    diff = np.array([[-1.0, 1.0, 0.0], [-1.0, 0.0, 1.0]])
-    # coef[f, a, c]: weight of corner c's value in the frame-axis-a gradient on face f.
-    coef = np.einsum("ec,kea->kac", diff, qinv)
-    wcoef = coef * area3[:, None, None]
-    # Laplacian sum_f A_f grad_f^T grad_f, with vertex 0 (pinned) left out.
-    vals = np.einsum("kac,kad->kcd", wcoef, coef).reshape(-1)
-    ri = np.repeat(local_faces, 3, axis=1).reshape(-1)
-    ci = np.tile(local_faces, (1, 3)).reshape(-1)
-    keep = (ri > 0) & (ci > 0)
-    lap = scipy.sparse.csc_matrix((vals[keep], (ri[keep] - 1, ci[keep] - 1)), shape=(q - 1, q - 1))
-    try:
-        lu = scipy.sparse.linalg.splu(lap, permc_spec="MMD_AT_PLUS_A")
-    except RuntimeError:  # singular system: degenerate triangles; keep the start map
-        return uv
-    pinned = ci == 0
-    pin_rows, pin_vals = ri[pinned & (ri > 0)] - 1, vals[pinned & (ri > 0)]
-    pin = np.bincount(pin_rows, pin_vals, minlength=q - 1)
-    # Both steps are linear maps, prebuilt as sparse matrices: grad (2k, q) stacks the
-    # frame-axis-0 then axis-1 gradients; scatter (q, 2k) sends per-face targets to the
-    # vertices, weighted by area.
-    fidx = np.repeat(np.arange(k), 3)
-    cols = local_faces.reshape(-1)
-    grad = scipy.sparse.csr_matrix(
-        (np.concatenate([coef[:, 0, :].reshape(-1), coef[:, 1, :].reshape(-1)]),
-         (np.concatenate([fidx, fidx + k]), np.concatenate([cols, cols]))),
-        shape=(2 * k, q),
-    )
-    scatter = grad.T.tocsr().multiply(np.tile(area3, 2)[None, :]).tocsr()[1:]
-    uv = uv.copy()
-    for _ in range(int(iterations)):
-        g = grad @ uv  # rows 0..k-1: d(u, v)/d axis 0; rows k..2k-1: d(u, v)/d axis 1
-        # closest rotation to J = [[u0, u1], [v0, v1]] (rows uv, columns frame axes)
-        cs = g[:k, 0] + g[k:, 1]
-        sn = g[:k, 1] - g[k:, 0]
-        r = np.hypot(cs, sn)
-        r[r == 0] = 1.0
-        cs, sn = cs / r, sn / r
-        # target gradients: axis 0 -> (c, s), axis 1 -> (-s, c)
-        target = np.empty((2 * k, 2))
-        target[:k, 0], target[:k, 1] = cs, sn
-        target[k:, 0], target[k:, 1] = -sn, cs
-        rhs = scatter @ target
-        rhs -= pin[:, None] * uv[0][None, :]
-        new = lu.solve(rhs)
-        if not np.all(np.isfinite(new)):
-            break
-        uv[1:] = new
-    return uv
+    def __init__(self, q: int, local_faces: np.ndarray, qinv: np.ndarray, area3: np.ndarray):
+        import scipy.sparse.linalg
+
+        diff = np.array([[-1.0, 1.0, 0.0], [-1.0, 0.0, 1.0]])
+        # coef[f, a, c]: weight of corner c's value in the frame-axis-a gradient on face f.
+        coef = np.einsum("ec,kea->kac", diff, qinv)
+        wcoef = coef * area3[:, None, None]
+        # Laplacian sum_f A_f grad_f^T grad_f, with vertex 0 (pinned) left out.
+        vals = np.einsum("kac,kad->kcd", wcoef, coef).reshape(-1)
+        ri = np.repeat(local_faces, 3, axis=1).reshape(-1)
+        ci = np.tile(local_faces, (1, 3)).reshape(-1)
+        keep = (ri > 0) & (ci > 0)
+        lap = scipy.sparse.csc_matrix((vals[keep], (ri[keep] - 1, ci[keep] - 1)), shape=(q - 1, q - 1))
+        try:
+            self.lu = scipy.sparse.linalg.splu(lap, permc_spec="MMD_AT_PLUS_A")
+        except RuntimeError:  # singular system: degenerate triangles; run keeps the start map
+            self.lu = None
+        pinned = ci == 0
+        pin_rows, pin_vals = ri[pinned & (ri > 0)] - 1, vals[pinned & (ri > 0)]
+        self.pin = np.bincount(pin_rows, pin_vals, minlength=q - 1)
+        self.coef = np.ascontiguousarray(coef)
+        self.lf = np.ascontiguousarray(local_faces, dtype=np.int64)
+        self.area = np.ascontiguousarray(area3, dtype=float)
+        self.rhs = np.empty((q, 2))
+
+    def run(self, uv: np.ndarray, iterations: int, tolerance: float = 0.0) -> Tuple[np.ndarray, int]:
+        """(uv after the iterations (a copy), iterations done). At most ``iterations``;
+        tolerance > 0 stops earlier, at convergence: when an iteration would lower the ARAP
+        energy sum_f A_f |J_f - R_f|^2 (measured in the local step) by less than
+        ``tolerance`` x the area, i.e. the area-weighted mean squared distance of the
+        Jacobians from rotations changed by less than that."""
+        from .flatten_kernels import arap_local_rhs
+
+        uv = np.ascontiguousarray(uv, dtype=float).copy()
+        if self.lu is None:
+            return uv, 0
+        stop = float(tolerance) * float(self.area.sum())
+        before = np.inf
+        done = 0
+        ARAP_WORK["calls"] += 1
+        for _ in range(int(iterations)):
+            energy = arap_local_rhs(uv, self.lf, self.coef, self.area, self.rhs)  # of the current uv
+            if stop > 0.0 and before - energy < stop:  # the last iteration gained less than the tolerance
+                break
+            before = energy
+            new = self.lu.solve(self.rhs[1:] - self.pin[:, None] * uv[0][None, :])
+            done += 1
+            if not np.all(np.isfinite(new)):
+                break
+            uv[1:] = new
+        ARAP_WORK["iterations"] += done
+        return uv, done
+
+
+def _arap(uv: np.ndarray, local_faces: np.ndarray, qinv: np.ndarray, area3: np.ndarray, iterations: int,
+          tolerance: float = 0.0) -> np.ndarray:
+    """``iterations`` of ARAP from ``uv`` (fewer at convergence when tolerance > 0: see
+    :meth:`_Arap.run`)."""
+    return _Arap(len(uv), local_faces, qinv, area3).run(uv, iterations, tolerance)[0]
 
 
 def _turning(poly: np.ndarray) -> np.ndarray:
@@ -310,6 +327,8 @@ def flatten_faces(
     iterations: int = 30,
     warm_start: Optional[np.ndarray] = None,
     edges: Optional[GarmentEdges] = None,
+    tolerance: float = 0.0,
+    limits: Optional[Tuple[float, float]] = None,
 ) -> Flattening:
     """Flatten garment faces ``face_ids`` (k,) int that form one disk.
 
@@ -317,7 +336,12 @@ def flatten_faces(
     neighbour patch across each edge (all FREE_EDGE when None). iterations: ARAP
     iterations after LSCM (0 = LSCM only). warm_start: (q, 2) start map for the local
     vertices (in ``np.unique`` order of the faces' vertex ids) instead of LSCM. edges:
-    :func:`garment_edges` of the garment, to share between many calls.
+    :func:`garment_edges` of the garment, to share between many calls. tolerance: ARAP
+    stops before ``iterations`` when an iteration lowers its energy by less than this share
+    of the area (see :meth:`_Arap.run`; 0: always ``iterations``). limits: (max_distortion,
+    max_compression) of the candidate search; with a tolerance, a flattening that stopped
+    early near one of them (:func:`near_limits`) gets the rest of its ``iterations``, so
+    that it is the same as without the tolerance where the limits decide.
     Raises :class:`NotADiskError` when the faces are not one disk.
     """
     face_ids = np.unique(np.asarray(face_ids, dtype=np.int64).reshape(-1))
@@ -334,8 +358,40 @@ def flatten_faces(
     else:
         uv = _initial_map(v3, lf, disk.loop)
     qinv, ax, ay, area3 = _tangent_frames(v3[lf])
-    if iterations > 0:
-        uv = _arap(uv, lf, qinv, area3, iterations)
+    if iterations <= 0:
+        return _finish(garment, face_ids, face_patch, edges, disk, uv, qinv, ax, ay, area3)
+    arap = _Arap(len(uv), lf, qinv, area3)
+    raw, done = arap.run(uv, iterations, tolerance)
+    fl = _finish(garment, face_ids, face_patch, edges, disk, raw, qinv, ax, ay, area3)
+    if done < iterations and limits is not None and near_limits(fl, *limits):
+        raw, _ = arap.run(raw, iterations - done)  # exactly the full run from here
+        fl = _finish(garment, face_ids, face_patch, edges, disk, raw, qinv, ax, ay, area3)
+    return fl
+
+
+# How near a limit a flattening stopped early at convergence gets its full iterations: the
+# distortion changes by at most about 0.0005 between convergence and 30 iterations, the
+# worst face's stretch by up to about 0.01 (measured on the Table-1 garments).
+NEAR_DISTORTION = 0.0025
+NEAR_COMPRESSION = 0.03
+
+
+def near_limits(fl: Flattening, max_distortion: float, max_compression: float) -> bool:
+    """Whether the candidate limits could judge ``fl`` otherwise after more ARAP
+    iterations: its distortion within NEAR_DISTORTION of max_distortion, a face's stretch
+    within NEAR_COMPRESSION of max_compression, or faces flipped or an outline crossing
+    itself."""
+    return (fl.distortion > max_distortion - NEAR_DISTORTION or fl.compression < max_compression + NEAR_COMPRESSION
+            or fl.overlapping)
+
+
+def _finish(garment: Garment, face_ids: np.ndarray, face_patch: Optional[np.ndarray], edges: GarmentEdges,
+            disk: _Disk, uv: np.ndarray, qinv: np.ndarray, ax: np.ndarray, ay: np.ndarray,
+            area3: np.ndarray) -> Flattening:
+    """The flattening of a map ``uv`` (q, 2) of the disk (not changed): normalised (face
+    side up, the 3D area, grainline along +v, at the origin) and measured."""
+    lf = disk.local_faces
+    uv = np.array(uv, dtype=float)
 
     area_3d = float(area3.sum())
     if _signed_areas(uv, lf).sum() < 0:

@@ -25,9 +25,8 @@ def reduce_polygon(poly: np.ndarray, k: int) -> np.ndarray:
     """(n, 2) CCW -> (k, 2): Visvalingam-Whyatt, dropping the corner of least triangle
     area until k remain (area-preserving in spirit: a k-gon tracing the outline)."""
     p = ensure_ccw(np.asarray(poly, dtype=float))
-    while len(p) > k:
-        prev, nxt = np.roll(p, 1, axis=0), np.roll(p, -1, axis=0)
-        tri = np.abs((p[:, 0] - prev[:, 0]) * (nxt[:, 1] - prev[:, 1])
-                     - (nxt[:, 0] - prev[:, 0]) * (p[:, 1] - prev[:, 1]))
-        p = np.delete(p, int(np.argmin(tri)), axis=0)
-    return p
+    if len(p) <= k:
+        return p
+    from .flatten_kernels import visvalingam  # numba on first use only: the window imports this module
+
+    return visvalingam(np.ascontiguousarray(p), int(k))

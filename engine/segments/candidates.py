@@ -45,14 +45,19 @@ from ..progress import check
 from .choice import group_scores, quotas, select
 from .flattener import ITERATIONS, POOL_MIN_SECONDS, Flattener
 from .misfit import with_misfits
-from .patch_graph import Group, count_groups, group_table, is_connected, patch_adjacency
+from .patch_graph import Group, count_groups, group_table, is_connected, patch_adjacency, patch_faces
 from .shortfall import BOUNDS, failure, sharp_fold_faces, shortfall
+from .warm_start import group_warm_start
 
 GROUP_BUDGET = 20000  # connected groups counted before the largest size is lowered
 FLATTEN_FACTOR = 1.4  # groups chosen for flattening per free candidate slot (reserve for rejects)
 # Groups flattened per round, the same with or without a pool so results do not depend on
 # it: big enough to keep two workers busy, small enough to stop soon after the cap is met.
 BATCH = 64
+# Multi-patch groups start ARAP from their patches' flattenings (warm_start.py) instead of
+# LSCM: off, as it took more ARAP iterations to converge than LSCM on the Table-1 garments
+# (bench/RESULTS.md "Segments speed"); read at call time, so the benchmarks can compare.
+WARM_START = False
 
 
 @dataclass
@@ -196,12 +201,21 @@ def enumerate_segments(
         report(shown[0], f"flattened {done_count[0]} of at most {bound} patch groups, "
                          f"{found[0]} of {room} candidates found")
 
-    flattener = Flattener(garment, face_patch, ITERATIONS, False)
+    flattener = Flattener(garment, face_patch, ITERATIONS, False, settings.arap_tolerance,
+                          (settings.max_distortion, settings.max_compression))
     results: Dict[Group, Optional[Flattening]] = {}
     reasons: Dict[Group, str] = {}
+    per_patch = patch_faces(face_patch)
+    faces = np.asarray(garment.faces, dtype=np.int64)
+
+    def task(g: Group):
+        if not WARM_START or len(g) < 2:
+            return g
+        singles = {p: results[(p,)] for p in g if results.get((p,)) is not None}
+        return g, group_warm_start(faces, per_patch, g, singles, adjacency)
 
     def flatten(groups: List[Group]) -> None:
-        for g, fl, why in flattener.run(groups, cancel, done):
+        for g, fl, why in flattener.run([task(g) for g in groups], cancel, done):
             results[g] = fl
             if fl is None:
                 reasons[g] = why
@@ -276,6 +290,7 @@ def enumerate_segments(
         max_size_asked=int(settings.segment_max),
         counted=counted,
         workers=flattener.workers,
+        arap_iterations=flattener.arap_iterations,
         notes=notes,
     )
     unflattened = int(eligible.sum()) - sum(1 for g in results if len(g) >= min_size and g not in hand_set)

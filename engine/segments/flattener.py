@@ -1,6 +1,7 @@
 """Flattening candidate patch groups, in this process or on a pool of worker processes
 (engine/parallel.py). Each worker holds the garment once (_init_state), so a job is only
-a tuple of patch ids."""
+a tuple of patch ids, or a tuple of patch ids and the start map of its flattening (a warm
+start, see candidates.warm_start)."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from typing import Any, Dict, List, Optional, Tuple
 import numpy as np
 
 from ..errors import Cancelled
-from ..geometry.flatten import NotADiskError, flatten_faces, garment_edges
+from ..geometry.flatten import ARAP_WORK, NotADiskError, flatten_faces, garment_edges
 from ..model import Flattening, Garment
 from ..progress import check
 from .patch_graph import Group, group_faces, patch_faces
@@ -25,7 +26,8 @@ CHUNK = 8
 _STATE: Dict[str, Any] = {}
 
 
-def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, iterations: int) -> None:
+def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, iterations: int,
+                tolerance: float = 0.0, limits: Optional[Tuple[float, float]] = None) -> None:
     garment = Garment(name="worker", vertices=vertices, faces=faces)
     _STATE.update(
         garment=garment,
@@ -33,34 +35,49 @@ def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray,
         per_patch=patch_faces(face_patch),
         edges=garment_edges(garment),
         iterations=iterations,
+        tolerance=tolerance,
+        limits=limits,
     )
 
 
-def _flatten_group(group: Group) -> Tuple[Group, Optional[Flattening], str]:
+Task = Any  # a Group, or (Group, (q, 2) start map or None)
+
+
+def _flatten_group(task: Task) -> Tuple[Group, Optional[Flattening], str]:
     s = _STATE
+    group, warm = (task, None) if isinstance(task[0], (int, np.integer)) else task
     faces = group_faces(s["per_patch"], group)
     try:
-        fl = flatten_faces(s["garment"], faces, s["face_patch"], iterations=s["iterations"], edges=s["edges"])
+        fl = flatten_faces(s["garment"], faces, s["face_patch"], iterations=s["iterations"], edges=s["edges"],
+                           warm_start=warm, tolerance=s["tolerance"], limits=s["limits"])
     except NotADiskError as exc:
         return group, None, str(exc)
     return group, fl, ""
 
 
-def _flatten_chunk(tasks) -> List[Tuple[Group, Optional[Flattening], str]]:
-    return [_flatten_group(t) for t in tasks]
+def _flatten_chunk(tasks) -> Tuple[List[Tuple[Group, Optional[Flattening], str]], int]:
+    """The chunk's flattenings and the ARAP iterations they took."""
+    before = ARAP_WORK["iterations"]
+    return [_flatten_group(t) for t in tasks], ARAP_WORK["iterations"] - before
 
 
 class Flattener:
     """Flattens lists of groups, on a 2-process pool when there is enough work, else here.
     A pool that fails (no fork server, pickling, a killed worker) falls back to serial."""
 
-    def __init__(self, garment: Garment, face_patch: np.ndarray, iterations: int, parallel: bool):
+    def __init__(self, garment: Garment, face_patch: np.ndarray, iterations: int, parallel: bool,
+                 tolerance: float = 0.0, limits: Optional[Tuple[float, float]] = None):
+        """tolerance, limits: ARAP's convergence stop and the candidate limits near which
+        it is not taken (flatten_faces)."""
         self.args = (
             np.asarray(garment.vertices, dtype=float),
             np.asarray(garment.faces, dtype=np.int64),
             np.asarray(face_patch, dtype=np.int64),
             iterations,
+            float(tolerance),
+            None if limits is None else (float(limits[0]), float(limits[1])),
         )
+        self.arap_iterations = 0  # ARAP iterations of every flattening done, here or on the pool
         self.local_ready = False
         self.pool: Optional[ProcessPoolExecutor] = None
         self.parallel = parallel and (os.cpu_count() or 1) > 1
@@ -81,13 +98,15 @@ class Flattener:
             _init_state(*self.args)
             self.local_ready = True
         out = []
+        before = ARAP_WORK["iterations"]
         for g in groups:
             check(cancel)
             out.append(_flatten_group(g))
             done(1)
+        self.arap_iterations += ARAP_WORK["iterations"] - before
         return out
 
-    def run(self, groups: List[Group], cancel, done) -> List[Tuple[Group, Optional[Flattening], str]]:
+    def run(self, groups: List[Task], cancel, done) -> List[Tuple[Group, Optional[Flattening], str]]:
         if self.pool is None and self.parallel and len(groups) >= 2 * CHUNK:
             self._start_pool()
         if self.pool is None or len(groups) < 2 * CHUNK:
@@ -98,8 +117,10 @@ class Flattener:
         try:
             out = []
 
-            def finished(i, flattened):
+            def finished(i, result):
+                flattened, iterations = result
                 out.extend(flattened)
+                self.arap_iterations += iterations
                 done(len(chunks[i]))
 
             run_jobs(self.pool, _flatten_chunk, chunks, finished, cancel, watchdog_s=WATCHDOG_S)
