@@ -91,6 +91,7 @@ def main() -> None:
     ap.add_argument("--profile", action="store_true")
     ap.add_argument("--tolerance", type=float, default=None, help="settings.arap_tolerance (default: the default)")
     ap.add_argument("--warm", action="store_true", help="warm starts from the patches' flattenings")
+    ap.add_argument("--converged", action="store_true", help="settings.arap_converged_candidates")
     args = ap.parse_args()
     cand.WARM_START = args.warm
     ref = pickle.loads(Path(args.compare).read_bytes()) if args.compare else {}
@@ -104,6 +105,8 @@ def main() -> None:
         for label, g, layout, settings in inputs(name, fa, ua, fb, ub, args.patches):
             if args.tolerance is not None:
                 settings = dataclasses.replace(settings, arap_tolerance=args.tolerance)
+            if args.converged:
+                settings = dataclasses.replace(settings, arap_converged_candidates=True)
             key = f"{name.split(' (')[0]} {label}"
             if args.profile:
                 prof = cProfile.Profile(time.process_time)  # CPU time: the machine is shared
@@ -135,6 +138,8 @@ def main() -> None:
                 dd = [abs(rec[k][0] - r["records"][k][0]) for k in both if rec[k] and r["records"][k]]
                 dc = [abs(rec[k][2] - r["records"][k][2]) for k in both if rec[k] and r["records"][k]
                       and len(r["records"][k]) > 2]
+                kept_dd = max((abs(rec[k][0] - r["records"][k][0]) for k in kept if k in rec and k in r["records"]
+                               and rec[k] and r["records"][k]), default=0.0)
                 flips = sum(1 for k in both if (rec[k] is None) != (r["records"][k] is None)
                             or (rec[k] and r["records"][k] and bool(rec[k][1]) != bool(r["records"][k][1])))
                 line += (f"\n    vs ref: {r['time']:.2f} s -> x{r['time'] / statistics.median(times):.2f}, cpu "
@@ -142,7 +147,7 @@ def main() -> None:
                          f"groups in both {len(both)} of {len(rec)}/{len(r['records'])}, max |d distortion| "
                          f"{max(dd, default=0):.5f}, max |d compression| {max(dc, default=0):.4f}, "
                          f"pass/fail flips {flips}, same kept {kept == r['kept']} "
-                         f"(kept diff {len(set(kept) ^ set(r['kept']))})")
+                         f"(kept diff {len(set(kept) ^ set(r['kept']))}), kept max |d distortion| {kept_dd:.2e}")
             print(line, flush=True)
             if args.save:  # after every garment: a long run can be read while it goes on
                 Path(args.save).write_bytes(pickle.dumps(saved))

@@ -22,7 +22,7 @@ alone is a simple polygon.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional, Sequence, Tuple
+from typing import Callable, Optional, Sequence, Tuple
 
 import igl
 import numpy as np
@@ -240,8 +240,10 @@ class _Arap:
         self.pin = np.bincount(pin_rows, pin_vals, minlength=q - 1)
         self.coef = np.ascontiguousarray(coef)
         self.lf = np.ascontiguousarray(local_faces, dtype=np.int64)
+        self.order = np.ascontiguousarray(np.argsort(self.lf, axis=1, kind="stable"), dtype=np.int64)
         self.area = np.ascontiguousarray(area3, dtype=float)
         self.rhs = np.empty((q, 2))
+        self.cs, self.sn = np.empty(len(local_faces)), np.empty(len(local_faces))
 
     def run(self, uv: np.ndarray, iterations: int, tolerance: float = 0.0) -> Tuple[np.ndarray, int]:
         """(uv after the iterations (a copy), iterations done). At most ``iterations``;
@@ -259,7 +261,8 @@ class _Arap:
         done = 0
         ARAP_WORK["calls"] += 1
         for _ in range(int(iterations)):
-            energy = arap_local_rhs(uv, self.lf, self.coef, self.area, self.rhs)  # of the current uv
+            energy = arap_local_rhs(uv, self.lf, self.order, self.coef, self.area, self.rhs, self.cs,
+                                    self.sn)  # of the current uv
             if stop > 0.0 and before - energy < stop:  # the last iteration gained less than the tolerance
                 break
             before = energy
@@ -328,7 +331,7 @@ def flatten_faces(
     warm_start: Optional[np.ndarray] = None,
     edges: Optional[GarmentEdges] = None,
     tolerance: float = 0.0,
-    limits: Optional[Tuple[float, float]] = None,
+    keep_early: Optional[Callable[[Flattening], bool]] = None,
 ) -> Flattening:
     """Flatten garment faces ``face_ids`` (k,) int that form one disk.
 
@@ -338,10 +341,10 @@ def flatten_faces(
     vertices (in ``np.unique`` order of the faces' vertex ids) instead of LSCM. edges:
     :func:`garment_edges` of the garment, to share between many calls. tolerance: ARAP
     stops before ``iterations`` when an iteration lowers its energy by less than this share
-    of the area (see :meth:`_Arap.run`; 0: always ``iterations``). limits: (max_distortion,
-    max_compression) of the candidate search; with a tolerance, a flattening that stopped
-    early near one of them (:func:`near_limits`) gets the rest of its ``iterations``, so
-    that it is the same as without the tolerance where the limits decide.
+    of the area (see :meth:`_Arap.run`; 0: always ``iterations``). keep_early: with a
+    tolerance, whether a flattening that stopped early is kept as it is; when it returns
+    False the flattening gets the rest of its ``iterations`` and is then exactly the one
+    without the tolerance (None: always kept).
     Raises :class:`NotADiskError` when the faces are not one disk.
     """
     face_ids = np.unique(np.asarray(face_ids, dtype=np.int64).reshape(-1))
@@ -363,7 +366,7 @@ def flatten_faces(
     arap = _Arap(len(uv), lf, qinv, area3)
     raw, done = arap.run(uv, iterations, tolerance)
     fl = _finish(garment, face_ids, face_patch, edges, disk, raw, qinv, ax, ay, area3)
-    if done < iterations and limits is not None and near_limits(fl, *limits):
+    if done < iterations and keep_early is not None and not keep_early(fl):
         raw, _ = arap.run(raw, iterations - done)  # exactly the full run from here
         fl = _finish(garment, face_ids, face_patch, edges, disk, raw, qinv, ax, ay, area3)
     return fl

@@ -201,8 +201,7 @@ def enumerate_segments(
         report(shown[0], f"flattened {done_count[0]} of at most {bound} patch groups, "
                          f"{found[0]} of {room} candidates found")
 
-    flattener = Flattener(garment, face_patch, ITERATIONS, False, settings.arap_tolerance,
-                          (settings.max_distortion, settings.max_compression))
+    flattener = Flattener(garment, face_patch, ITERATIONS, False, settings.arap_tolerance, settings)
     results: Dict[Group, Optional[Flattening]] = {}
     reasons: Dict[Group, str] = {}
     per_patch = patch_faces(face_patch)

@@ -7,15 +7,16 @@ from __future__ import annotations
 
 import os
 from concurrent.futures import ProcessPoolExecutor
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 
 from ..errors import Cancelled
-from ..geometry.flatten import ARAP_WORK, NotADiskError, flatten_faces, garment_edges
-from ..model import Flattening, Garment
+from ..geometry.flatten import ARAP_WORK, NotADiskError, flatten_faces, garment_edges, near_limits
+from ..model import Flattening, Garment, Settings
 from ..progress import check
 from .patch_graph import Group, group_faces, patch_faces
+from .shortfall import hopeless
 
 ITERATIONS = 30  # ARAP iterations from LSCM
 POOL_MIN_SECONDS = 6.0  # estimated serial work below which a process pool costs more than it saves
@@ -26,8 +27,20 @@ CHUNK = 8
 _STATE: Dict[str, Any] = {}
 
 
+def early_judge(settings: Settings) -> Callable[[Flattening], bool]:
+    """Which flattenings that ARAP stopped early at convergence (settings.arap_tolerance)
+    are kept as they are: those hopeless under the candidate limits (shortfall.hopeless:
+    they are dropped, and only counted), and with settings.arap_converged_candidates also
+    those far from the limits (flatten.near_limits). The others get all ITERATIONS, so
+    that by default every candidate kept is exactly the one without the tolerance."""
+    if settings.arap_converged_candidates:
+        return lambda fl: hopeless(fl, settings) or not near_limits(fl, settings.max_distortion,
+                                                                   settings.max_compression)
+    return lambda fl: hopeless(fl, settings)
+
+
 def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, iterations: int,
-                tolerance: float = 0.0, limits: Optional[Tuple[float, float]] = None) -> None:
+                tolerance: float = 0.0, settings: Optional[Settings] = None) -> None:
     garment = Garment(name="worker", vertices=vertices, faces=faces)
     _STATE.update(
         garment=garment,
@@ -36,7 +49,7 @@ def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray,
         edges=garment_edges(garment),
         iterations=iterations,
         tolerance=tolerance,
-        limits=limits,
+        keep_early=None if settings is None else early_judge(settings),
     )
 
 
@@ -49,7 +62,7 @@ def _flatten_group(task: Task) -> Tuple[Group, Optional[Flattening], str]:
     faces = group_faces(s["per_patch"], group)
     try:
         fl = flatten_faces(s["garment"], faces, s["face_patch"], iterations=s["iterations"], edges=s["edges"],
-                           warm_start=warm, tolerance=s["tolerance"], limits=s["limits"])
+                           warm_start=warm, tolerance=s["tolerance"], keep_early=s["keep_early"])
     except NotADiskError as exc:
         return group, None, str(exc)
     return group, fl, ""
@@ -66,16 +79,16 @@ class Flattener:
     A pool that fails (no fork server, pickling, a killed worker) falls back to serial."""
 
     def __init__(self, garment: Garment, face_patch: np.ndarray, iterations: int, parallel: bool,
-                 tolerance: float = 0.0, limits: Optional[Tuple[float, float]] = None):
-        """tolerance, limits: ARAP's convergence stop and the candidate limits near which
-        it is not taken (flatten_faces)."""
+                 tolerance: float = 0.0, settings: Optional[Settings] = None):
+        """tolerance: ARAP's convergence stop; settings: the candidate limits, which decide
+        which flattenings that stopped early are kept (early_judge; None: all)."""
         self.args = (
             np.asarray(garment.vertices, dtype=float),
             np.asarray(garment.faces, dtype=np.int64),
             np.asarray(face_patch, dtype=np.int64),
             iterations,
             float(tolerance),
-            None if limits is None else (float(limits[0]), float(limits[1])),
+            settings,
         )
         self.arap_iterations = 0  # ARAP iterations of every flattening done, here or on the pool
         self.local_ready = False

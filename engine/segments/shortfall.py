@@ -23,11 +23,12 @@ through a crushed or flipped face (engine.panels.reconstruct).
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-from ..geometry.flatten import SHARP_FOLD_DEG, GarmentEdges, sharp_edges
+from ..geometry.flatten import NEAR_COMPRESSION, NEAR_DISTORTION, SHARP_FOLD_DEG, GarmentEdges, sharp_edges
 from ..model import Flattening, Garment, Settings
 from .patch_graph import Group
 
@@ -101,6 +102,16 @@ def failure(fl: Optional[Flattening], settings: Settings) -> str:
     if broken > allowance or _off_folds(fl, fl.stretch.min(axis=1) < settings.max_compression):
         return "compression"
     return ""
+
+
+def hopeless(fl: Flattening, settings: Settings) -> bool:
+    """Whether a flattening fails the distortion or compression limit by more than more
+    ARAP iterations could change (flatten.NEAR_DISTORTION, NEAR_COMPRESSION): it fails
+    them even with both limits relaxed by those margins. Such a group is dropped whether
+    its ARAP ran to convergence or all its iterations (flattener.early_judge)."""
+    relaxed = dataclasses.replace(settings, max_distortion=settings.max_distortion + NEAR_DISTORTION,
+                                  max_compression=settings.max_compression - NEAR_COMPRESSION)
+    return failure(fl, relaxed) in ("distortion", "compression")
 
 
 _ADVICE = {

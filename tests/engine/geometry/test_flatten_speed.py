@@ -43,20 +43,27 @@ def test_arap_stops_early_at_convergence_within_the_documented_distortion():
     assert not early.overlapping
 
 
-def test_a_flattening_stopped_near_a_limit_gets_all_its_iterations():
+def test_a_flattening_not_kept_early_gets_all_its_iterations_exactly():
     g = curved_sheet()
     faces = np.arange(g.n_faces)
     full = flatten_faces(g, faces, iterations=30)
     # limits the flattening is near (its own distortion and compression): the full run, exactly
     near = (full.distortion, full.compression - 0.01)
     assert near_limits(full, *near)
-    guarded, n = _iterations(lambda: flatten_faces(g, faces, iterations=30, tolerance=1e-6, limits=near))
-    assert n == 30
+    judged = []
+
+    def keep(fl):
+        judged.append(fl)
+        return not near_limits(fl, *near)
+
+    guarded, n = _iterations(lambda: flatten_faces(g, faces, iterations=30, tolerance=1e-6, keep_early=keep))
+    assert n == 30 and len(judged) == 1  # stopped early, judged, then given the rest
     assert np.array_equal(guarded.uv, full.uv) and guarded.compression == full.compression
-    # far from the limits it stops early
+    # far from the limits it stays stopped
     far = (full.distortion + 0.1, full.compression - 0.5)
     assert not near_limits(full, *far)
-    _, n = _iterations(lambda: flatten_faces(g, faces, iterations=30, tolerance=1e-6, limits=far))
+    _, n = _iterations(lambda: flatten_faces(g, faces, iterations=30, tolerance=1e-6,
+                                             keep_early=lambda fl: not near_limits(fl, *far)))
     assert n < 30
 
 
