@@ -207,14 +207,16 @@ def enumerate_segments(
     per_patch = patch_faces(face_patch)
     faces = np.asarray(garment.faces, dtype=np.int64)
 
-    def task(g: Group):
+    def task(g: Group, full: bool):
         if not WARM_START or len(g) < 2:
-            return g
+            return g, None, full
         singles = {p: results[(p,)] for p in g if results.get((p,)) is not None}
-        return g, group_warm_start(faces, per_patch, g, singles, adjacency)
+        return g, group_warm_start(faces, per_patch, g, singles, adjacency), full
 
-    def flatten(groups: List[Group]) -> None:
-        for g, fl, why in flattener.run([task(g) for g in groups], cancel, done):
+    def flatten(groups: List[Group], full: bool = False) -> None:
+        """full: all ARAP iterations (the groups always kept), else it may stop at
+        convergence where that cannot change which groups are kept (flattener.early_judge)."""
+        for g, fl, why in flattener.run([task(g, full) for g in groups], cancel, done):
             results[g] = fl
             if fl is None:
                 reasons[g] = why
@@ -225,7 +227,7 @@ def enumerate_segments(
     try:
         report(0.0, f"flattening {n} patches")
         t_single = time.perf_counter()
-        flatten([(p,) for p in range(n)] + [g for g in hand if len(g) > 1])
+        flatten([(p,) for p in range(n)] + [g for g in hand if len(g) > 1], full=True)
         # A group of s patches costs about s patches to flatten.
         per_patch_s = (time.perf_counter() - t_single) / max(n, 1)
         estimate = per_patch_s * sum(size * k for size, k in planned.items())

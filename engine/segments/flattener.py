@@ -53,16 +53,18 @@ def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray,
     )
 
 
-Task = Any  # a Group, or (Group, (q, 2) start map or None)
+Task = Any  # a Group, or (Group, (q, 2) start map or None, in full: bool)
 
 
 def _flatten_group(task: Task) -> Tuple[Group, Optional[Flattening], str]:
+    """Flatten one group; ``in full`` (for the groups always kept: single patches, the
+    designer's) all ITERATIONS, else ARAP may stop at convergence (early_judge)."""
     s = _STATE
-    group, warm = (task, None) if isinstance(task[0], (int, np.integer)) else task
+    group, warm, full = (task, None, False) if isinstance(task[0], (int, np.integer)) else task
     faces = group_faces(s["per_patch"], group)
     try:
         fl = flatten_faces(s["garment"], faces, s["face_patch"], iterations=s["iterations"], edges=s["edges"],
-                           warm_start=warm, tolerance=s["tolerance"], keep_early=s["keep_early"])
+                           warm_start=warm, tolerance=0.0 if full else s["tolerance"], keep_early=s["keep_early"])
     except NotADiskError as exc:
         return group, None, str(exc)
     return group, fl, ""
