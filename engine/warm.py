@@ -32,6 +32,14 @@ def warm() -> float:
 
     square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     reach_ratio(square * 1.5 - 0.25, square, 0.1)
+    from .geometry.flatten import flatten_faces  # ARAP's local step, the polygon reduction
+    from .geometry.polygon import reduce_polygon
+    from .model import Garment
+
+    grid = np.array([[x, y, 0.1 * x * y] for y in range(3) for x in range(3)], dtype=float)
+    tris = np.array([[0, 1, 4], [0, 4, 3], [1, 2, 5], [1, 5, 4], [3, 4, 7], [3, 7, 6], [4, 5, 8], [4, 8, 7]])
+    flatten_faces(Garment("warm", grid, tris), np.arange(len(tris)), iterations=2)
+    reduce_polygon(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.5, 1.2], [0.0, 1.0]]), 4)
     return time.perf_counter() - t0
 
 

@@ -22,7 +22,7 @@ def kernels_cached() -> bool:
         roots = [Path(os.environ["NUMBA_CACHE_DIR"])]
     else:  # beside the sources, or the user-wide folder when those are read-only
         roots = [Path(__file__).resolve().parent.parent, Path.home() / ".cache" / "numba"]
-    wanted = ("turning_kernels", "enumeration_kernels")
+    wanted = ("turning_kernels", "enumeration_kernels", "flatten_kernels")
     found = {w for root in roots if root.is_dir() for f in root.rglob("*.nbi") for w in wanted
              if f.name.startswith(w + ".")}
     return len(found) == len(wanted)

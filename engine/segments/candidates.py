@@ -21,6 +21,12 @@ each size has its share passing the limits, and groups that fail leave room to t
 When there are more than GROUP_BUDGET connected groups of up to ``segment_max`` patches,
 the largest size is lowered and the stats say so.
 
+Flattening: single patches and hand-made groups get all ITERATIONS of ARAP; the other
+groups stop at convergence (settings.arap_tolerance) only when they then fail the limits
+by more than more iterations could change, so every candidate kept is flattened exactly
+as with all iterations (flattener.early_judge; settings.arap_converged_candidates lets the
+kept ones stop early too). Work counts in stats["arap_iterations"].
+
 The search is bounded: at most ``segment_budget`` multi-patch groups are flattened
 (default BUDGET_PER_SLOT x candidate_cap), for at most ``segment_time_limit`` seconds
 (checked between batches), and progress counts against those bounds. When
@@ -75,7 +81,7 @@ class SegmentSet:
     of the kept candidates of that size containing the patch), time_s, workers (1 or 2
     processes), notes (for the user), budget (most multi-patch groups flattened),
     budget_spent (the search stopped on it), time_limit_hit (it stopped on
-    segment_time_limit), shortfall (None, or the explanation of few
+    segment_time_limit), arap_iterations (of every flattening), shortfall (None, or the explanation of few
     multi-patch candidates: see :func:`shortfall`).
     """
 
