@@ -1,10 +1,11 @@
 """Flattening a set of garment faces to the plane, as a tailor would cut it.
 
 The faces must form one topological disk. The map starts from LSCM (two far boundary
-vertices pinned), is refined by ARAP (local/global, so fabric lengths are kept rather
-than angles; 30 iterations, or fewer at convergence when asked: _Arap.run), then normalised: orientation preserving (mirrored if needed), total
-area equal to the 3D area, rotated so the garment's vertical (+y) runs along +v (the
-grainline), and moved so its bounding box starts at (0, 0).
+vertices pinned), is refined by ARAP (local/global, so fabric lengths are kept rather than
+angles; 30 iterations, or fewer at convergence when asked: _Arap.run), then normalised:
+orientation preserving (mirrored if needed), total area equal to the 3D area, rotated so
+the garment's vertical (+y) runs along +v (the grainline), and moved so its bounding box
+starts at (0, 0).
 
 Stretch of a face along u (resp. v) is the length in 2D of a fabric thread lying along u
 (resp. v) divided by its length on the garment, minus 1: > 0 the fabric is stretched when
