@@ -22,6 +22,8 @@ def add_pair_arguments(p) -> None:
     add_setting(p, "--segment-budget", "segment_budget")
     add_setting(p, "--segment-time", "segment_time_limit", metavar="S")
     add_setting(p, "--fold-allowance", "fold_allowance")
+    add_setting(p, "--arap-tolerance", "arap_tolerance")
+    add_setting(p, "--fast-flattening", "arap_converged_candidates")
     p.add_argument("--progress", action="store_true", help="show a progress bar per step")
 
 
