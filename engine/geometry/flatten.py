@@ -333,6 +333,7 @@ def flatten_faces(
     edges: Optional[GarmentEdges] = None,
     tolerance: float = 0.0,
     keep_early: Optional[Callable[[Flattening], bool]] = None,
+    screen: Optional[Tuple[float, float]] = None,
 ) -> Flattening:
     """Flatten garment faces ``face_ids`` (k,) int that form one disk.
 
@@ -345,7 +346,10 @@ def flatten_faces(
     of the area (see :meth:`_Arap.run`; 0: always ``iterations``). keep_early: with a
     tolerance, whether a flattening that stopped early is kept as it is; when it returns
     False the flattening gets the rest of its ``iterations`` and is then exactly the one
-    without the tolerance (None: always kept).
+    without the tolerance (None: always kept). screen: (distortion, compression): only an
+    early flattening whose distortion exceeds the first or whose worst face's stretch is
+    below the second is measured in full and judged; the others get the rest of their
+    iterations straight away (a cheap test for a keep_early that keeps only such ones).
     Raises :class:`NotADiskError` when the faces are not one disk.
     """
     face_ids = np.unique(np.asarray(face_ids, dtype=np.int64).reshape(-1))
@@ -366,6 +370,11 @@ def flatten_faces(
         return _finish(garment, face_ids, face_patch, edges, disk, uv, qinv, ax, ay, area3)
     arap = _Arap(len(uv), lf, qinv, area3)
     raw, done = arap.run(uv, iterations, tolerance)
+    if done < iterations and keep_early is not None and screen is not None:
+        _, stretch, _, distortion = _placed(raw, lf, qinv, ax, ay, area3)
+        if not (distortion > screen[0] or float(stretch.min()) < screen[1]):
+            raw, _ = arap.run(raw, iterations - done)  # judged without measuring it all
+            return _finish(garment, face_ids, face_patch, edges, disk, raw, qinv, ax, ay, area3)
     fl = _finish(garment, face_ids, face_patch, edges, disk, raw, qinv, ax, ay, area3)
     if done < iterations and keep_early is not None and not keep_early(fl):
         raw, _ = arap.run(raw, iterations - done)  # exactly the full run from here
@@ -389,14 +398,12 @@ def near_limits(fl: Flattening, max_distortion: float, max_compression: float) -
             or fl.overlapping)
 
 
-def _finish(garment: Garment, face_ids: np.ndarray, face_patch: Optional[np.ndarray], edges: GarmentEdges,
-            disk: _Disk, uv: np.ndarray, qinv: np.ndarray, ax: np.ndarray, ay: np.ndarray,
-            area3: np.ndarray) -> Flattening:
-    """The flattening of a map ``uv`` (q, 2) of the disk (not changed): normalised (face
-    side up, the 3D area, grainline along +v, at the origin) and measured."""
-    lf = disk.local_faces
+def _placed(uv: np.ndarray, lf: np.ndarray, qinv: np.ndarray, ax: np.ndarray, ay: np.ndarray,
+            area3: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """A map ``uv`` (q, 2) (not changed) normalised: face side up, the 3D area, grainline
+    along +v, at the origin; and its measures: (uv, stretch (k, 2), signed areas (k,),
+    distortion)."""
     uv = np.array(uv, dtype=float)
-
     area_3d = float(area3.sum())
     if _signed_areas(uv, lf).sum() < 0:
         uv[:, 0] = -uv[:, 0]  # orientation-reversing map: mirror so the fabric's face side is up
@@ -425,9 +432,21 @@ def _finish(garment: Garment, face_ids: np.ndarray, face_patch: Optional[np.ndar
     stretch = np.stack([np.abs(det) / np.maximum(row_v, tiny) - 1.0, np.abs(det) / np.maximum(row_u, tiny) - 1.0],
                        axis=1)
     sa = _signed_areas(uv, lf)
-    area_2d = float(np.abs(sa).sum())
     ratio = np.maximum(np.abs(sa), tiny) / np.maximum(area3, tiny)
     distortion = float((area3 * np.abs(np.log(ratio))).sum() / max(area_3d, tiny))
+    return uv, stretch, sa, distortion
+
+
+def _finish(garment: Garment, face_ids: np.ndarray, face_patch: Optional[np.ndarray], edges: GarmentEdges,
+            disk: _Disk, uv: np.ndarray, qinv: np.ndarray, ax: np.ndarray, ay: np.ndarray,
+            area3: np.ndarray) -> Flattening:
+    """The flattening of a map ``uv`` (q, 2) of the disk (not changed): normalised (face
+    side up, the 3D area, grainline along +v, at the origin) and measured."""
+    lf = disk.local_faces
+    uv, stretch, sa, distortion = _placed(uv, lf, qinv, ax, ay, area3)
+    area_3d = float(area3.sum())
+    tiny = 1e-300
+    area_2d = float(np.abs(sa).sum())
     flipped = sa <= 0
 
     loop, other = disk.loop, disk.loop_other_face

@@ -12,7 +12,8 @@ from typing import Any, Callable, Dict, List, Optional, Tuple
 import numpy as np
 
 from ..errors import Cancelled
-from ..geometry.flatten import ARAP_WORK, NotADiskError, flatten_faces, garment_edges, near_limits
+from ..geometry.flatten import (ARAP_WORK, NEAR_COMPRESSION, NEAR_DISTORTION, NotADiskError, flatten_faces,
+                                garment_edges, near_limits)
 from ..model import Flattening, Garment, Settings
 from ..progress import check
 from .patch_graph import Group, group_faces, patch_faces
@@ -27,16 +28,19 @@ CHUNK = 8
 _STATE: Dict[str, Any] = {}
 
 
-def early_judge(settings: Settings) -> Callable[[Flattening], bool]:
-    """Which flattenings that ARAP stopped early at convergence (settings.arap_tolerance)
-    are kept as they are: those hopeless under the candidate limits (shortfall.hopeless:
-    they are dropped, and only counted), and with settings.arap_converged_candidates also
-    those far from the limits (flatten.near_limits). The others get all ITERATIONS, so
-    that by default every candidate kept is exactly the one without the tolerance."""
+def early_judge(settings: Settings) -> Tuple[Callable[[Flattening], bool], Optional[Tuple[float, float]]]:
+    """(keep, screen) for flatten_faces: which flattenings that ARAP stopped early at
+    convergence (settings.arap_tolerance) are kept as they are: those hopeless under the
+    candidate limits (shortfall.hopeless: they are dropped, and only counted), and with
+    settings.arap_converged_candidates also those far from the limits
+    (flatten.near_limits). The others get all ITERATIONS, so that by default every
+    candidate kept is exactly the one without the tolerance. screen: the limits relaxed
+    as hopeless relaxes them; a flattening within both cannot be hopeless."""
     if settings.arap_converged_candidates:
-        return lambda fl: hopeless(fl, settings) or not near_limits(fl, settings.max_distortion,
-                                                                   settings.max_compression)
-    return lambda fl: hopeless(fl, settings)
+        return (lambda fl: hopeless(fl, settings) or not near_limits(fl, settings.max_distortion,
+                                                                    settings.max_compression)), None
+    return (lambda fl: hopeless(fl, settings)), (settings.max_distortion + NEAR_DISTORTION,
+                                                 settings.max_compression - NEAR_COMPRESSION)
 
 
 def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, iterations: int,
@@ -49,7 +53,7 @@ def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray,
         edges=garment_edges(garment),
         iterations=iterations,
         tolerance=tolerance,
-        keep_early=None if settings is None else early_judge(settings),
+        judge=(None, None) if settings is None else early_judge(settings),
     )
 
 
@@ -64,7 +68,8 @@ def _flatten_group(task: Task) -> Tuple[Group, Optional[Flattening], str]:
     faces = group_faces(s["per_patch"], group)
     try:
         fl = flatten_faces(s["garment"], faces, s["face_patch"], iterations=s["iterations"], edges=s["edges"],
-                           warm_start=warm, tolerance=0.0 if full else s["tolerance"], keep_early=s["keep_early"])
+                           warm_start=warm, tolerance=0.0 if full else s["tolerance"], keep_early=s["judge"][0],
+                           screen=s["judge"][1])
     except NotADiskError as exc:
         return group, None, str(exc)
     return group, fl, ""
