@@ -37,6 +37,7 @@ STEP_TITLES = {DECOMPOSE: "Decompose", MATCH: "Find matches", FIT: "Fit panels"}
 # whose groups nearly all fail (sharp pleats), which would otherwise flatten their whole
 # pool of groups.
 BUDGET_PER_SLOT = 3
+ARAP_TOLERANCE = 1e-6  # the default of arap_tolerance (see there)
 
 # Units of a setting. "share": a fraction (0.05 = 5%), shown in percent by the window;
 # "m": a length in metres, shown in the window's unit.
@@ -201,6 +202,25 @@ class Settings:
         "where it lies on a sharp crease (pleats, folds); the fabric is folded there anyway. 0: no part "
         "of a region may.",
         DECOMPOSE, unit=SHARE, range=(0.0, 0.25), increment=0.01, decimals=3)
+    # ARAP of a candidate region stops when an iteration gains less than this (the energy's
+    # drop over the area: engine.geometry.flatten._Arap.run). Only regions that then fail
+    # the limits above by more than more iterations could change (segments/shortfall.hopeless)
+    # keep that flattening; the others get all 30 iterations, so the candidates kept are
+    # the same as at 0 (always 30 iterations), to the last bit
+    arap_tolerance: float = _setting(
+        ARAP_TOLERANCE, "Flattening convergence",
+        "Flattening a region that clearly fails the limits above stops when a step improves it by less "
+        "than this (0: always 30 steps). The regions kept are flattened in full either way.",
+        DECOMPOSE, range=(0.0, 0.001), increment=0.0000001, decimals=8)
+    # with arap_tolerance: the regions kept stop at convergence too, unless near the limits
+    # (geometry.flatten.near_limits): a faster search, with flattenings within about 0.0005
+    # of distortion of the full ones; the panel fit downstream then moves R_A and D_p by
+    # about as much as it does on rounding-level changes (bench/RESULTS.md "Segments speed")
+    arap_converged_candidates: bool = _setting(
+        False, "Faster region flattening",
+        "Also stop flattening the regions kept once a step improves them by less than the convergence "
+        "above: a faster search whose regions are a little further from the best flattening.",
+        DECOMPOSE)
     # weight of the coarse (corner) turning distance
     lam: float = _setting(
         0.2, "Weight of corners",

@@ -21,6 +21,12 @@ each size has its share passing the limits, and groups that fail leave room to t
 When there are more than GROUP_BUDGET connected groups of up to ``segment_max`` patches,
 the largest size is lowered and the stats say so.
 
+Flattening: single patches and hand-made groups get all ITERATIONS of ARAP; the other
+groups stop at convergence (settings.arap_tolerance) only when they then fail the limits
+by more than more iterations could change, so every candidate kept is flattened exactly
+as with all iterations (flattener.early_judge; settings.arap_converged_candidates lets the
+kept ones stop early too). Work counts in stats["arap_iterations"].
+
 The search is bounded: at most ``segment_budget`` multi-patch groups are flattened
 (default BUDGET_PER_SLOT x candidate_cap), for at most ``segment_time_limit`` seconds
 (checked between batches), and progress counts against those bounds. When
@@ -45,14 +51,19 @@ from ..progress import check
 from .choice import group_scores, quotas, select
 from .flattener import ITERATIONS, POOL_MIN_SECONDS, Flattener
 from .misfit import with_misfits
-from .patch_graph import Group, count_groups, group_table, is_connected, patch_adjacency
+from .patch_graph import Group, count_groups, group_table, is_connected, patch_adjacency, patch_faces
 from .shortfall import BOUNDS, failure, sharp_fold_faces, shortfall
+from .warm_start import group_warm_start
 
 GROUP_BUDGET = 20000  # connected groups counted before the largest size is lowered
 FLATTEN_FACTOR = 1.4  # groups chosen for flattening per free candidate slot (reserve for rejects)
 # Groups flattened per round, the same with or without a pool so results do not depend on
 # it: big enough to keep two workers busy, small enough to stop soon after the cap is met.
 BATCH = 64
+# Multi-patch groups start ARAP from their patches' flattenings (warm_start.py) instead of
+# LSCM: off, as it took more ARAP iterations to converge than LSCM on the Table-1 garments
+# (bench/RESULTS.md "Segments speed"); read at call time, so the benchmarks can compare.
+WARM_START = False
 
 
 @dataclass
@@ -70,7 +81,7 @@ class SegmentSet:
     of the kept candidates of that size containing the patch), time_s, workers (1 or 2
     processes), notes (for the user), budget (most multi-patch groups flattened),
     budget_spent (the search stopped on it), time_limit_hit (it stopped on
-    segment_time_limit), shortfall (None, or the explanation of few
+    segment_time_limit), arap_iterations (of every flattening), shortfall (None, or the explanation of few
     multi-patch candidates: see :func:`shortfall`).
     """
 
@@ -196,12 +207,22 @@ def enumerate_segments(
         report(shown[0], f"flattened {done_count[0]} of at most {bound} patch groups, "
                          f"{found[0]} of {room} candidates found")
 
-    flattener = Flattener(garment, face_patch, ITERATIONS, False)
+    flattener = Flattener(garment, face_patch, ITERATIONS, False, settings.arap_tolerance, settings)
     results: Dict[Group, Optional[Flattening]] = {}
     reasons: Dict[Group, str] = {}
+    per_patch = patch_faces(face_patch)
+    faces = np.asarray(garment.faces, dtype=np.int64)
 
-    def flatten(groups: List[Group]) -> None:
-        for g, fl, why in flattener.run(groups, cancel, done):
+    def task(g: Group, full: bool):
+        if not WARM_START or len(g) < 2:
+            return g, None, full
+        singles = {p: results[(p,)] for p in g if results.get((p,)) is not None}
+        return g, group_warm_start(faces, per_patch, g, singles, adjacency), full
+
+    def flatten(groups: List[Group], full: bool = False) -> None:
+        """full: all ARAP iterations (the groups always kept), else it may stop at
+        convergence where that cannot change which groups are kept (flattener.early_judge)."""
+        for g, fl, why in flattener.run([task(g, full) for g in groups], cancel, done):
             results[g] = fl
             if fl is None:
                 reasons[g] = why
@@ -212,7 +233,7 @@ def enumerate_segments(
     try:
         report(0.0, f"flattening {n} patches")
         t_single = time.perf_counter()
-        flatten([(p,) for p in range(n)] + [g for g in hand if len(g) > 1])
+        flatten([(p,) for p in range(n)] + [g for g in hand if len(g) > 1], full=True)
         # A group of s patches costs about s patches to flatten.
         per_patch_s = (time.perf_counter() - t_single) / max(n, 1)
         estimate = per_patch_s * sum(size * k for size, k in planned.items())
@@ -276,6 +297,7 @@ def enumerate_segments(
         max_size_asked=int(settings.segment_max),
         counted=counted,
         workers=flattener.workers,
+        arap_iterations=flattener.arap_iterations,
         notes=notes,
     )
     unflattened = int(eligible.sum()) - sum(1 for g in results if len(g) >= min_size and g not in hand_set)
