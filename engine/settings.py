@@ -209,18 +209,18 @@ class Settings:
     # the same as at 0 (always 30 iterations), to the last bit
     arap_tolerance: float = _setting(
         ARAP_TOLERANCE, "Flattening convergence",
-        "Flattening a region that clearly fails the limits above stops when a step improves it by less "
+        "Flattening a region that clearly fails the flattening limits stops when a step improves it by less "
         "than this (0: always 30 steps). The regions kept are flattened in full either way.",
-        DECOMPOSE, range=(0.0, 0.001), increment=0.0000001, decimals=8)
+        DECOMPOSE, range=(0.0, 0.001), increment=0.0000001, decimals=8, shown=False)
     # with arap_tolerance: the regions kept stop at convergence too, unless near the limits
     # (geometry.flatten.near_limits): a faster search, with flattenings within about 0.0005
     # of distortion of the full ones; the panel fit downstream then moves R_A and D_p by
     # about as much as it does on rounding-level changes (bench/RESULTS.md "Segments speed")
     arap_converged_candidates: bool = _setting(
         False, "Faster region flattening",
-        "Also stop flattening the regions kept once a step improves them by less than the convergence "
-        "above: a faster search whose regions are a little further from the best flattening.",
-        DECOMPOSE)
+        "Also stop flattening the regions kept once a step improves them by less than the flattening "
+        "convergence: a faster search whose regions are a little further from the best flattening.",
+        DECOMPOSE, shown=False)
     # weight of the coarse (corner) turning distance
     lam: float = _setting(
         0.2, "Weight of corners",
