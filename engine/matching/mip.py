@@ -27,8 +27,6 @@ limit (doubling slices bound that).
 
 from __future__ import annotations
 
-import multiprocessing
-import sys
 import threading
 import time
 from dataclasses import dataclass
@@ -36,141 +34,186 @@ from typing import Callable, List, Optional, Tuple
 
 import numpy as np
 from scipy import sparse
-from scipy.optimize import Bounds, LinearConstraint, linprog, milp
+from scipy.optimize import linprog
 
-POLL_S = 0.05
+# ortools (CP-SAT, program.py) ships its own libhighs.so.1 (HiGHS 1.12.0): a process holds
+# one library of that name, so highspy must be the same HiGHS release (pyproject pins it).
+import highspy
+
+POLL_S = 0.05  # the caller's look at cancel, the clock and HiGHS's bounds
+PROGRESS_S = 1.0  # during a HiGHS call, its incumbent and bound are reported this often
+STOP_WAIT_S = 1.0  # after asking HiGHS to stop, the caller waits this long for it
+OVERRUN_S = 1.0  # past its time limit by this much, HiGHS is asked to stop
 ABS_TOL = 1e-6  # HiGHS's absolute MIP gap: "optimal" means within this of the optimum
-OVERRUN_S = 0.5  # a HiGHS call that overruns its time limit by this much is abandoned
-# On Linux each HiGHS call runs in a forked child process, killed on cancel or overrun
-# (scipy's milp cannot be interrupted; an abandoned thread would keep a core busy until
-# its own time limit, which HiGHS overruns under load). Elsewhere: a thread.
-USE_PROCESS = sys.platform.startswith("linux")
 FIRST_PROOF_SLICE_S = 4.0  # first time slice of a proof (see prove: what comes after it)
 SPLIT_MAX_COLUMNS = 30_000  # larger programs are proved whole (their count LPs are slow)
 SPLIT_LP_S = 2.0  # time limit of each LP of the split
+
+ProgressHook = Callable[[float, float], None]  # (HiGHS's incumbent cost or inf, its lower bound)
 
 
 @dataclass
 class MipResult:
     status: str  # optimal / feasible / infeasible / unknown / cancelled
-    chosen: Optional[np.ndarray]  # column indices into the columns passed
+    chosen: Optional[np.ndarray]  # column indices into the columns passed (cancelled: the best found, if any)
     objective: Optional[float]
     bound: float  # lower bound (valid when status is not cancelled)
 
 
-class _Res:
-    """What the caller reads of scipy's OptimizeResult (picklable, small)."""
+class _Watch:
+    """What HiGHS's callbacks saw, for the caller's thread; ``stop`` asks HiGHS to stop.
 
-    def __init__(self, r):
-        self.status, self.x, self.fun = r.status, r.x, r.fun
-        self.mip_dual_bound = r.get("mip_dual_bound")
+    HiGHS calls back from its own thread at its interrupt checks (every few tenths of a
+    second in the branch and bound, but not inside presolve or a sub-MIP heuristic:
+    measured 5.5 s without one on a 10,000-column synthetic program), so the caller never
+    waits on a callback to report progress or to return on cancel.
+    """
 
+    def __init__(self):
+        self.stop = False
+        self.primal, self.dual = np.inf, -np.inf
+        self.x: Optional[np.ndarray] = None  # HiGHS's best solution so far
+        self.lock = threading.Lock()
 
-def _milp(args) -> _Res:
-    c, A, lo, hi, limit = args
-    return _Res(milp(c, constraints=LinearConstraint(A, lo, hi), integrality=np.ones(len(c)), bounds=Bounds(0, 1),
-                     options={"time_limit": limit, "mip_rel_gap": 0.0}))
+    def interrupt(self, event) -> None:
+        out = event.data_out
+        if event.callback_type != highspy.cb.HighsCallbackType.kCallbackSimplexInterrupt:
+            self.primal, self.dual = float(out.mip_primal_bound), float(out.mip_dual_bound)
+        if self.stop:
+            event.interrupt()
 
-
-def _in_thread(args, cancel, deadline):
-    out = {}
-
-    def run():
-        try:
-            out["res"] = _milp(args)
-        except Exception as exc:  # re-raised in the caller's thread
-            out["error"] = exc
-
-    worker = threading.Thread(target=run, daemon=True)
-    worker.start()
-    while worker.is_alive():
-        worker.join(POLL_S)
-        if cancel is not None and cancel.is_set():
-            return MipResult("cancelled", None, None, -np.inf)
-        if time.perf_counter() > deadline:
-            return MipResult("unknown", None, None, -np.inf)
-    if "error" in out:
-        raise out["error"]
-    return out["res"]
+    def improving(self, event) -> None:
+        x = np.array(event.data_out.mip_solution, dtype=float)
+        with self.lock:
+            self.x = x
+            self.primal = float(event.data_out.objective_function_value)
 
 
-def _child(conn, args):
-    try:
-        conn.send(("ok", _milp(args)))
-    except Exception as exc:
-        conn.send(("error", repr(exc)))
-    finally:
-        conn.close()
+def _model(cost: np.ndarray, rows: sparse.spmatrix, count: Optional[int]) -> highspy.Highs:
+    """min cost . x, rows x = 1 (and sum x = count), x binary, as a HiGHS model."""
+    q = len(cost)
+    A = sparse.csr_matrix(rows)
+    rhs = np.ones(A.shape[0])
+    if count is not None:
+        A = sparse.vstack([A, sparse.csr_matrix(np.ones((1, q)))], format="csr")
+        rhs = np.concatenate([rhs, [float(count)]])
+    A = sparse.csc_matrix(A)
+    A.sort_indices()
+    h = highspy.Highs()
+    h.silent()
+    h.passModel(q, A.shape[0], A.nnz, int(highspy.MatrixFormat.kColwise), int(highspy.ObjSense.kMinimize), 0.0,
+                np.asarray(cost, dtype=np.float64), np.zeros(q), np.ones(q), rhs, rhs,
+                A.indptr.astype(np.int32), A.indices.astype(np.int32), np.ones(A.nnz),
+                np.full(q, int(highspy.HighsVarType.kInteger), dtype=np.int32))
+    return h
 
 
-def _in_process(args, cancel, deadline):
-    """HiGHS in a forked child: killed (its CPU freed at once) on cancel or overrun."""
-    ctx = multiprocessing.get_context("fork")
-    parent, child = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_child, args=(child, args), daemon=True)
-    proc.start()
-    child.close()
-    try:
-        while True:
-            if parent.poll(POLL_S):
-                try:
-                    kind, payload = parent.recv()
-                except EOFError:
-                    return MipResult("unknown", None, None, -np.inf)
-                if kind == "error":
-                    raise RuntimeError(f"HiGHS failed on the matching program: {payload}")
-                return payload
-            if cancel is not None and cancel.is_set():
-                return MipResult("cancelled", None, None, -np.inf)
-            if time.perf_counter() > deadline or not proc.is_alive() and not parent.poll(0):
-                return MipResult("unknown", None, None, -np.inf)
-    finally:
-        if proc.is_alive():
-            proc.kill()
-        proc.join(1.0)
-        parent.close()
+def _result(h: highspy.Highs, watch: _Watch, cost: np.ndarray, cutoff: Optional[float]) -> MipResult:
+    status = h.getModelStatus()
+    info = h.getInfo()
+    bound = float(info.mip_dual_bound) if np.isfinite(info.mip_dual_bound) else -np.inf
+    x = None
+    if info.primal_solution_status == 2:  # a feasible solution
+        x = np.asarray(h.getSolution().col_value, dtype=float)
+    elif watch.x is not None:
+        x = watch.x
+    chosen = None if x is None else np.nonzero(x > 0.5)[0]
+    obj = None if chosen is None else float(np.asarray(cost)[chosen].sum())
+    if cutoff is not None and obj is not None and obj >= cutoff:
+        # HiGHS's objective_bound keeps only covers below it; what it reports above it
+        # (even as "optimal", from a heuristic before the bound applied) is no answer.
+        chosen = obj = None
+    if cutoff is not None:
+        bound = min(bound, float(cutoff))
+    M = highspy.HighsModelStatus
+    if status == M.kInfeasible or (status == M.kOptimal and chosen is None):
+        return MipResult("infeasible", None, None, np.inf if cutoff is None else float(cutoff))
+    if status == M.kOptimal:
+        return MipResult("optimal", chosen, obj, obj)
+    if chosen is None:
+        return MipResult("unknown", None, None, bound)
+    return MipResult("feasible", chosen, obj, min(bound, obj))
 
 
 def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count: Optional[int] = None,
-              cancel=None, cutoff: Optional[float] = None) -> MipResult:
-    """min cost . x, rows x = 1 (and sum x = count), x binary, with HiGHS in a thread.
+              cancel=None, cutoff: Optional[float] = None, start: Optional[np.ndarray] = None,
+              on_progress: Optional[ProgressHook] = None) -> MipResult:
+    """min cost . x, rows x = 1 (and sum x = count), x binary, with HiGHS (highspy).
 
-    cutoff: only covers with cost . x <= cutoff (one more row); "infeasible" then means
-    no cover that cheap exists, and the bound returned is min(bound, cutoff).
+    cutoff: only covers with cost . x < cutoff (HiGHS's objective_bound: it prunes every
+    node whose bound reaches it); "infeasible" then means no cover that cheap exists, and
+    the bound returned is min(bound, cutoff). start: column indices of a cover (of
+    ``count`` pairs when given), HiGHS's first incumbent. on_progress(incumbent, bound):
+    called from the caller's thread at least every PROGRESS_S while HiGHS runs.
 
-    Returns "cancelled" at once on cancel, and "unknown" when HiGHS overruns its time
-    limit by more than OVERRUN_S (under load its clock checks are coarse); in both cases
-    the thread is left to finish on its own time limit.
+    HiGHS runs in a thread (it releases the GIL) while the caller watches: on cancel it
+    asks HiGHS to stop and returns "cancelled" within STOP_WAIT_S (with HiGHS's best
+    cover so far, if any) whether or not HiGHS has reached its next check; past the time
+    limit by OVERRUN_S the same, returning what HiGHS has found ("feasible" / "unknown").
     """
-    deadline = time.perf_counter() + max(0.05, float(time_limit)) + OVERRUN_S
+    time_limit = max(0.05, float(time_limit))
     q = len(cost)
     if q == 0:
         ok = rows.shape[0] == 0 and not count
         return MipResult("optimal" if ok else "infeasible", np.zeros(0, np.int64) if ok else None,
                          0.0 if ok else None, 0.0 if ok else np.inf)
-    A = sparse.csr_matrix(rows)
-    lo = hi = np.ones(A.shape[0])
-    if count is not None:
-        A = sparse.vstack([A, sparse.csr_matrix(np.ones((1, q)))], format="csr")
-        lo = hi = np.concatenate([np.ones(rows.shape[0]), [float(count)]])
+    h = _model(cost, rows, count)
+    h.setOptionValue("time_limit", time_limit)
+    h.setOptionValue("mip_rel_gap", 0.0)
+    h.setOptionValue("mip_abs_gap", ABS_TOL)
     if cutoff is not None:
-        A = sparse.vstack([A, sparse.csr_matrix(np.asarray(cost, float)[None, :])], format="csr")
-        lo, hi = np.concatenate([lo, [-np.inf]]), np.concatenate([hi, [float(cutoff)]])
-    args = (np.asarray(cost, float), A, lo, hi, max(0.05, float(time_limit)))
-    res = (_in_process if USE_PROCESS else _in_thread)(args, cancel, deadline)
-    if isinstance(res, MipResult):  # cancelled or overrun
-        return res
-    bound = getattr(res, "mip_dual_bound", None)
-    bound = float(bound) if bound is not None and np.isfinite(bound) else -np.inf
-    if res.status == 2:
-        return MipResult("infeasible", None, None, np.inf if cutoff is None else float(cutoff))
-    if res.x is None:
-        return MipResult("unknown", None, None, bound)
-    chosen = np.nonzero(res.x > 0.5)[0]
-    obj = float(np.asarray(cost)[chosen].sum())
-    if res.status == 0:
-        return MipResult("optimal", chosen, obj, obj)
-    return MipResult("feasible", chosen, obj, min(bound, obj))
+        h.setOptionValue("objective_bound", float(cutoff))
+    if start is not None and len(start):
+        x0 = np.zeros(q)
+        x0[np.asarray(start)] = 1.0
+        h.setSolution(q, np.arange(q, dtype=np.int32), x0)
+    watch = _Watch()
+    h.cbMipInterrupt.subscribe(watch.interrupt)
+    h.cbSimplexInterrupt.subscribe(watch.interrupt)
+    h.cbMipImprovingSolution.subscribe(watch.improving)
+    failed: List[BaseException] = []
+
+    def run() -> None:
+        try:
+            h.run()
+        except BaseException as exc:  # re-raised in the caller's thread
+            failed.append(exc)
+
+    worker = threading.Thread(target=run, name="highs", daemon=True)
+    t0 = time.perf_counter()
+    worker.start()
+    shown = t0
+    verdict = None  # set when the caller stops HiGHS: "cancelled" or "unknown"
+    while worker.is_alive():
+        worker.join(POLL_S)
+        now = time.perf_counter()
+        if cancel is not None and cancel.is_set():
+            verdict = "cancelled"
+        elif now > t0 + time_limit + OVERRUN_S:
+            verdict = "unknown"
+        if verdict is not None:
+            watch.stop = True
+            worker.join(STOP_WAIT_S)
+            break
+        if on_progress is not None and now - shown >= PROGRESS_S and worker.is_alive():
+            shown = now
+            on_progress(watch.primal, watch.dual)
+    if failed:
+        raise RuntimeError(f"HiGHS failed on the matching program: {failed[0]!r}")
+    if worker.is_alive():  # HiGHS has not reached its next check: its last cover stands
+        with watch.lock:
+            x = watch.x
+        chosen = None if x is None else np.nonzero(x > 0.5)[0]
+        obj = None if chosen is None else float(np.asarray(cost)[chosen].sum())
+        if cutoff is not None and obj is not None and obj >= cutoff:
+            chosen = obj = None
+        if verdict == "cancelled":
+            return MipResult("cancelled", chosen, obj, -np.inf)
+        return MipResult("unknown" if chosen is None else "feasible", chosen, obj, -np.inf)
+    res = _result(h, watch, cost, cutoff)
+    if verdict == "cancelled":
+        return MipResult("cancelled", res.chosen, res.objective, -np.inf)
+    return res
 
 
 def count_lp(cost: np.ndarray, rows: sparse.spmatrix, k: int,
@@ -216,17 +259,20 @@ class Part:
 
 def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: float,
           on_better: Callable[[np.ndarray, float], None], on_bound: Callable[[float], None], cancel=None,
-          first_slice: float = FIRST_PROOF_SLICE_S) -> Tuple[str, np.ndarray, float]:
+          first_slice: float = FIRST_PROOF_SLICE_S,
+          on_progress: Optional[ProgressHook] = None) -> Tuple[str, np.ndarray, float]:
     """Prove ``best`` (columns into ``cost``) optimal or improve it, split by pair count.
 
     cost, rows: the columns left after reduced-cost fixing (they must hold every cover
-    better than ``best``). Returns (status "optimal" / "feasible" / "cancelled", best,
-    lower bound).
+    better than ``best``). on_progress(best cost, lower bound): at least every PROGRESS_S
+    during the HiGHS calls (and after each LP of the split). Returns (status "optimal" /
+    "feasible" / "cancelled", best, lower bound).
     """
     rows = sparse.csr_matrix(rows)
     ub = float(cost[best].sum())
     rc_tol = 1e-5 * (1 + rows.shape[0])  # LP tolerances on the reduced costs, as in solve.py
     q = len(cost)
+    tell = on_progress or (lambda best_cost, bound: None)
     whole = [Part(None, -np.inf, np.full(q, -np.inf), -np.inf)]  # no split: every column, no count row
     rng = count_range(cost, rows, min(SPLIT_LP_S, deadline - time.perf_counter())) if q <= SPLIT_MAX_COLUMNS else None
     parts: List[Part] = [] if rng is not None else whole
@@ -239,10 +285,12 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
             break
         if rc is not None and v < ub - ABS_TOL:
             parts.append(Part(k, v, rc, v))
+        tell(ub, -np.inf)
     parts.sort(key=lambda p: p.lp)
 
-    def floor() -> float:
-        return min([p.bound for p in parts] + [ub])
+    def floor(running: Optional[Part] = None, dual: float = -np.inf) -> float:
+        """The global bound: every part's, the running one's raised by HiGHS's bound."""
+        return min([max(p.bound, min(dual, ub)) if p is running else p.bound for p in parts] + [ub])
 
     on_bound(floor())
     slice_s = first_slice
@@ -257,16 +305,26 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
             parts.pop(0)
             continue
         cols = np.nonzero(part.reduced <= ub - part.lp + rc_tol)[0]
-        # A pair count other than the incumbent's rarely holds a better cover: asking
-        # HiGHS for one below UB (a cutoff row) proves that much faster (measured 0.4 s
-        # vs 2.5 s); at the incumbent's count the plain program is faster (3.9 s vs 10 s).
-        cut = None if part.k is None or part.k == len(best) else ub - ABS_TOL
-        res = solve_mip(cost[cols], rows[:, cols], min(left, slice_s), part.k, cancel, cut)
-        if res.status == "cancelled":
-            return "cancelled", best, floor()
+        # At the incumbent's pair count HiGHS starts from it; at any other count it is
+        # asked only for a cover below it (objective_bound, which prunes every node whose
+        # LP bound reaches UB): a count other than the incumbent's rarely holds a better
+        # cover, and that proves it fastest.
+        start = cut = None
+        if part.k is None or part.k == len(best):
+            cols = np.union1d(cols, best)
+            start = np.searchsorted(cols, best)
+        else:
+            cut = ub - ABS_TOL
+
+        def hook(primal: float, dual: float, part=part) -> None:
+            tell(min(ub, primal), floor(part, dual))
+
+        res = solve_mip(cost[cols], rows[:, cols], min(left, slice_s), part.k, cancel, cut, start, hook)
         if res.chosen is not None and res.objective < ub - 1e-12:
             best, ub = cols[res.chosen], res.objective
             on_better(best, ub)
+        if res.status == "cancelled":
+            return "cancelled", best, floor()
         if res.status in ("optimal", "infeasible"):
             parts.pop(0)
         else:

@@ -220,6 +220,17 @@ class Reporter:
                       f"objective {obj:.4f}, bound {bound:.4f}, gap {100 * gap:.2f}%")
 
 
+    def proving(self, objective: float, bound: float) -> None:
+        """A progress line during a long proof: the incumbent (inf: none yet), the bound, the time."""
+        if np.isfinite(bound):
+            self.floor = max(self.floor, bound + self.offset)
+        t = time.perf_counter() - self.t0
+        best = f"best {objective + self.offset:.4f}" if np.isfinite(objective) else "no cover yet"
+        shown = self.floor if not np.isfinite(objective) else min(self.floor, objective + self.offset)
+        self.progress(min(1.0, t / self.time_limit) if self.time_limit > 0 else None,
+                      f"proving: {best}, bound {shown:.4f}, {t:.0f} s of {self.time_limit:.0f} s")
+
+
 def _gap(obj: float, bound: float) -> float:
     return max(0.0, obj - bound) / max(abs(obj), 1e-9)
 

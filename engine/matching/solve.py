@@ -269,7 +269,13 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
         if cancel is not None and cancel.is_set() or remaining() <= 0.05:
             return stopped(best, report.floor)
         sub = np.union1d(order[:size], support if best is None else np.union1d(support, best))
-        res = solve_mip(prog.cost[sub], prog.rows[:, sub], min(remaining(), RESTRICTION_SLICE_S), None, cancel)
+        start = None if best is None else np.searchsorted(sub, best)
+
+        def shown(primal: float, dual: float) -> None:  # a restricted program's bound is not global
+            report.proving(min(primal, np.inf if best is None else float(prog.cost[best].sum())), -np.inf)
+
+        res = solve_mip(prog.cost[sub], prog.rows[:, sub], min(remaining(), RESTRICTION_SLICE_S), None, cancel,
+                        start=start, on_progress=shown)
         if res.status == "cancelled":
             return stopped(best, report.floor)
         if res.chosen is not None and (best is None or res.objective < prog.cost[best].sum() - 1e-12):
@@ -304,8 +310,11 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
         if np.isfinite(b):
             report.floor = max(report.floor, b + prog.fixed_cost)
 
+    def on_progress(objective, b):
+        report.proving(objective, b)
+
     status, chosen, bound = prove(prog.cost[keep], prog.rows[:, keep], pos, report.t0 + report.time_limit,
-                                  on_better, on_bound, cancel)
+                                  on_better, on_bound, cancel, on_progress=on_progress)
     best = keep[chosen]
     stats["proof_s"] = time.perf_counter() - report.t0
     ub = float(prog.cost[best].sum())
