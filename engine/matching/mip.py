@@ -1,4 +1,4 @@
-"""Exact proof of the matching program with HiGHS branch and cut (scipy.optimize.milp).
+"""Exact proof of the matching program with HiGHS branch and cut (highspy, in process).
 
 Measured on the real instances (design files after decompose, 300 x 300 candidates),
 HiGHS's MIP is far stronger than CP-SAT on this set-partitioning program, both for
@@ -9,20 +9,28 @@ real designs in seconds) ran out of its share of the time; its bound and any cov
 found carry over.
 
 Flow (every step exact; tolerances: HiGHS mip_rel_gap = 0, absolute gap 1e-6):
-1. restricted MIPs on the columns of smallest LP reduced cost (500, 1000, ...): each
-   optimum is an incumbent UB; if the restricted program holds every column with reduced
-   cost <= UB - LB, its optimum is the global one;
+1. restricted MIPs on the columns of smallest LP reduced cost (500, 1000, ...; solve.py),
+   each starting from the incumbent: each optimum is an incumbent UB; if the restricted
+   program holds every column with reduced cost <= UB - LB, its optimum is the global one;
 2. otherwise the columns with reduced cost > UB - LB are dropped and the rest is split
    by the number of pairs k: LP(k) (the LP with sum x = k) is a bound for covers of k
-   pairs, so a k with LP(k) >= UB is pruned, and within k a column is also dropped when
-   its LP(k) reduced cost exceeds UB - LP(k); each surviving k is solved with HiGHS (the
-   cheapest LP(k) first; for k other than the incumbent's, with the cutoff cost <= UB),
-   a better cover lowering UB for the next ones.
+   pairs, so a k with LP(k) >= UB is pruned (LP(k) is convex in k: the scan stops at the
+   first such k each way from the LP's own count, on one LP model whose count row
+   changes), and within k a column is also dropped when its LP(k) reduced cost exceeds
+   UB - LP(k); each surviving k is solved with HiGHS, the cheapest LP(k) first: at the
+   incumbent's k starting from it, at any other k asked only for covers below UB
+   (objective_bound); a better cover lowers UB for the next ones.
 
-scipy's milp cannot be interrupted: on Linux it runs in a forked child process that is
-killed on cancel or when it overruns its time limit; elsewhere in a worker thread (it
-releases the GIL), the caller returning at once and the thread finishing on its own time
-limit (doubling slices bound that).
+HiGHS runs through its own binding (highspy) in a thread of this process, the caller
+watching it (solve_mip): HiGHS's callbacks give its incumbents (kept if the designer
+cancels) and its bound, reported at least every PROGRESS_S ("proving: best ..., bound
+..., 23 s of 60 s"); cancel and overrunning the time limit set HiGHS's user interrupt,
+which it obeys at its next check, and the caller returns within STOP_WAIT_S either way.
+A thread, not calls from the caller's: HiGHS does not call back inside presolve or a
+sub-MIP heuristic (measured 5.5 s without a callback on a 10,000-column synthetic
+program, 22 s under load on 90,000 columns), and the progress and cancel must not wait
+for it. No child process: nothing is forked from the GUI's worker thread; the price is
+that after a cancel HiGHS may compute on until that next check.
 """
 
 from __future__ import annotations
@@ -34,7 +42,6 @@ from typing import Callable, List, Optional, Tuple
 
 import numpy as np
 from scipy import sparse
-from scipy.optimize import linprog
 
 # ortools (CP-SAT, program.py) ships its own libhighs.so.1 (HiGHS 1.12.0): a process holds
 # one library of that name, so highspy must be the same HiGHS release (pyproject pins it).
@@ -77,8 +84,7 @@ class _Watch:
 
     def interrupt(self, event) -> None:
         out = event.data_out
-        if event.callback_type != highspy.cb.HighsCallbackType.kCallbackSimplexInterrupt:
-            self.primal, self.dual = float(out.mip_primal_bound), float(out.mip_dual_bound)
+        self.primal, self.dual = float(out.mip_primal_bound), float(out.mip_dual_bound)
         if self.stop:
             event.interrupt()
 
@@ -144,7 +150,7 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
     node whose bound reaches it); "infeasible" then means no cover that cheap exists, and
     the bound returned is min(bound, cutoff). start: column indices of a cover (of
     ``count`` pairs when given), HiGHS's first incumbent. on_progress(incumbent, bound):
-    called from the caller's thread at least every PROGRESS_S while HiGHS runs.
+    called from the caller's thread as HiGHS starts, then at least every PROGRESS_S.
 
     HiGHS runs in a thread (it releases the GIL) while the caller watches: on cancel it
     asks HiGHS to stop and returns "cancelled" within STOP_WAIT_S (with HiGHS's best
@@ -169,7 +175,6 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
         h.setSolution(q, np.arange(q, dtype=np.int32), x0)
     watch = _Watch()
     h.cbMipInterrupt.subscribe(watch.interrupt)
-    h.cbSimplexInterrupt.subscribe(watch.interrupt)
     h.cbMipImprovingSolution.subscribe(watch.improving)
     failed: List[BaseException] = []
 
@@ -182,7 +187,7 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
     worker = threading.Thread(target=run, name="highs", daemon=True)
     t0 = time.perf_counter()
     worker.start()
-    shown = t0
+    shown = -np.inf  # the first report at once: the gap since the caller's last one is unknown
     verdict = None  # set when the caller stops HiGHS: "cancelled" or "unknown"
     while worker.is_alive():
         worker.join(POLL_S)
@@ -216,35 +221,86 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
     return res
 
 
+class CountLP:
+    """LP(k), the cover LP with sum x = k, for successive k on one HiGHS model.
+
+    Only the count row's bounds change between k, so the dual simplex starts from the
+    last basis: on pants + leggings at 50 + 50 patches (24,880 columns) each LP(k) after
+    the first takes a fraction of the cold solve's 0.6-1.3 s (loaded machine).
+    """
+
+    def __init__(self, cost: np.ndarray, rows: sparse.spmatrix):
+        q = len(cost)
+        A = sparse.csc_matrix(sparse.vstack([sparse.csr_matrix(rows), sparse.csr_matrix(np.ones((1, q)))]))
+        A.sort_indices()
+        self.cost = np.asarray(cost, dtype=np.float64)
+        self.count_row = A.shape[0] - 1
+        rhs_lo = np.concatenate([np.ones(rows.shape[0]), [-np.inf]])
+        rhs_hi = np.concatenate([np.ones(rows.shape[0]), [np.inf]])
+        self.h = highspy.Highs()
+        self.h.silent()
+        self.h.passModel(q, A.shape[0], A.nnz, int(highspy.MatrixFormat.kColwise), int(highspy.ObjSense.kMinimize),
+                         0.0, self.cost, np.zeros(q), np.full(q, np.inf), rhs_lo, rhs_hi,
+                         A.indptr.astype(np.int32), A.indices.astype(np.int32), np.ones(A.nnz),
+                         np.zeros(q, dtype=np.int32))  # continuous
+        self.h.setOptionValue("solver", "simplex")
+
+    def solve(self, k: Optional[float], time_limit: float = np.inf) -> Tuple[float, Optional[np.ndarray], float]:
+        """(LP(k), (q,) reduced costs, sum x of its optimum); k None: no count row.
+        (inf, None, nan) if infeasible, (nan, None, nan) when out of time."""
+        lo, hi = (-np.inf, np.inf) if k is None else (float(k), float(k))
+        self.h.changeRowBounds(self.count_row, lo, hi)
+        # HiGHS's clock runs on over the model's solves: the limit is on its total
+        self.h.setOptionValue("time_limit", self.h.getRunTime() + max(0.05, float(time_limit)))
+        self.h.run()
+        status = self.h.getModelStatus()
+        M = highspy.HighsModelStatus
+        if status == M.kOptimal:
+            sol = self.h.getSolution()
+            x = np.asarray(sol.col_value)
+            return float(self.cost @ x), np.asarray(sol.col_dual, dtype=float), float(x.sum())
+        if status in (M.kInfeasible, M.kUnboundedOrInfeasible):
+            return np.inf, None, np.nan
+        return np.nan, None, np.nan
+
+
 def count_lp(cost: np.ndarray, rows: sparse.spmatrix, k: int,
              time_limit: float = np.inf) -> Tuple[float, Optional[np.ndarray]]:
-    """LP(k): (optimum, reduced costs) of the cover LP with sum x = k; (inf, None) if
-    infeasible; (nan, None) when out of time."""
-    q = len(cost)
-    A = sparse.vstack([sparse.csr_matrix(rows), sparse.csr_matrix(np.ones((1, q)))], format="csc")
-    res = linprog(cost, A_eq=A, b_eq=np.concatenate([np.ones(rows.shape[0]), [float(k)]]), bounds=(0, None),
-                  method="highs-ds", options={"time_limit": max(0.05, float(time_limit))})
-    if res.status == 1:
-        return np.nan, None
-    if res.status != 0:
-        return np.inf, None
-    return float(res.fun), cost - A.T @ res.eqlin.marginals
+    """LP(k) alone: (optimum, reduced costs); (inf, None) if infeasible; (nan, None) when
+    out of time."""
+    v, rc, _ = CountLP(cost, rows).solve(k, time_limit)
+    return v, rc
 
 
-def count_range(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float = np.inf) -> Optional[Tuple[int, int]]:
-    """(kmin, kmax): the integer pair counts the cover LP allows (covers have one of
-    them); (1, 0) when the LP is infeasible, None when out of time."""
-    q = len(cost)
-    out = []
-    for sign in (1.0, -1.0):
-        res = linprog(np.full(q, sign), A_eq=rows, b_eq=np.ones(rows.shape[0]), bounds=(0, None), method="highs-ds",
-                      options={"time_limit": max(0.05, float(time_limit))})
-        if res.status == 1:
-            return None
-        if res.status != 0:
-            return 1, 0
-        out.append(sign * res.fun)
-    return int(np.ceil(out[0] - 1e-6)), int(np.floor(out[1] + 1e-6))
+def count_parts(cost: np.ndarray, rows: sparse.spmatrix, ub: float, deadline: float, cancel=None,
+                tick: Callable[[], None] = lambda: None) -> Optional[List["Part"]]:
+    """The pair counts k with LP(k) < ub, as Parts; None when out of time or cancelled.
+
+    LP(k) is convex in k (the optimal value of an LP as a function of one right-hand
+    side), lowest next to the count of the plain LP's optimum, so the scan goes up and
+    down from there and stops each way at the first k with LP(k) >= ub or no cover:
+    every k beyond has LP(k) >= ub too. Exact, and on pants + leggings at 50 + 50 it
+    solves 8 LPs where the whole count range (12..50) took 39.
+    """
+    lps = CountLP(cost, rows)
+    _, _, centre = lps.solve(None, deadline - time.perf_counter())
+    if not np.isfinite(centre):
+        return None
+    parts: List[Part] = []
+    up = int(np.ceil(centre - 1e-6))
+    for k, step in ((up, 1), (up - 1, -1)):
+        while k >= 0:
+            if cancel is not None and cancel.is_set():
+                return None
+            v, rc, _ = lps.solve(k, min(SPLIT_LP_S, deadline - time.perf_counter()))
+            tick()
+            if np.isnan(v):
+                return None
+            if not v < ub - ABS_TOL:
+                break
+            parts.append(Part(k, v, rc, v))
+            k += step
+    return parts
 
 
 @dataclass
@@ -274,18 +330,10 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
     q = len(cost)
     tell = on_progress or (lambda best_cost, bound: None)
     whole = [Part(None, -np.inf, np.full(q, -np.inf), -np.inf)]  # no split: every column, no count row
-    rng = count_range(cost, rows, min(SPLIT_LP_S, deadline - time.perf_counter())) if q <= SPLIT_MAX_COLUMNS else None
-    parts: List[Part] = [] if rng is not None else whole
-    for k in range(rng[0], rng[1] + 1) if rng is not None else ():
-        if cancel is not None and cancel.is_set():
-            return "cancelled", best, -np.inf
-        v, rc = count_lp(cost, rows, k, min(SPLIT_LP_S, deadline - time.perf_counter()))
-        if np.isnan(v):  # out of time: prove without the split
-            parts = whole
-            break
-        if rc is not None and v < ub - ABS_TOL:
-            parts.append(Part(k, v, rc, v))
-        tell(ub, -np.inf)
+    split = count_parts(cost, rows, ub, deadline, cancel, lambda: tell(ub, -np.inf)) if q <= SPLIT_MAX_COLUMNS else None
+    if cancel is not None and cancel.is_set():
+        return "cancelled", best, -np.inf
+    parts: List[Part] = whole if split is None else split  # None: out of time, prove without the split
     parts.sort(key=lambda p: p.lp)
 
     def floor(running: Optional[Part] = None, dual: float = -np.inf) -> float:

@@ -36,7 +36,7 @@ from .decisions import DecisionsLike, check_decisions, normalise_decisions
 from .enumeration import EnumerationResult
 from .incumbent import greedy_incumbent, lp_dive, singles_incumbent
 from .infeasible import explain_infeasible
-from .mip import prove, solve_mip
+from .mip import SPLIT_MAX_COLUMNS, prove, solve_mip
 from .program import Program, Reporter, build_program, relax, solve_cover
 from .result import MatchingResult
 
@@ -265,6 +265,7 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
 
     # Restricted programs on the columns of smallest reduced cost, growing while each
     # is solved quickly and fixing would still keep many more columns than it has.
+    slice_s = RESTRICTION_SLICE_S
     while True:
         if cancel is not None and cancel.is_set() or remaining() <= 0.05:
             return stopped(best, report.floor)
@@ -274,11 +275,12 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
         def shown(primal: float, dual: float) -> None:  # a restricted program's bound is not global
             report.proving(min(primal, np.inf if best is None else float(prog.cost[best].sum())), -np.inf)
 
-        res = solve_mip(prog.cost[sub], prog.rows[:, sub], min(remaining(), RESTRICTION_SLICE_S), None, cancel,
+        res = solve_mip(prog.cost[sub], prog.rows[:, sub], min(remaining(), slice_s), None, cancel,
                         start=start, on_progress=shown)
         if res.status == "cancelled":
             return stopped(best, report.floor)
-        if res.chosen is not None and (best is None or res.objective < prog.cost[best].sum() - 1e-12):
+        improved = res.chosen is not None and (best is None or res.objective < prog.cost[best].sum() - 1e-12)
+        if improved:
             best = sub[res.chosen]
             report.solution(float(res.objective), -np.inf)
         if best is None:
@@ -293,6 +295,20 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
             stats["incumbent_s"] = stats["proof_s"] = time.perf_counter() - report.t0
             return finish("optimal", best, ub + prog.fixed_cost)
         n_keep = int(np.count_nonzero(lp.reduced <= threshold_of(ub)))
+        if res.status != "optimal" and n_keep > SPLIT_MAX_COLUMNS and remaining() > 3 * slice_s:
+            # Out of time with a cover that leaves too many columns to split the proof by
+            # pair count: a longer slice, HiGHS starting from the cover it had, and once
+            # more columns when it found nothing better. (Pants + leggings at 50 + 50
+            # under load: the enumeration's cover, 24% above the optimum, kept 89,779 of
+            # 90,000 columns, the restricted program of 1,009 held no other cover, and
+            # the whole program's proof found nothing in the rest of the 60 s. Restricted
+            # to 2,000 columns HiGHS finds a cover 0.01% above the optimum in 15-25 s on
+            # the loaded machine; to 4,000, none in 60 s; doubling the columns with the
+            # slices found nothing in 200 s.)
+            slice_s *= 2
+            if not improved and size < 20 * r:
+                size = min(q, size * 2)
+            continue
         if res.status != "optimal" or n_keep <= 5 * size or size >= q:
             break
         size = min(q, size * 2)

@@ -104,7 +104,9 @@ def test_out_of_nodes_the_bound_holds_and_the_completion_heuristic_gives_a_cover
 def test_bound_is_below_the_optimum_when_out_of_nodes():
     sa, sb, D = synthetic_instance(12, 60, 4, seed=2)
     prog = build_program(sa, sb, 12, 12, D)
-    ref = solve_mip(prog.cost, prog.rows, 30.0)
+    # the reference proof: ~3 s alone, 25-35 s on a loaded 2-core machine (HiGHS 1.12 as
+    # scipy's: 4.3-5.1 CPU s), so a cap, not a budget
+    ref = solve_mip(prog.cost, prog.rows, 120.0)
     assert ref.status == "optimal"
     for limit in (2_000, 20_000):
         res = enumeration.search(prog, relax(prog), None, time.perf_counter() + 30, node_limit=limit)

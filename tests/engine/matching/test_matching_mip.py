@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from engine.matching import solve_matching
-from engine.matching.mip import count_lp, count_range, prove, solve_mip
+from engine.matching.mip import count_lp, count_parts, prove, solve_mip
 from engine.matching.program import build_program, relax
 from engine.matching.synthetic import synthetic_instance
 from engine.model import REJECTED
@@ -35,11 +35,16 @@ def test_count_split_bounds_and_proof():
     D = rng.uniform(0.1, 1.0, (len(sa), len(sb)))
     prog = build_program(sa, sb, 5, 5, D)
     lp = relax(prog)
-    kmin, kmax = count_range(prog.cost, prog.rows)
-    assert 2 <= kmin <= kmax <= 5  # A needs >= 2 segments (largest has 3 patches), at most 5
+    vals = {k: count_lp(prog.cost, prog.rows, k)[0] for k in range(0, 7)}
+    feasible = [k for k, v in vals.items() if np.isfinite(v)]
+    assert 2 <= min(feasible) <= max(feasible) <= 5  # A needs >= 2 segments (largest has 3 patches), at most 5
     # min over k of LP(k) is the LP optimum (the LP's own count lies between two integers)
-    vals = [count_lp(prog.cost, prog.rows, k)[0] for k in range(kmin, kmax + 1)]
-    assert min(vals) >= lp.bound - 1e-9
+    assert min(vals[k] for k in feasible) >= lp.bound - 1e-9
+    # the convex scan finds exactly the counts with LP(k) below the cutoff, with their LP(k)
+    for ub in (np.inf, sorted(vals[k] for k in feasible)[1] + 1e-3):
+        parts = count_parts(prog.cost, prog.rows, ub, time.perf_counter() + 20)
+        assert sorted(p.k for p in parts) == [k for k in feasible if vals[k] < ub - 1e-6]
+        assert all(np.isclose(p.lp, vals[p.k]) for p in parts)
     # prove from the worst possible start (single patches in order) reaches the brute-force optimum
     col = {(int(a), int(b)): k for k, (a, b) in enumerate(zip(prog.pair_a, prog.pair_b))}
     start = np.array([col[(i, i)] for i in range(5)])
@@ -76,21 +81,49 @@ def test_resolve_after_rejection_is_optimal_and_avoids_the_pair():
     assert bad not in {(m.a, m.b) for m in res.matches}
 
 
-def test_solve_mip_cancel_returns_at_once():
-    sa, sb, D = synthetic_instance(30, 300, seed=3)
+def _hard_program():
+    """A program HiGHS needs far more than 10 s to prove (30 + 30 patches, 100 random
+    candidates each: 10,000 columns), and the greedy's cover of it."""
+    from engine.matching.incumbent import greedy_incumbent
+
+    sa, sb, D = synthetic_instance(30, 100, seed=3)
     prog = build_program(sa, sb, 30, 30, D)
+    return prog, greedy_incumbent(prog, relax(prog))
+
+
+def test_solve_mip_cancel_returns_at_once_and_highs_stops():
+    prog, _ = _hard_program()
     token = CancelToken()
-    limit = 30.0
-    threading.Timer(0.2, token.set).start()
+    limit = 60.0
+    threading.Timer(3.0, token.set).start()
     t0 = time.perf_counter()
     res = solve_mip(prog.cost, prog.rows, limit, cancel=token)
     took = time.perf_counter() - t0
     assert res.status == "cancelled"  # stopped by the cancel, not solved nor timed out
-    # a shared machine's timing varies: "at once" is a small share of the limit it ignored
-    assert took < 0.2 + 0.1 * limit, took
-    import multiprocessing
+    assert took < 3.0 + 2.0, took  # within 2 s of the cancel
+    # HiGHS itself stops at its next interrupt check (its thread ends), not at its time limit
+    deadline = time.perf_counter() + 15.0
+    while any(t.name == "highs" for t in threading.enumerate()) and time.perf_counter() < deadline:
+        time.sleep(0.1)
+    assert not any(t.name == "highs" for t in threading.enumerate())
 
-    assert not multiprocessing.active_children()  # the HiGHS child was killed, not left running
+
+def test_a_long_proof_reports_progress_every_two_seconds_and_cancels():
+    prog, best = _hard_program()
+    token = CancelToken()
+    heard = []
+    t0 = time.perf_counter()
+    threading.Timer(7.0, token.set).start()
+    status, chosen, bound = prove(prog.cost, prog.rows, best, t0 + 60.0, lambda c, o: None, lambda b: None,
+                                  token, on_progress=lambda obj, b: heard.append((time.perf_counter(), obj, b)))
+    took = time.perf_counter() - t0
+    assert status == "cancelled" and took < 7.0 + 2.0, (status, took)
+    times = [t0] + [t for t, _, _ in heard]
+    assert times[-1] > t0 + 5.0  # heard from until the cancel
+    assert max(np.diff(times)) <= 2.0, np.diff(times)
+    # what it says is an incumbent no worse than the start and a bound no better than the cost of it
+    assert all(obj <= prog.cost[best].sum() + 1e-9 and b <= obj + 1e-9 for _, obj, b in heard)
+    assert prog.cost[chosen].sum() <= prog.cost[best].sum() + 1e-9
 
 
 def test_time_limit_is_kept_on_a_program_too_hard_to_prove():
