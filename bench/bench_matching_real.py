@@ -7,7 +7,7 @@ read from its design file when present, else decomposed from the meshes and save
 
 Per instance and run it prints status, objective, bound, gap, the time to the first
 cover (a cover found by the search, not the singles fallback), the time to the proof
-(when optimal), wall and CPU seconds (this process and its HiGHS children), and the
+(when optimal), wall and CPU seconds (this process, HiGHS in its threads), and the
 history. Targets (issue): proven optimal < 10 s, re-solve after one rejection < 3 s.
 The machine is shared: os.getloadavg() is printed, quote CPU seconds and medians.
 
@@ -44,7 +44,7 @@ INSTANCES = {
 
 
 def cpu() -> float:
-    """CPU seconds of this process and its finished children (HiGHS runs in forked children)."""
+    """CPU seconds of this process (HiGHS runs in its threads) and its finished children."""
     t = os.times()
     return t.user + t.system + t.children_user + t.children_system
 

@@ -219,7 +219,6 @@ class Reporter:
         self.progress(min(1.0, t / self.time_limit) if self.time_limit > 0 else None,
                       f"objective {obj:.4f}, bound {bound:.4f}, gap {100 * gap:.2f}%")
 
-
     def proving(self, objective: float, bound: float) -> None:
         """A progress line during a long proof: the incumbent (inf: none yet), the bound, the time."""
         if np.isfinite(bound):

@@ -277,12 +277,12 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
 
         res = solve_mip(prog.cost[sub], prog.rows[:, sub], min(remaining(), slice_s), None, cancel,
                         start=start, on_progress=shown)
-        if res.status == "cancelled":
-            return stopped(best, report.floor)
         improved = res.chosen is not None and (best is None or res.objective < prog.cost[best].sum() - 1e-12)
-        if improved:
+        if improved:  # (also when cancelled: HiGHS's best cover so far)
             best = sub[res.chosen]
             report.solution(float(res.objective), -np.inf)
+        if res.status == "cancelled":
+            return stopped(best, report.floor)
         if best is None:
             if size >= q:
                 return infeasible() if res.status == "infeasible" else stopped(None, None)
@@ -326,11 +326,8 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
         if np.isfinite(b):
             report.floor = max(report.floor, b + prog.fixed_cost)
 
-    def on_progress(objective, b):
-        report.proving(objective, b)
-
     status, chosen, bound = prove(prog.cost[keep], prog.rows[:, keep], pos, report.t0 + report.time_limit,
-                                  on_better, on_bound, cancel, on_progress=on_progress)
+                                  on_better, on_bound, cancel, on_progress=report.proving)
     best = keep[chosen]
     stats["proof_s"] = time.perf_counter() - report.t0
     ub = float(prog.cost[best].sum())
