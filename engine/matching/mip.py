@@ -49,8 +49,9 @@ import highspy
 
 POLL_S = 0.05  # the caller's look at cancel, the clock and HiGHS's bounds
 PROGRESS_S = 1.0  # during a HiGHS call, its incumbent and bound are reported this often
-STOP_WAIT_S = 1.0  # after asking HiGHS to stop, the caller waits this long for it
-OVERRUN_S = 1.0  # past its time limit by this much, HiGHS is asked to stop
+STOP_WAIT_S = 1.0  # after a cancel, the caller waits this long for HiGHS to stop
+OVERRUN_S = 0.5  # past its time limit by this much, HiGHS is asked to stop ...
+OVERRUN_WAIT_S = 0.2  # ... and waited for this long (pants + leggings at 200 s ended 2 s late with 1 + 1 s)
 ABS_TOL = 1e-6  # HiGHS's absolute MIP gap: "optimal" means within this of the optimum
 FIRST_PROOF_SLICE_S = 4.0  # first time slice of a proof (see prove: what comes after it)
 SPLIT_MAX_COLUMNS = 30_000  # larger programs are proved whole (their count LPs are slow)
@@ -155,7 +156,8 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
     HiGHS runs in a thread (it releases the GIL) while the caller watches: on cancel it
     asks HiGHS to stop and returns "cancelled" within STOP_WAIT_S (with HiGHS's best
     cover so far, if any) whether or not HiGHS has reached its next check; past the time
-    limit by OVERRUN_S the same, returning what HiGHS has found ("feasible" / "unknown").
+    limit by OVERRUN_S the same (waiting OVERRUN_WAIT_S), returning what HiGHS has found
+    ("feasible" / "unknown").
     """
     time_limit = max(0.05, float(time_limit))
     q = len(cost)
@@ -198,7 +200,7 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
             verdict = "unknown"
         if verdict is not None:
             watch.stop = True
-            worker.join(STOP_WAIT_S)
+            worker.join(STOP_WAIT_S if verdict == "cancelled" else OVERRUN_WAIT_S)
             break
         if on_progress is not None and now - shown >= PROGRESS_S and worker.is_alive():
             shown = now
