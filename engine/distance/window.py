@@ -41,6 +41,7 @@ import numpy as np
 import scipy.fft
 
 from ..geometry.polygon import TWO_PI
+from ..kernels.jit import in_parallel
 from .sweep import full_sweep
 from .turning_function import Stacked, TurningFunction
 from .turning_kernels import candidate_windows, spectrum_products, window_minima
@@ -48,9 +49,14 @@ from .turning_kernels import candidate_windows, spectrum_products, window_minima
 # The guarantee of the large pairs: the reported distance is at most this above the exact
 # one (never below it).
 TOLERANCE = 1e-3
-# The bound's inverse FFTs run on every core (scipy.fft threads): a third of the fine
-# level's time once its sweeps were compiled.
-FFT_WORKERS = -1
+# The bound's inverse FFTs run on every core, a third of the fine level's time once its
+# sweeps were compiled: in the engine's kernel threads (kernels.jit.in_parallel, one
+# scipy.fft worker each, the GIL released), never in scipy.fft's own thread pool
+# (workers > 1). That pool's fork handler joins its threads, and once in a while one of
+# them never wakes: the next fork of a process pool (the panel fit, the flattening) then
+# hangs for ever (seen on pants + leggings, bench_designs.py). Our pool is stopped
+# before any fork (kernels.jit.sole_thread).
+FFT_ROWS_PER_THREAD = 64  # fewer rows than this per thread: one thread
 # FFT blocks of about this many grid values (A rows x B columns x N); the products are
 # reused from block to block. 2^20 (16 MB a block) rather than 2^18: a quarter of the
 # kernel calls, measured 10-15% less CPU on the fine level of the bundled design.
@@ -220,7 +226,7 @@ def _bound_block(X: Grid, Y: Table, rows: np.ndarray, scratch: Scratch) -> np.nd
     # The constant of the grid identity, through the zero frequency (irfft divides by N).
     const = N * (X.base[rows, None] + Y.base[None, :] - X.total[rows, None] * Y.total[None, :] / (6.0 * N * N))
     spectrum_products(X.spec, Y.cspec, rows.astype(np.int64), const, prod)
-    return scipy.fft.irfft(prod, n=N, axis=2, overwrite_x=True, workers=FFT_WORKERS)
+    return _irfft_rows(prod.reshape(r * c, -1), N).reshape(r, c, N)
 
 
 def _sweep_windows(GA: Grid, TA: Table, GB: Grid, TB: Table, ia, ib, d0, d1, m0, m1, scratch: Scratch) -> np.ndarray:
@@ -260,7 +266,20 @@ def _bound_pairs(GA: Grid, TB: Table, ia: np.ndarray, ib: np.ndarray) -> np.ndar
     N = GA.N
     prod = GA.spec[0][ia] * TB.cspec[0][ib] + GA.spec[1][ia] * TB.cspec[1][ib] + GA.spec[2][ia] * TB.cspec[2][ib]
     prod[:, 0] += N * (GA.base[ia] + TB.base[ib] - GA.total[ia] * TB.total[ib] / (6.0 * N * N))
-    return scipy.fft.irfft(prod, n=N, axis=1, overwrite_x=True, workers=FFT_WORKERS)
+    return _irfft_rows(prod, N)
+
+
+def _irfft_rows(spectra: np.ndarray, N: int) -> np.ndarray:
+    """(q, N) the inverse real FFTs of the rows of ``spectra`` (q, N // 2 + 1) complex
+    (overwritten), in the kernel threads (see FFT_ROWS_PER_THREAD's comment). Each row's
+    transform is the same whichever thread does it."""
+    out = np.empty((len(spectra), N))
+
+    def run(lo: int, hi: int) -> None:
+        out[lo:hi] = scipy.fft.irfft(spectra[lo:hi], n=N, axis=1, overwrite_x=True, workers=1)
+
+    in_parallel(len(spectra), run, min_part=FFT_ROWS_PER_THREAD)
+    return out
 
 
 def large_matrix(GA: Grid, TA: Table, GB: Grid, TB: Table, fa, fb, tol: float, check_cancel, report,
