@@ -29,6 +29,7 @@ from engine.measures.report import design_report  # noqa: E402
 from engine.mesh import compare_areas, load_garment, scale_to_area  # noqa: E402
 from engine.model import Settings  # noqa: E402
 from engine.pipeline import run_all  # noqa: E402
+from table1 import fmt_table  # noqa: E402  (bench/ is the script's folder)
 
 SHARED = ROOT.parent / "shared" / "garments"
 SAMPLES = ROOT / "resources" / "samples"
@@ -95,14 +96,6 @@ def run_pair(fa, ua, fb, ub, patches):
         "wait": wait, "wait_message": wait_message, "backwards": log.backwards(),
         "panels": m["panels"], "patches": f"{m['patches_a']}+{m['patches_b']}", "R_A": m["R_A"], "D_p": m["D_p"],
     }
-
-
-def fmt_table(rows):
-    rows = [tuple(str(c) for c in r) for r in rows]
-    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
-    lines = ["| " + " | ".join(c.ljust(w) for c, w in zip(r, widths)) + " |" for r in rows]
-    lines.insert(1, "|" + "|".join("-" * (w + 2) for w in widths) + "|")
-    return "\n".join(lines)
 
 
 def main() -> int:

@@ -34,7 +34,7 @@ from engine.panels.rigid import compose, from_matrix, inverse
 from engine.progress import CancelFlag, ProgressFn, check, no_progress
 from engine.assembly.reconfiguration.classify import SAME_TOLERANCE
 from engine.assembly.reconfiguration.common import sides_at
-from engine.assembly.reconfiguration.geometry import project_open
+from engine.geometry.polyline import project_open
 
 BUDGET = 0.01  # share of a region's covered area a nudge may give up (R_A's part of it)
 STEP = 0.005  # metres between the compared points

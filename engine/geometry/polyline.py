@@ -41,8 +41,23 @@ def project(pts: np.ndarray, points: np.ndarray, cum: np.ndarray = None) -> Tupl
     """Nearest points of a closed polyline (n, 2) to points (k, 2): (arc length of each
     (k,), distance (k,)); ``cum`` its arc_lengths when already known."""
     cum = arc_lengths(points) if cum is None else cum
-    a = points
-    e = np.roll(points, -1, axis=0) - a
+    return _nearest_on_edges(pts, points, np.roll(points, -1, axis=0) - points, cum)
+
+
+def project_open(pts: np.ndarray, poly: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """Nearest points of the open polyline ``poly`` (m, 2) to ``pts`` (k, 2): (arc length
+    along ``poly`` of each (k,), distance (k,))."""
+    if len(poly) == 1:
+        return np.zeros(len(pts)), np.linalg.norm(pts - poly[0], axis=1)
+    e = np.diff(poly, axis=0)
+    cum = np.concatenate(([0.0], np.cumsum(np.linalg.norm(e, axis=1))))
+    return _nearest_on_edges(pts, poly[:-1], e, cum)
+
+
+def _nearest_on_edges(pts: np.ndarray, a: np.ndarray, e: np.ndarray, cum: np.ndarray):
+    """Over the edges starting at ``a`` (n, 2) along ``e`` (n, 2), with arc lengths
+    ``cum`` (n + 1,) at their ends: (arc length of the nearest point to each of ``pts``
+    (k, 2) (k,), its distance (k,))."""
     d = pts[:, None, :] - a[None]
     t = np.clip(np.einsum("nkd,kd->nk", d, e) / np.maximum((e ** 2).sum(axis=1), 1e-30), 0.0, 1.0)
     dist = np.linalg.norm(d - t[..., None] * e[None], axis=-1)

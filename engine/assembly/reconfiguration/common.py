@@ -22,8 +22,8 @@ from typing import Optional, Tuple
 import numpy as np
 
 from ...model import Design, SewnSeam
-from ...geometry.polyline import arc_lengths, points_at
-from .geometry import line_points, project_open, stretch_length
+from ...geometry.polyline import arc_lengths, points_at, project_open
+from .geometry import line_points, stretch_length
 
 STEP = 0.005  # metres between the points compared
 

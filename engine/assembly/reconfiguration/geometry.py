@@ -46,16 +46,3 @@ def bend(pts: np.ndarray) -> float:
     return float(distance_to_polyline(pts, chord).max() / length)
 
 
-def project_open(pts: np.ndarray, poly: np.ndarray):
-    """Nearest points of the open polyline ``poly`` (m, 2) to ``pts`` (k, 2): (arc length
-    along ``poly`` of each (k,), distance (k,))."""
-    if len(poly) == 1:
-        return np.zeros(len(pts)), np.linalg.norm(pts - poly[0], axis=1)
-    a, e = poly[:-1], np.diff(poly, axis=0)
-    cum = np.concatenate(([0.0], np.cumsum(np.linalg.norm(e, axis=1))))
-    d = pts[:, None, :] - a[None]
-    t = np.clip(np.einsum("nkd,kd->nk", d, e) / np.maximum((e ** 2).sum(axis=1), 1e-30), 0.0, 1.0)
-    dist = np.linalg.norm(d - t[..., None] * e[None], axis=-1)
-    k = np.argmin(dist, axis=1)
-    rows = np.arange(len(pts))
-    return cum[k] + t[rows, k] * (cum[k + 1] - cum[k]), dist[rows, k]
