@@ -103,6 +103,17 @@ class FileCommands:
         except ReconfigError as exc:
             show_error(w, "Cannot open the design", messages.plain(str(exc)), traceback.format_exc())
             return False
+        if any(g.source_faces for g in (design.garment_a, design.garment_b)):
+            # The views draw a remeshed garment on its file's full mesh: read it (seconds at
+            # 120k faces) and map it here in a worker, not on the first redraw.
+            w.runner.run(f"Open {Path(path).name}", lambda progress, cancel: _read_full_meshes(design, progress),
+                         lambda _: self._session_opened(design, path, offer_history))
+            return True
+        self._session_opened(design, path, offer_history)
+        return True
+
+    def _session_opened(self, design, path: str, offer_history: bool) -> None:
+        w = self.w
         w.garments = {"A": design.garment_a, "B": design.garment_b}
         w.document.reset(design, path)
         w.undo_view.setEmptyLabel("(opened)")
@@ -118,7 +129,6 @@ class FileCommands:
                 QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No)
             if answer == QMessageBox.StandardButton.Yes:
                 self.restore_history(path)
-        return True
 
     def restore_history(self, path: str) -> int:
         from PySide6.QtWidgets import QApplication
@@ -221,3 +231,17 @@ class FileCommands:
         if answer == QMessageBox.StandardButton.Save:
             return self.save_session()
         return answer == QMessageBox.StandardButton.Discard
+
+
+def _read_full_meshes(design, progress) -> None:
+    """On the worker: the full meshes behind the design's remeshed garments, mapped to the
+    garments and to their layouts' cuts, into engine.mesh.full's cache for the views (a
+    missing or changed file is not an error here: the views say so)."""
+    from engine.mesh.full import full_surface
+
+    for i, side in enumerate("AB"):
+        garment = design.garment_a if side == "A" else design.garment_b
+        if garment.source_faces:
+            progress(i / 2, f"{side}: reading the {garment.source_faces} faces of {Path(garment.source).name}")
+            full_surface(garment)
+            full_surface(design.cut_garment(side))

@@ -111,3 +111,35 @@ def test_opening_a_large_garment_file_shows_its_full_mesh(make_window, tmp_path,
     view = w.views["A"]
     assert view.shown_faces() == 3072
     assert f"3072 faces, the method's {g.n_faces}-face working copy carried back" in view.title()
+
+
+def test_reopening_a_saved_design_reads_the_full_mesh_in_a_worker(make_window, tmp_path, qtbot, monkeypatch):
+    from engine.files.design_io import save_design
+    from engine.mesh import full
+
+    d, path = _remeshed_design(tmp_path)
+    saved = tmp_path / "remeshed-design.json"
+    save_design(d, saved)
+    full._meshes.clear()  # as in a new session: the file was never read in this process
+    threads = []
+    read = full._read
+
+    def reading(garment):
+        import threading
+
+        threads.append(threading.current_thread())
+        return read(garment)
+
+    monkeypatch.setattr(full, "_read", reading)
+    w = make_window()
+    titles = []
+    w.runner.started.connect(titles.append)
+    assert w.open_session(str(saved), offer_history=False)
+    qtbot.waitUntil(lambda: not w.runner.busy() and w.document.design is not None
+                    and w.document.design.garment_a.source == str(path), timeout=30000)
+    import threading
+
+    assert titles == ["Open remeshed-design.json"]
+    assert threads and all(t is not threading.main_thread() for t in threads)
+    w.set_mode(scene.PATCHES)
+    assert w.views["A"].shown_faces() == 6144
