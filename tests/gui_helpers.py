@@ -41,13 +41,28 @@ def wait_until(predicate, timeout_s: float = 30.0) -> None:
         QTest.qWait(20)
 
 
+def delete_now(widgets) -> None:
+    """Deletes ``widgets`` (closed) here and now. deleteLater alone leaves them to whichever
+    event loop runs next (processEvents does not run deferred deletions), that is the NEXT
+    test's: its windows then came up while the last test's windows, their GL contexts and
+    interactors were being torn down, and Python wrappers could outlive their objects (a
+    wrapper of the wrong type once came back at a reused address; a window's exposure
+    once aborted)."""
+    from PySide6.QtCore import QCoreApplication, QEvent
+    from PySide6.QtWidgets import QApplication
+
+    for w in widgets:
+        w.deleteLater()
+    QApplication.processEvents()
+    QCoreApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
+
+
 def make_window_factory(qtbot, tmp_path):  # qtbot may be None (module-scoped windows)
     """Returns (factory, cleanup). factory(paths=None, **kwargs) -> MainWindow shown,
     with its QSettings and recovery folder under tmp_path; cleanup() closes every window
     (both interactors) and processes the pending deletions."""
     from PySide6.QtCore import QSettings
     from PySide6.QtTest import QTest
-    from PySide6.QtWidgets import QApplication
 
     from reconfig_gui.main_window import MainWindow
 
@@ -77,8 +92,7 @@ def make_window_factory(qtbot, tmp_path):  # qtbot may be None (module-scoped wi
             w.ask_before_close = False
             w.close()
             assert all(v._closed for v in w.views.values()), "a QtInteractor was left open"
-            w.deleteLater()
-        QApplication.processEvents()
+        delete_now(windows)
         windows.clear()
 
     return factory, cleanup

@@ -11,7 +11,7 @@ from PySide6.QtWidgets import QApplication, QMessageBox  # noqa: E402
 
 from reconfig_gui import app as app_module  # noqa: E402
 from reconfig_gui.recent import recent_files  # noqa: E402
-from gui_helpers import non_background_share, write_test_garments  # noqa: E402
+from gui_helpers import delete_now, non_background_share, write_test_garments  # noqa: E402
 from repo import ROOT
 
 pytestmark = pytest.mark.gui
@@ -85,4 +85,15 @@ def test_main_entry_point_opens_the_given_pair(garments, qapp, qtbot, tmp_path, 
     finally:
         w.ask_before_close = False
         w.close()
-        w.deleteLater()
+        delete_now([w])
+
+
+def test_a_tests_windows_are_deleted_when_it_ends_not_in_the_next_tests_event_loop(qtbot, tmp_path):
+    from gui_helpers import make_window_factory
+
+    factory, cleanup = make_window_factory(qtbot, tmp_path)
+    w = factory()
+    gone = []
+    w.destroyed.connect(lambda *_: gone.append(True))
+    cleanup()
+    assert gone
