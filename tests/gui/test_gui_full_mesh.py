@@ -3,6 +3,7 @@ coloured and picked as the working copy's faces under it; the title says so, and
 when the file is missing."""
 
 import dataclasses
+import threading
 
 import numpy as np
 import pytest
@@ -125,8 +126,6 @@ def test_reopening_a_saved_design_reads_the_full_mesh_in_a_worker(make_window, t
     read = full._read
 
     def reading(garment):
-        import threading
-
         threads.append(threading.current_thread())
         return read(garment)
 
@@ -137,8 +136,6 @@ def test_reopening_a_saved_design_reads_the_full_mesh_in_a_worker(make_window, t
     assert w.open_session(str(saved), offer_history=False)
     qtbot.waitUntil(lambda: not w.runner.busy() and w.document.design is not None
                     and w.document.design.garment_a.source == str(path), timeout=30000)
-    import threading
-
     assert titles == ["Open remeshed-design.json"]
     assert threads and all(t is not threading.main_thread() for t in threads)
     w.set_mode(scene.PATCHES)

@@ -149,16 +149,22 @@ def test_points_are_not_lifted_through_crushed_faces(sheet):
     assert np.linalg.norm(out - g.vertices[vertex(N // 2, 0)], axis=1).max() < 0.1
 
 
-def test_the_pleated_sample_gets_multi_patch_candidates(samples_dir):
+def _cut_sample(path, settings):
+    """(the garment as its 12-patch layout cuts it, which the engine flattens; the layout)."""
     from engine.layout import compute_layout
     from engine.mesh import load_garment
+    from engine.pipeline import new_design
+
+    g = load_garment(path)
+    layout = compute_layout(g, 12, settings)
+    return new_design(g, g).with_changes(layout_a=layout).cut_garment("A"), layout
+
+
+def test_the_pleated_sample_gets_multi_patch_candidates(samples_dir):
     from engine.segments.candidates import enumerate_segments
 
-    g = load_garment(samples_dir / "pleated_skirt.obj")
     settings = Settings(segment_max=3, candidate_cap=40)
-    layout = compute_layout(g, 12, settings)
-    if layout.vertices is not None:  # the cut the engine flattens
-        g = dataclasses.replace(g, vertices=np.asarray(layout.vertices, dtype=float))
+    g, layout = _cut_sample(samples_dir / "pleated_skirt.obj", settings)
     kept = {}
     for allowance in (0.0, settings.fold_allowance):
         res = enumerate_segments(g, layout, dataclasses.replace(settings, fold_allowance=allowance), parallel=False)
@@ -171,15 +177,10 @@ def test_the_gathered_sample_gets_multi_patch_candidates(samples_dir):
     # Soft folds, not pressed creases: at 5k faces about a tenth of the faces still sit on
     # an edge over SHARP_FOLD_DEG, and the groups that fail, fail on compression under the
     # band, where the gathering itself squeezes the fabric (bench/RESULTS.md "Gathers").
-    from engine.layout import compute_layout
-    from engine.mesh import load_garment
     from engine.segments.candidates import enumerate_segments
 
-    g = load_garment(samples_dir / "gathered_skirt.obj")
     settings = Settings(segment_max=3, candidate_cap=40)
-    layout = compute_layout(g, 12, settings)
-    if layout.vertices is not None:  # the cut the engine flattens
-        g = dataclasses.replace(g, vertices=np.asarray(layout.vertices, dtype=float))
+    g, layout = _cut_sample(samples_dir / "gathered_skirt.obj", settings)
     res = enumerate_segments(g, layout, settings, parallel=False)
     multi = [s for s in res.segments if len(s.patches) > 1]
     room = 40 - layout.n_patches  # 27 (13 patches): 2 under the worst-face rule, 27 with the allowance
