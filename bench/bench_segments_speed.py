@@ -58,15 +58,15 @@ def inputs(name, fa, ua, fb, ub, patches):
 
 def run_one(g, layout, settings, parallel):
     records = {}
-    orig = cand.Flattener.run
+    orig = cand.CandidateSearch.take
 
-    def run(self, groups, cancel, done):
-        out = orig(self, groups, cancel, done)
-        for grp, fl, _ in out:
+    def take(self, results):
+        results = list(results)
+        for grp, fl, _ in results:
             records[grp] = None if fl is None else (fl.distortion, failure(fl, settings), fl.compression)
-        return out
+        return orig(self, results)
 
-    cand.Flattener.run = run
+    cand.CandidateSearch.take = take
     work = getattr(flatten_mod, "ARAP_WORK", {"calls": 0, "iterations": 0})
     it0 = work["iterations"]
     try:
@@ -74,7 +74,7 @@ def run_one(g, layout, settings, parallel):
         res = cand.enumerate_segments(g, layout, settings, parallel=parallel)
         dt, cpu = time.perf_counter() - t, time.process_time() - c
     finally:
-        cand.Flattener.run = orig
+        cand.CandidateSearch.take = orig
     res.stats.setdefault("arap_iterations", work["iterations"] - it0 if not parallel else None)
     res.stats["cpu_s"] = cpu
     return dt, res, records

@@ -18,7 +18,7 @@ from typing import Dict, Optional
 
 from .errors import InfeasibleError, SettingsError
 from .model import LOCKED, Design, Garment, Panel, Settings
-from .progress import CancelFlag, ProgressFn, SubProgress, check, no_progress
+from .progress import CancelFlag, ProgressFn, SharedProgress, SubProgress, check, no_progress
 from .settings import DECOMPOSE, FIT, MATCH, validate
 # The steps and the settings each reads are the schema's; named here too for the callers.
 from .settings import STEP_SETTINGS, STEPS  # noqa: F401
@@ -41,23 +41,25 @@ def decompose(design: Design, progress: Optional[ProgressFn] = None, cancel: Opt
     progress = progress or no_progress
     # Said before the imports: the first step of a session loads its kernels (seconds).
     progress(0.0, "A layout: starting")
-    from .layout import compute_layout
-    from .segments.candidates import enumerate_segments
+    from .layout.pair import compute_layouts
+    from .segments.candidates import enumerate_pair
 
     s = validate(design.settings, DECOMPOSE)
     timings = {}
     t0 = time.perf_counter()
-    layout_a = compute_layout(design.garment_a, s.patches_a, s, SubProgress(progress, 0.0, 0.3, "A layout: "), cancel)
-    check(cancel)
-    layout_b = compute_layout(design.garment_b, s.patches_b, s, SubProgress(progress, 0.3, 0.6, "B layout: "), cancel)
+    # B's layout beside A's (a child process) and both garments' candidate searches on
+    # one pool: the results are those of one garment after the other.
+    layout_a, layout_b = compute_layouts(design.garment_a, s.patches_a, design.garment_b, s.patches_b, s,
+                                         SubProgress(progress, 0.0, 0.3, "A layout: "),
+                                         SubProgress(progress, 0.3, 0.6, "B layout: "), cancel)
     timings["layout"] = time.perf_counter() - t0
     check(cancel)
     t0 = time.perf_counter()
     cut = design.with_changes(layout_a=layout_a, layout_b=layout_b)
-    seg_a = enumerate_segments(cut.cut_garment("A"), layout_a, s, garment_label="A",
-                               progress=SubProgress(progress, 0.6, 0.8, "A segments: "), cancel=cancel)
-    seg_b = enumerate_segments(cut.cut_garment("B"), layout_b, s, garment_label="B",
-                               progress=SubProgress(progress, 0.8, 1.0, "B segments: "), cancel=cancel)
+    garments = {side: cut.cut_garment(side) for side in ("A", "B")}
+    both = SharedProgress(SubProgress(progress, 0.6, 1.0), {side: g.n_faces for side, g in garments.items()})
+    seg_a, seg_b = enumerate_pair([(garments[side], lay, side, both.part(side, f"{side} segments: "))
+                                   for side, lay in (("A", layout_a), ("B", layout_b))], s, cancel)
     timings["segments"] = time.perf_counter() - t0
     layout_a.stats["segments"] = dict(seg_a.stats)
     layout_b.stats["segments"] = dict(seg_b.stats)

@@ -55,3 +55,24 @@ class SubProgress:
     def __call__(self, fraction: Optional[float], message: str) -> None:
         f = None if fraction is None else self.start + (self.stop - self.start) * min(max(fraction, 0.0), 1.0)
         self.parent(f, f"{self.prefix}{message}")
+
+
+class SharedProgress:
+    """One bar for parts that run at the same time (both garments' searches): each part
+    reports its own [0, 1], the bar shows their sum weighted by ``weights`` (a part's
+    share of the work), with the message of the part that spoke last. Each part's
+    fraction only grows (a part that goes back is held where it was), so the bar never
+    goes back either."""
+
+    def __init__(self, parent: Optional[ProgressFn], weights: dict):
+        self.parent = parent or no_progress
+        total = float(sum(weights.values())) or 1.0
+        self.weights = {k: w / total for k, w in weights.items()}
+        self.done = {k: 0.0 for k in weights}
+
+    def part(self, key, prefix: str = "") -> ProgressFn:
+        def report(fraction: Optional[float], message: str) -> None:
+            if fraction is not None:
+                self.done[key] = max(self.done[key], min(max(fraction, 0.0), 1.0))
+            self.parent(sum(self.weights[k] * f for k, f in self.done.items()), f"{prefix}{message}")
+        return report

@@ -153,3 +153,29 @@ def write_obj(path, vertices, faces, digits: Optional[int] = None) -> Path:
     lines += ["f " + " ".join(str(i + 1) for i in f) for f in faces]
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def grid_garment(cells=3, quads_per_cell=2, bend=0.0):
+    """A square of cells x cells patches, each quads_per_cell^2 quads; ``bend`` > 0 curls it
+    into part of a sphere so that large groups distort."""
+    from engine.model import Garment, PatchLayout
+
+    n = cells * quads_per_cell
+    xs = np.linspace(0, 1, n + 1)
+    v = np.array([[x, y, 0.0] for y in xs for x in xs])
+    if bend:
+        r = 1.0 / bend
+        p = v[:, :2] - 0.5
+        th = np.linalg.norm(p, axis=1) / r
+        d = np.where(th[:, None] > 0, p / np.maximum(np.linalg.norm(p, axis=1), 1e-12)[:, None], 0)
+        v = np.column_stack([0.5 + d[:, 0] * r * np.sin(th), 0.5 + d[:, 1] * r * np.sin(th), r * (1 - np.cos(th))])
+    f = []
+    for j in range(n):
+        for i in range(n):
+            a = j * (n + 1) + i
+            f += [[a, a + 1, a + n + 2], [a, a + n + 2, a + n + 1]]
+    f = np.array(f, dtype=np.int64)
+    c = np.array([[x, y] for y in xs for x in xs])[f].mean(axis=1)
+    cell = np.minimum((c * cells).astype(int), cells - 1)
+    patch = cell[:, 1] * cells + cell[:, 0]
+    return Garment("grid", v, f), PatchLayout(face_patch=patch.astype(np.int64), n_patches=cells * cells)

@@ -1,12 +1,19 @@
-"""Flattening candidate patch groups, in this process or on a pool of worker processes
-(engine/parallel.py). Each worker holds the garment once (_init_state), so a job is only
-a tuple of patch ids, or a tuple of patch ids and the start map of its flattening (a warm
-start, see candidates.warm_start)."""
+"""Flattening candidate patch groups of one or both garments, in this process or on a
+pool of worker processes (engine/parallel.py). Each worker holds every garment once
+(_init_states, keyed by the garment's label), so a job is a label and a chunk of tasks:
+tuples of patch ids, or tuples of patch ids with the start map of their flattening (a
+warm start, see candidates.warm_start).
+
+Both garments' searches can share one pool (candidates.enumerate_pair): each keeps a
+batch in flight, and while one waits for the last chunk of its batch, the other's chunks
+keep the second worker busy. Batches never depend on the pool, so the results are those
+of the serial search."""
 
 from __future__ import annotations
 
 import os
 from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
@@ -21,11 +28,14 @@ from .shortfall import hopeless
 
 ITERATIONS = 30  # ARAP iterations from LSCM
 POOL_MIN_SECONDS = 6.0  # estimated serial work below which a process pool costs more than it saves
+# Serial seconds per face flattened (LSCM, 30 ARAP iterations, the measures): pants_02703,
+# 15.5k faces, 419 groups of 30 patches in 14.8 s. Only decides whether a pool pays.
+SECONDS_PER_FACE = 2e-5
 WORKERS = 2
 WATCHDOG_S = 90.0  # a pool with no chunk done for this long is given up for serial work
 CHUNK = 8
 
-_STATE: Dict[str, Any] = {}
+_STATES: Dict[str, Dict[str, Any]] = {}  # in each process: garment label -> what its jobs need
 
 
 def early_judge(settings: Settings) -> Tuple[Callable[[Flattening], bool], Optional[Tuple[float, float]]]:
@@ -43,27 +53,45 @@ def early_judge(settings: Settings) -> Tuple[Callable[[Flattening], bool], Optio
                                                  settings.max_compression - NEAR_COMPRESSION)
 
 
-def _init_state(vertices: np.ndarray, faces: np.ndarray, face_patch: np.ndarray, iterations: int,
-                tolerance: float = 0.0, settings: Optional[Settings] = None) -> None:
-    garment = Garment(name="worker", vertices=vertices, faces=faces)
-    _STATE.update(
-        garment=garment,
-        face_patch=face_patch,
-        per_patch=patch_faces(face_patch),
-        edges=garment_edges(garment),
-        iterations=iterations,
-        tolerance=tolerance,
-        judge=(None, None) if settings is None else early_judge(settings),
-    )
+@dataclass
+class GarmentJob:
+    """What a worker needs to flatten one garment's groups: the (cut) garment's arrays and
+    its layout's face labels. vertices (n, 3) float, faces (m, 3) int64, face_patch (m,)
+    int64."""
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    face_patch: np.ndarray
+
+    @classmethod
+    def of(cls, garment: Garment, face_patch: np.ndarray) -> "GarmentJob":
+        return cls(np.asarray(garment.vertices, dtype=float), np.asarray(garment.faces, dtype=np.int64),
+                   np.asarray(face_patch, dtype=np.int64))
+
+
+def _init_states(garments: Dict[str, GarmentJob], iterations: int, tolerance: float = 0.0,
+                 settings: Optional[Settings] = None) -> None:
+    judge = (None, None) if settings is None else early_judge(settings)
+    for key, job in garments.items():
+        garment = Garment(name=f"worker {key}", vertices=job.vertices, faces=job.faces)
+        _STATES[key] = dict(
+            garment=garment,
+            face_patch=job.face_patch,
+            per_patch=patch_faces(job.face_patch),
+            edges=garment_edges(garment),
+            iterations=iterations,
+            tolerance=tolerance,
+            judge=judge,
+        )
 
 
 Task = Any  # a Group, or (Group, (q, 2) start map or None, in full: bool)
+Result = Tuple[Group, Optional[Flattening], str]  # (group, its flattening or None, why not)
 
 
-def _flatten_group(task: Task) -> Tuple[Group, Optional[Flattening], str]:
+def _flatten_group(s: Dict[str, Any], task: Task) -> Result:
     """Flatten one group; ``in full`` (for the groups always kept: single patches, the
     designer's) all ITERATIONS, else ARAP may stop at convergence (early_judge)."""
-    s = _STATE
     group, warm, full = (task, None, False) if isinstance(task[0], (int, np.integer)) else task
     faces = group_faces(s["per_patch"], group)
     try:
@@ -75,84 +103,111 @@ def _flatten_group(task: Task) -> Tuple[Group, Optional[Flattening], str]:
     return group, fl, ""
 
 
-def _flatten_chunk(tasks) -> Tuple[List[Tuple[Group, Optional[Flattening], str]], int]:
-    """The chunk's flattenings and the ARAP iterations they took."""
+def _flatten_chunk(job: Tuple[str, List[Task]]) -> Tuple[List[Result], int]:
+    """The flattenings of a chunk (label, tasks) and the ARAP iterations they took."""
+    key, tasks = job
     before = ARAP_WORK["iterations"]
-    return [_flatten_group(t) for t in tasks], ARAP_WORK["iterations"] - before
+    return [_flatten_group(_STATES[key], t) for t in tasks], ARAP_WORK["iterations"] - before
 
 
 class Flattener:
-    """Flattens lists of groups, on a 2-process pool when there is enough work, else here.
-    A pool that fails (no fork server, pickling, a killed worker) falls back to serial."""
+    """Flattens lists of groups of the garments it was given (by label), on a 2-process
+    pool when there is enough work, else here. A pool that fails (no fork server,
+    pickling, a killed worker) falls back to serial.
 
-    def __init__(self, garment: Garment, face_patch: np.ndarray, iterations: int, parallel: bool,
+    Two ways to use it: :meth:`run` flattens a list and returns when it is done; with a
+    pool, :meth:`submit` and :meth:`finished` let several searches keep work in flight
+    (candidates.run_searches)."""
+
+    def __init__(self, garments: Dict[str, GarmentJob], iterations: int, parallel: bool,
                  tolerance: float = 0.0, settings: Optional[Settings] = None):
         """tolerance: ARAP's convergence stop; settings: the candidate limits, which decide
         which flattenings that stopped early are kept (early_judge; None: all)."""
-        self.args = (
-            np.asarray(garment.vertices, dtype=float),
-            np.asarray(garment.faces, dtype=np.int64),
-            np.asarray(face_patch, dtype=np.int64),
-            iterations,
-            float(tolerance),
-            settings,
-        )
-        self.arap_iterations = 0  # ARAP iterations of every flattening done, here or on the pool
+        self.args = (garments, iterations, float(tolerance), settings)
+        self.arap_iterations = {key: 0 for key in garments}  # of every flattening done, here or on the pool
         self.local_ready = False
         self.pool: Optional[ProcessPoolExecutor] = None
+        self.jobs = None  # the pool's JobStream
         self.parallel = parallel and (os.cpu_count() or 1) > 1
         self.workers = 1
+        self.chunks: Dict[Any, Tuple[str, int, Any]] = {}  # job tag -> (label, tasks in it, batch tag)
 
-    def _start_pool(self) -> None:
-        from ..parallel import process_pool
+    def start_pool(self) -> bool:
+        """Start the pool (once); whether there is one."""
+        from ..parallel import JobStream, process_pool
 
-        self.parallel = False  # one attempt only
-        try:
-            self.pool = process_pool(WORKERS, preload=[__name__], initializer=_init_state, initargs=self.args)
-            self.workers = WORKERS
-        except Exception:
-            self.pool = None
+        if self.pool is None and self.parallel:
+            self.parallel = False  # one attempt only
+            try:
+                self.pool = process_pool(WORKERS, preload=[__name__], initializer=_init_states, initargs=self.args)
+                self.jobs = JobStream(self.pool)
+                self.workers = WORKERS
+            except Exception:
+                self.pool = None
+        return self.pool is not None
 
-    def _local(self, groups, cancel, done):
+    def _local(self, key: str, tasks: List[Task], cancel, done) -> List[Result]:
         if not self.local_ready:
-            _init_state(*self.args)
+            _init_states(*self.args)
             self.local_ready = True
         out = []
         before = ARAP_WORK["iterations"]
-        for g in groups:
+        for t in tasks:
             check(cancel)
-            out.append(_flatten_group(g))
+            out.append(_flatten_group(_STATES[key], t))
             done(1)
-        self.arap_iterations += ARAP_WORK["iterations"] - before
+        self.arap_iterations[key] += ARAP_WORK["iterations"] - before
         return out
 
-    def run(self, groups: List[Task], cancel, done) -> List[Tuple[Group, Optional[Flattening], str]]:
-        if self.pool is None and self.parallel and len(groups) >= 2 * CHUNK:
-            self._start_pool()
-        if self.pool is None or len(groups) < 2 * CHUNK:
-            return self._local(groups, cancel, done)
-        from ..parallel import run_jobs
-
-        chunks = [groups[i : i + CHUNK] for i in range(0, len(groups), CHUNK)]
+    def run(self, key: str, tasks: List[Task], cancel, done) -> List[Result]:
+        """The flattenings of ``tasks`` of garment ``key``; done(k) as k more are done.
+        Only when nothing else is in flight on the pool."""
+        if self.pool is None and self.parallel and len(tasks) >= 2 * CHUNK:
+            self.start_pool()
+        if self.pool is None or len(tasks) < 2 * CHUNK:
+            return self._local(key, tasks, cancel, done)
+        out: List[Result] = []
         try:
-            out = []
-
-            def finished(i, result):
-                flattened, iterations = result
-                out.extend(flattened)
-                self.arap_iterations += iterations
-                done(len(chunks[i]))
-
-            run_jobs(self.pool, _flatten_chunk, chunks, finished, cancel, watchdog_s=WATCHDOG_S)
+            self.submit(key, tasks, None)
+            while len(self.jobs):
+                for _, results, k in self.finished(cancel):
+                    out.extend(results)
+                    done(k)
             return out
         except Cancelled:
             raise
         except Exception:
             self.close()
             self.workers = 1
-            return self._local(groups, cancel, done)
+            return self._local(key, tasks, cancel, done)
+
+    def submit(self, key: str, tasks: List[Task], tag) -> int:
+        """Put ``tasks`` of garment ``key`` on the pool in chunks; returns how many chunks.
+        :meth:`finished` hands their results back with ``tag``."""
+        n = 0
+        for i in range(0, len(tasks), CHUNK):
+            chunk = tasks[i : i + CHUNK]
+            job_tag = (tag, key, i)
+            self.chunks[job_tag] = (key, len(chunk), tag)
+            self.jobs.submit(_flatten_chunk, (key, chunk), job_tag)
+            n += 1
+        return n
+
+    def finished(self, cancel, tick=None) -> List[Tuple[Any, List[Result], int]]:
+        """[(tag, results, how many)] of chunks finished on the pool (waits for one).
+        Raises what the pool raises: the caller falls back to :meth:`_local`."""
+        out = []
+        for job_tag, (results, iterations) in self.jobs.finished(cancel, WATCHDOG_S, tick):
+            key, k, tag = self.chunks.pop(job_tag)
+            self.arap_iterations[key] += iterations
+            out.append((tag, results, k))
+        return out
 
     def close(self) -> None:
+        if self.jobs is not None:
+            self.jobs.cancel()
+            self.jobs = None
+        self.chunks.clear()
         if self.pool is not None:
             self.pool.shutdown(wait=False, cancel_futures=True)
             self.pool = None

@@ -7,38 +7,15 @@ import numpy as np
 import pytest
 
 from engine.errors import Cancelled, SettingsError
-from engine.model import FREE_EDGE, Garment, PatchLayout, Settings
+from engine.model import FREE_EDGE, PatchLayout, Settings
 from engine.segments.patch_graph import connected_groups, count_groups, is_connected, patch_adjacency, patch_faces
 from engine.progress import CancelToken
 from engine.segments.candidates import enumerate_segments
+from meshes import grid_garment
 
 # Connected vertex subsets of the 3x3 grid graph by size (polyominoes fitting in 3x3;
 # checked below by brute force too).
 GRID3_COUNTS = {1: 9, 2: 12, 3: 22, 4: 36}  # 36 tetrominoes: 16 L, 8 T, 8 S/Z, 4 O
-
-
-def grid_garment(cells=3, quads_per_cell=2, bend=0.0):
-    """A square of cells x cells patches, each quads_per_cell^2 quads; ``bend`` > 0 curls it
-    into part of a sphere so that large groups distort."""
-    n = cells * quads_per_cell
-    xs = np.linspace(0, 1, n + 1)
-    v = np.array([[x, y, 0.0] for y in xs for x in xs])
-    if bend:
-        r = 1.0 / bend
-        p = v[:, :2] - 0.5
-        th = np.linalg.norm(p, axis=1) / r
-        d = np.where(th[:, None] > 0, p / np.maximum(np.linalg.norm(p, axis=1), 1e-12)[:, None], 0)
-        v = np.column_stack([0.5 + d[:, 0] * r * np.sin(th), 0.5 + d[:, 1] * r * np.sin(th), r * (1 - np.cos(th))])
-    f = []
-    for j in range(n):
-        for i in range(n):
-            a = j * (n + 1) + i
-            f += [[a, a + 1, a + n + 2], [a, a + n + 2, a + n + 1]]
-    f = np.array(f, dtype=np.int64)
-    c = np.array([[x, y] for y in xs for x in xs])[f].mean(axis=1)
-    cell = np.minimum((c * cells).astype(int), cells - 1)
-    patch = cell[:, 1] * cells + cell[:, 0]
-    return Garment("grid", v, f), PatchLayout(face_patch=patch.astype(np.int64), n_patches=cells * cells)
 
 
 def brute_counts(adj, n, max_size):

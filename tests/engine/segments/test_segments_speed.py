@@ -11,7 +11,7 @@ from engine.segments import candidates
 from engine.segments.candidates import enumerate_segments
 from engine.segments.patch_graph import group_faces, patch_adjacency, patch_faces
 from engine.segments.warm_start import group_warm_start, seam_order
-from test_segments import grid_garment
+from meshes import grid_garment
 
 
 def _kept(res):
