@@ -50,7 +50,7 @@ MEASURES = (
 # Shown elsewhere or not for reading: the panel count (its own row), per-panel details,
 # the per-garment reconstruction errors (the mean says it).
 HIDDEN = {"n_panels", "panels", "per_panel", "E_rec_a", "E_rec_b", "E_rec_worn_a", "E_rec_worn_b"}
-STEP_NAMES = {"layout": "Decompose", "decompose": "Decompose", "segments": "Candidate regions",
+STEP_NAMES = {"layout": "Patch layouts", "decompose": "Decompose", "segments": "Candidate regions",
               "distance": "Comparing shapes", "ip": "Find matches", "match": "Find matches",
               "fit": "Fit panels", "panels": "Fit panels", "reconstruct": "Rebuilding the garments",
               "total": "All steps"}
