@@ -18,6 +18,9 @@ next group is the one whose patches the groups of its size chosen so far cover l
 its score (choice.py). See flattener.py for the pool, shortfall.py for the explanation of few candidates.
 FLATTEN_FACTOR times the slots are chosen; they are flattened in priority order until
 each size has its share passing the limits, and groups that fail leave room to the next.
+A group that holds a patch or a group already found to break the limits goes after the
+others of its size (FAILED_PARTS_LAST): such groups nearly always fail too, and on
+garments with pleats or folds most of the search went to them.
 When there are more than GROUP_BUDGET connected groups of up to ``segment_max`` patches,
 the largest size is lowered and the stats say so.
 
@@ -69,6 +72,10 @@ BATCH = 64
 # LSCM: off, as it took more ARAP iterations to converge than LSCM on the Table-1 garments
 # (bench/RESULTS.md "Segments speed"); read at call time, so the benchmarks can compare.
 WARM_START = False
+# A group that holds a group (or a patch) found to break the limits is tried after those
+# that do not: on the gathered skirt 87% of such groups failed, against 23% of the others
+# (bench/RESULTS.md "Segments speed"). Read at call time, so the benchmarks can compare.
+FAILED_PARTS_LAST = True
 
 
 @dataclass
@@ -261,6 +268,12 @@ class CandidateSearch:
                 self.queue[s] = list(self.chosen[s]) + sorted(rest, key=lambda r: (self.score[r], r))
             self.head = {s: 0 for s in self.chosen}
             self.passed = {s: 0 for s in self.chosen}
+            self.members = self.table.members > 0.5  # (N, n) bool
+            self.tainted = np.zeros(len(self.table.groups), dtype=bool)  # holds a group known to fail
+            for p in range(self.n):
+                fl = self.results.get((p,))
+                if fl is not None and failure(fl, self.settings):
+                    self._taint((p,))
             self.t_search = time.perf_counter()
         if self.phase != "search":
             return None
@@ -278,6 +291,11 @@ class CandidateSearch:
                               f"with {sum(passed.values())} of {self.room} candidates found")
             self.phase = "over"
             return None
+        if FAILED_PARTS_LAST:
+            for s in chosen:  # stable: each part keeps its priority order
+                rest = queue[s][head[s]:]
+                if self.tainted[rest].any():
+                    queue[s][head[s]:] = [r for r in rest if not self.tainted[r]] + [r for r in rest if self.tainted[r]]
         batch: List[Group] = []
         size = min(BATCH, self.budget - self.spent)
         while len(batch) < size and any(w > 0 for w in want.values()):
@@ -299,9 +317,17 @@ class CandidateSearch:
         if self.phase == "search":
             for g in self.batch:
                 fl = self.results[g]
-                if fl is not None and not failure(fl, self.settings):
+                if fl is None:
+                    continue
+                if failure(fl, self.settings):
+                    self._taint(g)
+                else:
                     self.passed[len(g)] += 1
             self.found = sum(self.passed.values())
+
+    def _taint(self, group: Group) -> None:
+        """Mark the groups holding ``group`` (which breaks the limits) to be tried last."""
+        self.tainted |= self.members[:, list(group)].all(axis=1)
 
     def result(self, workers: int, arap_iterations: int) -> SegmentSet:
         """The candidates, once :meth:`next_batch` has said the search is over."""

@@ -89,3 +89,58 @@ def test_shared_progress_weighs_the_parts_and_never_goes_back():
     a(1.0, "done")
     assert [f for f, _ in seen] == pytest.approx([0.375, 0.625, 0.625, 1.0])
     assert seen[1][1] == "B: done"
+
+
+def _search_order(monkeypatch, failing, flag, batch=4, cap=40):
+    """The batches of multi-patch groups a search flattens, in order, when
+    ``failing(group)`` says which break the limits (the real limits pass everything on
+    this flat grid)."""
+    from engine.segments.shortfall import failure as real_failure
+
+    monkeypatch.setattr(candidates, "FAILED_PARTS_LAST", flag)
+    monkeypatch.setattr(candidates, "BATCH", batch)
+    order = []
+    seen_patches = {}
+
+    def fake_failure(fl, settings):
+        return "compression" if failing(seen_patches[id(fl)]) else real_failure(fl, settings)
+
+    orig_take = candidates.CandidateSearch.take
+
+    def take(self, results):
+        results = list(results)
+        for g, fl, _ in results:
+            if fl is not None:
+                seen_patches[id(fl)] = g
+        if self.phase == "search":
+            order.append(list(self.batch))
+        return orig_take(self, results)
+
+    monkeypatch.setattr(candidates, "failure", fake_failure)
+    monkeypatch.setattr(candidates.CandidateSearch, "take", take)
+    g, layout = grid_garment(cells=4)
+    res = enumerate_segments(g, layout, Settings(segment_max=3, candidate_cap=cap), parallel=False)
+    return order, res
+
+
+def test_groups_holding_a_failed_patch_are_tried_last(monkeypatch):
+    fails = lambda g: 5 in g  # noqa: E731  patch 5 alone breaks the limits, and so does every group with it
+    order_off, off = _search_order(monkeypatch, fails, False)
+    order_on, on = _search_order(monkeypatch, fails, True)
+    order_off, order_on = sum(order_off, []), sum(order_on, [])
+    assert sum(5 in g for g in order_off) > 0  # spread for coverage, the search tries them
+    assert sum(5 in g for g in order_on) == 0  # known to fail from the patch alone: never needed
+    assert len(order_on) < len(order_off)
+    assert on.stats["kept"] == off.stats["kept"]
+
+
+def test_groups_holding_a_failed_group_found_on_the_way_are_tried_last(monkeypatch):
+    fails = lambda g: {5, 6} <= set(g)  # noqa: E731  the pair (5, 6) and what holds it
+    batches, _ = _search_order(monkeypatch, fails, True, cap=90)
+    first = next(k for k, b in enumerate(batches) if any(fails(g) for g in b))
+    later = sum(batches[first + 1:], [])
+    assert later  # the search went on after the failure was known
+    for size in (2, 3):
+        held = [fails(g) for g in later if len(g) == size]
+        # within each size, every group holding (5, 6) comes after every group without it
+        assert held == sorted(held)
