@@ -19,8 +19,10 @@ import numpy as np
 from .turning_function import TurningFunction, turning_function
 
 
-def _extended(tf: TurningFunction):
-    """Knots (2n + 1,) on [0, 2] and the antiderivatives of theta and theta^2 there."""
+def extended(tf: TurningFunction):
+    """Knots (2n + 1,) on [0, 2] and the antiderivatives F, G (2n + 1,) of theta and
+    theta^2 there (theta continued by theta(s + 1) = theta(s) + tau), for shifted integrals
+    by interpolation (here and in engine.panels.turning)."""
     b = tf.breaks
     knots = np.concatenate([b[:-1], b + 1.0])
     vals = np.concatenate([tf.values, tf.values + tf.total])
@@ -33,7 +35,7 @@ def _extended(tf: TurningFunction):
 def shift_objective(A: TurningFunction, B: TurningFunction, t: np.ndarray) -> np.ndarray:
     """h(t) = min_c integral (thetaA(s + t) - thetaB(s) + c)^2 ds, exactly, for shifts t (k,) in [0, 1)."""
     t = np.asarray(t, dtype=float)
-    knots, F, G = _extended(A)
+    knots, F, G = extended(A)
     wb = np.diff(B.breaks)
     sb1 = float(B.values @ wb)
     sb2 = float((B.values * B.values) @ wb)
