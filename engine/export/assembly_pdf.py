@@ -107,7 +107,9 @@ def _reconstruction(design: Design, options: ExportOptions, garment: str) -> Tup
     return r, "target shape, coloured by the panel sewn there"
 
 
-def _garment_page(c: Canvas, design: Design, garment: str, options: ExportOptions) -> None:
+def _garment_page(c: Canvas, design: Design, garment: str, options: ExportOptions) -> str:
+    """Draw garment ``garment``'s sheet; returns the picture's note for the export's notes
+    ("" when none: see target_picture)."""
     W, H = PAGE
     colour = COLOUR_A if garment == "A" else COLOUR_B
     name = (design.garment_a if garment == "A" else design.garment_b).name or f"garment {garment}"
@@ -168,6 +170,7 @@ def _garment_page(c: Canvas, design: Design, garment: str, options: ExportOption
         c.setFillColorRGB(0, 0, 0)
         y -= 10 + 3.6 * (len(wrapped) - 1)
     c.showPage()
+    return rec.note if rec is not None else ""
 
 
 def _bill_page(c: Canvas, design: Design) -> int:
@@ -209,11 +212,10 @@ def export_assembly(design: Design, path: str, options: ExportOptions) -> Export
         raise ReconfigError("the design has no assembly plans yet: compute them before exporting assembly sheets.")
     c = Canvas(str(path), pageCompression=0)
     garments = [g for g in ("A", "B") if g in design.assembly]
-    for g in garments:
-        _garment_page(c, design, g, options)
+    notes = [note for note in (_garment_page(c, design, g, options) for g in garments) if note]
     connectors = _bill_page(c, design)
     pages = c.getPageNumber() - 1
     c.save()
     flagged = {g: [r[0] for r in seam_rows(design, g, options.ease_flag) if r[3]] for g in garments}
-    return ExportResult("assembly", [str(path)], pages=pages, page_size_mm=PAGE,
+    return ExportResult("assembly", [str(path)], pages=pages, page_size_mm=PAGE, notes=notes,
                         details={"flagged": flagged, "connectors": connectors})

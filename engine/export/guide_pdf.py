@@ -6,7 +6,8 @@ block per step, two to a page: what to do ("open the 35 cm separating zipper of 
 between pieces 7 and 1") and a picture of the garment (A while taking A apart, B while
 putting B together) with the panels coloured and the connector to open (red, crossed) or
 close (green, dotted) marked on it, a ring at the end to start from. The picture is the
-target garment coloured by panel, the connector put back on it through its panel's
+target garment coloured by panel (on its file's full mesh when the method worked on a
+remeshed copy, see target_picture), the connector put back on it through its panel's
 placement; a design without its garments' regions gets the pieces laid flat instead.
 """
 
@@ -218,6 +219,7 @@ def export_guide(design: Design, path: str, options: ExportOptions) -> ExportRes
     _steps(c, design, plan, pics, plan.b_to_a, "B", "A")
     pages = c.getPageNumber() - 1
     c.save()
-    return ExportResult("guide", [str(path)], pages=pages, page_size_mm=PAGE,
+    notes = [rec.note for rec in pics.rec.values() if rec is not None and rec.note]
+    return ExportResult("guide", [str(path)], pages=pages, page_size_mm=PAGE, notes=notes,
                         details={"steps_a_to_b": len(plan.a_to_b), "steps_b_to_a": len(plan.b_to_a),
                                  "connectors": len(plan.connectors)})

@@ -28,12 +28,15 @@ class Reconstruction:
     """A reconstructed garment for the assembly sheet's picture.
 
     vertices: (n, 3) float metres, y up; faces: (m, 3) int; face_panel: (m,) int, the
-    Panel.id each face is cut from (-1 for faces no panel covers).
+    Panel.id each face is cut from (-1 for faces no panel covers). note: for the export's
+    notes, why the picture is not what it should be (a remeshed garment's full mesh that
+    could not be read again), "" when it is.
     """
 
     vertices: np.ndarray
     faces: np.ndarray
     face_panel: np.ndarray
+    note: str = ""
 
 
 # A reconstruction source: per garment "A"/"B" either a Reconstruction, a
