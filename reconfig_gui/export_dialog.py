@@ -349,7 +349,9 @@ class ExportDialog(QDialog):
             return
         dialog = QPrintDialog(printer, self)
         dialog.setWindowTitle("Print the tiled template (at 100 %, no fit to page)")
-        if dialog.exec() == QDialog.DialogCode.Accepted:
+        accepted = dialog.exec() == QDialog.DialogCode.Accepted
+        dialog.deleteLater()
+        if accepted:
             self.print_to(printer)
         self._printer = printer  # alive until the worker is done
 

@@ -36,10 +36,14 @@ class ExportRunner:
             dialog.set_paper(paper)
         accepted = dialog.exec() == ExportDialog.DialogCode.Accepted
         w.export_dialog = None
-        if accepted:
-            folder, formats, options = dialog.choice()
+        choice = (dialog.choice(), dialog.paper.currentData()) if accepted else None
+        # a child of the window: without this every export would keep its dialog, with the
+        # design it was opened on and its page preview, until the window closes
+        dialog.deleteLater()
+        if choice is not None:
+            (folder, formats, options), paper = choice
             w.qsettings.setValue("export/folder", folder)
-            w.qsettings.setValue("export/paper", dialog.paper.currentData())
+            w.qsettings.setValue("export/paper", paper)
             w.export(folder, formats, options=options)
 
     def export(self, folder: str, formats: List[str], paper: str = "a4", options=None) -> None:

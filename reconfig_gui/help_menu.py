@@ -122,8 +122,9 @@ class HelpMenu:
         return act
 
     def _show(self, dialog: QWidget) -> QWidget:
-        if self.dialog is not None:
-            self.dialog.close()
+        if self.dialog is not None:  # one help window at a time; the last one is deleted,
+            self.dialog.close()      # not kept as a hidden child of the window
+            self.dialog.deleteLater()
         self.dialog = dialog
         dialog.show()
         return dialog

@@ -238,6 +238,7 @@ class MatchTable(QWidget):
         if not self.selected_rows():
             return
         menu = QMenu(self)
+        menu.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)  # one per right-click otherwise
         for act in self.actions.values():
             menu.addAction(act)
         menu.popup(self.view.viewport().mapToGlobal(pos))

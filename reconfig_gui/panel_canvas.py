@@ -512,6 +512,7 @@ class PanelCanvas(QGraphicsView):
         act.setEnabled(item.panel.edited)
         act.triggered.connect(lambda: self.refit_requested.emit(item.panel.id))
         menu.exec(event.globalPos())
+        menu.deleteLater()  # a child of the canvas: one per right-click otherwise
 
     def wheelEvent(self, event):
         factor = 1.2 if event.angleDelta().y() > 0 else 1 / 1.2

@@ -188,11 +188,30 @@ def _run(args, tmp: Path) -> str:
         if bad:
             raise SelftestError("the saved design does not read back: " + "; ".join(bad))
         _say(f"saved and read back {out.name} ({out.stat().st_size // 1024} KiB)")
-        return f"OK in {time.perf_counter() - t_start:.1f} s"
     finally:
-        window.close()
-        window.deleteLater()
-        app.processEvents()
+        deleted = _close_and_delete(app, window)
+    if not deleted:
+        raise SelftestError("the main window was closed but not deleted: its views and GL contexts would outlive "
+                            "the session")
+    _say("closed and deleted the main window")
+    return f"OK in {time.perf_counter() - t_start:.1f} s"
+
+
+def _close_and_delete(app, window) -> bool:
+    """Close the window and delete it here and now (True when it is gone). deleteLater
+    alone leaves the deletion to an event loop that the self-test never runs
+    (processEvents does not run deferred deletions): the window, its interactors and GL
+    contexts would live on past the temporary folder, to be torn down at interpreter
+    exit in whatever order."""
+    from PySide6.QtCore import QCoreApplication, QEvent
+
+    gone = []
+    window.destroyed.connect(lambda *_: gone.append(True))
+    window.close()
+    window.deleteLater()
+    app.processEvents()
+    QCoreApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
+    return bool(gone)
 
 
 def run_selftest(args=None) -> int:
