@@ -19,10 +19,8 @@ import numpy as np
 from .turning_function import TurningFunction, turning_function
 
 
-def extended(tf: TurningFunction):
-    """Knots (2n + 1,) on [0, 2] and the antiderivatives F, G (2n + 1,) of theta and
-    theta^2 there (theta continued by theta(s + 1) = theta(s) + tau), for shifted integrals
-    by interpolation (here and in engine.panels.turning)."""
+def _extended(tf: TurningFunction):
+    """Knots (2n + 1,) on [0, 2] and the antiderivatives of theta and theta^2 there."""
     b = tf.breaks
     knots = np.concatenate([b[:-1], b + 1.0])
     vals = np.concatenate([tf.values, tf.values + tf.total])
@@ -35,7 +33,7 @@ def extended(tf: TurningFunction):
 def shift_objective(A: TurningFunction, B: TurningFunction, t: np.ndarray) -> np.ndarray:
     """h(t) = min_c integral (thetaA(s + t) - thetaB(s) + c)^2 ds, exactly, for shifts t (k,) in [0, 1)."""
     t = np.asarray(t, dtype=float)
-    knots, F, G = extended(A)
+    knots, F, G = _extended(A)
     wb = np.diff(B.breaks)
     sb1 = float(B.values @ wb)
     sb2 = float((B.values * B.values) @ wb)

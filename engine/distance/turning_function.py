@@ -39,26 +39,16 @@ class TurningFunction:
         return int(len(self.values))
 
 
-def _closed_edges(p: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
-    """(k, 2) polygon -> ((k, 2) edge vectors, edge i from vertex i to i + 1 (cyclic), (k,) their lengths)."""
-    edge = np.empty_like(p)
-    np.subtract(p[1:], p[:-1], out=edge[:-1])
-    np.subtract(p[0], p[-1], out=edge[-1])
-    return edge, np.hypot(edge[:, 0], edge[:, 1])
-
-
-def _long_edges(p: np.ndarray, lengths: np.ndarray, tol: float) -> np.ndarray:
-    """(k,) bool: the edges longer than ``tol`` x the polygon's extent."""
-    scale = max(float((p.max(axis=0) - p.min(axis=0)).max()), 1e-300)
-    return lengths > tol * scale
-
-
 def clean_polygon(poly: np.ndarray, tol: float = 1e-12) -> np.ndarray:
     """(n, 2) -> (k, 2): drops repeated vertices (zero-length edges, a closing copy)."""
     p = np.asarray(poly, dtype=float).reshape(-1, 2)
     if len(p) == 0:
         return p
-    keep = _long_edges(p, _closed_edges(p)[1], tol)
+    scale = max(float((p.max(axis=0) - p.min(axis=0)).max()), 1e-300)
+    edge = np.empty_like(p)
+    np.subtract(p[1:], p[:-1], out=edge[:-1])
+    np.subtract(p[0], p[-1], out=edge[-1])
+    keep = np.hypot(edge[:, 0], edge[:, 1]) > tol * scale
     if not keep.any():
         return p[:1]
     return p[keep]
@@ -77,21 +67,15 @@ def turning_function(poly: np.ndarray) -> TurningFunction:
     A clockwise polygon is reversed first, so every simple polygon turns by +2 pi (the
     sweeps and the grid bound rely on equal total turning).
     """
-    # clean_polygon inlined: the edges it measures are reused when it drops nothing and the
-    # polygon is already counter-clockwise (the panel fit calls this once per energy evaluation)
-    p = np.asarray(poly, dtype=float).reshape(-1, 2)
-    edges = lengths = None
-    if len(p):
-        edges, lengths = _closed_edges(p)
-        keep = _long_edges(p, lengths, 1e-12)
-        if not keep.all():
-            p, edges = (p[keep] if keep.any() else p[:1]), None
+    p = clean_polygon(poly)
     if len(p) >= 3 and signed_area(p) < 0:
-        p, edges = p[::-1], None
+        p = p[::-1]
     if len(p) < 3:
         raise ValueError(f"a turning function needs a polygon of at least 3 distinct vertices, got {len(p)}")
-    if edges is None:
-        edges, lengths = _closed_edges(p)
+    edges = np.empty_like(p)
+    np.subtract(p[1:], p[:-1], out=edges[:-1])
+    np.subtract(p[0], p[-1], out=edges[-1])
+    lengths = np.hypot(edges[:, 0], edges[:, 1])
     direction = np.arctan2(edges[:, 1], edges[:, 0])
     # Exterior angle at the start of each edge, in (-pi, pi].
     turn = np.empty_like(direction)

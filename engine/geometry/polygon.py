@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-TWO_PI = 2.0 * np.pi  # one full turn, for the turning functions (engine/distance)
+TWO_PI = 2.0 * np.pi  # one full turn, for the turning functions (distance/ and panels/turning.py)
 
 
 def signed_area(poly: np.ndarray) -> float:

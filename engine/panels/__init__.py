@@ -3,7 +3,7 @@ segments and place it on both.
 
 - align: rigid alignment of two polygons maximising overlap
 - shape: validity of a panel polygon (simple, CCW, minimum edge)
-- turning: exact turning distances of a panel against precomputed targets (distance.turning_function)
+- turning: fast exact turning-function distance against precomputed targets
 - energy: E_shape + E_balance + w_g E_gap + w_x E_excess (oversize)
 - fit: best of several starting panels, then Nelder-Mead; 5-gon only when the 4-gon is poor
 - place: grain-respecting placement of a panel on a segment

@@ -22,7 +22,7 @@ fitting the panel lives in segment A's flattening frame and s_B has been rigidly
 into that frame (see fit.py), so G and X use that fixed frame; the final placements are
 then re-optimised. The area in D is the flattened (2D) area, as the panel is 2D.
 
-Cost of one evaluation (what Nelder-Mead calls a few hundred times per panel): the turning
+Cost of one evaluation (what Nelder-Mead calls a few hundred times per panel): one step
 function of the panel, the four exact turning distances in one vectorised pass (every
 critical shift, see turning.TurningSet, against outlines simplified to TURN_TOLERANCE), and
 one vectorised shapely intersection of the panel with both regions (outlines simplified
@@ -38,11 +38,10 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from ..distance.turning_function import turning_function
 from ..model import FREE_EDGE, Flattening, Settings
 from ..geometry.polygon import signed_area
 from .shape import ENERGY_TOLERANCE, TURN_TOLERANCE, simplified, validity_penalty
-from .turning import TurningSet, TurningTarget
+from .turning import TurningSet, TurningTarget, step_function
 
 # share of the seam allowance a sewing line may reach past the panel (engine.assembly.sewing.lines
 # imports it from here: the fit and the lines must agree on it)
@@ -113,12 +112,13 @@ class Target:
         return cls(fine, coarse, turn_fine, TurningTarget.of(simplified(coarse, TURN_TOLERANCE)), g,
                    float(g.area), outline, seam_points)
 
-    def distance(self, poly: np.ndarray, settings: Settings) -> float:
-        """D(poly, this segment), exact."""
-        tf = turning_function(poly)
-        turn = ((1 - settings.lam) * self.fine_turn.exact_distance(tf)
-                + settings.lam * self.coarse_turn.exact_distance(tf))
-        area = abs(signed_area(poly))
+    def distance(self, poly: np.ndarray, settings: Settings, step=None, area=None) -> float:
+        """D(poly, this segment), exact; ``step`` = step_function(poly) and ``area`` its
+        area when already known."""
+        step = step_function(poly) if step is None else step
+        turn = ((1 - settings.lam) * self.fine_turn.exact_distance(step)
+                + settings.lam * self.coarse_turn.exact_distance(step))
+        area = abs(signed_area(poly)) if area is None else area
         return turn + settings.beta * abs(np.log(max(area, 1e-12) / self.area))
 
     def intersection_area(self, poly: np.ndarray) -> float:
@@ -206,7 +206,7 @@ class PanelEnergy:
         if pen >= 1.0e3:  # no meaningful shape terms for a crossing / clockwise polygon
             return _invalid(pen)
         area = signed_area(p)
-        turn = self._turn.distances(turning_function(p)) * self._mix
+        turn = self._turn.distances(step_function(p)) * self._mix
         logs = self.settings.beta * np.abs(np.log(max(area, 1e-12) / self._areas))
         e_a = float(turn[0] + turn[1] + logs[0])
         e_b = float(turn[2] + turn[3] + logs[1])

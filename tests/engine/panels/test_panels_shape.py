@@ -1,11 +1,10 @@
 import numpy as np
 import pytest
 
-from engine.distance.turning_function import turning_function
 from engine.geometry.polygon import ensure_ccw, signed_area
 
 from engine.panels.shape import canonical_order, is_simple, problems, validity_penalty
-from engine.panels.turning import TurningTarget
+from engine.panels.turning import TurningTarget, turning_cells, turning_distance
 
 SQUARE = np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]])
 BOWTIE = np.array([[0, 0], [1, 1], [1, 0], [0, 1.0]])
@@ -35,18 +34,24 @@ def test_orientation_helpers():
     assert np.allclose(rolled[0], [0, 0])
 
 
-def test_turning_target_distance_invariances():
+def test_turning_distance_invariances():
     rect = np.array([[0, 0], [0.4, 0], [0.4, 0.6], [0, 0.6]])
     c, s = np.cos(0.7), np.sin(0.7)
     moved = rect @ np.array([[c, -s], [s, c]]).T * 3.0 + [5, -2]
-    target = TurningTarget.of(rect)
-    assert target.exact_distance(turning_function(np.roll(moved, 1, axis=0))) < 1e-6
-    assert target.exact_distance(turning_function(rect)) < 1e-9
+    assert turning_distance(np.roll(moved, 1, axis=0), rect) < 1e-6  # exact shift refinement
+    assert turning_distance(rect, rect) < 1e-9
     tri = np.array([[0, 0], [1, 0], [0.5, 1.0]])
-    assert target.exact_distance(turning_function(tri)) > 0.3
+    assert turning_distance(tri, rect) > 0.3
 
 
-def test_turning_target_matches_the_exact_distance():
+def test_turning_cells_total_turn():
+    f = turning_cells(np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]]), 64)
+    assert f[-1] - f[0] == pytest.approx(1.5 * np.pi)  # four sides, last one at 3/2 pi
+    t = TurningTarget.of(SQUARE, 64)
+    assert t.shifted.shape == (64, 64)
+
+
+def test_fast_turning_distance_matches_the_exact_one():
     from engine.distance import turning_distance_exact
 
     rng = np.random.default_rng(1)
@@ -55,13 +60,12 @@ def test_turning_target_matches_the_exact_distance():
         r = 0.3 * (1 + 0.3 * np.sin(3 * th + trial))
         seg = np.c_[r * np.cos(th), 1.5 * r * np.sin(th)]
         panel = np.array([[0, 0], [0.5, 0.02], [0.55, 0.7], [0.2, 0.9], [-0.1, 0.5]]) + rng.normal(0, 0.05, (5, 2))
-        d = TurningTarget.of(seg).exact_distance(turning_function(panel))
-        assert d == pytest.approx(turning_distance_exact(panel, seg), abs=1e-9)
+        assert turning_distance(panel, seg) == pytest.approx(turning_distance_exact(panel, seg), abs=1e-9)
 
 
 def test_turning_set_equals_the_single_exact_distances():
     from engine.distance import turning_distance_exact
-    from engine.panels.turning import TurningSet
+    from engine.panels.turning import TurningSet, step_function
 
     rng = np.random.default_rng(3)
     th = np.linspace(0, 2 * np.pi, 120, endpoint=False)
@@ -72,6 +76,6 @@ def test_turning_set_equals_the_single_exact_distances():
     tset = TurningSet([TurningTarget.of(p) for p in polys])
     for k in (4, 5):
         panel = np.array([[0, 0], [0.5, 0.02], [0.55, 0.7], [0.2, 0.9], [-0.1, 0.5]])[:k] + rng.normal(0, 0.03, (k, 2))
-        d = tset.distances(turning_function(panel))
+        d = tset.distances(step_function(panel))
         for di, p in zip(d, polys):
             assert di == pytest.approx(turning_distance_exact(panel, p), abs=1e-9)
