@@ -370,12 +370,13 @@ def flatten_faces(
         return _finish(garment, face_ids, face_patch, edges, disk, uv, qinv, ax, ay, area3)
     arap = _Arap(len(uv), lf, qinv, area3)
     raw, done = arap.run(uv, iterations, tolerance)
+    placed = None
     if done < iterations and keep_early is not None and screen is not None:
-        _, stretch, _, distortion = _placed(raw, lf, qinv, ax, ay, area3)
-        if not (distortion > screen[0] or float(stretch.min()) < screen[1]):
+        placed = _placed(raw, lf, qinv, ax, ay, area3)
+        if not (placed[3] > screen[0] or float(placed[1].min()) < screen[1]):
             raw, _ = arap.run(raw, iterations - done)  # judged without measuring it all
             return _finish(garment, face_ids, face_patch, edges, disk, raw, qinv, ax, ay, area3)
-    fl = _finish(garment, face_ids, face_patch, edges, disk, raw, qinv, ax, ay, area3)
+    fl = _finish(garment, face_ids, face_patch, edges, disk, raw, qinv, ax, ay, area3, placed)
     if done < iterations and keep_early is not None and not keep_early(fl):
         raw, _ = arap.run(raw, iterations - done)  # exactly the full run from here
         fl = _finish(garment, face_ids, face_patch, edges, disk, raw, qinv, ax, ay, area3)
@@ -439,11 +440,12 @@ def _placed(uv: np.ndarray, lf: np.ndarray, qinv: np.ndarray, ax: np.ndarray, ay
 
 def _finish(garment: Garment, face_ids: np.ndarray, face_patch: Optional[np.ndarray], edges: GarmentEdges,
             disk: _Disk, uv: np.ndarray, qinv: np.ndarray, ax: np.ndarray, ay: np.ndarray,
-            area3: np.ndarray) -> Flattening:
+            area3: np.ndarray, placed: Optional[tuple] = None) -> Flattening:
     """The flattening of a map ``uv`` (q, 2) of the disk (not changed): normalised (face
-    side up, the 3D area, grainline along +v, at the origin) and measured."""
+    side up, the 3D area, grainline along +v, at the origin) and measured. placed:
+    :func:`_placed` of ``uv`` when the caller has it already."""
     lf = disk.local_faces
-    uv, stretch, sa, distortion = _placed(uv, lf, qinv, ax, ay, area3)
+    uv, stretch, sa, distortion = placed if placed is not None else _placed(uv, lf, qinv, ax, ay, area3)
     area_3d = float(area3.sum())
     tiny = 1e-300
     area_2d = float(np.abs(sa).sum())
