@@ -1,32 +1,30 @@
-"""A fast turning-function distance for one panel against fixed targets.
+"""Exact turning distances of one panel against fixed targets, many times over.
 
 Panel fitting evaluates D(panel, segment) hundreds of times per Nelder-Mead run against
-the same two segments, so the segment side is precomputed once (every cyclic shift of its
-turning function, as a matrix) and each evaluation costs one matrix-vector product.
+the same four outlines (fine and coarse, of both regions), so each target's side is laid
+out once (its step function's antiderivatives over two turns) and each evaluation is one
+vectorised pass over every critical shift (a panel vertex meeting a target vertex). The
+distance is Arkin et al.'s L2 distance with arc length normalised to 1, minimised over
+the start shift and the rotation (closed form); for a fixed shift the objective is
+concave between critical shifts (Arkin et al.), so the minimum over them is exact: no
+grid, no quantisation, and the energy moves continuously with the corners, which
+Nelder-Mead needs.
 
-Turning functions are sampled as *cell averages* over N equal arc-length cells rather
-than point samples: point samples of a step function make the energy piecewise constant in
-the corner positions, which stalls Nelder-Mead; cell averages move continuously.
-The distance is Arkin et al.'s L2 distance with arc length normalised to 1, minimised over
-the start shift and the rotation (closed form). The shift is found in two stages: the N
-grid shifts on cell averages pick the best few basins, then the exact objective is
-evaluated at the critical shifts (a panel vertex meeting a target vertex) near them. For
-a fixed shift the objective is concave between critical shifts (Arkin et al.), so the
-exact minimum of a basin sits on one of them: grid quantisation (error ~ sqrt(1/N)
-radians, far too coarse for fitting) disappears.
+Why not engine.distance.turning_function: it computes the same step function with
+rounding-level differences (breaks as cumsum(l) / L, each target's own total turning),
+and those take Nelder-Mead down other paths: on the 30 + 30 designs the bundled pair's
+D_p went 1.085 -> 1.093 and skirt + leggings' R_A 0.955 -> 0.946 when the fit used it
+(tried and reverted, session 8). Sharing one implementation means accepting such a move
+in the published measures once, on purpose.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
 from ..geometry.polygon import TWO_PI
-
-N_CELLS = 128
-SMALL_TARGET = 16  # targets with at most this many vertices are always solved exactly
 
 
 def _edges_and_turning(poly) -> tuple:
@@ -48,32 +46,9 @@ def _edges_and_turning(poly) -> tuple:
     return lengths, theta
 
 
-def turning_cells(poly: np.ndarray, n: int = N_CELLS) -> np.ndarray:
-    """(k, 2) counter-clockwise polygon -> (n,) cell averages of its turning function.
-
-    The function starts at the direction of the edge leaving vertex 0 and gains the
-    signed exterior angle at each vertex, so a simple CCW polygon ends 2 pi higher.
-    (Written with few numpy calls: it runs once per energy evaluation.)
-    """
-    lengths, theta = _edges_and_turning(poly)
-    k = len(lengths)
-    s = np.zeros(k + 1)
-    integral = np.zeros(k + 1)
-    total = lengths.sum()
-    np.cumsum(lengths / total, out=s[1:])
-    np.cumsum(theta * lengths / total, out=integral[1:])
-    vals = np.interp(_grid(n), s, integral)
-    return (vals[1:] - vals[:-1]) * n
-
-
-@lru_cache(maxsize=8)
-def _grid(n: int) -> np.ndarray:
-    return np.linspace(0.0, 1.0, n + 1)
-
-
 def step_function(poly: np.ndarray):
-    """(k, 2) CCW polygon -> (breaks (k+1,) in [0, 1], values (k,) edge directions),
-    the exact turning function, consistent with turning_cells."""
+    """(k, 2) CCW polygon -> (breaks (k+1,) in [0, 1], values (k,) edge directions): its
+    exact turning function, starting at the direction of the edge leaving vertex 0."""
     lengths, theta = _edges_and_turning(poly)
     breaks = np.zeros(len(lengths) + 1)
     np.cumsum(lengths / lengths.sum(), out=breaks[1:])
@@ -85,27 +60,17 @@ def step_function(poly: np.ndarray):
 class TurningTarget:
     """A target's turning function, ready for many distance queries.
 
-    shifted: (n, n), row k = the target's cell averages started k cells later (with the
-    2 pi step for the part that wrapped); mean, mean_sq: (n,) per shift.
-    breaks: (v+1,) and values (v,): its exact step function; knots (2v+1,), F, G
-    (2v+1,): antiderivatives of theta and theta^2 over two turns, for exact shifts.
+    breaks: (v+1,) its step function's breakpoints; knots (2v+1,), F, G (2v+1,): the
+    antiderivatives of theta and theta^2 over two turns, for exact shifts.
     """
 
-    shifted: np.ndarray
-    mean: np.ndarray
-    mean_sq: np.ndarray
     breaks: np.ndarray
     knots: np.ndarray
     F: np.ndarray
     G: np.ndarray
-    ext: np.ndarray  # (3v,) vertex arc lengths over three turns, sorted, for look-ups
-    max_per_window: int = 8
 
     @classmethod
-    def of(cls, poly: np.ndarray, n: int = N_CELLS) -> "TurningTarget":
-        g = turning_cells(poly, n)
-        idx = np.arange(n)[:, None] + np.arange(n)[None, :]
-        shifted = g[idx % n] + TWO_PI * (idx >= n)
+    def of(cls, poly: np.ndarray) -> "TurningTarget":
         breaks, values = step_function(poly)
         total = TWO_PI  # a simple CCW polygon
         knots = np.concatenate([breaks[:-1], breaks + 1.0])
@@ -113,15 +78,7 @@ class TurningTarget:
         w = np.diff(knots)
         F = np.concatenate([[0.0], np.cumsum(vals * w)])
         G = np.concatenate([[0.0], np.cumsum(vals * vals * w)])
-        b = breaks[:-1]
-        ext = np.concatenate([b - 1.0, b, b + 1.0])
-        # most target vertices a window (2 x 1.5 cells, distance_cells' default) can hold
-        per = int(np.max(np.searchsorted(ext, b + 3.0 / n) - np.arange(len(b)) - len(b))) + 1
-        return cls(shifted, shifted.mean(axis=1), (shifted**2).mean(axis=1), breaks, knots, F, G, ext, per)
-
-    def distance(self, poly: np.ndarray) -> float:
-        """Turning distance from a (k, 2) CCW polygon to this target, in radians."""
-        return self.distance_cells(turning_cells(poly, self.shifted.shape[0]), step_function(poly))
+        return cls(breaks, knots, F, G)
 
     def exact_objective(self, breaks: np.ndarray, values: np.ndarray, t: np.ndarray) -> np.ndarray:
         """h(t) = min over rotation of int (theta_target(s + t) - theta(s))^2 ds, exactly,
@@ -152,42 +109,6 @@ class TurningTarget:
         breaks, values = step
         t = np.sort(((self.breaks[:-1][:, None] - breaks[:-1][None, :]) % 1.0).ravel())
         return float(np.sqrt(max(self.exact_objective(breaks, values, t).min(), 0.0)))
-
-    def distance_cells(self, f: np.ndarray, step=None, basins: int = 4, window: float = 1.5) -> float:
-        """Distance from cell averages ``f`` (n,); with the polygon's exact ``step``
-        function, refined exactly at the critical shifts within ``window`` cells of the
-        ``basins`` best grid shifts."""
-        if step is not None and len(self.breaks) <= SMALL_TARGET + 1:
-            # few vertices (a corner polygon): every critical shift, no grid needed
-            breaks, values = step
-            t = ((self.breaks[:-1][:, None] - breaks[:-1][None, :]) % 1.0).ravel()
-            return float(np.sqrt(max(self.exact_objective(breaks, values, t).min(), 0.0)))
-        n = f.shape[0]
-        fm = f.sum() / n
-        d2 = (f @ f) / n + self.mean_sq - (2.0 / n) * (self.shifted @ f) - (fm - self.mean) ** 2
-        if step is None:
-            return float(np.sqrt(max(d2.min(), 0.0)))
-        breaks, values = step
-        # the best few grid shifts (neighbours of the best included: cheap, and the
-        # windows below then cover its whole basin)
-        centres = np.argpartition(d2, basins)[:basins] / n if n > basins else np.arange(n) / n
-        # target vertices landing within the window of each polygon vertex, per centre
-        src = np.broadcast_to(breaks[:-1], (len(centres), len(breaks) - 1)).ravel()
-        x = (src + np.repeat(centres, len(breaks) - 1)) % 1.0
-        w = window / n
-        lo = np.searchsorted(self.ext, x - w)
-        k = min(self.max_per_window, len(self.ext))
-        idx = np.minimum(lo[:, None] + np.arange(k)[None, :], len(self.ext) - 1)
-        near = self.ext[idx]
-        keep = near <= (x + w)[:, None]
-        t = ((near - src[:, None]) % 1.0)[keep]
-        h = self.exact_objective(breaks, values, np.concatenate([t, centres]))
-        return float(np.sqrt(max(h.min(), 0.0)))
-
-
-def turning_distance(p: np.ndarray, q: np.ndarray, n: int = N_CELLS) -> float:
-    """Turning distance between two (k, 2) CCW polygons (one-off convenience)."""
-    return TurningTarget.of(q, n).distance(p)
 
 
 class TurningSet:

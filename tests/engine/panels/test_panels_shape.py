@@ -4,7 +4,7 @@ import pytest
 from engine.geometry.polygon import ensure_ccw, signed_area
 
 from engine.panels.shape import canonical_order, is_simple, problems, validity_penalty
-from engine.panels.turning import TurningTarget, turning_cells, turning_distance
+from engine.panels.turning import TurningSet, TurningTarget, step_function
 
 SQUARE = np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]])
 BOWTIE = np.array([[0, 0], [1, 1], [1, 0], [0, 1.0]])
@@ -34,6 +34,11 @@ def test_orientation_helpers():
     assert np.allclose(rolled[0], [0, 0])
 
 
+def turning_distance(p, q):
+    """The fit's exact turning distance from polygon p to target q."""
+    return TurningTarget.of(q).exact_distance(step_function(p))
+
+
 def test_turning_distance_invariances():
     rect = np.array([[0, 0], [0.4, 0], [0.4, 0.6], [0, 0.6]])
     c, s = np.cos(0.7), np.sin(0.7)
@@ -44,14 +49,13 @@ def test_turning_distance_invariances():
     assert turning_distance(tri, rect) > 0.3
 
 
-def test_turning_cells_total_turn():
-    f = turning_cells(np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]]), 64)
-    assert f[-1] - f[0] == pytest.approx(1.5 * np.pi)  # four sides, last one at 3/2 pi
-    t = TurningTarget.of(SQUARE, 64)
-    assert t.shifted.shape == (64, 64)
+def test_step_function_total_turn():
+    breaks, values = step_function(np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]]))
+    assert breaks[0] == 0.0 and breaks[-1] == 1.0
+    assert values[-1] - values[0] == pytest.approx(1.5 * np.pi)  # four sides, last one at 3/2 pi
 
 
-def test_fast_turning_distance_matches_the_exact_one():
+def test_the_fits_turning_distance_matches_the_reference():
     from engine.distance import turning_distance_exact
 
     rng = np.random.default_rng(1)
@@ -65,7 +69,6 @@ def test_fast_turning_distance_matches_the_exact_one():
 
 def test_turning_set_equals_the_single_exact_distances():
     from engine.distance import turning_distance_exact
-    from engine.panels.turning import TurningSet, step_function
 
     rng = np.random.default_rng(3)
     th = np.linspace(0, 2 * np.pi, 120, endpoint=False)
