@@ -21,7 +21,7 @@ from engine.progress import SubProgress
 
 from . import history, messages, session, undo
 from .error_dialog import show_error
-from .garment_io import load_garment
+from .garment_io import load_garment_with_warnings
 from .open_dialog import ask_garment_file
 from .recent import DESIGNS, add_recent, last_folder, recent_files, remember_folder
 
@@ -48,12 +48,14 @@ class FileCommands:
         units = units or w.units
         paths = {s: str(p) for s, p in paths.items()}
 
+        warnings: Dict[str, list] = {}
+
         def job(progress, cancel):
             out = {}
             for i, (side, path) in enumerate(paths.items()):
                 part = SubProgress(progress, i / len(paths), (i + 1) / len(paths), prefix=f"{side}: ")
                 try:
-                    out[side] = load_garment(path, units, progress=part, cancel=cancel)
+                    out[side], warnings[side] = load_garment_with_warnings(path, units, progress=part, cancel=cancel)
                 except Cancelled:
                     raise
                 except ReconfigError as exc:
@@ -62,16 +64,24 @@ class FileCommands:
             return out
 
         names = " and ".join(Path(p).name for p in paths.values())
-        w.runner.run(f"Open {names}", job, self._garments_loaded)
+        w.runner.run(f"Open {names}", job, lambda loaded: self._garments_loaded(loaded, warnings))
         return True
 
-    def _garments_loaded(self, loaded: Dict[str, Garment]) -> None:
+    def _garments_loaded(self, loaded: Dict[str, Garment], warnings: Optional[Dict[str, list]] = None) -> None:
         w = self.w
+        warned = []
         for side, g in loaded.items():
             w.garments[side] = g
             add_recent(w.qsettings, g.source or g.name)
             w.log.log(f"garment {side}: {g.name}, {len(g.vertices)} vertices, {g.n_faces} faces, "
                       f"read in {g.units} (area {w.display_units.area_text(g.area())})")
+            for text in (warnings or {}).get(side, []):
+                w.log.log(f"garment {side}: warning: {text}")
+                warned.append(side)
+        if warned:
+            # The log dock may be closed: say there is something to read (a units guess, a repair).
+            sides = " and ".join(sorted(set(warned)))
+            w.notes.confirm(f"Garment {sides}: read with warnings (units, repair); see the log")
         if w.garments["A"] is not None and w.garments["B"] is not None:
             settings = w.document.design.settings if w.document.design else w.settings
             design = pipeline.new_design(w.garments["A"], w.garments["B"], settings)

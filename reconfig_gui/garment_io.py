@@ -7,10 +7,11 @@ module adds the checks on the window's own inputs (the path, the units menu).
 from __future__ import annotations
 
 from pathlib import Path
+from typing import List, Tuple
 
 from engine.errors import GarmentError
 from engine.mesh import UNIT_CHOICES
-from engine.mesh import load_garment as _engine_load_garment
+from engine.mesh import load_garment_with_report as _engine_load_garment_with_report
 from engine.mesh.full import full_surface
 from engine.model import Garment
 
@@ -23,16 +24,26 @@ def load_garment(path, units: str = "auto", progress=None, cancel=None) -> Garme
 
     progress(fraction, message) and cancel reach the engine's loader, whose remesh of a
     large file runs in a child process that reports its time and stops on cancel."""
+    return load_garment_with_warnings(path, units, progress, cancel)[0]
+
+
+def load_garment_with_warnings(path, units: str = "auto", progress=None,
+                               cancel=None) -> Tuple[Garment, List[str]]:
+    """As :func:`load_garment`, with what the engine warns about on reading the file (a
+    units guess another unit would also fit, a repair done on opening, a remeshed copy),
+    for the window's log. A mesh whose only problems repair fixes (a button, touching
+    pieces, non-manifold spots) is repaired, as the engine's message on it promises."""
     path = Path(path)
     if not path.is_file():
         raise GarmentError(f"{path}: no such file.")
     if units not in UNITS:
         raise GarmentError(f"unknown units {units!r}; use one of {', '.join(UNITS)}.")
-    garment = _engine_load_garment(str(path), units=units, progress=progress, cancel=cancel)
+    garment, report = _engine_load_garment_with_report(str(path), units=units, repair="auto", progress=progress,
+                                                       cancel=cancel)
     if garment.source_faces:
         # Here in the loading worker, not on the first redraw: the views show the full mesh
         # (engine.mesh.full keeps it), and reading and mapping 120k faces takes seconds.
         if progress is not None:
             progress(1.0, f"mapping the {garment.source_faces} faces of the file to the working copy")
         full_surface(garment)
-    return garment
+    return garment, list(report.warnings)

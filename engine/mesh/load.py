@@ -6,6 +6,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Optional
 
+import numpy as np
+
 from ..errors import GarmentError
 from ..model import Garment
 from ..progress import SubProgress, check, no_progress
@@ -19,7 +21,7 @@ from .validate import WORKING_FACES, MeshReport, check_raw, check_surface
 def load_garment(
     path: str | Path,
     units: str = "auto",
-    repair: bool = False,
+    repair: bool | str = False,
     target_edge: Optional[float] = None,
     name: Optional[str] = None,
     progress=None,
@@ -30,8 +32,12 @@ def load_garment(
     """Read a garment file into a :class:`Garment` in metres, y-up, consistently oriented.
 
     ``repair`` runs :func:`repair_mesh` (and remeshes when ``target_edge`` in metres or
-    ``target_faces`` is given). Raises GarmentError naming the file, the problem and what
-    to do when the file cannot be used.
+    ``target_faces`` is given); ``"auto"`` runs it only when the mesh as read is unusable
+    for problems repair fixes (MeshReport.repairable), as the front ends open garments:
+    a shirt with a button, or one cut into touching pieces, opens with a warning saying
+    what repair did instead of a refusal the user could only act on in another program.
+    Raises GarmentError naming the file, the problem and what to do when the file cannot
+    be used.
     """
     garment, _ = load_garment_with_report(path, units, repair, target_edge, name, progress, cancel, target_faces,
                                           working_faces)
@@ -41,7 +47,7 @@ def load_garment(
 def load_garment_with_report(
     path: str | Path,
     units: str = "auto",
-    repair: bool = False,
+    repair: bool | str = False,
     target_edge: Optional[float] = None,
     name: Optional[str] = None,
     progress=None,
@@ -65,7 +71,13 @@ def load_garment_with_report(
     check(cancel)
     remesh = target_edge is not None or target_faces is not None
     source_faces = 0
-    if (not repair and working_faces is not None and report.faces > working_faces and report.usable):
+    auto = repair == "auto"
+    if auto:
+        repair = report.repairable
+        if repair:
+            progress(0.33, "repairing the mesh")
+    if (working_faces is not None and report.faces > working_faces and not remesh
+            and ((not repair and report.usable) or (auto and repair))):
         progress(0.35, f"{report.faces} faces: remeshing a working copy of about {working_faces}")
         repair, target_faces, remesh, source_faces = True, int(working_faces), True, report.faces
     elif remesh and not repair:
@@ -86,8 +98,12 @@ def load_garment_with_report(
         check(cancel)
         progress(0.9, "checking the repaired mesh")
         # What was read stays (counts, units, removed faces); the surface is checked anew.
-        repaired = replace(report, repaired=True, problems=[], flipped_faces=0, orientable=True,
+        repaired = replace(report, repaired=True, problems=[], fixable=[], flipped_faces=0, orientable=True,
                            warnings=[w for w in report.warnings if "units" in w or w.startswith("removed")])
+        if auto:
+            # each problem's first clause says what was wrong; what repair did follows
+            wrong = "; it ".join(p.split(";")[0].split(" (as if")[0] for p in report.fixable)
+            repaired.warnings.insert(0, f"repaired when opened: as read, it {wrong}.")
         if source_faces:
             repaired.warnings.append(
                 f"{source_faces} faces: more than the method needs, so it works on a copy remeshed to {len(f)} "
@@ -99,6 +115,11 @@ def load_garment_with_report(
                 f"repair{' and remeshing' if remesh else ''} changed {report.vertices} vertices / {report.faces} "
                 f"faces to {len(v)} / {len(f)}."
             )
+        stray = _stray_pieces(checked.vertices, checked.faces)
+        if stray:
+            repaired.warnings.append(stray)
+            if repaired.file_pieces is not None:  # the pieces left that touched along edges, if any
+                repaired.file_pieces = max(1, repaired.file_pieces - (report.components - 1))
         check_surface(repaired, v, f)
         repaired.working_faces = len(f) if source_faces else 0
         o = orient_faces(v, f)
@@ -129,3 +150,19 @@ def load_garment_with_report(
     if source_faces:
         remember(garment, checked.vertices, checked.faces)
     return garment, report
+
+
+def _stray_pieces(vertices, faces) -> str:
+    """What repair removes as stray pieces of (n, 3) vertices and (m, 3) faces, as a
+    warning ("" when none), so that no part of the file goes without a word."""
+    from .topology import face_components, stray_piece_faces
+
+    stray = stray_piece_faces(vertices, faces)
+    if not stray.any():
+        return ""
+    n = face_components(faces[stray], len(vertices))[0]
+    p = vertices[faces]
+    area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    share = 100 * area[stray].sum() / max(area.sum(), 1e-300)
+    return (f"removed {n} small separate piece{'s' if n > 1 else ''} ({int(stray.sum())} faces, {share:.2g}% of "
+            "the area: export debris or trims such as buttons), keeping the garment itself.")

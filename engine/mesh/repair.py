@@ -19,8 +19,6 @@ from ..progress import check, no_progress
 from . import topology
 from .validate import WORKING_FACES
 
-# Pieces smaller than this share of the faces are scan or export debris, not garment.
-STRAY_PIECE_SHARE = 0.01
 REMESH_ITERATIONS = 10
 # Repairs with more work than this (the faces read plus, when remeshing, the faces made)
 # run in a child process; smaller ones take well under a second, less than starting one.
@@ -51,7 +49,7 @@ def repair_mesh(
     """Repair a mesh and optionally remesh it; returns (V (n, 3) float64, F (m, 3) int64).
 
     vertices: (n, 3) float, metres; faces: (m, 3) int. Removes duplicate vertices and
-    faces, null faces, unreferenced vertices and stray pieces (< 1% of the faces), repairs
+    faces, null faces, unreferenced vertices and stray pieces (< 1% of the faces or the area), repairs
     non-manifold edges (splitting them, or removing their faces when splitting leaves
     several pieces) and non-manifold vertices (splitting them), then, when
     ``target_edge`` (metres) or ``target_faces`` is given, remeshes isotropically.
@@ -180,10 +178,15 @@ def _cleaned(pymeshlab, v: np.ndarray, f: np.ndarray, non_manifold_edge_method: 
     n_faces = ms.current_mesh().face_number()
     if n_faces == 0:
         raise GarmentError("repair: no faces are left after removing the broken ones.")
-    # pymeshlab drops pieces with fewer faces than this.
-    ms.meshing_remove_connected_component_by_face_number(
-        mincomponentsize=max(2, int(np.ceil(STRAY_PIECE_SHARE * n_faces))), removeunref=True
-    )
+    # Stray pieces by faces or by area (topology.stray_piece_faces): pymeshlab's own
+    # filter counts faces only, and keeps a finely tessellated button.
+    m = ms.current_mesh()
+    mv, mf = m.vertex_matrix(), m.face_matrix()
+    stray = topology.stray_piece_faces(mv, mf)
+    if stray.any():
+        ms = pymeshlab.MeshSet()
+        ms.add_mesh(pymeshlab.Mesh(vertex_matrix=mv, face_matrix=mf[~stray]))
+        ms.meshing_remove_unreferenced_vertices()
     return ms
 
 

@@ -156,3 +156,30 @@ def analyse(faces: np.ndarray, n_vertices: int) -> Topology:
         non_manifold_vertices=count_non_manifold_vertices(f, n_vertices, t),
         boundary_loops=boundary_loops(f, t),
     )
+
+
+# Pieces smaller than this share of the faces or of the surface area are scan or export
+# debris, or trims (a button, a bead), not garment. The area matters because CAD exports
+# tessellate such trims finely: a 12 mm button of 80 faces on a 5k-face shirt is 1.6% of
+# the faces but 0.04% of the area.
+STRAY_PIECE_SHARE = 0.01
+
+
+def stray_piece_faces(vertices: np.ndarray, faces: np.ndarray, share: float = STRAY_PIECE_SHARE) -> np.ndarray:
+    """(m,) bool: the faces of pieces with less than ``share`` of the faces or of the area.
+
+    vertices: (n, 3) float; faces: (m, 3) int. A mesh of one piece has none; when every
+    piece is that small (a triangle soup), none are stray either: there is no garment to
+    keep them apart from."""
+    f = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    n_pieces, label = face_components(f, len(vertices))
+    if n_pieces < 2:
+        return np.zeros(len(f), dtype=bool)
+    p = np.asarray(vertices, dtype=np.float64)[f]
+    area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    piece_faces = np.bincount(label, minlength=n_pieces)
+    piece_area = np.bincount(label, weights=area, minlength=n_pieces)
+    small = (piece_faces < share * len(f)) | (piece_area < share * max(float(area.sum()), 1e-300))
+    if small.all():
+        return np.zeros(len(f), dtype=bool)
+    return small[label]

@@ -27,6 +27,12 @@ MIN_PATCHES = 10
 MIN_FACES = MIN_FACES_PER_PATCH * MIN_PATCHES
 FEW_FACES = 500
 MANY_FACES = 300_000
+# A file whose own pieces have this many faces or fewer on average is a triangle soup
+# (unwelded), not a garment cut into panels: a panel has hundreds of faces.
+UNWELDED_FACES_PER_PIECE = 4
+# How the user gets a repair, from any front end: design and the app repair a mesh whose
+# only problems repair fixes when they open it (engine.mesh.load, repair="auto").
+REPAIR_HINT = "repair (done when the garment is opened for a design; 'reconfig inspect --repair' shows its result)"
 # The method's working resolution: a garment with more faces (a CAD export) is worked on as
 # a copy remeshed to about this many (engine.mesh.load), which keeps the patches and the
 # flattenings accurate and every step bounded: the layout alone took 43 s at 120k faces.
@@ -78,10 +84,18 @@ class MeshReport:
     working_faces: int = 0
     problems: List[str] = field(default_factory=list)
     warnings: List[str] = field(default_factory=list)
+    # the problems repair fixes (stray pieces, pieces touching along edges, non-manifold
+    # spots), each also listed in problems
+    fixable: List[str] = field(default_factory=list)
 
     @property
     def usable(self) -> bool:
         return not self.problems
+
+    @property
+    def repairable(self) -> bool:
+        """Unusable, but only for problems repair fixes (engine.mesh.repair)."""
+        return bool(self.problems) and all(p in self.fixable for p in self.problems)
 
     @property
     def extent(self) -> List[float]:
@@ -94,6 +108,7 @@ class MeshReport:
     def to_dict(self) -> dict:
         d = asdict(self)
         d["usable"] = self.usable
+        d["repairable"] = self.repairable
         d["extent"] = self.extent
         return d
 
@@ -175,6 +190,14 @@ def check_raw(raw: RawMesh, units: str = "auto") -> CheckedMesh:
         return CheckedMesh(r, v, f)
     if raw.index_faces is not None and raw.n_index_vertices:
         r.file_pieces = topology.face_components(raw.index_faces, raw.n_index_vertices)[0]
+        if r.file_pieces * UNWELDED_FACES_PER_PIECE >= len(raw.index_faces) and r.file_pieces > 1:
+            # A triangle soup (each face or quad with vertices of its own, as CAD and STL-like
+            # exports write): its numbering says nothing about panels, as in STL.
+            r.warnings.append(
+                f"the file gives its {len(raw.index_faces)} faces {r.file_pieces} separate sets of vertices (an "
+                "unwelded export); they were welded where they coincide."
+            )
+            r.file_pieces = None
     w = weld_vertices(v, f)
     c = clean_faces(w.vertices, w.faces)
     r.weld_tolerance = w.tolerance
@@ -216,13 +239,15 @@ def _apply_units(r: MeshReport, largest_extent: float, units: str) -> None:
         return
     r.units, r.scale, r.units_guessed = choice.units, choice.scale, choice.guessed
     # Inches fit nearly every cm file; warning about them would always fire, so only
-    # metric look-alikes (cm vs mm around 2 m) are worth the user's attention.
-    metric = [u for u in choice.alternatives if u != "in"]
-    if choice.guessed and metric:
-        alt = ", ".join(f"{u} ({largest_extent * UNIT_SCALES[u]:.2f} m)" for u in metric)
+    # metric look-alikes (cm vs mm around 2 m, or cm for a file read in inches) are worth
+    # the user's attention, and inches only when the guess is not an adult's size.
+    others = [u for u in choice.alternatives if u != "in" or not choice.typical]
+    if choice.guessed and others:
+        alt = ", ".join(f"{u} ({largest_extent * UNIT_SCALES[u]:.2f} m)" for u in others)
         r.warnings.append(
             f"units guessed as {choice.units} ({choice.extent_m:.2f} m across); {alt} would also give a "
-            "garment-sized result. Give the units explicitly if the guess is wrong."
+            "garment-sized result. Give the units explicitly if the guess is wrong "
+            f"(--units {others[0]}, or the units menu of Open garment)."
         )
     if not choice.plausible:
         r.warnings.append(
@@ -249,13 +274,20 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
 
     if t.n_components > 1:
         sizes = np.bincount(t.component_faces)
+        stray = topology.stray_piece_faces(vertices, faces)
+        # one piece left once the stray ones go: repair makes it usable
+        fixable = stray.any() and len(np.unique(t.component_faces[~stray])) == 1
         r.problems.append(
             f"has {t.n_components} separate pieces "
             f"(faces per piece: {', '.join(map(str, sorted(sizes, reverse=True)[:8]))}"
             f"{', ...' if t.n_components > 8 else ''}); the method needs one connected garment; "
-            "join them into one surface in a mesh editor, or open one piece on its own"
-            + (" (tiny stray pieces are removed by loading with repair)." if sizes.min() < 0.01 * len(faces) else ".")
+            + (f"all but the largest are small enough to be debris or trims (buttons); {REPAIR_HINT} removes them, "
+               "or delete them in a mesh editor." if fixable else
+               "join them into one surface in a mesh editor, or open one piece on its own"
+               + (" (the tiny stray ones are removed by repair)." if stray.any() else "."))
         )
+        if fixable:
+            r.fixable.append(r.problems[-1])
     elif r.file_pieces is not None and r.file_pieces > 1:
         if r.repaired:
             r.warnings.append(
@@ -265,17 +297,20 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
         else:
             r.problems.append(
                 f"has {r.file_pieces} separate pieces in the file that only touch along their edges (as if "
-                "already cut into panels); the method needs one connected garment; join them (load it with "
-                "repair to join them along the edges they share, or in a mesh editor) or open one piece."
+                f"already cut into panels); the method needs one connected garment; join them ({REPAIR_HINT} "
+                "joins them along the edges they share, or in a mesh editor) or open one piece."
             )
+            r.fixable.append(r.problems[-1])
     if t.non_manifold_edges or t.non_manifold_vertices:
         r.problems.append(
             f"is not manifold ({t.non_manifold_edges} edges shared by more than two faces, "
             f"{t.non_manifold_vertices} vertices where separate sheets touch). "
             + ("Repair could not fix it; fix it in a mesh editor." if r.repaired else
-               "Load it with repair to fix this, or fix it in a mesh editor "
+               f"{REPAIR_HINT[0].upper()}{REPAIR_HINT[1:]} fixes this, or fix it in a mesh editor "
                "(MeshLab: Select Non Manifold Edges/Vertices).")
         )
+        if not r.repaired:
+            r.fixable.append(r.problems[-1])
     if not t.boundary_loops and not t.non_manifold_edges:
         r.problems.append(
             "is a closed surface with no opening; a garment has openings (waist, hem, neckline, cuffs). "

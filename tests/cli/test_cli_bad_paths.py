@@ -112,7 +112,10 @@ def test_inspect_refuses_a_bad_mesh(bad_meshes, kind):
 def test_design_refuses_a_bad_mesh_before_the_first_step(bad_meshes, tmp_path, kind):
     out = tmp_path / "out"
     _bad(bad_meshes, kind)
-    msg = refused("design", bad_meshes[kind], TOP, "-o", out, "--progress", *SMALL, names=[bad_meshes[kind].name])
+    # design repairs a mesh whose only problem repair fixes (the fin) unless told not to
+    no_repair = ["--no-repair"] if kind == "non_manifold" else []
+    msg = refused("design", bad_meshes[kind], TOP, "-o", out, "--progress", *SMALL, *no_repair,
+                  names=[bad_meshes[kind].name])
     assert any(why in msg for why in PROBLEM[kind]), msg
     assert not out.exists()  # nothing made for a design that never started
 

@@ -92,7 +92,7 @@ def test_the_measures_panel_says_which_surface_was_measured():
 def test_opening_a_large_garment_file_shows_its_full_mesh(make_window, tmp_path, qtbot, monkeypatch):
     import functools
 
-    from engine.mesh import load_garment
+    from engine.mesh import load_garment_with_report
     from meshes import tube
     from reconfig_gui import garment_io
 
@@ -101,7 +101,8 @@ def test_opening_a_large_garment_file_shows_its_full_mesh(make_window, tmp_path,
     # a working resolution of 1500 faces for this test (the application's is 20,000), the
     # remesh in a child process as every load above the working resolution runs it (pymeshlab
     # run in the window's worker thread corrupts the heap: the process aborts at exit)
-    monkeypatch.setattr(garment_io, "_engine_load_garment", functools.partial(load_garment, working_faces=1500))
+    monkeypatch.setattr(garment_io, "_engine_load_garment_with_report",
+                        functools.partial(load_garment_with_report, working_faces=1500))
     monkeypatch.setattr(repair, "CHILD_WORK_FACES", 0)
     v, f = tube(0.16, 0.30, 0.55, 12, 32, y0=0.45)
     v, f = trimesh.remesh.subdivide(v, f)

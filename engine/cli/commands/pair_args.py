@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 from ...mesh.units import UNIT_CHOICES
 from ..setting_flags import add_setting, settings_from_args
 
@@ -24,6 +27,9 @@ def add_pair_arguments(p) -> None:
     add_setting(p, "--fold-allowance", "fold_allowance")
     add_setting(p, "--arap-tolerance", "arap_tolerance")
     add_setting(p, "--fast-flattening", "arap_converged_candidates")
+    p.add_argument("--no-repair", action="store_true",
+                   help="refuse a garment file that needs repair (stray pieces such as buttons, pieces touching "
+                   "along their edges, non-manifold spots) instead of repairing it when it is read")
     p.add_argument("--progress", action="store_true", help="show a progress bar per step")
 
 
@@ -33,8 +39,16 @@ def pair_settings(args, **extra):
 
 
 def load_pair(args):
-    """(garment A, garment B) from the arguments' files and units."""
-    from ...mesh import load_garment
+    """(garment A, garment B) from the arguments' files and units. What the loader warns
+    about (a units guess another unit would also fit, a repair, a remeshed copy) is printed
+    to stderr: a design on a garment read 2.54 times too small must not look like any other."""
+    from ...mesh import load_garment_with_report
 
-    return (load_garment(args.garment_a, units=args.units),
-            load_garment(args.garment_b, units=args.units_b or args.units))
+    repair = False if getattr(args, "no_repair", False) else "auto"
+    out = []
+    for side, path, units in (("A", args.garment_a, args.units), ("B", args.garment_b, args.units_b or args.units)):
+        garment, report = load_garment_with_report(path, units=units, repair=repair)
+        for w in report.warnings:
+            print(f"garment {side} ({Path(path).name}): warning: {w}", file=sys.stderr)
+        out.append(garment)
+    return tuple(out)
