@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+import threading
 from typing import Optional, Tuple
 
 import numpy as np
@@ -68,8 +69,13 @@ def repair_mesh(
     made = _faces_made(v, f, target_edge, target_faces)
     label = f"repairing and remeshing to about {made} faces" if made else "repairing"
     if in_child is None:
-        # A daemonic process (a pool's worker) may not start children of its own.
-        in_child = len(f) + made > CHILD_WORK_FACES and not multiprocessing.current_process().daemon
+        # pymeshlab run outside the main thread (the app's loading worker) corrupts the heap
+        # (glibc aborts at exit: "malloc_consolidate(): unaligned fastbin chunk"), so there
+        # even a small repair runs in a child. A daemonic process (a pool's worker) may not
+        # start children of its own.
+        off_main = threading.current_thread() is not threading.main_thread()
+        in_child = ((len(f) + made > CHILD_WORK_FACES or off_main)
+                    and not multiprocessing.current_process().daemon)
     if not in_child:
         progress(0.0, label)
         return _repair(v, f, target_edge, target_faces)

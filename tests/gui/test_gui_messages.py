@@ -111,3 +111,22 @@ def test_opening_a_cad_size_garment_shows_the_remesh_time_and_cancel_stops_it(wi
     assert multiprocessing.active_children() == []
     assert w.garments["A"] is before
     assert any(m.startswith("A: ") for m in heard)
+
+
+def test_a_garment_with_a_button_opens_repaired_and_the_log_says_so(window, qtbot, tmp_path):
+    import numpy as np
+    import trimesh
+
+    from meshes import tube, write_obj
+
+    w = window
+    v, f = tube(0.16, 0.30, 0.55, 12, 32, y0=0.45)
+    b = trimesh.creation.cylinder(radius=0.006, height=0.002, sections=48)
+    b.apply_translation([0.0, 0.7, 0.25])
+    path = write_obj(tmp_path / "skirt_with_button.obj", np.vstack([v, b.vertices]), np.vstack([f, b.faces + len(v)]))
+    with qtbot.waitSignal(w.runner.finished, timeout=60000):
+        w.open_garments({"A": str(path)})
+    assert w.garments["A"].n_faces == len(f)
+    log = w.log.toPlainText()
+    assert "garment A: warning: repaired when opened" in log and "removed 1 small separate piece" in log, log
+    assert w.notes.full_notice.startswith("Garment A: read with warnings")

@@ -40,6 +40,25 @@ def test_a_small_repair_starts_no_process(monkeypatch):
     assert len(out_f) > 100
 
 
+def test_a_small_repair_off_the_main_thread_runs_in_a_child(monkeypatch):
+    # pymeshlab in a worker thread (the app's loader) corrupts the heap; a child is safe
+    used = []
+    real = engine.parallel.run_in_process
+
+    def spy(*args, **kwargs):
+        used.append(threading.current_thread().name)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(engine.parallel, "run_in_process", spy)
+    v, f = tube(30, 11)  # 600 faces: in-process on the main thread
+    out = {}
+    worker = threading.Thread(target=lambda: out.update(r=repair_mesh(v, f)), name="loader")
+    worker.start()
+    worker.join(60)
+    assert used == ["loader"] and out["r"][1].shape == f.shape
+    assert multiprocessing.active_children() == []
+
+
 def test_loading_a_large_mesh_reports_progress_while_it_remeshes(tmp_path):
     v, f = tube(150, 121)  # 36000 faces: over the child threshold, remeshed in a second or two
     path = write_obj(tmp_path / "cad.obj", v, f)
