@@ -51,6 +51,9 @@ class Garment:
     # changed since is noticed instead of mistaken for the one worked on; "" / 0: unknown
     source_digest: str = ""
     source_size: int = 0
+    # the file's up axis the vertices were turned from to y up (engine.mesh.upright); "y":
+    # as in the file. Kept so the full mesh is read again the same way (engine.mesh.full).
+    up: str = "y"
 
     @property
     def n_faces(self) -> int:

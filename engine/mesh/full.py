@@ -67,7 +67,8 @@ def full_surface(garment: Garment) -> Optional[FullSurface]:
     happened and what to do."""
     if not garment.source_faces:
         return None
-    file_key = (garment.source, garment.source_digest, garment.source_size, garment.source_faces, garment.units)
+    file_key = (garment.source, garment.source_digest, garment.source_size, garment.source_faces, garment.units,
+                garment.up)
     stamp = _stamp(garment.source)
     with _lock:
         kept = _meshes.get(file_key)
@@ -95,10 +96,11 @@ def remember(garment: Garment, vertices: np.ndarray, faces: np.ndarray) -> None:
     in the process that loaded it, the file is then not read a second time."""
     if not garment.source_faces:
         return
-    file_key = (garment.source, garment.source_digest, garment.source_size, garment.source_faces, garment.units)
+    file_key = (garment.source, garment.source_digest, garment.source_size, garment.source_faces, garment.units,
+                garment.up)
     full = Garment(name=garment.name, vertices=np.asarray(vertices, dtype=np.float64),
                    faces=np.asarray(faces, dtype=np.int64), source=garment.source, units=garment.units,
-                   scale=garment.scale)
+                   scale=garment.scale, up=garment.up)
     _keep(_meshes, file_key, (_stamp(garment.source), full))
 
 
@@ -143,13 +145,13 @@ def _read(garment: Garment):
             return _changed(garment, path)
         if garment.source_digest and file_digest(path) != garment.source_digest:
             return _changed(garment, path)
-        checked = check_raw(read_mesh(path), garment.units or "auto")
+        checked = check_raw(read_mesh(path), garment.units or "auto", garment.up or "y")
     except (GarmentError, OSError) as exc:
         return _fallback(garment, f"{path}: the full mesh cannot be read again ({exc})")
     if len(checked.faces) != garment.source_faces:  # an older design without a digest
         return _changed(garment, path)
     return Garment(name=garment.name, vertices=checked.vertices, faces=checked.faces, source=str(path),
-                   units=garment.units, scale=garment.scale)
+                   units=garment.units, scale=garment.scale, up=garment.up)
 
 
 def _changed(garment: Garment, path: Path) -> FullSurface:

@@ -28,8 +28,12 @@ def load_garment(
     cancel=None,
     target_faces: Optional[int] = None,
     working_faces: Optional[int] = WORKING_FACES,
+    up: str = "auto",
 ) -> Garment:
     """Read a garment file into a :class:`Garment` in metres, y-up, consistently oriented.
+
+    ``up``: the file's up axis ("y", "z", "x"), or "auto": guessed from the garment's
+    openings (engine.mesh.upright), so a Z-up export is turned to y up with a warning.
 
     ``repair`` runs :func:`repair_mesh` (and remeshes when ``target_edge`` in metres or
     ``target_faces`` is given); ``"auto"`` runs it only when the mesh as read is unusable
@@ -40,7 +44,7 @@ def load_garment(
     be used.
     """
     garment, _ = load_garment_with_report(path, units, repair, target_edge, name, progress, cancel, target_faces,
-                                          working_faces)
+                                          working_faces, up)
     return garment
 
 
@@ -54,6 +58,7 @@ def load_garment_with_report(
     cancel=None,
     target_faces: Optional[int] = None,
     working_faces: Optional[int] = WORKING_FACES,
+    up: str = "auto",
 ) -> tuple[Garment, MeshReport]:
     """As :func:`load_garment`, also returning the report (warnings) of what was loaded.
 
@@ -66,7 +71,7 @@ def load_garment_with_report(
     raw = read_mesh(path)
     check(cancel)
     progress(0.3, "welding and checking")
-    checked = check_raw(raw, units)
+    checked = check_raw(raw, units, up)
     report = checked.report
     check(cancel)
     remesh = target_edge is not None or target_faces is not None
@@ -146,6 +151,7 @@ def load_garment_with_report(
         source_faces=source_faces,
         source_digest=digest,
         source_size=size,
+        up=report.up,
     )
     if source_faces:
         remember(garment, checked.vertices, checked.faces)

@@ -17,6 +17,7 @@ from .orient import orient_faces
 from .quality import NEEDLE_ANGLE_DEG, triangle_quality
 from .read import RawMesh, clean_faces, read_mesh, weld_vertices
 from .units import UNIT_SCALES, choose_units
+from .upright import choose_up, guess_up, turned_upright, up_warning
 
 NEEDLE_WARN_SHARE = 0.05
 # The method cuts a garment into patches of at least MIN_FACES_PER_PATCH faces
@@ -78,6 +79,9 @@ class MeshReport:
     units: str = "?"
     scale: float = 1.0
     units_guessed: bool = False
+    # the file's up axis, turned to y (engine.mesh.upright): "y" as in the file
+    up: str = "y"
+    up_guessed: bool = True
     repaired: bool = False
     # faces of the working copy the method uses (engine.mesh.load: about WORKING_FACES,
     # remeshed, results carried back to the file's faces); 0: it works on the file's faces
@@ -122,6 +126,8 @@ class MeshReport:
             f"Garment mesh: {self.path}",
             f"  format            {self.file_format.upper()}",
             f"  units             {self.units} ({how}; metres = file x {self.scale:g})",
+            f"  up axis           {self.up} ({'guessed' if self.up_guessed else 'given'}"
+            + ("; turned to y up)" if self.up != "y" else ")"),
             f"  vertices          {self.vertices} after welding ({self.file_vertices} as read)",
             f"  faces             {self.faces} ({self.file_faces} as read)",
             f"  pieces            {self.components}"
@@ -162,14 +168,16 @@ class CheckedMesh:
     faces: np.ndarray
 
 
-def inspect_mesh(path: str | Path, units: str = "auto") -> MeshReport:
+def inspect_mesh(path: str | Path, units: str = "auto", up: str = "auto") -> MeshReport:
     """Read and check a garment file. Raises GarmentError only when the file cannot be read
     (missing, empty, damaged) or ``units`` is not a unit name."""
-    return check_raw(read_mesh(path), units).report
+    return check_raw(read_mesh(path), units, up).report
 
 
-def check_raw(raw: RawMesh, units: str = "auto") -> CheckedMesh:
-    """Weld, clean, convert to metres and check a mesh as read."""
+def check_raw(raw: RawMesh, units: str = "auto", up: str = "auto") -> CheckedMesh:
+    """Weld, clean, convert to metres, turn y up and check a mesh as read. ``up``: the
+    file's up axis ("y", "z", "x"), or "auto" to guess it from the openings."""
+    up = choose_up(up, raw.path)
     r = MeshReport(path=raw.path, file_format=raw.file_format,
                    file_vertices=len(raw.vertices), file_faces=len(raw.faces))
     v, f = raw.vertices, raw.faces
@@ -210,6 +218,15 @@ def check_raw(raw: RawMesh, units: str = "auto") -> CheckedMesh:
         return CheckedMesh(r, c.vertices, c.faces)
     _apply_units(r, float((c.vertices.max(axis=0) - c.vertices.min(axis=0)).max()), units)
     vm = c.vertices * r.scale
+    if up == "auto":
+        guess = guess_up(vm, c.faces)
+        r.up, r.up_guessed = guess.axis, True
+        if guess.axis != "y":
+            r.warnings.append(up_warning(guess))
+    else:
+        r.up, r.up_guessed = up, False
+    if r.up != "y":
+        vm = turned_upright(vm, r.up)
     check_surface(r, vm, c.faces)
     if r.degenerate_faces or r.duplicate_faces:
         r.warnings.append(

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from ...mesh.units import UNIT_CHOICES
+from ...mesh.upright import UP_CHOICES
 from ..setting_flags import add_setting, settings_from_args
 
 
@@ -20,6 +21,10 @@ def add_pair_arguments(p) -> None:
                    help="units of both files (default: guessed from their size)")
     p.add_argument("--units-b", default=None, choices=UNIT_CHOICES,
                    help="units of garment B when they differ from --units")
+    p.add_argument("--up", default="auto", choices=UP_CHOICES,
+                   help="up axis of both files (default: guessed from each garment's openings; a Z-up export "
+                   "is turned to y up)")
+    p.add_argument("--up-b", default=None, choices=UP_CHOICES, help="up axis of garment B when it differs from --up")
     add_setting(p, "--segment-max", "segment_max")
     add_setting(p, "--cap", "candidate_cap")
     add_setting(p, "--segment-budget", "segment_budget")
@@ -46,8 +51,11 @@ def load_pair(args):
 
     repair = False if getattr(args, "no_repair", False) else "auto"
     out = []
-    for side, path, units in (("A", args.garment_a, args.units), ("B", args.garment_b, args.units_b or args.units)):
-        garment, report = load_garment_with_report(path, units=units, repair=repair)
+    up_a = getattr(args, "up", "auto")
+    sides = (("A", args.garment_a, args.units, up_a),
+             ("B", args.garment_b, args.units_b or args.units, getattr(args, "up_b", None) or up_a))
+    for side, path, units, up in sides:
+        garment, report = load_garment_with_report(path, units=units, repair=repair, up=up)
         for w in report.warnings:
             print(f"garment {side} ({Path(path).name}): warning: {w}", file=sys.stderr)
         out.append(garment)
