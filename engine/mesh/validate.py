@@ -28,6 +28,9 @@ MIN_PATCHES = 10
 MIN_FACES = MIN_FACES_PER_PATCH * MIN_PATCHES
 FEW_FACES = 500
 MANY_FACES = 300_000
+# A closed surface thinner than this share of its size is cloth exported with thickness,
+# not a body: 2 cm on a 2 m dress; a sphere is a third of its size thick.
+THIN_SHELL = 0.01
 # A file whose own pieces have this many faces or fewer on average is a triangle soup
 # (unwelded), not a garment cut into panels: a panel has hundreds of faces.
 UNWELDED_FACES_PER_PIECE = 4
@@ -273,6 +276,16 @@ def _apply_units(r: MeshReport, largest_extent: float, units: str) -> None:
         )
 
 
+def shell_thickness(vertices: np.ndarray, faces: np.ndarray) -> float:
+    """The mean thickness (metres) of a closed surface taken as a thin shell: twice its
+    enclosed volume over its area. vertices: (n, 3) float metres; faces: (m, 3) int64."""
+    f = orient_faces(vertices, faces).faces
+    p = vertices[f]
+    volume = abs(float(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2])).sum()) / 6.0)
+    area = float(0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1).sum())
+    return 2.0 * volume / area if area > 0 else 0.0
+
+
 def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> None:
     """Fill the topology, size and quality fields of ``r`` and add their problems and
     warnings. vertices: (n, 3) float metres; faces: (m, 3) int64."""
@@ -329,10 +342,22 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
         if not r.repaired:
             r.fixable.append(r.problems[-1])
     if not t.boundary_loops and not t.non_manifold_edges:
-        r.problems.append(
-            "is a closed surface with no opening; a garment has openings (waist, hem, neckline, cuffs). "
-            "Open the garment's openings in a mesh editor, or use the garment rather than the body it covers."
-        )
+        thickness = shell_thickness(vertices, faces)
+        extent = float(np.max(vertices.max(axis=0) - vertices.min(axis=0)))
+        if thickness < THIN_SHELL * extent:
+            # Cloth simulators (Marvelous Designer, CLO) export a garment "with thickness":
+            # two layers joined along every opening, a closed surface that is the garment.
+            r.problems.append(
+                f"is a closed surface about {1000 * thickness:.1f} mm thick: a garment exported with thickness "
+                "(two layers of the cloth joined along its openings), but the method needs the cloth as one "
+                "layer with its openings. Export it again without thickness (single layer, thickness 0), "
+                "or delete the inner layer and the rims in a mesh editor."
+            )
+        else:
+            r.problems.append(
+                "is a closed surface with no opening; a garment has openings (waist, hem, neckline, cuffs). "
+                "Open the garment's openings in a mesh editor, or use the garment rather than the body it covers."
+            )
     if q.needle_share > NEEDLE_WARN_SHARE:
         r.warnings.append(
             f"{100 * q.needle_share:.0f}% of the triangles are needles (an angle under {NEEDLE_ANGLE_DEG:g} deg); "

@@ -60,3 +60,16 @@ def test_cancelled_export_leaves_nothing_and_progress_is_reported(tmp_path):
     result = export_design(make_small_design(), "svg", out, ExportOptions(), progress=lambda f, m: seen.append(f))
     assert result.paths == [str(out)] and out.exists() and seen[0] == 0.0 and seen[-1] == 1.0
     assert [p.name for p in tmp_path.iterdir()] == ["x.svg"]  # no temporary file left
+
+
+def test_export_help_prints_the_print_scale_as_written():
+    import contextlib
+    import io
+
+    from engine.cli import build_parser
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out), pytest.raises(SystemExit):
+        build_parser().parse_args(["export", "--help"])
+    text = " ".join(out.getvalue().split())
+    assert "Print PDFs at 100% / actual size" in text and "%%" not in text

@@ -24,7 +24,7 @@ def register(subparsers) -> None:
 
     p = subparsers.add_parser(
         "export", help="write patterns, assembly sheets or a marker for the tailor",
-        description="Write the design's pieces for printing and cutting. Print PDFs at 100%% / actual size; "
+        description="Write the design's pieces for printing and cutting. Print PDFs at 100% / actual size; "
                     "measure the 10 cm test square and, if it is off, pass --scale-x/--scale-y = 100 / measured mm.",
     )
     p.add_argument("design", help="design file (design.json)")

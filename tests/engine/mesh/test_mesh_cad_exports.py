@@ -108,3 +108,14 @@ def test_auto_repair_leaves_a_usable_mesh_and_an_unfixable_one_alone(tmp_path):
     assert not inspect_mesh(two).repairable
     with pytest.raises(GarmentError, match="open one piece on its own"):
         load_garment(two, repair="auto")
+
+
+def test_a_garment_exported_with_thickness_is_named_as_such(tmp_path):
+    # a tube of cloth 3 mm thick: outer and inner layers joined at both rims, closed
+    shell = trimesh.creation.annulus(r_min=0.197, r_max=0.2, height=0.6, sections=64)
+    r = inspect_mesh(write_obj(tmp_path / "skirt_thick.obj", shell.vertices, shell.faces))
+    assert not r.usable and r.boundary_loops == 0
+    assert any("about 3.0 mm thick" in p and "without thickness" in p for p in r.problems), r.problems
+    body = trimesh.creation.icosphere(subdivisions=3, radius=0.3)  # a closed body: the other message
+    r = inspect_mesh(write_obj(tmp_path / "body.obj", body.vertices, body.faces))
+    assert any("no opening" in p for p in r.problems) and not any("thick" in p for p in r.problems)
