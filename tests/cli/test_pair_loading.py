@@ -41,3 +41,14 @@ def test_no_repair_refuses_it(tmp_path):
     button, inches, _ = _files(tmp_path)
     with pytest.raises(GarmentError, match="top_button.obj: has 2 separate pieces"):
         load_pair(_args(button, inches, "--no-repair"))
+
+
+def test_up_axes_per_garment(tmp_path, capsys):
+    v, f = plain_tube(n=32, rows=12, radius=0.2, height=0.6)
+    zup = write_obj(tmp_path / "skirt_zup.obj", v[:, [0, 2, 1]] * [1, -1, 1], f)  # (x, -z, y): y up became z up
+    ga, gb = load_pair(_args(zup, zup, "--up-b", "y"))
+    assert (ga.up, gb.up) == ("z", "y")
+    assert np.allclose(ga.vertices, v) and not np.allclose(gb.vertices, v)
+    err = capsys.readouterr().err
+    assert "garment A (skirt_zup.obj): warning: the garment stands along z" in err
+    assert "garment B" not in err

@@ -6,6 +6,7 @@ import time
 
 from ...files.output_paths import check_output_file
 from ...mesh.units import UNIT_CHOICES
+from .pair_args import add_reading_arguments, load_reporting, reading_repair
 from ..setting_flags import add_setting, settings_from_args
 
 
@@ -24,6 +25,7 @@ def register(sub) -> None:
     p.add_argument("--png", default=None, help="write a picture of the layout (front and back) to this PNG file")
     p.add_argument("--units", default="auto", choices=UNIT_CHOICES,
                    help="units of the file (default: guessed from its size)")
+    add_reading_arguments(p)
     add_setting(p, "--symmetric", "symmetric")
     add_setting(p, "--max-stretch", "max_stretch")
     p.add_argument("--progress", action="store_true", help="show a progress bar")
@@ -33,7 +35,6 @@ def register(sub) -> None:
 def run(args) -> int:
     from ...files.jsonio import to_jsonable, write_json_atomic
     from ...layout import compute_layout
-    from ...mesh import load_garment
     from ..terminal_progress import TerminalProgress
 
     settings = settings_from_args(args)
@@ -41,7 +42,7 @@ def run(args) -> int:
         check_output_file(args.out, "the layout file")
     if args.png:
         check_output_file(args.png, "the picture", make_folders=False)
-    garment = load_garment(args.mesh, units=args.units)
+    garment = load_reporting(args.mesh, args.units, args.up, reading_repair(args), "garment")
     t0 = time.perf_counter()
     progress = TerminalProgress(bar=args.progress) if args.progress else None
     layout = compute_layout(garment, args.patches, settings, progress=progress)

@@ -1,4 +1,5 @@
-"""The arguments and settings every command on a pair of garments shares (design, match)."""
+"""The arguments and settings every command on a pair of garments shares (design, match), and
+how every command reads a garment file (repair, up axis, warnings to stderr; layout and segments too)."""
 
 from __future__ import annotations
 
@@ -21,9 +22,6 @@ def add_pair_arguments(p) -> None:
                    help="units of both files (default: guessed from their size)")
     p.add_argument("--units-b", default=None, choices=UNIT_CHOICES,
                    help="units of garment B when they differ from --units")
-    p.add_argument("--up", default="auto", choices=UP_CHOICES,
-                   help="up axis of both files (default: guessed from each garment's openings; a Z-up export "
-                   "is turned to y up)")
     p.add_argument("--up-b", default=None, choices=UP_CHOICES, help="up axis of garment B when it differs from --up")
     add_setting(p, "--segment-max", "segment_max")
     add_setting(p, "--cap", "candidate_cap")
@@ -32,9 +30,7 @@ def add_pair_arguments(p) -> None:
     add_setting(p, "--fold-allowance", "fold_allowance")
     add_setting(p, "--arap-tolerance", "arap_tolerance")
     add_setting(p, "--fast-flattening", "arap_converged_candidates")
-    p.add_argument("--no-repair", action="store_true",
-                   help="refuse a garment file that needs repair (stray pieces such as buttons, pieces touching "
-                   "along their edges, non-manifold spots) instead of repairing it when it is read")
+    add_reading_arguments(p)
     p.add_argument("--progress", action="store_true", help="show a progress bar per step")
 
 
@@ -43,20 +39,38 @@ def pair_settings(args, **extra):
     return settings_from_args(args, **extra)
 
 
-def load_pair(args):
-    """(garment A, garment B) from the arguments' files and units. What the loader warns
-    about (a units guess another unit would also fit, a repair, a remeshed copy) is printed
-    to stderr: a design on a garment read 2.54 times too small must not look like any other."""
+def add_reading_arguments(p) -> None:
+    """How a garment file is read, beyond its units: repair (on by default) and the up axis
+    (for a single garment: --up; design and match add --up-b)."""
+    p.add_argument("--no-repair", action="store_true",
+                   help="refuse a garment file that needs repair (stray pieces such as buttons, pieces touching "
+                   "along their edges, non-manifold spots) instead of repairing it when it is read")
+    p.add_argument("--up", default="auto", choices=UP_CHOICES,
+                   help="up axis of the garment files (default: guessed from each garment's openings; a Z-up "
+                   "export is turned to y up)")
+
+
+def load_reporting(path, units: str, up: str, repair, label: str):
+    """A Garment from ``path``; what the loader warns about (a units guess another unit
+    would also fit, a repair, a turn to y up, a remeshed copy) is printed to stderr, so a
+    garment read 2.54 times too small or lying on its back does not pass unnoticed."""
     from ...mesh import load_garment_with_report
 
-    repair = False if getattr(args, "no_repair", False) else "auto"
-    out = []
+    garment, report = load_garment_with_report(path, units=units, repair=repair, up=up)
+    for w in report.warnings:
+        print(f"{label} ({Path(path).name}): warning: {w}", file=sys.stderr)
+    return garment
+
+
+def reading_repair(args):
+    """The loader's repair argument for these arguments: "auto" unless --no-repair."""
+    return False if getattr(args, "no_repair", False) else "auto"
+
+
+def load_pair(args):
+    """(garment A, garment B) from the arguments' files, units and up axes (load_reporting)."""
     up_a = getattr(args, "up", "auto")
     sides = (("A", args.garment_a, args.units, up_a),
              ("B", args.garment_b, args.units_b or args.units, getattr(args, "up_b", None) or up_a))
-    for side, path, units, up in sides:
-        garment, report = load_garment_with_report(path, units=units, repair=repair, up=up)
-        for w in report.warnings:
-            print(f"garment {side} ({Path(path).name}): warning: {w}", file=sys.stderr)
-        out.append(garment)
-    return tuple(out)
+    return tuple(load_reporting(path, units, up, reading_repair(args), f"garment {side}")
+                 for side, path, units, up in sides)

@@ -7,6 +7,7 @@ import time
 from ...errors import SettingsError
 from ...files.output_paths import check_output_file
 from ...mesh.units import UNIT_CHOICES
+from .pair_args import add_reading_arguments, load_reporting, reading_repair
 from ..setting_flags import add_setting, settings_from_args
 
 
@@ -29,6 +30,7 @@ def register(sub) -> None:
     add_setting(p, "--fold-allowance", "fold_allowance")
     p.add_argument("--units", default="auto", choices=UNIT_CHOICES,
                    help="units of the file (default: guessed from its size)")
+    add_reading_arguments(p)
     p.add_argument("--serial", action="store_true", help="use one process only")
     p.add_argument("--progress", action="store_true", help="show a progress bar")
     p.add_argument("-o", "--out", default=None, help="write the candidate segments (and the layout) to this JSON file")
@@ -38,7 +40,7 @@ def register(sub) -> None:
 def run(args) -> int:
     try:
         from ...layout import compute_layout
-        from ...mesh import load_garment
+        from ...mesh import load_garment  # noqa: F401  (the loader is there)
     except ImportError as exc:
         raise SettingsError(f"this build has no patch layout or mesh loader yet ({exc}); "
                             "the segments command needs both")
@@ -49,7 +51,7 @@ def run(args) -> int:
     settings = settings_from_args(args)
     if args.out:
         check_output_file(args.out, "the segments file")
-    garment = load_garment(args.mesh, units=args.units)
+    garment = load_reporting(args.mesh, args.units, args.up, reading_repair(args), "garment")
     bar = TerminalProgress(bar=args.progress) if args.progress else None
     t0 = time.perf_counter()
     layout = compute_layout(garment, args.patches, settings, progress=bar)
