@@ -15,6 +15,7 @@ import sys
 
 from .. import __version__
 from ..errors import Cancelled, ReconfigError
+from .setting_flags import in_flags
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -48,7 +49,8 @@ def main(argv: list[str] | None = None) -> int:
         print("reconfig: interrupted", file=sys.stderr)
         return 130
     except ReconfigError as exc:
-        print(f"reconfig: {exc}", file=sys.stderr)
+        # the engine names settings ("a larger segment_budget"); here they are flags
+        print(f"reconfig: {in_flags(args, str(exc))}", file=sys.stderr)
         return 2
     except OSError as exc:
         # Outputs are checked before the work (engine.files.output_paths); this is the disk

@@ -34,6 +34,18 @@ def add_setting(p, flag: str, name: str, dest: Optional[str] = None, help: Optio
     p.set_defaults(**{_FLAGS: flags})
 
 
+def in_flags(args, text: str) -> str:
+    """``text`` (an engine message naming settings, "try max_distortion 0.11") with every
+    setting that has a flag on this command named by its flag ("--max-distortion 0.11"),
+    so the advice reads as something to type. Other words are left as they are."""
+    import re
+
+    for dest, (flag, name) in getattr(args, _FLAGS, {}).items():
+        if dest == name:
+            text = re.sub(rf"(?<![\w-]){re.escape(name)}(?![\w-])", flag, text)
+    return text
+
+
 def settings_from_args(args, **fixed) -> Settings:
     """The Settings the setting flags ask for (the others at their defaults, ``fixed`` as
     given); a value out of its range is refused naming its flag, before any work."""

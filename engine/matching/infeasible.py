@@ -83,6 +83,16 @@ def explain_infeasible(segments_a: Sequence[Segment], segments_b: Sequence[Segme
             if ra[2] < rb[1] or rb[2] < ra[1]:
                 parts.append(f"garment A's remaining patches split into {ra[1]} to {ra[2]} segments and B's into "
                              f"{rb[1]} to {rb[2]}: a one-to-one matching needs the same number on both sides")
+                # The garment that cannot be split finely enough needs more patches, or the
+                # other one larger regions; the numbers say how many.
+                few, many, need, most = (("b", "a", ra[1], rb[2]) if rb[2] < ra[1] else ("a", "b", rb[1], ra[2]))
+                free = len(prog.free_b if few == "b" else prog.free_a)
+                if most >= free:  # already one segment per patch: only more patches split it finer
+                    finer = f"give garment {few.upper()} at least {need} patches (patches_{few})"
+                else:
+                    finer = f"give garment {few.upper()} candidate segments of fewer patches"
+                parts.append(f"{finer}, or let garment {many.upper()}'s regions span several patches (fewer "
+                             f"patches_{many}, a higher max_distortion or fold_allowance, a larger segment_budget)")
             else:
                 parts.append(f"both garments can be split ({ra[1]}-{ra[2]} segments for A, {rb[1]}-{rb[2]} for B) "
                              f"but no two splits with the same number of segments use only allowed pairs")

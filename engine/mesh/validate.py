@@ -155,7 +155,9 @@ class MeshReport:
             about, full = ("", self.file_faces) if self.repaired else ("about ", self.faces)
             lines.append(f"  working copy      {about}{self.working_faces} faces, remeshed (the method's working "
                          f"resolution); results carried back to the file's {full} faces")
-        lines.append(f"  usable            {'yes' if self.usable else 'NO'}")
+        lines.append(f"  usable            {'yes' if self.usable else 'NO'}"
+                     + (" as read; repair fixes it, and design and the app repair it on opening (--repair shows "
+                        "the result)" if self.repairable else ""))
         lines += [f"  problem: {p}" for p in self.problems]
         lines += [f"  warning: {w}" for w in self.warnings]
         return "\n".join(lines)

@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 
 from ...files.output_paths import check_output_file, check_output_folder
-from ..setting_flags import add_setting
+from ..setting_flags import add_setting, in_flags
 from .pair_args import add_pair_arguments, load_pair, pair_settings
 
 RESULT_FILES = ("design.json", "report.json", "panels.svg", "preview.png")
@@ -93,6 +93,6 @@ def run(args) -> int:
     print("times (s): " + "  ".join(f"{k} {v:.1f}" for k, v in t.items()))
     for key, why in rep["diagnostics"].items():
         if why:
-            print(f"note: garment {key[-1].upper()} has few candidates: {why['message']}")
+            print(f"note: garment {key[-1].upper()} has few candidates: {in_flags(args, why['message'])}")
     print(f"written to {out}/: design.json report.json panels.svg preview.png")
     return 0

@@ -27,6 +27,8 @@ def add_pair_arguments(p) -> None:
     add_setting(p, "--cap", "candidate_cap")
     add_setting(p, "--segment-budget", "segment_budget")
     add_setting(p, "--segment-time", "segment_time_limit", metavar="S")
+    add_setting(p, "--max-distortion", "max_distortion")
+    add_setting(p, "--max-compression", "max_compression")
     add_setting(p, "--fold-allowance", "fold_allowance")
     add_setting(p, "--arap-tolerance", "arap_tolerance")
     add_setting(p, "--fast-flattening", "arap_converged_candidates")

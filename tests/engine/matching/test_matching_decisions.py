@@ -88,8 +88,19 @@ def test_infeasible_because_of_decisions_is_blamed_on_them():
 def test_count_mismatch_is_explained():
     sa = segs([(0, 1)], "A")  # A can only be one segment
     sb = segs([(0,), (1,)], "B")  # B can only be two
-    with pytest.raises(InfeasibleError, match=r"same number"):
+    with pytest.raises(InfeasibleError, match=r"same number") as err:
         solve_matching(sa, sb, 2, 2, np.ones((1, 2)))
+    # what to do: A has no finer candidates; B's regions could span both patches
+    assert "give garment A candidate segments of fewer patches" in str(err.value)
+    assert "let garment B's regions span several patches" in str(err.value)
+
+
+def test_count_mismatch_asks_for_more_patches_where_each_is_a_segment_already():
+    sa = segs([(0,), (1,), (2,)], "A")  # A: three single patches, exactly three segments
+    sb = segs([(0,), (1,), (0, 1)], "B")  # B: one or two
+    with pytest.raises(InfeasibleError) as err:
+        solve_matching(sa, sb, 3, 2, np.ones((3, 3)))
+    assert "give garment B at least 3 patches (patches_b)" in str(err.value), str(err.value)
 
 
 def test_cancel_returns_promptly_with_best_so_far():
