@@ -38,9 +38,9 @@ class FileCommands:
         chosen = ask_garment_file(w, side, folder, w.units)
         if chosen:
             remember_folder(w.qsettings, "garments", chosen[0])
-            self.open_garments({side: chosen[0]}, chosen[1])
+            self.open_garments({side: chosen[0]}, chosen[1], chosen[2])
 
-    def open_garments(self, paths: Dict[str, str], units: Optional[str] = None) -> bool:
+    def open_garments(self, paths: Dict[str, str], units: Optional[str] = None, up: str = "auto") -> bool:
         w = self.w
         if w.runner.busy():
             w.statusBar().showMessage(f"Wait for '{w.runner.title()}' to finish or cancel it.", 5000)
@@ -55,7 +55,8 @@ class FileCommands:
             for i, (side, path) in enumerate(paths.items()):
                 part = SubProgress(progress, i / len(paths), (i + 1) / len(paths), prefix=f"{side}: ")
                 try:
-                    out[side], warnings[side] = load_garment_with_warnings(path, units, progress=part, cancel=cancel)
+                    out[side], warnings[side] = load_garment_with_warnings(path, units, progress=part, cancel=cancel,
+                                                                           up=up)
                 except Cancelled:
                     raise
                 except ReconfigError as exc:
@@ -74,7 +75,8 @@ class FileCommands:
             w.garments[side] = g
             add_recent(w.qsettings, g.source or g.name)
             w.log.log(f"garment {side}: {g.name}, {len(g.vertices)} vertices, {g.n_faces} faces, "
-                      f"read in {g.units} (area {w.display_units.area_text(g.area())})")
+                      f"read in {g.units}{f', turned from {g.up} up' if g.up != 'y' else ''} "
+                      f"(area {w.display_units.area_text(g.area())})")
             for text in (warnings or {}).get(side, []):
                 w.log.log(f"garment {side}: warning: {text}")
                 warned.append(side)

@@ -191,10 +191,11 @@ class MainWindow(QMainWindow):
     def ask_open_garment(self, side: str) -> None:
         self.files.ask_open_garment(side)
 
-    def open_garments(self, paths: Dict[str, str], units: Optional[str] = None) -> bool:
+    def open_garments(self, paths: Dict[str, str], units: Optional[str] = None, up: str = "auto") -> bool:
         """Read the garment files ({"A": path, ...}) in a worker; show them when read.
-        Returns False when another step is running."""
-        return self.files.open_garments(paths, units)
+        ``up``: the files' up axis, or "auto" to guess it. Returns False when another step
+        is running."""
+        return self.files.open_garments(paths, units, up)
 
     def ask_open_session(self) -> None:
         self.files.ask_open_session()

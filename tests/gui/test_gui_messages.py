@@ -130,3 +130,46 @@ def test_a_garment_with_a_button_opens_repaired_and_the_log_says_so(window, qtbo
     log = w.log.toPlainText()
     assert "garment A: warning: repaired when opened" in log and "removed 1 small separate piece" in log, log
     assert w.notes.full_notice.startswith("Garment A: read with warnings")
+
+
+def test_a_z_up_garment_opens_turned_unless_the_designer_says_y(window, qtbot, tmp_path):
+    import numpy as np
+
+    from meshes import tube, write_obj
+
+    w = window
+    v, f = tube(0.16, 0.30, 0.55, 12, 32, y0=0.45)
+    path = write_obj(tmp_path / "skirt_zup.obj", v[:, [0, 2, 1]] * [1, -1, 1], f)  # (x, -z, y): Z-up
+    with qtbot.waitSignal(w.runner.finished, timeout=60000):
+        w.open_garments({"A": str(path)})
+    assert w.garments["A"].up == "z" and np.allclose(w.garments["A"].vertices, v)
+    assert "turned from z up" in w.log.toPlainText() and "stands along z" in w.log.toPlainText()
+    with qtbot.waitSignal(w.runner.finished, timeout=60000):
+        w.open_garments({"A": str(path)}, up="y")
+    assert w.garments["A"].up == "y" and not np.allclose(w.garments["A"].vertices, v)
+
+
+def test_the_open_dialog_asks_units_and_up_axis(qapp, tmp_path):
+    from PySide6.QtCore import QTimer
+    from PySide6.QtWidgets import QComboBox, QFileDialog, QLineEdit
+
+    from reconfig_gui.open_dialog import ask_garment_file
+
+    path = tmp_path / "skirt.obj"
+    path.write_text("v 0 0 0\n")
+
+    def choose():
+        dialog = QApplication.activeModalWidget()
+        if not isinstance(dialog, QFileDialog):
+            QTimer.singleShot(100, choose)  # not shown yet
+            return
+        dialog.findChild(QComboBox, "unitsCombo").setCurrentIndex(2)  # cm
+        up = dialog.findChild(QComboBox, "upCombo")
+        up.setCurrentIndex(up.findData("z"))
+        dialog.findChild(QLineEdit, "fileNameEdit").setText(path.name)  # as typed: selectFile waits for the listing
+        dialog.accept()
+
+    QTimer.singleShot(300, choose)
+    QTimer.singleShot(20000, lambda: isinstance(QApplication.activeModalWidget(), QFileDialog)
+                      and QApplication.activeModalWidget().reject())  # never hang the suite
+    assert ask_garment_file(None, "A", str(tmp_path)) == (str(path), "cm", "z")
