@@ -47,7 +47,7 @@ def run(args) -> int:
     ga, gb = load_pair(args)
     cmp_ = compare_areas(ga, gb)
     if cmp_.warning:
-        print(f"warning: {cmp_.warning}")
+        print(f"warning: {cmp_.warning}" + ("" if args.scale_to_match else " (--scale-to-match scales B to A's area.)"))
         if args.scale_to_match:
             gb = scale_to_area(gb, ga.area())
             print(f"garment B scaled to {ga.area():.4f} m^2")
