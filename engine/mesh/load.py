@@ -159,16 +159,23 @@ def load_garment_with_report(
 
 
 def _stray_pieces(vertices, faces) -> str:
-    """What repair removes as stray pieces of (n, 3) vertices and (m, 3) faces, as a
-    warning ("" when none), so that no part of the file goes without a word."""
-    from .topology import face_components, stray_piece_faces
+    """What repair removes as extra pieces of (n, 3) vertices and (m, 3) faces (stray and
+    closed ones, topology.extra_piece_faces), as a warning ("" when none), so that no part
+    of the file goes without a word."""
+    from .topology import closed_piece_faces, extra_piece_faces, face_components, stray_piece_faces
 
-    stray = stray_piece_faces(vertices, faces)
-    if not stray.any():
+    extra = extra_piece_faces(vertices, faces)
+    if not extra.any():
         return ""
-    n = face_components(faces[stray], len(vertices))[0]
     p = vertices[faces]
     area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
-    share = 100 * area[stray].sum() / max(area.sum(), 1e-300)
-    return (f"removed {n} small separate piece{'s' if n > 1 else ''} ({int(stray.sum())} faces, {share:.2g}% of "
-            "the area: export debris or trims such as buttons), keeping the garment itself.")
+    closed = extra & closed_piece_faces(faces, len(vertices)) & ~stray_piece_faces(vertices, faces)
+    said = []
+    for mask, what in ((extra & ~closed, "small separate piece"), (closed, "closed piece")):
+        if mask.any():
+            n = face_components(faces[mask], len(vertices))[0]
+            share = 100 * area[mask].sum() / max(area.sum(), 1e-300)
+            said.append(f"{n} {what}{'s' if n > 1 else ''} ({int(mask.sum())} faces, {share:.2g}% of the area)")
+    what = ["export debris or trims such as buttons"] if (extra & ~closed).any() else []
+    what += ["a body or avatar exported with the garment, or a closed trim"] if closed.any() else []
+    return "removed " + " and ".join(said) + f" ({'; '.join(what)}), keeping the garment itself."

@@ -184,11 +184,12 @@ def _cleaned(pymeshlab, v: np.ndarray, f: np.ndarray, non_manifold_edge_method: 
     n_faces = ms.current_mesh().face_number()
     if n_faces == 0:
         raise GarmentError("repair: no faces are left after removing the broken ones.")
-    # Stray pieces by faces or by area (topology.stray_piece_faces): pymeshlab's own
-    # filter counts faces only, and keeps a finely tessellated button.
+    # Stray pieces by faces or by area, and closed pieces (an avatar) beside an open one
+    # (topology.extra_piece_faces): pymeshlab's own filter counts faces only, and keeps a
+    # finely tessellated button.
     m = ms.current_mesh()
     mv, mf = m.vertex_matrix(), m.face_matrix()
-    stray = topology.stray_piece_faces(mv, mf)
+    stray = topology.extra_piece_faces(mv, mf)
     if stray.any():
         ms = pymeshlab.MeshSet()
         ms.add_mesh(pymeshlab.Mesh(vertex_matrix=mv, face_matrix=mf[~stray]))

@@ -183,3 +183,28 @@ def stray_piece_faces(vertices: np.ndarray, faces: np.ndarray, share: float = ST
     if small.all():
         return np.zeros(len(f), dtype=bool)
     return small[label]
+
+
+def closed_piece_faces(faces: np.ndarray, n_vertices: int) -> np.ndarray:
+    """(m,) bool: the faces of pieces with no boundary edge (closed surfaces: a body or
+    avatar exported with the garment, a closed trim). faces: (m, 3) int."""
+    f = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    n_pieces, label = face_components(f, n_vertices)
+    if n_pieces == 0:
+        return np.zeros(0, dtype=bool)
+    t = edge_table(f)
+    open_face = (t.face_count[t.face_edges] == 1).any(axis=1)
+    has_opening = np.zeros(n_pieces, dtype=bool)
+    has_opening[label[open_face]] = True
+    return ~has_opening[label]
+
+
+def extra_piece_faces(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """(m,) bool: the faces that are not the garment in a mesh of several pieces: stray
+    pieces (:func:`stray_piece_faces`) and closed ones (:func:`closed_piece_faces`), as
+    long as an open piece is left; none when nothing would be."""
+    f = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    extra = stray_piece_faces(vertices, f)
+    if face_components(f, len(vertices))[0] > 1:
+        extra = extra | closed_piece_faces(f, len(vertices))
+    return extra if not extra.all() else np.zeros(len(f), dtype=bool)

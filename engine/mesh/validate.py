@@ -278,6 +278,27 @@ def _apply_units(r: MeshReport, largest_extent: float, units: str) -> None:
         )
 
 
+def _closed_pieces_hint(t: topology.Topology, faces: np.ndarray, stray: np.ndarray, fixable: bool) -> str:
+    """For a mesh of several real pieces: name the closed ones (no opening), which are not
+    garment but a body or avatar exported with it, or a closed trim. "" when none are."""
+    open_vertices = np.zeros(int(faces.max()) + 1, dtype=bool)
+    for loop in t.boundary_loops:
+        open_vertices[loop] = True
+    n = int(t.component_faces.max()) + 1
+    has_opening = np.zeros(n, dtype=bool)
+    has_opening[t.component_faces[open_vertices[faces].any(axis=1)]] = True
+    real = np.zeros(n, dtype=bool)
+    real[t.component_faces[~stray]] = True
+    closed = np.nonzero(real & ~has_opening)[0]
+    if len(closed) == 0:
+        return ""
+    sizes = np.bincount(t.component_faces, minlength=n)
+    which = ", ".join(f"{int(sizes[k])} faces" for k in closed[:4])
+    what = (f"{len(closed)} of the large pieces ({which}) {'is a closed surface' if len(closed) == 1 else 'are closed'}"
+            ", with no opening: a body or avatar exported with the garment, or a closed trim; ")
+    return what if fixable else what + "export the garment alone (without the avatar), or "
+
+
 def shell_thickness(vertices: np.ndarray, faces: np.ndarray) -> float:
     """The mean thickness (metres) of a closed surface taken as a thin shell: twice its
     enclosed volume over its area. vertices: (n, 3) float metres; faces: (m, 3) int64."""
@@ -307,15 +328,18 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
     if t.n_components > 1:
         sizes = np.bincount(t.component_faces)
         stray = topology.stray_piece_faces(vertices, faces)
-        # one piece left once the stray ones go: repair makes it usable
-        fixable = stray.any() and len(np.unique(t.component_faces[~stray])) == 1
+        extra = topology.extra_piece_faces(vertices, faces)
+        # one piece left once the stray and closed ones go: repair makes it usable
+        fixable = extra.any() and len(np.unique(t.component_faces[~extra])) == 1
         r.problems.append(
             f"has {t.n_components} separate pieces "
             f"(faces per piece: {', '.join(map(str, sorted(sizes, reverse=True)[:8]))}"
             f"{', ...' if t.n_components > 8 else ''}); the method needs one connected garment; "
-            + (f"all but the largest are small enough to be debris or trims (buttons); {REPAIR_HINT} removes them, "
-               "or delete them in a mesh editor." if fixable else
-               "join them into one surface in a mesh editor, or open one piece on its own"
+            + (_closed_pieces_hint(t, faces, stray, fixable)
+               + ("the small ones are debris or trims (buttons); " if stray.any() else "")
+               + f"{REPAIR_HINT} removes all but the garment, or delete them in a mesh editor." if fixable else
+               _closed_pieces_hint(t, faces, stray, fixable)
+               + "join them into one surface in a mesh editor, or open one piece on its own"
                + (" (the tiny stray ones are removed by repair)." if stray.any() else "."))
         )
         if fixable:

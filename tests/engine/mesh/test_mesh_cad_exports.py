@@ -119,3 +119,17 @@ def test_a_garment_exported_with_thickness_is_named_as_such(tmp_path):
     body = trimesh.creation.icosphere(subdivisions=3, radius=0.3)  # a closed body: the other message
     r = inspect_mesh(write_obj(tmp_path / "body.obj", body.vertices, body.faces))
     assert any("no opening" in p for p in r.problems) and not any("thick" in p for p in r.problems)
+
+
+def test_a_garment_exported_with_its_avatar_opens_without_the_body(tmp_path):
+    v, f = _tube()
+    body = trimesh.creation.icosphere(subdivisions=3, radius=0.15)  # closed, 1280 faces: more than the garment
+    body.apply_translation([0.0, 0.3, 0.0])
+    p = tmp_path / "skirt_and_avatar.glb"
+    trimesh.Scene([trimesh.Trimesh(v, f, process=False), body]).export(p)
+    r = inspect_mesh(p, units="m")
+    assert not r.usable and r.repairable
+    assert any("1280 faces) is a closed surface" in x and "avatar" in x for x in r.problems), r.problems
+    g, rep = load_garment_with_report(p, units="m", repair="auto")
+    assert g.n_faces == len(f)
+    assert any("removed 1 closed piece (1280 faces" in w and "avatar" in w for w in rep.warnings), rep.warnings
