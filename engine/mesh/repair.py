@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+import threading
 from typing import Optional, Tuple
 
 import numpy as np
@@ -19,8 +20,6 @@ from ..progress import check, no_progress
 from . import topology
 from .validate import WORKING_FACES
 
-# Pieces smaller than this share of the faces are scan or export debris, not garment.
-STRAY_PIECE_SHARE = 0.01
 REMESH_ITERATIONS = 10
 # Repairs with more work than this (the faces read plus, when remeshing, the faces made)
 # run in a child process; smaller ones take well under a second, less than starting one.
@@ -51,7 +50,7 @@ def repair_mesh(
     """Repair a mesh and optionally remesh it; returns (V (n, 3) float64, F (m, 3) int64).
 
     vertices: (n, 3) float, metres; faces: (m, 3) int. Removes duplicate vertices and
-    faces, null faces, unreferenced vertices and stray pieces (< 1% of the faces), repairs
+    faces, null faces, unreferenced vertices and stray pieces (< 1% of the faces or the area), repairs
     non-manifold edges (splitting them, or removing their faces when splitting leaves
     several pieces) and non-manifold vertices (splitting them), then, when
     ``target_edge`` (metres) or ``target_faces`` is given, remeshes isotropically.
@@ -70,8 +69,13 @@ def repair_mesh(
     made = _faces_made(v, f, target_edge, target_faces)
     label = f"repairing and remeshing to about {made} faces" if made else "repairing"
     if in_child is None:
-        # A daemonic process (a pool's worker) may not start children of its own.
-        in_child = len(f) + made > CHILD_WORK_FACES and not multiprocessing.current_process().daemon
+        # pymeshlab run outside the main thread (the app's loading worker) corrupts the heap
+        # (glibc aborts at exit: "malloc_consolidate(): unaligned fastbin chunk"), so there
+        # even a small repair runs in a child. A daemonic process (a pool's worker) may not
+        # start children of its own.
+        off_main = threading.current_thread() is not threading.main_thread()
+        in_child = ((len(f) + made > CHILD_WORK_FACES or off_main)
+                    and not multiprocessing.current_process().daemon)
     if not in_child:
         progress(0.0, label)
         return _repair(v, f, target_edge, target_faces)
@@ -180,10 +184,16 @@ def _cleaned(pymeshlab, v: np.ndarray, f: np.ndarray, non_manifold_edge_method: 
     n_faces = ms.current_mesh().face_number()
     if n_faces == 0:
         raise GarmentError("repair: no faces are left after removing the broken ones.")
-    # pymeshlab drops pieces with fewer faces than this.
-    ms.meshing_remove_connected_component_by_face_number(
-        mincomponentsize=max(2, int(np.ceil(STRAY_PIECE_SHARE * n_faces))), removeunref=True
-    )
+    # Stray pieces by faces or by area, and closed pieces (an avatar) beside an open one
+    # (topology.extra_piece_faces): pymeshlab's own filter counts faces only, and keeps a
+    # finely tessellated button.
+    m = ms.current_mesh()
+    mv, mf = m.vertex_matrix(), m.face_matrix()
+    stray = topology.extra_piece_faces(mv, mf)
+    if stray.any():
+        ms = pymeshlab.MeshSet()
+        ms.add_mesh(pymeshlab.Mesh(vertex_matrix=mv, face_matrix=mf[~stray]))
+        ms.meshing_remove_unreferenced_vertices()
     return ms
 
 

@@ -17,6 +17,7 @@ from .orient import orient_faces
 from .quality import NEEDLE_ANGLE_DEG, triangle_quality
 from .read import RawMesh, clean_faces, read_mesh, weld_vertices
 from .units import UNIT_SCALES, choose_units
+from .upright import choose_up, guess_up, turned_upright, up_warning
 
 NEEDLE_WARN_SHARE = 0.05
 # The method cuts a garment into patches of at least MIN_FACES_PER_PATCH faces
@@ -27,6 +28,15 @@ MIN_PATCHES = 10
 MIN_FACES = MIN_FACES_PER_PATCH * MIN_PATCHES
 FEW_FACES = 500
 MANY_FACES = 300_000
+# A closed surface thinner than this share of its size is cloth exported with thickness,
+# not a body: 2 cm on a 2 m dress; a sphere is a third of its size thick.
+THIN_SHELL = 0.01
+# A file whose own pieces have this many faces or fewer on average is a triangle soup
+# (unwelded), not a garment cut into panels: a panel has hundreds of faces.
+UNWELDED_FACES_PER_PIECE = 4
+# How the user gets a repair, from any front end: design and the app repair a mesh whose
+# only problems repair fixes when they open it (engine.mesh.load, repair="auto").
+REPAIR_HINT = "repair (done when the garment is opened for a design; 'reconfig inspect --repair' shows its result)"
 # The method's working resolution: a garment with more faces (a CAD export) is worked on as
 # a copy remeshed to about this many (engine.mesh.load), which keeps the patches and the
 # flattenings accurate and every step bounded: the layout alone took 43 s at 120k faces.
@@ -72,16 +82,27 @@ class MeshReport:
     units: str = "?"
     scale: float = 1.0
     units_guessed: bool = False
+    # the file's up axis, turned to y (engine.mesh.upright): "y" as in the file
+    up: str = "y"
+    up_guessed: bool = True
     repaired: bool = False
     # faces of the working copy the method uses (engine.mesh.load: about WORKING_FACES,
     # remeshed, results carried back to the file's faces); 0: it works on the file's faces
     working_faces: int = 0
     problems: List[str] = field(default_factory=list)
     warnings: List[str] = field(default_factory=list)
+    # the problems repair fixes (stray pieces, pieces touching along edges, non-manifold
+    # spots), each also listed in problems
+    fixable: List[str] = field(default_factory=list)
 
     @property
     def usable(self) -> bool:
         return not self.problems
+
+    @property
+    def repairable(self) -> bool:
+        """Unusable, but only for problems repair fixes (engine.mesh.repair)."""
+        return bool(self.problems) and all(p in self.fixable for p in self.problems)
 
     @property
     def extent(self) -> List[float]:
@@ -94,6 +115,7 @@ class MeshReport:
     def to_dict(self) -> dict:
         d = asdict(self)
         d["usable"] = self.usable
+        d["repairable"] = self.repairable
         d["extent"] = self.extent
         return d
 
@@ -107,6 +129,8 @@ class MeshReport:
             f"Garment mesh: {self.path}",
             f"  format            {self.file_format.upper()}",
             f"  units             {self.units} ({how}; metres = file x {self.scale:g})",
+            f"  up axis           {self.up} ({'guessed' if self.up_guessed else 'given'}"
+            + ("; turned to y up)" if self.up != "y" else ")"),
             f"  vertices          {self.vertices} after welding ({self.file_vertices} as read)",
             f"  faces             {self.faces} ({self.file_faces} as read)",
             f"  pieces            {self.components}"
@@ -131,7 +155,9 @@ class MeshReport:
             about, full = ("", self.file_faces) if self.repaired else ("about ", self.faces)
             lines.append(f"  working copy      {about}{self.working_faces} faces, remeshed (the method's working "
                          f"resolution); results carried back to the file's {full} faces")
-        lines.append(f"  usable            {'yes' if self.usable else 'NO'}")
+        lines.append(f"  usable            {'yes' if self.usable else 'NO'}"
+                     + (" as read; repair fixes it, and design and the app repair it on opening (--repair shows "
+                        "the result)" if self.repairable else ""))
         lines += [f"  problem: {p}" for p in self.problems]
         lines += [f"  warning: {w}" for w in self.warnings]
         return "\n".join(lines)
@@ -147,14 +173,16 @@ class CheckedMesh:
     faces: np.ndarray
 
 
-def inspect_mesh(path: str | Path, units: str = "auto") -> MeshReport:
+def inspect_mesh(path: str | Path, units: str = "auto", up: str = "auto") -> MeshReport:
     """Read and check a garment file. Raises GarmentError only when the file cannot be read
     (missing, empty, damaged) or ``units`` is not a unit name."""
-    return check_raw(read_mesh(path), units).report
+    return check_raw(read_mesh(path), units, up).report
 
 
-def check_raw(raw: RawMesh, units: str = "auto") -> CheckedMesh:
-    """Weld, clean, convert to metres and check a mesh as read."""
+def check_raw(raw: RawMesh, units: str = "auto", up: str = "auto") -> CheckedMesh:
+    """Weld, clean, convert to metres, turn y up and check a mesh as read. ``up``: the
+    file's up axis ("y", "z", "x"), or "auto" to guess it from the openings."""
+    up = choose_up(up, raw.path)
     r = MeshReport(path=raw.path, file_format=raw.file_format,
                    file_vertices=len(raw.vertices), file_faces=len(raw.faces))
     v, f = raw.vertices, raw.faces
@@ -175,6 +203,14 @@ def check_raw(raw: RawMesh, units: str = "auto") -> CheckedMesh:
         return CheckedMesh(r, v, f)
     if raw.index_faces is not None and raw.n_index_vertices:
         r.file_pieces = topology.face_components(raw.index_faces, raw.n_index_vertices)[0]
+        if r.file_pieces * UNWELDED_FACES_PER_PIECE >= len(raw.index_faces) and r.file_pieces > 1:
+            # A triangle soup (each face or quad with vertices of its own, as CAD and STL-like
+            # exports write): its numbering says nothing about panels, as in STL.
+            r.warnings.append(
+                f"the file gives its {len(raw.index_faces)} faces {r.file_pieces} separate sets of vertices (an "
+                "unwelded export); they were welded where they coincide."
+            )
+            r.file_pieces = None
     w = weld_vertices(v, f)
     c = clean_faces(w.vertices, w.faces)
     r.weld_tolerance = w.tolerance
@@ -187,6 +223,15 @@ def check_raw(raw: RawMesh, units: str = "auto") -> CheckedMesh:
         return CheckedMesh(r, c.vertices, c.faces)
     _apply_units(r, float((c.vertices.max(axis=0) - c.vertices.min(axis=0)).max()), units)
     vm = c.vertices * r.scale
+    if up == "auto":
+        guess = guess_up(vm, c.faces)
+        r.up, r.up_guessed = guess.axis, True
+        if guess.axis != "y":
+            r.warnings.append(up_warning(guess))
+    else:
+        r.up, r.up_guessed = up, False
+    if r.up != "y":
+        vm = turned_upright(vm, r.up)
     check_surface(r, vm, c.faces)
     if r.degenerate_faces or r.duplicate_faces:
         r.warnings.append(
@@ -216,19 +261,52 @@ def _apply_units(r: MeshReport, largest_extent: float, units: str) -> None:
         return
     r.units, r.scale, r.units_guessed = choice.units, choice.scale, choice.guessed
     # Inches fit nearly every cm file; warning about them would always fire, so only
-    # metric look-alikes (cm vs mm around 2 m) are worth the user's attention.
-    metric = [u for u in choice.alternatives if u != "in"]
-    if choice.guessed and metric:
-        alt = ", ".join(f"{u} ({largest_extent * UNIT_SCALES[u]:.2f} m)" for u in metric)
+    # metric look-alikes (cm vs mm around 2 m, or cm for a file read in inches) are worth
+    # the user's attention, and inches only when the guess is not an adult's size.
+    others = [u for u in choice.alternatives if u != "in" or not choice.typical]
+    if choice.guessed and others:
+        alt = ", ".join(f"{u} ({largest_extent * UNIT_SCALES[u]:.2f} m)" for u in others)
         r.warnings.append(
             f"units guessed as {choice.units} ({choice.extent_m:.2f} m across); {alt} would also give a "
-            "garment-sized result. Give the units explicitly if the guess is wrong."
+            "garment-sized result. Give the units explicitly if the guess is wrong "
+            f"(--units {others[0]}, or the units menu of Open garment)."
         )
     if not choice.plausible:
         r.warnings.append(
             f"in {choice.units} the garment is {choice.extent_m:.3g} m across, not a garment's size; "
             "check the units."
         )
+
+
+def _closed_pieces_hint(t: topology.Topology, faces: np.ndarray, stray: np.ndarray, fixable: bool) -> str:
+    """For a mesh of several real pieces: name the closed ones (no opening), which are not
+    garment but a body or avatar exported with it, or a closed trim. "" when none are."""
+    open_vertices = np.zeros(int(faces.max()) + 1, dtype=bool)
+    for loop in t.boundary_loops:
+        open_vertices[loop] = True
+    n = int(t.component_faces.max()) + 1
+    has_opening = np.zeros(n, dtype=bool)
+    has_opening[t.component_faces[open_vertices[faces].any(axis=1)]] = True
+    real = np.zeros(n, dtype=bool)
+    real[t.component_faces[~stray]] = True
+    closed = np.nonzero(real & ~has_opening)[0]
+    if len(closed) == 0:
+        return ""
+    sizes = np.bincount(t.component_faces, minlength=n)
+    which = ", ".join(f"{int(sizes[k])} faces" for k in closed[:4])
+    what = (f"{len(closed)} of the large pieces ({which}) {'is a closed surface' if len(closed) == 1 else 'are closed'}"
+            ", with no opening: a body or avatar exported with the garment, or a closed trim; ")
+    return what if fixable else what + "export the garment alone (without the avatar), or "
+
+
+def shell_thickness(vertices: np.ndarray, faces: np.ndarray) -> float:
+    """The mean thickness (metres) of a closed surface taken as a thin shell: twice its
+    enclosed volume over its area. vertices: (n, 3) float metres; faces: (m, 3) int64."""
+    f = orient_faces(vertices, faces).faces
+    p = vertices[f]
+    volume = abs(float(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2])).sum()) / 6.0)
+    area = float(0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1).sum())
+    return 2.0 * volume / area if area > 0 else 0.0
 
 
 def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> None:
@@ -249,13 +327,23 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
 
     if t.n_components > 1:
         sizes = np.bincount(t.component_faces)
+        stray = topology.stray_piece_faces(vertices, faces)
+        extra = topology.extra_piece_faces(vertices, faces)
+        # one piece left once the stray and closed ones go: repair makes it usable
+        fixable = extra.any() and len(np.unique(t.component_faces[~extra])) == 1
         r.problems.append(
             f"has {t.n_components} separate pieces "
             f"(faces per piece: {', '.join(map(str, sorted(sizes, reverse=True)[:8]))}"
             f"{', ...' if t.n_components > 8 else ''}); the method needs one connected garment; "
-            "join them into one surface in a mesh editor, or open one piece on its own"
-            + (" (tiny stray pieces are removed by loading with repair)." if sizes.min() < 0.01 * len(faces) else ".")
+            + (_closed_pieces_hint(t, faces, stray, fixable)
+               + ("the small ones are debris or trims (buttons); " if stray.any() else "")
+               + f"{REPAIR_HINT} removes all but the garment, or delete them in a mesh editor." if fixable else
+               _closed_pieces_hint(t, faces, stray, fixable)
+               + "join them into one surface in a mesh editor, or open one piece on its own"
+               + (" (the tiny stray ones are removed by repair)." if stray.any() else "."))
         )
+        if fixable:
+            r.fixable.append(r.problems[-1])
     elif r.file_pieces is not None and r.file_pieces > 1:
         if r.repaired:
             r.warnings.append(
@@ -265,22 +353,37 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
         else:
             r.problems.append(
                 f"has {r.file_pieces} separate pieces in the file that only touch along their edges (as if "
-                "already cut into panels); the method needs one connected garment; join them (load it with "
-                "repair to join them along the edges they share, or in a mesh editor) or open one piece."
+                f"already cut into panels); the method needs one connected garment; join them ({REPAIR_HINT} "
+                "joins them along the edges they share, or in a mesh editor) or open one piece."
             )
+            r.fixable.append(r.problems[-1])
     if t.non_manifold_edges or t.non_manifold_vertices:
         r.problems.append(
             f"is not manifold ({t.non_manifold_edges} edges shared by more than two faces, "
             f"{t.non_manifold_vertices} vertices where separate sheets touch). "
             + ("Repair could not fix it; fix it in a mesh editor." if r.repaired else
-               "Load it with repair to fix this, or fix it in a mesh editor "
+               f"{REPAIR_HINT[0].upper()}{REPAIR_HINT[1:]} fixes this, or fix it in a mesh editor "
                "(MeshLab: Select Non Manifold Edges/Vertices).")
         )
+        if not r.repaired:
+            r.fixable.append(r.problems[-1])
     if not t.boundary_loops and not t.non_manifold_edges:
-        r.problems.append(
-            "is a closed surface with no opening; a garment has openings (waist, hem, neckline, cuffs). "
-            "Open the garment's openings in a mesh editor, or use the garment rather than the body it covers."
-        )
+        thickness = shell_thickness(vertices, faces)
+        extent = float(np.max(vertices.max(axis=0) - vertices.min(axis=0)))
+        if thickness < THIN_SHELL * extent:
+            # Cloth simulators (Marvelous Designer, CLO) export a garment "with thickness":
+            # two layers joined along every opening, a closed surface that is the garment.
+            r.problems.append(
+                f"is a closed surface about {1000 * thickness:.1f} mm thick: a garment exported with thickness "
+                "(two layers of the cloth joined along its openings), but the method needs the cloth as one "
+                "layer with its openings. Export it again without thickness (single layer, thickness 0), "
+                "or delete the inner layer and the rims in a mesh editor."
+            )
+        else:
+            r.problems.append(
+                "is a closed surface with no opening; a garment has openings (waist, hem, neckline, cuffs). "
+                "Open the garment's openings in a mesh editor, or use the garment rather than the body it covers."
+            )
     if q.needle_share > NEEDLE_WARN_SHARE:
         r.warnings.append(
             f"{100 * q.needle_share:.0f}% of the triangles are needles (an angle under {NEEDLE_ANGLE_DEG:g} deg); "

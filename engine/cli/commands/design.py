@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 
 from ...files.output_paths import check_output_file, check_output_folder
-from ..setting_flags import add_setting
+from ..setting_flags import add_setting, in_flags
 from .pair_args import add_pair_arguments, load_pair, pair_settings
 
 RESULT_FILES = ("design.json", "report.json", "panels.svg", "preview.png")
@@ -47,7 +47,7 @@ def run(args) -> int:
     ga, gb = load_pair(args)
     cmp_ = compare_areas(ga, gb)
     if cmp_.warning:
-        print(f"warning: {cmp_.warning}")
+        print(f"warning: {cmp_.warning}" + ("" if args.scale_to_match else " (--scale-to-match scales B to A's area.)"))
         if args.scale_to_match:
             gb = scale_to_area(gb, ga.area())
             print(f"garment B scaled to {ga.area():.4f} m^2")
@@ -93,6 +93,6 @@ def run(args) -> int:
     print("times (s): " + "  ".join(f"{k} {v:.1f}" for k, v in t.items()))
     for key, why in rep["diagnostics"].items():
         if why:
-            print(f"note: garment {key[-1].upper()} has few candidates: {why['message']}")
+            print(f"note: garment {key[-1].upper()} has few candidates: {in_flags(args, why['message'])}")
     print(f"written to {out}/: design.json report.json panels.svg preview.png")
     return 0
