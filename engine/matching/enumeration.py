@@ -52,9 +52,11 @@ GROWTH = 1.6  # largest factor between the reduced-cost gaps of two levels
 COUNT_GROWTH = 3.0
 MIN_GROWTH = 1.1
 FIRST_GAP = 0.01  # first level's gap, relative to the LP bound (the real designs' is 5-8%)
-# Depth-first nodes per call, both phases: ~2-6 s compiled (0.1-0.6 us a node), so the
-# time share solve.py gives (ENUMERATION_SHARE) is what binds.
-NODE_LIMIT = 12_000_000
+# Depth-first nodes per call, both phases (0.1-1.7 us a node compiled). The real designs
+# at 30 + 30 patches are proven in 0.15-0.32 million (bundled pair, skirt + leggings,
+# pants + leggings); at 50 + 50 patches 12 million (12-20 s) proved nothing, where HiGHS on
+# the segment formulation (mip.py) then proves them: past this the time goes to HiGHS.
+NODE_LIMIT = 2_000_000
 SIDE_TRIAL_NODES = 20_000  # first node budget when trying which garment has fewer partitions
 # The completion heuristic (complete): share of the time kept for it when there is no
 # incumbent, partitions paired per segment count, nodes for each of its three searches.

@@ -47,6 +47,8 @@ from scipy import sparse
 # one library of that name, so highspy must be the same HiGHS release (pyproject pins it).
 import highspy
 
+from .segment_form import SegmentForm
+
 POLL_S = 0.05  # the caller's look at cancel, the clock and HiGHS's bounds
 PROGRESS_S = 1.0  # during a HiGHS call, its incumbent and bound are reported this often
 STOP_WAIT_S = 1.0  # after a cancel, the caller waits this long for HiGHS to stop
@@ -56,6 +58,17 @@ ABS_TOL = 1e-6  # HiGHS's absolute MIP gap: "optimal" means within this of the o
 FIRST_PROOF_SLICE_S = 4.0  # first time slice of a proof (see prove: what comes after it)
 SPLIT_MAX_COLUMNS = 30_000  # larger programs are proved whole (their count LPs are slow)
 SPLIT_LP_S = 2.0  # time limit of each LP of the split
+
+# HiGHS options for the segment formulation, measured on the 50 + 50 programs (one HiGHS
+# thread, CPU s): no strong branching before pseudocosts are trusted (the default's 8
+# trials per binary spend most of the work there: the restricted pants program of 3,579
+# columns 17.0 s -> 7.2 s, its proof from the optimum 71.6 s -> 39.2 s).
+SEGMENT_OPTIONS = {"mip_pscost_minreliable": 0}
+# ... and for a proof from a cover already near-optimal, none of the sub-MIP and
+# reduced-cost heuristics (pants proof 39.2 s -> 26.2 s, of which they took 42,823 of
+# 75,382 LP iterations); improvements still come from the branch and bound.
+PROOF_OPTIONS = {"mip_heuristic_run_rins": False, "mip_heuristic_run_rens": False,
+                 "mip_heuristic_run_root_reduced_cost": False, "mip_heuristic_run_feasibility_jump": False}
 
 ProgressHook = Callable[[float, float], None]  # (HiGHS's incumbent cost or inf, its lower bound)
 
@@ -96,26 +109,43 @@ class _Watch:
             self.primal = float(event.data_out.objective_function_value)
 
 
-def _model(cost: np.ndarray, rows: sparse.spmatrix, count: Optional[int]) -> highspy.Highs:
-    """min cost . x, rows x = 1 (and sum x = count), x binary, as a HiGHS model."""
-    q = len(cost)
-    A = sparse.csr_matrix(rows)
-    rhs = np.ones(A.shape[0])
-    if count is not None:
-        A = sparse.vstack([A, sparse.csr_matrix(np.ones((1, q)))], format="csr")
-        rhs = np.concatenate([rhs, [float(count)]])
-    A = sparse.csc_matrix(A)
-    A.sort_indices()
+def _model(cost: np.ndarray, rows: sparse.spmatrix, count: Optional[int],
+           form: Optional[SegmentForm] = None) -> highspy.Highs:
+    """min cost . x, rows x = 1 (and sum x = count), x binary, as a HiGHS model: one binary
+    per pair column, or with ``form`` the segment formulation (segment_form.py)."""
+    if form is not None:
+        obj, A, rhs, integrality = form.arrays(cost, rows, count)
+    else:
+        q = len(cost)
+        A = sparse.csr_matrix(rows)
+        rhs = np.ones(A.shape[0])
+        if count is not None:
+            A = sparse.vstack([A, sparse.csr_matrix(np.ones((1, q)))], format="csr")
+            rhs = np.concatenate([rhs, [float(count)]])
+        A = sparse.csc_matrix(A, dtype=np.float64)
+        A.sort_indices()
+        obj = np.asarray(cost, dtype=np.float64)
+        integrality = np.full(q, int(highspy.HighsVarType.kInteger), dtype=np.int32)
+    n = len(obj)
     h = highspy.Highs()
     h.silent()
-    h.passModel(q, A.shape[0], A.nnz, int(highspy.MatrixFormat.kColwise), int(highspy.ObjSense.kMinimize), 0.0,
-                np.asarray(cost, dtype=np.float64), np.zeros(q), np.ones(q), rhs, rhs,
-                A.indptr.astype(np.int32), A.indices.astype(np.int32), np.ones(A.nnz),
-                np.full(q, int(highspy.HighsVarType.kInteger), dtype=np.int32))
+    h.passModel(n, A.shape[0], A.nnz, int(highspy.MatrixFormat.kColwise), int(highspy.ObjSense.kMinimize), 0.0,
+                obj, np.zeros(n), np.ones(n), rhs, rhs, A.indptr.astype(np.int32), A.indices.astype(np.int32),
+                A.data.astype(np.float64), integrality)
     return h
 
 
-def _result(h: highspy.Highs, watch: _Watch, cost: np.ndarray, cutoff: Optional[float]) -> MipResult:
+def _chosen(x: Optional[np.ndarray], cost: np.ndarray, form: Optional[SegmentForm]) -> Optional[np.ndarray]:
+    """Pair column indices of the cover at HiGHS's point x (None: no point, or no cover)."""
+    if x is None:
+        return None
+    if form is not None:
+        return form.decode(x, cost)
+    return np.nonzero(x > 0.5)[0]
+
+
+def _result(h: highspy.Highs, watch: _Watch, cost: np.ndarray, cutoff: Optional[float],
+            form: Optional[SegmentForm] = None) -> MipResult:
     status = h.getModelStatus()
     info = h.getInfo()
     bound = float(info.mip_dual_bound) if np.isfinite(info.mip_dual_bound) else -np.inf
@@ -124,7 +154,7 @@ def _result(h: highspy.Highs, watch: _Watch, cost: np.ndarray, cutoff: Optional[
         x = np.asarray(h.getSolution().col_value, dtype=float)
     elif watch.x is not None:
         x = watch.x
-    chosen = None if x is None else np.nonzero(x > 0.5)[0]
+    chosen = _chosen(x, cost, form)
     obj = None if chosen is None else float(np.asarray(cost)[chosen].sum())
     if cutoff is not None and obj is not None and obj >= cutoff:
         # HiGHS's objective_bound keeps only covers below it; what it reports above it
@@ -144,8 +174,13 @@ def _result(h: highspy.Highs, watch: _Watch, cost: np.ndarray, cutoff: Optional[
 
 def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count: Optional[int] = None,
               cancel=None, cutoff: Optional[float] = None, start: Optional[np.ndarray] = None,
-              on_progress: Optional[ProgressHook] = None) -> MipResult:
+              on_progress: Optional[ProgressHook] = None, form: Optional[SegmentForm] = None,
+              proof: bool = False) -> MipResult:
     """min cost . x, rows x = 1 (and sum x = count), x binary, with HiGHS (highspy).
+
+    form: the segment formulation of these columns (segment_form.py; HiGHS branches on
+    segments), else one binary per column. proof: the call is to prove ``start`` (see
+    SEGMENT_OPTIONS, PROOF_OPTIONS).
 
     cutoff: only covers with cost . x < cutoff (HiGHS's objective_bound: it prunes every
     node whose bound reaches it); "infeasible" then means no cover that cheap exists, and
@@ -165,16 +200,23 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
         ok = rows.shape[0] == 0 and not count
         return MipResult("optimal" if ok else "infeasible", np.zeros(0, np.int64) if ok else None,
                          0.0 if ok else None, 0.0 if ok else np.inf)
-    h = _model(cost, rows, count)
+    h = _model(cost, rows, count, form)
     h.setOptionValue("time_limit", time_limit)
     h.setOptionValue("mip_rel_gap", 0.0)
     h.setOptionValue("mip_abs_gap", ABS_TOL)
     if cutoff is not None:
         h.setOptionValue("objective_bound", float(cutoff))
+    for name, value in (SEGMENT_OPTIONS if form is not None else {}).items():
+        h.setOptionValue(name, value)
+    for name, value in (PROOF_OPTIONS if form is not None and proof else {}).items():
+        h.setOptionValue(name, value)
     if start is not None and len(start):
-        x0 = np.zeros(q)
-        x0[np.asarray(start)] = 1.0
-        h.setSolution(q, np.arange(q, dtype=np.int32), x0)
+        if form is not None:
+            x0 = form.start(start)
+        else:
+            x0 = np.zeros(q)
+            x0[np.asarray(start)] = 1.0
+        h.setSolution(len(x0), np.arange(len(x0), dtype=np.int32), x0)
     watch = _Watch()
     h.cbMipInterrupt.subscribe(watch.interrupt)
     h.cbMipImprovingSolution.subscribe(watch.improving)
@@ -210,14 +252,14 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
     if worker.is_alive():  # HiGHS has not reached its next check: its last cover stands
         with watch.lock:
             x = watch.x
-        chosen = None if x is None else np.nonzero(x > 0.5)[0]
+        chosen = _chosen(x, cost, form)
         obj = None if chosen is None else float(np.asarray(cost)[chosen].sum())
         if cutoff is not None and obj is not None and obj >= cutoff:
             chosen = obj = None
         if verdict == "cancelled":
             return MipResult("cancelled", chosen, obj, -np.inf)
         return MipResult("unknown" if chosen is None else "feasible", chosen, obj, -np.inf)
-    res = _result(h, watch, cost, cutoff)
+    res = _result(h, watch, cost, cutoff, form)
     if verdict == "cancelled":
         return MipResult("cancelled", res.chosen, res.objective, -np.inf)
     return res
@@ -318,7 +360,8 @@ class Part:
 def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: float,
           on_better: Callable[[np.ndarray, float], None], on_bound: Callable[[float], None], cancel=None,
           first_slice: float = FIRST_PROOF_SLICE_S,
-          on_progress: Optional[ProgressHook] = None) -> Tuple[str, np.ndarray, float]:
+          on_progress: Optional[ProgressHook] = None,
+          form: Optional[SegmentForm] = None) -> Tuple[str, np.ndarray, float]:
     """Prove ``best`` (columns into ``cost``) optimal or improve it, split by pair count.
 
     cost, rows: the columns left after reduced-cost fixing (they must hold every cover
@@ -332,7 +375,15 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
     q = len(cost)
     tell = on_progress or (lambda best_cost, bound: None)
     whole = [Part(None, -np.inf, np.full(q, -np.inf), -np.inf)]  # no split: every column, no count row
-    split = count_parts(cost, rows, ub, deadline, cancel, lambda: tell(ub, -np.inf)) if q <= SPLIT_MAX_COLUMNS else None
+    # The segment formulation is proved whole, in one HiGHS call: its branching already
+    # splits by segments, and each part of a split by pair count would redo the root's
+    # cuts (measured: pants + leggings 50 + 50 proven whole in 26 CPU s, where its pair
+    # counts 14 and 15 alone took ~50 s each in the pair formulation).
+    split = None
+    if form is None and q <= SPLIT_MAX_COLUMNS:
+        split = count_parts(cost, rows, ub, deadline, cancel, lambda: tell(ub, -np.inf))
+    elif form is not None:
+        first_slice = np.inf
     if cancel is not None and cancel.is_set():
         return "cancelled", best, -np.inf
     parts: List[Part] = whole if split is None else split  # None: out of time, prove without the split
@@ -369,7 +420,8 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
         def hook(primal: float, dual: float, part=part) -> None:
             tell(min(ub, primal), floor(part, dual))
 
-        res = solve_mip(cost[cols], rows[:, cols], min(left, slice_s), part.k, cancel, cut, start, hook)
+        res = solve_mip(cost[cols], rows[:, cols], min(left, slice_s), part.k, cancel, cut, start, hook,
+                        None if form is None else form.subset(cols), proof=True)
         if res.chosen is not None and res.objective < ub - 1e-12:
             best, ub = cols[res.chosen], res.objective
             on_better(best, ub)

@@ -39,6 +39,7 @@ from .infeasible import explain_infeasible
 from .mip import SPLIT_MAX_COLUMNS, prove, solve_mip
 from .program import Program, Reporter, build_program, relax, solve_cover
 from .result import MatchingResult
+from .segment_form import segment_form
 
 RC_TOL = 1e-5  # slack on reduced-cost fixing for LP tolerances and cost rounding
 RESTRICTION_START = 500  # columns in the first restricted HiGHS MIP
@@ -255,6 +256,7 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
     if dive is not None and (best is None or prog.cost[dive].sum() < prog.cost[best].sum() - 1e-12):
         best = dive
         report.solution(float(prog.cost[best].sum()), -np.inf)
+    form = segment_form(prog.pair_a, prog.pair_b, len(prog.free_a))  # HiGHS branches on segments
     order = np.argsort(lp.reduced, kind="stable")
     support = np.nonzero((lp.x > 1e-9) | hinted)[0]
     size = min(q, max(RESTRICTION_START, 10 * r))
@@ -276,7 +278,7 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
             report.proving(min(primal, np.inf if best is None else float(prog.cost[best].sum())), -np.inf)
 
         res = solve_mip(prog.cost[sub], prog.rows[:, sub], min(remaining(), slice_s), None, cancel,
-                        start=start, on_progress=shown)
+                        start=start, on_progress=shown, form=form.subset(sub))
         improved = res.chosen is not None and (best is None or res.objective < prog.cost[best].sum() - 1e-12)
         if improved:  # (also when cancelled: HiGHS's best cover so far)
             best = sub[res.chosen]
@@ -327,7 +329,7 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
             report.floor = max(report.floor, b + prog.fixed_cost)
 
     status, chosen, bound = prove(prog.cost[keep], prog.rows[:, keep], pos, report.t0 + report.time_limit,
-                                  on_better, on_bound, cancel, on_progress=report.proving)
+                                  on_better, on_bound, cancel, on_progress=report.proving, form=form.subset(keep))
     best = keep[chosen]
     stats["proof_s"] = time.perf_counter() - report.t0
     ub = float(prog.cost[best].sum())

@@ -10,6 +10,7 @@ import pytest
 from engine.matching import solve_matching
 from engine.matching.mip import count_lp, count_parts, prove, solve_mip
 from engine.matching.program import build_program, relax
+from engine.matching.segment_form import segment_form
 from engine.matching.synthetic import synthetic_instance
 from engine.model import REJECTED
 from engine.progress import CancelToken
@@ -97,7 +98,8 @@ def test_solve_mip_cancel_returns_at_once_and_highs_stops():
     limit = 60.0
     threading.Timer(3.0, token.set).start()
     t0 = time.perf_counter()
-    res = solve_mip(prog.cost, prog.rows, limit, cancel=token)
+    res = solve_mip(prog.cost, prog.rows, limit, cancel=token,  # the segment formulation, as solve.py
+                    form=segment_form(prog.pair_a, prog.pair_b, len(prog.free_a)))
     took = time.perf_counter() - t0
     assert res.status == "cancelled"  # stopped by the cancel, not solved nor timed out
     assert took < 3.0 + 2.0, took  # within 2 s of the cancel
@@ -114,8 +116,11 @@ def test_a_long_proof_reports_progress_every_two_seconds_and_cancels():
     heard = []
     t0 = time.perf_counter()
     threading.Timer(7.0, token.set).start()
+    # the production path: the segment formulation (solve.py)
+    form = segment_form(prog.pair_a, prog.pair_b, len(prog.free_a))
     status, chosen, bound = prove(prog.cost, prog.rows, best, t0 + 60.0, lambda c, o: None, lambda b: None,
-                                  token, on_progress=lambda obj, b: heard.append((time.perf_counter(), obj, b)))
+                                  token, on_progress=lambda obj, b: heard.append((time.perf_counter(), obj, b)),
+                                  form=form)
     took = time.perf_counter() - t0
     assert status == "cancelled" and took < 7.0 + 2.0, (status, took)
     times = [t0] + [t for t, _, _ in heard]
