@@ -38,7 +38,7 @@ from __future__ import annotations
 import threading
 import time
 from dataclasses import dataclass
-from typing import Callable, List, Optional, Tuple
+from typing import Callable, List, Optional, Tuple, Union
 
 import numpy as np
 from scipy import sparse
@@ -70,6 +70,7 @@ SEGMENT_OPTIONS = {"mip_pscost_minreliable": 0}
 PROOF_OPTIONS = {"mip_heuristic_run_rins": False, "mip_heuristic_run_rens": False,
                  "mip_heuristic_run_root_reduced_cost": False, "mip_heuristic_run_feasibility_jump": False}
 
+Count = Union[None, int, Tuple[int, int]]  # the number of pairs: any, exactly k, or lo..hi
 ProgressHook = Callable[[float, float], None]  # (HiGHS's incumbent cost or inf, its lower bound)
 
 
@@ -109,19 +110,20 @@ class _Watch:
             self.primal = float(event.data_out.objective_function_value)
 
 
-def _model(cost: np.ndarray, rows: sparse.spmatrix, count: Optional[int],
+def _model(cost: np.ndarray, rows: sparse.spmatrix, count: Count,
            form: Optional[SegmentForm] = None) -> highspy.Highs:
-    """min cost . x, rows x = 1 (and sum x = count), x binary, as a HiGHS model: one binary
+    """min cost . x, rows x = 1 (and the pair count), x binary, as a HiGHS model: one binary
     per pair column, or with ``form`` the segment formulation (segment_form.py)."""
+    span = None if count is None else (count if isinstance(count, tuple) else (count, count))
     if form is not None:
-        obj, A, rhs, integrality = form.arrays(cost, rows, count)
+        obj, A, lo, hi, integrality = form.arrays(cost, rows, span)
     else:
         q = len(cost)
         A = sparse.csr_matrix(rows)
-        rhs = np.ones(A.shape[0])
-        if count is not None:
+        lo = hi = np.ones(A.shape[0])
+        if span is not None:
             A = sparse.vstack([A, sparse.csr_matrix(np.ones((1, q)))], format="csr")
-            rhs = np.concatenate([rhs, [float(count)]])
+            lo, hi = np.concatenate([lo, [float(span[0])]]), np.concatenate([hi, [float(span[1])]])
         A = sparse.csc_matrix(A, dtype=np.float64)
         A.sort_indices()
         obj = np.asarray(cost, dtype=np.float64)
@@ -130,7 +132,7 @@ def _model(cost: np.ndarray, rows: sparse.spmatrix, count: Optional[int],
     h = highspy.Highs()
     h.silent()
     h.passModel(n, A.shape[0], A.nnz, int(highspy.MatrixFormat.kColwise), int(highspy.ObjSense.kMinimize), 0.0,
-                obj, np.zeros(n), np.ones(n), rhs, rhs, A.indptr.astype(np.int32), A.indices.astype(np.int32),
+                obj, np.zeros(n), np.ones(n), lo, hi, A.indptr.astype(np.int32), A.indices.astype(np.int32),
                 A.data.astype(np.float64), integrality)
     return h
 
@@ -172,11 +174,114 @@ def _result(h: highspy.Highs, watch: _Watch, cost: np.ndarray, cutoff: Optional[
     return MipResult("feasible", chosen, obj, min(bound, obj))
 
 
-def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count: Optional[int] = None,
+class _Run:
+    """One HiGHS solve in a thread of its own (HiGHS releases the GIL), watched by the
+    caller: see solve_mip."""
+
+    def __init__(self, cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count: Count,
+                 cutoff: Optional[float], start: Optional[np.ndarray], form: Optional[SegmentForm], proof: bool):
+        self.cost, self.cutoff, self.form = cost, cutoff, form
+        self.time_limit = max(0.05, float(time_limit))
+        q = len(cost)
+        h = self.h = _model(cost, rows, count, form)
+        h.setOptionValue("time_limit", self.time_limit)
+        h.setOptionValue("mip_rel_gap", 0.0)
+        h.setOptionValue("mip_abs_gap", ABS_TOL)
+        if cutoff is not None:
+            h.setOptionValue("objective_bound", float(cutoff))
+        for name, value in (SEGMENT_OPTIONS if form is not None else {}).items():
+            h.setOptionValue(name, value)
+        for name, value in (PROOF_OPTIONS if form is not None and proof else {}).items():
+            h.setOptionValue(name, value)
+        if start is not None and len(start):
+            if form is not None:
+                x0 = form.start(start)
+            else:
+                x0 = np.zeros(q)
+                x0[np.asarray(start)] = 1.0
+            h.setSolution(len(x0), np.arange(len(x0), dtype=np.int32), x0)
+        self.watch = _Watch()
+        h.cbMipInterrupt.subscribe(self.watch.interrupt)
+        h.cbMipImprovingSolution.subscribe(self.watch.improving)
+        self.failed: List[BaseException] = []
+        self.verdict: Optional[str] = None  # set when the caller stops HiGHS: "cancelled" or "unknown"
+        self.thread = threading.Thread(target=self._run, name="highs", daemon=True)
+        self.t0 = time.perf_counter()
+        self.thread.start()
+
+    def _run(self) -> None:
+        try:
+            self.h.run()
+        except BaseException as exc:  # re-raised in the caller's thread
+            self.failed.append(exc)
+
+    def alive(self) -> bool:
+        return self.thread.is_alive()
+
+    def overrun(self, now: float) -> bool:
+        return now > self.t0 + self.time_limit + OVERRUN_S
+
+    def stop(self, verdict: str) -> None:
+        """Ask HiGHS to stop at its next check; the result will say ``verdict``."""
+        self.verdict = verdict
+        self.watch.stop = True
+
+    def result(self) -> MipResult:
+        if self.failed:
+            raise RuntimeError(f"HiGHS failed on the matching program: {self.failed[0]!r}")
+        cost, cutoff, form = self.cost, self.cutoff, self.form
+        if self.alive():  # HiGHS has not reached its next check: its last cover stands
+            with self.watch.lock:
+                x = self.watch.x
+            chosen = _chosen(x, cost, form)
+            obj = None if chosen is None else float(np.asarray(cost)[chosen].sum())
+            if cutoff is not None and obj is not None and obj >= cutoff:
+                chosen = obj = None
+            if self.verdict == "cancelled":
+                return MipResult("cancelled", chosen, obj, -np.inf)
+            return MipResult("unknown" if chosen is None else "feasible", chosen, obj, -np.inf)
+        res = _result(self.h, self.watch, cost, cutoff, form)
+        if self.verdict == "cancelled":
+            return MipResult("cancelled", res.chosen, res.objective, -np.inf)
+        return res
+
+
+def _watch_runs(runs: List[_Run], cancel, on_progress: Optional[Callable[[List[_Run]], None]]) -> List[MipResult]:
+    """Wait for every run, from the caller's thread: on cancel each is asked to stop and
+    the wait ends within STOP_WAIT_S; a run past its time limit by OVERRUN_S is asked to
+    stop and waited for OVERRUN_WAIT_S; on_progress(runs) at once, then every PROGRESS_S."""
+    shown = -np.inf  # the first report at once: the gap since the caller's last one is unknown
+    while any(r.alive() and r.verdict is None for r in runs):
+        for r in runs:
+            if r.alive() and r.verdict is None:
+                r.thread.join(POLL_S / len(runs))
+        now = time.perf_counter()
+        if cancel is not None and cancel.is_set():
+            for r in runs:
+                r.stop("cancelled")
+            end = time.perf_counter() + STOP_WAIT_S
+            for r in runs:
+                r.thread.join(max(0.0, end - time.perf_counter()))
+            break
+        late = [r for r in runs if r.alive() and r.verdict is None and r.overrun(now)]
+        for r in late:
+            r.stop("unknown")
+        if late:
+            end = time.perf_counter() + OVERRUN_WAIT_S
+            for r in late:
+                r.thread.join(max(0.0, end - time.perf_counter()))
+        if on_progress is not None and now - shown >= PROGRESS_S and any(r.alive() for r in runs):
+            shown = now
+            on_progress(runs)
+    return [r.result() for r in runs]
+
+
+def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count: Count = None,
               cancel=None, cutoff: Optional[float] = None, start: Optional[np.ndarray] = None,
               on_progress: Optional[ProgressHook] = None, form: Optional[SegmentForm] = None,
               proof: bool = False) -> MipResult:
-    """min cost . x, rows x = 1 (and sum x = count), x binary, with HiGHS (highspy).
+    """min cost . x, rows x = 1 (and sum x = count, or lo <= sum x <= hi), x binary, with
+    HiGHS (highspy).
 
     form: the segment formulation of these columns (segment_form.py; HiGHS branches on
     segments), else one binary per column. proof: the call is to prove ``start`` (see
@@ -194,75 +299,15 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
     limit by OVERRUN_S the same (waiting OVERRUN_WAIT_S), returning what HiGHS has found
     ("feasible" / "unknown").
     """
-    time_limit = max(0.05, float(time_limit))
     q = len(cost)
     if q == 0:
-        ok = rows.shape[0] == 0 and not count
+        lo, hi = (0, 0) if count is None else (count if isinstance(count, tuple) else (count, count))
+        ok = rows.shape[0] == 0 and lo <= 0 <= hi
         return MipResult("optimal" if ok else "infeasible", np.zeros(0, np.int64) if ok else None,
                          0.0 if ok else None, 0.0 if ok else np.inf)
-    h = _model(cost, rows, count, form)
-    h.setOptionValue("time_limit", time_limit)
-    h.setOptionValue("mip_rel_gap", 0.0)
-    h.setOptionValue("mip_abs_gap", ABS_TOL)
-    if cutoff is not None:
-        h.setOptionValue("objective_bound", float(cutoff))
-    for name, value in (SEGMENT_OPTIONS if form is not None else {}).items():
-        h.setOptionValue(name, value)
-    for name, value in (PROOF_OPTIONS if form is not None and proof else {}).items():
-        h.setOptionValue(name, value)
-    if start is not None and len(start):
-        if form is not None:
-            x0 = form.start(start)
-        else:
-            x0 = np.zeros(q)
-            x0[np.asarray(start)] = 1.0
-        h.setSolution(len(x0), np.arange(len(x0), dtype=np.int32), x0)
-    watch = _Watch()
-    h.cbMipInterrupt.subscribe(watch.interrupt)
-    h.cbMipImprovingSolution.subscribe(watch.improving)
-    failed: List[BaseException] = []
-
-    def run() -> None:
-        try:
-            h.run()
-        except BaseException as exc:  # re-raised in the caller's thread
-            failed.append(exc)
-
-    worker = threading.Thread(target=run, name="highs", daemon=True)
-    t0 = time.perf_counter()
-    worker.start()
-    shown = -np.inf  # the first report at once: the gap since the caller's last one is unknown
-    verdict = None  # set when the caller stops HiGHS: "cancelled" or "unknown"
-    while worker.is_alive():
-        worker.join(POLL_S)
-        now = time.perf_counter()
-        if cancel is not None and cancel.is_set():
-            verdict = "cancelled"
-        elif now > t0 + time_limit + OVERRUN_S:
-            verdict = "unknown"
-        if verdict is not None:
-            watch.stop = True
-            worker.join(STOP_WAIT_S if verdict == "cancelled" else OVERRUN_WAIT_S)
-            break
-        if on_progress is not None and now - shown >= PROGRESS_S and worker.is_alive():
-            shown = now
-            on_progress(watch.primal, watch.dual)
-    if failed:
-        raise RuntimeError(f"HiGHS failed on the matching program: {failed[0]!r}")
-    if worker.is_alive():  # HiGHS has not reached its next check: its last cover stands
-        with watch.lock:
-            x = watch.x
-        chosen = _chosen(x, cost, form)
-        obj = None if chosen is None else float(np.asarray(cost)[chosen].sum())
-        if cutoff is not None and obj is not None and obj >= cutoff:
-            chosen = obj = None
-        if verdict == "cancelled":
-            return MipResult("cancelled", chosen, obj, -np.inf)
-        return MipResult("unknown" if chosen is None else "feasible", chosen, obj, -np.inf)
-    res = _result(h, watch, cost, cutoff, form)
-    if verdict == "cancelled":
-        return MipResult("cancelled", res.chosen, res.objective, -np.inf)
-    return res
+    run = _Run(cost, rows, time_limit, count, cutoff, start, form, proof)
+    hook = None if on_progress is None else (lambda runs: on_progress(run.watch.primal, run.watch.dual))
+    return _watch_runs([run], cancel, hook)[0]
 
 
 class CountLP:
@@ -361,14 +406,17 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
           on_better: Callable[[np.ndarray, float], None], on_bound: Callable[[float], None], cancel=None,
           first_slice: float = FIRST_PROOF_SLICE_S,
           on_progress: Optional[ProgressHook] = None,
-          form: Optional[SegmentForm] = None) -> Tuple[str, np.ndarray, float]:
+          form: Optional[SegmentForm] = None, threads: int = 1) -> Tuple[str, np.ndarray, float]:
     """Prove ``best`` (columns into ``cost``) optimal or improve it, split by pair count.
 
     cost, rows: the columns left after reduced-cost fixing (they must hold every cover
     better than ``best``). on_progress(best cost, lower bound): at least every PROGRESS_S
     during the HiGHS calls (and after each LP of the split). Returns (status "optimal" /
-    "feasible" / "cancelled", best, lower bound).
+    "feasible" / "cancelled", best, lower bound). form: the segment formulation of the
+    columns, proved in one HiGHS call, or with threads >= 2 in two at once (prove_halves).
     """
+    if form is not None and threads >= 2:
+        return prove_halves(cost, rows, best, deadline, on_better, on_bound, cancel, on_progress, form)
     rows = sparse.csr_matrix(rows)
     ub = float(cost[best].sum())
     rc_tol = 1e-5 * (1 + rows.shape[0])  # LP tolerances on the reduced costs, as in solve.py
@@ -444,3 +492,42 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
         parts.sort(key=lambda p: p.bound)
         on_bound(floor())
     return "optimal", best, ub
+
+
+def prove_halves(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: float,
+                 on_better: Callable[[np.ndarray, float], None], on_bound: Callable[[float], None], cancel,
+                 on_progress: Optional[ProgressHook], form: SegmentForm) -> Tuple[str, np.ndarray, float]:
+    """prove() in the segment formulation on two cores: the covers of at most len(best)
+    pairs (HiGHS starting from ``best``) and those of more (asked only for one below it,
+    objective_bound) in two HiGHS calls at once, each in its own thread.
+
+    The two halves cover every pair count, so the better of their answers is the optimum
+    once both are solved. Measured (one HiGHS each, CPU s, quiet machine): pants + leggings
+    50 + 50 whole 20.0 s; halves 12.7 s (<= 15 pairs, from the optimum) and 9.5 s (> 15),
+    so 12.7 s of wall time on two free cores; skirt + leggings 7.7 s whole, 4.9 and 4.3 s.
+    """
+    ub = float(cost[best].sum())
+    k = len(best)
+    runs = [_Run(cost, rows, deadline - time.perf_counter(), (0, k), None, best, form, True),
+            _Run(cost, rows, deadline - time.perf_counter(), (k + 1, len(cost)), ub - ABS_TOL, None, form, True)]
+    tell = on_progress or (lambda best_cost, bound: None)
+
+    def progress(runs: List[_Run]) -> None:
+        primal = min([ub] + [r.watch.primal for r in runs])
+        tell(primal, min(min(r.watch.dual, primal) for r in runs))
+
+    results = _watch_runs(runs, cancel, progress)
+    found = [r for r in results if r.chosen is not None and r.objective < ub - 1e-12]
+    if found:
+        win = min(found, key=lambda r: r.objective)
+        best, ub = win.chosen, float(win.objective)
+        on_better(best, ub)
+    if any(r.status == "cancelled" for r in results):
+        return "cancelled", best, -np.inf
+    if all(r.status in ("optimal", "infeasible") for r in results):
+        on_bound(ub)
+        return "optimal", best, ub
+    # each half's bound: its own (an unsolved half's), else its optimum or the cutoff
+    bound = min([ub] + [r.bound for r in results])
+    on_bound(bound)
+    return "feasible", best, bound

@@ -47,11 +47,12 @@ class SegmentForm:
     def n_columns(self) -> int:
         return len(self.seg_a) + self.n_a + self.n_b
 
-    def arrays(self, cost: np.ndarray, rows: sparse.spmatrix, count: Optional[int]
-               ) -> Tuple[np.ndarray, sparse.csc_matrix, np.ndarray, np.ndarray]:
-        """(objective (n,), constraint matrix (m, n) csc, row bounds (m,) lo = hi, integrality (n,)).
+    def arrays(self, cost: np.ndarray, rows: sparse.spmatrix, count: Optional[Tuple[int, int]]
+               ) -> Tuple[np.ndarray, sparse.csc_matrix, np.ndarray, np.ndarray, np.ndarray]:
+        """(objective (n,), constraint matrix (m, n) csc, row bounds lo (m,) and hi (m,),
+        integrality (n,)).
 
-        rows: (r, q) the pair program's cover rows; count: the number of pairs, if fixed.
+        rows: (r, q) the pair program's cover rows; count: (lo, hi) on the number of pairs.
         """
         q, na, nb, n_rows_a = len(self.seg_a), self.n_a, self.n_b, self.n_rows_a
         cols = sparse.csc_matrix(rows)
@@ -72,15 +73,17 @@ class SegmentForm:
             [link_a, -sparse.identity(na), zero((na, nb))],
             [link_b, zero((nb, na)), -sparse.identity(nb)],
         ]
-        rhs = [np.ones(ra + rb), np.zeros(na + nb)]
+        lo = [np.ones(ra + rb), np.zeros(na + nb)]
+        hi = list(lo)
         if count is not None:
             blocks.append([zero((1, q)), sparse.csr_matrix(np.ones((1, na))), zero((1, nb))])
-            rhs.append([float(count)])
+            lo.append([float(count[0])])
+            hi.append([float(count[1])])
         A = sparse.csc_matrix(sparse.bmat(blocks))
         A.sort_indices()
         obj = np.concatenate([np.asarray(cost, dtype=np.float64), np.zeros(na + nb)])
         integrality = np.concatenate([np.zeros(q, np.int32), np.ones(na + nb, np.int32)])
-        return obj, A, np.concatenate(rhs).astype(np.float64), integrality
+        return obj, A, np.concatenate(lo).astype(np.float64), np.concatenate(hi).astype(np.float64), integrality
 
     def subset(self, cols: np.ndarray) -> "SegmentForm":
         """The formulation of the columns ``cols`` alone."""

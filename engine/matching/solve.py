@@ -23,6 +23,7 @@ Phases (see program.py and mip.py for why each is exact):
 
 from __future__ import annotations
 
+import os
 import time
 from typing import Iterable, Optional, Sequence
 
@@ -99,7 +100,8 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
 
     D: (na, nb) segment distances (inf = never pair); decisions: {(a, b): status} or
     Matches; hint: the previous matches (Match or (a, b)), used where still allowed;
-    time_limit: seconds for the whole call; reduce: LP reduced-cost fixing (exact).
+    time_limit: seconds for the whole call; reduce: LP reduced-cost fixing (exact);
+    workers: threads (CP-SAT's when not reducing; 2 or more: HiGHS's proof in two halves at once).
     nearest: HEURISTIC, off by default: keep only each segment's ``nearest`` closest
     partners (either side), plus decided and hinted pairs. The result is then never
     reported "optimal" (at best "feasible"), since pairs were left out unproven.
@@ -191,7 +193,22 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
             stats["kept_columns"] = int(len(chosen))
             return finish("optimal", chosen, lp.bound + prog.fixed_cost)
 
-    return _highs_search(prog, lp, hinted, report, stats, remaining, finish, stopped, infeasible, cancel)
+    return _highs_search(prog, lp, hinted, report, stats, remaining, finish, stopped, infeasible, cancel, workers)
+
+
+def _proof_threads(workers: int) -> int:
+    """HiGHS calls for the proof at once: ``workers`` while the machine has a core to spare.
+
+    Two halves at once (mip.prove_halves) cost more work in all than one call (pants +
+    leggings 50 + 50: 21.5 against 17.1 CPU s; skirt + leggings 8.9 against 5.1) and win
+    only with a second core free (12.7 s of wall time against 20.0 s when quiet); with
+    the cores busy (load average 5-6 on 2 cores) they took 34.2 s against 25.2 s. The
+    1-minute load average counts this process's own thread, hence the half core of slack.
+    """
+    cores = os.cpu_count() or 1
+    if workers < 2 or cores < 2 or os.getloadavg()[0] > cores - 1.5:
+        return 1
+    return min(workers, 2)
 
 
 def _first_incumbent(prog: Program, lp, hinted: np.ndarray) -> Optional[np.ndarray]:
@@ -232,7 +249,7 @@ def _enumerate(prog: Program, lp, best: Optional[np.ndarray], report: Reporter, 
 
 
 def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats: dict, remaining, finish, stopped,
-                  infeasible, cancel) -> MatchingResult:
+                  infeasible, cancel, workers: int = 2) -> MatchingResult:
     """Phases 3-4: the partition enumeration (enumeration.py); where it does not finish,
     HiGHS (see mip.py): restricted MIPs for the incumbent, then fixing and the proof split
     by pair count. Every "optimal" is a proof (to 1e-6)."""
@@ -329,7 +346,8 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
             report.floor = max(report.floor, b + prog.fixed_cost)
 
     status, chosen, bound = prove(prog.cost[keep], prog.rows[:, keep], pos, report.t0 + report.time_limit,
-                                  on_better, on_bound, cancel, on_progress=report.proving, form=form.subset(keep))
+                                  on_better, on_bound, cancel, on_progress=report.proving, form=form.subset(keep),
+                                  threads=_proof_threads(workers))
     best = keep[chosen]
     stats["proof_s"] = time.perf_counter() - report.t0
     ub = float(prog.cost[best].sum())

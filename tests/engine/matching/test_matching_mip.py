@@ -110,7 +110,8 @@ def test_solve_mip_cancel_returns_at_once_and_highs_stops():
     assert not any(t.name == "highs" for t in threading.enumerate())
 
 
-def test_a_long_proof_reports_progress_every_two_seconds_and_cancels():
+@pytest.mark.parametrize("threads", [1, 2])  # one HiGHS call, or two halves at once (prove_halves)
+def test_a_long_proof_reports_progress_every_two_seconds_and_cancels(threads):
     prog, best = _hard_program()
     token = CancelToken()
     heard = []
@@ -120,7 +121,7 @@ def test_a_long_proof_reports_progress_every_two_seconds_and_cancels():
     form = segment_form(prog.pair_a, prog.pair_b, len(prog.free_a))
     status, chosen, bound = prove(prog.cost, prog.rows, best, t0 + 60.0, lambda c, o: None, lambda b: None,
                                   token, on_progress=lambda obj, b: heard.append((time.perf_counter(), obj, b)),
-                                  form=form)
+                                  form=form, threads=threads)
     took = time.perf_counter() - t0
     assert status == "cancelled" and took < 7.0 + 2.0, (status, took)
     times = [t0] + [t for t, _, _ in heard]

@@ -74,7 +74,8 @@ def test_decode_matches_the_selected_segments_at_least_cost():
     assert _is_cover(prog, got) and np.isclose(prog.cost[got].sum(), prog.cost[best].sum())
 
 
-def test_prove_in_the_segment_form_from_the_worst_start_reaches_the_optimum():
+@pytest.mark.parametrize("threads", [1, 2])
+def test_prove_in_the_segment_form_from_the_worst_start_reaches_the_optimum(threads):
     rng = np.random.default_rng(3)
     sa, sb = segs(GROUPS_A, "A"), segs(GROUPS_B, "B")
     D = rng.uniform(0.1, 1.0, (len(sa), len(sb)))
@@ -83,7 +84,23 @@ def test_prove_in_the_segment_form_from_the_worst_start_reaches_the_optimum():
     start = np.array([col[(i, i)] for i in range(5)])  # single patches in order
     found = []
     status, best, bound = prove(prog.cost, prog.rows, start, time.perf_counter() + 20,
-                                lambda c, o: found.append(o), lambda b: None, form=_form(prog))
+                                lambda c, o: found.append(o), lambda b: None, form=_form(prog), threads=threads)
     opt, _ = brute_force(GROUPS_A, GROUPS_B, 5, D)
     assert status == "optimal" and np.isclose(prog.cost[best].sum(), opt) and np.isclose(bound, opt)
     assert found == sorted(found, reverse=True)
+
+
+@pytest.mark.parametrize("seed", range(2))
+def test_prove_in_two_halves_agrees_with_one_call(seed):
+    from engine.matching.incumbent import singles_incumbent
+
+    sa, sb, D = synthetic_instance(10, 40, 4, seed=seed)
+    prog = build_program(sa, sb, 10, 10, D)
+    start = singles_incumbent(prog)
+    got = {}
+    for threads in (1, 2):
+        status, best, bound = prove(prog.cost, prog.rows, start, time.perf_counter() + 60, lambda c, o: None,
+                                    lambda b: None, form=_form(prog), threads=threads)
+        assert status == "optimal" and _is_cover(prog, best) and np.isclose(bound, prog.cost[best].sum())
+        got[threads] = prog.cost[best].sum()
+    assert np.isclose(got[1], got[2])
