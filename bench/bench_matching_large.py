@@ -4,7 +4,9 @@ Per pair and patch count: decompose (300 candidates per garment, the defaults), 
 production solver (engine.matching.solve_matching on the pipeline's cost) at each time
 limit, and HiGHS on the paper's formulation as written (one binary per pair, every patch
 covered once) as the reference optimum. Prints status, objective, bound and seconds; the
-machine is shared, so the load average is printed too.
+machine is shared, so the load average is printed too, and beside each wall time the
+process's CPU seconds (every thread, HiGHS's included) and the 1-minute load average
+after it.
 
 Decompose at 50 + 50 takes minutes: each decomposed design is saved in ``--designs``
 (default /tmp/m_large, ``<pair>_<na>_<nb>.json``) with its cost matrix beside it
@@ -74,17 +76,19 @@ def main() -> None:
     if not SHARED.is_dir():
         sys.exit(f"needs the shared garments at {SHARED}")
     print(f"load average {os.getloadavg()[0]:.1f}")
-    print(f"{'pair':18s} {'patches':>7s} {'solver':>14s} {'status':>9s} {'objective':>10s} {'bound':>10s} {'s':>7s}")
+    print(f"{'pair':18s} {'patches':>7s} {'solver':>14s} {'status':>9s} {'objective':>10s} {'bound':>10s} {'s':>7s} "
+          f"{'cpu s':>7s} {'load':>5s}")
     for index, (name, (fa, ua), (fb, ub), (na, nb)) in enumerate(PAIRS):
         if args.only is not None and index not in args.only:
             continue
         d, cost = instance(args.designs, fa, ua, fb, ub, na, nb)
         pa, pb = d.layout_a.n_patches, d.layout_b.n_patches
         for limit in args.limits:
-            t = time.perf_counter()
+            t, cpu = time.perf_counter(), time.process_time()
             r = solve_matching(d.segments_a, d.segments_b, pa, pb, cost, time_limit=limit)
             print(f"{name:18s} {pa:>3d}+{pb:<3d} {f'ours, {limit:g} s':>14s} {r.ip.status:>9s} "
-                  f"{r.ip.objective:10.4f} {r.ip.bound:10.4f} {time.perf_counter() - t:7.1f}", flush=True)
+                  f"{r.ip.objective:10.4f} {r.ip.bound:10.4f} {time.perf_counter() - t:7.1f} "
+                  f"{time.process_time() - cpu:7.1f} {os.getloadavg()[0]:5.1f}", flush=True)
         if args.no_reference:
             continue
         st, obj, _, sec = exact_paper_milp(d, cost, time_limit=args.reference_limit)

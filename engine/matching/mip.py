@@ -8,18 +8,26 @@ solve.py runs this only where the partition enumeration (enumeration.py, which p
 real designs in seconds) ran out of its share of the time; its bound and any cover it
 found carry over.
 
-Flow (every step exact; tolerances: HiGHS mip_rel_gap = 0, absolute gap 1e-6):
-1. restricted MIPs on the columns of smallest LP reduced cost (500, 1000, ...; solve.py),
+Flow (every step exact; tolerances: HiGHS mip_rel_gap = 0, absolute gap 1e-6). solve.py
+hands HiGHS the segment formulation (segment_form.py: a binary per segment, the pairs
+continuous), on which it proves the 50 + 50 patch programs that the pair formulation
+(one binary per pair) did not prove in 60 s:
+1. restricted MIPs on the columns of smallest LP reduced cost (500 or 10 a cover row, doubling;
+   solve.py),
    each starting from the incumbent: each optimum is an incumbent UB; if the restricted
    program holds every column with reduced cost <= UB - LB, its optimum is the global one;
-2. otherwise the columns with reduced cost > UB - LB are dropped and the rest is split
-   by the number of pairs k: LP(k) (the LP with sum x = k) is a bound for covers of k
-   pairs, so a k with LP(k) >= UB is pruned (LP(k) is convex in k: the scan stops at the
-   first such k each way from the LP's own count, on one LP model whose count row
-   changes), and within k a column is also dropped when its LP(k) reduced cost exceeds
-   UB - LP(k); each surviving k is solved with HiGHS, the cheapest LP(k) first: at the
-   incumbent's k starting from it, at any other k asked only for covers below UB
-   (objective_bound); a better cover lowers UB for the next ones.
+2. otherwise the columns with reduced cost > UB - LB are dropped and the rest is proved
+   in one HiGHS call starting from the incumbent, or, with a core to spare, in two at
+   once: the covers of at most the incumbent's pair count and those of more
+   (prove_halves).
+In the pair formulation (still here, for what asks for it: prove() without a form) step
+2 splits by the number of pairs k: LP(k) (the LP with sum x = k) is a bound for covers of
+k pairs, so a k with LP(k) >= UB is pruned (LP(k) is convex in k: the scan stops at the
+first such k each way from the LP's own count, on one LP model whose count row changes),
+and within k a column is also dropped when its LP(k) reduced cost exceeds UB - LP(k);
+each surviving k is solved with HiGHS, the cheapest LP(k) first: at the incumbent's k
+starting from it, at any other k asked only for covers below UB (objective_bound); a
+better cover lowers UB for the next ones.
 
 HiGHS runs through its own binding (highspy) in a thread of this process, the caller
 watching it (solve_mip): HiGHS's callbacks give its incumbents (kept if the designer

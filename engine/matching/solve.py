@@ -17,8 +17,8 @@ Phases (see program.py and mip.py for why each is exact):
    last level's bound stands, an LP dive gives an incumbent if it has none better
    (HEURISTIC), and HiGHS goes on: MIPs on the 500, 1000, ... columns of smallest reduced
    cost (their optimum proves global optimality when every column that could improve is
-   inside); then reduced-cost fixing against the incumbent and the proof with HiGHS,
-   split by the number of pairs (mip.py).
+   inside); then reduced-cost fixing against the incumbent and the proof with HiGHS
+   (mip.py), both on the segment formulation (segment_form.py).
 """
 
 from __future__ import annotations
