@@ -53,9 +53,10 @@ COUNT_GROWTH = 3.0
 MIN_GROWTH = 1.1
 FIRST_GAP = 0.01  # first level's gap, relative to the LP bound (the real designs' is 5-8%)
 # Depth-first nodes per call, both phases (0.1-1.7 us a node compiled). The real designs
-# at 30 + 30 patches are proven in 0.15-0.32 million (bundled pair, skirt + leggings,
-# pants + leggings); at 50 + 50 patches 12 million (12-20 s) proved nothing, where HiGHS on
-# the segment formulation (mip.py) then proves them: past this the time goes to HiGHS.
+# at 30 + 30 patches (the defaults) are proven in 0.08-0.32 million (bundled pair 0.32,
+# skirt + leggings 0.15, pants + leggings 0.25, shirt T-pose + shirtfront 0.08); at 50 + 50
+# patches 12 million (12-20 s) proved nothing, where HiGHS on the segment formulation
+# (mip.py) then proves them: past this the time goes to HiGHS.
 NODE_LIMIT = 2_000_000
 SIDE_TRIAL_NODES = 20_000  # first node budget when trying which garment has fewer partitions
 # The completion heuristic (complete): share of the time kept for it when there is no

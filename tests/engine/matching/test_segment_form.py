@@ -104,3 +104,13 @@ def test_prove_in_two_halves_agrees_with_one_call(seed):
         assert status == "optimal" and _is_cover(prog, best) and np.isclose(bound, prog.cost[best].sum())
         got[threads] = prog.cost[best].sum()
     assert np.isclose(got[1], got[2])
+
+
+def test_the_proof_takes_two_cores_only_when_one_is_free(monkeypatch):
+    from engine.matching import solve
+
+    monkeypatch.setattr(solve.os, "cpu_count", lambda: 2)
+    monkeypatch.setattr(solve.os, "getloadavg", lambda: (0.3, 0.3, 0.3))
+    assert solve._proof_threads(2) == 2 and solve._proof_threads(1) == 1
+    monkeypatch.setattr(solve.os, "getloadavg", lambda: (3.5, 3.0, 2.0))  # the other core is busy
+    assert solve._proof_threads(2) == 1
