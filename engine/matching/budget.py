@@ -10,6 +10,7 @@ node limit stops both at the same node.
 from __future__ import annotations
 
 import time
+from typing import Callable, Optional
 
 CHECK_EVERY = 1024  # nodes between looks at the clock and the cancel flag
 
@@ -21,20 +22,27 @@ class OutOfBudget(Exception):
 class Budget:
     """Counts search nodes; raises OutOfBudget past ``limit``, the deadline or on cancel."""
 
-    def __init__(self, limit: int, deadline: float, cancel=None):
+    def __init__(self, limit: int, deadline: float, cancel=None, beat: Optional[Callable[[], None]] = None):
         self.limit, self.deadline, self.cancel = limit, deadline, cancel
+        self.beat = beat  # called at each look at the clock (the caller's progress heartbeat)
         self.used = 0
 
     def tick(self) -> None:
         self.used += 1
-        if self.used % CHECK_EVERY == 0 and (
-                self.used > self.limit or time.perf_counter() > self.deadline
+        if self.used % CHECK_EVERY == 0:
+            self.check()
+
+    def check(self) -> None:
+        """The look at the clock, the cancel flag and the node limit: raises OutOfBudget."""
+        if self.beat is not None:
+            self.beat()
+        if (self.used > self.limit or time.perf_counter() > self.deadline
                 or (self.cancel is not None and self.cancel.is_set())):
             raise OutOfBudget
 
     def child(self, limit: int) -> "Budget":
         """A budget of at most ``limit`` nodes drawn from this one (settle with ``spend``)."""
-        return Budget(min(limit, self.limit - self.used), self.deadline, self.cancel)
+        return Budget(min(limit, self.limit - self.used), self.deadline, self.cancel, self.beat)
 
     def spend(self, child: "Budget") -> None:
         self.used += child.used

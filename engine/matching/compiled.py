@@ -13,7 +13,6 @@ recursions (python_search.py) where the int64 masks or memo keys would overflow.
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 from itertools import chain
 from typing import Callable, List, Optional, Sequence, Tuple
@@ -68,10 +67,8 @@ def _run(kernel, args: tuple, ist: np.ndarray, budget: Budget, drain=None, found
             drain()  # and on to the same pause
         elif status == _k.FOUND:
             found()
-        elif (budget.used > budget.limit or time.perf_counter() > budget.deadline
-              or (budget.cancel is not None and budget.cancel.is_set())):
-            raise OutOfBudget
         else:
+            budget.check()  # raises OutOfBudget
             ist[_k.PAUSE_AT] = _pause_at(budget)
 
 

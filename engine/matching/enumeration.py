@@ -197,10 +197,12 @@ def _growth(counts: List[Tuple[str, float, int]]) -> float:
 
 def search(prog: Program, lp: Relaxation, incumbent: Optional[np.ndarray], deadline: float, cancel=None,
            on_better: Optional[Callable[[np.ndarray, float], None]] = None,
-           on_bound: Optional[Callable[[float], None]] = None, node_limit: int = NODE_LIMIT) -> EnumerationResult:
+           on_bound: Optional[Callable[[float], None]] = None, node_limit: int = NODE_LIMIT,
+           beat: Optional[Callable[[], None]] = None) -> EnumerationResult:
     """Prove ``incumbent`` (column indices, or None) optimal or find the optimum; see module doc.
 
-    on_better(chosen, cost) on each better cover; on_bound(bound) after each level.
+    on_better(chosen, cost) on each better cover; on_bound(bound) after each level;
+    beat() at every look at the clock (about every 10 ms), for the caller's progress.
     Costs are without the fixed pairs' (as prog.cost). Without an incumbent the levels
     stop COMPLETION_RESERVE of the time early, for the completion heuristic (complete)
     if they found no cover.
@@ -209,7 +211,7 @@ def search(prog: Program, lp: Relaxation, incumbent: Optional[np.ndarray], deadl
     start = time.perf_counter()
     best = None if incumbent is None else np.asarray(incumbent, dtype=np.int64)
     reserve = COMPLETION_RESERVE * max(0.0, deadline - start) if best is None else 0.0
-    budget = Budget(node_limit, deadline - reserve, cancel)
+    budget = Budget(node_limit, deadline - reserve, cancel, beat)
     sides = {s: orient(red, s) for s in ("A", "B")}
     finite = red.rc[np.isfinite(red.rc)]
     # No cover has a larger reduced-cost sum: a level this wide that finds nothing proves infeasibility.
@@ -279,7 +281,7 @@ def search(prog: Program, lp: Relaxation, incumbent: Optional[np.ndarray], deadl
             if cancel is not None and cancel.is_set():
                 return result("cancelled")
             if best is None and last is not None:
-                extra = Budget(3 * COMPLETION_NODES, deadline, cancel)
+                extra = Budget(3 * COMPLETION_NODES, deadline, cancel, beat)
                 found = complete(sides, last[0].side, last[1], proven, red.tol, extra)
                 budget.used += extra.used
                 if found is not None:

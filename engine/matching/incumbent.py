@@ -11,7 +11,7 @@ with CP-SAT instead.
 
 from __future__ import annotations
 
-from typing import Dict, List, Optional, Set
+from typing import Callable, Dict, List, Optional, Set
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -114,8 +114,9 @@ def greedy_incumbent(prog: Program, lp: Relaxation, first: Optional[np.ndarray] 
     return assign_pieces(prog, chosen_a, chosen_b)
 
 
-def lp_dive(prog: Program, lp: Relaxation, deadline: float, cancel=None) -> Optional[np.ndarray]:
-    """Column indices of a feasible matching by LP diving, or None.
+def lp_dive(prog: Program, lp: Relaxation, deadline: float, cancel=None,
+            beat: Optional[Callable[[], None]] = None) -> Optional[np.ndarray]:
+    """Column indices of a feasible matching by LP diving, or None. beat(): after each LP.
 
     Repeatedly fix the column of largest LP value (cheapest on ties), drop the rows it
     covers and every column clashing with it, and re-solve the LP on what is left; stop
@@ -152,6 +153,8 @@ def lp_dive(prog: Program, lp: Relaxation, deadline: float, cancel=None) -> Opti
         sub = dataclasses.replace(prog, pair_a=prog.pair_a[alive_cols], pair_b=prog.pair_b[alive_cols],
                                   cost=prog.cost[alive_cols], rows=prog.rows[alive_rows][:, alive_cols].tocsr())
         r = relax(sub, cancel=cancel)
+        if beat is not None:
+            beat()
         if r.status != "optimal":
             return None
         x = r.x

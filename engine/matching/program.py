@@ -39,6 +39,7 @@ from .decisions import fixed_pairs
 # CP-SAT needs integer costs: D is scaled and rounded (1e-6 resolution).
 COST_SCALE = 1_000_000
 POLL_S = 0.05  # how often the watchdog looks at the cancel flag
+BEAT_S = 1.0  # Reporter.beat: the longest silence of the searches that call it
 
 
 @dataclass
@@ -207,6 +208,7 @@ class Reporter:
         self.t0, self.offset, self.progress, self.time_limit = t0, offset, progress, time_limit
         self.floor = -np.inf
         self.history: List[Tuple[float, float, float]] = []
+        self.shown = t0  # when the last objective or "proving" line went out
 
     def solution(self, objective: float, bound: float) -> None:
         obj = objective + self.offset
@@ -215,6 +217,7 @@ class Reporter:
         if self.history and obj >= self.history[-1][1] - 1e-9 * max(1.0, abs(obj)):
             return
         self.history.append((t, obj, bound))
+        self.shown = time.perf_counter()
         gap = _gap(obj, bound)
         self.progress(min(1.0, t / self.time_limit) if self.time_limit > 0 else None,
                       f"objective {obj:.4f}, bound {bound:.4f}, gap {100 * gap:.2f}%")
@@ -223,11 +226,20 @@ class Reporter:
         """A progress line during a long proof: the incumbent (inf: none yet), the bound, the time."""
         if np.isfinite(bound):
             self.floor = max(self.floor, bound + self.offset)
-        t = time.perf_counter() - self.t0
+        self.shown = time.perf_counter()
+        t = self.shown - self.t0
         best = f"best {objective + self.offset:.4f}" if np.isfinite(objective) else "no cover yet"
         shown = self.floor if not np.isfinite(objective) else min(self.floor, objective + self.offset)
         self.progress(min(1.0, t / self.time_limit) if self.time_limit > 0 else None,
                       f"proving: {best}, bound {shown:.4f}, {t:.0f} s of {self.time_limit:.0f} s")
+
+
+    def beat(self) -> None:
+        """A "proving" line with the best cover so far, if nothing was said for BEAT_S: the
+        heartbeat of the searches that do not report on their own (the enumeration, the LP dive)."""
+        if time.perf_counter() - self.shown >= BEAT_S:
+            best = self.history[-1][1] - self.offset if self.history else np.inf
+            self.proving(best, -np.inf)
 
 
 def _gap(obj: float, bound: float) -> float:

@@ -242,7 +242,7 @@ def _enumerate(prog: Program, lp, best: Optional[np.ndarray], report: Reporter, 
 
     report.progress(None, "enumerating partitions for the proof")
     en = enumeration.search(prog, lp, best, t_en + ENUMERATION_SHARE * max(0.0, remaining()), cancel,
-                            on_better, on_bound)
+                            on_better, on_bound, node_limit=enumeration.NODE_LIMIT, beat=report.beat)
     stats["enumeration"] = {"status": en.status, "levels": en.levels, "nodes": en.nodes,
                             "s": time.perf_counter() - t_en}
     return en
@@ -269,7 +269,7 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
     # HEURISTIC incumbent for HiGHS: an LP dive (~0.5 s; on the synthetic instances it
     # halves the cost of the greedy's cover, and every restricted program below then
     # holds a cover).
-    dive = lp_dive(prog, lp, time.perf_counter() + min(DIVE_S, 0.5 * max(0.0, remaining())), cancel)
+    dive = lp_dive(prog, lp, time.perf_counter() + min(DIVE_S, 0.5 * max(0.0, remaining())), cancel, report.beat)
     if dive is not None and (best is None or prog.cost[dive].sum() < prog.cost[best].sum() - 1e-12):
         best = dive
         report.solution(float(prog.cost[best].sum()), -np.inf)

@@ -115,7 +115,9 @@ def test_bound_is_below_the_optimum_when_out_of_nodes():
             assert np.isclose(prog.cost[res.chosen].sum(), ref.objective, atol=1e-6)
 
 
-def test_cancel_stops_the_enumeration_at_once():
+def test_cancel_stops_the_enumeration_at_once(monkeypatch):
+    # nodes enough that the enumeration is still running at the cancel, however fast the machine
+    monkeypatch.setattr(enumeration, "NODE_LIMIT", 50_000_000)
     sa, sb, D = synthetic_instance(30, 300, seed=1)
     token = CancelToken()
     threading.Timer(0.8, token.set).start()  # after the LP, inside the enumeration

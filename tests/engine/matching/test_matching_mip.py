@@ -83,12 +83,13 @@ def test_resolve_after_rejection_is_optimal_and_avoids_the_pair():
 
 
 def _hard_program():
-    """A program HiGHS needs far more than 10 s to prove (30 + 30 patches, 100 random
-    candidates each: 10,000 columns), and the greedy's cover of it."""
+    """A program HiGHS needs far more than 10 s to prove in the segment formulation (40 + 40
+    patches, 150 random candidates each: 22,500 columns; not proven in 40 s, where 30 + 30
+    with 100 candidates was proven in 5.6 s), and the greedy's cover of it."""
     from engine.matching.incumbent import greedy_incumbent
 
-    sa, sb, D = synthetic_instance(30, 100, seed=3)
-    prog = build_program(sa, sb, 30, 30, D)
+    sa, sb, D = synthetic_instance(40, 150, seed=3)
+    prog = build_program(sa, sb, 40, 40, D)
     return prog, greedy_incumbent(prog, relax(prog))
 
 
