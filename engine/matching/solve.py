@@ -199,14 +199,15 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
 def _proof_threads(workers: int) -> int:
     """HiGHS calls for the proof at once: ``workers`` while the machine has a core to spare.
 
-    Two halves at once (mip.prove_halves) cost more work in all than one call (pants +
-    leggings 50 + 50: 21.5 against 17.1 CPU s; skirt + leggings 8.9 against 5.1) and win
-    only with a second core free (12.7 s of wall time against 20.0 s when quiet); with
-    the cores busy (load average 5-6 on 2 cores) they took 34.2 s against 25.2 s. The
-    1-minute load average counts this process's own thread, hence the half core of slack.
+    Two halves at once (mip.prove_halves) cost more work in all than one call and win only
+    with a second core free. bench_matching_large, back to back: at load average 1.2-1.3
+    (this process's own thread is one of it) pants + leggings 50 + 50 took 24.2 s against
+    29.9 s, skirt + leggings 15.9 s against 16.0 s; with the cores busy (load 5-6 on 2
+    cores) the pants proof alone took 34.2 s against 25.2 s. Hence two only below
+    ``cores - 0.5``.
     """
     cores = os.cpu_count() or 1
-    if workers < 2 or cores < 2 or os.getloadavg()[0] > cores - 1.5:
+    if workers < 2 or cores < 2 or os.getloadavg()[0] >= cores - 0.5:
         return 1
     return min(workers, 2)
 
