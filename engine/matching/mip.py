@@ -8,18 +8,26 @@ solve.py runs this only where the partition enumeration (enumeration.py, which p
 real designs in seconds) ran out of its share of the time; its bound and any cover it
 found carry over.
 
-Flow (every step exact; tolerances: HiGHS mip_rel_gap = 0, absolute gap 1e-6):
-1. restricted MIPs on the columns of smallest LP reduced cost (500, 1000, ...; solve.py),
+Flow (every step exact; tolerances: HiGHS mip_rel_gap = 0, absolute gap 1e-6). solve.py
+hands HiGHS the segment formulation (segment_form.py: a binary per segment, the pairs
+continuous), on which it proves the 50 + 50 patch programs that the pair formulation
+(one binary per pair) did not prove in 60 s:
+1. restricted MIPs on the columns of smallest LP reduced cost (500 or 10 a cover row, doubling;
+   solve.py),
    each starting from the incumbent: each optimum is an incumbent UB; if the restricted
    program holds every column with reduced cost <= UB - LB, its optimum is the global one;
-2. otherwise the columns with reduced cost > UB - LB are dropped and the rest is split
-   by the number of pairs k: LP(k) (the LP with sum x = k) is a bound for covers of k
-   pairs, so a k with LP(k) >= UB is pruned (LP(k) is convex in k: the scan stops at the
-   first such k each way from the LP's own count, on one LP model whose count row
-   changes), and within k a column is also dropped when its LP(k) reduced cost exceeds
-   UB - LP(k); each surviving k is solved with HiGHS, the cheapest LP(k) first: at the
-   incumbent's k starting from it, at any other k asked only for covers below UB
-   (objective_bound); a better cover lowers UB for the next ones.
+2. otherwise the columns with reduced cost > UB - LB are dropped and the rest is proved
+   in one HiGHS call starting from the incumbent, or, with a core to spare, in two at
+   once: the covers of at most the incumbent's pair count and those of more
+   (prove_halves).
+In the pair formulation (still here, for what asks for it: prove() without a form) step
+2 splits by the number of pairs k: LP(k) (the LP with sum x = k) is a bound for covers of
+k pairs, so a k with LP(k) >= UB is pruned (LP(k) is convex in k: the scan stops at the
+first such k each way from the LP's own count, on one LP model whose count row changes),
+and within k a column is also dropped when its LP(k) reduced cost exceeds UB - LP(k);
+each surviving k is solved with HiGHS, the cheapest LP(k) first: at the incumbent's k
+starting from it, at any other k asked only for covers below UB (objective_bound); a
+better cover lowers UB for the next ones.
 
 HiGHS runs through its own binding (highspy) in a thread of this process, the caller
 watching it (solve_mip): HiGHS's callbacks give its incumbents (kept if the designer
@@ -38,7 +46,7 @@ from __future__ import annotations
 import threading
 import time
 from dataclasses import dataclass
-from typing import Callable, List, Optional, Tuple
+from typing import Callable, List, Optional, Tuple, Union
 
 import numpy as np
 from scipy import sparse
@@ -46,6 +54,8 @@ from scipy import sparse
 # ortools (CP-SAT, program.py) ships its own libhighs.so.1 (HiGHS 1.12.0): a process holds
 # one library of that name, so highspy must be the same HiGHS release (pyproject pins it).
 import highspy
+
+from .segment_form import SegmentForm
 
 POLL_S = 0.05  # the caller's look at cancel, the clock and HiGHS's bounds
 PROGRESS_S = 1.0  # during a HiGHS call, its incumbent and bound are reported this often
@@ -57,6 +67,18 @@ FIRST_PROOF_SLICE_S = 4.0  # first time slice of a proof (see prove: what comes 
 SPLIT_MAX_COLUMNS = 30_000  # larger programs are proved whole (their count LPs are slow)
 SPLIT_LP_S = 2.0  # time limit of each LP of the split
 
+# HiGHS options for the segment formulation, measured on the 50 + 50 programs (one HiGHS
+# thread, CPU s): no strong branching before pseudocosts are trusted (the default's 8
+# trials per binary spend most of the work there: the restricted pants program of 3,579
+# columns 17.0 s -> 7.2 s, its proof from the optimum 71.6 s -> 39.2 s).
+SEGMENT_OPTIONS = {"mip_pscost_minreliable": 0}
+# ... and for a proof from a cover already near-optimal, none of the sub-MIP and
+# reduced-cost heuristics (pants proof 39.2 s -> 26.2 s, of which they took 42,823 of
+# 75,382 LP iterations); improvements still come from the branch and bound.
+PROOF_OPTIONS = {"mip_heuristic_run_rins": False, "mip_heuristic_run_rens": False,
+                 "mip_heuristic_run_root_reduced_cost": False, "mip_heuristic_run_feasibility_jump": False}
+
+Count = Union[None, int, Tuple[int, int]]  # the number of pairs: any, exactly k, or lo..hi
 ProgressHook = Callable[[float, float], None]  # (HiGHS's incumbent cost or inf, its lower bound)
 
 
@@ -96,26 +118,44 @@ class _Watch:
             self.primal = float(event.data_out.objective_function_value)
 
 
-def _model(cost: np.ndarray, rows: sparse.spmatrix, count: Optional[int]) -> highspy.Highs:
-    """min cost . x, rows x = 1 (and sum x = count), x binary, as a HiGHS model."""
-    q = len(cost)
-    A = sparse.csr_matrix(rows)
-    rhs = np.ones(A.shape[0])
-    if count is not None:
-        A = sparse.vstack([A, sparse.csr_matrix(np.ones((1, q)))], format="csr")
-        rhs = np.concatenate([rhs, [float(count)]])
-    A = sparse.csc_matrix(A)
-    A.sort_indices()
+def _model(cost: np.ndarray, rows: sparse.spmatrix, count: Count,
+           form: Optional[SegmentForm] = None) -> highspy.Highs:
+    """min cost . x, rows x = 1 (and the pair count), x binary, as a HiGHS model: one binary
+    per pair column, or with ``form`` the segment formulation (segment_form.py)."""
+    span = None if count is None else (count if isinstance(count, tuple) else (count, count))
+    if form is not None:
+        obj, A, lo, hi, integrality = form.arrays(cost, rows, span)
+    else:
+        q = len(cost)
+        A = sparse.csr_matrix(rows)
+        lo = hi = np.ones(A.shape[0])
+        if span is not None:
+            A = sparse.vstack([A, sparse.csr_matrix(np.ones((1, q)))], format="csr")
+            lo, hi = np.concatenate([lo, [float(span[0])]]), np.concatenate([hi, [float(span[1])]])
+        A = sparse.csc_matrix(A, dtype=np.float64)
+        A.sort_indices()
+        obj = np.asarray(cost, dtype=np.float64)
+        integrality = np.full(q, int(highspy.HighsVarType.kInteger), dtype=np.int32)
+    n = len(obj)
     h = highspy.Highs()
     h.silent()
-    h.passModel(q, A.shape[0], A.nnz, int(highspy.MatrixFormat.kColwise), int(highspy.ObjSense.kMinimize), 0.0,
-                np.asarray(cost, dtype=np.float64), np.zeros(q), np.ones(q), rhs, rhs,
-                A.indptr.astype(np.int32), A.indices.astype(np.int32), np.ones(A.nnz),
-                np.full(q, int(highspy.HighsVarType.kInteger), dtype=np.int32))
+    h.passModel(n, A.shape[0], A.nnz, int(highspy.MatrixFormat.kColwise), int(highspy.ObjSense.kMinimize), 0.0,
+                obj, np.zeros(n), np.ones(n), lo, hi, A.indptr.astype(np.int32), A.indices.astype(np.int32),
+                A.data.astype(np.float64), integrality)
     return h
 
 
-def _result(h: highspy.Highs, watch: _Watch, cost: np.ndarray, cutoff: Optional[float]) -> MipResult:
+def _chosen(x: Optional[np.ndarray], cost: np.ndarray, form: Optional[SegmentForm]) -> Optional[np.ndarray]:
+    """Pair column indices of the cover at HiGHS's point x (None: no point, or no cover)."""
+    if x is None:
+        return None
+    if form is not None:
+        return form.decode(x, cost)
+    return np.nonzero(x > 0.5)[0]
+
+
+def _result(h: highspy.Highs, watch: _Watch, cost: np.ndarray, cutoff: Optional[float],
+            form: Optional[SegmentForm] = None) -> MipResult:
     status = h.getModelStatus()
     info = h.getInfo()
     bound = float(info.mip_dual_bound) if np.isfinite(info.mip_dual_bound) else -np.inf
@@ -124,7 +164,7 @@ def _result(h: highspy.Highs, watch: _Watch, cost: np.ndarray, cutoff: Optional[
         x = np.asarray(h.getSolution().col_value, dtype=float)
     elif watch.x is not None:
         x = watch.x
-    chosen = None if x is None else np.nonzero(x > 0.5)[0]
+    chosen = _chosen(x, cost, form)
     obj = None if chosen is None else float(np.asarray(cost)[chosen].sum())
     if cutoff is not None and obj is not None and obj >= cutoff:
         # HiGHS's objective_bound keeps only covers below it; what it reports above it
@@ -142,10 +182,118 @@ def _result(h: highspy.Highs, watch: _Watch, cost: np.ndarray, cutoff: Optional[
     return MipResult("feasible", chosen, obj, min(bound, obj))
 
 
-def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count: Optional[int] = None,
+class _Run:
+    """One HiGHS solve in a thread of its own (HiGHS releases the GIL), watched by the
+    caller: see solve_mip."""
+
+    def __init__(self, cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count: Count,
+                 cutoff: Optional[float], start: Optional[np.ndarray], form: Optional[SegmentForm], proof: bool):
+        self.cost, self.cutoff, self.form = cost, cutoff, form
+        self.time_limit = max(0.05, float(time_limit))
+        q = len(cost)
+        h = self.h = _model(cost, rows, count, form)
+        h.setOptionValue("time_limit", self.time_limit)
+        h.setOptionValue("mip_rel_gap", 0.0)
+        h.setOptionValue("mip_abs_gap", ABS_TOL)
+        if cutoff is not None:
+            h.setOptionValue("objective_bound", float(cutoff))
+        for name, value in (SEGMENT_OPTIONS if form is not None else {}).items():
+            h.setOptionValue(name, value)
+        for name, value in (PROOF_OPTIONS if form is not None and proof else {}).items():
+            h.setOptionValue(name, value)
+        if start is not None and len(start):
+            if form is not None:
+                x0 = form.start(start)
+            else:
+                x0 = np.zeros(q)
+                x0[np.asarray(start)] = 1.0
+            h.setSolution(len(x0), np.arange(len(x0), dtype=np.int32), x0)
+        self.watch = _Watch()
+        h.cbMipInterrupt.subscribe(self.watch.interrupt)
+        h.cbMipImprovingSolution.subscribe(self.watch.improving)
+        self.failed: List[BaseException] = []
+        self.verdict: Optional[str] = None  # set when the caller stops HiGHS: "cancelled" or "unknown"
+        self.thread = threading.Thread(target=self._run, name="highs", daemon=True)
+        self.t0 = time.perf_counter()
+        self.thread.start()
+
+    def _run(self) -> None:
+        try:
+            self.h.run()
+        except BaseException as exc:  # re-raised in the caller's thread
+            self.failed.append(exc)
+
+    def alive(self) -> bool:
+        return self.thread.is_alive()
+
+    def overrun(self, now: float) -> bool:
+        return now > self.t0 + self.time_limit + OVERRUN_S
+
+    def stop(self, verdict: str) -> None:
+        """Ask HiGHS to stop at its next check; the result will say ``verdict``."""
+        self.verdict = verdict
+        self.watch.stop = True
+
+    def result(self) -> MipResult:
+        if self.failed:
+            raise RuntimeError(f"HiGHS failed on the matching program: {self.failed[0]!r}")
+        cost, cutoff, form = self.cost, self.cutoff, self.form
+        if self.alive():  # HiGHS has not reached its next check: its last cover stands
+            with self.watch.lock:
+                x = self.watch.x
+            chosen = _chosen(x, cost, form)
+            obj = None if chosen is None else float(np.asarray(cost)[chosen].sum())
+            if cutoff is not None and obj is not None and obj >= cutoff:
+                chosen = obj = None
+            if self.verdict == "cancelled":
+                return MipResult("cancelled", chosen, obj, -np.inf)
+            return MipResult("unknown" if chosen is None else "feasible", chosen, obj, -np.inf)
+        res = _result(self.h, self.watch, cost, cutoff, form)
+        if self.verdict == "cancelled":
+            return MipResult("cancelled", res.chosen, res.objective, -np.inf)
+        return res
+
+
+def _watch_runs(runs: List[_Run], cancel, on_progress: Optional[Callable[[List[_Run]], None]]) -> List[MipResult]:
+    """Wait for every run, from the caller's thread: on cancel each is asked to stop and
+    the wait ends within STOP_WAIT_S; a run past its time limit by OVERRUN_S is asked to
+    stop and waited for OVERRUN_WAIT_S; on_progress(runs) at once, then every PROGRESS_S."""
+    shown = -np.inf  # the first report at once: the gap since the caller's last one is unknown
+    while any(r.alive() and r.verdict is None for r in runs):
+        for r in runs:
+            if r.alive() and r.verdict is None:
+                r.thread.join(POLL_S / len(runs))
+        now = time.perf_counter()
+        if cancel is not None and cancel.is_set():
+            for r in runs:
+                r.stop("cancelled")
+            end = time.perf_counter() + STOP_WAIT_S
+            for r in runs:
+                r.thread.join(max(0.0, end - time.perf_counter()))
+            break
+        late = [r for r in runs if r.alive() and r.verdict is None and r.overrun(now)]
+        for r in late:
+            r.stop("unknown")
+        if late:
+            end = time.perf_counter() + OVERRUN_WAIT_S
+            for r in late:
+                r.thread.join(max(0.0, end - time.perf_counter()))
+        if on_progress is not None and now - shown >= PROGRESS_S and any(r.alive() for r in runs):
+            shown = now
+            on_progress(runs)
+    return [r.result() for r in runs]
+
+
+def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count: Count = None,
               cancel=None, cutoff: Optional[float] = None, start: Optional[np.ndarray] = None,
-              on_progress: Optional[ProgressHook] = None) -> MipResult:
-    """min cost . x, rows x = 1 (and sum x = count), x binary, with HiGHS (highspy).
+              on_progress: Optional[ProgressHook] = None, form: Optional[SegmentForm] = None,
+              proof: bool = False) -> MipResult:
+    """min cost . x, rows x = 1 (and sum x = count, or lo <= sum x <= hi), x binary, with
+    HiGHS (highspy).
+
+    form: the segment formulation of these columns (segment_form.py; HiGHS branches on
+    segments), else one binary per column. proof: the call is to prove ``start`` (see
+    SEGMENT_OPTIONS, PROOF_OPTIONS).
 
     cutoff: only covers with cost . x < cutoff (HiGHS's objective_bound: it prunes every
     node whose bound reaches it); "infeasible" then means no cover that cheap exists, and
@@ -159,68 +307,15 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
     limit by OVERRUN_S the same (waiting OVERRUN_WAIT_S), returning what HiGHS has found
     ("feasible" / "unknown").
     """
-    time_limit = max(0.05, float(time_limit))
     q = len(cost)
     if q == 0:
-        ok = rows.shape[0] == 0 and not count
+        lo, hi = (0, 0) if count is None else (count if isinstance(count, tuple) else (count, count))
+        ok = rows.shape[0] == 0 and lo <= 0 <= hi
         return MipResult("optimal" if ok else "infeasible", np.zeros(0, np.int64) if ok else None,
                          0.0 if ok else None, 0.0 if ok else np.inf)
-    h = _model(cost, rows, count)
-    h.setOptionValue("time_limit", time_limit)
-    h.setOptionValue("mip_rel_gap", 0.0)
-    h.setOptionValue("mip_abs_gap", ABS_TOL)
-    if cutoff is not None:
-        h.setOptionValue("objective_bound", float(cutoff))
-    if start is not None and len(start):
-        x0 = np.zeros(q)
-        x0[np.asarray(start)] = 1.0
-        h.setSolution(q, np.arange(q, dtype=np.int32), x0)
-    watch = _Watch()
-    h.cbMipInterrupt.subscribe(watch.interrupt)
-    h.cbMipImprovingSolution.subscribe(watch.improving)
-    failed: List[BaseException] = []
-
-    def run() -> None:
-        try:
-            h.run()
-        except BaseException as exc:  # re-raised in the caller's thread
-            failed.append(exc)
-
-    worker = threading.Thread(target=run, name="highs", daemon=True)
-    t0 = time.perf_counter()
-    worker.start()
-    shown = -np.inf  # the first report at once: the gap since the caller's last one is unknown
-    verdict = None  # set when the caller stops HiGHS: "cancelled" or "unknown"
-    while worker.is_alive():
-        worker.join(POLL_S)
-        now = time.perf_counter()
-        if cancel is not None and cancel.is_set():
-            verdict = "cancelled"
-        elif now > t0 + time_limit + OVERRUN_S:
-            verdict = "unknown"
-        if verdict is not None:
-            watch.stop = True
-            worker.join(STOP_WAIT_S if verdict == "cancelled" else OVERRUN_WAIT_S)
-            break
-        if on_progress is not None and now - shown >= PROGRESS_S and worker.is_alive():
-            shown = now
-            on_progress(watch.primal, watch.dual)
-    if failed:
-        raise RuntimeError(f"HiGHS failed on the matching program: {failed[0]!r}")
-    if worker.is_alive():  # HiGHS has not reached its next check: its last cover stands
-        with watch.lock:
-            x = watch.x
-        chosen = None if x is None else np.nonzero(x > 0.5)[0]
-        obj = None if chosen is None else float(np.asarray(cost)[chosen].sum())
-        if cutoff is not None and obj is not None and obj >= cutoff:
-            chosen = obj = None
-        if verdict == "cancelled":
-            return MipResult("cancelled", chosen, obj, -np.inf)
-        return MipResult("unknown" if chosen is None else "feasible", chosen, obj, -np.inf)
-    res = _result(h, watch, cost, cutoff)
-    if verdict == "cancelled":
-        return MipResult("cancelled", res.chosen, res.objective, -np.inf)
-    return res
+    run = _Run(cost, rows, time_limit, count, cutoff, start, form, proof)
+    hook = None if on_progress is None else (lambda runs: on_progress(run.watch.primal, run.watch.dual))
+    return _watch_runs([run], cancel, hook)[0]
 
 
 class CountLP:
@@ -318,21 +413,33 @@ class Part:
 def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: float,
           on_better: Callable[[np.ndarray, float], None], on_bound: Callable[[float], None], cancel=None,
           first_slice: float = FIRST_PROOF_SLICE_S,
-          on_progress: Optional[ProgressHook] = None) -> Tuple[str, np.ndarray, float]:
+          on_progress: Optional[ProgressHook] = None,
+          form: Optional[SegmentForm] = None, threads: int = 1) -> Tuple[str, np.ndarray, float]:
     """Prove ``best`` (columns into ``cost``) optimal or improve it, split by pair count.
 
     cost, rows: the columns left after reduced-cost fixing (they must hold every cover
     better than ``best``). on_progress(best cost, lower bound): at least every PROGRESS_S
     during the HiGHS calls (and after each LP of the split). Returns (status "optimal" /
-    "feasible" / "cancelled", best, lower bound).
+    "feasible" / "cancelled", best, lower bound). form: the segment formulation of the
+    columns, proved in one HiGHS call, or with threads >= 2 in two at once (prove_halves).
     """
+    if form is not None and threads >= 2:
+        return prove_halves(cost, rows, best, deadline, on_better, on_bound, cancel, on_progress, form)
     rows = sparse.csr_matrix(rows)
     ub = float(cost[best].sum())
     rc_tol = 1e-5 * (1 + rows.shape[0])  # LP tolerances on the reduced costs, as in solve.py
     q = len(cost)
     tell = on_progress or (lambda best_cost, bound: None)
     whole = [Part(None, -np.inf, np.full(q, -np.inf), -np.inf)]  # no split: every column, no count row
-    split = count_parts(cost, rows, ub, deadline, cancel, lambda: tell(ub, -np.inf)) if q <= SPLIT_MAX_COLUMNS else None
+    # The segment formulation is proved whole, in one HiGHS call: its branching already
+    # splits by segments, and each part of a split by pair count would redo the root's
+    # cuts (measured: pants + leggings 50 + 50 proven whole in 26 CPU s, where its pair
+    # counts 14 and 15 alone took ~50 s each in the pair formulation).
+    split = None
+    if form is None and q <= SPLIT_MAX_COLUMNS:
+        split = count_parts(cost, rows, ub, deadline, cancel, lambda: tell(ub, -np.inf))
+    elif form is not None:
+        first_slice = np.inf
     if cancel is not None and cancel.is_set():
         return "cancelled", best, -np.inf
     parts: List[Part] = whole if split is None else split  # None: out of time, prove without the split
@@ -369,7 +476,8 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
         def hook(primal: float, dual: float, part=part) -> None:
             tell(min(ub, primal), floor(part, dual))
 
-        res = solve_mip(cost[cols], rows[:, cols], min(left, slice_s), part.k, cancel, cut, start, hook)
+        res = solve_mip(cost[cols], rows[:, cols], min(left, slice_s), part.k, cancel, cut, start, hook,
+                        None if form is None else form.subset(cols), proof=True)
         if res.chosen is not None and res.objective < ub - 1e-12:
             best, ub = cols[res.chosen], res.objective
             on_better(best, ub)
@@ -392,3 +500,42 @@ def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: f
         parts.sort(key=lambda p: p.bound)
         on_bound(floor())
     return "optimal", best, ub
+
+
+def prove_halves(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: float,
+                 on_better: Callable[[np.ndarray, float], None], on_bound: Callable[[float], None], cancel,
+                 on_progress: Optional[ProgressHook], form: SegmentForm) -> Tuple[str, np.ndarray, float]:
+    """prove() in the segment formulation on two cores: the covers of at most len(best)
+    pairs (HiGHS starting from ``best``) and those of more (asked only for one below it,
+    objective_bound) in two HiGHS calls at once, each in its own thread.
+
+    The two halves cover every pair count, so the better of their answers is the optimum
+    once both are solved. Measured (one HiGHS each, CPU s, quiet machine): pants + leggings
+    50 + 50 whole 20.0 s; halves 12.7 s (<= 15 pairs, from the optimum) and 9.5 s (> 15),
+    so 12.7 s of wall time on two free cores; skirt + leggings 7.7 s whole, 4.9 and 4.3 s.
+    """
+    ub = float(cost[best].sum())
+    k = len(best)
+    runs = [_Run(cost, rows, deadline - time.perf_counter(), (0, k), None, best, form, True),
+            _Run(cost, rows, deadline - time.perf_counter(), (k + 1, len(cost)), ub - ABS_TOL, None, form, True)]
+    tell = on_progress or (lambda best_cost, bound: None)
+
+    def progress(runs: List[_Run]) -> None:
+        primal = min([ub] + [r.watch.primal for r in runs])
+        tell(primal, min(min(r.watch.dual, primal) for r in runs))
+
+    results = _watch_runs(runs, cancel, progress)
+    found = [r for r in results if r.chosen is not None and r.objective < ub - 1e-12]
+    if found:
+        win = min(found, key=lambda r: r.objective)
+        best, ub = win.chosen, float(win.objective)
+        on_better(best, ub)
+    if any(r.status == "cancelled" for r in results):
+        return "cancelled", best, -np.inf
+    if all(r.status in ("optimal", "infeasible") for r in results):
+        on_bound(ub)
+        return "optimal", best, ub
+    # each half's bound: its own (an unsolved half's), else its optimum or the cutoff
+    bound = min([ub] + [r.bound for r in results])
+    on_bound(bound)
+    return "feasible", best, bound

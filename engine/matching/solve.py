@@ -17,12 +17,13 @@ Phases (see program.py and mip.py for why each is exact):
    last level's bound stands, an LP dive gives an incumbent if it has none better
    (HEURISTIC), and HiGHS goes on: MIPs on the 500, 1000, ... columns of smallest reduced
    cost (their optimum proves global optimality when every column that could improve is
-   inside); then reduced-cost fixing against the incumbent and the proof with HiGHS,
-   split by the number of pairs (mip.py).
+   inside); then reduced-cost fixing against the incumbent and the proof with HiGHS
+   (mip.py), both on the segment formulation (segment_form.py).
 """
 
 from __future__ import annotations
 
+import os
 import time
 from typing import Iterable, Optional, Sequence
 
@@ -39,6 +40,7 @@ from .infeasible import explain_infeasible
 from .mip import SPLIT_MAX_COLUMNS, prove, solve_mip
 from .program import Program, Reporter, build_program, relax, solve_cover
 from .result import MatchingResult
+from .segment_form import segment_form
 
 RC_TOL = 1e-5  # slack on reduced-cost fixing for LP tolerances and cost rounding
 RESTRICTION_START = 500  # columns in the first restricted HiGHS MIP
@@ -98,7 +100,8 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
 
     D: (na, nb) segment distances (inf = never pair); decisions: {(a, b): status} or
     Matches; hint: the previous matches (Match or (a, b)), used where still allowed;
-    time_limit: seconds for the whole call; reduce: LP reduced-cost fixing (exact).
+    time_limit: seconds for the whole call; reduce: LP reduced-cost fixing (exact);
+    workers: threads (CP-SAT's when not reducing; 2 or more: HiGHS's proof in two halves at once).
     nearest: HEURISTIC, off by default: keep only each segment's ``nearest`` closest
     partners (either side), plus decided and hinted pairs. The result is then never
     reported "optimal" (at best "feasible"), since pairs were left out unproven.
@@ -190,7 +193,23 @@ def solve_matching(segments_a: Sequence[Segment], segments_b: Sequence[Segment],
             stats["kept_columns"] = int(len(chosen))
             return finish("optimal", chosen, lp.bound + prog.fixed_cost)
 
-    return _highs_search(prog, lp, hinted, report, stats, remaining, finish, stopped, infeasible, cancel)
+    return _highs_search(prog, lp, hinted, report, stats, remaining, finish, stopped, infeasible, cancel, workers)
+
+
+def _proof_threads(workers: int) -> int:
+    """HiGHS calls for the proof at once: ``workers`` while the machine has a core to spare.
+
+    Two halves at once (mip.prove_halves) cost more work in all than one call and win only
+    with a second core free. bench_matching_large, back to back: at load average 1.2-1.3
+    (this process's own thread is one of it) pants + leggings 50 + 50 took 24.2 s against
+    29.9 s, skirt + leggings 15.9 s against 16.0 s; with the cores busy (load 5-6 on 2
+    cores) the pants proof alone took 34.2 s against 25.2 s. Hence two only below
+    ``cores - 0.5``.
+    """
+    cores = os.cpu_count() or 1
+    if workers < 2 or cores < 2 or os.getloadavg()[0] >= cores - 0.5:
+        return 1
+    return min(workers, 2)
 
 
 def _first_incumbent(prog: Program, lp, hinted: np.ndarray) -> Optional[np.ndarray]:
@@ -224,14 +243,14 @@ def _enumerate(prog: Program, lp, best: Optional[np.ndarray], report: Reporter, 
 
     report.progress(None, "enumerating partitions for the proof")
     en = enumeration.search(prog, lp, best, t_en + ENUMERATION_SHARE * max(0.0, remaining()), cancel,
-                            on_better, on_bound)
+                            on_better, on_bound, node_limit=enumeration.NODE_LIMIT, beat=report.beat)
     stats["enumeration"] = {"status": en.status, "levels": en.levels, "nodes": en.nodes,
                             "s": time.perf_counter() - t_en}
     return en
 
 
 def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats: dict, remaining, finish, stopped,
-                  infeasible, cancel) -> MatchingResult:
+                  infeasible, cancel, workers: int = 2) -> MatchingResult:
     """Phases 3-4: the partition enumeration (enumeration.py); where it does not finish,
     HiGHS (see mip.py): restricted MIPs for the incumbent, then fixing and the proof split
     by pair count. Every "optimal" is a proof (to 1e-6)."""
@@ -251,10 +270,11 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
     # HEURISTIC incumbent for HiGHS: an LP dive (~0.5 s; on the synthetic instances it
     # halves the cost of the greedy's cover, and every restricted program below then
     # holds a cover).
-    dive = lp_dive(prog, lp, time.perf_counter() + min(DIVE_S, 0.5 * max(0.0, remaining())), cancel)
+    dive = lp_dive(prog, lp, time.perf_counter() + min(DIVE_S, 0.5 * max(0.0, remaining())), cancel, report.beat)
     if dive is not None and (best is None or prog.cost[dive].sum() < prog.cost[best].sum() - 1e-12):
         best = dive
         report.solution(float(prog.cost[best].sum()), -np.inf)
+    form = segment_form(prog.pair_a, prog.pair_b, len(prog.free_a))  # HiGHS branches on segments
     order = np.argsort(lp.reduced, kind="stable")
     support = np.nonzero((lp.x > 1e-9) | hinted)[0]
     size = min(q, max(RESTRICTION_START, 10 * r))
@@ -276,7 +296,7 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
             report.proving(min(primal, np.inf if best is None else float(prog.cost[best].sum())), -np.inf)
 
         res = solve_mip(prog.cost[sub], prog.rows[:, sub], min(remaining(), slice_s), None, cancel,
-                        start=start, on_progress=shown)
+                        start=start, on_progress=shown, form=form.subset(sub))
         improved = res.chosen is not None and (best is None or res.objective < prog.cost[best].sum() - 1e-12)
         if improved:  # (also when cancelled: HiGHS's best cover so far)
             best = sub[res.chosen]
@@ -327,7 +347,8 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
             report.floor = max(report.floor, b + prog.fixed_cost)
 
     status, chosen, bound = prove(prog.cost[keep], prog.rows[:, keep], pos, report.t0 + report.time_limit,
-                                  on_better, on_bound, cancel, on_progress=report.proving)
+                                  on_better, on_bound, cancel, on_progress=report.proving, form=form.subset(keep),
+                                  threads=_proof_threads(workers))
     best = keep[chosen]
     stats["proof_s"] = time.perf_counter() - report.t0
     ub = float(prog.cost[best].sum())

@@ -10,6 +10,7 @@ import pytest
 from engine.matching import solve_matching
 from engine.matching.mip import count_lp, count_parts, prove, solve_mip
 from engine.matching.program import build_program, relax
+from engine.matching.segment_form import segment_form
 from engine.matching.synthetic import synthetic_instance
 from engine.model import REJECTED
 from engine.progress import CancelToken
@@ -82,12 +83,13 @@ def test_resolve_after_rejection_is_optimal_and_avoids_the_pair():
 
 
 def _hard_program():
-    """A program HiGHS needs far more than 10 s to prove (30 + 30 patches, 100 random
-    candidates each: 10,000 columns), and the greedy's cover of it."""
+    """A program HiGHS needs far more than 10 s to prove in the segment formulation (40 + 40
+    patches, 150 random candidates each: 22,500 columns; not proven in 40 s, where 30 + 30
+    with 100 candidates was proven in 5.6 s), and the greedy's cover of it."""
     from engine.matching.incumbent import greedy_incumbent
 
-    sa, sb, D = synthetic_instance(30, 100, seed=3)
-    prog = build_program(sa, sb, 30, 30, D)
+    sa, sb, D = synthetic_instance(40, 150, seed=3)
+    prog = build_program(sa, sb, 40, 40, D)
     return prog, greedy_incumbent(prog, relax(prog))
 
 
@@ -97,7 +99,8 @@ def test_solve_mip_cancel_returns_at_once_and_highs_stops():
     limit = 60.0
     threading.Timer(3.0, token.set).start()
     t0 = time.perf_counter()
-    res = solve_mip(prog.cost, prog.rows, limit, cancel=token)
+    res = solve_mip(prog.cost, prog.rows, limit, cancel=token,  # the segment formulation, as solve.py
+                    form=segment_form(prog.pair_a, prog.pair_b, len(prog.free_a)))
     took = time.perf_counter() - t0
     assert res.status == "cancelled"  # stopped by the cancel, not solved nor timed out
     assert took < 3.0 + 2.0, took  # within 2 s of the cancel
@@ -108,14 +111,18 @@ def test_solve_mip_cancel_returns_at_once_and_highs_stops():
     assert not any(t.name == "highs" for t in threading.enumerate())
 
 
-def test_a_long_proof_reports_progress_every_two_seconds_and_cancels():
+@pytest.mark.parametrize("threads", [1, 2])  # one HiGHS call, or two halves at once (prove_halves)
+def test_a_long_proof_reports_progress_every_two_seconds_and_cancels(threads):
     prog, best = _hard_program()
     token = CancelToken()
     heard = []
     t0 = time.perf_counter()
     threading.Timer(7.0, token.set).start()
+    # the production path: the segment formulation (solve.py)
+    form = segment_form(prog.pair_a, prog.pair_b, len(prog.free_a))
     status, chosen, bound = prove(prog.cost, prog.rows, best, t0 + 60.0, lambda c, o: None, lambda b: None,
-                                  token, on_progress=lambda obj, b: heard.append((time.perf_counter(), obj, b)))
+                                  token, on_progress=lambda obj, b: heard.append((time.perf_counter(), obj, b)),
+                                  form=form, threads=threads)
     took = time.perf_counter() - t0
     assert status == "cancelled" and took < 7.0 + 2.0, (status, took)
     times = [t0] + [t for t, _, _ in heard]
