@@ -23,7 +23,7 @@ from . import history, messages, session, undo
 from .error_dialog import show_error
 from .garment_io import load_garment_with_warnings
 from .open_dialog import ask_garment_file
-from .recent import DESIGNS, add_recent, last_folder, recent_files, remember_folder
+from .recent import DESIGNS, add_recent, last_folder, recent_files, remember_folder, remember_reading
 
 
 class FileCommands:
@@ -74,6 +74,7 @@ class FileCommands:
         for side, g in loaded.items():
             w.garments[side] = g
             add_recent(w.qsettings, g.source or g.name)
+            remember_reading(w.qsettings, g.source or g.name, g.units, g.up)
             w.log.log(f"garment {side}: {g.name}, {len(g.vertices)} vertices, {g.n_faces} faces, "
                       f"read in {g.units}{f', turned from {g.up} up' if g.up != 'y' else ''} "
                       f"(area {w.display_units.area_text(g.area())})")

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
-from typing import List
+from typing import List, Optional, Tuple
 
 from PySide6.QtCore import QSettings
 
@@ -24,6 +25,24 @@ def add_recent(settings: QSettings, path: str, key: str = "recent/garments") -> 
     items = items[:MAX_RECENT]
     settings.setValue(key, items)
     return items
+
+
+def _reading_key(path: str) -> str:
+    # a digest, not the path: QSettings reads the slashes of a path key as groups
+    return "readings/" + hashlib.sha1(str(Path(path).resolve()).encode("utf-8")).hexdigest()
+
+
+def remember_reading(settings: QSettings, path: str, units: str, up: str) -> None:
+    """How garment ``path`` was read (its units, the axis that was up in the file), so
+    that opening it again from the recent files reads it the same way, the designer's
+    overrides included, instead of guessing again."""
+    settings.setValue(_reading_key(path), f"{units} {up}")
+
+
+def reading(settings: QSettings, path: str) -> Tuple[Optional[str], Optional[str]]:
+    """(units, up) ``path`` was last read with, or (None, None)."""
+    value = str(settings.value(_reading_key(path), "") or "").split()
+    return (value[0], value[1]) if len(value) == 2 else (None, None)
 
 
 DESIGNS = "recent/designs"  # saved designs, for File > Open recent design

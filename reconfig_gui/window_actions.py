@@ -15,7 +15,7 @@ from PySide6.QtWidgets import QMenu
 from . import layout, scene, steps
 from . import units as units_module
 from .help_menu import HelpMenu
-from .recent import DESIGNS, recent_files
+from .recent import DESIGNS, reading, recent_files
 
 SIDES = ("A", "B")
 
@@ -200,7 +200,14 @@ def fill_recent(w, side: str) -> None:
     if not files:
         menu.addAction("(none)").setEnabled(False)
     for path in files:
-        menu.addAction(Path(path).name, lambda p=path, s=side: w.open_garments({s: p}, w.units)).setToolTip(path)
+        menu.addAction(Path(path).name, lambda p=path, s=side: open_recent(w, s, p)).setToolTip(path)
+
+
+def open_recent(w, side: str, path: str) -> None:
+    """Open a recent garment read as it was last time (its units and up axis, the
+    designer's choices included); a file never read here is read as a new one."""
+    units, up = reading(w.qsettings, path)
+    w.open_garments({side: path}, units or w.units, up or "auto")
 
 
 def show_view_menu(w, side: str, global_pos: QPoint) -> None:

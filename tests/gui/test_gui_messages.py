@@ -149,6 +149,28 @@ def test_a_z_up_garment_opens_turned_unless_the_designer_says_y(window, qtbot, t
     assert w.garments["A"].up == "y" and not np.allclose(w.garments["A"].vertices, v)
 
 
+def test_a_recent_garment_opens_as_it_was_read_last_time(window, qtbot, tmp_path):
+    """The designer's override (this Z-up looking file is y up, in cm) is what the recent
+    files menu opens it with again, not a new guess."""
+    import numpy as np
+
+    from meshes import tube, write_obj
+    from reconfig_gui.window_actions import open_recent
+
+    w = window
+    v, f = tube(0.16, 0.30, 0.55, 12, 32, y0=0.45)
+    path = write_obj(tmp_path / "skirt_zup.obj", v[:, [0, 2, 1]] * [100, -100, 100], f)  # Z-up, in cm
+    with qtbot.waitSignal(w.runner.finished, timeout=60000):
+        w.open_garments({"A": str(path)}, "cm", up="y")
+    first = w.garments["A"].vertices.copy()
+    assert w.garments["A"].up == "y"
+    w.garments["A"] = None
+    with qtbot.waitSignal(w.runner.finished, timeout=60000):
+        open_recent(w, "A", str(path))
+    g = w.garments["A"]
+    assert (g.up, g.units) == ("y", "cm") and np.array_equal(g.vertices, first)
+
+
 def test_the_open_dialog_asks_units_and_up_axis(qapp, tmp_path):
     from PySide6.QtCore import QTimer
     from PySide6.QtWidgets import QComboBox, QFileDialog, QLineEdit
