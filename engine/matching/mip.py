@@ -20,15 +20,6 @@ continuous), on which it proves the 50 + 50 patch programs that the pair formula
    in one HiGHS call starting from the incumbent, or, with a core to spare, in two at
    once: the covers of at most the incumbent's pair count and those of more
    (prove_halves).
-In the pair formulation (still here, for what asks for it: prove() without a form) step
-2 splits by the number of pairs k: LP(k) (the LP with sum x = k) is a bound for covers of
-k pairs, so a k with LP(k) >= UB is pruned (LP(k) is convex in k: the scan stops at the
-first such k each way from the LP's own count, on one LP model whose count row changes),
-and within k a column is also dropped when its LP(k) reduced cost exceeds UB - LP(k);
-each surviving k is solved with HiGHS, the cheapest LP(k) first: at the incumbent's k
-starting from it, at any other k asked only for covers below UB (objective_bound); a
-better cover lowers UB for the next ones.
-
 HiGHS runs through its own binding (highspy) in a thread of this process, the caller
 watching it (solve_mip): HiGHS's callbacks give its incumbents (kept if the designer
 cancels) and its bound, reported at least every PROGRESS_S ("proving: best ..., bound
@@ -63,9 +54,10 @@ STOP_WAIT_S = 1.0  # after a cancel, the caller waits this long for HiGHS to sto
 OVERRUN_S = 0.5  # past its time limit by this much, HiGHS is asked to stop ...
 OVERRUN_WAIT_S = 0.2  # ... and waited for this long (pants + leggings at 200 s ended 2 s late with 1 + 1 s)
 ABS_TOL = 1e-6  # HiGHS's absolute MIP gap: "optimal" means within this of the optimum
-FIRST_PROOF_SLICE_S = 4.0  # first time slice of a proof (see prove: what comes after it)
-SPLIT_MAX_COLUMNS = 30_000  # larger programs are proved whole (their count LPs are slow)
-SPLIT_LP_S = 2.0  # time limit of each LP of the split
+# solve.py's restricted programs get longer slices when a cover leaves more columns than
+# this to prove (the bound of the pair formulation's split by pair count, kept as it was
+# measured with)
+SPLIT_MAX_COLUMNS = 30_000
 
 # HiGHS options for the segment formulation, measured on the 50 + 50 programs (one HiGHS
 # thread, CPU s): no strong branching before pseudocosts are trusted (the default's 8
@@ -318,188 +310,45 @@ def solve_mip(cost: np.ndarray, rows: sparse.spmatrix, time_limit: float, count:
     return _watch_runs([run], cancel, hook)[0]
 
 
-class CountLP:
-    """LP(k), the cover LP with sum x = k, for successive k on one HiGHS model.
-
-    Only the count row's bounds change between k, so the dual simplex starts from the
-    last basis: on pants + leggings at 50 + 50 patches (24,880 columns) each LP(k) after
-    the first takes a fraction of the cold solve's 0.6-1.3 s (loaded machine).
-    """
-
-    def __init__(self, cost: np.ndarray, rows: sparse.spmatrix):
-        q = len(cost)
-        A = sparse.csc_matrix(sparse.vstack([sparse.csr_matrix(rows), sparse.csr_matrix(np.ones((1, q)))]))
-        A.sort_indices()
-        self.cost = np.asarray(cost, dtype=np.float64)
-        self.count_row = A.shape[0] - 1
-        rhs_lo = np.concatenate([np.ones(rows.shape[0]), [-np.inf]])
-        rhs_hi = np.concatenate([np.ones(rows.shape[0]), [np.inf]])
-        self.h = highspy.Highs()
-        self.h.silent()
-        self.h.passModel(q, A.shape[0], A.nnz, int(highspy.MatrixFormat.kColwise), int(highspy.ObjSense.kMinimize),
-                         0.0, self.cost, np.zeros(q), np.full(q, np.inf), rhs_lo, rhs_hi,
-                         A.indptr.astype(np.int32), A.indices.astype(np.int32), np.ones(A.nnz),
-                         np.zeros(q, dtype=np.int32))  # continuous
-        self.h.setOptionValue("solver", "simplex")
-
-    def solve(self, k: Optional[float], time_limit: float = np.inf) -> Tuple[float, Optional[np.ndarray], float]:
-        """(LP(k), (q,) reduced costs, sum x of its optimum); k None: no count row.
-        (inf, None, nan) if infeasible, (nan, None, nan) when out of time."""
-        lo, hi = (-np.inf, np.inf) if k is None else (float(k), float(k))
-        self.h.changeRowBounds(self.count_row, lo, hi)
-        # HiGHS's clock runs on over the model's solves: the limit is on its total
-        self.h.setOptionValue("time_limit", self.h.getRunTime() + max(0.05, float(time_limit)))
-        self.h.run()
-        status = self.h.getModelStatus()
-        M = highspy.HighsModelStatus
-        if status == M.kOptimal:
-            sol = self.h.getSolution()
-            x = np.asarray(sol.col_value)
-            return float(self.cost @ x), np.asarray(sol.col_dual, dtype=float), float(x.sum())
-        if status in (M.kInfeasible, M.kUnboundedOrInfeasible):
-            return np.inf, None, np.nan
-        return np.nan, None, np.nan
-
-
-def count_lp(cost: np.ndarray, rows: sparse.spmatrix, k: int,
-             time_limit: float = np.inf) -> Tuple[float, Optional[np.ndarray]]:
-    """LP(k) alone: (optimum, reduced costs); (inf, None) if infeasible; (nan, None) when
-    out of time."""
-    v, rc, _ = CountLP(cost, rows).solve(k, time_limit)
-    return v, rc
-
-
-def count_parts(cost: np.ndarray, rows: sparse.spmatrix, ub: float, deadline: float, cancel=None,
-                tick: Callable[[], None] = lambda: None) -> Optional[List["Part"]]:
-    """The pair counts k with LP(k) < ub, as Parts; None when out of time or cancelled.
-
-    LP(k) is convex in k (the optimal value of an LP as a function of one right-hand
-    side), lowest next to the count of the plain LP's optimum, so the scan goes up and
-    down from there and stops each way at the first k with LP(k) >= ub or no cover:
-    every k beyond has LP(k) >= ub too. Exact, and on pants + leggings at 50 + 50 it
-    solves 8 LPs where the whole count range (12..50) took 39.
-    """
-    lps = CountLP(cost, rows)
-    _, _, centre = lps.solve(None, deadline - time.perf_counter())
-    if not np.isfinite(centre):
-        return None
-    parts: List[Part] = []
-    up = int(np.ceil(centre - 1e-6))
-    for k, step in ((up, 1), (up - 1, -1)):
-        while k >= 0:
-            if cancel is not None and cancel.is_set():
-                return None
-            v, rc, _ = lps.solve(k, min(SPLIT_LP_S, deadline - time.perf_counter()))
-            tick()
-            if np.isnan(v):
-                return None
-            if not v < ub - ABS_TOL:
-                break
-            parts.append(Part(k, v, rc, v))
-            k += step
-    return parts
-
-
-@dataclass
-class Part:
-    """The covers with ``k`` pairs: their LP bound and the columns that can still improve."""
-
-    k: Optional[int]  # None: the whole program, not split
-    lp: float
-    reduced: np.ndarray  # LP(k) reduced costs over the kept columns
-    bound: float  # best known lower bound for covers of k pairs
-
-
 def prove(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: float,
           on_better: Callable[[np.ndarray, float], None], on_bound: Callable[[float], None], cancel=None,
-          first_slice: float = FIRST_PROOF_SLICE_S,
-          on_progress: Optional[ProgressHook] = None,
-          form: Optional[SegmentForm] = None, threads: int = 1) -> Tuple[str, np.ndarray, float]:
-    """Prove ``best`` (columns into ``cost``) optimal or improve it, split by pair count.
+          on_progress: Optional[ProgressHook] = None, *, form: SegmentForm, threads: int = 1
+          ) -> Tuple[str, np.ndarray, float]:
+    """Prove ``best`` (columns into ``cost``) optimal or improve it, in the segment
+    formulation ``form`` of the columns: one HiGHS call starting from ``best``, or with
+    threads >= 2 two at once (prove_halves).
 
     cost, rows: the columns left after reduced-cost fixing (they must hold every cover
-    better than ``best``). on_progress(best cost, lower bound): at least every PROGRESS_S
-    during the HiGHS calls (and after each LP of the split). Returns (status "optimal" /
-    "feasible" / "cancelled", best, lower bound). form: the segment formulation of the
-    columns, proved in one HiGHS call, or with threads >= 2 in two at once (prove_halves).
+    better than ``best``). on_progress(best cost, lower bound): at least every PROGRESS_S.
+    Returns (status "optimal" / "feasible" / "cancelled", best, lower bound).
+
+    One call, not split by pair count as the pair formulation was: the segment
+    formulation's branching already splits by segments, and each part of a split would
+    redo the root's cuts (pants + leggings 50 + 50 proven whole in 26 CPU s, where its
+    pair counts 14 and 15 alone took ~50 s each in the pair formulation).
     """
-    if form is not None and threads >= 2:
+    if threads >= 2:
         return prove_halves(cost, rows, best, deadline, on_better, on_bound, cancel, on_progress, form)
-    rows = sparse.csr_matrix(rows)
     ub = float(cost[best].sum())
-    rc_tol = 1e-5 * (1 + rows.shape[0])  # LP tolerances on the reduced costs, as in solve.py
-    q = len(cost)
     tell = on_progress or (lambda best_cost, bound: None)
-    whole = [Part(None, -np.inf, np.full(q, -np.inf), -np.inf)]  # no split: every column, no count row
-    # The segment formulation is proved whole, in one HiGHS call: its branching already
-    # splits by segments, and each part of a split by pair count would redo the root's
-    # cuts (measured: pants + leggings 50 + 50 proven whole in 26 CPU s, where its pair
-    # counts 14 and 15 alone took ~50 s each in the pair formulation).
-    split = None
-    if form is None and q <= SPLIT_MAX_COLUMNS:
-        split = count_parts(cost, rows, ub, deadline, cancel, lambda: tell(ub, -np.inf))
-    elif form is not None:
-        first_slice = np.inf
     if cancel is not None and cancel.is_set():
         return "cancelled", best, -np.inf
-    parts: List[Part] = whole if split is None else split  # None: out of time, prove without the split
-    parts.sort(key=lambda p: p.lp)
 
-    def floor(running: Optional[Part] = None, dual: float = -np.inf) -> float:
-        """The global bound: every part's, the running one's raised by HiGHS's bound."""
-        return min([max(p.bound, min(dual, ub)) if p is running else p.bound for p in parts] + [ub])
+    def hook(primal: float, dual: float) -> None:
+        tell(min(ub, primal), min(dual, ub))
 
-    on_bound(floor())
-    slice_s = first_slice
-    while parts:
-        if cancel is not None and cancel.is_set():
-            return "cancelled", best, floor()
-        left = deadline - time.perf_counter()
-        if left <= 0.05:
-            return "feasible", best, floor()
-        part = parts[0]
-        if part.bound >= ub - ABS_TOL:
-            parts.pop(0)
-            continue
-        cols = np.nonzero(part.reduced <= ub - part.lp + rc_tol)[0]
-        # At the incumbent's pair count HiGHS starts from it; at any other count it is
-        # asked only for a cover below it (objective_bound, which prunes every node whose
-        # LP bound reaches UB): a count other than the incumbent's rarely holds a better
-        # cover, and that proves it fastest.
-        start = cut = None
-        if part.k is None or part.k == len(best):
-            cols = np.union1d(cols, best)
-            start = np.searchsorted(cols, best)
-        else:
-            cut = ub - ABS_TOL
-
-        def hook(primal: float, dual: float, part=part) -> None:
-            tell(min(ub, primal), floor(part, dual))
-
-        res = solve_mip(cost[cols], rows[:, cols], min(left, slice_s), part.k, cancel, cut, start, hook,
-                        None if form is None else form.subset(cols), proof=True)
-        if res.chosen is not None and res.objective < ub - 1e-12:
-            best, ub = cols[res.chosen], res.objective
-            on_better(best, ub)
-        if res.status == "cancelled":
-            return "cancelled", best, floor()
-        if res.status in ("optimal", "infeasible"):
-            parts.pop(0)
-        else:
-            part.bound = max(part.bound, min(res.bound, ub))
-            # Out of time on this part: it gets the rest of the time in one call. Restarting
-            # it with doubled slices threw away HiGHS's search tree each time: on pants +
-            # leggings at 50 + 50 patches the doubled slices never proved the optimum in
-            # 300 s and at the default 60 s kept a cover 3% above it (24% with another job
-            # on the machine), where one call per part comes within 0.001% in 60 s and
-            # proves it in 142 s (bench/bench_matching_large.py). The parts are taken most
-            # promising (lowest bound) first, so the time goes where a better cover is
-            # likeliest.
-            slice_s = np.inf
-        parts = [p for p in parts if p.bound < ub - ABS_TOL]
-        parts.sort(key=lambda p: p.bound)
-        on_bound(floor())
-    return "optimal", best, ub
+    res = solve_mip(cost, rows, max(0.0, deadline - time.perf_counter()), None, cancel, None, best, hook, form,
+                    proof=True)
+    if res.chosen is not None and res.objective < ub - 1e-12:
+        best, ub = res.chosen, res.objective
+        on_better(best, ub)
+    if res.status == "cancelled":
+        return "cancelled", best, -np.inf
+    if res.status in ("optimal", "infeasible"):
+        return "optimal", best, ub
+    bound = min(res.bound, ub)
+    on_bound(bound)
+    return "feasible", best, bound
 
 
 def prove_halves(cost: np.ndarray, rows: sparse.spmatrix, best: np.ndarray, deadline: float,

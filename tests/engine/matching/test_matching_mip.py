@@ -1,5 +1,5 @@
-"""The HiGHS path of the matching program (mip.py): restricted MIPs, the proof split by
-pair count, cancel; cross-checked against CP-SAT and the paper's formulation."""
+"""The HiGHS path of the matching program (mip.py): restricted MIPs, the proof, cancel;
+cross-checked against CP-SAT and the paper's formulation."""
 
 import threading
 import time
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from engine.matching import solve_matching
-from engine.matching.mip import count_lp, count_parts, prove, solve_mip
+from engine.matching.mip import prove, solve_mip
 from engine.matching.program import build_program, relax
 from engine.matching.segment_form import segment_form
 from engine.matching.synthetic import synthetic_instance
@@ -16,7 +16,7 @@ from engine.model import REJECTED
 from engine.progress import CancelToken
 
 from matching_oracles import solve_paper_formulation
-from test_matching_program import GROUPS_A, GROUPS_B, brute_force, covered_once, segs
+from test_matching_program import GROUPS_A, GROUPS_B, covered_once, segs
 
 
 @pytest.mark.parametrize("seed", range(3))
@@ -28,33 +28,6 @@ def test_solve_matching_agrees_with_the_paper_formulation(seed):
     assert np.isclose(res_h.ip.objective, obj, atol=1e-5)
     assert covered_once(res_h.matches, sa, sb, 10)
     assert res_h.ip.gap == 0.0
-
-
-def test_count_split_bounds_and_proof():
-    rng = np.random.default_rng(3)
-    sa, sb = segs(GROUPS_A, "A"), segs(GROUPS_B, "B")
-    D = rng.uniform(0.1, 1.0, (len(sa), len(sb)))
-    prog = build_program(sa, sb, 5, 5, D)
-    lp = relax(prog)
-    vals = {k: count_lp(prog.cost, prog.rows, k)[0] for k in range(0, 7)}
-    feasible = [k for k, v in vals.items() if np.isfinite(v)]
-    assert 2 <= min(feasible) <= max(feasible) <= 5  # A needs >= 2 segments (largest has 3 patches), at most 5
-    # min over k of LP(k) is the LP optimum (the LP's own count lies between two integers)
-    assert min(vals[k] for k in feasible) >= lp.bound - 1e-9
-    # the convex scan finds exactly the counts with LP(k) below the cutoff, with their LP(k)
-    for ub in (np.inf, sorted(vals[k] for k in feasible)[1] + 1e-3):
-        parts = count_parts(prog.cost, prog.rows, ub, time.perf_counter() + 20)
-        assert sorted(p.k for p in parts) == [k for k in feasible if vals[k] < ub - 1e-6]
-        assert all(np.isclose(p.lp, vals[p.k]) for p in parts)
-    # prove from the worst possible start (single patches in order) reaches the brute-force optimum
-    col = {(int(a), int(b)): k for k, (a, b) in enumerate(zip(prog.pair_a, prog.pair_b))}
-    start = np.array([col[(i, i)] for i in range(5)])
-    found = []
-    status, best, bound = prove(prog.cost, prog.rows, start, time.perf_counter() + 20,
-                                lambda c, o: found.append(o), lambda b: None)
-    opt, _ = brute_force(GROUPS_A, GROUPS_B, 5, D)
-    assert status == "optimal" and np.isclose(prog.cost[best].sum(), opt) and np.isclose(bound, opt)
-    assert found == sorted(found, reverse=True)
 
 
 def test_solve_mip_with_pair_count():
