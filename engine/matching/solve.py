@@ -252,8 +252,8 @@ def _enumerate(prog: Program, lp, best: Optional[np.ndarray], report: Reporter, 
 def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats: dict, remaining, finish, stopped,
                   infeasible, cancel, workers: int = 2) -> MatchingResult:
     """Phases 3-4: the partition enumeration (enumeration.py); where it does not finish,
-    HiGHS (see mip.py): restricted MIPs for the incumbent, then fixing and the proof split
-    by pair count. Every "optimal" is a proof (to 1e-6)."""
+    HiGHS (see mip.py): restricted MIPs for the incumbent, then fixing and the proof in
+    the segment formulation. Every "optimal" is a proof (to 1e-6)."""
     q, r = prog.n_columns, prog.rows.shape[0]
     best = _first_incumbent(prog, lp, hinted)
     if best is not None:
