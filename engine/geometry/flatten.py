@@ -44,6 +44,14 @@ class NotADiskError(ReconfigError):
 
 
 SHARP_FOLD_DEG = 60.0  # dihedral angle over which an edge is a sharp fold (a pressed crease)
+# Rings of faces beside a fold that also count as on it (the fold allowance lets them
+# off). Off: a flattening that lays a crease flat crushes the faces next to it too (on the
+# exactly developable pleated skirt of bench/developable_pleats.py every face breaking the
+# limits lay within 2 rings of a fold vertex), and 1 ring lets 28 / 56 / 57 of its 30
+# singles / 68 pairs / 80 triples pass against 24 / 32 / 17; but it moves Table 1 (panels
+# 11 -> 10, 13 and 12 on the three shared pairs, R_A up 0.004-0.008) and the pants +
+# leggings matching took 21 s instead of 2 (session 8): to be weighed on its own.
+FOLD_RINGS = 0
 
 
 @dataclass
@@ -78,6 +86,9 @@ def garment_edges(garment: Garment) -> GarmentEdges:
     sharp = sharp_edges(garment, edge_faces)
     fold_vertex = np.zeros(len(garment.vertices), dtype=bool)
     fold_vertex[edge_verts[sharp].reshape(-1)] = True
+    faces = np.asarray(garment.faces, dtype=np.int64)
+    for _ in range(FOLD_RINGS):
+        fold_vertex[faces[fold_vertex[faces].any(axis=1)].reshape(-1)] = True
     return GarmentEdges(face_edges=face_edges, edge_faces=edge_faces, sharp=sharp, fold_vertex=fold_vertex)
 
 

@@ -154,3 +154,30 @@ def test_warm_start_from_parts_reaches_the_same_flattening():
     fl = flatten_faces(g, faces, face_patch=patch, iterations=5, warm_start=warm)
     assert np.abs(fl.stretch).max() < 1e-6
     assert not fl.overlapping
+
+
+def test_fold_rings_widen_the_faces_counted_on_a_fold(monkeypatch):
+    """A sheet creased at x = 0: with FOLD_RINGS 0 only the faces touching the crease count
+    as on the fold; each ring adds the faces touching those."""
+    import engine.geometry.flatten as flatten_mod
+    from engine.geometry.flatten import fold_faces, garment_edges
+
+    n = 8
+    xs = np.linspace(-1.0, 1.0, n + 1)
+    v = np.array([[x, y, abs(x) * 1.5] for y in np.linspace(0, 1, 5) for x in xs])  # a V: 113 deg crease
+    f = []
+    for j in range(4):
+        for i in range(n):
+            a = j * (n + 1) + i
+            f += [[a, a + 1, a + n + 2], [a, a + n + 2, a + n + 1]]
+    g = Garment("creased", v, np.array(f))
+    everything = np.arange(len(f))
+    counts = []
+    for rings in (0, 1, 2):
+        monkeypatch.setattr(flatten_mod, "FOLD_RINGS", rings)
+        on = fold_faces(g, everything, garment_edges(g))
+        x = v[np.array(f)][:, :, 0]
+        assert on[np.isclose(np.abs(x).min(axis=1), 0.0)].all()  # the faces at the crease, always
+        counts.append(int(on.sum()))
+    assert counts[0] < counts[1] < counts[2]
+    assert counts[0] == 2 * 2 * 4  # one column of quads each side of the crease, 4 rows, 2 triangles each
