@@ -83,8 +83,7 @@ class JobStream:
                 raise Cancelled("cancelled by the user")
             if done:
                 self.last = time.perf_counter()
-                order = sorted(done, key=lambda f: id(f))  # a set: any order is a finishing order
-                return [(self.pending.pop(f), f.result()) for f in order]
+                return [(self.pending.pop(f), f.result()) for f in done]
             idle = time.perf_counter() - self.last
             if watchdog_s is not None and idle > watchdog_s:
                 raise TimeoutError("the process pool stopped answering")

@@ -210,6 +210,9 @@ class CandidateSearch:
         self.t_search: Optional[float] = None  # when the multi-patch search started
         self.results: Dict[Group, Optional[Flattening]] = {}
         self.reasons: Dict[Group, str] = {}
+        self.why: Dict[Group, str] = {}  # failure() of each flattening ("" passes), judged once
+        self.queue: Dict[int, List[int]] = {}  # per size, rows of the table in the order tried
+        self.head: Dict[int, int] = {}  # per size, how many of its queue were given
         self.per_patch = patch_faces(face_patch)
         self.faces = np.asarray(garment.faces, dtype=np.int64)
         self.adjacency = adjacency
@@ -261,7 +264,6 @@ class CandidateSearch:
             # its share of the room passing the limits. When groups fail, the next ones of
             # their size take their place: first the reserve chosen above, then the groups
             # not chosen, best proxy score first.
-            self.queue: Dict[int, List[int]] = {}
             for s in self.chosen:
                 picked = set(self.chosen[s])
                 rest = [int(r) for r in np.flatnonzero(self.eligible & (self.table.size == s)) if int(r) not in picked]
@@ -271,8 +273,7 @@ class CandidateSearch:
             self.members = self.table.members > 0.5  # (N, n) bool
             self.tainted = np.zeros(len(self.table.groups), dtype=bool)  # holds a group known to fail
             for p in range(self.n):
-                fl = self.results.get((p,))
-                if fl is not None and failure(fl, self.settings):
+                if self.results.get((p,)) is not None and self.why[(p,)]:
                     self._taint((p,))
             self.t_search = time.perf_counter()
         if self.phase != "search":
@@ -312,14 +313,14 @@ class CandidateSearch:
         """The flattenings of the last batch (in any order)."""
         for g, fl, why in results:
             self.results[g] = fl
+            self.why[g] = failure(fl, self.settings)
             if fl is None:
                 self.reasons[g] = why
         if self.phase == "search":
             for g in self.batch:
-                fl = self.results[g]
-                if fl is None:
+                if self.results[g] is None:
                     continue
-                if failure(fl, self.settings):
+                if self.why[g]:
                     self._taint(g)
                 else:
                     self.passed[len(g)] += 1
@@ -379,12 +380,12 @@ class CandidateSearch:
         # the room; room a size cannot use goes to the others' next passing groups.
         passing: List[Group] = []
         failed: Dict[Group, str] = {}  # multi-patch group -> why it was dropped
-        queue, head = getattr(self, "queue", {}), getattr(self, "head", {})
+        queue, head = self.queue, self.head
         for r in (r for sz in sorted(queue) for r in queue[sz][: head[sz]]):
             g = table.groups[r]
             if g in fixed:
                 continue
-            why = failure(results[g], settings)
+            why = self.why[g]
             if why:
                 stats[f"dropped_{why}"] += 1
                 failed[g] = why
@@ -425,8 +426,8 @@ class CandidateSearch:
 
 
 def _serially(search: CandidateSearch, flattener: Flattener, cancel, tasks=None) -> None:
-    """Run ``search`` to its end on ``flattener`` (its pool, for batches big enough, or
-    here); tasks: a batch already given and not yet taken."""
+    """Run ``search`` to its end on ``flattener``, here; tasks: a batch already given and
+    not yet taken."""
     tasks = search.next_batch() if tasks is None else tasks
     while tasks is not None:
         search.take(flattener.run(search.label, tasks, cancel, search.done))
@@ -441,6 +442,9 @@ def _interleaved(searches: List[CandidateSearch], flattener: Flattener, cancel, 
 
     def give(i: int) -> None:
         tasks = searches[i].next_batch()
+        while tasks is not None and not tasks:  # nothing to flatten (a garment of no patches)
+            searches[i].take([])
+            tasks = searches[i].next_batch()
         if tasks is not None:
             in_flight[i] = [tasks, [], flattener.submit(searches[i].label, tasks, i)]
 

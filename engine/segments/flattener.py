@@ -18,7 +18,6 @@ from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 
-from ..errors import Cancelled
 from ..geometry.flatten import (ARAP_WORK, NEAR_COMPRESSION, NEAR_DISTORTION, NotADiskError, flatten_faces,
                                 garment_edges, near_limits)
 from ..model import Flattening, Garment, Settings
@@ -115,9 +114,9 @@ class Flattener:
     pool when there is enough work, else here. A pool that fails (no fork server,
     pickling, a killed worker) falls back to serial.
 
-    Two ways to use it: :meth:`run` flattens a list and returns when it is done; with a
-    pool, :meth:`submit` and :meth:`finished` let several searches keep work in flight
-    (candidates.run_searches)."""
+    Two ways to use it: with a pool, :meth:`submit` and :meth:`finished` let several
+    searches keep work in flight (candidates.run_searches); :meth:`run` flattens a list
+    here and returns when it is done."""
 
     def __init__(self, garments: Dict[str, GarmentJob], iterations: int, parallel: bool,
                  tolerance: float = 0.0, settings: Optional[Settings] = None):
@@ -130,7 +129,7 @@ class Flattener:
         self.jobs = None  # the pool's JobStream
         self.parallel = parallel and (os.cpu_count() or 1) > 1
         self.workers = 1
-        self.chunks: Dict[Any, Tuple[str, int, Any]] = {}  # job tag -> (label, tasks in it, batch tag)
+        self.chunks: Dict[Any, int] = {}  # job tag (batch tag, label, start) -> tasks in the chunk
 
     def start_pool(self) -> bool:
         """Start the pool (once); whether there is one."""
@@ -160,26 +159,9 @@ class Flattener:
         return out
 
     def run(self, key: str, tasks: List[Task], cancel, done) -> List[Result]:
-        """The flattenings of ``tasks`` of garment ``key``; done(k) as k more are done.
-        Only when nothing else is in flight on the pool."""
-        if self.pool is None and self.parallel and len(tasks) >= 2 * CHUNK:
-            self.start_pool()
-        if self.pool is None or len(tasks) < 2 * CHUNK:
-            return self._local(key, tasks, cancel, done)
-        out: List[Result] = []
-        try:
-            self.submit(key, tasks, None)
-            while len(self.jobs):
-                for _, results, k in self.finished(cancel):
-                    out.extend(results)
-                    done(k)
-            return out
-        except Cancelled:
-            raise
-        except Exception:
-            self.close()
-            self.workers = 1
-            return self._local(key, tasks, cancel, done)
+        """The flattenings of ``tasks`` of garment ``key``, here (without a pool, or after
+        it failed); done(k) as k more are done."""
+        return self._local(key, tasks, cancel, done)
 
     def submit(self, key: str, tasks: List[Task], tag) -> int:
         """Put ``tasks`` of garment ``key`` on the pool in chunks; returns how many chunks.
@@ -188,7 +170,7 @@ class Flattener:
         for i in range(0, len(tasks), CHUNK):
             chunk = tasks[i : i + CHUNK]
             job_tag = (tag, key, i)
-            self.chunks[job_tag] = (key, len(chunk), tag)
+            self.chunks[job_tag] = len(chunk)
             self.jobs.submit(_flatten_chunk, (key, chunk), job_tag)
             n += 1
         return n
@@ -198,7 +180,8 @@ class Flattener:
         Raises what the pool raises: the caller falls back to :meth:`_local`."""
         out = []
         for job_tag, (results, iterations) in self.jobs.finished(cancel, WATCHDOG_S, tick):
-            key, k, tag = self.chunks.pop(job_tag)
+            tag, key, _ = job_tag
+            k = self.chunks.pop(job_tag)
             self.arap_iterations[key] += iterations
             out.append((tag, results, k))
         return out
