@@ -103,11 +103,11 @@ def load_garment_with_report(
         check(cancel)
         progress(0.9, "checking the repaired mesh")
         # What was read stays (counts, units, removed faces); the surface is checked anew.
-        repaired = replace(report, repaired=True, problems=[], fixable=[], flipped_faces=0, orientable=True,
+        repaired = replace(report, repaired=True, problems=[], fixable={}, flipped_faces=0, orientable=True,
                            warnings=[w for w in report.warnings if "units" in w or w.startswith("removed")])
         if auto:
-            # each problem's first clause says what was wrong; what repair did follows
-            wrong = "; it ".join(p.split(";")[0].split(" (as if")[0] for p in report.fixable)
+            # what was wrong (each fixable problem's first clause); what repair did follows
+            wrong = "; it ".join(report.fixable.values())
             repaired.warnings.insert(0, f"repaired when opened: as read, it {wrong}.")
         if source_faces:
             repaired.warnings.append(

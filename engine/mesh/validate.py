@@ -7,7 +7,7 @@ from __future__ import annotations
 import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import List, Optional
+from typing import Dict, List, Optional
 
 import numpy as np
 
@@ -92,8 +92,9 @@ class MeshReport:
     problems: List[str] = field(default_factory=list)
     warnings: List[str] = field(default_factory=list)
     # the problems repair fixes (stray pieces, pieces touching along edges, non-manifold
-    # spots), each also listed in problems
-    fixable: List[str] = field(default_factory=list)
+    # spots), each also listed in problems, with its first clause: what was wrong, for
+    # the "repaired when opened" warning
+    fixable: Dict[str, str] = field(default_factory=dict)
 
     @property
     def usable(self) -> bool:
@@ -114,6 +115,7 @@ class MeshReport:
 
     def to_dict(self) -> dict:
         d = asdict(self)
+        d["fixable"] = list(self.fixable)  # the problems; their clauses are for the warning
         d["usable"] = self.usable
         d["repairable"] = self.repairable
         d["extent"] = self.extent
@@ -331,10 +333,11 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
         extra = topology.extra_piece_faces(vertices, faces)
         # one piece left once the stray and closed ones go: repair makes it usable
         fixable = extra.any() and len(np.unique(t.component_faces[~extra])) == 1
+        what = (f"has {t.n_components} separate pieces "
+                f"(faces per piece: {', '.join(map(str, sorted(sizes, reverse=True)[:8]))}"
+                f"{', ...' if t.n_components > 8 else ''})")
         r.problems.append(
-            f"has {t.n_components} separate pieces "
-            f"(faces per piece: {', '.join(map(str, sorted(sizes, reverse=True)[:8]))}"
-            f"{', ...' if t.n_components > 8 else ''}); the method needs one connected garment; "
+            f"{what}; the method needs one connected garment; "
             + (_closed_pieces_hint(t, faces, stray, fixable)
                + ("the small ones are debris or trims (buttons); " if stray.any() else "")
                + f"{REPAIR_HINT} removes all but the garment, or delete them in a mesh editor." if fixable else
@@ -343,7 +346,7 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
                + (" (the tiny stray ones are removed by repair)." if stray.any() else "."))
         )
         if fixable:
-            r.fixable.append(r.problems[-1])
+            r.fixable[r.problems[-1]] = what
     elif r.file_pieces is not None and r.file_pieces > 1:
         if r.repaired:
             r.warnings.append(
@@ -356,7 +359,8 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
                 f"already cut into panels); the method needs one connected garment; join them ({REPAIR_HINT} "
                 "joins them along the edges they share, or in a mesh editor) or open one piece."
             )
-            r.fixable.append(r.problems[-1])
+            r.fixable[r.problems[-1]] = (f"has {r.file_pieces} separate pieces in the file that only touch "
+                                         "along their edges")
     if t.non_manifold_edges or t.non_manifold_vertices:
         r.problems.append(
             f"is not manifold ({t.non_manifold_edges} edges shared by more than two faces, "
@@ -366,7 +370,8 @@ def check_surface(r: MeshReport, vertices: np.ndarray, faces: np.ndarray) -> Non
                "(MeshLab: Select Non Manifold Edges/Vertices).")
         )
         if not r.repaired:
-            r.fixable.append(r.problems[-1])
+            r.fixable[r.problems[-1]] = (f"is not manifold ({t.non_manifold_edges} edges shared by more than two "
+                                         f"faces, {t.non_manifold_vertices} vertices where separate sheets touch)")
     if not t.boundary_loops and not t.non_manifold_edges:
         thickness = shell_thickness(vertices, faces)
         extent = float(np.max(vertices.max(axis=0) - vertices.min(axis=0)))
