@@ -21,19 +21,11 @@ UPS = UP_CHOICES  # the up-axis menu, likewise
 FILE_FILTER = "Meshes (*.obj *.ply *.off *.stl *.glb *.gltf);;All files (*)"
 
 
-def load_garment(path, units: str = "auto", progress=None, cancel=None) -> Garment:
-    """Read ``path`` as a Garment in metres. Raises GarmentError naming the file.
-
-    progress(fraction, message) and cancel reach the engine's loader, whose remesh of a
-    large file runs in a child process that reports its time and stops on cancel."""
-    return load_garment_with_warnings(path, units, progress, cancel)[0]
-
-
 def load_garment_with_warnings(path, units: str = "auto", progress=None, cancel=None,
                                up: str = "auto") -> Tuple[Garment, List[str]]:
-    """As :func:`load_garment`, with what the engine warns about on reading the file (a
-    units guess another unit would also fit, a repair done on opening, a remeshed copy),
-    for the window's log. A mesh whose only problems repair fixes (a button, touching
+    """``path`` read as a Garment in metres (GarmentError naming the file), with what the
+    engine warns about on reading it (a units guess another unit would also fit, a repair
+    done on opening, a remeshed copy), for the window's log. A mesh whose only problems repair fixes (a button, touching
     pieces, non-manifold spots) is repaired, as the engine's message on it promises.
     ``up``: the file's up axis, or "auto" (a Z-up export is turned to y up, with a warning)."""
     path = Path(path)
