@@ -54,10 +54,6 @@ STOP_WAIT_S = 1.0  # after a cancel, the caller waits this long for HiGHS to sto
 OVERRUN_S = 0.5  # past its time limit by this much, HiGHS is asked to stop ...
 OVERRUN_WAIT_S = 0.2  # ... and waited for this long (pants + leggings at 200 s ended 2 s late with 1 + 1 s)
 ABS_TOL = 1e-6  # HiGHS's absolute MIP gap: "optimal" means within this of the optimum
-# solve.py's restricted programs get longer slices when a cover leaves more columns than
-# this to prove (the bound of the pair formulation's split by pair count, kept as it was
-# measured with)
-SPLIT_MAX_COLUMNS = 30_000
 
 # HiGHS options for the segment formulation, measured on the 50 + 50 programs (one HiGHS
 # thread, CPU s): no strong branching before pseudocosts are trusted (the default's 8

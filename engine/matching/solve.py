@@ -37,7 +37,7 @@ from .decisions import DecisionsLike, check_decisions, normalise_decisions
 from .enumeration import EnumerationResult
 from .incumbent import greedy_incumbent, lp_dive, singles_incumbent
 from .infeasible import explain_infeasible
-from .mip import SPLIT_MAX_COLUMNS, prove, solve_mip
+from .mip import prove, solve_mip
 from .program import Program, Reporter, build_program, relax, solve_cover
 from .result import MatchingResult
 from .segment_form import segment_form
@@ -45,6 +45,10 @@ from .segment_form import segment_form
 RC_TOL = 1e-5  # slack on reduced-cost fixing for LP tolerances and cost rounding
 RESTRICTION_START = 500  # columns in the first restricted HiGHS MIP
 RESTRICTION_SLICE_S = 2.0  # time for each restricted HiGHS MIP
+# A cover that leaves more columns than this to prove gets longer restricted slices (the
+# bound above which the old pair formulation could not split its proof by pair count;
+# kept at the value the 50 + 50 programs were measured with)
+LONG_SLICE_COLUMNS = 30_000
 # Of the time left after the LP, what the partition enumeration may use:
 # on the real designs it needs 0.2-2 s; where it runs out HiGHS gets the rest.
 ENUMERATION_SHARE = 0.5
@@ -315,10 +319,10 @@ def _highs_search(prog: Program, lp, hinted: np.ndarray, report: Reporter, stats
             stats["incumbent_s"] = stats["proof_s"] = time.perf_counter() - report.t0
             return finish("optimal", best, ub + prog.fixed_cost)
         n_keep = int(np.count_nonzero(lp.reduced <= threshold_of(ub)))
-        if res.status != "optimal" and n_keep > SPLIT_MAX_COLUMNS and remaining() > 3 * slice_s:
-            # Out of time with a cover that leaves too many columns to split the proof by
-            # pair count: a longer slice, HiGHS starting from the cover it had, and once
-            # more columns when it found nothing better. (Pants + leggings at 50 + 50
+        if res.status != "optimal" and n_keep > LONG_SLICE_COLUMNS and remaining() > 3 * slice_s:
+            # Out of time with a cover that leaves too many columns to prove: a longer
+            # slice, HiGHS starting from the cover it had, and once more columns when it
+            # found nothing better. (Pants + leggings at 50 + 50
             # under load: the enumeration's cover, 24% above the optimum, kept 89,779 of
             # 90,000 columns, the restricted program of 1,009 held no other cover, and
             # the whole program's proof found nothing in the rest of the 60 s. Restricted
